@@ -1,0 +1,16 @@
+add_library(otm_core STATIC
+  core/color.cpp core/image.cpp core/stats.cpp util/format.cpp
+  operators/registry.cpp operators/gamma/gamma.cpp operators/normalize/normalize.cpp
+  operators/ward94/ward94.cpp operators/reinhard/reinhard.cpp
+  engine/calibration.cpp engine/tonemap.cpp
+  scenes/scenes.cpp
+  config/naming.cpp config/config_builder.cpp)
+target_include_directories(otm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(otm_core PRIVATE OTM_PROJECT_VERSION="${PROJECT_VERSION}"
+                                             OTM_OCIO_PROFILE="${OCIO_TONEMAP_OCIO_PROFILE}")
+target_link_libraries(otm_core PUBLIC OpenColorIO::OpenColorIO OpenImageIO::OpenImageIO
+                                      OpenEXR::OpenEXR Imath::Imath Threads::Threads)
+set_target_properties(otm_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_executable(ocio-tonemap cli/main.cpp cli/args.cpp)
+target_link_libraries(ocio-tonemap PRIVATE otm_core)

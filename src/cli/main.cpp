@@ -1,0 +1,415 @@
+// ocio-tonemap: one function per command (after pbrt-v4's cmd/ tools).
+#include "cli/args.h"
+#include "config/config_builder.h"
+#include "config/naming.h"
+#include "core/image.h"
+#include "core/stats.h"
+#include "engine/calibration.h"
+#include "engine/tonemap.h"
+#include "operators/operator.h"
+#include "scenes/scenes.h"
+#include "util/format.h"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using namespace otm;
+
+namespace {
+
+const char* kUsage = R"(usage: ocio-tonemap COMMAND [options]
+
+commands:
+  analyze IN [--json]                 image statistics and the operator they call for
+  apply IN -o OUT [options]           tone-map one image
+  list                                operators, their options and defaults
+  scenes -o DIR [--size WxH]          write the built-in HDR scenes as EXR
+  demo [--out DIR] [--size WxH]       every operator on every built-in scene, PNGs + contact sheet
+  make-config DIR                     generate the OCIO config (config.ocio + luts/) into DIR
+  help                                this text
+
+apply options (default in brackets):
+  --operator gamma|normalize|ward94|reinhard     [reinhard]
+  --display srgb|gamma|linear         output encoding [srgb; gamma for --operator gamma]
+                                      linear writes display-linear float (EXR)
+  --gamma G                           display / operator exponent, 1..3 [2.2]
+  --engine exact                      analytic double-precision engine [exact]
+  --working-space rec709|acescg       primaries of files without a chromaticities attribute [rec709]
+  --gamut clip|scale|desaturate       channels above 1 after the colour step [clip]
+  --depth 8|16|half|float             output sample type [8 for PNG/JPEG, 16 for TIFF, float otherwise]
+  --force                             allow OUT to be the same file as IN
+  normalize: --max-percentile P       Lmax percentile of positive luminance, (0,100] [99.9]
+  ward94:    --ld-max N               display maximum, cd/m^2, (0,10000] [100]
+             --nits-per-unit N        cd/m^2 of scene value 1.0 [whiteLuminance; Radiance 179; else 100]
+  reinhard:  --key A|auto             key, (0,1] [0.18]; auto = Reinhard 2002 JGT
+             --delta D                log-average offset, (0,1] [1e-05]
+             --white W|max|auto|none  burn-out white in scaled units [none]
+             --per-channel            curve on R, G, B separately [off]
+             --saturation S           colour exponent, [0,2] [1]
+)";
+
+struct Options {
+    Params params;
+    Display display = Display::SRGB;
+    bool display_given = false;
+    WorkingSpace ws = WorkingSpace::Rec709;
+    PixelDepth depth = PixelDepth::Auto;
+};
+
+const std::vector<std::string> kApplyValued = { "-o", "--operator", "--display", "--gamma", "--engine",
+                                                "--working-space", "--gamut", "--depth", "--max-percentile",
+                                                "--ld-max", "--nits-per-unit", "--key", "--delta", "--white",
+                                                "--saturation" };
+const std::vector<std::string> kApplyFlags = { "--force", "--per-channel", "--json" };
+
+Options parse_options(const Args& a)
+{
+    Options o;
+    Params& p = o.params;
+    if (auto op = a.str("--operator")) {
+        const OperatorInfo* info = find_operator(*op);
+        if (!info)
+            throw Error("--operator: unknown operator '" + *op + "'; expected gamma, normalize, ward94 or reinhard");
+        p.op = info->id;
+    }
+    if (auto d = a.str("--display")) {
+        o.display_given = true;
+        if (*d == "srgb")
+            o.display = Display::SRGB;
+        else if (*d == "gamma")
+            o.display = Display::Gamma;
+        else if (*d == "linear")
+            o.display = Display::Linear;
+        else
+            throw Error("--display: unknown display '" + *d + "'; expected srgb, gamma or linear");
+    }
+    if (!o.display_given && p.op == OperatorId::Gamma)
+        o.display = Display::Gamma;
+    if (auto e = a.str("--engine"); e && *e != "exact")
+        throw Error("--engine: unknown engine '" + *e + "'; expected exact");
+    if (auto ws = a.str("--working-space")) {
+        auto w = parse_working_space(*ws);
+        if (!w)
+            throw Error("--working-space: unknown space '" + *ws + "'; expected rec709 or acescg");
+        o.ws = *w;
+    }
+    if (auto g = a.str("--gamut")) {
+        if (*g == "clip")
+            p.gamut = GamutPolicy::Clip;
+        else if (*g == "scale")
+            p.gamut = GamutPolicy::Scale;
+        else if (*g == "desaturate")
+            p.gamut = GamutPolicy::Desaturate;
+        else
+            throw Error("--gamut: unknown policy '" + *g + "'; expected clip, scale or desaturate");
+    }
+    if (auto d = a.str("--depth")) {
+        if (*d == "8")
+            o.depth = PixelDepth::UInt8;
+        else if (*d == "16")
+            o.depth = PixelDepth::UInt16;
+        else if (*d == "half")
+            o.depth = PixelDepth::Half;
+        else if (*d == "float")
+            o.depth = PixelDepth::Float;
+        else
+            throw Error("--depth: unknown depth '" + *d + "'; expected 8, 16, half or float");
+    }
+    if (auto v = a.num("--gamma"))
+        p.gamma = *v;
+    if (auto v = a.num("--max-percentile"))
+        p.max_percentile = *v;
+    if (auto v = a.num("--ld-max"))
+        p.ld_max = *v;
+    if (auto v = a.num("--nits-per-unit"))
+        p.nits_per_unit = *v;
+    if (auto k = a.str("--key")) {
+        if (*k == "auto")
+            p.key_auto = true;
+        else
+            p.key = *a.num("--key");
+    }
+    if (auto v = a.num("--delta"))
+        p.delta = *v;
+    if (auto w = a.str("--white")) {
+        if (*w == "none")
+            p.white_mode = WhiteMode::None;
+        else if (*w == "max")
+            p.white_mode = WhiteMode::Max;
+        else if (*w == "auto")
+            p.white_mode = WhiteMode::Auto;
+        else {
+            p.white_mode = WhiteMode::Value;
+            p.white = *a.num("--white");
+        }
+    }
+    p.per_channel = a.flag("--per-channel");
+    if (auto v = a.num("--saturation"))
+        p.saturation = *v;
+    validate(p);
+    return o;
+}
+
+// The file's primaries win; otherwise the declared working space.
+Image load(const std::string& path, WorkingSpace ws)
+{
+    Image img = read_image(path);
+    if (!img.chromaticities_from_file)
+        img.chromaticities = chromaticities_of(ws);
+    return img;
+}
+
+std::string stats_json(const ImageStats& s, double auto_key)
+{
+    std::ostringstream j;
+    auto kv = [&](const char* k, const std::string& v, bool last = false) {
+        j << "  \"" << k << "\": " << v << (last ? "\n" : ",\n");
+    };
+    auto num = [](double v) { return std::isfinite(v) ? fmt_full(v) : std::string("null"); };
+    j << "{\n";
+    kv("width", std::to_string(s.width));
+    kv("height", std::to_string(s.height));
+    kv("pixel_count", std::to_string(s.pixel_count));
+    kv("log_average", num(s.log_average));
+    kv("delta", num(s.delta));
+    kv("min", num(s.min));
+    kv("max", num(s.max));
+    kv("mean", num(s.mean));
+    kv("p1", num(s.p1));
+    kv("p50", num(s.p50));
+    kv("p99", num(s.p99));
+    kv("p99_9", num(s.p999));
+    kv("dynamic_range_stops", num(s.dynamic_range_stops()));
+    kv("dynamic_range_orders", num(s.dynamic_range_orders()));
+    kv("robust_range_stops", num(s.robust_range_stops()));
+    kv("nan_count", std::to_string(s.nan_count));
+    kv("inf_count", std::to_string(s.inf_count));
+    kv("nonpositive_count", std::to_string(s.nonpositive_count));
+    kv("negative_channel_count", std::to_string(s.negative_channel_count));
+    kv("auto_key", num(auto_key), true);
+    j << "}\n";
+    return j.str();
+}
+
+int cmd_analyze(int argc, char** argv)
+{
+    Args a(argc, argv, 2, { "--working-space", "--nits-per-unit", "--delta" }, { "--json" });
+    if (a.positional.size() != 1)
+        throw Error("analyze: expected one input file, got " + std::to_string(a.positional.size()));
+    Options o = parse_options(a);
+    const Image img = load(a.positional[0], o.ws);
+    StatsOptions so;
+    so.delta = o.params.delta;
+    const ImageStats s = compute_stats(img, luminance_weights(img.chromaticities), so);
+    const double auto_key = operator_info(OperatorId::Reinhard).setup([] {
+        Params p;
+        p.key_auto = true;
+        return p;
+    }(), s, {}).scale * s.log_average;
+    if (a.flag("--json")) {
+        std::cout << stats_json(s, auto_key);
+        return 0;
+    }
+    const Calibration cal = resolve_calibration(img, o.params.nits_per_unit);
+    std::printf("%s: %d x %d, %s\n", a.positional[0].c_str(), s.width, s.height, img.source_format.c_str());
+    std::printf("  log-average   %g (delta %g), %g cd/m^2 (%s)\n", s.log_average, s.delta,
+                s.log_average * cal.nits_per_unit, cal.source.c_str());
+    std::printf("  min / max     %g / %g (positive finite luminance)\n", s.min, s.max);
+    std::printf("  p1 p50 p99    %g %g %g; p99.9 %g\n", s.p1, s.p50, s.p99, s.p999);
+    std::printf("  range         %.2f stops, %.2f orders (robust p1..p99: %.2f stops)\n", s.dynamic_range_stops(),
+                s.dynamic_range_orders(), s.robust_range_stops());
+    std::printf("  NaN %llu, Inf %llu, Y<=0 %llu, negative channel %llu (of %llu pixels)\n",
+                (unsigned long long)s.nan_count, (unsigned long long)s.inf_count,
+                (unsigned long long)s.nonpositive_count, (unsigned long long)s.negative_channel_count,
+                (unsigned long long)s.pixel_count);
+    std::printf("  auto key      %g (Reinhard 2002 JGT)\n", auto_key);
+    return 0;
+}
+
+int cmd_apply(int argc, char** argv)
+{
+    Args a(argc, argv, 2, kApplyValued, kApplyFlags);
+    if (a.positional.size() != 1)
+        throw Error("apply: expected one input file, got " + std::to_string(a.positional.size()));
+    auto out = a.str("-o");
+    if (!out)
+        throw Error("apply: -o OUT is required");
+    Options o = parse_options(a);
+    const std::string in = a.positional[0];
+    const Image img = load(in, o.ws);
+    const Calibration cal = resolve_calibration(img, o.params.nits_per_unit);
+    ToneResult r = tonemap_image(img, o.params, o.display, cal);
+    WriteOptions w;
+    w.depth = o.depth;
+    w.force = a.flag("--force");
+    w.chromaticities = rec709_chromaticities();
+    write_image(*out, r.image, w, in);
+    std::fprintf(stderr, "%s: %s -> %s\n", operator_info(o.params.op).name.c_str(), in.c_str(), out->c_str());
+    std::fprintf(stderr, "  %s\n", r.setup.explain.c_str());
+    return 0;
+}
+
+int cmd_list(int, char**)
+{
+    for (const auto& op : operators()) {
+        std::printf("%-10s %s\n", op.name.c_str(), op.summary.c_str());
+        for (const auto& o : op.options)
+            std::printf("    %-26s default %-10s range %-20s %s\n", o.flag.c_str(), o.default_value.c_str(),
+                        o.range.c_str(), o.help.c_str());
+    }
+    std::printf("\nlooks in the OCIO config (%s):\n", config_name().c_str());
+    for (const auto& l : all_looks())
+        std::printf("    %s\n", l.name.c_str());
+    return 0;
+}
+
+std::pair<int, int> parse_size(const Args& a, int w, int h)
+{
+    if (auto s = a.str("--size")) {
+        int W = 0, H = 0;
+        char x = 0, extra = 0;
+        if (std::sscanf(s->c_str(), "%d%c%d%c", &W, &x, &H, &extra) != 3 || x != 'x' || W < 1 || H < 1
+            || W > 16384 || H > 16384)
+            throw Error("--size: '" + *s + "' is out of range; expected WxH with 1 <= W, H <= 16384");
+        return { W, H };
+    }
+    return { w, h };
+}
+
+int cmd_scenes(int argc, char** argv)
+{
+    Args a(argc, argv, 2, { "-o", "--size" }, {});
+    auto dir = a.str("-o");
+    if (!dir)
+        throw Error("scenes: -o DIR is required");
+    auto [w, h] = parse_size(a, 640, 480);
+    fs::create_directories(*dir);
+    for (const auto& s : scene_list()) {
+        const Image img = make_scene(s.name, w, h);
+        WriteOptions wo;
+        wo.depth = PixelDepth::Float;
+        wo.white_luminance = img.white_luminance;
+        wo.chromaticities = rec709_chromaticities();
+        const std::string path = (fs::path(*dir) / (s.name + ".exr")).string();
+        write_image(path, img, wo);
+        std::printf("%s  (%s)\n", path.c_str(), s.description.c_str());
+    }
+    return 0;
+}
+
+// Label a tile; returns false where no font is installed
+bool label(OIIO::ImageBuf& buf, int x, int y, const std::string& text)
+{
+    const float white[3] = { 1, 1, 1 };
+    return OIIO::ImageBufAlgo::render_text(buf, x, y, text, 14, "DejaVuSans", white,
+                                           OIIO::ImageBufAlgo::TextAlignX::Left,
+                                           OIIO::ImageBufAlgo::TextAlignY::Top, 1);
+}
+
+int cmd_demo(int argc, char** argv)
+{
+    Args a(argc, argv, 2, { "--out", "--size" }, {});
+    const std::string dir = a.str("--out").value_or("out");
+    auto [w, h] = parse_size(a, 320, 240);
+    fs::create_directories(dir);
+    const std::vector<LookDef> looks = all_looks();
+    const int pad = 22;
+    OIIO::ImageBuf sheet(OIIO::ImageSpec(int(looks.size()) * w, int(scene_list().size()) * (h + pad), 3,
+                                         OIIO::TypeDesc::FLOAT));
+    OIIO::ImageBufAlgo::zero(sheet);
+    bool labelled = true;
+    int row = 0;
+    for (const auto& scene : scene_list()) {
+        const Image img = make_scene(scene.name, w, h);
+        const Calibration cal = resolve_calibration(img, std::nullopt);
+        int col = 0;
+        for (const LookDef& look : looks) {
+            const Display d = look.params.op == OperatorId::Gamma ? Display::Gamma : Display::SRGB;
+            ToneResult r = tonemap_image(img, look.params, d, cal);
+            const std::string path = (fs::path(dir) / (scene.name + "_" + look.id + ".png")).string();
+            WriteOptions wo;
+            wo.write_alpha = false;
+            write_image(path, r.image, wo);
+            // Paste into the sheet
+            for (int y = 0; y < h; ++y)
+                for (int x = 0; x < w; ++x) {
+                    const float* p = r.image.pixel(size_t(y) * w + x);
+                    sheet.setpixel(col * w + x, row * (h + pad) + pad + y, p, 3);
+                }
+            labelled = label(sheet, col * w + 4, row * (h + pad) + 3, scene.name + " / " + look.name) && labelled;
+            ++col;
+        }
+        ++row;
+    }
+    const std::string sheet_path = (fs::path(dir) / "contact_sheet.png").string();
+    Image sheet_img = Image::make(sheet.spec().width, sheet.spec().height);
+    for (int y = 0; y < sheet.spec().height; ++y)
+        for (int x = 0; x < sheet.spec().width; ++x)
+            sheet.getpixel(x, y, sheet_img.pixel(size_t(y) * sheet.spec().width + x), 3);
+    WriteOptions wo;
+    wo.write_alpha = false;
+    write_image(sheet_path, sheet_img, wo);
+    std::printf("wrote %zu tone-mapped PNGs (%zu scenes x %zu looks) and the contact sheet:\n  %s\n",
+                scene_list().size() * looks.size(), scene_list().size(), looks.size(),
+                fs::absolute(sheet_path).string().c_str());
+    if (!labelled)
+        std::printf("  (no labels: install fonts-dejavu-core for them)\n");
+    return 0;
+}
+
+int cmd_make_config(int argc, char** argv)
+{
+    Args a(argc, argv, 2, {}, {});
+    if (a.positional.size() != 1)
+        throw Error("make-config: expected one output folder");
+    write_config(a.positional[0]);
+    std::printf("%s: wrote %s/config.ocio\n", config_name().c_str(), a.positional[0].c_str());
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    if (argc < 2) {
+        std::fputs(kUsage, stderr);
+        return 2;
+    }
+    const std::string cmd = argv[1];
+    try {
+        if (cmd == "analyze")
+            return cmd_analyze(argc, argv);
+        if (cmd == "apply")
+            return cmd_apply(argc, argv);
+        if (cmd == "list")
+            return cmd_list(argc, argv);
+        if (cmd == "scenes")
+            return cmd_scenes(argc, argv);
+        if (cmd == "demo")
+            return cmd_demo(argc, argv);
+        if (cmd == "make-config")
+            return cmd_make_config(argc, argv);
+        if (cmd == "help" || cmd == "--help" || cmd == "-h") {
+            std::fputs(kUsage, stdout);
+            return 0;
+        }
+        std::fprintf(stderr, "ocio-tonemap: unknown command '%s'; see 'ocio-tonemap help'\n", cmd.c_str());
+        return 2;
+    } catch (const Error& e) {
+        std::fprintf(stderr, "ocio-tonemap: %s\n", e.what());
+        return 1;
+    } catch (const OCIO_NAMESPACE::Exception& e) {
+        std::fprintf(stderr, "ocio-tonemap: OpenColorIO: %s\n", e.what());
+        return 1;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "ocio-tonemap: %s\n", e.what());
+        return 1;
+    }
+}

@@ -1,0 +1,32 @@
+// One place for every name, id and version in the generated OCIO config
+// (after OpenColorIO-Config-ACES' naming functions).
+#pragma once
+
+#include <string>
+
+namespace otm {
+
+std::string project_version();          // "0.1.0" (CMake project version)
+std::string ocio_profile_version();     // "2.1"
+// "ocio-tonemap-config-v0.1.0_ocio-v2.1"
+std::string config_name();
+// File names inside the config folder, relative to its search path `luts`.
+std::string look_scale_file(const std::string& look_id);   // "<id>_scale.ctf"
+std::string curve_file(const std::string& curve_id);       // "curve_<id>.ctf"
+// Stable CTF ProcessList ids: "urn:ocio-tonemap:v0.1.0:<what>"
+std::string transform_id(const std::string& what);
+
+// Colour-space, display and role names used by the config, the plugin and the tests.
+namespace names {
+extern const char* const kSceneLinear;     // "Linear Rec.709"
+extern const char* const kACEScg;          // "ACEScg"
+extern const char* const kLog;             // "Log2 Rec.709"
+extern const char* const kRaw;             // "Raw"
+extern const char* const kDisplayLinear;   // "Display Linear"
+extern const char* const kSRGBDisplay;     // "sRGB Display"
+extern const char* const kGamma22Display;  // "Gamma 2.2 Display"
+extern const char* const kGamma18Display;  // "Gamma 1.8 Display"
+extern const char* const kUntonemappedView;  // "Un-tone-mapped"
+}  // namespace names
+
+}  // namespace otm

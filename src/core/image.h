@@ -1,0 +1,64 @@
+// In-memory scene-linear image and the file I/O around it.
+//
+// Pixels are interleaved float RGBA (alpha 1 when the file has none), in the primaries given
+// by `chromaticities`. Luminance-only files (Y, or a single colour channel) are expanded to
+// R = G = B = Y, which has luminance Y in any primaries because the weights sum to 1.
+#pragma once
+
+#include "core/color.h"
+
+#include <cstddef>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace otm {
+
+// Every user-facing failure is an otm::Error whose what() is one line that names the file or
+// parameter (and the valid range where there is one).
+struct Error : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+struct Image {
+    int width = 0;
+    int height = 0;
+    bool has_alpha = false;
+    std::vector<float> rgba;  // width * height * 4
+    Chromaticities chromaticities = rec709_chromaticities();
+    bool chromaticities_from_file = false;
+    // OpenEXR `whiteLuminance`: cd/m^2 of RGB (1,1,1). Radiance files get 179 (see calibration.h).
+    std::optional<double> white_luminance;
+    std::string source_format;  // "openexr", "hdr", ...
+    bool luminance_only = false;
+
+    size_t pixel_count() const { return size_t(width) * size_t(height); }
+    float* pixel(size_t i) { return &rgba[i * 4]; }
+    const float* pixel(size_t i) const { return &rgba[i * 4]; }
+    static Image make(int w, int h);
+};
+
+// Reads the first part/subimage of EXR (scanline, tiled, multi-part, luminance/chroma),
+// Radiance .hdr, PFM, TIFF and anything else OpenImageIO reads. Throws otm::Error.
+Image read_image(const std::string& path);
+
+enum class PixelDepth { Auto, UInt8, UInt16, Half, Float };
+
+struct WriteOptions {
+    PixelDepth depth = PixelDepth::Auto;  // Auto: 8 bit for PNG/JPEG/BMP/TGA, 16 for TIFF, float otherwise
+    bool write_alpha = true;
+    bool force = false;                   // allow OUT == IN
+    std::optional<Chromaticities> chromaticities;  // written to EXR headers when set
+    std::optional<double> white_luminance;
+};
+
+// Writes to a temporary file in the target directory and renames it into place, so a failed
+// write leaves nothing behind. Refuses OUT == `input_path` unless options.force.
+void write_image(const std::string& path, const Image& img, const WriteOptions& options,
+                 const std::string& input_path = "");
+
+// True when the extension names a format that stores display-encoded integers (PNG, JPEG...).
+bool is_integer_format(const std::string& path);
+
+}  // namespace otm

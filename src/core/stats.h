@@ -1,0 +1,58 @@
+// Image statistics that drive the adaptive operators, gathered in one pass.
+//
+// Luminance Y = w . RGB with w from the image's primaries (core/color.h).
+// NaN/Inf policy (also used by the engine, see engine/tonemap.h):
+//   - a pixel with a NaN channel, or an infinite channel, is counted (nan_count, inf_count) and
+//     left out of every sum, minimum, maximum and percentile;
+//   - the log-average takes every finite pixel, with Y <= 0 treated as 0, so that
+//     log(delta + Y) stays finite (Reinhard 2002, eq. 1);
+//   - min, max and percentiles are over finite pixels with Y > 0.
+// Reduction order: the frame is cut into fixed 64-row bands whatever the thread count; each
+// band's partial sums (double) are merged in band order, so the result is identical run to run
+// and for any nthreads.
+#pragma once
+
+#include "core/color.h"
+#include "core/image.h"
+
+#include <cstdint>
+
+namespace otm {
+
+struct ImageStats {
+    int width = 0, height = 0;
+    uint64_t pixel_count = 0;
+    uint64_t finite_count = 0;       // pixels with all channels finite
+    uint64_t nan_count = 0;          // pixels with any NaN channel
+    uint64_t inf_count = 0;          // pixels with any +-Inf channel (and no NaN)
+    uint64_t nonpositive_count = 0;  // finite pixels with Y <= 0
+    uint64_t negative_channel_count = 0;  // finite pixels with some channel < 0
+    uint64_t positive_count = 0;     // finite pixels with Y > 0
+    double delta = 0;                // the delta used for log_average
+    double log_average = 0;          // exp(mean(log(delta + max(Y,0)))), relative units
+    double min = 0, max = 0;         // over finite Y > 0; 0 when there is none
+    double p1 = 0, p50 = 0, p99 = 0, p999 = 0;  // percentiles of finite Y > 0 (linear interpolation)
+    double robust_max_percentile = 99.9;
+    double robust_max = 0;           // percentile `robust_max_percentile` of finite Y > 0
+    double mean = 0;                 // arithmetic mean of finite Y (Y<=0 as 0)
+    double dynamic_range_stops() const;   // log2(max/min), 0 without two positive values
+    double dynamic_range_orders() const;  // log10(max/min)
+    double robust_range_stops() const;    // log2(p99/p1)
+};
+
+// Default delta (Reinhard 2002, eq. 1 "a small value"); 1e-5 as pfstools 2.2 pfstmo_reinhard02.
+constexpr double kDefaultDelta = 1e-5;
+
+struct StatsOptions {
+    double delta = kDefaultDelta;
+    double robust_max_percentile = 99.9;  // in (0, 100]
+    int stride = 1;     // > 1: every stride-th pixel in x and y (the speed/accuracy trade)
+    int nthreads = 0;   // 0: all cores (OIIO's pool)
+};
+
+ImageStats compute_stats(const Image& img, const Vec3& weights, const StatsOptions& options = {});
+
+// Linear-interpolation percentile (numpy's default, "type 7") of q in [0,100]; sorts `v` partly.
+double percentile(std::vector<float>& v, double q);
+
+}  // namespace otm

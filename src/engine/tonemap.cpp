@@ -1,0 +1,125 @@
+#include "engine/tonemap.h"
+
+#include "operators/gamma/gamma.h"
+
+#include <OpenImageIO/parallel.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace otm {
+
+ToneSetup resolve_setup(const Params& p, const ImageStats& s, const Calibration& cal)
+{
+    ToneSetup t = operator_info(p.op).setup(p, s, cal);
+    t.gamut = p.gamut;
+    return t;
+}
+
+void tonemap_pixel(const ToneSetup& t, const Vec3& w, const float in[3], double out[3])
+{
+    // Sanitize: NaN, -Inf and negatives to 0; +Inf makes the pixel white
+    double c[3];
+    for (int i = 0; i < 3; ++i) {
+        const float v = in[i];
+        if (v == std::numeric_limits<float>::infinity()) {
+            out[0] = out[1] = out[2] = 1.0;
+            return;
+        }
+        c[i] = (v > 0.0f) ? double(v) : 0.0;  // NaN compares false
+    }
+    if (t.per_channel) {
+        for (int i = 0; i < 3; ++i)
+            out[i] = tone_curve(t.curve, t.scale * c[i], t.white);
+        return;
+    }
+    // Luminance and curve
+    const double Y = w[0] * c[0] + w[1] * c[1] + w[2] * c[2];
+    if (!(Y > 0)) {
+        out[0] = out[1] = out[2] = 0.0;
+        return;
+    }
+    const double Ld = tone_curve(t.curve, t.scale * Y, t.white);
+    // Colour by luminance ratio, Cd = (Cw/Lw)^s Ld
+    for (int i = 0; i < 3; ++i) {
+        const double ratio = c[i] / Y;
+        out[i] = (t.saturation == 1.0 ? ratio : std::pow(ratio, t.saturation)) * Ld;
+    }
+}
+
+void apply_gamut(GamutPolicy g, const Vec3& w, double rgb[3])
+{
+    const double m = std::max({ rgb[0], rgb[1], rgb[2] });
+    if (m > 1.0 && std::isfinite(m)) {
+        if (g == GamutPolicy::Scale) {
+            for (int i = 0; i < 3; ++i)
+                rgb[i] /= m;
+        } else if (g == GamutPolicy::Desaturate) {
+            // Blend toward grey at the pixel's luminance (capped at 1) until the largest channel is 1
+            const double Ld = std::clamp(w[0] * rgb[0] + w[1] * rgb[1] + w[2] * rgb[2], 0.0, 1.0);
+            const double k = (1.0 - Ld) / (m - Ld);
+            for (int i = 0; i < 3; ++i)
+                rgb[i] = Ld + k * (rgb[i] - Ld);
+        }
+    }
+    for (int i = 0; i < 3; ++i)
+        rgb[i] = std::isnan(rgb[i]) ? 0.0 : std::clamp(rgb[i], 0.0, 1.0);
+}
+
+double encode_display(Display d, double linear, double gamma)
+{
+    switch (d) {
+    case Display::SRGB: return srgb_encode(linear);
+    case Display::Gamma: return gamma_encode(linear, gamma);
+    case Display::Linear: return linear;
+    }
+    return linear;
+}
+
+void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w, Display display,
+                 double gamma, int nthreads)
+{
+    if (&dst != &src) {
+        dst = src;
+    }
+    const bool convert = !src.chromaticities.approx_equal(rec709_chromaticities(), 1e-5);
+    const Mat3 to709 = convert ? rgb_to_rgb(src.chromaticities, rec709_chromaticities()) : identity3();
+    const Vec3 w709 = luminance_weights(rec709_chromaticities());
+    const int64_t rows = dst.height;
+    OIIO::parallel_for_range(int64_t(0), rows, [&](int64_t y0, int64_t y1) {
+        for (int64_t y = y0; y < y1; ++y) {
+            float* row = dst.pixel(size_t(y) * dst.width);
+            for (int x = 0; x < dst.width; ++x) {
+                float* p = row + size_t(x) * 4;
+                double o[3];
+                tonemap_pixel(t, w, p, o);
+                if (convert) {
+                    const Vec3 v = apply(to709, { o[0], o[1], o[2] });
+                    o[0] = v[0], o[1] = v[1], o[2] = v[2];
+                }
+                apply_gamut(t.gamut, w709, o);
+                for (int i = 0; i < 3; ++i)
+                    p[i] = float(encode_display(display, o[i], gamma));
+            }
+        }
+    }, OIIO::paropt(nthreads));
+    dst.chromaticities = rec709_chromaticities();
+}
+
+ToneResult tonemap_image(const Image& in, const Params& p, Display display, const Calibration& cal,
+                         int nthreads)
+{
+    ToneResult r;
+    r.calibration = cal;
+    r.weights = luminance_weights(in.chromaticities);
+    StatsOptions so;
+    so.delta = p.delta;
+    so.robust_max_percentile = p.max_percentile;
+    so.nthreads = nthreads;
+    r.stats = compute_stats(in, r.weights, so);
+    r.setup = resolve_setup(p, r.stats, cal);
+    apply_setup(r.image, in, r.setup, r.weights, display, p.gamma, nthreads);
+    return r;
+}
+
+}  // namespace otm

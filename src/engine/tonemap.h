@@ -1,0 +1,52 @@
+// The exact ("analytic") engine: applies an operator (operators/operator.h) to an image in
+// double precision per pixel.
+//
+// Input policy, per pixel (the same in stats, engine and the tests):
+//   - a NaN channel is treated as 0 (and counted by compute_stats);
+//   - a pixel with a +Inf channel is the frame's white: display (1, 1, 1);
+//   - -Inf and negative channels are treated as 0 (non-physical light);
+//   - alpha passes through unchanged.
+// Output: display-linear RGB in [0, 1] (after the gamut policy), in Rec.709 primaries: a
+// file in other primaries is tone-mapped in its own primaries (its luminance weights) and the
+// result converted to Rec.709 for display.
+#pragma once
+
+#include "core/image.h"
+#include "core/stats.h"
+#include "operators/operator.h"
+
+namespace otm {
+
+enum class Display { SRGB, Gamma, Linear };
+
+struct ToneResult {
+    Image image;        // display-linear or encoded, see tonemap_image
+    ImageStats stats;
+    ToneSetup setup;
+    Calibration calibration;
+    Vec3 weights;
+};
+
+// Resolves the operator's scale and white for these statistics.
+ToneSetup resolve_setup(const Params& p, const ImageStats& s, const Calibration& cal);
+
+// One pixel: scene-linear working-space RGB in, display-linear RGB out, before the gamut
+// policy (channels may exceed 1). Pure; any float input gives finite output.
+void tonemap_pixel(const ToneSetup& t, const Vec3& w, const float in[3], double out[3]);
+
+// Applies the gamut policy to display-linear RGB with luminance weights w, then clamps to [0, 1].
+void apply_gamut(GamutPolicy g, const Vec3& w, double rgb[3]);
+
+// Encodes display-linear RGB in place for the display (Linear: unchanged).
+double encode_display(Display d, double linear, double gamma);
+
+// Full pipeline: statistics, setup, per-pixel map, conversion to Rec.709, encoding.
+ToneResult tonemap_image(const Image& in, const Params& p, Display display, const Calibration& cal,
+                         int nthreads = 0);
+
+// Applies a resolved setup to every pixel (no statistics); the spatial plugin steps and the
+// benchmarks use it directly. `dst` may alias `src`.
+void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w, Display display,
+                 double gamma, int nthreads = 0);
+
+}  // namespace otm

@@ -1,0 +1,67 @@
+// Reinhard, Stark, Shirley, Ferwerda 2002, "Photographic Tone Reproduction for Digital Images"
+// (SIGGRAPH), global operator, as in the lecture ("Photographic Tonemapping"):
+//   L~w = exp( (1/N) sum log(delta + Lw(x,y)) )                (eq. 1, log-average luminance)
+//   L   = (a / L~w) * Lw                                       (eq. 2, key a)
+//   Ld  = L / (1 + L)                                          (eq. 3)
+//   Ld  = L (1 + L / Lwhite^2) / (1 + L)                       (eq. 4, burn-out above Lwhite)
+// Defaults and their reasons:
+//   a = 0.18: middle grey, the "normal key" of the Zone System (paper sec. 2); the lecture
+//     also shows a = 0.5 (high key).
+//   delta = 1e-5 (relative units): keeps log() finite on black pixels; the value pfstools uses.
+//   Lwhite: none (eq. 3). `max` sets Lwhite = max scaled luminance, as pfstools does, so only
+//     the brightest pixel reaches 1. `auto` is the JGT estimate below.
+// Automatic parameters, Reinhard 2002, "Parameter estimation for photographic tone
+// reproduction", Journal of Graphics Tools 7(1), with Lmin, Lmax the 1st and 99th
+// percentiles of the luminance (robust against outliers, as that paper advises):
+//   a      = 0.18 * 4^((2 log2 L~w - log2 Lmin - log2 Lmax) / (log2 Lmax - log2 Lmin))    (JGT eq. 1)
+//   Lwhite = 1.5 * 2^(log2 Lmax - log2 Lmin - 5)                                         (JGT eq. 2)
+// Colour: Cd = (Cw / Lw)^s * Ld (s = 1: luminance ratio; Schlick 1994 / paper sec. 3); the
+// per-channel variant applies eq. 2-4 to R, G and B separately, which desaturates highlights.
+// Ranges: L >= 0 (negative is treated as 0), Lwhite > 0 (kInf means none); output in [0, 1)
+// for eq. 3 and [0, 1] for L <= Lwhite with eq. 4.
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+namespace otm {
+
+constexpr double kDefaultKey = 0.18;       // Reinhard 2002 sec. 2, middle grey
+constexpr double kHighKey = 0.5;           // lecture, "Key = 0.5"
+constexpr double kBurnOutWhitePreset = 4.0;  // see reinhard.cpp: look "Photographic burn-out"
+
+// eq. 3 / eq. 4. white = +Inf gives eq. 3.
+inline double reinhard_curve(double L, double white)
+{
+    if (!(L > 0))
+        return 0.0;
+    if (std::isinf(L))
+        return std::isinf(white) ? 1.0 : L;
+    const double burn = std::isinf(white) ? 1.0 : 1.0 + L / (white * white);
+    return L * burn / (1.0 + L);
+}
+
+// eq. 2 scale a / L~w
+inline double reinhard_scale(double key, double log_average)
+{
+    return log_average > 0 ? key / log_average : 1.0;
+}
+
+// JGT eq. 1. Falls back to 0.18 when the percentiles do not span a range.
+inline double reinhard_auto_key(double log_average, double lmin, double lmax)
+{
+    if (!(lmin > 0) || !(lmax > lmin) || !(log_average > 0))
+        return kDefaultKey;
+    const double l2min = std::log2(lmin), l2max = std::log2(lmax);
+    return kDefaultKey * std::pow(4.0, (2.0 * std::log2(log_average) - l2min - l2max) / (l2max - l2min));
+}
+
+// JGT eq. 2.
+inline double reinhard_auto_white(double lmin, double lmax)
+{
+    if (!(lmin > 0) || !(lmax > lmin))
+        return std::numeric_limits<double>::infinity();  // no range: no burn-out
+    return 1.5 * std::pow(2.0, std::log2(lmax) - std::log2(lmin) - 5.0);
+}
+
+}  // namespace otm

@@ -1,0 +1,44 @@
+// Ward 1994, "A contrast-based scalefactor for luminance display" (Graphics Gems IV), as in the
+// lecture ("Contrast Based Scale Factor"):
+//   Blackwell's threshold (CIE 1981):  dL(La) = 0.0594 (1.219 + La^0.4)^2.5       cd/m^2
+//   Ward asks dL(Lda) = m dL(Lwa), so that a just-visible step in the world is just visible on
+//   the display, and normalises by the display maximum:
+//       m = (1 / Ld_max) * ((1.219 + Lda^0.4) / (1.219 + Lwa^0.4))^2.5              (Ward 1994, eq. 6)
+//       Ld = m * Lw     (Lw in cd/m^2, Ld display-linear in [0, 1])
+//   with Lda = Ld_max / 2 (Ward's choice) and Lwa the log-average world luminance in cd/m^2.
+//   Defaults: Ld_max = 100 cd/m^2, the SDR reference display peak (ITU-R BT.1886 practice).
+//
+// Absolute luminance. Ward's m is not scale-invariant, so the world luminance must be in
+// cd/m^2: Lw = nits_per_unit * Y. The lecture's 683 lm/W is the peak luminous efficacy of
+// monochromatic 555 nm light: it converts spectral radiance (W/(sr m^2 nm), weighted by V)
+// into cd/m^2. RGB renders are not spectral, so files say what 1.0 means instead:
+//   1. the OpenEXR `whiteLuminance` attribute (cd/m^2 of RGB 1,1,1);
+//   2. Radiance .hdr files: 179 lm/W, Radiance's white efficacy (WHTEFFICACY, Ward 1994 "The
+//      RADIANCE lighting simulation system"): 179 * Y gives cd/m^2;
+//   3. otherwise `--nits-per-unit`, default 100 cd/m^2 per unit (1.0 = SDR reference white).
+//   An explicit `--nits-per-unit` overrides 1 and 2.
+//   Valid input: Lwa > 0 (clamped to 1e-10 cd/m^2), Ld_max in (0, 1e4].
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+namespace otm {
+
+constexpr double kDefaultLdMax = 100.0;          // cd/m^2
+constexpr double kRadianceEfficacy = 179.0;      // lm/W, Radiance WHTEFFICACY
+constexpr double kDefaultNitsPerUnit = 100.0;    // cd/m^2 for relative scene value 1.0
+constexpr double kPeakLuminousEfficacy = 683.0;  // lm/W at 555 nm (CIE; the lecture's constant)
+
+// Blackwell 1981 threshold as used by Ward 1994, eq. 2. La in cd/m^2, result in cd/m^2.
+inline double blackwell_threshold(double la) { return 0.0594 * std::pow(1.219 + std::pow(la, 0.4), 2.5); }
+
+// Ward 1994 eq. 6 with the lecture's 1/Ld_max. lwa_nits, ld_max in cd/m^2. Returns m in 1/(cd/m^2).
+inline double ward94_scale_factor(double lwa_nits, double ld_max)
+{
+    const double lwa = std::max(lwa_nits, 1e-10);
+    const double lda = ld_max / 2.0;
+    return (1.0 / ld_max) * std::pow((1.219 + std::pow(lda, 0.4)) / (1.219 + std::pow(lwa, 0.4)), 2.5);
+}
+
+}  // namespace otm

@@ -1,0 +1,43 @@
+#include "util/format.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace otm {
+
+std::string fmt_num(double v)
+{
+    if (std::isnan(v))
+        return "nan";
+    if (std::isinf(v))
+        return v > 0 ? "inf" : "-inf";
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    return buf;
+}
+
+std::string fmt_full(double v)
+{
+    if (std::isnan(v))
+        return "nan";
+    if (std::isinf(v))
+        return v > 0 ? "inf" : "-inf";
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return buf;
+}
+
+std::string fmt_id(double v)
+{
+    std::string s = fmt_num(v);
+    for (char& c : s)
+        if (c == '.')
+            c = 'p';
+        else if (c == '-')
+            c = 'm';
+        else if (c == '+')
+            c = 'P';
+    return s;
+}
+
+}  // namespace otm

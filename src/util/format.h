@@ -1,0 +1,15 @@
+// Number formatting shared by the CLI, the config generator and the error messages.
+#pragma once
+
+#include <string>
+
+namespace otm {
+
+// Shortest round-trip-ish text: up to 6 significant digits, no trailing zeros ("0.18", "1e-05").
+std::string fmt_num(double v);
+// Full precision (17 significant digits) for machine-readable output.
+std::string fmt_full(double v);
+// A value as an identifier fragment: 0.18 -> "0p18", 2.2 -> "2p2".
+std::string fmt_id(double v);
+
+}  // namespace otm
