@@ -49,7 +49,7 @@ find_package(Threads REQUIRED)
 add_compile_options(-Wall -Wextra)
 
 add_subdirectory(src)
-# plugin/ comes with the dynamic-property work (issue 4)
+add_subdirectory(plugin)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -1,1 +1,23 @@
 find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(otm_test name label)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE otm_core GTest::gtest GTest::gtest_main ${ARGN})
+  target_compile_definitions(${name} PRIVATE
+    OTM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" OTM_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    OTM_CLI="$<TARGET_FILE:ocio-tonemap>")
+  add_dependencies(${name} ocio-tonemap)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+otm_test(test_core core)
+otm_test(test_io core)
+otm_test(test_cli core)
+otm_test(test_config config ocio_tonemap_plugin)
+
+# The config in OCIO 2.6 (PyPI wheel in build/venv, made by scripts/setup.sh --venv)
+add_test(NAME config.ocio26_parity
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/py/ocio26_parity.py ${PROJECT_BINARY_DIR}/venv
+          ${PROJECT_SOURCE_DIR}/ocio/config.ocio $<TARGET_FILE:test_config> ${PROJECT_BINARY_DIR}/test-tmp/ocio26)
+set_tests_properties(config.ocio26_parity PROPERTIES LABELS config SKIP_RETURN_CODE 77)

@@ -42,7 +42,7 @@ apply options (default in brackets):
   --gamma G                           display / operator exponent, 1..3 [2.2]
   --engine exact                      analytic double-precision engine [exact]
   --working-space rec709|acescg       primaries of files without a chromaticities attribute [rec709]
-  --gamut clip|scale|desaturate       channels above 1 after the colour step [clip]
+  --gamut clip|scale|desaturate|none  channels above 1 after the colour step [clip]
   --depth 8|16|half|float             output sample type [8 for PNG/JPEG, 16 for TIFF, float otherwise]
   --force                             allow OUT to be the same file as IN
   normalize: --max-percentile P       Lmax percentile of positive luminance, (0,100] [99.9]
@@ -107,8 +107,10 @@ Options parse_options(const Args& a)
             p.gamut = GamutPolicy::Scale;
         else if (*g == "desaturate")
             p.gamut = GamutPolicy::Desaturate;
+        else if (*g == "none")
+            p.gamut = GamutPolicy::None;
         else
-            throw Error("--gamut: unknown policy '" + *g + "'; expected clip, scale or desaturate");
+            throw Error("--gamut: unknown policy '" + *g + "'; expected clip, scale, desaturate or none");
     }
     if (auto d = a.str("--depth")) {
         if (*d == "8")

@@ -187,6 +187,15 @@ OCIO::ConfigRcPtr make_config()
                                      "Scene-linear ACES AP1 primaries (ACEScg, S-2014-004), converted to the "
                                      "Rec.709 reference with a Bradford D60->D65 adaptation.",
                                      nullptr, matrix(rgb_to_rgb(acescg_chromaticities(), rec709_chromaticities()))));
+    config->addColorSpace(colorspace(kACES2065, "Scene-linear",
+                                     "ACES2065-1: scene-linear ACES AP0 primaries (SMPTE ST 2065-1), converted to "
+                                     "the Rec.709 reference with a Bradford D60->D65 adaptation. The "
+                                     "aces_interchange role.",
+                                     nullptr, matrix(rgb_to_rgb(ap0_chromaticities(), rec709_chromaticities()))));
+    config->addColorSpace(colorspace(kXYZ, "Scene-linear",
+                                     "CIE 1931 XYZ with a D65 white (Y = luminance of Linear Rec.709). The "
+                                     "cie_xyz_d65_interchange role.",
+                                     nullptr, matrix(invert(rgb_to_xyz(rec709_chromaticities())))));
     {
         // log2 with 0.18 at 0.5 and 16 stops over [0, 1]
         auto log = OCIO::LogAffineTransform::Create();
@@ -242,7 +251,8 @@ OCIO::ConfigRcPtr make_config()
         { OCIO::ROLE_COLOR_PICKING, kSRGBDisplay }, { OCIO::ROLE_TEXTURE_PAINT, kSRGBDisplay },
         { "default_byte", kSRGBDisplay },          { "default_sequencer", kSRGBDisplay },
         { OCIO::ROLE_MATTE_PAINT, kSRGBDisplay },  { OCIO::ROLE_COMPOSITING_LOG, kLog },
-        { OCIO::ROLE_COLOR_TIMING, kLog },
+        { OCIO::ROLE_COLOR_TIMING, kLog },         { "aces_interchange", kACES2065 },
+        { "cie_xyz_d65_interchange", kXYZ },
     };
     for (const auto& [role, cs] : roles)
         config->setRole(role, cs);

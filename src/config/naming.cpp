@@ -19,6 +19,8 @@ std::string transform_id(const std::string& what) { return "urn:ocio-tonemap:v" 
 namespace names {
 const char* const kSceneLinear = "Linear Rec.709";
 const char* const kACEScg = "ACEScg";
+const char* const kACES2065 = "ACES2065-1";
+const char* const kXYZ = "CIE XYZ D65";
 const char* const kLog = "Log2 Rec.709";
 const char* const kRaw = "Raw";
 const char* const kDisplayLinear = "Display Linear";

@@ -20,6 +20,8 @@ std::string transform_id(const std::string& what);
 namespace names {
 extern const char* const kSceneLinear;     // "Linear Rec.709"
 extern const char* const kACEScg;          // "ACEScg"
+extern const char* const kACES2065;        // "ACES2065-1"
+extern const char* const kXYZ;             // "CIE XYZ D65"
 extern const char* const kLog;             // "Log2 Rec.709"
 extern const char* const kRaw;             // "Raw"
 extern const char* const kDisplayLinear;   // "Display Linear"

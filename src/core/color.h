@@ -4,8 +4,8 @@
 //   M_RGB->XYZ from primaries (xr,yr),(xg,yg),(xb,yb) and white (xw,yw):
 //     columns are S_i * (x_i/y_i, 1, (1-x_i-y_i)/y_i), with S = P^-1 * W       (SMPTE RP 177-1993, eq. 3-6)
 //   Luminance Y = row 1 of M_RGB->XYZ applied to RGB (CIE 1931 Y, relative units).
-//   Rec.709 gives (0.2126729, 0.7151522, 0.0721750); the lecture's 0.21/0.72/0.07 are these
-//   weights rounded. Its 683 lm/W is the luminous efficacy at 555 nm, which turns a spectral
+//   Rec.709 xy with D65 (0.3127, 0.3290) gives (0.2126390, 0.7151687, 0.0721923), which
+//   BT.709 rounds to 0.2126/0.7152/0.0722; the lecture's 0.21/0.72/0.07 are these rounded. Its 683 lm/W is the luminous efficacy at 555 nm, which turns a spectral
 //   radiance in W/(sr m^2) into cd/m^2; RGB files carry no spectral units, so absolute
 //   luminance comes from the file's calibration instead (see engine/calibration.h).
 //

@@ -49,6 +49,11 @@ void tonemap_pixel(const ToneSetup& t, const Vec3& w, const float in[3], double 
 
 void apply_gamut(GamutPolicy g, const Vec3& w, double rgb[3])
 {
+    if (g == GamutPolicy::None) {
+        for (int i = 0; i < 3; ++i)
+            rgb[i] = std::isnan(rgb[i]) ? 0.0 : std::max(rgb[i], 0.0);
+        return;
+    }
     const double m = std::max({ rgb[0], rgb[1], rgb[2] });
     if (m > 1.0 && std::isfinite(m)) {
         if (g == GamutPolicy::Scale) {

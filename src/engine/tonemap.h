@@ -34,7 +34,8 @@ ToneSetup resolve_setup(const Params& p, const ImageStats& s, const Calibration&
 // policy (channels may exceed 1). Pure; any float input gives finite output.
 void tonemap_pixel(const ToneSetup& t, const Vec3& w, const float in[3], double out[3]);
 
-// Applies the gamut policy to display-linear RGB with luminance weights w, then clamps to [0, 1].
+// Applies the gamut policy to display-linear RGB with luminance weights w, then clamps to
+// [0, 1] (GamutPolicy::None: only to >= 0).
 void apply_gamut(GamutPolicy g, const Vec3& w, double rgb[3]);
 
 // Encodes display-linear RGB in place for the display (Linear: unchanged).

@@ -28,7 +28,9 @@ enum class Curve { Identity, Reinhard };
 //   clip:        clamp each channel to [0, 1] (what every OCIO display does; the default)
 //   scale:       divide RGB by its largest channel when above 1 (keeps hue and RGB ratios, dims)
 //   desaturate:  blend toward the grey Ld until the largest channel is 1 (keeps luminance)
-enum class GamutPolicy { Clip, Scale, Desaturate };
+//   none:        leave display-linear values above 1 as they are (for --display linear EXRs
+//                that another tool will grade; what pfstools writes)
+enum class GamutPolicy { Clip, Scale, Desaturate, None };
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 

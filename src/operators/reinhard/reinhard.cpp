@@ -73,8 +73,8 @@ OperatorInfo reinhard_operator()
              "speculars reach display white and burn out, which eq. 3 alone never does.",
              kDefaultKey, kBurnOutWhitePreset, false);
         make("Photographic per-channel", "photographic_per_channel",
-             "Reinhard et al. 2002 curve applied to R, G and B separately (a common variant, e.g. in game "
-             "engines): Cd = Cs/(1+Cs) with Cs = (a/L~w) Cw, key 0.18. Desaturates bright colours toward "
+             "Reinhard et al. 2002 curve (SIGGRAPH, eq. 2-3; Jensen CSE168 'Photographic Tonemapping') applied "
+             "to R, G and B separately, a common variant: Cd = Cs/(1+Cs) with Cs = (a/L~w) Cw, key 0.18. Desaturates bright colours toward "
              "white instead of keeping chromaticity.",
              kDefaultKey, kInf, true);
         return looks;

@@ -1,0 +1,9 @@
+# ocio-tonemap plugin: measures images and drives the config's dynamic properties.
+add_library(ocio_tonemap_plugin STATIC src/plugin.cpp)
+add_library(ocio_tonemap::plugin ALIAS ocio_tonemap_plugin)
+target_include_directories(ocio_tonemap_plugin PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(ocio_tonemap_plugin PUBLIC otm_core)
+set_target_properties(ocio_tonemap_plugin PROPERTIES POSITION_INDEPENDENT_CODE ON)
+install(TARGETS ocio_tonemap_plugin ARCHIVE DESTINATION lib)
+install(DIRECTORY include/ DESTINATION include)

@@ -1,0 +1,75 @@
+// ocio-tonemap plugin: the image-adaptive half of our OCIO looks.
+//
+// OCIO processes one pixel at a time and cannot measure an image. Every adaptive look in
+// ocio/config.ocio carries a GradingPrimary dynamic property (DYNAMIC_PROPERTY_GRADING_PRIMARY,
+// style linear) whose exposure multiplies by 2^exposure. This library measures the statistic
+// the look's operator needs (the operator registry says which: log-average for photographic,
+// log-average in cd/m^2 for Ward 1994, robust maximum for normalisation), turns it into the
+// exposure log2(s), and sets it on a CPU processor, without rebuilding the processor.
+//
+// Host use, in a few lines:
+//     auto config = OCIO::Config::CreateFromFile("ocio/config.ocio");
+//     otm::plugin::LookProcessor lp(config, "Photographic key 0.18", "Linear Rec.709", "sRGB Display");
+//     lp.adapt(image);      // measure and set the dynamic exposure
+//     lp.apply(image);      // multi-threaded over scanlines
+//
+// Thread and image safety: each LookProcessor owns its processor, built with the config's
+// processor cache off, so two images (or two threads with two LookProcessors) never share a
+// dynamic value (shared/NOTES.md: the cache shares dynamic values between equal processors).
+#pragma once
+
+#include "core/image.h"
+#include "engine/calibration.h"
+#include "operators/operator.h"
+
+#include <OpenColorIO/OpenColorIO.h>
+
+#include <string>
+
+namespace otm::plugin {
+
+namespace OCIO = OCIO_NAMESPACE;
+
+// Our look of that name (operators registry); throws otm::Error naming the look and listing ours.
+const LookDef& find_look(const std::string& name);
+
+struct Adaptation {
+    double exposure = 0.0;  // stops: the dynamic value, log2(scale)
+    ToneSetup setup;        // scale and white, as the exact engine resolves them
+    ImageStats stats;
+    Calibration calibration;
+};
+
+// Measures `img` for `look` (delta, percentile and calibration as the look's params say).
+Adaptation measure(const Image& img, const LookDef& look, std::optional<double> nits_per_unit = std::nullopt,
+                   int nthreads = 0);
+
+class LookProcessor {
+public:
+    // Builds src -> (look) -> dst. Throws otm::Error if the config lacks the look or spaces.
+    LookProcessor(OCIO::ConstConfigRcPtr config, const std::string& look, const std::string& src,
+                  const std::string& dst, OCIO::OptimizationFlags flags = OCIO::OPTIMIZATION_DEFAULT);
+
+    const LookDef& look() const { return *look_; }
+    // True when the processor kept the look's dynamic property (false for gamma looks, or
+    // when optimisation flags such as OPTIMIZATION_DRAFT stripped it).
+    bool is_adaptive() const { return bool(dynamic_); }
+    // Sets the dynamic exposure; throws otm::Error if the processor has no dynamic property.
+    void set_exposure(double stops);
+    double exposure() const;
+    // measure() + set_exposure(); a no-op returning the default for non-adaptive looks.
+    Adaptation adapt(const Image& img, std::optional<double> nits_per_unit = std::nullopt, int nthreads = 0);
+    // Applies the processor to RGBA float pixels in place, in bands of scanlines.
+    void apply(Image& img, int nthreads = 0) const;
+
+    OCIO::ConstProcessorRcPtr processor() const { return processor_; }
+    OCIO::ConstCPUProcessorRcPtr cpu() const { return cpu_; }
+
+private:
+    const LookDef* look_;
+    OCIO::ConstProcessorRcPtr processor_;
+    OCIO::ConstCPUProcessorRcPtr cpu_;
+    OCIO::DynamicPropertyGradingPrimaryRcPtr dynamic_;
+};
+
+}  // namespace otm::plugin

@@ -1,0 +1,103 @@
+#include "ocio_tonemap/plugin.h"
+
+#include "config/config_builder.h"
+#include "engine/tonemap.h"
+#include "util/format.h"
+
+#include <OpenImageIO/parallel.h>
+
+namespace otm::plugin {
+
+const LookDef& find_look(const std::string& name)
+{
+    static const std::vector<LookDef> looks = all_looks();
+    for (const LookDef& l : looks)
+        if (l.name == name)
+            return l;
+    std::string names;
+    for (const LookDef& l : looks)
+        names += (names.empty() ? "'" : ", '") + l.name + "'";
+    throw Error("--look: unknown look '" + name + "'; expected one of " + names);
+}
+
+Adaptation measure(const Image& img, const LookDef& look, std::optional<double> nits, int nthreads)
+{
+    Adaptation a;
+    StatsOptions so;
+    so.delta = look.params.delta;
+    so.robust_max_percentile = look.params.max_percentile;
+    so.nthreads = nthreads;
+    a.stats = compute_stats(img, luminance_weights(img.chromaticities), so);
+    a.calibration = resolve_calibration(img, nits ? nits : look.params.nits_per_unit);
+    a.setup = resolve_setup(look.params, a.stats, a.calibration);
+    a.exposure = exposure_for_scale(a.setup.scale);
+    return a;
+}
+
+LookProcessor::LookProcessor(OCIO::ConstConfigRcPtr config, const std::string& look, const std::string& src,
+                             const std::string& dst, OCIO::OptimizationFlags flags)
+    : look_(&find_look(look))
+{
+    if (!config->getLook(look.c_str()))
+        throw Error("--config: " + std::string(config->getName()) + " has no look '" + look
+                    + "' (is it an ocio-tonemap config?)");
+    // Own processor per instance: no cache, so dynamic values are never shared
+    auto cfg = config->createEditableCopy();
+    cfg->setProcessorCacheFlags(OCIO::PROCESSOR_CACHE_OFF);
+    auto lt = OCIO::LookTransform::Create();
+    lt->setSrc(src.c_str());
+    lt->setDst(dst.c_str());
+    lt->setLooks(look.c_str());
+    try {
+        processor_ = cfg->getProcessor(lt);
+        cpu_ = processor_->getOptimizedCPUProcessor(flags);
+    } catch (const OCIO::Exception& e) {
+        throw Error("--look '" + look + "': OpenColorIO cannot build it (" + e.what() + ")");
+    }
+    if (look_->shape != LookShape::Exponent && processor_->hasDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY)) {
+        try {
+            auto dp = cpu_->getDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY);
+            dynamic_ = OCIO::DynamicPropertyValue::AsGradingPrimary(dp);
+        } catch (const OCIO::Exception&) {
+            dynamic_.reset();  // stripped by the optimisation flags
+        }
+    }
+}
+
+void LookProcessor::set_exposure(double stops)
+{
+    if (!dynamic_)
+        throw Error("--look '" + look_->name
+                    + "': the processor has no dynamic exposure (a gamma look, or optimisation flags such as "
+                      "OPTIMIZATION_DRAFT / OCIO_OPTIMIZATION_FLAGS stripped it)");
+    OCIO::GradingPrimary v = dynamic_->getValue();
+    v.m_exposure.m_master = stops;
+    dynamic_->setValue(v);
+}
+
+double LookProcessor::exposure() const { return dynamic_ ? dynamic_->getValue().m_exposure.m_master : 0.0; }
+
+Adaptation LookProcessor::adapt(const Image& img, std::optional<double> nits, int nthreads)
+{
+    if (look_->shape == LookShape::Exponent) {
+        Adaptation a;
+        a.setup.explain = "gamma look: nothing to measure";
+        return a;
+    }
+    Adaptation a = measure(img, *look_, nits, nthreads);
+    set_exposure(a.exposure);
+    return a;
+}
+
+void LookProcessor::apply(Image& img, int nthreads) const
+{
+    constexpr int64_t kBand = 32;
+    const int64_t bands = (img.height + kBand - 1) / kBand;
+    OIIO::parallel_for(int64_t(0), bands, [&](int64_t b) {
+        const int y0 = int(b * kBand), rows = int(std::min<int64_t>(kBand, img.height - y0));
+        OCIO::PackedImageDesc desc(img.pixel(size_t(y0) * img.width), img.width, rows, 4);
+        cpu_->apply(desc);
+    }, OIIO::paropt(nthreads));
+}
+
+}  // namespace otm::plugin

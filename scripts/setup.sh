@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Installs what is missing (Debian bookworm packages; the PyPI OpenColorIO wheel in a venv
+# when --venv is given), then configures and builds into build/. Safe to run again.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+
+packages=(build-essential cmake ninja-build pkg-config
+          libopencolorio-dev opencolorio-tools libopenimageio-dev openimageio-tools
+          libopenexr-dev libimath-dev libgtest-dev fonts-dejavu-core)
+if [[ " $* " == *" --test "* ]]; then
+  packages+=(pfstools pfstmo python3-venv)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "== installing: ${missing[*]}"
+  sudo=""
+  [[ $(id -u) -ne 0 ]] && sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+if [[ " $* " == *" --venv "* ]]; then
+  # OCIO 2.6 (PyPI wheel) to check that the config loads and gives the same pixels there
+  if [[ ! -x build/venv/bin/ociocheck ]]; then
+    echo "== creating build/venv with opencolorio 2.6.0"
+    mkdir -p build
+    python3 -m venv build/venv
+    build/venv/bin/pip install -q --disable-pip-version-check opencolorio==2.6.0
+  fi
+fi
+
+echo "== building into build/"
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j"$(nproc)"

@@ -1,0 +1,75 @@
+// Shared test helpers: paths, the CLI runner, and the real-image set in ../shared/hdr.
+#pragma once
+
+#include "core/image.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace otm::test {
+
+inline std::string source_dir() { return OTM_SOURCE_DIR; }
+inline std::string cli() { return OTM_CLI; }
+inline std::string config_path() { return source_dir() + "/ocio/config.ocio"; }
+
+// ../shared/hdr/openexr-images beside the project, or "" when absent (a user's checkout).
+inline std::string shared_hdr()
+{
+    const std::filesystem::path p = std::filesystem::path(source_dir()) / ".." / "shared" / "hdr" / "openexr-images";
+    return std::filesystem::is_directory(p) ? p.lexically_normal().string() : std::string();
+}
+
+#define OTM_REQUIRE_SHARED_HDR()                                                                     \
+    do {                                                                                              \
+        if (otm::test::shared_hdr().empty())                                                          \
+            GTEST_SKIP() << "../shared/hdr is absent (as on a user's machine): real-image test skipped"; \
+    } while (0)
+
+// Real HDR photographs used by several tests (relative to shared_hdr()).
+inline const std::vector<std::string>& real_images()
+{
+    static const std::vector<std::string> v = {
+        "ScanLines/Desk.exr",      "ScanLines/StillLife.exr", "ScanLines/CandleGlass.exr",
+        "ScanLines/Tree.exr",      "ScanLines/MtTamWest.exr", "ScanLines/Carrots.exr",
+        "ScanLines/Cannon.exr",    "Tiles/GoldenGate.exr",    "MultiResolution/Bonita.exr",
+        "MultiResolution/StageEnvLatLong.exr",
+    };
+    return v;
+}
+
+struct RunResult {
+    int code;
+    std::string output;  // stdout and stderr together
+};
+
+inline RunResult run(const std::string& cmd)
+{
+    RunResult r{ -1, {} };
+    FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+    if (!p)
+        return r;
+    char buf[4096];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, p)) > 0)
+        r.output.append(buf, n);
+    const int st = pclose(p);
+    r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    return r;
+}
+
+inline std::string quote(const std::string& s) { return "'" + s + "'"; }
+
+// A fresh empty directory under the build tree for one test.
+inline std::string temp_dir(const std::string& name)
+{
+    const auto p = std::filesystem::path(OTM_BINARY_DIR) / "test-tmp" / name;
+    std::filesystem::remove_all(p);
+    std::filesystem::create_directories(p);
+    return p.string();
+}
+
+}  // namespace otm::test

@@ -1,0 +1,325 @@
+// The generated OCIO config: byte-identical regeneration, ociocheck, and OCIO CPU against the
+// exact engine for every look, on a dense luminance grid and on the real images.
+#include "config/config_builder.h"
+#include "config/naming.h"
+#include "core/stats.h"
+#include "engine/tonemap.h"
+#include "helpers.h"
+#include "ocio_tonemap/plugin.h"
+#include "operators/gamma/gamma.h"
+#include "scenes/scenes.h"
+#include "util/format.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+using namespace otm;
+using namespace otm::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Measured error of the half-domain LUT method against the double-precision engine (OCIO 2.1
+// CPU, float input; `LutErrorIsWithinPublishedTolerance` prints the numbers): at most 1.6e-5
+// display-linear, 0.002 8-bit and 0.007 10-bit sRGB code values. The largest error is the
+// LUT's clamp at the half maximum: f(65504) = 0.9999847 where the engine gives ~1. Below it,
+// linear interpolation between half codes (relative spacing 2^-10) and the float xyY round
+// trip stay under 3e-6. The tolerances below are published in the README.
+constexpr double kDisplayLinearTolerance = 2e-5;  // display-linear, absolute, on [0, 1]
+constexpr double kCode10Tolerance = 0.01;         // sRGB-encoded 10-bit code values
+constexpr double kCode8Tolerance = 0.005;         // sRGB-encoded 8-bit code values
+// A view adds the sRGB Display encoding: OCIO's moncurve (gamma 2.4, offset 0.055, break
+// derived at 0.0030399) differs from IEC 61966-2-1's piecewise curve (break 0.0031308) by up
+// to 9.8e-6 in encoded value, 0.010 10-bit codes; with the LUT's 0.007 codes:
+constexpr double kViewCode10Tolerance = 0.02;
+const Vec3 kW709 = luminance_weights(rec709_chromaticities());
+
+std::string slurp(const fs::path& p)
+{
+    std::ifstream f(p, std::ios::binary);
+    std::ostringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+OCIO::ConstConfigRcPtr load_config() { return OCIO::Config::CreateFromFile(config_path().c_str()); }
+
+// Grid: luminance 1e-6 .. 65504 log-spaced, times grey and five chromaticities (Y kept)
+Image dense_grid(int per_decade)
+{
+    const double colours[6][3] = { { 1, 1, 1 }, { 1, 0.5, 0.25 }, { 0.2, 0.3, 1 }, { 0.1, 1, 0.1 }, { 1, 0.05, 0.05 }, { 0.6, 0.6, 0.2 } };
+    const int n = int(std::ceil((std::log10(65504.0) + 6) * per_decade)) + 1;
+    Image img = Image::make(n, 6);
+    for (int c = 0; c < 6; ++c) {
+        const double y = kW709[0] * colours[c][0] + kW709[1] * colours[c][1] + kW709[2] * colours[c][2];
+        for (int i = 0; i < n; ++i) {
+            const double L = std::min(65504.0, std::pow(10.0, -6.0 + double(i) / per_decade));
+            float* p = img.pixel(size_t(c) * n + i);
+            for (int k = 0; k < 3; ++k)
+                p[k] = float(colours[c][k] / y * L);
+        }
+    }
+    return img;
+}
+
+struct Errors {
+    double linear = 0, code8 = 0, code10 = 0;
+    size_t worst_pixel = 0;
+};
+
+// OCIO (display-linear, then clipped as a display would) against the exact engine (clip policy)
+Errors compare(const Image& ocio_out, const Image& exact_out)
+{
+    Errors e;
+    for (size_t i = 0; i < ocio_out.pixel_count(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            double o = ocio_out.pixel(i)[c];
+            o = std::isnan(o) ? 0.0 : std::clamp(o, 0.0, 1.0);
+            const double x = exact_out.pixel(i)[c];
+            const double d = std::fabs(o - x);
+            if (d > e.linear) {
+                e.linear = d;
+                e.worst_pixel = i;
+            }
+            const double de = std::fabs(srgb_encode(o) - srgb_encode(x));
+            e.code8 = std::max(e.code8, de * 255);
+            e.code10 = std::max(e.code10, de * 1023);
+        }
+    return e;
+}
+
+// The engine with the scale the plugin measured (or the reference scale when stats is null)
+Image exact(const Image& in, const LookDef& look, const ToneSetup& t)
+{
+    Image out;
+    apply_setup(out, in, t, luminance_weights(in.chromaticities), Display::Linear, look.params.gamma, 0);
+    if (look.shape == LookShape::Exponent)
+        for (size_t i = 0; i < out.pixel_count(); ++i)
+            for (int c = 0; c < 3; ++c)
+                out.pixel(i)[c] = float(gamma_encode(out.pixel(i)[c], look.params.gamma));
+    return out;
+}
+
+ToneSetup reference_setup(const LookDef& look)
+{
+    return resolve_setup(look.params, reference_stats(), reference_calibration());
+}
+
+}  // namespace
+
+TEST(Config, RegeneratesByteIdentical)
+{
+    const std::string dir = temp_dir("config_regen");
+    write_config(dir);
+    const fs::path committed = fs::path(source_dir()) / "ocio";
+    size_t files = 0;
+    for (const auto& e : fs::recursive_directory_iterator(dir)) {
+        if (!e.is_regular_file())
+            continue;
+        const fs::path rel = fs::relative(e.path(), dir);
+        ASSERT_TRUE(fs::exists(committed / rel)) << rel << " is generated but not committed";
+        ASSERT_TRUE(slurp(e.path()) == slurp(committed / rel))
+            << rel << " differs from the committed config: run `build/bin/ocio-tonemap make-config ocio`";
+        ++files;
+    }
+    for (const auto& e : fs::recursive_directory_iterator(committed)) {
+        if (e.is_regular_file()) {
+            EXPECT_TRUE(fs::exists(fs::path(dir) / fs::relative(e.path(), committed)))
+                << e.path() << " is committed but no longer generated";
+        }
+    }
+    EXPECT_GE(files, 8u);
+}
+
+TEST(Config, NameVersionAndLooksFromOnePlace)
+{
+    auto cfg = load_config();
+    EXPECT_EQ(std::string(cfg->getName()), "ocio-tonemap-config-v0.1.0_ocio-v2.1");
+    EXPECT_EQ(cfg->getMajorVersion(), 2u);
+    EXPECT_EQ(cfg->getMinorVersion(), 1u);
+    const auto looks = all_looks();
+    ASSERT_EQ(cfg->getNumLooks(), int(looks.size()));
+    for (const LookDef& l : looks) {
+        auto look = cfg->getLook(l.name.c_str());
+        ASSERT_TRUE(look) << l.name;
+        EXPECT_EQ(l.name.find_first_of(",:"), std::string::npos) << l.name;
+        EXPECT_NE(std::string(look->getDescription()).find("Jensen CSE168"), std::string::npos) << l.name;
+        // Every look is reachable as a view of some display
+        bool as_view = false;
+        for (int d = 0; d < cfg->getNumDisplays(); ++d)
+            for (int v = 0; v < cfg->getNumViews(cfg->getDisplay(d)); ++v)
+                as_view |= std::string(cfg->getDisplayViewLooks(cfg->getDisplay(d), cfg->getView(cfg->getDisplay(d), v))) == l.name;
+        EXPECT_TRUE(as_view) << l.name;
+    }
+    for (const char* role : { "scene_linear", "data", "color_picking", "texture_paint", "default_byte",
+                              "default_float", "default_sequencer", "compositing_log", "color_timing",
+                              "matte_paint", "rendering" })
+        EXPECT_TRUE(cfg->hasRole(role)) << role;
+    // OIIO tags EXRs "Linear": an alias of the reference
+    EXPECT_STREQ(cfg->getColorSpace("Linear")->getName(), names::kSceneLinear);
+}
+
+TEST(Config, OciocheckPasses)
+{
+    const RunResult r = run("ociocheck --iconfig " + quote(config_path()));
+    if (r.code == 127 || r.output.find("not found") != std::string::npos)
+        GTEST_SKIP() << "ociocheck (opencolorio-tools) is not installed";
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(r.output.find("ERROR"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("WARNING"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("passed"), std::string::npos) << r.output;
+}
+
+TEST(Config, GreyThroughKey018WithoutPluginIs018Over118)
+{
+    auto cfg = load_config();
+    plugin::LookProcessor lp(cfg, "Photographic key 0.18", names::kSceneLinear, names::kDisplayLinear);
+    float px[4] = { 0.18f, 0.18f, 0.18f, 1.0f };
+    lp.cpu()->applyRGBA(px);
+    for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(px[c], 0.18 / 1.18, kDisplayLinearTolerance);
+    EXPECT_EQ(px[3], 1.0f);
+    EXPECT_NEAR(lp.exposure(), 0.0, 1e-12);  // the default assumes L~w = 0.18: scale 1
+}
+
+TEST(Config, EveryAdaptiveLookHasTheDynamicProperty)
+{
+    auto cfg = load_config();
+    for (const LookDef& l : all_looks()) {
+        plugin::LookProcessor lp(cfg, l.name, names::kSceneLinear, names::kSRGBDisplay);
+        EXPECT_EQ(lp.is_adaptive(), l.shape != LookShape::Exponent) << l.name;
+        if (lp.is_adaptive()) {
+            EXPECT_NEAR(lp.exposure(), look_default_exposure(l), 1e-6) << l.name;
+        }
+    }
+}
+
+TEST(Config, LutErrorIsWithinPublishedTolerance)
+{
+    // Dense grid, every look, at the default and at four other dynamic values
+    auto cfg = load_config();
+    const Image grid = dense_grid(40);
+    for (const LookDef& l : all_looks()) {
+        plugin::LookProcessor lp(cfg, l.name, names::kSceneLinear, names::kDisplayLinear);
+        for (double extra : { 0.0, -6.0, -2.5, 3.0, 9.0 }) {
+            if (!lp.is_adaptive() && extra != 0.0)
+                continue;
+            ToneSetup t = reference_setup(l);
+            if (lp.is_adaptive()) {
+                lp.set_exposure(look_default_exposure(l) + extra);
+                t.scale = std::exp2(look_default_exposure(l) + extra);
+            }
+            Image o = grid;
+            lp.apply(o);
+            const Errors e = compare(o, exact(grid, l, t));
+            std::printf("[ lut ] %-32s exposure %+5.1f: max display-linear %.2e, 8-bit %.3f, 10-bit %.3f codes\n",
+                        l.name.c_str(), extra, e.linear, e.code8, e.code10);
+            EXPECT_LE(e.linear, kDisplayLinearTolerance) << l.name << " pixel " << e.worst_pixel;
+            EXPECT_LE(e.code8, kCode8Tolerance) << l.name;
+            EXPECT_LE(e.code10, kCode10Tolerance) << l.name;
+        }
+    }
+}
+
+TEST(Config, PluginAdaptedLooksMatchTheEngineOnRealImages)
+{
+    OTM_REQUIRE_SHARED_HDR();
+    auto cfg = load_config();
+    for (const std::string& rel : real_images()) {
+        Image in = read_image(shared_hdr() + "/" + rel);
+        // The config's looks work in Rec.709; files in other primaries go through the CLI
+        if (in.chromaticities_from_file && !in.chromaticities.approx_equal(rec709_chromaticities()))
+            continue;
+        for (const LookDef& l : all_looks()) {
+            plugin::LookProcessor lp(cfg, l.name, names::kSceneLinear, names::kDisplayLinear);
+            const plugin::Adaptation a = lp.adapt(in);
+            Image o = in;
+            lp.apply(o);
+            const ToneSetup t = lp.is_adaptive() ? a.setup : reference_setup(l);
+            // NaN/Inf pixels follow the engine's policy only in the engine; compare the finite ones
+            Image ref = exact(in, l, t);
+            for (size_t i = 0; i < in.pixel_count(); ++i) {
+                const float* p = in.pixel(i);
+                if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+                    for (int c = 0; c < 3; ++c)
+                        o.pixel(i)[c] = ref.pixel(i)[c];
+            }
+            const Errors e = compare(o, ref);
+            EXPECT_LE(e.linear, kDisplayLinearTolerance) << rel << " " << l.name << " pixel " << e.worst_pixel;
+            EXPECT_LE(e.code10, kCode10Tolerance) << rel << " " << l.name;
+        }
+    }
+}
+
+// Writes OCIO 2.1's output for every look on the dense grid and a built-in scene, for
+// tests/py/ocio26_parity.py to compare with OCIO 2.6 (PyPI). Runs when that script asks.
+TEST(Reference, WriteOcio21Outputs)
+{
+    const char* dir = std::getenv("OTM_OCIO21_REFERENCE_DIR");
+    if (!dir)
+        GTEST_SKIP() << "run by tests/py/ocio26_parity.py";
+    auto cfg = load_config();
+    const std::vector<std::pair<std::string, Image>> inputs = { { "grid", dense_grid(20) },
+                                                                { "scene", make_scene("sunlit_interior", 48, 32) } };
+    std::ofstream meta(std::string(dir) + "/meta.txt");
+    for (const auto& [name, img] : inputs) {
+        const std::string in_file = std::string(dir) + "/" + name + ".f32";
+        std::ofstream(in_file, std::ios::binary)
+            .write(reinterpret_cast<const char*>(img.rgba.data()), std::streamsize(img.rgba.size() * sizeof(float)));
+        int i = 0;
+        for (const LookDef& l : all_looks()) {
+            plugin::LookProcessor lp(cfg, l.name, names::kSceneLinear, names::kSRGBDisplay);
+            lp.adapt(img);
+            Image o = img;
+            lp.apply(o);
+            const std::string out = name + "_" + std::to_string(i++) + ".f32";
+            std::ofstream(std::string(dir) + "/" + out, std::ios::binary)
+                .write(reinterpret_cast<const char*>(o.rgba.data()), std::streamsize(o.rgba.size() * sizeof(float)));
+            // name.f32 | width | height | look | exposure | output
+            meta << name << ".f32\t" << img.width << "\t" << img.height << "\t" << l.name << "\t"
+                 << fmt_full(lp.exposure()) << "\t" << out << "\n";
+        }
+    }
+    ASSERT_TRUE(meta.good());
+}
+
+// Real hosts: oiiotool applies our looks and views from --colorconfig (without the plugin, so
+// with each look's default dynamic value)
+TEST(Hosts, OiiotoolOciolookAndOciodisplay)
+{
+    if (run("command -v oiiotool >/dev/null").code != 0)
+        GTEST_SKIP() << "oiiotool (openimageio-tools) is not installed";
+    const std::string dir = temp_dir("hosts_oiiotool");
+    const Image scene = make_scene("sunlit_interior", 96, 64);
+    WriteOptions wo;
+    wo.depth = PixelDepth::Float;
+    wo.write_alpha = false;
+    const std::string in = dir + "/in.exr";
+    write_image(in, scene, wo);
+    for (const LookDef& l : all_looks()) {
+        const Image ref = exact(scene, l, reference_setup(l));
+        // --ociolook to Display Linear; EXRs are tagged "Linear", an alias of our reference
+        const std::string out_lin = dir + "/" + l.id + "_lin.exr";
+        RunResult r = run("oiiotool --colorconfig " + quote(config_path()) + " " + quote(in)
+                          + " --ociolook:from=\"Linear Rec.709\":to=\"Display Linear\" " + quote(l.name)
+                          + " -d float -o " + quote(out_lin));
+        ASSERT_EQ(r.code, 0) << r.output;
+        const Errors e = compare(read_image(out_lin), ref);
+        EXPECT_LE(e.linear, kDisplayLinearTolerance) << l.name;
+        if (l.shape == LookShape::Exponent)
+            continue;
+        // --ociodisplay sRGB <view> gives the sRGB encoding of the same values
+        const std::string out_srgb = dir + "/" + l.id + "_srgb.exr";
+        r = run("oiiotool --colorconfig " + quote(config_path()) + " " + quote(in) + " --ociodisplay sRGB "
+                + quote(l.name) + " -d float -o " + quote(out_srgb));
+        ASSERT_EQ(r.code, 0) << r.output;
+        const Image got = read_image(out_srgb);
+        double worst = 0;
+        for (size_t i = 0; i < got.pixel_count(); ++i)
+            for (int c = 0; c < 3; ++c)
+                worst = std::max(worst, std::fabs(std::clamp(double(got.pixel(i)[c]), 0.0, 1.0)
+                                                  - srgb_encode(ref.pixel(i)[c])));
+        EXPECT_LE(worst * 1023, kViewCode10Tolerance) << l.name << ": " << worst * 1023 << " 10-bit codes";
+    }
+}

@@ -1,0 +1,501 @@
+// Hand-computed values for every formula, statistics with NaN/Inf/zeros, validation text,
+// determinism, and the built-in scenes.
+#include "core/color.h"
+#include "core/stats.h"
+#include "engine/calibration.h"
+#include "engine/tonemap.h"
+#include "operators/gamma/gamma.h"
+#include "operators/normalize/normalize.h"
+#include "operators/operator.h"
+#include "operators/reinhard/reinhard.h"
+#include "operators/ward94/ward94.h"
+#include "scenes/scenes.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+using namespace otm;
+
+namespace {
+constexpr double kExact = 1e-12;      // pure double formulas
+constexpr double kFloatRel = 2e-7;    // one float rounding
+const float kNaN = std::numeric_limits<float>::quiet_NaN();
+const float kInfF = std::numeric_limits<float>::infinity();
+
+Image constant_image(int w, int h, float r, float g, float b)
+{
+    Image img = Image::make(w, h);
+    for (size_t i = 0; i < img.pixel_count(); ++i) {
+        img.pixel(i)[0] = r;
+        img.pixel(i)[1] = g;
+        img.pixel(i)[2] = b;
+    }
+    return img;
+}
+}  // namespace
+
+// Colour
+
+TEST(Color, Rec709LuminanceWeightsFromPrimaries)
+{
+    // SMPTE RP 177 from the BT.709 xy primaries and D65 (0.3127, 0.3290): 0.2126390, 0.7151687,
+    // 0.0721923 (BT.709 rounds them to 0.2126, 0.7152, 0.0722; OCIO and the ACES configs agree)
+    const Vec3 w = luminance_weights(rec709_chromaticities());
+    EXPECT_NEAR(w[0], 0.2126390, 5e-7);
+    EXPECT_NEAR(w[1], 0.7151687, 5e-7);
+    EXPECT_NEAR(w[2], 0.0721923, 5e-7);
+    EXPECT_NEAR(w[0] + w[1] + w[2], 1.0, kExact);
+    // The lecture's 0.21/0.72/0.07 are these, rounded to two decimals
+    EXPECT_NEAR(w[0], 0.21, 0.005);
+    EXPECT_NEAR(w[1], 0.72, 0.005);
+    EXPECT_NEAR(w[2], 0.07, 0.005);
+}
+
+TEST(Color, ACEScgLuminanceWeights)
+{
+    // ACES TB-2014-004 AP1 to XYZ, row Y: 0.2722287168, 0.6740817658, 0.0536895174
+    const Vec3 w = luminance_weights(acescg_chromaticities());
+    EXPECT_NEAR(w[0], 0.2722287168, 1e-6);
+    EXPECT_NEAR(w[1], 0.6740817658, 1e-6);
+    EXPECT_NEAR(w[2], 0.0536895174, 1e-6);
+}
+
+TEST(Color, AP1ToRec709MapsWhiteToWhite)
+{
+    const Mat3 m = rgb_to_rgb(acescg_chromaticities(), rec709_chromaticities());
+    const Vec3 v = apply(m, { 1, 1, 1 });
+    for (double c : v)
+        EXPECT_NEAR(c, 1.0, 1e-6);
+    // ACEScg -> lin sRGB (Bradford), OpenColorIO-Config-ACES: first row 1.70505, -0.62179, -0.08326
+    EXPECT_NEAR(m[0], 1.70505, 1e-4);
+    EXPECT_NEAR(m[1], -0.62179, 1e-4);
+    EXPECT_NEAR(m[2], -0.08326, 1e-4);
+}
+
+// Gamma and sRGB
+
+TEST(Gamma, HandValues)
+{
+    EXPECT_NEAR(gamma_encode(0.25, 2.0), 0.5, kExact);      // 0.25^(1/2)
+    EXPECT_NEAR(gamma_encode(0.5, 2.2), 0.7297400528, 1e-9);  // exp(ln 0.5 / 2.2)
+    EXPECT_EQ(gamma_encode(0.0, 2.2), 0.0);
+    EXPECT_EQ(gamma_encode(-1.0, 2.2), 0.0);
+    EXPECT_EQ(gamma_encode(std::nan(""), 2.2), 0.0);
+    EXPECT_EQ(gamma_encode(INFINITY, 2.2), 1.0);
+    EXPECT_EQ(gamma_encode(1.0, 1.7), 1.0);
+}
+
+TEST(Gamma, SRGBHandValues)
+{
+    EXPECT_NEAR(srgb_encode(0.0031308), 12.92 * 0.0031308, kExact);
+    EXPECT_NEAR(srgb_encode(0.18), 1.055 * std::pow(0.18, 1 / 2.4) - 0.055, kExact);
+    EXPECT_NEAR(srgb_encode(0.18), 0.4613561, 1e-6);
+    EXPECT_NEAR(srgb_encode(1.0), 1.0, kExact);
+    EXPECT_NEAR(srgb_decode(srgb_encode(0.37)), 0.37, 1e-12);
+    EXPECT_EQ(srgb_encode(std::nan("")), 0.0);
+}
+
+// Normalize
+
+TEST(Normalize, ScaleIsInverseMax)
+{
+    EXPECT_NEAR(normalize_scale(4.0), 0.25, kExact);
+    EXPECT_EQ(normalize_scale(0.0), 1.0);  // all-black frame: no division by zero
+    EXPECT_EQ(normalize_scale(INFINITY), 1.0);
+}
+
+TEST(Normalize, RobustMaxIgnoresOneHotPixel)
+{
+    // 1000 pixels at 0.5 and one firefly at 1e6: p99.9 stays at 0.5, the true max is 1e6
+    Image img = constant_image(1001, 1, 0.5f, 0.5f, 0.5f);
+    img.pixel(500)[0] = img.pixel(500)[1] = img.pixel(500)[2] = 1e6f;
+    Params p;
+    p.op = OperatorId::Normalize;
+    ToneResult r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
+    EXPECT_NEAR(r.setup.scale, 1.0 / 0.5, 1e-6);
+    EXPECT_NEAR(r.image.pixel(0)[1], 1.0, 1e-6);
+    p.max_percentile = 100;
+    r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
+    EXPECT_NEAR(r.setup.scale, 1e-6, 1e-12);
+    EXPECT_NEAR(r.image.pixel(0)[1], 0.5e-6, 1e-9);
+}
+
+// Ward 1994
+
+TEST(Ward94, ScaleFactorWorkedByHand)
+{
+    // Lwa = 18 cd/m^2, Ld_max = 100 cd/m^2, Lda = 50:
+    //   50^0.4 = 4.7817625, 18^0.4 = 3.1776715
+    //   (1.219 + 4.7817625) / (1.219 + 3.1776715) = 6.0007625 / 4.3966715 = 1.3648421
+    //   1.3648421^2.5 = 2.1762363;  m = 2.1762363 / 100
+    EXPECT_NEAR(ward94_scale_factor(18.0, 100.0), 0.021762363, 1e-9);
+    // Blackwell: dL(La) = 0.0594 (1.219 + La^0.4)^2.5; at La = 1: 0.0594 * 2.219^2.5
+    //   2.219^2.5 = 4.923961 * 1.489631 = 7.334887; * 0.0594 = 0.4356923
+    EXPECT_NEAR(blackwell_threshold(1.0), 0.0594 * std::pow(2.219, 2.5), kExact);
+    EXPECT_NEAR(blackwell_threshold(1.0), 0.4356923, 1e-6);
+    // Ward's premise: dL(Lda) = m * Ld_max * dL(Lwa)
+    const double m = ward94_scale_factor(18.0, 100.0);
+    EXPECT_NEAR(blackwell_threshold(50.0), m * 100.0 * blackwell_threshold(18.0), 1e-12);
+}
+
+TEST(Ward94, UsesAbsoluteLuminanceFromCalibration)
+{
+    // Constant 0.5 at 200 cd/m^2 per unit: Lwa = (0.5 + delta) * 200
+    Image img = constant_image(4, 4, 0.5f, 0.5f, 0.5f);
+    img.white_luminance = 200.0;
+    const Calibration cal = resolve_calibration(img, std::nullopt);
+    EXPECT_EQ(cal.nits_per_unit, 200.0);
+    Params p;
+    p.op = OperatorId::Ward94;
+    ToneResult r = tonemap_image(img, p, Display::Linear, cal, 1);
+    const double lwa = (0.5 + kDefaultDelta) * 200.0;
+    const double m = ward94_scale_factor(lwa, 100.0);
+    EXPECT_NEAR(r.setup.scale, m * 200.0, 1e-9);
+    EXPECT_NEAR(r.image.pixel(3)[0], 0.5 * m * 200.0, 1e-6);
+    // --nits-per-unit overrides the attribute; Radiance files default to 179
+    EXPECT_EQ(resolve_calibration(img, 42.0).nits_per_unit, 42.0);
+    Image hdr = img;
+    hdr.white_luminance.reset();
+    hdr.source_format = "hdr";
+    EXPECT_EQ(resolve_calibration(hdr, std::nullopt).nits_per_unit, 179.0);
+    hdr.source_format = "openexr";
+    EXPECT_EQ(resolve_calibration(hdr, std::nullopt).nits_per_unit, 100.0);
+}
+
+// Reinhard 2002
+
+TEST(Reinhard, CurveHandValues)
+{
+    EXPECT_NEAR(reinhard_curve(1.0, kInf), 0.5, kExact);            // 1/(1+1)
+    EXPECT_NEAR(reinhard_curve(0.18, kInf), 0.18 / 1.18, kExact);
+    EXPECT_NEAR(reinhard_curve(3.0, kInf), 0.75, kExact);
+    // eq. 4: L = Lwhite maps to exactly 1
+    EXPECT_NEAR(reinhard_curve(4.0, 4.0), 1.0, kExact);
+    // eq. 4 at L = 1, Lwhite = 2: 1 * (1 + 1/4) / 2 = 0.625
+    EXPECT_NEAR(reinhard_curve(1.0, 2.0), 0.625, kExact);
+    EXPECT_EQ(reinhard_curve(0.0, kInf), 0.0);
+    EXPECT_EQ(reinhard_curve(-5.0, kInf), 0.0);
+    EXPECT_EQ(reinhard_curve(std::nan(""), kInf), 0.0);
+    EXPECT_EQ(reinhard_curve(INFINITY, kInf), 1.0);
+    EXPECT_NEAR(reinhard_curve(1e30, kInf), 1.0, 1e-15);
+}
+
+TEST(Reinhard, ConstantImageMapsToTheKey)
+{
+    // L~w = exp(log(delta + 0.5)) = 0.5 + delta; L = a/L~w * 0.5
+    for (double key : { 0.18, 0.5 }) {
+        Image img = constant_image(8, 8, 0.5f, 0.5f, 0.5f);
+        Params p;
+        p.key = key;
+        ToneResult r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
+        const double L = key / (0.5 + kDefaultDelta) * 0.5;
+        EXPECT_NEAR(r.stats.log_average, 0.5 + kDefaultDelta, 1e-12);
+        EXPECT_NEAR(L, key, 1e-4);  // "maps to the key"
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(r.image.pixel(10)[c], L / (1 + L), kFloatRel);
+    }
+}
+
+TEST(Reinhard, AutomaticKeyAndWhiteWorkedByHand)
+{
+    // L~w = 0.05, Lmin = 0.001, Lmax = 10:
+    //   log2: -4.3219281, -9.9657843, 3.3219281
+    //   (2(-4.3219281) + 9.9657843 - 3.3219281) / (3.3219281 + 9.9657843) = -2 / 13.2877124 = -0.1505150
+    //   a = 0.18 * 4^-0.1505150 = 0.18 * 0.8116883 = 0.1461039
+    EXPECT_NEAR(reinhard_auto_key(0.05, 0.001, 10.0), 0.146101087, 1e-8);
+    // Lwhite = 1.5 * 2^(13.2877124 - 5) = 1.5 * 312.5 = 468.75
+    EXPECT_NEAR(reinhard_auto_white(0.001, 10.0), 468.75, 1e-9);
+    // A scene whose log-average is the geometric mean of Lmin and Lmax has key 0.18
+    EXPECT_NEAR(reinhard_auto_key(0.1, 0.001, 10.0), 0.18, 1e-12);
+    // No range: the defaults
+    EXPECT_EQ(reinhard_auto_key(0.1, 0.5, 0.5), 0.18);
+    EXPECT_TRUE(std::isinf(reinhard_auto_white(0.5, 0.5)));
+}
+
+TEST(Reinhard, WhiteMaxIsMaxScaledLuminance)
+{
+    Image img = constant_image(2, 1, 0.1f, 0.1f, 0.1f);
+    img.pixel(1)[0] = img.pixel(1)[1] = img.pixel(1)[2] = 10.0f;
+    Params p;
+    p.white_mode = WhiteMode::Max;
+    ToneResult r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
+    // L~w = exp((log(0.1+d) + log(10+d))/2), s = 0.18 / L~w, Lwhite = s * 10
+    // (the pixels are floats: 0.1f = 0.10000000149)
+    const double lw = std::exp((std::log(double(0.1f) + kDefaultDelta) + std::log(10.0 + kDefaultDelta)) / 2);
+    EXPECT_NEAR(r.setup.scale, 0.18 / lw, 1e-12);
+    EXPECT_NEAR(r.setup.white, 0.18 / lw * 10.0, 1e-12);
+    EXPECT_NEAR(r.image.pixel(1)[1], 1.0, kFloatRel);  // the brightest pixel reaches white
+}
+
+TEST(Reinhard, LuminanceRatioKeepsChromaticity)
+{
+    // One pixel (0.4, 0.2, 0.1): Y = w.c, Ld = f(s Y), Cd = c/Y * Ld
+    Image img = constant_image(1, 1, 0.4f, 0.2f, 0.1f);
+    Params p;
+    p.gamut = GamutPolicy::None;
+    ToneResult r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
+    const Vec3 w = luminance_weights(rec709_chromaticities());
+    const double Y = w[0] * 0.4 + w[1] * 0.2 + w[2] * 0.1;
+    const double L = 0.18 / (Y + kDefaultDelta) * Y;
+    const double Ld = L / (1 + L);
+    EXPECT_NEAR(r.image.pixel(0)[0], 0.4 / Y * Ld, 1e-6);
+    EXPECT_NEAR(r.image.pixel(0)[1], 0.2 / Y * Ld, 1e-6);
+    EXPECT_NEAR(r.image.pixel(0)[2], 0.1 / Y * Ld, 1e-6);
+    // Saturation exponent 0 gives grey Ld
+    p.saturation = 0.0;
+    r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
+    for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(r.image.pixel(0)[c], Ld, 1e-6);
+}
+
+TEST(Reinhard, PerChannelVariant)
+{
+    Image img = constant_image(1, 1, 0.4f, 0.2f, 0.1f);
+    Params p;
+    p.per_channel = true;
+    ToneResult r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
+    const Vec3 w = luminance_weights(rec709_chromaticities());
+    const double s = 0.18 / (w[0] * 0.4 + w[1] * 0.2 + w[2] * 0.1 + kDefaultDelta);
+    const double in[3] = { 0.4, 0.2, 0.1 };
+    for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(r.image.pixel(0)[c], s * in[c] / (1 + s * in[c]), 1e-6);
+}
+
+TEST(Gamut, PoliciesByHand)
+{
+    const Vec3 w = luminance_weights(rec709_chromaticities());
+    double a[3] = { 2.0, 0.5, 0.25 };
+    apply_gamut(GamutPolicy::Clip, w, a);
+    EXPECT_EQ(a[0], 1.0);
+    EXPECT_EQ(a[1], 0.5);
+    double b[3] = { 2.0, 0.5, 0.25 };
+    apply_gamut(GamutPolicy::Scale, w, b);
+    EXPECT_NEAR(b[0], 1.0, kExact);
+    EXPECT_NEAR(b[1], 0.25, kExact);
+    EXPECT_NEAR(b[2], 0.125, kExact);
+    double c[3] = { 2.0, 0.5, 0.25 };
+    const double Y = w[0] * 2.0 + w[1] * 0.5 + w[2] * 0.25;  // 0.8005...
+    apply_gamut(GamutPolicy::Desaturate, w, c);
+    const double k = (1 - Y) / (2.0 - Y);
+    EXPECT_NEAR(c[0], 1.0, kExact);
+    EXPECT_NEAR(c[1], Y + k * (0.5 - Y), kExact);
+    EXPECT_NEAR(w[0] * c[0] + w[1] * c[1] + w[2] * c[2], Y, 1e-12);  // luminance kept
+    double d[3] = { 3.0, std::nan(""), -1.0 };
+    apply_gamut(GamutPolicy::None, w, d);
+    EXPECT_EQ(d[0], 3.0);
+    EXPECT_EQ(d[1], 0.0);
+    EXPECT_EQ(d[2], 0.0);
+}
+
+// Validation messages name the parameter, its value and the range
+
+TEST(Validate, ExactMessages)
+{
+    auto message = [](Params p) {
+        try {
+            validate(p);
+        } catch (const Error& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    Params p;
+    p.key = 0;
+    EXPECT_EQ(message(p), "--key: 0 is out of range; expected 0 < key <= 1, or auto");
+    p = {};
+    p.key = std::nan("");
+    EXPECT_EQ(message(p), "--key: nan is out of range; expected 0 < key <= 1, or auto");
+    p = {};
+    p.white_mode = WhiteMode::Value;
+    p.white = -1;
+    EXPECT_EQ(message(p), "--white: -1 is out of range; expected white > 0, or max, auto, none");
+    p = {};
+    p.gamma = 0;
+    EXPECT_EQ(message(p), "--gamma: 0 is out of range; expected 1 <= gamma <= 3");
+    p = {};
+    p.delta = INFINITY;
+    EXPECT_EQ(message(p), "--delta: inf is out of range; expected 0 < delta <= 1");
+    p = {};
+    p.ld_max = -3;
+    EXPECT_EQ(message(p), "--ld-max: -3 is out of range; expected 0 < ld-max <= 10000 cd/m^2");
+    p = {};
+    p.max_percentile = 0;
+    EXPECT_EQ(message(p), "--max-percentile: 0 is out of range; expected 0 < percentile <= 100");
+    p = {};
+    EXPECT_EQ(message(p), "no error");
+}
+
+// Statistics
+
+TEST(Stats, CountsNaNInfAndZerosWithoutSummingThem)
+{
+    // 8 pixels: 2, 4, 8 (grey), 0, -1, NaN, +Inf, -Inf
+    Image img = Image::make(8, 1);
+    const float v[8] = { 2, 4, 8, 0, -1, kNaN, kInfF, -kInfF };
+    for (int i = 0; i < 8; ++i)
+        img.pixel(i)[0] = img.pixel(i)[1] = img.pixel(i)[2] = v[i];
+    img.pixel(5)[0] = 1.0f;  // NaN in two channels only
+    const Vec3 w = luminance_weights(rec709_chromaticities());
+    StatsOptions o;
+    o.delta = 1e-5;
+    const ImageStats s = compute_stats(img, w, o);
+    EXPECT_EQ(s.pixel_count, 8u);
+    EXPECT_EQ(s.nan_count, 1u);
+    EXPECT_EQ(s.inf_count, 2u);
+    EXPECT_EQ(s.finite_count, 5u);
+    EXPECT_EQ(s.nonpositive_count, 2u);
+    EXPECT_EQ(s.negative_channel_count, 1u);
+    EXPECT_EQ(s.positive_count, 3u);
+    // Grey Y = v (weights sum to 1 within 1e-7)
+    EXPECT_NEAR(s.min, 2.0, 1e-6);
+    EXPECT_NEAR(s.max, 8.0, 1e-6);
+    // log-average over the 5 finite pixels, non-positive as 0
+    const double la = std::exp((std::log(2 + 1e-5) + std::log(4 + 1e-5) + std::log(8 + 1e-5) + 2 * std::log(1e-5)) / 5);
+    EXPECT_NEAR(s.log_average, la, la * 1e-6);
+    // Percentiles of {2, 4, 8}, linear interpolation: p50 = 4, p1 = 2 + 0.02*2, p99 = 4 + 0.98*4
+    EXPECT_NEAR(s.p50, 4.0, 1e-6);
+    EXPECT_NEAR(s.p1, 2.04, 1e-5);
+    EXPECT_NEAR(s.p99, 7.92, 1e-5);
+    EXPECT_NEAR(s.dynamic_range_stops(), 2.0, 1e-6);
+    EXPECT_NEAR(s.dynamic_range_orders(), std::log10(4.0), 1e-6);
+    EXPECT_TRUE(std::isfinite(s.log_average));
+}
+
+TEST(Stats, AllBlackImageIsFinite)
+{
+    Image img = constant_image(16, 16, 0, 0, 0);
+    const ImageStats s = compute_stats(img, luminance_weights(rec709_chromaticities()));
+    EXPECT_NEAR(s.log_average, kDefaultDelta, 1e-15);
+    EXPECT_EQ(s.max, 0.0);
+    EXPECT_EQ(s.positive_count, 0u);
+    EXPECT_EQ(s.dynamic_range_stops(), 0.0);
+    for (OperatorId op : { OperatorId::Gamma, OperatorId::Normalize, OperatorId::Ward94, OperatorId::Reinhard }) {
+        Params p;
+        p.op = op;
+        ToneResult r = tonemap_image(img, p, Display::SRGB, reference_calibration(), 1);
+        EXPECT_TRUE(std::isfinite(r.setup.scale));
+        for (size_t i = 0; i < r.image.pixel_count(); ++i)
+            for (int c = 0; c < 3; ++c)
+                ASSERT_EQ(r.image.pixel(i)[c], 0.0f);
+    }
+}
+
+TEST(Stats, IdenticalForAnyThreadCount)
+{
+    Image img = make_scene("sunlit_interior", 300, 517);
+    const Vec3 w = luminance_weights(rec709_chromaticities());
+    StatsOptions one, many;
+    one.nthreads = 1;
+    many.nthreads = 8;
+    const ImageStats a = compute_stats(img, w, one), b = compute_stats(img, w, many);
+    EXPECT_EQ(std::memcmp(&a.log_average, &b.log_average, sizeof(double)), 0);
+    EXPECT_EQ(a.p50, b.p50);
+    EXPECT_EQ(a.max, b.max);
+    EXPECT_EQ(a.mean, b.mean);
+}
+
+TEST(Stats, PercentileMatchesNumpyLinear)
+{
+    // numpy.percentile([1, 2, 3, 4], 25) == 1.75
+    std::vector<float> v = { 4, 1, 3, 2 };
+    EXPECT_NEAR(percentile(v, 25), 1.75, kExact);
+    v = { 4, 1, 3, 2 };
+    EXPECT_NEAR(percentile(v, 100), 4.0, kExact);
+    v = { 7 };
+    EXPECT_NEAR(percentile(v, 50), 7.0, kExact);
+}
+
+// Engine input policy
+
+TEST(Engine, NaNIsZeroAndInfIsWhite)
+{
+    const Vec3 w = luminance_weights(rec709_chromaticities());
+    ToneSetup t;
+    t.curve = Curve::Reinhard;
+    t.scale = 1.0;
+    double out[3];
+    const float nan_pixel[3] = { kNaN, kNaN, kNaN };
+    tonemap_pixel(t, w, nan_pixel, out);
+    EXPECT_EQ(out[0], 0.0);
+    const float inf_pixel[3] = { 0.1f, kInfF, 0.1f };
+    tonemap_pixel(t, w, inf_pixel, out);
+    EXPECT_EQ(out[0], 1.0);
+    EXPECT_EQ(out[2], 1.0);
+    const float neg[3] = { -1.0f, 1.0f, -kInfF };
+    tonemap_pixel(t, w, neg, out);
+    // Only G counts: Y = w_g, Ld = Y/(1+Y), G_d = 1/Y * Ld
+    EXPECT_EQ(out[0], 0.0);
+    EXPECT_NEAR(out[1], 1.0 / (1.0 + w[1]), 1e-12);
+}
+
+TEST(Engine, OutputAlwaysInDisplayRangeAndMonotone)
+{
+    // Grey ramp over 1e-30 .. 1e30 by decades, every operator, sRGB: finite, in [0,1], monotone
+    Image img = Image::make(61, 1);
+    for (int i = 0; i <= 60; ++i)
+        img.pixel(i)[0] = img.pixel(i)[1] = img.pixel(i)[2] = float(std::pow(10.0, i - 30));
+    for (const auto& op : operators()) {
+        Params p;
+        p.op = op.id;
+        ToneResult r = tonemap_image(img, p, Display::SRGB, reference_calibration(), 1);
+        float prev = -1;
+        for (int i = 0; i <= 60; ++i) {
+            const float v = r.image.pixel(i)[1];
+            ASSERT_TRUE(std::isfinite(v)) << op.name << " at 1e" << i - 30;
+            ASSERT_GE(v, 0.0f);
+            ASSERT_LE(v, 1.0f);
+            ASSERT_GE(v, prev) << op.name << " not monotone at 1e" << i - 30;
+            prev = v;
+        }
+    }
+}
+
+TEST(Engine, AlphaPassesThrough)
+{
+    Image img = constant_image(3, 1, 0.3f, 0.3f, 0.3f);
+    img.has_alpha = true;
+    img.pixel(0)[3] = 0.25f;
+    img.pixel(1)[3] = kNaN;
+    img.pixel(2)[3] = 7.0f;
+    ToneResult r = tonemap_image(img, Params{}, Display::SRGB, reference_calibration(), 1);
+    EXPECT_EQ(r.image.pixel(0)[3], 0.25f);
+    EXPECT_TRUE(std::isnan(r.image.pixel(1)[3]));
+    EXPECT_EQ(r.image.pixel(2)[3], 7.0f);
+}
+
+TEST(Engine, OtherPrimariesUseTheirOwnLuminance)
+{
+    // A grey AP1 pixel is grey in Rec.709 too; a pure AP1 green has Y = 0.6740818 * g
+    Image img = constant_image(1, 1, 0.0f, 1.0f, 0.0f);
+    img.chromaticities = acescg_chromaticities();
+    Params p;
+    p.op = OperatorId::Normalize;
+    p.max_percentile = 100;
+    ToneResult r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
+    EXPECT_NEAR(r.stats.max, 0.6740817658, 1e-6);
+}
+
+// Scenes
+
+TEST(Scenes, DeterministicAndAsDescribed)
+{
+    const Vec3 w = luminance_weights(rec709_chromaticities());
+    for (const auto& info : scene_list()) {
+        const Image a = make_scene(info.name, 160, 120), b = make_scene(info.name, 160, 120);
+        ASSERT_EQ(a.rgba, b.rgba) << info.name;
+    }
+    const ImageStats sun = compute_stats(make_scene("sunlit_interior", 320, 240), w);
+    EXPECT_GE(sun.dynamic_range_orders(), 6.0);
+    const Image night = make_scene("night_street", 320, 240);
+    const ImageStats ns = compute_stats(night, w);
+    EXPECT_LT(ns.log_average * *night.white_luminance, 0.1);  // cd/m^2
+    const ImageStats oc = compute_stats(make_scene("overcast", 320, 240), w);
+    EXPECT_LT(oc.dynamic_range_orders(), 2.0);
+    const ImageStats li = compute_stats(make_scene("lights", 320, 240), w);
+    EXPECT_GT(li.max / li.p99, 1000.0);  // small lights far above the room
+    EXPECT_THROW(make_scene("nope", 10, 10), Error);
+    EXPECT_THROW(make_scene("lights", 0, 10), Error);
+}

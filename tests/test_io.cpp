@@ -1,0 +1,143 @@
+// Reading every file layout the CLI promises, on the real images and on files written here.
+#include "core/image.h"
+#include "core/stats.h"
+#include "helpers.h"
+#include "scenes/scenes.h"
+
+#include <ImfRgbaFile.h>
+#include <OpenImageIO/imageio.h>
+
+#include <cmath>
+#include <fstream>
+
+using namespace otm;
+using namespace otm::test;
+
+TEST(RealFiles, ScanlineTiledMultiResolutionAndMultiView)
+{
+    OTM_REQUIRE_SHARED_HDR();
+    const std::string d = shared_hdr();
+    const Image desk = read_image(d + "/ScanLines/Desk.exr");
+    EXPECT_EQ(desk.width, 644);
+    EXPECT_EQ(desk.height, 874);
+    EXPECT_TRUE(desk.has_alpha);
+    const Image gg = read_image(d + "/Tiles/GoldenGate.exr");
+    EXPECT_EQ(gg.width, 1262);
+    EXPECT_EQ(gg.height, 860);
+    const Image bonita = read_image(d + "/MultiResolution/Bonita.exr");  // first mip level
+    EXPECT_GT(bonita.width, 0);
+    const Image adj = read_image(d + "/MultiView/Adjuster.exr");  // unprefixed R,G,B = default view
+    EXPECT_FALSE(adj.luminance_only);
+    const Image fog = read_image(d + "/MultiView/Fog.exr");  // Y, right.Y
+    EXPECT_TRUE(fog.luminance_only);
+    EXPECT_EQ(fog.pixel(1234)[0], fog.pixel(1234)[2]);
+}
+
+TEST(RealFiles, ChromaticitiesAndWhiteLuminanceAttributes)
+{
+    OTM_REQUIRE_SHARED_HDR();
+    const Image tree = read_image(shared_hdr() + "/ScanLines/Tree.exr");
+    EXPECT_TRUE(tree.chromaticities_from_file);
+    EXPECT_NEAR(tree.chromaticities.rx, 0.62955, 1e-5);  // iinfo: 0.62955, 0.341, ...
+    EXPECT_NEAR(tree.chromaticities.wy, 0.33165, 1e-5);
+    ASSERT_TRUE(tree.white_luminance.has_value());
+    EXPECT_NEAR(*tree.white_luminance, 621.0, 1e-3);
+    const Image carrots = read_image(shared_hdr() + "/ScanLines/Carrots.exr");
+    EXPECT_TRUE(carrots.chromaticities.approx_equal(ap0_chromaticities(), 1e-4));
+}
+
+TEST(RealFiles, LuminanceChromaThroughOpenEXR)
+{
+    OTM_REQUIRE_SHARED_HDR();
+    // OIIO 2.4 refuses these (subsampled RY/BY); OpenEXR's RgbaInputFile reconstructs RGB
+    for (const char* f : { "CrissyField.exr", "Flowers.exr", "MtTamNorth.exr", "StarField.exr", "Garden.exr" }) {
+        const std::string path = shared_hdr() + "/LuminanceChroma/" + f;
+        const Image img = read_image(path);
+        Imf::RgbaInputFile ref(path.c_str());
+        const auto dw = ref.dataWindow();
+        EXPECT_EQ(img.width, dw.max.x - dw.min.x + 1) << f;
+        const ImageStats s = compute_stats(img, luminance_weights(img.chromaticities));
+        EXPECT_GT(s.positive_count, img.pixel_count() / 2) << f;
+    }
+    EXPECT_TRUE(read_image(shared_hdr() + "/LuminanceChroma/Garden.exr").luminance_only);
+}
+
+TEST(RealFiles, SingleChannelIsLuminance)
+{
+    OTM_REQUIRE_SHARED_HDR();
+    const Image w = read_image(shared_hdr() + "/TestImages/WideFloatRange.exr");  // G only
+    EXPECT_TRUE(w.luminance_only);
+    EXPECT_EQ(w.width, 500);
+}
+
+// Files written here: Radiance, PFM, float TIFF and EXR round trips
+TEST(Formats, RoundTripEveryFloatFormat)
+{
+    const std::string dir = temp_dir("formats");
+    Image img = make_scene("sunlit_interior", 64, 48);
+    for (const char* ext : { ".exr", ".hdr", ".pfm", ".tif" }) {
+        const std::string path = dir + "/scene" + ext;
+        if (std::string(ext) == ".pfm") {
+            // OIIO 2.4 reads PFM but has no writer: write it by the format's definition
+            // (header "PF", width height, -1 = little-endian; rows bottom to top)
+            std::ofstream f(path, std::ios::binary);
+            f << "PF\n" << img.width << " " << img.height << "\n-1.0\n";
+            for (int y = img.height - 1; y >= 0; --y)
+                for (int x = 0; x < img.width; ++x)
+                    f.write(reinterpret_cast<const char*>(img.pixel(size_t(y) * img.width + x)), 3 * sizeof(float));
+        } else {
+            WriteOptions o;
+            o.depth = PixelDepth::Float;
+            o.write_alpha = false;
+            write_image(path, img, o);
+        }
+        const Image back = read_image(path);
+        ASSERT_EQ(back.width, 64) << ext;
+        // RGBE shares one exponent and keeps 8 mantissa bits: error < 2^-6 of the largest
+        // channel (OIIO rounds down); the other formats hold exact floats
+        const bool rgbe = std::string(ext) == ".hdr";
+        for (size_t i = 0; i < img.pixel_count(); i += 97) {
+            const float* p = img.pixel(i);
+            const double peak = std::max({ p[0], p[1], p[2] });
+            for (int c = 0; c < 3; ++c)
+                ASSERT_NEAR(back.pixel(i)[c], p[c], rgbe ? peak / 64 : 1e-7 * std::fabs(p[c]))
+                    << ext << " pixel " << i;
+        }
+        if (rgbe) {
+            EXPECT_EQ(back.source_format, "hdr");
+        }
+    }
+}
+
+TEST(Formats, UninterpretableChannelsGiveOneLineError)
+{
+    const std::string dir = temp_dir("channels");
+    const std::string path = dir + "/zdepth.exr";
+    OIIO::ImageSpec spec(4, 4, 2, OIIO::TypeDesc::FLOAT);
+    spec.channelnames = { "Z", "foo" };
+    auto out = OIIO::ImageOutput::create(path);
+    ASSERT_TRUE(out->open(path, spec));
+    std::vector<float> px(32, 1.0f);
+    ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, px.data()));
+    out->close();
+    try {
+        read_image(path);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()),
+                  path + ": cannot interpret channels (Z,foo); expected R,G,B[,A] or a single luminance channel Y[,A]");
+    }
+}
+
+TEST(Formats, WriteLeavesNothingBehindOnFailure)
+{
+    const std::string dir = temp_dir("atomic");
+    Image img = Image::make(4, 4);
+    WriteOptions o;
+    EXPECT_THROW(write_image(dir + "/missing/sub/out.png", img, o), Error);
+    EXPECT_THROW(write_image(dir + "/out.unknownext", img, o), Error);
+    int n = 0;
+    for (auto& e : std::filesystem::directory_iterator(dir))
+        (void)e, ++n;
+    EXPECT_EQ(n, 0);
+}
