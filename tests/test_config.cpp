@@ -323,3 +323,39 @@ TEST(Hosts, OiiotoolOciolookAndOciodisplay)
         EXPECT_LE(worst * 1023, kViewCode10Tolerance) << l.name << ": " << worst * 1023 << " 10-bit codes";
     }
 }
+
+// Blender 3.4 (Debian `blender`, headless) loads the config, lists our views and looks, and
+// renders an EXR through one of our views to a PNG that matches the engine.
+TEST(Hosts, BlenderListsAndRendersOurViews)
+{
+    if (run("command -v blender >/dev/null").code != 0)
+        GTEST_SKIP() << "blender is not installed (apt-get install blender)";
+    const std::string dir = temp_dir("hosts_blender");
+    const Image scene = make_scene("sunlit_interior", 96, 64);
+    WriteOptions wo;
+    wo.depth = PixelDepth::Float;
+    wo.write_alpha = false;
+    const std::string in = dir + "/in.exr", out = dir + "/out.png";
+    write_image(in, scene, wo);
+    const LookDef& look = plugin::find_look("Photographic key 0.18");
+    const RunResult r = run("OCIO=" + quote(config_path()) + " blender -b --factory-startup --python "
+                            + quote(source_dir() + "/tests/py/blender_render.py") + " -- " + quote(in) + " "
+                            + quote(out) + " " + quote(look.name));
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(r.output.find("Error"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("OTM displays: sRGB|Gamma 2.2|Gamma 1.8|Raw"), std::string::npos) << r.output;
+    for (const LookDef& l : all_looks()) {
+        EXPECT_NE(r.output.find("|" + l.name), std::string::npos) << l.name << " not listed\n" << r.output;
+    }
+    const Image got = read_image(out);
+    const Image ref = exact(scene, look, reference_setup(look));
+    ASSERT_EQ(got.pixel_count(), ref.pixel_count());
+    double worst = 0;
+    for (size_t i = 0; i < got.pixel_count(); ++i)
+        for (int c = 0; c < 3; ++c)
+            worst = std::max(worst, std::fabs(got.pixel(i)[c] - srgb_encode(ref.pixel(i)[c])) * 255);
+    // Blender rounds OCIO's float result to 8 bits (0.5 code); the LUT and sRGB-curve error add
+    // 0.005 codes at most (kCode8Tolerance, kViewCode10Tolerance / 4)
+    EXPECT_LE(worst, 0.5 + kCode8Tolerance + kViewCode10Tolerance / 4) << "8-bit codes";
+    std::printf("[ blender ] worst difference %.3f 8-bit codes\n", worst);
+}

@@ -225,10 +225,12 @@ OCIO::ConfigRcPtr make_config()
         srgb->setGamma(g);
         srgb->setOffset(o);
         srgb->setDirection(OCIO::TRANSFORM_DIR_INVERSE);
-        config->addColorSpace(colorspace(kSRGBDisplay, "Display",
-                                         "sRGB display encoding (IEC 61966-2-1 piecewise curve, gamma 2.4 with "
-                                         "linear toe) of display-linear Rec.709.",
-                                         srgb));
+        auto cs = colorspace(kSRGBDisplay, "Display",
+                             "sRGB display encoding (IEC 61966-2-1 piecewise curve, gamma 2.4 with linear toe) "
+                             "of display-linear Rec.709. Alias 'sRGB' is the name Blender's sequencer asks for.",
+                             srgb);
+        cs->addAlias("sRGB");
+        config->addColorSpace(cs);
     }
     for (auto [name, gamma] : { std::pair<const char*, double>{ kGamma22Display, 2.2 }, { kGamma18Display, 1.8 } }) {
         auto e = OCIO::ExponentTransform::Create();
