@@ -21,3 +21,4 @@ add_test(NAME config.ocio26_parity
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/py/ocio26_parity.py ${PROJECT_BINARY_DIR}/venv
           ${PROJECT_SOURCE_DIR}/ocio/config.ocio $<TARGET_FILE:test_config> ${PROJECT_BINARY_DIR}/test-tmp/ocio26)
 set_tests_properties(config.ocio26_parity PROPERTIES LABELS config SKIP_RETURN_CODE 77)
+otm_test(test_plugin plugin ocio_tonemap_plugin)

@@ -2,6 +2,7 @@
 #include "cli/args.h"
 #include "config/config_builder.h"
 #include "config/naming.h"
+#include "ocio_tonemap/plugin.h"
 #include "core/image.h"
 #include "core/stats.h"
 #include "engine/calibration.h"
@@ -13,7 +14,9 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -40,7 +43,10 @@ apply options (default in brackets):
   --display srgb|gamma|linear         output encoding [srgb; gamma for --operator gamma]
                                       linear writes display-linear float (EXR)
   --gamma G                           display / operator exponent, 1..3 [2.2]
-  --engine exact                      analytic double-precision engine [exact]
+  --engine exact|ocio                 exact: analytic double-precision engine [exact]
+                                      ocio: the OCIO config's look, adapted by the plugin
+  --config PATH                       OCIO config for --engine ocio [$OCIO, else the bundled ocio/config.ocio]
+  --look NAME                         look for --engine ocio (see 'list')
   --working-space rec709|acescg       primaries of files without a chromaticities attribute [rec709]
   --gamut clip|scale|desaturate|none  channels above 1 after the colour step [clip]
   --depth 8|16|half|float             output sample type [8 for PNG/JPEG, 16 for TIFF, float otherwise]
@@ -64,7 +70,7 @@ struct Options {
 };
 
 const std::vector<std::string> kApplyValued = { "-o", "--operator", "--display", "--gamma", "--engine",
-                                                "--working-space", "--gamut", "--depth", "--max-percentile",
+                                                "--working-space", "--gamut", "--depth", "--max-percentile", "--config", "--look",
                                                 "--ld-max", "--nits-per-unit", "--key", "--delta", "--white",
                                                 "--saturation" };
 const std::vector<std::string> kApplyFlags = { "--force", "--per-channel", "--json" };
@@ -92,8 +98,8 @@ Options parse_options(const Args& a)
     }
     if (!o.display_given && p.op == OperatorId::Gamma)
         o.display = Display::Gamma;
-    if (auto e = a.str("--engine"); e && *e != "exact")
-        throw Error("--engine: unknown engine '" + *e + "'; expected exact");
+    if (auto e = a.str("--engine"); e && *e != "exact" && *e != "ocio")
+        throw Error("--engine: unknown engine '" + *e + "'; expected exact or ocio");
     if (auto ws = a.str("--working-space")) {
         auto w = parse_working_space(*ws);
         if (!w)
@@ -235,6 +241,77 @@ int cmd_analyze(int argc, char** argv)
     return 0;
 }
 
+std::string default_config()
+{
+    if (const char* env = std::getenv("OCIO"); env && *env)
+        return env;
+    return std::string(OTM_SOURCE_DIR) + "/ocio/config.ocio";
+}
+
+// --engine ocio: the config's look with the plugin's adaptive value
+int apply_ocio(const Args& a, const Options& o, const std::string& in, const std::string& out)
+{
+    const auto look_name = a.str("--look");
+    if (!look_name)
+        throw Error("--look: required with --engine ocio; see 'ocio-tonemap list' for the looks");
+    const std::string config_path = a.str("--config").value_or(default_config());
+    std::error_code ec;
+    if (!fs::is_regular_file(config_path, ec))
+        throw Error("--config: " + config_path + ": no such config file");
+    OCIO::ConstConfigRcPtr config;
+    try {
+        config = OCIO::Config::CreateFromFile(config_path.c_str());
+    } catch (const OCIO::Exception& e) {
+        std::string m = e.what();
+        std::replace(m.begin(), m.end(), '\n', ' ');
+        throw Error("--config: " + config_path + ": cannot load (" + m + ")");
+    }
+    const LookDef& look = plugin::find_look(*look_name);
+    std::string dst = names::kDisplayLinear;
+    if (look.shape != LookShape::Exponent) {
+        if (o.display == Display::SRGB)
+            dst = names::kSRGBDisplay;
+        else if (o.display == Display::Gamma) {
+            if (std::fabs(o.params.gamma - 2.2) < 1e-9)
+                dst = names::kGamma22Display;
+            else if (std::fabs(o.params.gamma - 1.8) < 1e-9)
+                dst = names::kGamma18Display;
+            else
+                throw Error("--gamma: " + fmt_num(o.params.gamma)
+                            + " has no display colour space in the config; expected 2.2 or 1.8 with --engine ocio");
+        }
+    }
+    Image img = load(in, o.ws);
+    // The config's looks work in Linear Rec.709
+    if (!img.chromaticities.approx_equal(rec709_chromaticities(), 1e-5)) {
+        const Mat3 m = rgb_to_rgb(img.chromaticities, rec709_chromaticities());
+        for (size_t i = 0; i < img.pixel_count(); ++i) {
+            float* p = img.pixel(i);
+            const Vec3 v = apply(m, { p[0], p[1], p[2] });
+            p[0] = float(v[0]), p[1] = float(v[1]), p[2] = float(v[2]);
+        }
+        img.chromaticities = rec709_chromaticities();
+    }
+    plugin::LookProcessor lp(config, look.name, names::kSceneLinear, dst);
+    const plugin::Adaptation ad = lp.adapt(img, o.params.nits_per_unit);
+    lp.apply(img);
+    if (o.params.gamut != GamutPolicy::None)
+        for (size_t i = 0; i < img.pixel_count(); ++i)
+            for (int c = 0; c < 3; ++c) {
+                float& v = img.pixel(i)[c];
+                v = std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f);
+            }
+    WriteOptions w;
+    w.depth = o.depth;
+    w.force = a.flag("--force");
+    w.chromaticities = rec709_chromaticities();
+    write_image(out, img, w, in);
+    std::fprintf(stderr, "ocio look '%s' (%s -> %s): %s -> %s\n", look.name.c_str(), names::kSceneLinear, dst.c_str(),
+                 in.c_str(), out.c_str());
+    std::fprintf(stderr, "  dynamic exposure %g stops; %s\n", lp.exposure(), ad.setup.explain.c_str());
+    return 0;
+}
+
 int cmd_apply(int argc, char** argv)
 {
     Args a(argc, argv, 2, kApplyValued, kApplyFlags);
@@ -245,6 +322,10 @@ int cmd_apply(int argc, char** argv)
         throw Error("apply: -o OUT is required");
     Options o = parse_options(a);
     const std::string in = a.positional[0];
+    if (a.str("--engine").value_or("exact") == "ocio")
+        return apply_ocio(a, o, in, *out);
+    if (a.has("--look") || a.has("--config"))
+        throw Error("--look/--config: only with --engine ocio");
     const Image img = load(in, o.ws);
     const Calibration cal = resolve_calibration(img, o.params.nits_per_unit);
     ToneResult r = tonemap_image(img, o.params, o.display, cal);
