@@ -22,3 +22,4 @@ add_test(NAME config.ocio26_parity
           ${PROJECT_SOURCE_DIR}/ocio/config.ocio $<TARGET_FILE:test_config> ${PROJECT_BINARY_DIR}/test-tmp/ocio26)
 set_tests_properties(config.ocio26_parity PROPERTIES LABELS config SKIP_RETURN_CODE 77)
 otm_test(test_plugin plugin ocio_tonemap_plugin)
+otm_test(test_bloom bloom ocio_tonemap_plugin)

@@ -2,6 +2,7 @@
 #include "cli/args.h"
 #include "config/config_builder.h"
 #include "config/naming.h"
+#include "ocio_tonemap/bloom.h"
 #include "ocio_tonemap/plugin.h"
 #include "core/image.h"
 #include "core/stats.h"
@@ -33,6 +34,7 @@ commands:
   analyze IN [--json]                 image statistics and the operator they call for
   apply IN -o OUT [options]           tone-map one image
   list                                operators, their options and defaults
+  bloom IN -o OUT --radius R [options] the lecture's bloom on scene-linear HDR (writes float EXR)
   scenes -o DIR [--size WxH]          write the built-in HDR scenes as EXR
   demo [--out DIR] [--size WxH]       every operator on every built-in scene, PNGs + contact sheet
   make-config DIR                     generate the OCIO config (config.ocio + luts/) into DIR
@@ -51,6 +53,15 @@ apply options (default in brackets):
   --gamut clip|scale|desaturate|none  channels above 1 after the colour step [clip]
   --depth 8|16|half|float             output sample type [8 for PNG/JPEG, 16 for TIFF, float otherwise]
   --force                             allow OUT to be the same file as IN
+  --bloom-radius R                    bloom before tone mapping, radius in px [off]
+  --bloom-method direct|fft|fast      [fft]; --bloom-mix A [1]; --bloom-threshold T [none]
+
+bloom options:
+  --radius R                          kernel radius in px, [0, 4096] (lecture: 8, 32) [8]
+  --method direct|fft|fast            direct O(N r^2) reference, fft exact, fast approximate [fft]
+  --mix A                             out = (1-A) I + A bloom(I), [0, 1] [1]
+  --threshold T                       bloom only energy above T x display white of --operator [none]
+
   normalize: --max-percentile P       Lmax percentile of positive luminance, (0,100] [99.9]
   ward94:    --ld-max N               display maximum, cd/m^2, (0,10000] [100]
              --nits-per-unit N        cd/m^2 of scene value 1.0 [whiteLuminance; Radiance 179; else 100]
@@ -72,7 +83,8 @@ struct Options {
 const std::vector<std::string> kApplyValued = { "-o", "--operator", "--display", "--gamma", "--engine",
                                                 "--working-space", "--gamut", "--depth", "--max-percentile", "--config", "--look",
                                                 "--ld-max", "--nits-per-unit", "--key", "--delta", "--white",
-                                                "--saturation" };
+                                                "--saturation", "--bloom-radius", "--bloom-method", "--bloom-mix",
+                                                "--bloom-threshold", "--radius", "--method", "--mix", "--threshold" };
 const std::vector<std::string> kApplyFlags = { "--force", "--per-channel", "--json" };
 
 Options parse_options(const Args& a)
@@ -163,6 +175,34 @@ Options parse_options(const Args& a)
         p.saturation = *v;
     validate(p);
     return o;
+}
+
+BloomOptions parse_bloom(const Args& a, const std::string& prefix)
+{
+    BloomOptions b;
+    if (auto r = a.num(prefix + "radius"))
+        b.radius = *r;
+    if (auto m = a.str(prefix + "method")) {
+        auto pm = parse_bloom_method(*m);
+        if (!pm)
+            throw Error(prefix + "method: unknown method '" + *m + "'; expected direct, fft or fast");
+        b.method = *pm;
+    }
+    if (auto m = a.num(prefix + "mix"))
+        b.mix = *m;
+    if (auto t = a.num(prefix + "threshold"))
+        b.threshold = *t;
+    // Report progress on stderr every 10 %
+    b.progress = [](double f) {
+        static int last = -1;
+        const int tenth = int(f * 10);
+        if (tenth > last) {
+            last = tenth;
+            std::fprintf(stderr, "bloom: %d%%\n", tenth * 10);
+        }
+    };
+    validate(b);
+    return b;
 }
 
 // The file's primaries win; otherwise the declared working space.
@@ -328,7 +368,24 @@ int cmd_apply(int argc, char** argv)
         throw Error("--look/--config: only with --engine ocio");
     const Image img = load(in, o.ws);
     const Calibration cal = resolve_calibration(img, o.params.nits_per_unit);
-    ToneResult r = tonemap_image(img, o.params, o.display, cal);
+    ToneResult r;
+    if (a.has("--bloom-radius")) {
+        // Bloom the scene-linear image, then tone-map it with the setup measured before bloom
+        const BloomOptions bo = parse_bloom(a, "--bloom-");
+        r.weights = luminance_weights(img.chromaticities);
+        StatsOptions so;
+        so.delta = o.params.delta;
+        so.robust_max_percentile = o.params.max_percentile;
+        r.stats = compute_stats(img, r.weights, so);
+        r.setup = resolve_setup(o.params, r.stats, cal);
+        Image bloomed;
+        BloomReport rep;
+        bloom(bloomed, img, bo, &r.setup, &rep);
+        std::fprintf(stderr, "%s\n", rep.reason.c_str());
+        apply_setup(r.image, bloomed, r.setup, r.weights, o.display, o.params.gamma);
+    } else {
+        r = tonemap_image(img, o.params, o.display, cal);
+    }
     WriteOptions w;
     w.depth = o.depth;
     w.force = a.flag("--force");
@@ -336,6 +393,43 @@ int cmd_apply(int argc, char** argv)
     write_image(*out, r.image, w, in);
     std::fprintf(stderr, "%s: %s -> %s\n", operator_info(o.params.op).name.c_str(), in.c_str(), out->c_str());
     std::fprintf(stderr, "  %s\n", r.setup.explain.c_str());
+    return 0;
+}
+
+int cmd_bloom(int argc, char** argv)
+{
+    Args a(argc, argv, 2, kApplyValued, kApplyFlags);
+    if (a.positional.size() != 1)
+        throw Error("bloom: expected one input file, got " + std::to_string(a.positional.size()));
+    auto out = a.str("-o");
+    if (!out)
+        throw Error("bloom: -o OUT is required");
+    if (!a.has("--radius"))
+        throw Error("--radius: required; expected 0 <= radius <= 4096 pixels (the lecture uses 8 and 32)");
+    const BloomOptions bo = parse_bloom(a, "--");
+    Options o = parse_options(a);
+    const std::string in = a.positional[0];
+    const Image img = load(in, o.ws);
+    ToneSetup setup;
+    if (bo.threshold) {
+        StatsOptions so;
+        so.delta = o.params.delta;
+        so.robust_max_percentile = o.params.max_percentile;
+        setup = resolve_setup(o.params, compute_stats(img, luminance_weights(img.chromaticities), so),
+                              resolve_calibration(img, o.params.nits_per_unit));
+    }
+    Image result;
+    BloomReport rep;
+    bloom(result, img, bo, &setup, &rep);
+    WriteOptions w;
+    w.depth = o.depth == PixelDepth::Auto ? PixelDepth::Float : o.depth;
+    w.force = a.flag("--force");
+    w.chromaticities = img.chromaticities;
+    w.white_luminance = img.white_luminance;
+    if (is_integer_format(*out))
+        throw Error(*out + ": bloom writes scene-linear HDR; use .exr, .hdr or .tif with --depth float");
+    write_image(*out, result, w, in);
+    std::fprintf(stderr, "%s: %s -> %s\n", rep.reason.c_str(), in.c_str(), out->c_str());
     return 0;
 }
 
@@ -471,6 +565,8 @@ int main(int argc, char** argv)
             return cmd_analyze(argc, argv);
         if (cmd == "apply")
             return cmd_apply(argc, argv);
+        if (cmd == "bloom")
+            return cmd_bloom(argc, argv);
         if (cmd == "list")
             return cmd_list(argc, argv);
         if (cmd == "scenes")

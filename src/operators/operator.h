@@ -116,5 +116,8 @@ void validate(const Params& p);
 
 // The operator's tone curve f (display-linear). `white` is used by Curve::Reinhard only.
 double tone_curve(Curve c, double L, double white);
+// Its inverse: the scaled L with f(L) = Ld, or +Inf when the curve never reaches Ld
+// (Reinhard eq. 3 for Ld >= 1). Reinhard eq. 4 inverted: L^2/W^2 + (1 - Ld) L - Ld = 0.
+double inverse_tone_curve(Curve c, double Ld, double white);
 
 }  // namespace otm

@@ -94,3 +94,20 @@ double tone_curve(Curve c, double L, double white)
 }
 
 }  // namespace otm
+
+namespace otm {
+
+double inverse_tone_curve(Curve c, double Ld, double white)
+{
+    if (!(Ld > 0))
+        return 0.0;
+    if (c == Curve::Identity)
+        return Ld;
+    if (std::isinf(white))
+        return Ld < 1.0 ? Ld / (1.0 - Ld) : kInf;
+    // Positive root of L^2/W^2 + (1 - Ld) L - Ld = 0
+    const double a = 1.0 / (white * white), b = 1.0 - Ld, cc = -Ld;
+    return (-b + std::sqrt(b * b - 4 * a * cc)) / (2 * a);
+}
+
+}  // namespace otm

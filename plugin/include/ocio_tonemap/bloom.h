@@ -1,0 +1,81 @@
+// Bloom, the lecture's spatial effect ("Make lights look brighter"), on scene-linear HDR
+// before tone mapping.
+//
+//   f(d) = (1 - d/r)^4 for d = sqrt(x^2 + y^2) < r, else 0                  (lecture "Bloom")
+//   bloom(I)(p) = sum_q f(|p - q|) I(q) / sum_q f(|p - q|),  q over the image pixels
+// This is the lecture's algorithm ("add f to the output image, update the weight of each
+// output pixel, normalise"): a scatter with per-output-pixel weights equals this gather
+// because f is symmetric. The weight sum runs over pixels inside the image only, so borders
+// are normalised by the part of the kernel that lies in the frame. The centre pixel (d = 0,
+// f = 1) is included, as the lecture's f is; pbrt-v2's exrtotiff, which introduced the
+// kernel, skipped it. r = 8 and r = 32 are the lecture's examples; r <= 1 is the identity.
+//
+// Practical form: out = (1 - a) I + a bloom(I), with mix a in [0, 1] (a = 1: the lecture).
+// Bright pass (optional): only the part of each pixel above the scene luminance that the
+// tone mapping maps to `threshold` x display white blooms:
+//   Y_T = f_tone^-1(threshold) / s,   bright = C (Y - Y_T)/Y for Y > Y_T,
+//   out = I - a bright + a bloom(bright).
+// A frame with no pixel above Y_T skips the work and says so.
+// Energy: away from the borders sum(bloom(I)) = sum(I) (the kernel is normalised).
+// NaN/Inf policy: non-finite and negative values neither spread nor receive bloom: they are
+// 0 in the bloom input, and those pixels pass through unchanged, so the tone mapper applies
+// its own policy (NaN as 0, +Inf as white) to them. Alpha is untouched.
+//
+// Methods (same result up to their error):
+//   direct  O(N r^2) reference, double accumulation.
+//   fft     exact up to rounding: double-precision FFT (kissfft, BSD-3), padded so the circular
+//           convolution equals the linear one (borders identical to direct); O(N log N), cost
+//           nearly independent of r.
+//   fast    sum of four Gaussians, sigma = 0.02r, 0.06r, 0.13r, 0.25r (chosen by a continuous
+//           least-squares fit over the disc: kernel error 0.023 of its peak), with weights
+//           refitted on the pixel grid for each r; each Gaussian by a separable exact kernel
+//           (sigma < 3 px) or three box passes (Kovesi 2010); O(N) for large r. Its error
+//           against direct is measured in tests/test_bloom.cpp and docs/.
+#pragma once
+
+#include "core/image.h"
+#include "operators/operator.h"
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace otm {
+
+enum class BloomMethod { Direct, FFT, Fast };
+std::optional<BloomMethod> parse_bloom_method(const std::string& name);
+const char* bloom_method_name(BloomMethod m);
+
+struct BloomOptions {
+    double radius = 8.0;                 // r, pixels, in [0, 4096]
+    BloomMethod method = BloomMethod::FFT;
+    double mix = 1.0;                    // a in [0, 1]
+    std::optional<double> threshold;     // in units of display white, > 0; needs a ToneSetup
+    int nthreads = 0;
+    std::function<void(double)> progress;  // fraction done in [0, 1], from the calling thread or a worker
+};
+
+struct BloomReport {
+    bool skipped = false;
+    std::string reason;          // one line: what was done or why not
+    uint64_t bright_pixels = 0;  // pixels that contributed to the bloom
+    double scene_threshold = 0;  // Y_T in relative scene units (0 without a threshold)
+};
+
+// The lecture's kernel at distance d for radius r. Pure; d, r >= 0.
+double bloom_kernel(double d, double r);
+
+// Throws otm::Error naming the option for values out of range.
+void validate(const BloomOptions& o);
+
+// Normalised bloom of planar channels (w x h each, in place), no mix and no bright pass.
+void bloom_planes(std::vector<std::vector<double>>& planes, int w, int h, double r, BloomMethod m,
+                  int nthreads = 0, const std::function<void(double)>& progress = {});
+
+// Blooms the RGB of `src` into `dst` (may alias). `tone` and `weights` give the bright-pass
+// level; `tone` may be null without a threshold. Returns false when skipped (dst = src).
+bool bloom(Image& dst, const Image& src, const BloomOptions& o, const ToneSetup* tone = nullptr,
+           BloomReport* report = nullptr);
+
+}  // namespace otm

@@ -1,0 +1,250 @@
+// Bloom: the lecture's kernel, exact fft against direct, energy, borders, threshold, NaN policy.
+#include "helpers.h"
+#include "ocio_tonemap/bloom.h"
+#include "scenes/scenes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+using namespace otm;
+
+namespace {
+constexpr double kFftRelTolerance = 1e-5;  // the bound; double FFT reaches ~1e-12
+// fast (three fitted Gaussians) against direct, on random HDR frames with bright spots
+// (BloomFast.ErrorIsMeasuredAndBounded prints the measured values). Relative to each pixel the
+// error is largest near the kernel's rim, where f is tiny and the fit's 0.048 residual is not,
+// so we state the mean and 99th percentile of the per-pixel relative error and the worst
+// error relative to the frame's brightest bloomed value.
+// Measured: mean 0.011, p99 0.175, worst 0.011 of the peak (r = 8 and 32).
+constexpr double kFastMeanRelError = 0.02;
+constexpr double kFastP99RelError = 0.25;
+constexpr double kFastPeakRelError = 0.02;
+
+// Random HDR frame: log-uniform background 0.01..1 and a few spots up to 1e4
+Image random_hdr(int w, int h, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0, 1);
+    Image img = Image::make(w, h);
+    for (size_t i = 0; i < img.pixel_count(); ++i)
+        for (int c = 0; c < 3; ++c)
+            img.pixel(i)[c] = float(std::pow(10.0, -2.0 + 2.0 * u(rng)));
+    for (int s = 0; s < 5; ++s) {
+        const size_t i = size_t(u(rng) * double(img.pixel_count() - 1));
+        for (int c = 0; c < 3; ++c)
+            img.pixel(i)[c] = float(std::pow(10.0, 2.0 + 2.0 * u(rng)));
+    }
+    return img;
+}
+
+Image run_bloom(const Image& in, double r, BloomMethod m, double mix = 1.0)
+{
+    BloomOptions o;
+    o.radius = r;
+    o.method = m;
+    o.mix = mix;
+    Image out;
+    bloom(out, in, o);
+    return out;
+}
+
+double max_rel(const Image& a, const Image& b)
+{
+    double worst = 0;
+    for (size_t i = 0; i < a.pixel_count(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            const double x = a.pixel(i)[c], y = b.pixel(i)[c];
+            worst = std::max(worst, std::fabs(x - y) / std::max(std::fabs(x), 1e-30));
+        }
+    return worst;
+}
+
+double total(const Image& img, int c)
+{
+    double s = 0;
+    for (size_t i = 0; i < img.pixel_count(); ++i)
+        s += img.pixel(i)[c];
+    return s;
+}
+}  // namespace
+
+TEST(BloomKernel, MatchesTheFormulaAtSampledPoints)
+{
+    EXPECT_EQ(bloom_kernel(0, 8), 1.0);
+    EXPECT_DOUBLE_EQ(bloom_kernel(2, 8), 0.31640625);   // (1 - 2/8)^4 = 0.75^4
+    EXPECT_DOUBLE_EQ(bloom_kernel(4, 8), 0.0625);       // 0.5^4
+    EXPECT_DOUBLE_EQ(bloom_kernel(std::sqrt(2.0), 32), std::pow(1 - std::sqrt(2.0) / 32, 4));
+    EXPECT_EQ(bloom_kernel(8, 8), 0.0);                 // d < r only
+    EXPECT_EQ(bloom_kernel(9, 8), 0.0);
+    EXPECT_EQ(bloom_kernel(0.5, 0), 0.0);
+}
+
+TEST(BloomFft, EqualsDirectOnRandomHdr)
+{
+    const Image img = random_hdr(97, 61, 1);
+    for (double r : { 0.0, 1.0, 8.0, 32.0, 150.0 }) {  // 150 > the image
+        const Image d = run_bloom(img, r, BloomMethod::Direct), f = run_bloom(img, r, BloomMethod::FFT);
+        const double e = max_rel(d, f);
+        EXPECT_LE(e, kFftRelTolerance) << "r = " << r;
+        std::printf("[ bloom ] r = %g: fft vs direct max relative %.2e\n", r, e);
+    }
+    // r = 0 and 1 are the identity
+    EXPECT_EQ(run_bloom(img, 1.0, BloomMethod::Direct).rgba, img.rgba);
+}
+
+TEST(Bloom, EnergyIsConservedAwayFromBorders)
+{
+    Image img = Image::make(80, 80);
+    for (size_t i = 0; i < img.pixel_count(); ++i)
+        img.pixel(i)[0] = img.pixel(i)[1] = img.pixel(i)[2] = 0.0f;
+    img.pixel(40 * 80 + 40)[0] = 1000.0f;
+    img.pixel(38 * 80 + 43)[1] = 50.0f;
+    for (BloomMethod m : { BloomMethod::Direct, BloomMethod::FFT, BloomMethod::Fast }) {
+        const Image out = run_bloom(img, 8, m);
+        EXPECT_NEAR(total(out, 0), 1000.0, 1000.0 * 1e-6) << bloom_method_name(m);
+        EXPECT_NEAR(total(out, 1), 50.0, 50.0 * 1e-6) << bloom_method_name(m);
+        EXPECT_LT(out.pixel(40 * 80 + 40)[0], 1000.0f);  // it spread
+    }
+}
+
+TEST(Bloom, BorderNormalisationByHand)
+{
+    // 3x1 image (a, b, c), r = 2: offsets with d < 2 along the row are -1, 0, 1 with
+    // f(1) = (1 - 1/2)^4 = 1/16 and f(0) = 1. Pixel 0 has neighbours {0, 1} only:
+    //   out0 = (a + b/16) / (1 + 1/16);  out1 = (a/16 + b + c/16) / (1 + 2/16)
+    Image img = Image::make(3, 1);
+    const float v[3] = { 16.0f, 4.0f, 1.0f };
+    for (int i = 0; i < 3; ++i)
+        img.pixel(i)[0] = img.pixel(i)[1] = img.pixel(i)[2] = v[i];
+    for (BloomMethod m : { BloomMethod::Direct, BloomMethod::FFT }) {
+        const Image out = run_bloom(img, 2, m);
+        EXPECT_NEAR(out.pixel(0)[0], (16 + 4.0 / 16) / (1 + 1.0 / 16), 1e-5) << bloom_method_name(m);
+        EXPECT_NEAR(out.pixel(1)[1], (1.0 + 4 + 1.0 / 16) / (1 + 2.0 / 16), 1e-5) << bloom_method_name(m);
+        EXPECT_NEAR(out.pixel(2)[2], (1 + 4.0 / 16) / (1 + 1.0 / 16), 1e-5) << bloom_method_name(m);
+    }
+    // A constant frame stays constant, borders included, for every method
+    Image flat = Image::make(40, 30);
+    for (size_t i = 0; i < flat.pixel_count(); ++i)
+        flat.pixel(i)[0] = flat.pixel(i)[1] = flat.pixel(i)[2] = 2.5f;
+    for (BloomMethod m : { BloomMethod::Direct, BloomMethod::FFT, BloomMethod::Fast })
+        for (size_t i = 0; i < flat.pixel_count(); i += 7)
+            ASSERT_NEAR(run_bloom(flat, 12, m).pixel(i)[1], 2.5, 1e-5) << bloom_method_name(m);
+}
+
+TEST(Bloom, MixIsALinearBlend)
+{
+    const Image img = random_hdr(40, 30, 2);
+    const Image full = run_bloom(img, 8, BloomMethod::Direct), half = run_bloom(img, 8, BloomMethod::Direct, 0.25);
+    for (size_t i = 0; i < img.pixel_count(); i += 11)
+        ASSERT_NEAR(half.pixel(i)[0], 0.75 * img.pixel(i)[0] + 0.25 * full.pixel(i)[0],
+                    1e-5 * std::fabs(full.pixel(i)[0]) + 1e-6);
+}
+
+TEST(Bloom, ThresholdSkipsFramesWithNothingAboveWhite)
+{
+    const Image img = make_scene("overcast", 64, 48);
+    ToneSetup t;  // linear, scale 1: display white is scene luminance 1 / scale
+    t.scale = 1.0;
+    BloomOptions o;
+    o.radius = 8;
+    o.threshold = 1.0;
+    BloomReport rep;
+    Image out;
+    EXPECT_FALSE(bloom(out, img, o, &t, &rep));
+    EXPECT_TRUE(rep.skipped);
+    EXPECT_EQ(rep.reason, "bloom skipped: no pixel above 1 x display white (scene luminance 1)");
+    EXPECT_EQ(out.rgba, img.rgba);
+    // Reinhard eq. 3 never reaches white: always skipped at threshold 1
+    t.curve = Curve::Reinhard;
+    EXPECT_FALSE(bloom(out, make_scene("lights", 64, 48), o, &t, &rep));
+    // Lights scene through a linear scale: bulbs are above white, so only they bloom
+    t.curve = Curve::Identity;
+    const Image lights = make_scene("lights", 320, 240);
+    EXPECT_TRUE(bloom(out, lights, o, &t, &rep));
+    EXPECT_GT(rep.bright_pixels, 0u);
+    EXPECT_LT(rep.bright_pixels, lights.pixel_count() / 50);
+    EXPECT_NEAR(rep.scene_threshold, 1.0, 1e-12);
+    // Energy below the threshold is untouched far from the lights
+    EXPECT_EQ(out.pixel(0)[0], lights.pixel(0)[0]);
+}
+
+TEST(Bloom, NaNAndInfDoNotSmearAndAlphaIsUntouched)
+{
+    Image img = random_hdr(50, 40, 3);
+    img.has_alpha = true;
+    for (size_t i = 0; i < img.pixel_count(); ++i)
+        img.pixel(i)[3] = float(i % 7) / 7.0f;
+    const size_t nan_px = 20 * 50 + 25, inf_px = 10 * 50 + 10;
+    img.pixel(nan_px)[1] = std::numeric_limits<float>::quiet_NaN();
+    img.pixel(inf_px)[0] = std::numeric_limits<float>::infinity();
+    Image clean = img;
+    for (int c = 0; c < 3; ++c)
+        clean.pixel(nan_px)[c] = clean.pixel(inf_px)[c] = 0.0f;
+    for (BloomMethod m : { BloomMethod::Direct, BloomMethod::FFT, BloomMethod::Fast }) {
+        const Image out = run_bloom(img, 16, m), ref = run_bloom(clean, 16, m);
+        for (size_t i = 0; i < out.pixel_count(); ++i) {
+            ASSERT_EQ(out.pixel(i)[3], img.pixel(i)[3]);
+            if (i == nan_px || i == inf_px)
+                continue;
+            for (int c = 0; c < 3; ++c) {
+                ASSERT_TRUE(std::isfinite(out.pixel(i)[c])) << bloom_method_name(m) << " pixel " << i;
+                ASSERT_NEAR(out.pixel(i)[c], ref.pixel(i)[c], 1e-4 * std::fabs(ref.pixel(i)[c]));
+            }
+        }
+        EXPECT_TRUE(std::isnan(out.pixel(nan_px)[1]));  // passes through for the tone mapper's policy
+        EXPECT_TRUE(std::isinf(out.pixel(inf_px)[0]));
+    }
+}
+
+TEST(BloomFast, ErrorIsMeasuredAndBounded)
+{
+    std::vector<double> rel;
+    double peak_rel = 0;
+    for (double r : { 8.0, 32.0 }) {
+        const Image img = random_hdr(160, 120, unsigned(r));
+        const Image d = run_bloom(img, r, BloomMethod::Direct), f = run_bloom(img, r, BloomMethod::Fast);
+        double peak = 0, worst_abs = 0;
+        for (size_t i = 0; i < d.pixel_count(); ++i)
+            for (int c = 0; c < 3; ++c) {
+                const double e = std::fabs(f.pixel(i)[c] - d.pixel(i)[c]);
+                rel.push_back(e / d.pixel(i)[c]);
+                peak = std::max(peak, double(d.pixel(i)[c]));
+                worst_abs = std::max(worst_abs, e);
+            }
+        peak_rel = std::max(peak_rel, worst_abs / peak);
+        std::printf("[ bloom ] fast r = %g: worst/peak %.4f\n", r, worst_abs / peak);
+    }
+    double mean = 0;
+    for (double e : rel)
+        mean += e;
+    mean /= double(rel.size());
+    std::sort(rel.begin(), rel.end());
+    const double p99 = rel[size_t(0.99 * double(rel.size() - 1))];
+    std::printf("[ bloom ] fast vs direct: mean relative %.4f, p99 relative %.4f, max %.3f, worst/peak %.4f\n",
+                mean, p99, rel.back(), peak_rel);
+    EXPECT_LE(mean, kFastMeanRelError);
+    EXPECT_LE(p99, kFastP99RelError);
+    EXPECT_LE(peak_rel, kFastPeakRelError);
+}
+
+TEST(Bloom, ValidationMessages)
+{
+    BloomOptions o;
+    o.radius = -1;
+    try {
+        validate(o);
+        FAIL();
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()), "--radius: -1 is out of range; expected 0 <= radius <= 4096 pixels");
+    }
+    o.radius = 8;
+    o.mix = std::nan("");
+    try {
+        validate(o);
+        FAIL();
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()), "--mix: nan is out of range; expected 0 <= mix <= 1");
+    }
+}
