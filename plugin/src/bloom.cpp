@@ -56,7 +56,7 @@ using cpx = std::complex<double>;
 // Calls `progress` with monotone fractions, at most every 1 %
 class Progress {
 public:
-    Progress(const std::function<void(double)>& f, int64_t total) : f_(f), total_(std::max<int64_t>(total, 1)) {}
+    Progress(std::function<void(double)> f, int64_t total) : f_(std::move(f)), total_(std::max<int64_t>(total, 1)) {}
     void add(int64_t n)
     {
         if (!f_)
@@ -71,7 +71,7 @@ public:
     }
 
 private:
-    const std::function<void(double)>& f_;
+    std::function<void(double)> f_;
     int64_t total_;
     std::atomic<int64_t> done_{ 0 };
     std::mutex m_;
@@ -109,12 +109,16 @@ KernelRows kernel_rows(double r)
     return k;
 }
 
-void direct(std::vector<Plane>& planes, int w, int h, double r, int nthreads, Progress& prog)
+void direct(std::vector<Plane>& planes, int w, int h, double r, int nthreads, Progress& prog, int y0 = 0,
+            int y1 = -1)
 {
     const KernelRows k = kernel_rows(r);
     const size_t nc = planes.size();
-    std::vector<Plane> out(nc, Plane(size_t(w) * h, 0.0));
-    OIIO::parallel_for(int64_t(0), int64_t(h), [&](int64_t y) {
+    if (y1 < 0)
+        y1 = h;
+    // Output rows [y0, y1) only; written back once every row has gathered from the input
+    std::vector<Plane> out(nc, Plane(size_t(w) * size_t(std::max(0, y1 - y0)), 0.0));
+    OIIO::parallel_for(int64_t(y0), int64_t(y1), [&](int64_t y) {
         std::vector<double> acc(static_cast<size_t>(w) * nc, 0.0), wsum(static_cast<size_t>(w), 0.0);
         for (int dy = -k.K; dy <= k.K; ++dy) {
             const int sy = int(y) + dy;
@@ -137,49 +141,78 @@ void direct(std::vector<Plane>& planes, int w, int h, double r, int nthreads, Pr
         }
         for (int x = 0; x < w; ++x)
             for (size_t c = 0; c < nc; ++c)
-                out[c][size_t(y) * w + x] = acc[x * nc + c] / wsum[x];
+                out[c][size_t(y - y0) * w + x] = acc[x * nc + c] / wsum[x];
         prog.add(1);
     }, OIIO::paropt(nthreads));
-    planes.swap(out);
+    for (size_t c = 0; c < nc; ++c)
+        std::copy(out[c].begin(), out[c].end(), planes[c].begin() + size_t(y0) * w);
 }
 
-// Smallest 2^a 3^b 5^c >= n (kissfft's fast radices)
+// The FFT length >= n that kissfft runs fastest: a 2^a 3^b 5^c (its fast radices) in
+// [n, 2n] minimising m * (sum of its prime factors), the butterfly work per element
 int smooth_size(int n)
 {
-    for (int m = std::max(n, 1);; ++m) {
-        int v = m;
+    n = std::max(n, 1);
+    int best = 0;
+    double best_cost = 0;
+    for (int m = n; m <= 2 * n; ++m) {
+        int v = m, sum = 0;
         for (int p : { 2, 3, 5 })
-            while (v % p == 0)
+            while (v % p == 0) {
                 v /= p;
-        if (v == 1)
-            return m;
+                sum += p;
+            }
+        if (v != 1)
+            continue;
+        const double cost = double(m) * std::max(sum, 1);
+        if (best == 0 || cost < best_cost) {
+            best = m;
+            best_cost = cost;
+        }
     }
+    return best;
 }
 
-// In-place 2D FFT of a PH x PW complex array, rows then columns, multi-threaded
-void fft2(std::vector<cpx>& a, int pw, int ph, bool inverse, int nthreads, Progress& prog)
+// 1D FFTs of the rows y with rows[y] set, in place, multi-threaded
+void fft_rows(std::vector<cpx>& a, int pw, int ph, bool inverse, const std::vector<char>& rows, int nthreads,
+              Progress& prog)
 {
     OIIO::parallel_for_range(int64_t(0), int64_t(ph), [&](int64_t y0, int64_t y1) {
         kissfft<double> f(size_t(pw), inverse);  // one plan per task: no shared scratch
         std::vector<cpx> tmp(static_cast<size_t>(pw));
         for (int64_t y = y0; y < y1; ++y) {
+            if (!rows[size_t(y)])
+                continue;
             cpx* row = a.data() + size_t(y) * pw;
             f.transform(row, tmp.data());
             std::copy(tmp.begin(), tmp.end(), row);
         }
         prog.add(y1 - y0);
     }, OIIO::paropt(nthreads));
-    OIIO::parallel_for_range(int64_t(0), int64_t(pw), [&](int64_t x0, int64_t x1) {
+}
+
+// 1D FFTs of every column, in blocks of kB columns gathered row by row (contiguous reads)
+void fft_cols(std::vector<cpx>& a, int pw, int ph, bool inverse, int nthreads, Progress& prog)
+{
+    constexpr int64_t kB = 16;
+    const int64_t blocks = (pw + kB - 1) / kB;
+    OIIO::parallel_for_range(int64_t(0), blocks, [&](int64_t b0, int64_t b1) {
         kissfft<double> f(size_t(ph), inverse);
-        std::vector<cpx> col(static_cast<size_t>(ph)), tmp(static_cast<size_t>(ph));
-        for (int64_t x = x0; x < x1; ++x) {
+        std::vector<cpx> cols(static_cast<size_t>(ph * kB)), tmp(static_cast<size_t>(ph));
+        for (int64_t b = b0; b < b1; ++b) {
+            const int64_t x0 = b * kB, nb = std::min<int64_t>(kB, pw - x0);
             for (int y = 0; y < ph; ++y)
-                col[y] = a[size_t(y) * pw + x];
-            f.transform(col.data(), tmp.data());
+                for (int64_t j = 0; j < nb; ++j)
+                    cols[size_t(j) * ph + y] = a[size_t(y) * pw + size_t(x0 + j)];
+            for (int64_t j = 0; j < nb; ++j) {
+                f.transform(&cols[size_t(j) * ph], tmp.data());
+                std::copy(tmp.begin(), tmp.end(), cols.begin() + j * ph);
+            }
             for (int y = 0; y < ph; ++y)
-                a[size_t(y) * pw + x] = tmp[y];
+                for (int64_t j = 0; j < nb; ++j)
+                    a[size_t(y) * pw + size_t(x0 + j)] = cols[size_t(j) * ph + y];
         }
-        prog.add((x1 - x0) * ph / std::max(pw, 1));
+        prog.add((b1 - b0) * kB * ph / std::max(pw, 1));
     }, OIIO::paropt(nthreads));
 }
 
@@ -189,43 +222,74 @@ void fft_bloom(std::vector<Plane>& planes, int w, int h, double r, int nthreads,
     // Pad so circular convolution equals linear convolution on [0,w) x [0,h)
     const int pw = smooth_size(w + k.K), ph = smooth_size(h + k.K);
     const size_t n = size_t(pw) * ph;
-    // Kernel, centred at the origin with wrap-around; its spectrum is real (f is even)
+    const OIIO::paropt par(nthreads);
+    // Kernel, centred at the origin with wrap-around; its spectrum is real (f is even).
+    // Forward transforms skip the rows that are all zero.
     std::vector<cpx> kern(n, 0.0);
+    std::vector<char> krows(size_t(ph), 0), rows(size_t(ph), 0), all_rows(size_t(ph), 1);
     for (int dy = -k.K; dy <= k.K; ++dy) {
         const int s = k.span[dy + k.K];
+        const size_t y = size_t((dy + ph) % ph);
+        krows[y] = 1;
         for (int dx = -s; dx <= s; ++dx)
-            kern[size_t((dy + ph) % ph) * pw + size_t((dx + pw) % pw)] = k.w[dy + k.K][dx + s];
+            kern[y * pw + size_t((dx + pw) % pw)] = k.w[dy + k.K][dx + s];
     }
-    fft2(kern, pw, ph, false, nthreads, prog);
-    // Pack two real planes per complex FFT: (p0 + i p1), (p2 + i weight)
-    std::vector<Plane> all = planes;
-    all.emplace_back(size_t(w) * h, 1.0);  // the indicator of the frame, for the weights
-    if (all.size() % 2)
-        all.emplace_back(size_t(w) * h, 0.0);
-    std::vector<Plane> conv(all.size());
-    for (size_t pair = 0; pair < all.size(); pair += 2) {
-        std::vector<cpx> a(n, 0.0);
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x)
-                a[size_t(y) * pw + x] = cpx(all[pair][size_t(y) * w + x], all[pair + 1][size_t(y) * w + x]);
-        fft2(a, pw, ph, false, nthreads, prog);
-        for (size_t i = 0; i < n; ++i)
-            a[i] *= kern[i].real();
-        fft2(a, pw, ph, true, nthreads, prog);
-        conv[pair].resize(size_t(w) * h);
-        conv[pair + 1].resize(size_t(w) * h);
+    for (int y = 0; y < h; ++y)
+        rows[size_t(y)] = 1;
+    fft_rows(kern, pw, ph, false, krows, nthreads, prog);
+    fft_cols(kern, pw, ph, false, nthreads, prog);
+    std::vector<double> kspec(n);
+    OIIO::parallel_for(int64_t(0), int64_t(ph), [&](int64_t y) {
+        for (int x = 0; x < pw; ++x)
+            kspec[size_t(y) * pw + x] = kern[size_t(y) * pw + x].real();
+    }, par);
+    std::vector<cpx>().swap(kern);
+
+    // Two real planes per complex FFT: (p0 + i p1), (p2 + i frame indicator), ...
+    const size_t nplanes = planes.size() + 1;  // + the indicator, for the weights
+    auto plane = [&](size_t c, size_t i) { return c < planes.size() ? planes[c][i] : (c == planes.size() ? 1.0 : 0.0); };
+    std::vector<Plane> conv(nplanes + (nplanes % 2), Plane(size_t(w) * h));
+    std::vector<cpx> a(n);
+    for (size_t pair = 0; pair < nplanes; pair += 2) {
+        // Pack, transform, multiply by the kernel spectrum, transform back, unpack
+        OIIO::parallel_for(int64_t(0), int64_t(ph), [&](int64_t y) {
+            cpx* row = a.data() + size_t(y) * pw;
+            if (y >= h) {
+                std::fill(row, row + pw, cpx());
+                return;
+            }
+            for (int x = 0; x < w; ++x) {
+                const size_t i = size_t(y) * w + x;
+                row[x] = cpx(plane(pair, i), plane(pair + 1, i));
+            }
+            std::fill(row + w, row + pw, cpx());
+        }, par);
+        fft_rows(a, pw, ph, false, rows, nthreads, prog);
+        fft_cols(a, pw, ph, false, nthreads, prog);
+        OIIO::parallel_for(int64_t(0), int64_t(ph), [&](int64_t y) {
+            for (int x = 0; x < pw; ++x)
+                a[size_t(y) * pw + x] *= kspec[size_t(y) * pw + x];
+        }, par);
+        fft_cols(a, pw, ph, true, nthreads, prog);
+        fft_rows(a, pw, ph, true, rows, nthreads, prog);  // only the rows inside the frame are needed
         const double norm = 1.0 / double(n);
-        for (int y = 0; y < h; ++y)
+        OIIO::parallel_for(int64_t(0), int64_t(h), [&](int64_t y) {
             for (int x = 0; x < w; ++x) {
                 const cpx v = a[size_t(y) * pw + x] * norm;
                 conv[pair][size_t(y) * w + x] = v.real();
                 conv[pair + 1][size_t(y) * w + x] = v.imag();
             }
+        }, par);
     }
+    // Normalise by the weights
     const Plane& wsum = conv[planes.size()];
-    for (size_t c = 0; c < planes.size(); ++c)
-        for (size_t i = 0; i < planes[c].size(); ++i)
-            planes[c][i] = conv[c][i] / wsum[i];
+    OIIO::parallel_for(int64_t(0), int64_t(h), [&](int64_t y) {
+        for (size_t c = 0; c < planes.size(); ++c)
+            for (int x = 0; x < w; ++x) {
+                const size_t i = size_t(y) * w + x;
+                planes[c][i] = conv[c][i] / wsum[i];
+            }
+    }, par);
 }
 
 // Fitted to f over the disc, least squares with area weight (see bloom.h)
@@ -422,6 +486,14 @@ void fast_bloom(std::vector<Plane>& planes, int w, int h, double r, int nthreads
 
 }  // namespace
 
+void bloom_direct_rows(std::vector<Plane>& planes, int w, int h, double r, int y0, int y1, int nthreads)
+{
+    if (r <= 1.0)
+        return;
+    Progress p({}, 1);
+    direct(planes, w, h, r, nthreads, p, std::clamp(y0, 0, h), std::clamp(y1, 0, h));
+}
+
 void bloom_planes(std::vector<Plane>& planes, int w, int h, double r, BloomMethod m, int nthreads,
                   const std::function<void(double)>& progress)
 {
@@ -433,7 +505,7 @@ void bloom_planes(std::vector<Plane>& planes, int w, int h, double r, BloomMetho
     } else if (m == BloomMethod::FFT) {
         const int K = kernel_rows(r).K;
         const int ph = smooth_size(h + K);
-        Progress p(progress, int64_t(ph) * 2 * (1 + 2 * int64_t((planes.size() + 2) / 2)));
+        Progress p(progress, int64_t(ph) * 2 * (1 + 2 * int64_t((planes.size() + 2) / 2)));  // row + column passes
         fft_bloom(planes, w, h, r, nthreads, p);
     } else {
         Progress p(progress, kFastTerms);

@@ -1,5 +1,6 @@
 // ocio-tonemap: one function per command (after pbrt-v4's cmd/ tools).
 #include "cli/args.h"
+#include "cli/bench.h"
 #include "config/config_builder.h"
 #include "config/naming.h"
 #include "ocio_tonemap/bloom.h"
@@ -38,6 +39,7 @@ commands:
   scenes -o DIR [--size WxH]          write the built-in HDR scenes as EXR
   demo [--out DIR] [--size WxH]       every operator on every built-in scene, PNGs + contact sheet
   make-config DIR                     generate the OCIO config (config.ocio + luts/) into DIR
+  bench bloom [--out FILE] [--quick]  time the bloom methods side by side (docs/bloom.md)
   help                                this text
 
 apply options (default in brackets):
@@ -498,7 +500,8 @@ int cmd_demo(int argc, char** argv)
     fs::create_directories(dir);
     const std::vector<LookDef> looks = all_looks();
     const int pad = 22;
-    OIIO::ImageBuf sheet(OIIO::ImageSpec(int(looks.size()) * w, int(scene_list().size()) * (h + pad), 3,
+    // One row per scene and look, and a last row with the lecture's bloom on the lights scene
+    OIIO::ImageBuf sheet(OIIO::ImageSpec(int(looks.size()) * w, int(scene_list().size() + 1) * (h + pad), 3,
                                          OIIO::TypeDesc::FLOAT));
     OIIO::ImageBufAlgo::zero(sheet);
     bool labelled = true;
@@ -525,6 +528,33 @@ int cmd_demo(int argc, char** argv)
         }
         ++row;
     }
+    {
+        const Image img = make_scene("lights", w, h);
+        const LookDef& look = plugin::find_look("Photographic key 0.18");
+        const Vec3 wts = luminance_weights(img.chromaticities);
+        const ToneSetup setup = resolve_setup(look.params, compute_stats(img, wts), resolve_calibration(img, std::nullopt));
+        int col = 0;
+        for (double r : { 0.0, 8.0, 32.0 }) {
+            Image bloomed = img, out;
+            if (r > 0) {
+                BloomOptions bo;
+                bo.radius = r;
+                bloom(bloomed, img, bo, &setup);
+            }
+            apply_setup(out, bloomed, setup, wts, Display::SRGB, look.params.gamma);
+            const std::string name = r > 0 ? "bloom_r" + fmt_num(r) : "bloom_none";
+            WriteOptions wo;
+            wo.write_alpha = false;
+            write_image((fs::path(dir) / ("lights_" + name + ".png")).string(), out, wo);
+            for (int y = 0; y < h; ++y)
+                for (int x = 0; x < w; ++x)
+                    sheet.setpixel(col * w + x, row * (h + pad) + pad + y, out.pixel(size_t(y) * w + x), 3);
+            labelled = label(sheet, col * w + 4, row * (h + pad) + 3,
+                             "lights / " + (r > 0 ? "bloom r = " + fmt_num(r) + " px" : std::string("no bloom")))
+                       && labelled;
+            ++col;
+        }
+    }
     const std::string sheet_path = (fs::path(dir) / "contact_sheet.png").string();
     Image sheet_img = Image::make(sheet.spec().width, sheet.spec().height);
     for (int y = 0; y < sheet.spec().height; ++y)
@@ -533,12 +563,20 @@ int cmd_demo(int argc, char** argv)
     WriteOptions wo;
     wo.write_alpha = false;
     write_image(sheet_path, sheet_img, wo);
-    std::printf("wrote %zu tone-mapped PNGs (%zu scenes x %zu looks) and the contact sheet:\n  %s\n",
-                scene_list().size() * looks.size(), scene_list().size(), looks.size(),
+    std::printf("wrote %zu tone-mapped PNGs (%zu scenes x %zu looks, and 3 bloom radii) and the contact sheet:\n  %s\n",
+                scene_list().size() * looks.size() + 3, scene_list().size(), looks.size(),
                 fs::absolute(sheet_path).string().c_str());
     if (!labelled)
         std::printf("  (no labels: install fonts-dejavu-core for them)\n");
     return 0;
+}
+
+int cmd_bench(int argc, char** argv)
+{
+    Args a(argc, argv, 2, { "--out" }, { "--quick" });
+    if (a.positional.size() != 1 || a.positional[0] != "bloom")
+        throw Error("bench: expected 'bench bloom'");
+    return bench_bloom(a.str("--out").value_or(""), a.flag("--quick"));
 }
 
 int cmd_make_config(int argc, char** argv)
@@ -573,6 +611,8 @@ int main(int argc, char** argv)
             return cmd_scenes(argc, argv);
         if (cmd == "demo")
             return cmd_demo(argc, argv);
+        if (cmd == "bench")
+            return cmd_bench(argc, argv);
         if (cmd == "make-config")
             return cmd_make_config(argc, argv);
         if (cmd == "help" || cmd == "--help" || cmd == "-h") {

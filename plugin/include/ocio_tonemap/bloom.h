@@ -73,6 +73,11 @@ void validate(const BloomOptions& o);
 void bloom_planes(std::vector<std::vector<double>>& planes, int w, int h, double r, BloomMethod m,
                   int nthreads = 0, const std::function<void(double)>& progress = {});
 
+// The direct method for output rows [y0, y1) only (the rest of `planes` is left as it was);
+// benchmarks time it on a band and check the other methods against it.
+void bloom_direct_rows(std::vector<std::vector<double>>& planes, int w, int h, double r, int y0, int y1,
+                       int nthreads = 0);
+
 // Blooms the RGB of `src` into `dst` (may alias). `tone` and `weights` give the bright-pass
 // level; `tone` may be null without a threshold. Returns false when skipped (dst = src).
 bool bloom(Image& dst, const Image& src, const BloomOptions& o, const ToneSetup* tone = nullptr,
