@@ -6,6 +6,8 @@
 
 #include <OpenImageIO/parallel.h>
 
+#include <cmath>
+
 namespace otm::plugin {
 
 const LookDef& find_look(const std::string& name)
@@ -89,14 +91,33 @@ Adaptation LookProcessor::adapt(const Image& img, std::optional<double> nits, in
     return a;
 }
 
-void LookProcessor::apply(Image& img, int nthreads) const
+void LookProcessor::apply(Image& img, int nthreads, bool sanitize) const
 {
     constexpr int64_t kBand = 32;
     const int64_t bands = (img.height + kBand - 1) / kBand;
+    // 65504 (half max) after the look's scale: the top of every LUT, display white
+    const float white = float(std::min(65504.0 / std::exp2(exposure()), 3.0e38));
     OIIO::parallel_for(int64_t(0), bands, [&](int64_t b) {
         const int y0 = int(b * kBand), rows = int(std::min<int64_t>(kBand, img.height - y0));
+        if (sanitize)
+            for (size_t i = size_t(y0) * img.width; i < size_t(y0 + rows) * img.width; ++i) {
+                float* p = img.pixel(i);
+                if (p[0] == INFINITY || p[1] == INFINITY || p[2] == INFINITY) {
+                    p[0] = p[1] = p[2] = white;
+                    continue;
+                }
+                for (int c = 0; c < 3; ++c)
+                    p[c] = p[c] > 0.0f ? p[c] : 0.0f;  // NaN, -Inf, negatives
+            }
         OCIO::PackedImageDesc desc(img.pixel(size_t(y0) * img.width), img.width, rows, 4);
         cpu_->apply(desc);
+        // The float xyY round trip of saturated primaries leaves values of -1e-7: clamp at 0
+        if (sanitize)
+            for (size_t i = size_t(y0) * img.width; i < size_t(y0 + rows) * img.width; ++i) {
+                float* p = img.pixel(i);
+                for (int c = 0; c < 3; ++c)
+                    p[c] = p[c] > 0.0f ? p[c] : 0.0f;
+            }
     }, OIIO::paropt(nthreads));
 }
 

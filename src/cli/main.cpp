@@ -539,6 +539,7 @@ int cmd_demo(int argc, char** argv)
             if (r > 0) {
                 BloomOptions bo;
                 bo.radius = r;
+                bo.mix = 0.3;  // the practical form: 30 % bloom over the image
                 bloom(bloomed, img, bo, &setup);
             }
             apply_setup(out, bloomed, setup, wts, Display::SRGB, look.params.gamma);
@@ -550,7 +551,7 @@ int cmd_demo(int argc, char** argv)
                 for (int x = 0; x < w; ++x)
                     sheet.setpixel(col * w + x, row * (h + pad) + pad + y, out.pixel(size_t(y) * w + x), 3);
             labelled = label(sheet, col * w + 4, row * (h + pad) + 3,
-                             "lights / " + (r > 0 ? "bloom r = " + fmt_num(r) + " px" : std::string("no bloom")))
+                             "lights / " + (r > 0 ? "bloom r = " + fmt_num(r) + " px, mix 0.3" : std::string("no bloom")))
                        && labelled;
             ++col;
         }

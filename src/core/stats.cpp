@@ -135,6 +135,8 @@ ImageStats compute_stats(const Image& img, const Vec3& w, const StatsOptions& o)
     if (t.finite > 0) {
         s.log_average = std::exp(t.log_sum / double(t.finite));
         s.mean = t.sum / double(t.finite);
+    } else {
+        s.log_average = delta;  // no finite pixel (all NaN/Inf): as a black frame
     }
     if (t.pos > 0) {
         s.min = t.min;

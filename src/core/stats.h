@@ -5,7 +5,7 @@
 //   - a pixel with a NaN channel, or an infinite channel, is counted (nan_count, inf_count) and
 //     left out of every sum, minimum, maximum and percentile;
 //   - the log-average takes every finite pixel, with Y <= 0 treated as 0, so that
-//     log(delta + Y) stays finite (Reinhard 2002, eq. 1);
+//     log(delta + Y) stays finite (Reinhard 2002, eq. 1); with no finite pixel it is delta;
 //   - min, max and percentiles are over finite pixels with Y > 0.
 // Reduction order: the frame is cut into fixed 64-row bands whatever the thread count; each
 // band's partial sums (double) are merged in band order, so the result is identical run to run

@@ -59,8 +59,13 @@ public:
     double exposure() const;
     // measure() + set_exposure(); a no-op returning the default for non-adaptive looks.
     Adaptation adapt(const Image& img, std::optional<double> nits_per_unit = std::nullopt, int nthreads = 0);
-    // Applies the processor to RGBA float pixels in place, in bands of scanlines.
-    void apply(Image& img, int nthreads = 0) const;
+    // Applies the processor to RGBA float pixels in place, in bands of scanlines. With
+    // `sanitize` (the default) the project's input policy comes first, because OCIO's ops
+    // propagate NaN and turn +Inf into NaN in the xyY step: NaN, -Inf and negative channels
+    // become 0, and a pixel with +Inf becomes grey 65504 / scale, which every look maps to
+    // display white. After OCIO it clamps at 0 the -1e-7 that the float xyY round trip leaves
+    // on saturated primaries. Without the plugin, hosts get OCIO's own NaN/Inf behaviour.
+    void apply(Image& img, int nthreads = 0, bool sanitize = true) const;
 
     OCIO::ConstProcessorRcPtr processor() const { return processor_; }
     OCIO::ConstCPUProcessorRcPtr cpu() const { return cpu_; }
