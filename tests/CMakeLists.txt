@@ -24,3 +24,4 @@ set_tests_properties(config.ocio26_parity PROPERTIES LABELS config SKIP_RETURN_C
 otm_test(test_plugin plugin ocio_tonemap_plugin)
 otm_test(test_bloom bloom ocio_tonemap_plugin)
 otm_test(test_extremes extremes ocio_tonemap_plugin)
+otm_test(test_badinput badinput)

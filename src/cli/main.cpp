@@ -17,6 +17,7 @@
 #include <OpenImageIO/imagebufalgo.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
@@ -194,11 +195,12 @@ BloomOptions parse_bloom(const Args& a, const std::string& prefix)
         b.mix = *m;
     if (auto t = a.num(prefix + "threshold"))
         b.threshold = *t;
-    // Report progress on stderr every 10 %
-    b.progress = [](double f) {
+    // Report progress on stderr every 10 %, once a run has taken more than a second
+    const auto start = std::chrono::steady_clock::now();
+    b.progress = [start](double f) {
         static int last = -1;
         const int tenth = int(f * 10);
-        if (tenth > last) {
+        if (tenth > last && seconds_since(start) > 1.0) {
             last = tenth;
             std::fprintf(stderr, "bloom: %d%%\n", tenth * 10);
         }
@@ -411,6 +413,8 @@ int cmd_bloom(int argc, char** argv)
     const BloomOptions bo = parse_bloom(a, "--");
     Options o = parse_options(a);
     const std::string in = a.positional[0];
+    if (is_integer_format(*out))
+        throw Error(*out + ": bloom writes scene-linear HDR; use .exr or .hdr");
     const Image img = load(in, o.ws);
     ToneSetup setup;
     if (bo.threshold) {
@@ -428,8 +432,6 @@ int cmd_bloom(int argc, char** argv)
     w.force = a.flag("--force");
     w.chromaticities = img.chromaticities;
     w.white_luminance = img.white_luminance;
-    if (is_integer_format(*out))
-        throw Error(*out + ": bloom writes scene-linear HDR; use .exr, .hdr or .tif with --depth float");
     write_image(*out, result, w, in);
     std::fprintf(stderr, "%s: %s -> %s\n", rep.reason.c_str(), in.c_str(), out->c_str());
     return 0;

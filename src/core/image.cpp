@@ -144,8 +144,6 @@ Image read_image(const std::string& path)
             const int colour_count = (r >= 0) + (g >= 0) + (b >= 0);
             if (colour_count == 1)
                 y = colour;
-            else if (spec.nchannels == 1 || (spec.nchannels == 2 && a >= 0))
-                y = a == 0 ? 1 : 0;
         }
         if (y < 0) {
             std::string names;

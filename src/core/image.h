@@ -1,7 +1,7 @@
 // In-memory scene-linear image and the file I/O around it.
 //
 // Pixels are interleaved float RGBA (alpha 1 when the file has none), in the primaries given
-// by `chromaticities`. Luminance-only files (Y, or a single colour channel) are expanded to
+// by `chromaticities`. Luminance-only files (Y, or a single R, G or B channel) are expanded to
 // R = G = B = Y, which has luminance Y in any primaries because the weights sum to 1.
 #pragma once
 
