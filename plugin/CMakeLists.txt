@@ -1,5 +1,5 @@
 # ocio-tonemap plugin: measures images and drives the config's dynamic properties.
-add_library(ocio_tonemap_plugin STATIC src/plugin.cpp src/bloom.cpp)
+add_library(ocio_tonemap_plugin STATIC src/plugin.cpp src/bloom.cpp src/night.cpp src/auto.cpp)
 add_library(ocio_tonemap::plugin ALIAS ocio_tonemap_plugin)
 target_include_directories(ocio_tonemap_plugin PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

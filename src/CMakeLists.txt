@@ -1,7 +1,7 @@
 add_library(otm_core STATIC
   core/color.cpp core/image.cpp core/stats.cpp util/format.cpp
   operators/registry.cpp operators/gamma/gamma.cpp operators/normalize/normalize.cpp
-  operators/ward94/ward94.cpp operators/reinhard/reinhard.cpp
+  operators/ward94/ward94.cpp operators/reinhard/reinhard.cpp operators/night/night.cpp
   engine/calibration.cpp engine/tonemap.cpp
   scenes/scenes.cpp
   config/naming.cpp config/config_builder.cpp)

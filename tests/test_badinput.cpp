@@ -49,7 +49,8 @@ class BadInput : public ::testing::Test {
 protected:
     void SetUp() override
     {
-        dir = temp_dir("badinput");
+        // One folder per test: ctest runs the tests of this fixture in parallel
+        dir = temp_dir(std::string("badinput_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
         out_dir = dir + "/out";
         fs::create_directories(out_dir);
         ASSERT_EQ(run(quote(cli()) + " scenes -o " + quote(dir) + " --size 32x24").code, 0);

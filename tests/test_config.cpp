@@ -21,18 +21,19 @@ namespace fs = std::filesystem;
 namespace {
 
 // Measured error of the half-domain LUT method against the double-precision engine (OCIO 2.1
-// CPU, float input; `LutErrorIsWithinPublishedTolerance` prints the numbers): at most 1.6e-5
-// display-linear, 0.002 8-bit and 0.007 10-bit sRGB code values. The largest error is the
-// LUT's clamp at the half maximum: f(65504) = 0.9999847 where the engine gives ~1. Below it,
-// linear interpolation between half codes (relative spacing 2^-10) and the float xyY round
-// trip stay under 3e-6. The tolerances below are published in the README.
-constexpr double kDisplayLinearTolerance = 2e-5;  // display-linear, absolute, on [0, 1]
-constexpr double kCode10Tolerance = 0.01;         // sRGB-encoded 10-bit code values
+// CPU, float input; `LutErrorIsWithinPublishedTolerance` prints the numbers): at most 2.4e-5
+// display-linear, 0.003 8-bit and 0.011 10-bit sRGB code values. The largest error is the
+// LUT's clamp at the half maximum: f(65504) = 0.9999847 where the engine gives ~1 (the night
+// look also clamps log2 Y at 16). Below it, linear interpolation between half codes
+// (relative spacing 2^-10) and the float xyY round trip stay under 3e-6. The tolerances
+// below are published in the README.
+constexpr double kDisplayLinearTolerance = 3e-5;  // display-linear, absolute, on [0, 1]
+constexpr double kCode10Tolerance = 0.015;        // sRGB-encoded 10-bit code values
 constexpr double kCode8Tolerance = 0.005;         // sRGB-encoded 8-bit code values
 // A view adds the sRGB Display encoding: OCIO's moncurve (gamma 2.4, offset 0.055, break
 // derived at 0.0030399) differs from IEC 61966-2-1's piecewise curve (break 0.0031308) by up
-// to 9.8e-6 in encoded value, 0.010 10-bit codes; with the LUT's 0.007 codes:
-constexpr double kViewCode10Tolerance = 0.02;
+// to 9.8e-6 in encoded value, 0.010 10-bit codes; with the LUT's 0.011 codes:
+constexpr double kViewCode10Tolerance = 0.025;
 const Vec3 kW709 = luminance_weights(rec709_chromaticities());
 
 std::string slurp(const fs::path& p)

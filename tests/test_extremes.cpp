@@ -12,6 +12,7 @@
 
 #include <Imath/half.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -200,10 +201,11 @@ TEST(Extremes, OcioCpuThroughThePluginEveryLook)
                     ASSERT_GE(v, 0.0f) << l.name << " pixel " << i;
                     v = std::min(std::max(v, 0.0f), 1.0f);
                 }
-            // +Inf pixels are white
+            // +Inf pixels reach display white (the night look's white is its blue-shifted grey)
             for (size_t i = 0; i < img.pixel_count(); ++i) {
                 if (img.pixel(i)[0] == kInfF || img.pixel(i)[1] == kInfF || img.pixel(i)[2] == kInfF) {
-                    ASSERT_NEAR(out.pixel(i)[1], 1.0f, 1e-4) << l.name;
+                    const float* q = out.pixel(i);
+                    ASSERT_NEAR(std::max({ q[0], q[1], q[2] }), 1.0f, 1e-4) << l.name;
                 }
             }
         }

@@ -15,7 +15,7 @@ using namespace otm::test;
 
 namespace {
 // The config's published LUT tolerance (README "Accuracy of the config", test_config.cpp)
-constexpr double kDisplayLinearTolerance = 2e-5;
+constexpr double kDisplayLinearTolerance = 3e-5;
 
 std::string exact_args(const LookDef& l)
 {
@@ -23,7 +23,9 @@ std::string exact_args(const LookDef& l)
     std::string a = " --operator " + operator_info(p.op).name;
     if (p.op == OperatorId::Gamma)
         return a + " --gamma " + fmt_full(p.gamma) + " --display gamma";
-    if (p.op == OperatorId::Reinhard) {
+    if (p.op == OperatorId::Night)
+        a += " --night-weight " + fmt_full(p.night_weight.value_or(1.0)) + (p.night_acuity ? "" : " --no-acuity");
+    if (p.op == OperatorId::Reinhard || p.op == OperatorId::Night) {
         a += " --key " + fmt_full(p.key);
         if (p.white_mode == WhiteMode::Value)
             a += " --white " + fmt_full(p.white);

@@ -486,6 +486,20 @@ void fast_bloom(std::vector<Plane>& planes, int w, int h, double r, int nthreads
 
 }  // namespace
 
+void blur_planes_gaussian(std::vector<Plane>& planes, int w, int h, double sigma, int nthreads)
+{
+    if (!(sigma > 0) || w <= 0 || h <= 0)
+        return;
+    const BlurPlan plan = blur_plan(sigma);
+    Plane ones(size_t(w) * h, 1.0);
+    gaussian_blur(ones, w, h, plan, nthreads);
+    for (Plane& p : planes) {
+        gaussian_blur(p, w, h, plan, nthreads);
+        for (size_t i = 0; i < p.size(); ++i)
+            p[i] /= ones[i];
+    }
+}
+
 void bloom_direct_rows(std::vector<Plane>& planes, int w, int h, double r, int y0, int y1, int nthreads)
 {
     if (r <= 1.0)

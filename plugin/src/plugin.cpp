@@ -31,7 +31,8 @@ Adaptation measure(const Image& img, const LookDef& look, std::optional<double> 
     so.nthreads = nthreads;
     a.stats = compute_stats(img, luminance_weights(img.chromaticities), so);
     a.calibration = resolve_calibration(img, nits ? nits : look.params.nits_per_unit);
-    a.setup = resolve_setup(look.params, a.stats, a.calibration);
+    a.setup = look.params.op == OperatorId::Night ? resolve_night(look.params, img, a.stats, a.calibration, nthreads)
+                                                  : resolve_setup(look.params, a.stats, a.calibration);
     a.exposure = exposure_for_scale(a.setup.scale);
     return a;
 }

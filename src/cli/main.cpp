@@ -3,7 +3,9 @@
 #include "cli/bench.h"
 #include "config/config_builder.h"
 #include "config/naming.h"
+#include "ocio_tonemap/auto.h"
 #include "ocio_tonemap/bloom.h"
+#include "ocio_tonemap/night.h"
 #include "ocio_tonemap/plugin.h"
 #include "core/image.h"
 #include "core/stats.h"
@@ -22,6 +24,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -44,7 +47,9 @@ commands:
   help                                this text
 
 apply options (default in brackets):
-  --operator gamma|normalize|ward94|reinhard     [reinhard]
+  --operator gamma|normalize|ward94|reinhard|night|auto     [reinhard]
+                                      auto: what 'analyze' recommends (only the effects the scene needs)
+  --report FILE                       with auto: write the decisions and statistics as JSON
   --display srgb|gamma|linear         output encoding [srgb; gamma for --operator gamma]
                                       linear writes display-linear float (EXR)
   --gamma G                           display / operator exponent, 1..3 [2.2]
@@ -73,9 +78,14 @@ bloom options:
              --white W|max|auto|none  burn-out white in scaled units [none]
              --per-channel            curve on R, G, B separately [off]
              --saturation S           colour exponent, [0,2] [1]
+  night:     --night-weight W         photopic weight of the mesopic blend, [0,1] [from La, CIE 191]
+             --night-noise S          seeded luminance noise, [0,1] [0 = off]; --seed N [1]
+             --fov DEG                field of view for the acuity blur, (0,180) [60]; --no-acuity
+             (and the reinhard options for the curve after the night map; --key auto is the default)
 )";
 
 struct Options {
+    bool auto_operator = false;
     Params params;
     Display display = Display::SRGB;
     bool display_given = false;
@@ -87,8 +97,9 @@ const std::vector<std::string> kApplyValued = { "-o", "--operator", "--display",
                                                 "--working-space", "--gamut", "--depth", "--max-percentile", "--config", "--look",
                                                 "--ld-max", "--nits-per-unit", "--key", "--delta", "--white",
                                                 "--saturation", "--bloom-radius", "--bloom-method", "--bloom-mix",
-                                                "--bloom-threshold", "--radius", "--method", "--mix", "--threshold" };
-const std::vector<std::string> kApplyFlags = { "--force", "--per-channel", "--json" };
+                                                "--bloom-threshold", "--radius", "--method", "--mix", "--threshold",
+                                                "--night-weight", "--night-noise", "--seed", "--fov", "--report" };
+const std::vector<std::string> kApplyFlags = { "--force", "--per-channel", "--json", "--no-acuity" };
 
 Options parse_options(const Args& a)
 {
@@ -96,9 +107,15 @@ Options parse_options(const Args& a)
     Params& p = o.params;
     if (auto op = a.str("--operator")) {
         const OperatorInfo* info = find_operator(*op);
-        if (!info)
-            throw Error("--operator: unknown operator '" + *op + "'; expected gamma, normalize, ward94 or reinhard");
-        p.op = info->id;
+        if (*op == "auto")
+            o.auto_operator = true;
+        else if (!info)
+            throw Error("--operator: unknown operator '" + *op
+                        + "'; expected gamma, normalize, ward94, reinhard, night or auto");
+        else
+            p.op = info->id;
+        if (info && info->id == OperatorId::Night && !a.has("--key"))
+            p.key_auto = true;
     }
     if (auto d = a.str("--display")) {
         o.display_given = true;
@@ -176,6 +193,15 @@ Options parse_options(const Args& a)
     p.per_channel = a.flag("--per-channel");
     if (auto v = a.num("--saturation"))
         p.saturation = *v;
+    if (auto v = a.num("--night-weight"))
+        p.night_weight = *v;
+    if (auto v = a.num("--night-noise"))
+        p.night_noise = *v;
+    if (auto v = a.integer("--seed"))
+        p.night_seed = unsigned(*v);
+    if (auto v = a.num("--fov"))
+        p.fov_degrees = *v;
+    p.night_acuity = !a.flag("--no-acuity");
     validate(p);
     return o;
 }
@@ -265,8 +291,12 @@ int cmd_analyze(int argc, char** argv)
         p.key_auto = true;
         return p;
     }(), s, {}).scale * s.log_average;
+    const Recommendation rec = recommend(img, o.params.nits_per_unit);
     if (a.flag("--json")) {
-        std::cout << stats_json(s, auto_key);
+        std::string j = stats_json(s, auto_key);
+        j.erase(j.rfind('}'));  // reopen the object for the recommendation
+        j.insert(j.rfind('\n'), ",");
+        std::cout << j << "  \"recommendation\": " << rec.json() << "}\n";
         return 0;
     }
     const Calibration cal = resolve_calibration(img, o.params.nits_per_unit);
@@ -282,6 +312,9 @@ int cmd_analyze(int argc, char** argv)
                 (unsigned long long)s.nonpositive_count, (unsigned long long)s.negative_channel_count,
                 (unsigned long long)s.pixel_count);
     std::printf("  auto key      %g (Reinhard 2002 JGT)\n", auto_key);
+    std::printf("recommendation (apply --operator auto):\n");
+    for (const Decision& d : rec.decisions)
+        std::printf("  %-10s %-12s %s\n", d.name.c_str(), d.value.c_str(), d.reason.c_str());
     return 0;
 }
 
@@ -356,6 +389,53 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, const std
     return 0;
 }
 
+// --operator auto: only the effects the scene's statistics call for, each with its reason
+int apply_auto(const Args& a, const Options& o, Image img, const std::string& in, const std::string& out)
+{
+    const Recommendation rec = recommend(img, o.params.nits_per_unit);
+    for (const Decision& d : rec.decisions)
+        std::fprintf(stderr, "auto: %-10s %-12s %s\n", d.name.c_str(), d.value.c_str(), d.reason.c_str());
+    const Params& p = rec.params;
+    const Vec3 w = luminance_weights(img.chromaticities);
+    ToneSetup setup = p.op == OperatorId::Night ? resolve_night(p, img, rec.stats, rec.calibration)
+                                                : resolve_setup(p, rec.stats, rec.calibration);
+    if (rec.bloom) {
+        BloomReport br;
+        Image bloomed;
+        bloom(bloomed, img, rec.bloom_options, &setup, &br);
+        img = std::move(bloomed);
+        std::fprintf(stderr, "auto: %s\n", br.reason.c_str());
+    }
+    if (rec.night) {
+        NightSpatialOptions no;
+        no.la_nits = rec.la_nits;
+        no.fov_degrees = o.params.fov_degrees;
+        no.noise = o.params.night_noise;
+        no.seed = o.params.night_seed;
+        std::fprintf(stderr, "auto: night %s\n", night_spatial(img, no).reason.c_str());
+    }
+    Image result;
+    apply_setup(result, img, setup, w, o.display, o.params.gamma);
+    WriteOptions wo;
+    wo.depth = o.depth;
+    wo.force = a.flag("--force");
+    wo.chromaticities = rec709_chromaticities();
+    if (auto report = a.str("--report")) {
+        std::error_code ec;
+        if (!fs::is_directory(fs::path(*report).has_parent_path() ? fs::path(*report).parent_path() : fs::path("."), ec))
+            throw Error("--report: " + *report + ": directory does not exist");
+    }
+    write_image(out, result, wo, in);
+    if (auto report = a.str("--report")) {
+        std::ofstream f(*report);
+        f << rec.json();
+        if (!f)
+            throw Error("--report: " + *report + ": cannot write");
+    }
+    std::fprintf(stderr, "auto (%s): %s -> %s\n", operator_info(p.op).name.c_str(), in.c_str(), out.c_str());
+    return 0;
+}
+
 int cmd_apply(int argc, char** argv)
 {
     Args a(argc, argv, 2, kApplyValued, kApplyFlags);
@@ -370,9 +450,22 @@ int cmd_apply(int argc, char** argv)
         return apply_ocio(a, o, in, *out);
     if (a.has("--look") || a.has("--config"))
         throw Error("--look/--config: only with --engine ocio");
-    const Image img = load(in, o.ws);
+    Image img = load(in, o.ws);
     const Calibration cal = resolve_calibration(img, o.params.nits_per_unit);
     ToneResult r;
+    if (o.auto_operator)
+        return apply_auto(a, o, img, in, *out);
+    if (o.params.op == OperatorId::Night) {
+        // Spatial night part first (acuity blur, noise), then the per-pixel map and the curve
+        NightSpatialOptions no;
+        no.la_nits = night_adaptation(o.params, compute_stats(img, luminance_weights(img.chromaticities)), cal).la_nits;
+        no.fov_degrees = o.params.fov_degrees;
+        no.acuity = o.params.night_acuity;
+        no.noise = o.params.night_noise;
+        no.seed = o.params.night_seed;
+        const NightSpatialReport rep = night_spatial(img, no);
+        std::fprintf(stderr, "night: %s\n", rep.reason.c_str());
+    }
     if (a.has("--bloom-radius")) {
         // Bloom the scene-linear image, then tone-map it with the setup measured before bloom
         const BloomOptions bo = parse_bloom(a, "--bloom-");

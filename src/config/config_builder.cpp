@@ -3,6 +3,7 @@
 #include "config/naming.h"
 #include "core/color.h"
 #include "core/image.h"
+#include "operators/night/night.h"
 #include "util/format.h"
 
 #include <Imath/half.h>
@@ -36,6 +37,8 @@ std::string look_curve_id(const LookDef& look)
     std::string id = t.curve == Curve::Reinhard ? "reinhard" : "identity";
     if (std::isfinite(t.white))
         id += "_white_" + fmt_id(t.white);
+    if (look.shape == LookShape::NightScotopicCurve)
+        return "night_scotopic_" + id;
     return id + (look.shape == LookShape::ScaleRgbCurve ? "_rgb" : "_Y");
 }
 
@@ -64,9 +67,56 @@ OCIO::GroupTransformRcPtr make_scale_transform(const LookDef& look)
     return g;
 }
 
+// Night, fully scotopic, in xyY (operators/night/night.h): V = Y (1.33/x - 1.68), since
+// (X + Y + Z)/X = 1/x. Products become sums of logs:
+//   LUT1D a:  (x, y, Y) -> (log2 g(x), 0, log2 Y),  g(x) = 1.33/x - 1.68 (log2 of 0 as -64)
+//   Matrix:   -> (0.25, 0.25, log2 g + log2 Y = log2 V)      (Thompson 2002 chromaticity)
+//   LUT1D b:  -> (0.25, 0.25, f(2^b) = f(V))                  (the tone curve on V)
+static OCIO::GroupTransformRcPtr make_night_curve(const LookDef& look, const ToneSetup& t)
+{
+    auto g = OCIO::GroupTransform::Create();
+    g->getFormatMetadata().setID(transform_id("curve_" + look_curve_id(look)).c_str());
+    g->getFormatMetadata().addChildElement(
+        OCIO::METADATA_DESCRIPTION,
+        "Scotopic luminance V = Y (1.33/x - 1.68) (Larson, Rushmeier and Piatko 1997, eq. 3) in xyY, shown at "
+        "chromaticity (0.25, 0.25) (Thompson et al. 2002), with Reinhard 2002 eq. 3 on V.");
+    constexpr float kLogZero = -64.0f;
+    auto a = OCIO::Lut1DTransform::Create();
+    auto b = OCIO::Lut1DTransform::Create();
+    for (auto lut : { a, b }) {
+        lut->setInputHalfDomain(true);
+        lut->setLength(65536);
+    }
+    for (unsigned i = 0; i < 65536; ++i) {
+        half h;
+        h.setBits(uint16_t(i));
+        const float v = float(h);
+        const bool finite = std::isfinite(v);
+        const double gx = (finite && v > 0) ? 1.33 / v - 1.68 : 0.0;
+        const float lg = gx > 0 ? float(std::log2(gx)) : kLogZero;
+        const float ly = (finite && v > 0) ? float(std::log2(double(v))) : (v == INFINITY ? 16.0f : kLogZero);
+        a->setValue(i, lg, 0.0f, ly);
+        const float id = finite ? v : 0.0f;
+        // log2 V below -100 only arises from a log2 0 (-64) term: V = 0, black
+        const float f = (std::isnan(v) || v < -100.0f) ? 0.0f : float(tone_curve(t.curve, std::exp2(double(v)), t.white));
+        b->setValue(i, id, id, f);
+    }
+    g->appendTransform(a);
+    auto m = OCIO::MatrixTransform::Create();
+    const double m44[16] = { 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 1, 0, 0, 0, 0, 1 };
+    const double off[4] = { kScotopicX, kScotopicY, 0, 0 };
+    m->setMatrix(m44);
+    m->setOffset(off);
+    g->appendTransform(m);
+    g->appendTransform(b);
+    return g;
+}
+
 OCIO::GroupTransformRcPtr make_curve_transform(const LookDef& look)
 {
     const ToneSetup t = operator_info(look.params.op).setup(look.params, reference_stats(), reference_calibration());
+    if (look.shape == LookShape::NightScotopicCurve)
+        return make_night_curve(look, t);
     const bool rgb = look.shape == LookShape::ScaleRgbCurve;
     auto g = OCIO::GroupTransform::Create();
     g->getFormatMetadata().setID(transform_id("curve_" + look_curve_id(look)).c_str());
@@ -124,7 +174,7 @@ static OCIO::TransformRcPtr look_transform(const LookDef& look)
     auto g = OCIO::GroupTransform::Create();
     g->appendTransform(clamp_negative());
     g->appendTransform(file(look_scale_file(look.id)));
-    if (look.shape == LookShape::ScaleLuminanceCurve) {
+    if (look.shape == LookShape::ScaleLuminanceCurve || look.shape == LookShape::NightScotopicCurve) {
         const Mat3 toXYZ = rgb_to_xyz(rec709_chromaticities());
         g->appendTransform(matrix(toXYZ));
         auto ff = OCIO::FixedFunctionTransform::Create(OCIO::FIXED_FUNCTION_XYZ_TO_xyY);

@@ -1,6 +1,8 @@
 #include "engine/tonemap.h"
 
 #include "operators/gamma/gamma.h"
+#include "operators/night/night.h"
+#include "util/format.h"
 
 #include <OpenImageIO/parallel.h>
 
@@ -16,6 +18,50 @@ ToneSetup resolve_setup(const Params& p, const ImageStats& s, const Calibration&
     return t;
 }
 
+NightAdaptation night_adaptation(const Params& p, const ImageStats& photopic, const Calibration& cal)
+{
+    NightAdaptation n;
+    n.la_nits = photopic.log_average * cal.nits_per_unit;
+    n.weight = p.night_weight ? *p.night_weight : mesopic_weight(n.la_nits);
+    return n;
+}
+
+Image night_map_image(const Image& in, double weight, int nthreads)
+{
+    Image out = in;
+    const Mat3 m = rgb_to_xyz(in.chromaticities), inv = invert(m);
+    OIIO::parallel_for(int64_t(0), int64_t(in.height), [&](int64_t y) {
+        for (int x = 0; x < in.width; ++x) {
+            float* p = out.pixel(size_t(y) * in.width + x);
+            if (p[0] == INFINITY || p[1] == INFINITY || p[2] == INFINITY)
+                continue;
+            double c[3] = { p[0] > 0 ? p[0] : 0.0, p[1] > 0 ? p[1] : 0.0, p[2] > 0 ? p[2] : 0.0 };
+            night_pixel(m, inv, weight, c);
+            for (int i = 0; i < 3; ++i)
+                p[i] = float(c[i]);
+        }
+    }, OIIO::paropt(nthreads));
+    return out;
+}
+
+ToneSetup resolve_night(const Params& p, const Image& in, const ImageStats& photopic, const Calibration& cal,
+                        int nthreads)
+{
+    const NightAdaptation na = night_adaptation(p, photopic, cal);
+    StatsOptions so;
+    so.delta = p.delta;
+    so.robust_max_percentile = p.max_percentile;
+    so.nthreads = nthreads;
+    const Image mapped = night_map_image(in, na.weight, nthreads);
+    ToneSetup t = resolve_setup(p, compute_stats(mapped, luminance_weights(in.chromaticities), so), cal);
+    t.night = true;
+    t.night_weight = na.weight;
+    t.adaptation_nits = na.la_nits;
+    t.explain = "La = " + fmt_num(na.la_nits) + " cd/m^2 (" + vision_class_name(vision_class(na.la_nits))
+                + "), mesopic weight w = " + fmt_num(na.weight) + "; curve on the night-mapped image: " + t.explain;
+    return t;
+}
+
 void tonemap_pixel(const ToneSetup& t, const Vec3& w, const float in[3], double out[3])
 {
     // Sanitize: NaN, -Inf and negatives to 0; +Inf makes the pixel white
@@ -28,6 +74,8 @@ void tonemap_pixel(const ToneSetup& t, const Vec3& w, const float in[3], double 
         }
         c[i] = (v > 0.0f) ? double(v) : 0.0;  // NaN compares false
     }
+    if (t.night)
+        night_pixel(t.to_xyz, t.from_xyz, t.night_weight, c);
     if (t.per_channel) {
         for (int i = 0; i < 3; ++i)
             out[i] = tone_curve(t.curve, t.scale * c[i], t.white);
@@ -87,6 +135,9 @@ void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w
     if (&dst != &src) {
         dst = src;
     }
+    ToneSetup tn = t;
+    tn.to_xyz = rgb_to_xyz(src.chromaticities);
+    tn.from_xyz = invert(tn.to_xyz);
     const bool convert = !src.chromaticities.approx_equal(rec709_chromaticities(), 1e-5);
     const Mat3 to709 = convert ? rgb_to_rgb(src.chromaticities, rec709_chromaticities()) : identity3();
     const Vec3 w709 = luminance_weights(rec709_chromaticities());
@@ -97,7 +148,7 @@ void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w
             for (int x = 0; x < dst.width; ++x) {
                 float* p = row + size_t(x) * 4;
                 double o[3];
-                tonemap_pixel(t, w, p, o);
+                tonemap_pixel(tn, w, p, o);
                 if (convert) {
                     const Vec3 v = apply(to709, { o[0], o[1], o[2] });
                     o[0] = v[0], o[1] = v[1], o[2] = v[2];
@@ -122,7 +173,7 @@ ToneResult tonemap_image(const Image& in, const Params& p, Display display, cons
     so.robust_max_percentile = p.max_percentile;
     so.nthreads = nthreads;
     r.stats = compute_stats(in, r.weights, so);
-    r.setup = resolve_setup(p, r.stats, cal);
+    r.setup = p.op == OperatorId::Night ? resolve_night(p, in, r.stats, cal, nthreads) : resolve_setup(p, r.stats, cal);
     apply_setup(r.image, in, r.setup, r.weights, display, p.gamma, nthreads);
     return r;
 }

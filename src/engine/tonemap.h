@@ -30,6 +30,18 @@ struct ToneResult {
 // Resolves the operator's scale and white for these statistics.
 ToneSetup resolve_setup(const Params& p, const ImageStats& s, const Calibration& cal);
 
+// Night: La (log-average photopic luminance, cd/m^2) and the mesopic weight w (or the
+// --night-weight override).
+struct NightAdaptation {
+    double la_nits = 0, weight = 1;
+};
+NightAdaptation night_adaptation(const Params& p, const ImageStats& photopic, const Calibration& cal);
+// The per-pixel night map of every pixel (policy first: NaN/negatives as 0; +Inf kept).
+Image night_map_image(const Image& in, double weight, int nthreads = 0);
+// Full night resolution: photopic stats -> La, w -> stats of the night-mapped image -> curve.
+ToneSetup resolve_night(const Params& p, const Image& in, const ImageStats& photopic, const Calibration& cal,
+                        int nthreads = 0);
+
 // One pixel: scene-linear working-space RGB in, display-linear RGB out, before the gamut
 // policy (channels may exceed 1). Pure; any float input gives finite output.
 void tonemap_pixel(const ToneSetup& t, const Vec3& w, const float in[3], double out[3]);

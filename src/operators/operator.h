@@ -21,7 +21,7 @@
 
 namespace otm {
 
-enum class OperatorId { Gamma, Normalize, Ward94, Reinhard };
+enum class OperatorId { Gamma, Normalize, Ward94, Reinhard, Night };
 enum class WhiteMode { None, Value, Max, Auto };  // Reinhard 2002 eq. 4 L_white
 enum class Curve { Identity, Reinhard };
 // What happens to a display-linear channel above 1 (or below 0) after the colour step.
@@ -49,6 +49,12 @@ struct Params {
     bool per_channel = false;           // reinhard: curve per RGB channel instead of luminance
     double saturation = 1.0;            // reinhard: colour exponent s in [0, 2]
     GamutPolicy gamut = GamutPolicy::Clip;
+    // night: photographic curve (key, delta, white above) after the night map
+    std::optional<double> night_weight;  // photopic weight w in [0, 1]; default from La (night.h)
+    double night_noise = 0.0;            // std. dev. of seeded luminance noise, [0, 1]; 0 = off
+    unsigned night_seed = 1;
+    double fov_degrees = 60.0;           // horizontal field of view for the acuity blur, (0, 180)
+    bool night_acuity = true;            // the plugin's acuity blur (spatial)
 };
 
 // The operator resolved against one image's statistics.
@@ -59,6 +65,11 @@ struct ToneSetup {
     bool per_channel = false;
     double saturation = 1.0;
     GamutPolicy gamut = GamutPolicy::Clip;
+    // Night map before the curve (operators/night/night.h)
+    bool night = false;
+    double night_weight = 1.0;      // w of the mesopic blend
+    double adaptation_nits = 0.0;   // La, cd/m^2
+    Mat3 to_xyz = identity3(), from_xyz = identity3();  // working space <-> XYZ, set by the engine
     std::string explain;   // one line: how s and white were derived, with the numbers
 };
 
@@ -74,6 +85,7 @@ enum class LookShape {
     Scale,                // dynamic exposure only (normalize, ward94)
     ScaleLuminanceCurve,  // dynamic exposure, then f on Y in xyY (chromaticity kept)
     ScaleRgbCurve,        // dynamic exposure, then f on each channel
+    NightScotopicCurve,   // dynamic exposure, scotopic V in xyY, blue shift, f on V
 };
 
 struct LookDef {

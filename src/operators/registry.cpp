@@ -14,11 +14,12 @@ OperatorInfo gamma_operator();
 OperatorInfo normalize_operator();
 OperatorInfo ward94_operator();
 OperatorInfo reinhard_operator();
+OperatorInfo night_operator();
 
 const std::vector<OperatorInfo>& operators()
 {
     static const std::vector<OperatorInfo> ops = { gamma_operator(), normalize_operator(), ward94_operator(),
-                                                   reinhard_operator() };
+                                                   reinhard_operator(), night_operator() };
     return ops;
 }
 
@@ -82,6 +83,10 @@ void validate(const Params& p)
     if (p.white_mode == WhiteMode::Value)
         check(p.white > 0 && !std::isnan(p.white), "--white", p.white, "white > 0, or max, auto, none");
     check(p.saturation >= 0 && p.saturation <= 2, "--saturation", p.saturation, "0 <= saturation <= 2");
+    if (p.night_weight)
+        check(*p.night_weight >= 0 && *p.night_weight <= 1, "--night-weight", *p.night_weight, "0 <= weight <= 1");
+    check(p.night_noise >= 0 && p.night_noise <= 1, "--night-noise", p.night_noise, "0 <= noise <= 1");
+    check(p.fov_degrees > 0 && p.fov_degrees < 180, "--fov", p.fov_degrees, "0 < fov < 180 degrees");
 }
 
 double tone_curve(Curve c, double L, double white)

@@ -146,9 +146,9 @@ RGB lights(double u, double v, double aspect)
     };
     for (const Light& l : ls)
         if (disc(u, v, l.u, l.v, l.r, aspect) > 0)
-            return l.c * 800.0;                                          // bulbs, 8e4 cd/m^2
+            return l.c * 2000.0;                                         // bulbs, 2e5 cd/m^2
     const double tex = 0.8 + 0.4 * fbm(u, v, 20, 31);
-    const double ambient = 0.02 + 0.03 * (1.0 - v);
+    const double ambient = 0.2 + 0.3 * (1.0 - v);  // a lit room: ~20 cd/m^2, photopic
     return RGB{ 0.6, 0.55, 0.5 } * (ambient * tex);
 }
 
@@ -164,7 +164,7 @@ const std::vector<SceneDef>& defs()
         { { "sunlit_interior", "room lit through a window with the sun in view, > 7 orders of magnitude" }, 100.0, sunlit_interior },
         { { "night_street", "street lamps at night, log-average luminance below 0.1 cd/m^2" }, 1.0, night_street },
         { { "overcast", "overcast landscape, under 2 orders of magnitude" }, 100.0, overcast },
-        { { "lights", "small very bright lights in a dim room, for bloom" }, 100.0, lights },
+        { { "lights", "small very bright lights in a lit room, for bloom" }, 100.0, lights },
     };
     return d;
 }

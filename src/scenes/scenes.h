@@ -6,7 +6,7 @@
 //   sunlit_interior  a room lit through a window with the sun in view; > 7 orders of magnitude
 //   night_street     street lamps at night; log-average luminance < 0.1 cd/m^2 (mesopic/scotopic)
 //   overcast         flat overcast landscape; < 2 orders, normalisation alone suffices
-//   lights           small very bright lights in a dim room, for bloom
+//   lights           small very bright lights in a lit room, for bloom
 #pragma once
 
 #include "core/image.h"

@@ -78,6 +78,11 @@ void bloom_planes(std::vector<std::vector<double>>& planes, int w, int h, double
 void bloom_direct_rows(std::vector<std::vector<double>>& planes, int w, int h, double r, int y0, int y1,
                        int nthreads = 0);
 
+// Normalised Gaussian blur of planar channels (zero outside the frame, divided by the blur
+// of the frame's indicator, so borders keep their level): exact separable kernel for
+// sigma < 3 px, four box passes above (the fast method's machinery). sigma in pixels.
+void blur_planes_gaussian(std::vector<std::vector<double>>& planes, int w, int h, double sigma, int nthreads = 0);
+
 // Blooms the RGB of `src` into `dst` (may alias). `tone` and `weights` give the bright-pass
 // level; `tone` may be null without a threshold. Returns false when skipped (dst = src).
 bool bloom(Image& dst, const Image& src, const BloomOptions& o, const ToneSetup* tone = nullptr,

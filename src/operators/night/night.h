@@ -1,0 +1,81 @@
+// Night rendering (the lecture's last topic), after Jensen, Premoze, Shirley, Thompson,
+// Ferwerda and Stark 2000, "Night Rendering", and Thompson, Shirley and Ferwerda 2002, "A
+// Spatial Post-Processing Algorithm for Images of Night Scenes".
+//
+// Per pixel, on scene-linear XYZ (relative units; La in cd/m^2 needs the calibration):
+//   Scotopic luminance   V = Y [1.33 (1 + (Y + Z)/X) - 1.68]              (Larson, Rushmeier and
+//                        Piatko 1997, eq. 3); V >= 0, 0 where X = 0
+//   Blue shift           the scotopic percept is a desaturated blue: chromaticity
+//                        (x, y) = (0.25, 0.25), luminance V                (Thompson et al. 2002)
+//   Mesopic blend        C = w C_photopic + (1 - w) C_scotopic, with
+//                        w = clamp((log10 La - log10 0.005) / (log10 5 - log10 0.005), 0, 1)
+//   The mesopic range 0.005 to 5 cd/m^2 is CIE 191:2010's; interpolating linearly in
+//   log10 La across it is our choice: continuous, w = 1 (the identity) for photopic La >= 5,
+//   w = 0 (fully scotopic) below 0.005 cd/m^2.
+// La is the adaptation luminance: the log-average photopic luminance in cd/m^2.
+// Spatial part (plugin, ocio_tonemap/night.h): loss of acuity, a Gaussian blur of sigma
+//   ppd / (2 pi acuity(La)) pixels, with the acuity of Larson et al. 1997 (after Shaler 1937),
+//   acuity(La) = 17.25 atan(1.4 log10 La + 0.35) + 25.72 cycles/degree; and optional
+//   seeded noise (off by default).
+#pragma once
+
+#include "core/color.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace otm {
+
+constexpr double kMesopicLow = 0.005;  // cd/m^2, CIE 191:2010 lower mesopic limit
+constexpr double kMesopicHigh = 5.0;   // cd/m^2, CIE 191:2010 upper mesopic limit
+constexpr double kScotopicX = 0.25, kScotopicY = 0.25;  // Thompson et al. 2002 blue shift
+
+// LRP 1997 eq. 3. XYZ in any consistent units; returns V in the same units, >= 0.
+inline double scotopic_luminance(double X, double Y, double Z)
+{
+    if (!(X > 0) || !(Y > 0))
+        return 0.0;
+    return std::max(0.0, Y * (1.33 * (1.0 + (Y + Z) / X) - 1.68));
+}
+
+// Photopic weight w of the mesopic blend for adaptation luminance La (cd/m^2), in [0, 1].
+inline double mesopic_weight(double la_nits)
+{
+    if (!(la_nits > 0))
+        return 0.0;
+    const double t = (std::log10(la_nits) - std::log10(kMesopicLow)) / (std::log10(kMesopicHigh) - std::log10(kMesopicLow));
+    return std::clamp(t, 0.0, 1.0);
+}
+
+// Larson et al. 1997 visual acuity, cycles per degree, for La in cd/m^2.
+inline double visual_acuity(double la_nits)
+{
+    return 17.25 * std::atan(1.4 * std::log10(std::max(la_nits, 1e-12)) + 0.35) + 25.72;
+}
+
+enum class VisionClass { Photopic, Mesopic, Scotopic };
+inline VisionClass vision_class(double la_nits)
+{
+    return la_nits >= kMesopicHigh ? VisionClass::Photopic
+                                   : (la_nits <= kMesopicLow ? VisionClass::Scotopic : VisionClass::Mesopic);
+}
+inline const char* vision_class_name(VisionClass v)
+{
+    return v == VisionClass::Photopic ? "photopic" : v == VisionClass::Mesopic ? "mesopic" : "scotopic";
+}
+
+// The per-pixel night map on working-space RGB with matrix to XYZ `m` and its inverse `inv`.
+// Input channels must be finite and >= 0 (the engine's policy runs first).
+inline void night_pixel(const Mat3& m, const Mat3& inv, double w, double rgb[3])
+{
+    if (w >= 1.0)
+        return;  // photopic: the identity
+    const Vec3 xyz = apply(m, { rgb[0], rgb[1], rgb[2] });
+    const double V = scotopic_luminance(xyz[0], xyz[1], xyz[2]);
+    // Scotopic colour: xyY (0.25, 0.25, V) -> XYZ (V, V, 2V)
+    const Vec3 s = apply(inv, { V * kScotopicX / kScotopicY, V, V * (1 - kScotopicX - kScotopicY) / kScotopicY });
+    for (int i = 0; i < 3; ++i)
+        rgb[i] = w * rgb[i] + (1.0 - w) * s[i];
+}
+
+}  // namespace otm
