@@ -12,6 +12,6 @@ target_link_libraries(otm_core PUBLIC OpenColorIO::OpenColorIO OpenImageIO::Open
                                       OpenEXR::OpenEXR Imath::Imath Threads::Threads)
 set_target_properties(otm_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_executable(ocio-tonemap cli/main.cpp cli/args.cpp cli/bench.cpp)
+add_executable(ocio-tonemap cli/main.cpp cli/args.cpp cli/bench.cpp cli/bench_engines.cpp)
 target_link_libraries(ocio-tonemap PRIVATE otm_core ocio_tonemap_plugin)
 target_compile_definitions(ocio-tonemap PRIVATE OTM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -2,6 +2,8 @@
 
 #include "util/format.h"
 
+#include "util/parallel.h"
+
 #include <OpenImageIO/parallel.h>
 #include <kissfft/kissfft.hh>
 
@@ -143,7 +145,7 @@ void direct(std::vector<Plane>& planes, int w, int h, double r, int nthreads, Pr
             for (size_t c = 0; c < nc; ++c)
                 out[c][size_t(y - y0) * w + x] = acc[x * nc + c] / wsum[x];
         prog.add(1);
-    }, OIIO::paropt(nthreads));
+    }, par(nthreads));
     for (size_t c = 0; c < nc; ++c)
         std::copy(out[c].begin(), out[c].end(), planes[c].begin() + size_t(y0) * w);
 }
@@ -188,7 +190,7 @@ void fft_rows(std::vector<cpx>& a, int pw, int ph, bool inverse, const std::vect
             std::copy(tmp.begin(), tmp.end(), row);
         }
         prog.add(y1 - y0);
-    }, OIIO::paropt(nthreads));
+    }, par(nthreads));
 }
 
 // 1D FFTs of every column, in blocks of kB columns gathered row by row (contiguous reads)
@@ -213,7 +215,7 @@ void fft_cols(std::vector<cpx>& a, int pw, int ph, bool inverse, int nthreads, P
                     a[size_t(y) * pw + size_t(x0 + j)] = cols[size_t(j) * ph + y];
         }
         prog.add((b1 - b0) * kB * ph / std::max(pw, 1));
-    }, OIIO::paropt(nthreads));
+    }, par(nthreads));
 }
 
 void fft_bloom(std::vector<Plane>& planes, int w, int h, double r, int nthreads, Progress& prog)
@@ -222,7 +224,7 @@ void fft_bloom(std::vector<Plane>& planes, int w, int h, double r, int nthreads,
     // Pad so circular convolution equals linear convolution on [0,w) x [0,h)
     const int pw = smooth_size(w + k.K), ph = smooth_size(h + k.K);
     const size_t n = size_t(pw) * ph;
-    const OIIO::paropt par(nthreads);
+    const OIIO::paropt popt = par(nthreads);
     // Kernel, centred at the origin with wrap-around; its spectrum is real (f is even).
     // Forward transforms skip the rows that are all zero.
     std::vector<cpx> kern(n, 0.0);
@@ -242,7 +244,7 @@ void fft_bloom(std::vector<Plane>& planes, int w, int h, double r, int nthreads,
     OIIO::parallel_for(int64_t(0), int64_t(ph), [&](int64_t y) {
         for (int x = 0; x < pw; ++x)
             kspec[size_t(y) * pw + x] = kern[size_t(y) * pw + x].real();
-    }, par);
+    }, popt);
     std::vector<cpx>().swap(kern);
 
     // Two real planes per complex FFT: (p0 + i p1), (p2 + i frame indicator), ...
@@ -263,13 +265,13 @@ void fft_bloom(std::vector<Plane>& planes, int w, int h, double r, int nthreads,
                 row[x] = cpx(plane(pair, i), plane(pair + 1, i));
             }
             std::fill(row + w, row + pw, cpx());
-        }, par);
+        }, popt);
         fft_rows(a, pw, ph, false, rows, nthreads, prog);
         fft_cols(a, pw, ph, false, nthreads, prog);
         OIIO::parallel_for(int64_t(0), int64_t(ph), [&](int64_t y) {
             for (int x = 0; x < pw; ++x)
                 a[size_t(y) * pw + x] *= kspec[size_t(y) * pw + x];
-        }, par);
+        }, popt);
         fft_cols(a, pw, ph, true, nthreads, prog);
         fft_rows(a, pw, ph, true, rows, nthreads, prog);  // only the rows inside the frame are needed
         const double norm = 1.0 / double(n);
@@ -279,7 +281,7 @@ void fft_bloom(std::vector<Plane>& planes, int w, int h, double r, int nthreads,
                 conv[pair][size_t(y) * w + x] = v.real();
                 conv[pair + 1][size_t(y) * w + x] = v.imag();
             }
-        }, par);
+        }, popt);
     }
     // Normalise by the weights
     const Plane& wsum = conv[planes.size()];
@@ -289,7 +291,7 @@ void fft_bloom(std::vector<Plane>& planes, int w, int h, double r, int nthreads,
                 const size_t i = size_t(y) * w + x;
                 planes[c][i] = conv[c][i] / wsum[i];
             }
-    }, par);
+    }, popt);
 }
 
 // Fitted to f over the disc, least squares with area weight (see bloom.h)
@@ -400,7 +402,7 @@ void gaussian_blur(Plane& p, int w, int h, const BlurPlan& plan, int nthreads)
             }
             for (int i = 0; i < len; ++i)
                 p[size_t(l) * line_step + size_t(i) * stride] = a[size_t(i + pad)];
-        }, OIIO::paropt(nthreads));
+        }, par(nthreads));
     };
     pass(h, w, w, 1);  // rows
     pass(w, h, 1, w);  // columns

@@ -4,6 +4,8 @@
 #include "operators/night/night.h"
 #include "util/format.h"
 
+#include "util/parallel.h"
+
 #include <OpenImageIO/parallel.h>
 
 #include <cmath>
@@ -52,7 +54,7 @@ NightSpatialReport night_spatial(Image& img, const NightSpatialOptions& o)
                     if (std::isfinite(p[c]))
                         p[c] = float(p[c] * k);
             }
-        }, OIIO::paropt(o.nthreads));
+        }, par(o.nthreads));
         r.noisy = true;
     }
     r.reason = "acuity " + fmt_num(r.acuity_cpd) + " cycles/degree at La " + fmt_num(o.la_nits) + " cd/m^2: "

@@ -4,6 +4,8 @@
 #include "engine/tonemap.h"
 #include "util/format.h"
 
+#include "util/parallel.h"
+
 #include <OpenImageIO/parallel.h>
 
 #include <cmath>
@@ -119,7 +121,7 @@ void LookProcessor::apply(Image& img, int nthreads, bool sanitize) const
                 for (int c = 0; c < 3; ++c)
                     p[c] = p[c] > 0.0f ? p[c] : 0.0f;
             }
-    }, OIIO::paropt(nthreads));
+    }, par(nthreads));
 }
 
 }  // namespace otm::plugin

@@ -9,5 +9,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0);
 std::string machine_description();
 // Times direct, fft and fast bloom at r = 8, 32, 128 on 1080p and 4K; writes a Markdown table.
 int bench_bloom(const std::string& out_path, bool quick);
+// Every look through every engine / LUT method against a double reference; statistics
+// subsampling; the memcpy floor. Markdown to out_md, one CSV row per (look, path) to out_csv.
+int bench_engines(const std::string& out_md, const std::string& out_csv, bool quick);
 
 }  // namespace otm

@@ -44,6 +44,7 @@ commands:
   demo [--out DIR] [--size WxH]       every operator on every built-in scene, PNGs + contact sheet
   make-config DIR                     generate the OCIO config (config.ocio + luts/) into DIR
   bench bloom [--out FILE] [--quick]  time the bloom methods side by side (docs/bloom.md)
+  bench engines [--out F] [--csv F]   every look through every engine and LUT method (docs/benchmarks.md)
   help                                this text
 
 apply options (default in brackets):
@@ -669,10 +670,12 @@ int cmd_demo(int argc, char** argv)
 
 int cmd_bench(int argc, char** argv)
 {
-    Args a(argc, argv, 2, { "--out" }, { "--quick" });
-    if (a.positional.size() != 1 || a.positional[0] != "bloom")
-        throw Error("bench: expected 'bench bloom'");
-    return bench_bloom(a.str("--out").value_or(""), a.flag("--quick"));
+    Args a(argc, argv, 2, { "--out", "--csv" }, { "--quick" });
+    if (a.positional.size() == 1 && a.positional[0] == "bloom")
+        return bench_bloom(a.str("--out").value_or(""), a.flag("--quick"));
+    if (a.positional.size() == 1 && a.positional[0] == "engines")
+        return bench_engines(a.str("--out").value_or(""), a.str("--csv").value_or(""), a.flag("--quick"));
+    throw Error("bench: expected 'bench bloom' or 'bench engines'");
 }
 
 int cmd_make_config(int argc, char** argv)

@@ -1,5 +1,7 @@
 #include "core/stats.h"
 
+#include "util/parallel.h"
+
 #include <OpenImageIO/parallel.h>
 
 #include <algorithm>
@@ -98,7 +100,7 @@ ImageStats compute_stats(const Image& img, const Vec3& w, const StatsOptions& o)
         }
         partial[bi] = p;
     };
-    OIIO::paropt opt(o.nthreads);
+    const OIIO::paropt opt = par(o.nthreads);
     OIIO::parallel_for(int64_t(0), int64_t(bands), band, opt);
 
     // Merge in band order

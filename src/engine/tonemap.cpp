@@ -4,6 +4,8 @@
 #include "operators/night/night.h"
 #include "util/format.h"
 
+#include "util/parallel.h"
+
 #include <OpenImageIO/parallel.h>
 
 #include <algorithm>
@@ -40,7 +42,7 @@ Image night_map_image(const Image& in, double weight, int nthreads)
             for (int i = 0; i < 3; ++i)
                 p[i] = float(c[i]);
         }
-    }, OIIO::paropt(nthreads));
+    }, par(nthreads));
     return out;
 }
 
@@ -158,7 +160,7 @@ void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w
                     p[i] = float(encode_display(display, o[i], gamma));
             }
         }
-    }, OIIO::paropt(nthreads));
+    }, par(nthreads));
     dst.chromaticities = rec709_chromaticities();
 }
 

@@ -1,5 +1,7 @@
 #include "scenes/scenes.h"
 
+#include "util/parallel.h"
+
 #include <OpenImageIO/parallel.h>
 
 #include <algorithm>
@@ -202,7 +204,7 @@ Image make_scene(const std::string& name, int width, int height)
                 p[1] = float(c.g);
                 p[2] = float(c.b);
             }
-        });
+        }, par(0));
         return img;
     }
     std::string names;

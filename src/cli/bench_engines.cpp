@@ -1,0 +1,386 @@
+// ocio-tonemap bench engines: the speed/accuracy trade of every engine and LUT method, the
+// statistics' subsampling, the memcpy floor, and the peers, measured side by side in one run.
+#include "cli/bench.h"
+
+#include "config/config_builder.h"
+#include "config/naming.h"
+#include "core/image.h"
+#include "engine/calibration.h"
+#include "engine/tonemap.h"
+#include "ocio_tonemap/plugin.h"
+#include "operators/gamma/gamma.h"
+#include "scenes/scenes.h"
+#include "util/format.h"
+
+#include <Imath/half.h>
+#include "util/parallel.h"
+
+#include <OpenImageIO/parallel.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace otm {
+
+namespace {
+
+namespace OCIO = OCIO_NAMESPACE;
+
+// ITU-R BT.2124 Delta E ITP from display-referred linear Rec.709 (100 cd/m^2 white)
+struct ITP {
+    double i, t, p;
+};
+double pq(double y)  // SMPTE ST 2084 inverse EOTF, y = L / 10000
+{
+    const double m1 = 2610.0 / 16384, m2 = 2523.0 / 4096 * 128, c1 = 3424.0 / 4096, c2 = 2413.0 / 4096 * 32,
+                 c3 = 2392.0 / 4096 * 32;
+    const double ym = std::pow(std::max(y, 0.0), m1);
+    return std::pow((c1 + c2 * ym) / (1 + c3 * ym), m2);
+}
+ITP to_itp(const double rgb709[3])
+{
+    // Rec.709 -> Rec.2020 (BT.2087), then BT.2100 LMS, PQ, ICtCp
+    static const Mat3 to2020 = rgb_to_rgb(rec709_chromaticities(), { 0.708, 0.292, 0.170, 0.797, 0.131, 0.046, 0.3127, 0.3290 });
+    const Vec3 c = apply(to2020, { rgb709[0] * 100 / 10000, rgb709[1] * 100 / 10000, rgb709[2] * 100 / 10000 });
+    const double L = pq((1688 * c[0] + 2146 * c[1] + 262 * c[2]) / 4096);
+    const double M = pq((683 * c[0] + 2951 * c[1] + 462 * c[2]) / 4096);
+    const double S = pq((99 * c[0] + 309 * c[1] + 3688 * c[2]) / 4096);
+    return { 0.5 * L + 0.5 * M, 0.5 * (6610 * L - 13613 * M + 7003 * S) / 4096, (17933 * L - 17390 * M - 543 * S) / 4096 };
+}
+double delta_e_itp(const double a[3], const double b[3])
+{
+    const ITP x = to_itp(a), y = to_itp(b);
+    return 720 * std::sqrt((x.i - y.i) * (x.i - y.i) + (x.t - y.t) * (x.t - y.t) + (x.p - y.p) * (x.p - y.p));
+}
+
+struct Errors {
+    double max8 = 0, p99_8 = 0, max10 = 0, p99_10 = 0, max_de = 0;
+};
+
+// Display-encoded output against the double-precision reference (sRGB-encoded, clipped)
+Errors measure(const Image& out, const std::vector<double>& ref)
+{
+    Errors e;
+    std::vector<float> d;
+    d.reserve(out.pixel_count() * 3);
+    for (size_t i = 0; i < out.pixel_count(); ++i) {
+        double a[3], b[3];
+        for (int c = 0; c < 3; ++c) {
+            const double v = std::clamp(std::isnan(out.pixel(i)[c]) ? 0.0 : double(out.pixel(i)[c]), 0.0, 1.0);
+            d.push_back(float(std::fabs(v - ref[i * 3 + c])));
+            a[c] = srgb_decode(v);
+            b[c] = srgb_decode(ref[i * 3 + c]);
+        }
+        if (i % 7 == 0)  // Delta E on a fixed 1-in-7 sample (it is costly)
+            e.max_de = std::max(e.max_de, delta_e_itp(a, b));
+    }
+    std::vector<float> sorted = d;
+    const size_t k = size_t(0.99 * double(sorted.size() - 1));
+    std::nth_element(sorted.begin(), sorted.begin() + k, sorted.end());
+    const double p99 = sorted[k], mx = *std::max_element(d.begin(), d.end());
+    e.max8 = mx * 255, e.p99_8 = p99 * 255, e.max10 = mx * 1023, e.p99_10 = p99 * 1023;
+    return e;
+}
+
+// Double-precision reference: the engine's math without float rounding, sRGB-encoded
+std::vector<double> reference(const Image& in, const ToneSetup& t0, const LookDef& look)
+{
+    ToneSetup t = t0;
+    t.to_xyz = rgb_to_xyz(in.chromaticities);
+    t.from_xyz = invert(t.to_xyz);
+    const Vec3 w = luminance_weights(in.chromaticities);
+    std::vector<double> ref(in.pixel_count() * 3);
+    OIIO::parallel_for(int64_t(0), int64_t(in.height), [&](int64_t y) {
+        for (int x = 0; x < in.width; ++x) {
+            const size_t i = size_t(y) * in.width + x;
+            double o[3];
+            tonemap_pixel(t, w, in.pixel(i), o);
+            apply_gamut(GamutPolicy::Clip, w, o);
+            for (int c = 0; c < 3; ++c)
+                ref[i * 3 + c] = look.shape == LookShape::Exponent ? gamma_encode(o[c], look.params.gamma) : srgb_encode(o[c]);
+        }
+    }, par(0));
+    return ref;
+}
+
+template <class F>
+double best_time(F&& f, int reps)
+{
+    double best = 1e30;
+    for (int r = 0; r < reps; ++r) {
+        const auto t0 = std::chrono::steady_clock::now();
+        f();
+        best = std::min(best, seconds_since(t0));
+    }
+    return best;
+}
+
+struct Row {
+    std::string look, path;
+    Errors e;
+    double mpix1 = 0, mpixN = 0;
+};
+
+std::string g3(double v)
+{
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    return b;
+}
+
+// A look with its half-domain curve replaced by a log2 shaper (2^-24 .. 2^16) and an N-entry LUT1D
+OCIO::ConstProcessorRcPtr shaper_processor(const LookDef& look, int n, double exposure)
+{
+    const ToneSetup t = operator_info(look.params.op).setup(look.params, reference_stats(), reference_calibration());
+    const double lo = -24, hi = 16;
+    auto g = OCIO::GroupTransform::Create();
+    auto clampneg = OCIO::RangeTransform::Create();
+    clampneg->setMinInValue(0);
+    clampneg->setMinOutValue(0);
+    g->appendTransform(clampneg);
+    auto ex = OCIO::ExposureContrastTransform::Create();
+    ex->setExposure(exposure);
+    ex->setStyle(OCIO::EXPOSURE_CONTRAST_LINEAR);
+    g->appendTransform(ex);
+    const bool lum = look.shape == LookShape::ScaleLuminanceCurve;
+    const Mat3 m = rgb_to_xyz(rec709_chromaticities());
+    auto mat = [](const Mat3& a) {
+        const double m44[16] = { a[0], a[1], a[2], 0, a[3], a[4], a[5], 0, a[6], a[7], a[8], 0, 0, 0, 0, 1 };
+        auto t = OCIO::MatrixTransform::Create();
+        t->setMatrix(m44);
+        return t;
+    };
+    if (lum) {
+        g->appendTransform(mat(m));
+        g->appendTransform(OCIO::FixedFunctionTransform::Create(OCIO::FIXED_FUNCTION_XYZ_TO_xyY));
+    }
+    auto log = OCIO::LogAffineTransform::Create();
+    log->setBase(2);
+    const double s3[3] = { 1 / (hi - lo), 1 / (hi - lo), 1 / (hi - lo) }, o3[3] = { -lo / (hi - lo), -lo / (hi - lo), -lo / (hi - lo) };
+    log->setLogSideSlopeValue(s3);
+    log->setLogSideOffsetValue(o3);
+    g->appendTransform(log);
+    auto lut = OCIO::Lut1DTransform::Create();
+    lut->setLength(unsigned(n));
+    for (int k = 0; k < n; ++k) {
+        const double v = std::exp2(lo + (hi - lo) * k / double(n - 1));
+        const float f = float(tone_curve(t.curve, v, t.white));
+        lut->setValue(unsigned(k), lum ? float(v) : f, lum ? float(v) : f, f);
+    }
+    g->appendTransform(lut);
+    if (lum) {
+        auto inv = OCIO::FixedFunctionTransform::Create(OCIO::FIXED_FUNCTION_XYZ_TO_xyY);
+        inv->setDirection(OCIO::TRANSFORM_DIR_INVERSE);
+        g->appendTransform(inv);
+        g->appendTransform(mat(invert(m)));
+    }
+    auto srgb = OCIO::ExponentWithLinearTransform::Create();
+    const double gm[4] = { 2.4, 2.4, 2.4, 1 }, of[4] = { 0.055, 0.055, 0.055, 0 };
+    srgb->setGamma(gm);
+    srgb->setOffset(of);
+    srgb->setDirection(OCIO::TRANSFORM_DIR_INVERSE);
+    g->appendTransform(srgb);
+    auto raw = OCIO::Config::CreateRaw()->createEditableCopy();
+    raw->setProcessorCacheFlags(OCIO::PROCESSOR_CACHE_OFF);
+    return raw->getProcessor(g);
+}
+
+}  // namespace
+
+int bench_engines(const std::string& out_md, const std::string& out_csv, bool quick)
+{
+    const std::string config_path = std::string(OTM_SOURCE_DIR) + "/ocio/config.ocio";
+    auto config = OCIO::Config::CreateFromFile(config_path.c_str());
+    const int W = quick ? 480 : 1920, H = quick ? 270 : 1080;
+    const Image img = make_scene("sunlit_interior", W, H);
+    const Calibration cal = resolve_calibration(img, std::nullopt);
+    const double mpix = double(W) * H / 1e6;
+    const int threads = int(std::thread::hardware_concurrency());
+    std::vector<Row> rows;
+    std::ostringstream csv;
+    csv << "look,path,max8,p99_8,max10,p99_10,max_dE_ITP,mpix_1thread,mpix_all\n";
+
+    for (const LookDef& look : all_looks()) {
+        if (quick && look.shape != LookShape::ScaleLuminanceCurve)
+            continue;
+        plugin::LookProcessor lp(config, look.name, names::kSceneLinear,
+                                 look.shape == LookShape::Exponent ? names::kDisplayLinear : names::kSRGBDisplay);
+        const plugin::Adaptation ad = lp.adapt(img);
+        const ToneSetup setup = lp.is_adaptive() ? ad.setup : resolve_setup(look.params, reference_stats(), reference_calibration());
+        const std::vector<double> ref = reference(img, setup, look);
+        const Display disp = look.shape == LookShape::Exponent ? Display::Gamma : Display::SRGB;
+        auto add = [&](const std::string& path, const Image& out, double t1, double tn) {
+            Row r{ look.name, path, measure(out, ref), mpix / t1, mpix / tn };
+            rows.push_back(r);
+            csv << '"' << look.name << "\",\"" << path << "\"," << r.e.max8 << ',' << r.e.p99_8 << ',' << r.e.max10 << ','
+                << r.e.p99_10 << ',' << r.e.max_de << ',' << r.mpix1 << ',' << r.mpixN << '\n';
+        };
+        // Exact engine (double math, float output)
+        {
+            Image out;
+            const Vec3 w = luminance_weights(img.chromaticities);
+            const double t1 = best_time([&] { apply_setup(out, img, setup, w, disp, look.params.gamma, 1); }, 2);
+            const double tn = best_time([&] { apply_setup(out, img, setup, w, disp, look.params.gamma, 0); }, 2);
+            add("exact engine", out, t1, tn);
+        }
+        // OCIO half-domain LUT, float input, at three optimisation levels
+        for (auto [flag, name] : { std::pair{ OCIO::OPTIMIZATION_DEFAULT, "OCIO half-domain LUT, float in" },
+                                   std::pair{ OCIO::OPTIMIZATION_LOSSLESS, "OCIO LOSSLESS" },
+                                   std::pair{ OCIO::OPTIMIZATION_GOOD, "OCIO GOOD" } }) {
+            plugin::LookProcessor p(config, look.name, names::kSceneLinear,
+                                    look.shape == LookShape::Exponent ? names::kDisplayLinear : names::kSRGBDisplay, flag);
+            if (p.is_adaptive())
+                p.set_exposure(ad.exposure);
+            Image out;
+            const double t1 = best_time([&] { out = img; p.apply(out, 1, false); }, 2);
+            const double tn = best_time([&] { out = img; p.apply(out, 0, false); }, 2);
+            add(name, out, t1, tn);
+        }
+        // OCIO half-domain LUT, half input
+        {
+            auto cpu = lp.processor()->getOptimizedCPUProcessor(OCIO::BIT_DEPTH_F16, OCIO::BIT_DEPTH_F32, OCIO::OPTIMIZATION_DEFAULT);
+            if (lp.is_adaptive()) {
+                OCIO::DynamicPropertyRcPtr prop = cpu->getDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY);
+                auto dp = OCIO::DynamicPropertyValue::AsGradingPrimary(prop);
+                OCIO::GradingPrimary v = dp->getValue();
+                v.m_exposure.m_master = ad.exposure;
+                dp->setValue(v);
+            }
+            std::vector<half> hin(img.rgba.size());
+            for (size_t i = 0; i < hin.size(); ++i)
+                hin[i] = half(std::clamp(img.rgba[i], -65504.0f, 65504.0f));
+            Image out = img;
+            auto run = [&](int nt) {
+                OIIO::parallel_for(int64_t(0), int64_t(H), [&](int64_t y) {
+                    OCIO::PackedImageDesc src(&hin[size_t(y) * W * 4], W, 1, 4, OCIO::BIT_DEPTH_F16, 2, 8, 8 * W);
+                    OCIO::PackedImageDesc dst(out.pixel(size_t(y) * W), W, 1, 4);
+                    cpu->apply(src, dst);
+                }, par(nt));
+            };
+            const double t1 = best_time([&] { run(1); }, 2), tn = best_time([&] { run(0); }, 2);
+            add("OCIO half-domain LUT, half in", out, t1, tn);
+        }
+        // Log-shaper LUT1D of N entries (per-channel and luminance curves only)
+        if (look.shape == LookShape::ScaleLuminanceCurve || look.shape == LookShape::ScaleRgbCurve)
+            for (int n : { 256, 1024, 4096, 16384 }) {
+                auto cpu = shaper_processor(look, n, ad.exposure)->getDefaultCPUProcessor();
+                Image out;
+                auto run = [&](int nt) {
+                    out = img;
+                    OIIO::parallel_for(int64_t(0), int64_t(H), [&](int64_t y) {
+                        OCIO::PackedImageDesc d(out.pixel(size_t(y) * W), W, 1, 4);
+                        cpu->apply(d);
+                    }, par(nt));
+                };
+                const double t1 = best_time([&] { run(1); }, 1), tn = best_time([&] { run(0); }, 1);
+                add("log-shaper LUT1D " + std::to_string(n), out, t1, tn);
+            }
+        // Baked 3D LUTs (what ociobakelut makes), against the look's default (non-adaptive) scale
+        if (look.shape != LookShape::Exponent && !quick) {
+            const ToneSetup def = resolve_setup(look.params, reference_stats(), reference_calibration());
+            const std::vector<double> dref = reference(img, def, look);
+            for (int n : { 17, 33, 65 }) {
+                auto baker = OCIO::Baker::Create();
+                baker->setConfig(config);
+                baker->setFormat("iridas_cube");
+                baker->setInputSpace(names::kSceneLinear);
+                baker->setShaperSpace(names::kLog);
+                baker->setLooks(look.name.c_str());
+                baker->setTargetSpace(names::kSRGBDisplay);
+                baker->setShaperSize(4096);
+                baker->setCubeSize(n);
+                const fs::path cube = fs::temp_directory_path() / ("otm-bench-" + look.id + "-" + std::to_string(n) + ".cube");
+                {
+                    std::ofstream f(cube);
+                    baker->bake(f);
+                }
+                auto ft = OCIO::FileTransform::Create();
+                ft->setSrc(cube.c_str());
+                ft->setInterpolation(OCIO::INTERP_TETRAHEDRAL);
+                auto raw = OCIO::Config::CreateRaw();
+                auto cpu = raw->getProcessor(ft)->getDefaultCPUProcessor();
+                Image out;
+                auto run = [&](int nt) {
+                    out = img;
+                    OIIO::parallel_for(int64_t(0), int64_t(H), [&](int64_t y) {
+                        OCIO::PackedImageDesc d(out.pixel(size_t(y) * W), W, 1, 4);
+                        cpu->apply(d);
+                    }, par(nt));
+                };
+                const double t1 = best_time([&] { run(1); }, 1), tn = best_time([&] { run(0); }, 1);
+                Row r{ look.name, "baked 3D LUT " + std::to_string(n) + " (default scale)", measure(out, dref), mpix / t1, mpix / tn };
+                rows.push_back(r);
+                csv << '"' << look.name << "\",\"" << r.path << "\"," << r.e.max8 << ',' << r.e.p99_8 << ',' << r.e.max10
+                    << ',' << r.e.p99_10 << ',' << r.e.max_de << ',' << r.mpix1 << ',' << r.mpixN << '\n';
+                fs::remove(cube);
+            }
+        }
+        std::fprintf(stderr, "bench engines: %s done\n", look.name.c_str());
+    }
+
+    std::ostringstream md;
+    md << "Image: built-in `sunlit_interior`, " << W << "x" << H << " RGBA float, " << g3(mpix) << " Mpix; " << threads
+       << " threads for 'all'. Reference: the engine's math in double precision, sRGB-encoded. Errors are in "
+          "display code values (8 and 10 bit); Delta E ITP (ITU-R BT.2124, 100 cd/m^2 white) on a 1-in-7 pixel "
+          "sample. Dynamic scale: the plugin's, except for baked 3D LUTs, which cannot carry it and are compared "
+          "at the look's default scale. OCIO GPU on Mesa: not measured (no GPU harness yet). OPTIMIZATION_DRAFT "
+          "is not listed: it strips the dynamic property (the plugin refuses it).\n\n";
+    md << "| look | path | max 8-bit | p99 8-bit | max 10-bit | p99 10-bit | max dE ITP | Mpix/s 1 thread | Mpix/s all |\n";
+    md << "|---|---|---|---|---|---|---|---|---|\n";
+    for (const Row& r : rows)
+        md << "| " << r.look << " | " << r.path << " | " << g3(r.e.max8) << " | " << g3(r.e.p99_8) << " | " << g3(r.e.max10)
+           << " | " << g3(r.e.p99_10) << " | " << g3(r.e.max_de) << " | " << g3(r.mpix1) << " | " << g3(r.mpixN) << " |\n";
+
+    // Statistics: subsampled log-average
+    md << "\n### Statistics: log-average at full resolution vs subsampled\n\n";
+    md << "| stride | time (ms) | speed-up | log-average | error (stops) |\n|---|---|---|---|---|\n";
+    const Image big = make_scene("sunlit_interior", quick ? 960 : 3840, quick ? 540 : 2160);
+    const Vec3 wts = luminance_weights(big.chromaticities);
+    double t_full = 0, la_full = 0;
+    for (int stride : { 1, 2, 4, 8, 16 }) {
+        StatsOptions so;
+        so.stride = stride;
+        ImageStats st;
+        const double t = best_time([&] { st = compute_stats(big, wts, so); }, 3);
+        if (stride == 1)
+            t_full = t, la_full = st.log_average;
+        md << "| " << stride << " | " << g3(t * 1e3) << " | " << g3(t_full / t) << "x | " << g3(st.log_average) << " | "
+           << g3(std::fabs(std::log2(st.log_average / la_full))) << " |\n";
+    }
+
+    // The physical limit: memcpy of the same buffer, and the exact engine (stats + apply)
+    const size_t bytes = big.rgba.size() * sizeof(float);
+    std::vector<float> dst(big.rgba.size());
+    const double t_memcpy = best_time([&] { std::memcpy(dst.data(), big.rgba.data(), bytes); }, 5);
+    Image out4k;
+    const double t_engine = best_time([&] {
+        ToneResult r = tonemap_image(big, Params{}, Display::SRGB, cal);
+        out4k = std::move(r.image);
+    }, 2);
+    md << "\n### The physical limit (" << big.width << "x" << big.height << " RGBA float, "
+       << g3(double(bytes) / (1 << 20)) << " MiB, in memory, all threads)\n\n";
+    md << "| path | time (ms) | x memcpy |\n|---|---|---|\n";
+    md << "| memcpy of the same buffer | " << g3(t_memcpy * 1e3) << " | 1x |\n";
+    md << "| exact engine, reinhard: statistics + apply | " << g3(t_engine * 1e3) << " | " << g3(t_engine / t_memcpy) << "x |\n";
+
+    const std::string report = "Machine: " + machine_description() + ".\n\n" + md.str();
+    std::fputs(report.c_str(), stdout);
+    if (!out_md.empty()) {
+        std::ofstream f(out_md);
+        f << report;
+    }
+    if (!out_csv.empty()) {
+        std::ofstream f(out_csv);
+        f << csv.str();
+    }
+    return 0;
+}
+
+}  // namespace otm
