@@ -12,5 +12,8 @@ int bench_bloom(const std::string& out_path, bool quick);
 // Every look through every engine / LUT method against a double reference; statistics
 // subsampling; the memcpy floor. Markdown to out_md, one CSV row per (look, path) to out_csv.
 int bench_engines(const std::string& out_md, const std::string& out_csv, bool quick);
+// Peers on the same files: pfstmo_reinhard02, oiiotool --ociolook, our CLI, and the I/O floor.
+int bench_peers(const std::string& self, const std::string& shared_hdr, const std::string& work,
+                const std::string& out_md, bool quick);
 
 }  // namespace otm

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -379,6 +380,93 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
     if (!out_csv.empty()) {
         std::ofstream f(out_csv);
         f << csv.str();
+    }
+    return 0;
+}
+
+}  // namespace otm
+
+namespace otm {
+
+namespace {
+double time_command(const std::string& cmd, int reps)
+{
+    return best_time([&] {
+        if (std::system((cmd + " >/dev/null 2>&1").c_str()) != 0)
+            throw Error("bench peers: command failed: " + cmd);
+    }, reps);
+}
+std::string q(const std::string& s) { return "'" + s + "'"; }
+}  // namespace
+
+int bench_peers(const std::string& self, const std::string& shared_hdr, const std::string& work, const std::string& out_md,
+                bool quick)
+{
+    namespace fs = std::filesystem;
+    fs::create_directories(work);
+    const std::string config = std::string(OTM_SOURCE_DIR) + "/ocio/config.ocio";
+    // Inputs: a 4K half EXR from the scene generator, and real images without non-positive pixels
+    std::vector<std::pair<std::string, std::string>> inputs;
+    {
+        const Image s = make_scene("sunlit_interior", quick ? 960 : 3840, quick ? 540 : 2160);
+        WriteOptions wo;
+        wo.depth = PixelDepth::Half;
+        wo.write_alpha = false;
+        wo.white_luminance = s.white_luminance;
+        const std::string p = work + "/scene4k.exr";
+        write_image(p, s, wo);
+        inputs.push_back({ quick ? "sunlit_interior 960x540 (half)" : "sunlit_interior 3840x2160 (half)", p });
+    }
+    if (!shared_hdr.empty() && fs::is_directory(shared_hdr))
+        for (const char* f : { "ScanLines/MtTamWest.exr", "ScanLines/Cannon.exr", "Tiles/GoldenGate.exr", "ScanLines/Desk.exr" })
+            inputs.push_back({ f, shared_hdr + "/" + f });
+    std::ostringstream md;
+    md << "| input | I/O floor (oiiotool copy, s) | ours end to end (s) | ours processing (s) | oiiotool --ociolook processing (s) "
+          "| pfstmo_reinhard02 processing (s) | ours vs pfstmo speed | tone mapping over I/O floor | max rel. diff vs pfstmo |\n";
+    md << "|---|---|---|---|---|---|---|---|---|\n";
+    const int reps = quick ? 1 : 3;
+    for (const auto& [name, in] : inputs) {
+        const std::string o = work + "/out.exr";
+        const double floor_t = time_command("oiiotool " + q(in) + " -d half --compression zip -o " + q(o), reps);
+        const std::string ours_cmd = q(self) + " apply " + q(in) + " -o " + q(work + "/ours.exr")
+                                     + " --operator reinhard --key 0.18 --white max --delta 1e-5 --display linear --gamut none --depth half";
+        const double ours_t = time_command(ours_cmd, reps);
+        const double look_t = time_command("oiiotool --colorconfig " + q(config) + " " + q(in)
+                                               + " --ociolook:from=\"Linear Rec.709\":to=\"Display Linear\" \"Photographic key 0.18\""
+                                                 " -d half --compression zip -o " + q(o),
+                                           reps);
+        const double pfs_floor = time_command("pfsinexr " + q(in) + " | pfsoutexr " + q(o), reps);
+        const double pfs_t = time_command("pfsinexr " + q(in) + " | pfstmo_reinhard02 --key 0.18 | pfsoutexr " + q(work + "/pfs.exr"), reps);
+        const double ours_proc = std::max(ours_t - floor_t, 1e-4), pfs_proc = std::max(pfs_t - pfs_floor, 1e-4);
+        // Accuracy against pfstmo (which fails on non-positive pixels)
+        const Image a = read_image(work + "/ours.exr"), b = read_image(work + "/pfs.exr");
+        double worst = 0;
+        size_t garbage = 0;
+        for (size_t i = 0; i < a.pixel_count(); ++i)
+            for (int c = 0; c < 3; ++c) {
+                const double x = a.pixel(i)[c], y = b.pixel(i)[c];
+                if (y >= 65504 || !std::isfinite(y))
+                    ++garbage;
+                worst = std::max(worst, std::fabs(x - y) / std::max({ std::fabs(x), std::fabs(y), 1e-6 }));
+            }
+        const std::string acc = garbage > a.pixel_count() ? "pfstmo output invalid (" + std::to_string(garbage / 3)
+                                                                 + " pixels at 65504 or NaN: non-positive input)"
+                                                           : g3(worst);
+        md << "| " << name << " | " << g3(floor_t) << " | " << g3(ours_t) << " | " << g3(ours_proc) << " | "
+           << g3(std::max(look_t - floor_t, 1e-4)) << " | " << g3(pfs_proc) << " | " << g3(pfs_proc / ours_proc) << "x | "
+           << g3(100 * ours_proc / floor_t) << " % | " << acc << " |\n";
+        std::fprintf(stderr, "bench peers: %s done\n", name.c_str());
+    }
+    const std::string report = "Machine: " + machine_description() + ". Best of " + std::to_string(reps)
+                               + " runs of each command. Processing = end to end minus the I/O floor of the same "
+                                 "tool chain (oiiotool copy for ours and oiiotool; pfsinexr | pfsoutexr for pfstmo). "
+                                 "Ours: `apply --operator reinhard --key 0.18 --white max --delta 1e-5 --display linear "
+                                 "--depth half`, the settings pfstmo_reinhard02 uses.\n\n"
+                               + md.str();
+    std::fputs(report.c_str(), stdout);
+    if (!out_md.empty()) {
+        std::ofstream f(out_md);
+        f << report;
     }
     return 0;
 }

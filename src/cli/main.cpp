@@ -45,6 +45,7 @@ commands:
   make-config DIR                     generate the OCIO config (config.ocio + luts/) into DIR
   bench bloom [--out FILE] [--quick]  time the bloom methods side by side (docs/bloom.md)
   bench engines [--out F] [--csv F]   every look through every engine and LUT method (docs/benchmarks.md)
+  bench peers [--shared DIR]          pfstmo_reinhard02, oiiotool --ociolook and ours on the same files
   help                                this text
 
 apply options (default in brackets):
@@ -670,12 +671,15 @@ int cmd_demo(int argc, char** argv)
 
 int cmd_bench(int argc, char** argv)
 {
-    Args a(argc, argv, 2, { "--out", "--csv" }, { "--quick" });
+    Args a(argc, argv, 2, { "--out", "--csv", "--shared", "--work" }, { "--quick" });
+    if (a.positional.size() == 1 && a.positional[0] == "peers")
+        return bench_peers(fs::canonical("/proc/self/exe").string(), a.str("--shared").value_or(""),
+                           a.str("--work").value_or("build/bench"), a.str("--out").value_or(""), a.flag("--quick"));
     if (a.positional.size() == 1 && a.positional[0] == "bloom")
         return bench_bloom(a.str("--out").value_or(""), a.flag("--quick"));
     if (a.positional.size() == 1 && a.positional[0] == "engines")
         return bench_engines(a.str("--out").value_or(""), a.str("--csv").value_or(""), a.flag("--quick"));
-    throw Error("bench: expected 'bench bloom' or 'bench engines'");
+    throw Error("bench: expected 'bench bloom', 'bench engines' or 'bench peers'");
 }
 
 int cmd_make_config(int argc, char** argv)

@@ -91,7 +91,8 @@ ImageStats compute_stats(const Image& img, const Vec3& w, const StatsOptions& o)
                     p.max = std::max(p.max, Y);
                     p.sum += Y;
                     p.log_sum += std::log(delta + Y);
-                    pv.push_back(float(Y));
+                    if (o.percentiles)
+                        pv.push_back(float(Y));
                 } else {
                     ++p.nonpos;
                     p.log_sum += std::log(delta);
@@ -143,6 +144,8 @@ ImageStats compute_stats(const Image& img, const Vec3& w, const StatsOptions& o)
     if (t.pos > 0) {
         s.min = t.min;
         s.max = t.max;
+    }
+    if (t.pos > 0 && o.percentiles) {
         s.p1 = percentile(all, 1.0);
         s.p50 = percentile(all, 50.0);
         s.p99 = percentile(all, 99.0);

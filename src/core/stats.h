@@ -48,6 +48,7 @@ struct StatsOptions {
     double robust_max_percentile = 99.9;  // in (0, 100]
     int stride = 1;     // > 1: every stride-th pixel in x and y (the speed/accuracy trade)
     int nthreads = 0;   // 0: all cores (OIIO's pool)
+    bool percentiles = true;  // false: skip p1..p99.9 and robust_max (left 0), the costly part
 };
 
 ImageStats compute_stats(const Image& img, const Vec3& weights, const StatsOptions& options = {});

@@ -174,6 +174,7 @@ ToneResult tonemap_image(const Image& in, const Params& p, Display display, cons
     so.delta = p.delta;
     so.robust_max_percentile = p.max_percentile;
     so.nthreads = nthreads;
+    so.percentiles = needs_percentiles(p);
     r.stats = compute_stats(in, r.weights, so);
     r.setup = p.op == OperatorId::Night ? resolve_night(p, in, r.stats, cal, nthreads) : resolve_setup(p, r.stats, cal);
     apply_setup(r.image, in, r.setup, r.weights, display, p.gamma, nthreads);

@@ -122,6 +122,10 @@ std::vector<LookDef> all_looks();
 ImageStats reference_stats();
 Calibration reference_calibration();
 
+// Whether the operator needs the percentiles (p1, p99, robust max) or only the log-average,
+// minimum and maximum: percentiles cost a partial sort of every pixel.
+bool needs_percentiles(const Params& p);
+
 // Throws otm::Error naming the first parameter out of range, e.g.
 //   "--key: 0 is out of range; expected 0 < key <= 1"
 void validate(const Params& p);

@@ -62,6 +62,18 @@ ImageStats reference_stats()
 
 Calibration reference_calibration() { return { kDefaultNitsPerUnit, "default --nits-per-unit" }; }
 
+bool needs_percentiles(const Params& p)
+{
+    switch (p.op) {
+    case OperatorId::Gamma: return false;
+    case OperatorId::Normalize: return p.max_percentile < 100.0;
+    case OperatorId::Ward94: return false;
+    case OperatorId::Reinhard:
+    case OperatorId::Night: return p.key_auto || p.white_mode == WhiteMode::Auto;
+    }
+    return true;
+}
+
 static void check(bool ok, const std::string& flag, double v, const std::string& range)
 {
     if (!ok)
