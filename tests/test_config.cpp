@@ -360,3 +360,57 @@ TEST(Hosts, BlenderListsAndRendersOurViews)
     EXPECT_LE(worst, 0.5 + kCode8Tolerance + kViewCode10Tolerance / 4) << "8-bit codes";
     std::printf("[ blender ] worst difference %.3f 8-bit codes\n", worst);
 }
+
+// ociodisplay (Debian opencolorio-tools 2.1) under Xvfb opens a real EXR with our config and
+// one of our views; its screenshot matches the CPU processor for that view.
+TEST(Hosts, OciodisplayScreenshotMatchesCpu)
+{
+    const std::string dir = temp_dir("hosts_ociodisplay");
+    const Image scene = make_scene("sunlit_interior", 256, 192);
+    WriteOptions wo;
+    wo.depth = PixelDepth::Half;
+    wo.write_alpha = false;
+    const std::string in = dir + "/in.exr", shot = dir + "/shot.png";
+    write_image(in, scene, wo);
+    const RunResult r = run("bash " + quote(source_dir() + "/scripts/ociodisplay_shot.sh") + " " + quote(in) + " "
+                            + quote(shot) + " 'Photographic key 0.18'");
+    if (r.code == 77)
+        GTEST_SKIP() << r.output;
+    ASSERT_EQ(r.code, 0) << r.output;
+    const Image s = read_image(shot);
+    // The window: the bounding box of non-black pixels; the image is fitted into it, centred
+    int x0 = s.width, y0 = s.height, x1 = -1, y1 = -1;
+    for (int y = 0; y < s.height; ++y)
+        for (int x = 0; x < s.width; ++x) {
+            const float* p = s.pixel(size_t(y) * s.width + x);
+            if (p[0] + p[1] + p[2] > 0) {
+                x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+            }
+        }
+    ASSERT_GT(x1, x0) << "empty screenshot";
+    const double ww = x1 - x0 + 1, wh = y1 - y0 + 1;
+    const double scale = std::min(ww / scene.width, wh / scene.height);
+    const double ox = x0 + (ww - scene.width * scale) / 2, oy = y0 + (wh - scene.height * scale) / 2;
+    // CPU reference: the same view with the look's default dynamic value (no plugin in ociodisplay)
+    auto cfg = load_config();
+    plugin::LookProcessor lp(cfg, "Photographic key 0.18", names::kSceneLinear, names::kSRGBDisplay);
+    Image half_in = read_image(in), ref = half_in;
+    lp.apply(ref, 0, false);
+    std::vector<double> diff;
+    for (int y = 1; y + 1 < scene.height; ++y)
+        for (int x = 1; x + 1 < scene.width; ++x) {
+            const int sx = int(ox + (x + 0.5) * scale), sy = int(oy + (y + 0.5) * scale);
+            const float* p = s.pixel(size_t(sy) * s.width + sx);
+            const float* q = ref.pixel(size_t(y) * scene.width + x);
+            for (int c = 0; c < 3; ++c)
+                diff.push_back(std::fabs(p[c] - std::clamp(q[c], 0.0f, 1.0f)) * 255);
+        }
+    std::sort(diff.begin(), diff.end());
+    const double median = diff[diff.size() / 2], p90 = diff[size_t(0.9 * double(diff.size()))];
+    std::printf("[ ociodisplay ] window %gx%g, scale %g: median %.2f, p90 %.2f 8-bit codes\n", ww, wh, scale, median, p90);
+    // ociodisplay draws the image magnified with bilinear filtering in 8 bits: texel centres fall
+    // between screen pixels, so we hold the median and the 90th percentile, not the maximum
+    // (measured: 0.25 and 0.55 codes; the un-tone-mapped view differs by tens of codes)
+    EXPECT_LE(median, 0.5);
+    EXPECT_LE(p90, 1.0);
+}
