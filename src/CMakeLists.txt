@@ -5,7 +5,8 @@ add_library(otm_core STATIC
   engine/calibration.cpp engine/tonemap.cpp
   scenes/scenes.cpp
   config/naming.cpp config/config_builder.cpp)
-target_include_directories(otm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(otm_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                           $<INSTALL_INTERFACE:include/ocio_tonemap_core>)
 target_compile_definitions(otm_core PRIVATE OTM_PROJECT_VERSION="${PROJECT_VERSION}"
                                              OTM_OCIO_PROFILE="${OCIO_TONEMAP_OCIO_PROFILE}")
 target_link_libraries(otm_core PUBLIC OpenColorIO::OpenColorIO OpenImageIO::OpenImageIO
@@ -15,3 +16,8 @@ set_target_properties(otm_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_executable(ocio-tonemap cli/main.cpp cli/args.cpp cli/bench.cpp cli/bench_engines.cpp)
 target_link_libraries(ocio-tonemap PRIVATE otm_core ocio_tonemap_plugin)
 target_compile_definitions(ocio-tonemap PRIVATE OTM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+install(TARGETS otm_core ARCHIVE DESTINATION lib)
+install(TARGETS ocio-tonemap RUNTIME DESTINATION bin)
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION include/ocio_tonemap_core FILES_MATCHING PATTERN "*.h")
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/ocio/ DESTINATION share/ocio-tonemap/ocio)
