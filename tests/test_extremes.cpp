@@ -112,7 +112,9 @@ void expect_monotone(const Image& out, const std::string& what)
     for (size_t i = 0; i < out.pixel_count(); ++i) {
         const float* p = out.pixel(i);
         const double y = w[0] * p[0] + w[1] * p[1] + w[2] * p[2];
-        ASSERT_GE(y, prev - 1e-7) << what << " at ramp step " << i;
+        // Float output: the engine's float path and its double path for huge values (above 1e18)
+        // differ by float rounding, 1e-7 in luminance; 1e-6 is 1/4000 of an 8-bit code
+        ASSERT_GE(y, prev - 1e-6) << what << " at ramp step " << i;
         prev = y;
     }
 }

@@ -9,6 +9,8 @@
 #include <OpenImageIO/parallel.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <cmath>
 
 namespace otm {
@@ -131,9 +133,125 @@ double encode_display(Display d, double linear, double gamma)
     return linear;
 }
 
+namespace {
+
+// Display encoding by table: linear v in [2^-24, 1] indexed by its float bits >> 15 (8 mantissa
+// bits per binade), linearly interpolated with the remaining 15 bits. Within a binade the
+// mantissa is linear in v, so this is piecewise-linear interpolation at relative spacing 2^-8:
+// error <= |p (p - 1)| / 8 * 2^-16 of the value for v^p, 4.7e-7 for p = 1/2.2 (below float
+// rounding of a 16-bit code). Below 2^-24: sRGB is linear (12.92 v), gamma uses pow.
+class EncodeTable {
+public:
+    EncodeTable(Display d, double gamma) : d_(d), g_(gamma)
+    {
+        const uint32_t top = bits(1.0f) >> 15;
+        t_.resize(top - kBase + 2);
+        for (uint32_t i = 0; i < t_.size(); ++i)
+            t_[i] = float(encode_display(d, double(from_bits((kBase + i) << 15)), gamma));
+    }
+    float operator()(float v) const
+    {
+        if (!(v > 0.0f))
+            return 0.0f;
+        if (v >= 1.0f)
+            return 1.0f;
+        const uint32_t b = bits(v);
+        if (b < (kBase << 15))
+            return d_ == Display::SRGB ? 12.92f * v : float(encode_display(d_, v, g_));
+        const uint32_t i = (b >> 15) - kBase;
+        const float f = float(b & 0x7fff) * (1.0f / 32768.0f);
+        return t_[i] + f * (t_[i + 1] - t_[i]);
+    }
+
+private:
+    static uint32_t bits(float v)
+    {
+        uint32_t u;
+        std::memcpy(&u, &v, 4);
+        return u;
+    }
+    static float from_bits(uint32_t u)
+    {
+        float v;
+        std::memcpy(&v, &u, 4);
+        return v;
+    }
+    static constexpr uint32_t kBase = (127u - 24u) << 8;  // bits(2^-24) >> 15
+    Display d_;
+    double g_;
+    std::vector<float> t_;
+};
+
+// The common case in float: luminance-ratio colour (saturation 1), Rec.709 input, clip. The
+// double path handles what float could overflow (Y or s Y above 1e18) and every other setup.
+bool fast_eligible(const ToneSetup& t, const Image& src)
+{
+    return (!t.night || t.night_weight >= 1.0) && !t.per_channel && t.saturation == 1.0 && t.gamut == GamutPolicy::Clip
+           && src.chromaticities.approx_equal(rec709_chromaticities(), 1e-5);
+}
+
+}  // namespace
+
 void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w, Display display,
                  double gamma, int nthreads)
 {
+    if (fast_eligible(t, src)) {
+        const EncodeTable enc(display, gamma);
+        const bool linear = display == Display::Linear;
+        const float wr = float(w[0]), wg = float(w[1]), wb = float(w[2]), s = float(t.scale);
+        const bool burn = t.curve == Curve::Reinhard && std::isfinite(t.white);
+        const float iw2 = burn ? float(1.0 / (t.white * t.white)) : 0.0f;
+        const bool reinhard = t.curve == Curve::Reinhard;
+        if (&dst != &src) {
+            Image shell;  // everything but the pixels, which the loop writes
+            shell.width = src.width, shell.height = src.height, shell.has_alpha = src.has_alpha;
+            shell.white_luminance = src.white_luminance, shell.source_format = src.source_format;
+            shell.luminance_only = src.luminance_only;
+            shell.chromaticities_from_file = src.chromaticities_from_file;
+            shell.rgba.resize(src.rgba.size());
+            dst = std::move(shell);
+        }
+        OIIO::parallel_for_range(int64_t(0), int64_t(src.height), [&](int64_t y0, int64_t y1) {
+            for (int64_t y = y0; y < y1; ++y) {
+                const float* in = src.pixel(size_t(y) * src.width);
+                float* out = dst.pixel(size_t(y) * src.width);
+                // Branch-free pass: Cd = C * k with k = Ld / Y = s (1 + L/W^2) / (1 + L) (Reinhard)
+                // or s (identity curve); Y = 0 implies C = 0. Flags what float cannot take.
+                int unusual = 0;
+                for (int x = 0; x < src.width; ++x) {
+                    const float* p = in + size_t(x) * 4;
+                    float* o = out + size_t(x) * 4;
+                    const float r = p[0] > 0.0f ? p[0] : 0.0f, g = p[1] > 0.0f ? p[1] : 0.0f, b = p[2] > 0.0f ? p[2] : 0.0f;
+                    const float L = s * (wr * r + wg * g + wb * b);
+                    const float k = reinhard ? s * (1.0f + L * iw2) / (1.0f + L) : s;
+                    o[0] = std::min(r * k, 1.0f);
+                    o[1] = std::min(g * k, 1.0f);
+                    o[2] = std::min(b * k, 1.0f);
+                    o[3] = p[3];
+                    unusual |= !(L < 1e18f);  // +Inf, overflow, huge scale
+                }
+                // Rare pixels through the double path (+Inf is the frame's white there)
+                if (unusual)
+                    for (int x = 0; x < src.width; ++x) {
+                        const float* p = in + size_t(x) * 4;
+                        const float r = p[0] > 0.0f ? p[0] : 0.0f, g = p[1] > 0.0f ? p[1] : 0.0f, b = p[2] > 0.0f ? p[2] : 0.0f;
+                        if (s * (wr * r + wg * g + wb * b) < 1e18f)
+                            continue;
+                        double d[3];
+                        tonemap_pixel(t, w, p, d);
+                        apply_gamut(GamutPolicy::Clip, w, d);
+                        for (int i = 0; i < 3; ++i)
+                            out[size_t(x) * 4 + i] = float(d[i]);
+                    }
+                if (!linear)
+                    for (int x = 0; x < src.width; ++x)
+                        for (int i = 0; i < 3; ++i)
+                            out[size_t(x) * 4 + i] = enc(out[size_t(x) * 4 + i]);
+            }
+        }, par(nthreads));
+        dst.chromaticities = rec709_chromaticities();
+        return;
+    }
     if (&dst != &src) {
         dst = src;
     }
