@@ -290,7 +290,7 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
             for (int n : { 17, 33, 65 }) {
                 auto baker = OCIO::Baker::Create();
                 baker->setConfig(config);
-                baker->setFormat("iridas_cube");
+                baker->setFormat("resolve_cube");  // 1D shaper + 3D, as ociobakelut --format resolve_cube
                 baker->setInputSpace(names::kSceneLinear);
                 baker->setShaperSpace(names::kLog);
                 baker->setLooks(look.name.c_str());
@@ -330,9 +330,12 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
     md << "Image: built-in `sunlit_interior`, " << W << "x" << H << " RGBA float, " << g3(mpix) << " Mpix; " << threads
        << " threads for 'all'. Reference: the engine's math in double precision, sRGB-encoded. Errors are in "
           "display code values (8 and 10 bit); Delta E ITP (ITU-R BT.2124, 100 cd/m^2 white) on a 1-in-7 pixel "
-          "sample. Dynamic scale: the plugin's, except for baked 3D LUTs, which cannot carry it and are compared "
-          "at the look's default scale. OCIO GPU on Mesa: not measured (no GPU harness yet). OPTIMIZATION_DRAFT "
-          "is not listed: it strips the dynamic property (the plugin refuses it).\n\n";
+          "sample. Dynamic scale: the plugin's, except for baked 3D LUTs (resolve_cube: a 4096-entry 1D shaper "
+          "into Log2 Rec.709, 0.0007 to 46, then the cube), which cannot carry it and are compared at the look's "
+          "default scale; their error comes from values outside the shaper's range and from the shaper's "
+          "linear-domain sampling of dark values. OCIO GPU on Mesa (llvmpipe, a CPU rasteriser, so no throughput "
+          "is given): within 1.3e-6 of OCIO CPU for every look (tests/test_gpu.cpp). OPTIMIZATION_DRAFT is not "
+          "listed: it strips the dynamic property (the plugin refuses it).\n\n";
     md << "| look | path | max 8-bit | p99 8-bit | max 10-bit | p99 10-bit | max dE ITP | Mpix/s 1 thread | Mpix/s all |\n";
     md << "|---|---|---|---|---|---|---|---|---|\n";
     for (const Row& r : rows)
@@ -348,6 +351,7 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
     for (int stride : { 1, 2, 4, 8, 16 }) {
         StatsOptions so;
         so.stride = stride;
+        so.percentiles = false;  // the log-average (and min, max) only
         ImageStats st;
         const double t = best_time([&] { st = compute_stats(big, wts, so); }, 3);
         if (stride == 1)

@@ -182,11 +182,12 @@ private:
     std::vector<float> t_;
 };
 
-// The common case in float: luminance-ratio colour (saturation 1), Rec.709 input, clip. The
+// The common case in float: luminance-ratio colour (saturation 1), Rec.709 input, clip or none. The
 // double path handles what float could overflow (Y or s Y above 1e18) and every other setup.
 bool fast_eligible(const ToneSetup& t, const Image& src)
 {
-    return (!t.night || t.night_weight >= 1.0) && !t.per_channel && t.saturation == 1.0 && t.gamut == GamutPolicy::Clip
+    return (!t.night || t.night_weight >= 1.0) && !t.per_channel && t.saturation == 1.0
+           && (t.gamut == GamutPolicy::Clip || t.gamut == GamutPolicy::None)
            && src.chromaticities.approx_equal(rec709_chromaticities(), 1e-5);
 }
 
@@ -202,6 +203,7 @@ void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w
         const bool burn = t.curve == Curve::Reinhard && std::isfinite(t.white);
         const float iw2 = burn ? float(1.0 / (t.white * t.white)) : 0.0f;
         const bool reinhard = t.curve == Curve::Reinhard;
+        const float top = t.gamut == GamutPolicy::Clip ? 1.0f : INFINITY;
         if (&dst != &src) {
             Image shell;  // everything but the pixels, which the loop writes
             shell.width = src.width, shell.height = src.height, shell.has_alpha = src.has_alpha;
@@ -224,9 +226,9 @@ void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w
                     const float r = p[0] > 0.0f ? p[0] : 0.0f, g = p[1] > 0.0f ? p[1] : 0.0f, b = p[2] > 0.0f ? p[2] : 0.0f;
                     const float L = s * (wr * r + wg * g + wb * b);
                     const float k = reinhard ? s * (1.0f + L * iw2) / (1.0f + L) : s;
-                    o[0] = std::min(r * k, 1.0f);
-                    o[1] = std::min(g * k, 1.0f);
-                    o[2] = std::min(b * k, 1.0f);
+                    o[0] = std::min(r * k, top);
+                    o[1] = std::min(g * k, top);
+                    o[2] = std::min(b * k, top);
                     o[3] = p[3];
                     unusual |= !(L < 1e18f);  // +Inf, overflow, huge scale
                 }
@@ -239,7 +241,7 @@ void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w
                             continue;
                         double d[3];
                         tonemap_pixel(t, w, p, d);
-                        apply_gamut(GamutPolicy::Clip, w, d);
+                        apply_gamut(t.gamut, w, d);
                         for (int i = 0; i < 3; ++i)
                             out[size_t(x) * 4 + i] = float(d[i]);
                     }
