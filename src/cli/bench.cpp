@@ -82,16 +82,25 @@ int bench_bloom(const std::string& out_path, bool quick)
             // scaled to the frame (cost per interior row is constant)
             const int band = std::min(s.h, quick ? s.h : std::max(8, int(4e7 / (s.w * M_PI * r * r))));
             const int y0 = (s.h - band) / 2;
+            // Best of 3 (timings on a shared 2-core machine vary by tens of per cent)
             Planes d = src;
-            auto t0 = std::chrono::steady_clock::now();
-            bloom_direct_rows(d, s.w, s.h, r, y0, y0 + band);
-            const double td = seconds_since(t0) * double(s.h) / band;
+            double td = 1e30;
+            for (int rep = 0; rep < 3; ++rep) {
+                d = src;
+                const auto t0 = std::chrono::steady_clock::now();
+                bloom_direct_rows(d, s.w, s.h, r, y0, y0 + band);
+                td = std::min(td, seconds_since(t0) * double(s.h) / band);
+            }
             rows.push_back({ s.name, "direct", r, td, band < s.h });
             for (BloomMethod m : { BloomMethod::FFT, BloomMethod::Fast }) {
                 Planes p = src;
-                t0 = std::chrono::steady_clock::now();
-                bloom_planes(p, s.w, s.h, r, m);
-                const double t = seconds_since(t0);
+                double t = 1e30;
+                for (int rep = 0; rep < 2; ++rep) {
+                    p = src;
+                    const auto t0 = std::chrono::steady_clock::now();
+                    bloom_planes(p, s.w, s.h, r, m);
+                    t = std::min(t, seconds_since(t0));
+                }
                 Row row{ s.name, bloom_method_name(m), r, t, false };
                 // Error against direct on the band
                 double worst = 0, mean = 0, worst_abs = 0, peak = 0;
@@ -154,7 +163,8 @@ int bench_bloom(const std::string& out_path, bool quick)
                   << "x fft at r = 8 (target <= 1.3x)";
         notes << ".\n";
     }
-    const std::string report = "Machine: " + machine_description() + ". All threads. Scene: built-in `lights`.\n"
+    const std::string report = "Machine: " + machine_description() + ". All threads. Scene: built-in `lights`. "
+                               "Best of 3 (direct) or 2 (fft, fast) runs.\n"
                                "Direct times marked (est.) were measured on a band of rows through the middle of "
                                "the frame and scaled to the frame height; errors are against direct on that band "
                                "(relative to each pixel's direct value).\n\n"

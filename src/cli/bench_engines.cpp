@@ -368,12 +368,31 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
     const double t_engine = best_time([&] {
         ToneResult r = tonemap_image(big, Params{}, Display::SRGB, cal);
         out4k = std::move(r.image);
-    }, 2);
+    }, 4);
     md << "\n### The physical limit (" << big.width << "x" << big.height << " RGBA float, "
        << g3(double(bytes) / (1 << 20)) << " MiB, in memory, all threads)\n\n";
     md << "| path | time (ms) | x memcpy |\n|---|---|---|\n";
     md << "| memcpy of the same buffer | " << g3(t_memcpy * 1e3) << " | 1x |\n";
-    md << "| exact engine, reinhard: statistics + apply | " << g3(t_engine * 1e3) << " | " << g3(t_engine / t_memcpy) << "x |\n";
+    md << "| exact engine, reinhard: statistics + apply (new output image) | " << g3(t_engine * 1e3) << " | "
+       << g3(t_engine / t_memcpy) << "x |\n";
+    {
+        // The same in place, without allocating the output (what a host with its own buffer pays)
+        StatsOptions so;
+        so.percentiles = false;
+        Image work = big;
+        const double t_inplace = best_time([&] {
+            const ImageStats st = compute_stats(big, wts, so);
+            const ToneSetup ts = resolve_setup(Params{}, st, cal);
+            work.rgba = big.rgba;
+            apply_setup(work, work, ts, wts, Display::SRGB, 2.2);
+        }, 4) - best_time([&] { work.rgba = big.rgba; }, 4);
+        md << "| exact engine, reinhard: statistics + apply in place | " << g3(t_inplace * 1e3) << " | "
+           << g3(t_inplace / t_memcpy) << "x |\n";
+        ImageStats st;
+        const double t_stats = best_time([&] { st = compute_stats(big, wts, so); }, 4);
+        md << "| of which statistics (log-average, min, max) | " << g3(t_stats * 1e3) << " | " << g3(t_stats / t_memcpy)
+           << "x |\n";
+    }
 
     const std::string report = "Machine: " + machine_description() + ".\n\n" + md.str();
     std::fputs(report.c_str(), stdout);

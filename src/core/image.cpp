@@ -156,23 +156,32 @@ Image read_image(const std::string& path)
         r = g = b = y;
     }
 
-    std::vector<float> buf(size_t(spec.width) * spec.height * spec.nchannels);
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, buf.data())) {
-        std::string err = in->geterror();
-        std::replace(err.begin(), err.end(), '\n', ' ');
-        throw Error(path + ": cannot read pixels (" + err + ")");
-    }
     Image img = Image::make(spec.width, spec.height);
     img.has_alpha = a >= 0;
     img.luminance_only = lum;
     const int nc = spec.nchannels;
-    for (size_t i = 0; i < img.pixel_count(); ++i) {
-        const float* s = &buf[i * nc];
-        float* p = img.pixel(i);
-        p[0] = s[r];
-        p[1] = s[g];
-        p[2] = s[b];
-        p[3] = a >= 0 ? s[a] : 1.0f;
+    auto fail = [&] {
+        std::string err = in->geterror();
+        std::replace(err.begin(), err.end(), '\n', ' ');
+        throw Error(path + ": cannot read pixels (" + err + ")");
+    };
+    if (r == 0 && g == 1 && b == 2 && (a < 0 || a == 3)) {
+        // R, G, B[, A] in order: straight into the RGBA buffer (alpha stays 1 without A)
+        const int nread = a == 3 ? 4 : 3;
+        if (!in->read_image(0, 0, 0, nread, OIIO::TypeDesc::FLOAT, img.rgba.data(), 4 * sizeof(float)))
+            fail();
+    } else {
+        std::vector<float> buf(size_t(spec.width) * spec.height * nc);
+        if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, buf.data()))
+            fail();
+        for (size_t i = 0; i < img.pixel_count(); ++i) {
+            const float* s = &buf[i * nc];
+            float* p = img.pixel(i);
+            p[0] = s[r];
+            p[1] = s[g];
+            p[2] = s[b];
+            p[3] = a >= 0 ? s[a] : 1.0f;
+        }
     }
     img.source_format = in->format_name();
     if (const OIIO::ParamValue* c = spec.find_attribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8))) {
@@ -243,11 +252,8 @@ void write_image(const std::string& path, const Image& img, const WriteOptions& 
     auto o = OIIO::ImageOutput::create(path);
     bool ok = o->open(tmp.string(), spec);
     if (ok) {
-        std::vector<float> buf(img.pixel_count() * nc);
-        for (size_t i = 0; i < img.pixel_count(); ++i)
-            for (int c = 0; c < nc; ++c)
-                buf[i * nc + c] = img.rgba[i * 4 + c];
-        ok = o->write_image(OIIO::TypeDesc::FLOAT, buf.data());
+        // The first nc channels of the RGBA buffer, by stride (no copy)
+        ok = o->write_image(OIIO::TypeDesc::FLOAT, img.rgba.data(), 4 * sizeof(float));
         ok = o->close() && ok;
     }
     if (!ok) {
