@@ -136,6 +136,16 @@ std::string g3(double v)
     return b;
 }
 
+// Copies `in` to `out` and applies a CPU processor to it row by row on nt threads (0: all)
+void apply_rows(const OCIO::ConstCPUProcessorRcPtr& cpu, const Image& in, Image& out, int nt)
+{
+    out = in;
+    OIIO::parallel_for(int64_t(0), int64_t(out.height), [&](int64_t y) {
+        OCIO::PackedImageDesc d(out.pixel(size_t(y) * out.width), out.width, 1, 4);
+        cpu->apply(d);
+    }, par(nt));
+}
+
 // A look with its half-domain curve replaced by a log2 shaper (2^-24 .. 2^16) and an N-entry LUT1D
 OCIO::ConstProcessorRcPtr shaper_processor(const LookDef& look, int n, double exposure)
 {
@@ -273,14 +283,8 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
             for (int n : { 256, 1024, 4096, 16384 }) {
                 auto cpu = shaper_processor(look, n, ad.exposure)->getDefaultCPUProcessor();
                 Image out;
-                auto run = [&](int nt) {
-                    out = img;
-                    OIIO::parallel_for(int64_t(0), int64_t(H), [&](int64_t y) {
-                        OCIO::PackedImageDesc d(out.pixel(size_t(y) * W), W, 1, 4);
-                        cpu->apply(d);
-                    }, par(nt));
-                };
-                const double t1 = best_time([&] { run(1); }, 1), tn = best_time([&] { run(0); }, 1);
+                const double t1 = best_time([&] { apply_rows(cpu, img, out, 1); }, 1);
+                const double tn = best_time([&] { apply_rows(cpu, img, out, 0); }, 1);
                 add("log-shaper LUT1D " + std::to_string(n), out, t1, tn);
             }
         // Baked 3D LUTs (what ociobakelut makes), against the look's default (non-adaptive) scale
@@ -308,14 +312,8 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
                 auto raw = OCIO::Config::CreateRaw();
                 auto cpu = raw->getProcessor(ft)->getDefaultCPUProcessor();
                 Image out;
-                auto run = [&](int nt) {
-                    out = img;
-                    OIIO::parallel_for(int64_t(0), int64_t(H), [&](int64_t y) {
-                        OCIO::PackedImageDesc d(out.pixel(size_t(y) * W), W, 1, 4);
-                        cpu->apply(d);
-                    }, par(nt));
-                };
-                const double t1 = best_time([&] { run(1); }, 1), tn = best_time([&] { run(0); }, 1);
+                const double t1 = best_time([&] { apply_rows(cpu, img, out, 1); }, 1);
+                const double tn = best_time([&] { apply_rows(cpu, img, out, 0); }, 1);
                 Row r{ look.name, "baked 3D LUT " + std::to_string(n) + " (default scale)", measure(out, dref), mpix / t1, mpix / tn };
                 rows.push_back(r);
                 csv << '"' << look.name << "\",\"" << r.path << "\"," << r.e.max8 << ',' << r.e.p99_8 << ',' << r.e.max10

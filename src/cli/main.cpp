@@ -327,6 +327,17 @@ std::string default_config()
     return std::string(OTM_SOURCE_DIR) + "/ocio/config.ocio";
 }
 
+// The one input file and -o OUT of apply and bloom
+std::pair<std::string, std::string> input_and_output(const Args& a, const std::string& cmd)
+{
+    if (a.positional.size() != 1)
+        throw Error(cmd + ": expected one input file, got " + std::to_string(a.positional.size()));
+    auto out = a.str("-o");
+    if (!out)
+        throw Error(cmd + ": -o OUT is required");
+    return { a.positional[0], *out };
+}
+
 // --engine ocio: the config's look with the plugin's adaptive value
 int apply_ocio(const Args& a, const Options& o, const std::string& in, const std::string& out)
 {
@@ -441,22 +452,17 @@ int apply_auto(const Args& a, const Options& o, Image img, const std::string& in
 int cmd_apply(int argc, char** argv)
 {
     Args a(argc, argv, 2, kApplyValued, kApplyFlags);
-    if (a.positional.size() != 1)
-        throw Error("apply: expected one input file, got " + std::to_string(a.positional.size()));
-    auto out = a.str("-o");
-    if (!out)
-        throw Error("apply: -o OUT is required");
+    const auto [in, out] = input_and_output(a, "apply");
     Options o = parse_options(a);
-    const std::string in = a.positional[0];
     if (a.str("--engine").value_or("exact") == "ocio")
-        return apply_ocio(a, o, in, *out);
+        return apply_ocio(a, o, in, out);
     if (a.has("--look") || a.has("--config"))
         throw Error("--look/--config: only with --engine ocio");
     Image img = load(in, o.ws);
     const Calibration cal = resolve_calibration(img, o.params.nits_per_unit);
     ToneResult r;
     if (o.auto_operator)
-        return apply_auto(a, o, img, in, *out);
+        return apply_auto(a, o, img, in, out);
     if (o.params.op == OperatorId::Night) {
         // Spatial night part first (acuity blur, noise), then the per-pixel map and the curve
         NightSpatialOptions no;
@@ -489,8 +495,8 @@ int cmd_apply(int argc, char** argv)
     w.depth = o.depth;
     w.force = a.flag("--force");
     w.chromaticities = rec709_chromaticities();
-    write_image(*out, r.image, w, in);
-    std::fprintf(stderr, "%s: %s -> %s\n", operator_info(o.params.op).name.c_str(), in.c_str(), out->c_str());
+    write_image(out, r.image, w, in);
+    std::fprintf(stderr, "%s: %s -> %s\n", operator_info(o.params.op).name.c_str(), in.c_str(), out.c_str());
     std::fprintf(stderr, "  %s\n", r.setup.explain.c_str());
     return 0;
 }
@@ -498,18 +504,13 @@ int cmd_apply(int argc, char** argv)
 int cmd_bloom(int argc, char** argv)
 {
     Args a(argc, argv, 2, kApplyValued, kApplyFlags);
-    if (a.positional.size() != 1)
-        throw Error("bloom: expected one input file, got " + std::to_string(a.positional.size()));
-    auto out = a.str("-o");
-    if (!out)
-        throw Error("bloom: -o OUT is required");
+    const auto [in, out] = input_and_output(a, "bloom");
     if (!a.has("--radius"))
         throw Error("--radius: required; expected 0 <= radius <= 4096 pixels (the lecture uses 8 and 32)");
     const BloomOptions bo = parse_bloom(a, "--");
     Options o = parse_options(a);
-    const std::string in = a.positional[0];
-    if (is_integer_format(*out))
-        throw Error(*out + ": bloom writes scene-linear HDR; use .exr or .hdr");
+    if (is_integer_format(out))
+        throw Error(out + ": bloom writes scene-linear HDR; use .exr or .hdr");
     const Image img = load(in, o.ws);
     ToneSetup setup;
     if (bo.threshold) {
@@ -527,8 +528,8 @@ int cmd_bloom(int argc, char** argv)
     w.force = a.flag("--force");
     w.chromaticities = img.chromaticities;
     w.white_luminance = img.white_luminance;
-    write_image(*out, result, w, in);
-    std::fprintf(stderr, "%s: %s -> %s\n", rep.reason.c_str(), in.c_str(), out->c_str());
+    write_image(out, result, w, in);
+    std::fprintf(stderr, "%s: %s -> %s\n", rep.reason.c_str(), in.c_str(), out.c_str());
     return 0;
 }
 
