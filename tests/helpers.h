@@ -63,6 +63,15 @@ inline RunResult run(const std::string& cmd)
 
 inline std::string quote(const std::string& s) { return "'" + s + "'"; }
 
+// Writes the RGB of `img` to an EXR of sample type `depth`, without alpha.
+inline void write_exr(const std::string& path, const Image& img, PixelDepth depth)
+{
+    WriteOptions wo;
+    wo.depth = depth;
+    wo.write_alpha = false;
+    write_image(path, img, wo);
+}
+
 // A fresh empty directory under the build tree for one test.
 inline std::string temp_dir(const std::string& name)
 {

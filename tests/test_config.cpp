@@ -293,11 +293,8 @@ TEST(Hosts, OiiotoolOciolookAndOciodisplay)
         GTEST_SKIP() << "oiiotool (openimageio-tools) is not installed";
     const std::string dir = temp_dir("hosts_oiiotool");
     const Image scene = make_scene("sunlit_interior", 96, 64);
-    WriteOptions wo;
-    wo.depth = PixelDepth::Float;
-    wo.write_alpha = false;
     const std::string in = dir + "/in.exr";
-    write_image(in, scene, wo);
+    write_exr(in, scene, PixelDepth::Float);
     for (const LookDef& l : all_looks()) {
         const Image ref = exact(scene, l, reference_setup(l));
         // --ociolook to Display Linear; EXRs are tagged "Linear", an alias of our reference
@@ -333,11 +330,8 @@ TEST(Hosts, BlenderListsAndRendersOurViews)
         GTEST_SKIP() << "blender is not installed (apt-get install blender)";
     const std::string dir = temp_dir("hosts_blender");
     const Image scene = make_scene("sunlit_interior", 96, 64);
-    WriteOptions wo;
-    wo.depth = PixelDepth::Float;
-    wo.write_alpha = false;
     const std::string in = dir + "/in.exr", out = dir + "/out.png";
-    write_image(in, scene, wo);
+    write_exr(in, scene, PixelDepth::Float);
     const LookDef& look = plugin::find_look("Photographic key 0.18");
     const RunResult r = run("OCIO=" + quote(config_path()) + " blender -b --factory-startup --python "
                             + quote(source_dir() + "/tests/py/blender_render.py") + " -- " + quote(in) + " "
@@ -367,11 +361,8 @@ TEST(Hosts, OciodisplayScreenshotMatchesCpu)
 {
     const std::string dir = temp_dir("hosts_ociodisplay");
     const Image scene = make_scene("sunlit_interior", 256, 192);
-    WriteOptions wo;
-    wo.depth = PixelDepth::Half;
-    wo.write_alpha = false;
     const std::string in = dir + "/in.exr", shot = dir + "/shot.png";
-    write_image(in, scene, wo);
+    write_exr(in, scene, PixelDepth::Half);
     const RunResult r = run("bash " + quote(source_dir() + "/scripts/ociodisplay_shot.sh") + " " + quote(in) + " "
                             + quote(shot) + " 'Photographic key 0.18'");
     if (r.code == 77)

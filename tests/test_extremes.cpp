@@ -256,10 +256,7 @@ TEST(Extremes, ThroughTheFilePathHalfAndFloat)
     const Image grid = extreme_grid();
     for (PixelDepth d : { PixelDepth::Half, PixelDepth::Float }) {
         const std::string in = dir + (d == PixelDepth::Half ? "/grid_half.exr" : "/grid_float.exr");
-        WriteOptions wo;
-        wo.depth = d;
-        wo.write_alpha = false;
-        write_image(in, grid, wo);
+        write_exr(in, grid, d);
         for (const auto& op : operators())
             for (const char* engine : { "exact", "ocio" }) {
                 const std::string out = dir + "/out.exr";

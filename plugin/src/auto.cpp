@@ -23,11 +23,12 @@ std::string jstr(const std::string& s)
 std::string jnum(double v) { return std::isfinite(v) ? fmt_full(v) : "null"; }
 }  // namespace
 
-Recommendation recommend(const Image& img, std::optional<double> nits, int nthreads)
+Recommendation recommend(const Image& img, std::optional<double> nits, double delta, int nthreads)
 {
     Recommendation r;
     const Vec3 w = luminance_weights(img.chromaticities);
     StatsOptions so;
+    so.delta = delta;
     so.nthreads = nthreads;
     r.stats = compute_stats(img, w, so);
     r.calibration = resolve_calibration(img, nits);
@@ -46,6 +47,7 @@ Recommendation recommend(const Image& img, std::optional<double> nits, int nthre
     // Tone curve
     const double orders = (s.p1 > 0 && s.p999 > s.p1) ? std::log10(s.p999 / s.p1) : 0.0;
     Params& p = r.params;
+    p.delta = delta;
     if (r.night) {
         p.op = OperatorId::Night;
         p.key_auto = true;
@@ -81,8 +83,9 @@ Recommendation recommend(const Image& img, std::optional<double> nits, int nthre
     }
 
     // Bloom: what does the chosen curve map to display white?
-    const ToneSetup t = p.op == OperatorId::Night ? resolve_night(p, img, s, r.calibration, nthreads)
-                                                  : resolve_setup(p, s, r.calibration);
+    r.setup = p.op == OperatorId::Night ? resolve_night(p, img, s, r.calibration, nthreads)
+                                        : resolve_setup(p, s, r.calibration);
+    const ToneSetup& t = r.setup;
     const double white_scene = inverse_tone_curve(t.curve, 1.0, t.white) / t.scale;
     r.bloom = std::isfinite(white_scene) && s.max > kBloomOverWhite * white_scene;
     const double diag = std::hypot(double(img.width), double(img.height));

@@ -44,6 +44,21 @@ struct GpuRenderer::Impl {
     }
 };
 
+// A new texture on `unit`, bound to `target`, filtered as OCIO asks, clamped at the edges
+static GLuint new_texture(GLenum target, GLint unit, OCIO::Interpolation interp)
+{
+    const GLint filter = interp == OCIO::INTERP_NEAREST ? GL_NEAREST : GL_LINEAR;
+    GLuint t;
+    glGenTextures(1, &t);
+    glActiveTexture(GL_TEXTURE0 + unit);
+    glBindTexture(target, t);
+    glTexParameteri(target, GL_TEXTURE_MIN_FILTER, filter);
+    glTexParameteri(target, GL_TEXTURE_MAG_FILTER, filter);
+    for (GLenum wrap : { GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R })
+        glTexParameteri(target, wrap, GL_CLAMP_TO_EDGE);
+    return t;
+}
+
 static GLuint compile(GLenum type, const std::string& src)
 {
     GLuint s = glCreateShader(type);
@@ -93,7 +108,6 @@ GpuRenderer::GpuRenderer(OCIO::ConstProcessorRcPtr processor, int width, int hei
 
     // LUT textures, units 1..n (unit 0 is the image)
     GLint unit = 1;
-    auto filter = [](OCIO::Interpolation i) { return i == OCIO::INTERP_NEAREST ? GL_NEAREST : GL_LINEAR; };
     for (unsigned i = 0; i < m.desc->getNum3DTextures(); ++i, ++unit) {
         const char *tex = nullptr, *sampler = nullptr;
         unsigned edge = 0;
@@ -101,14 +115,7 @@ GpuRenderer::GpuRenderer(OCIO::ConstProcessorRcPtr processor, int width, int hei
         m.desc->get3DTexture(i, tex, sampler, edge, interp);
         const float* values = nullptr;
         m.desc->get3DTextureValues(i, values);
-        GLuint t;
-        glGenTextures(1, &t);
-        glActiveTexture(GL_TEXTURE0 + unit);
-        glBindTexture(GL_TEXTURE_3D, t);
-        glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, filter(interp));
-        glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, filter(interp));
-        for (GLenum wrap : { GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R })
-            glTexParameteri(GL_TEXTURE_3D, wrap, GL_CLAMP_TO_EDGE);
+        const GLuint t = new_texture(GL_TEXTURE_3D, unit, interp);
         glTexImage3D(GL_TEXTURE_3D, 0, GL_RGB32F, GLsizei(edge), GLsizei(edge), GLsizei(edge), 0, GL_RGB, GL_FLOAT, values);
         glUniform1i(glGetUniformLocation(m.prog, sampler), unit);
         m.textures.push_back(t);
@@ -123,14 +130,7 @@ GpuRenderer::GpuRenderer(OCIO::ConstProcessorRcPtr processor, int width, int hei
         m.desc->getTextureValues(i, values);
         const bool red = channel == OCIO::GpuShaderDesc::TEXTURE_RED_CHANNEL;
         const GLenum target = th > 1 ? GL_TEXTURE_2D : GL_TEXTURE_1D;
-        GLuint t;
-        glGenTextures(1, &t);
-        glActiveTexture(GL_TEXTURE0 + unit);
-        glBindTexture(target, t);
-        glTexParameteri(target, GL_TEXTURE_MIN_FILTER, filter(interp));
-        glTexParameteri(target, GL_TEXTURE_MAG_FILTER, filter(interp));
-        glTexParameteri(target, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-        glTexParameteri(target, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        const GLuint t = new_texture(target, unit, interp);
         if (target == GL_TEXTURE_2D)
             glTexImage2D(target, 0, red ? GL_R32F : GL_RGB32F, GLsizei(tw), GLsizei(th), 0, red ? GL_RED : GL_RGB, GL_FLOAT, values);
         else
@@ -139,11 +139,7 @@ GpuRenderer::GpuRenderer(OCIO::ConstProcessorRcPtr processor, int width, int hei
         m.textures.push_back(t);
     }
     // The input image, unit 0, sampled at texel centres
-    glGenTextures(1, &m.image_tex);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, m.image_tex);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    m.image_tex = new_texture(GL_TEXTURE_2D, 0, OCIO::INTERP_NEAREST);
     glUniform1i(glGetUniformLocation(m.prog, "otm_image"), 0);
     if (glGetError() != GL_NO_ERROR)
         throw Error("gpu: OpenGL error while setting up the OCIO shader");

@@ -285,23 +285,16 @@ int cmd_analyze(int argc, char** argv)
         throw Error("analyze: expected one input file, got " + std::to_string(a.positional.size()));
     Options o = parse_options(a);
     const Image img = load(a.positional[0], o.ws);
-    StatsOptions so;
-    so.delta = o.params.delta;
-    const ImageStats s = compute_stats(img, luminance_weights(img.chromaticities), so);
-    const double auto_key = operator_info(OperatorId::Reinhard).setup([] {
-        Params p;
-        p.key_auto = true;
-        return p;
-    }(), s, {}).scale * s.log_average;
-    const Recommendation rec = recommend(img, o.params.nits_per_unit);
+    const Recommendation rec = recommend(img, o.params.nits_per_unit, o.params.delta);
+    const ImageStats& s = rec.stats;
     if (a.flag("--json")) {
-        std::string j = stats_json(s, auto_key);
+        std::string j = stats_json(s, rec.auto_key);
         j.erase(j.rfind('}'));  // reopen the object for the recommendation
         j.insert(j.rfind('\n'), ",");
         std::cout << j << "  \"recommendation\": " << rec.json() << "}\n";
         return 0;
     }
-    const Calibration cal = resolve_calibration(img, o.params.nits_per_unit);
+    const Calibration& cal = rec.calibration;
     std::printf("%s: %d x %d, %s\n", a.positional[0].c_str(), s.width, s.height, img.source_format.c_str());
     std::printf("  log-average   %g (delta %g), %g cd/m^2 (%s)\n", s.log_average, s.delta,
                 s.log_average * cal.nits_per_unit, cal.source.c_str());
@@ -313,7 +306,7 @@ int cmd_analyze(int argc, char** argv)
                 (unsigned long long)s.nan_count, (unsigned long long)s.inf_count,
                 (unsigned long long)s.nonpositive_count, (unsigned long long)s.negative_channel_count,
                 (unsigned long long)s.pixel_count);
-    std::printf("  auto key      %g (Reinhard 2002 JGT)\n", auto_key);
+    std::printf("  auto key      %g (Reinhard 2002 JGT)\n", rec.auto_key);
     std::printf("recommendation (apply --operator auto):\n");
     for (const Decision& d : rec.decisions)
         std::printf("  %-10s %-12s %s\n", d.name.c_str(), d.value.c_str(), d.reason.c_str());
@@ -410,8 +403,7 @@ int apply_auto(const Args& a, const Options& o, Image img, const std::string& in
         std::fprintf(stderr, "auto: %-10s %-12s %s\n", d.name.c_str(), d.value.c_str(), d.reason.c_str());
     const Params& p = rec.params;
     const Vec3 w = luminance_weights(img.chromaticities);
-    ToneSetup setup = p.op == OperatorId::Night ? resolve_night(p, img, rec.stats, rec.calibration)
-                                                : resolve_setup(p, rec.stats, rec.calibration);
+    const ToneSetup& setup = rec.setup;
     if (rec.bloom) {
         BloomReport br;
         Image bloomed;

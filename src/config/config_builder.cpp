@@ -67,6 +67,23 @@ OCIO::GroupTransformRcPtr make_scale_transform(const LookDef& look)
     return g;
 }
 
+// A half-domain LUT1D: one entry per half-float code (65536), exact at every half value
+static OCIO::Lut1DTransformRcPtr half_domain_lut()
+{
+    auto lut = OCIO::Lut1DTransform::Create();
+    lut->setInputHalfDomain(true);
+    lut->setLength(65536);
+    return lut;
+}
+
+// The value of half code i
+static float half_code(unsigned i)
+{
+    half h;
+    h.setBits(uint16_t(i));
+    return float(h);
+}
+
 // Night, fully scotopic, in xyY (operators/night/night.h): V = Y (1.33/x - 1.68), since
 // (X + Y + Z)/X = 1/x. Products become sums of logs:
 //   LUT1D a:  (x, y, Y) -> (log2 g(x), 0, log2 Y),  g(x) = 1.33/x - 1.68 (log2 of 0 as -64)
@@ -81,16 +98,10 @@ static OCIO::GroupTransformRcPtr make_night_curve(const LookDef& look, const Ton
         "Scotopic luminance V = Y (1.33/x - 1.68) (Larson, Rushmeier and Piatko 1997, eq. 3) in xyY, shown at "
         "chromaticity (0.25, 0.25) (Thompson et al. 2002), with Reinhard 2002 eq. 3 on V.");
     constexpr float kLogZero = -64.0f;
-    auto a = OCIO::Lut1DTransform::Create();
-    auto b = OCIO::Lut1DTransform::Create();
-    for (auto lut : { a, b }) {
-        lut->setInputHalfDomain(true);
-        lut->setLength(65536);
-    }
+    auto a = half_domain_lut();
+    auto b = half_domain_lut();
     for (unsigned i = 0; i < 65536; ++i) {
-        half h;
-        h.setBits(uint16_t(i));
-        const float v = float(h);
+        const float v = half_code(i);
         const bool finite = std::isfinite(v);
         const double gx = (finite && v > 0) ? 1.33 / v - 1.68 : 0.0;
         const float lg = gx > 0 ? float(std::log2(gx)) : kLogZero;
@@ -126,13 +137,9 @@ OCIO::GroupTransformRcPtr make_curve_transform(const LookDef& look)
          + (rgb ? " of R, G and B." : " of Y (channels x, y identity).")
          + (std::isfinite(t.white) ? " Reinhard 2002 eq. 4, Lwhite " + fmt_num(t.white) : " Reinhard 2002 eq. 3"))
             .c_str());
-    auto lut = OCIO::Lut1DTransform::Create();
-    lut->setInputHalfDomain(true);
-    lut->setLength(65536);
+    auto lut = half_domain_lut();
     for (unsigned i = 0; i < 65536; ++i) {
-        half h;
-        h.setBits(uint16_t(i));
-        const float v = float(h);
+        const float v = half_code(i);
         // f of the code; NaN codes give 0, +Inf gives white
         const float f = std::isnan(v) ? 0.0f : float(tone_curve(t.curve, double(v), t.white));
         const float id = std::isfinite(v) ? v : 0.0f;

@@ -42,6 +42,7 @@ struct Recommendation {
     VisionClass vision = VisionClass::Photopic;
     double auto_key = 0.18;
     Params params;  // what --operator auto runs
+    ToneSetup setup;  // params resolved for this image (night map included): what apply runs
     bool bloom = false;
     BloomOptions bloom_options;
     bool night = false;
@@ -50,6 +51,8 @@ struct Recommendation {
     std::string json() const;  // one JSON object: statistics, decisions with reasons, parameters
 };
 
-Recommendation recommend(const Image& img, std::optional<double> nits_per_unit = std::nullopt, int nthreads = 0);
+// Measures `img` once (log-average with `delta`) and decides; every figure the decisions use is kept.
+Recommendation recommend(const Image& img, std::optional<double> nits_per_unit = std::nullopt,
+                         double delta = kDefaultDelta, int nthreads = 0);
 
 }  // namespace otm
