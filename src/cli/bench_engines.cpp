@@ -482,7 +482,9 @@ int bench_peers(const std::string& self, const std::string& shared_hdr, const st
                                + " runs of each command. Processing = end to end minus the I/O floor of the same "
                                  "tool chain (oiiotool copy for ours and oiiotool; pfsinexr | pfsoutexr for pfstmo). "
                                  "Ours: `apply --operator reinhard --key 0.18 --white max --delta 1e-5 --display linear "
-                                 "--depth half`, the settings pfstmo_reinhard02 uses.\n\n"
+                                 "--depth half`, the settings pfstmo_reinhard02 uses. On the small real images (under 1.1 Mpix) "
+                                 "processing is the difference of two timings of about 0.3 s and lies within their "
+                                 "run-to-run noise: read their speed ratios as noise; the 4K frame is the measurement.\n\n"
                                + md.str();
     std::fputs(report.c_str(), stdout);
     if (!out_md.empty()) {
