@@ -153,7 +153,7 @@ TEST(Ward94, UsesAbsoluteLuminanceFromCalibration)
     ToneResult r = tonemap_image(img, p, Display::Linear, cal, 1);
     const double lwa = (0.5 + kDefaultDelta) * 200.0;
     const double m = ward94_scale_factor(lwa, 100.0);
-    EXPECT_NEAR(r.setup.scale, m * 200.0, 1e-9);
+    EXPECT_NEAR(r.setup.scale, m * 200.0, m * 200.0 * kStatsFloatRel);
     EXPECT_NEAR(r.image.pixel(3)[0], 0.5 * m * 200.0, 1e-6);
     // --nits-per-unit overrides the attribute; Radiance files default to 179
     EXPECT_EQ(resolve_calibration(img, 42.0).nits_per_unit, 42.0);
@@ -192,7 +192,7 @@ TEST(Reinhard, ConstantImageMapsToTheKey)
         p.key = key;
         ToneResult r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
         const double L = key / (0.5 + kDefaultDelta) * 0.5;
-        EXPECT_NEAR(r.stats.log_average, 0.5 + kDefaultDelta, 1e-12);
+        EXPECT_NEAR(r.stats.log_average, 0.5 + kDefaultDelta, (0.5 + kDefaultDelta) * kStatsFloatRel);
         EXPECT_NEAR(L, key, 1e-4);  // "maps to the key"
         for (int c = 0; c < 3; ++c)
             EXPECT_NEAR(r.image.pixel(10)[c], L / (1 + L), kFloatRel);
@@ -225,8 +225,8 @@ TEST(Reinhard, WhiteMaxIsMaxScaledLuminance)
     // L~w = exp((log(0.1+d) + log(10+d))/2), s = 0.18 / L~w, Lwhite = s * 10
     // (the pixels are floats: 0.1f = 0.10000000149)
     const double lw = std::exp((std::log(double(0.1f) + kDefaultDelta) + std::log(10.0 + kDefaultDelta)) / 2);
-    EXPECT_NEAR(r.setup.scale, 0.18 / lw, 1e-12);
-    EXPECT_NEAR(r.setup.white, 0.18 / lw * 10.0, 1e-12);
+    EXPECT_NEAR(r.setup.scale, 0.18 / lw, 0.18 / lw * kStatsFloatRel);
+    EXPECT_NEAR(r.setup.white, 0.18 / lw * 10.0, 0.18 / lw * 10.0 * 2 * kStatsFloatRel);  // scale and max
     EXPECT_NEAR(r.image.pixel(1)[1], 1.0, kFloatRel);  // the brightest pixel reaches white
 }
 
@@ -368,7 +368,10 @@ TEST(Stats, AllBlackImageIsFinite)
 {
     Image img = constant_image(16, 16, 0, 0, 0);
     const ImageStats s = compute_stats(img, luminance_weights(rec709_chromaticities()));
-    EXPECT_NEAR(s.log_average, kDefaultDelta, 1e-15);
+    EXPECT_NEAR(s.log_average, kDefaultDelta, kDefaultDelta * kStatsFloatRel);
+    StatsOptions precise;
+    precise.precise = true;
+    EXPECT_NEAR(compute_stats(img, luminance_weights(rec709_chromaticities()), precise).log_average, kDefaultDelta, 1e-15);
     EXPECT_EQ(s.max, 0.0);
     EXPECT_EQ(s.positive_count, 0u);
     EXPECT_EQ(s.dynamic_range_stops(), 0.0);
@@ -381,6 +384,79 @@ TEST(Stats, AllBlackImageIsFinite)
             for (int c = 0; c < 3; ++c)
                 ASSERT_EQ(r.image.pixel(i)[c], 0.0f);
     }
+}
+
+// The float path (the default) against the double path and a long-double sum, on the extremes
+TEST(Stats, FloatPathMatchesDoubleAcrossTheFloatRange)
+{
+    // 1e-30..1e30 log-uniform, plus zeros, negatives, denormals, NaN and Inf, over several blocks
+    Image img = Image::make(1000, 7);
+    uint64_t state = 12345;
+    auto next = [&] {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        return double(state >> 11) / double(1ull << 53);
+    };
+    for (size_t i = 0; i < img.pixel_count(); ++i) {
+        float* p = img.pixel(i);
+        for (int c = 0; c < 3; ++c)
+            p[c] = float(std::pow(10.0, -30.0 + 60.0 * next()));
+        switch (i % 97) {
+        case 0: p[0] = p[1] = p[2] = 0.0f; break;
+        case 1: p[1] = -p[1]; break;
+        case 2: p[0] = p[1] = p[2] = 1e-40f; break;  // denormal
+        case 3: p[2] = kNaN; break;
+        case 4: p[0] = kInfF; break;
+        case 5: p[0] = p[1] = p[2] = 65504.0f * 2; break;  // beyond half
+        default: break;
+        }
+    }
+    const Vec3 w = luminance_weights(rec709_chromaticities());
+    StatsOptions fast, precise;
+    fast.percentiles = precise.percentiles = false;
+    precise.precise = true;
+    const ImageStats a = compute_stats(img, w, fast), b = compute_stats(img, w, precise);
+    EXPECT_EQ(a.finite_count, b.finite_count);
+    EXPECT_EQ(a.nan_count, b.nan_count);
+    EXPECT_EQ(a.inf_count, b.inf_count);
+    EXPECT_EQ(a.positive_count, b.positive_count);
+    EXPECT_EQ(a.nonpositive_count, b.nonpositive_count);
+    EXPECT_EQ(a.negative_channel_count, b.negative_channel_count);
+    EXPECT_NEAR(a.log_average, b.log_average, b.log_average * kStatsFloatRel);
+    EXPECT_NEAR(a.mean, b.mean, b.mean * kStatsFloatRel);
+    EXPECT_NEAR(a.min, b.min, b.min * kStatsFloatRel);
+    EXPECT_NEAR(a.max, b.max, b.max * kStatsFloatRel);
+    // The double path against a long-double sum of the formula
+    long double ls = 0;
+    uint64_t finite = 0;
+    for (size_t i = 0; i < img.pixel_count(); ++i) {
+        const float* p = img.pixel(i);
+        if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])))
+            continue;
+        ++finite;
+        const long double Y = (long double)w[0] * p[0] + (long double)w[1] * p[1] + (long double)w[2] * p[2];
+        ls += std::log((long double)kDefaultDelta + (Y > 0 ? Y : 0));
+    }
+    EXPECT_EQ(b.finite_count, finite);
+    const double ref = double(std::exp(ls / finite));
+    EXPECT_NEAR(b.log_average, ref, ref * 1e-12);
+    std::printf("log-average: float path %.3g relative from double, double %.3g from long double\n",
+                std::fabs(a.log_average / b.log_average - 1), std::fabs(b.log_average / ref - 1));
+}
+
+TEST(Stats, FloatPathHandsBlocksItCannotRepresentToDouble)
+{
+    // delta = 1e-40 is a float denormal: delta + 0 is below FLT_MIN, so the block goes through
+    // double and the result is the double path's, bit for bit (one row: one block)
+    Image img = constant_image(32, 1, 0.5f, 0.25f, 0.125f);
+    img.pixel(3)[0] = img.pixel(3)[1] = img.pixel(3)[2] = 0.0f;
+    const Vec3 w = luminance_weights(rec709_chromaticities());
+    StatsOptions fast, precise;
+    fast.delta = precise.delta = 1e-40;
+    precise.precise = true;
+    const ImageStats a = compute_stats(img, w, fast), b = compute_stats(img, w, precise);
+    EXPECT_EQ(std::memcmp(&a.log_average, &b.log_average, sizeof(double)), 0);
+    EXPECT_EQ(a.min, b.min);
+    EXPECT_EQ(a.max, b.max);
 }
 
 TEST(Stats, IdenticalForAnyThreadCount)

@@ -481,7 +481,7 @@ int cmd_apply(int argc, char** argv)
         std::fprintf(stderr, "%s\n", rep.reason.c_str());
         apply_setup(r.image, bloomed, r.setup, r.weights, o.display, o.params.gamma);
     } else {
-        r = tonemap_image(img, o.params, o.display, cal);
+        r = tonemap_image(std::move(img), o.params, o.display, cal);
     }
     WriteOptions w;
     w.depth = o.depth;

@@ -1,10 +1,12 @@
 #include "core/stats.h"
 
 #include "util/parallel.h"
+#include "util/vecmath.h"
 
 #include <OpenImageIO/parallel.h>
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <limits>
 
@@ -40,12 +42,156 @@ double percentile(std::vector<float>& v, double q)
 
 namespace {
 constexpr int kBandRows = 64;
+constexpr int kBlock = 256;  // pixels per vector block (its buffers stay in L1)
+static_assert(kBlock < 1024, "gather_block_float packs its counts in 10 bits");
 
 struct Partial {
     uint64_t finite = 0, nan = 0, inf = 0, nonpos = 0, negch = 0, pos = 0;
     double log_sum = 0, sum = 0;
     double min = std::numeric_limits<double>::infinity(), max = 0;
 };
+
+// The reference: one pixel in double (rows the float kernel cannot take, see below)
+void gather_pixel_double(const float* c, const Vec3& w, double delta, Partial& p, std::vector<float>* pv)
+{
+    if (std::isnan(c[0]) || std::isnan(c[1]) || std::isnan(c[2])) {
+        ++p.nan;
+        return;
+    }
+    if (std::isinf(c[0]) || std::isinf(c[1]) || std::isinf(c[2])) {
+        ++p.inf;
+        return;
+    }
+    ++p.finite;
+    if (c[0] < 0 || c[1] < 0 || c[2] < 0)
+        ++p.negch;
+    const double Y = w[0] * c[0] + w[1] * c[1] + w[2] * c[2];
+    if (Y > 0) {
+        ++p.pos;
+        p.min = std::min(p.min, Y);
+        p.max = std::max(p.max, Y);
+        p.sum += Y;
+        p.log_sum += std::log(delta + Y);
+        if (pv)
+            pv->push_back(float(Y));
+    } else {
+        ++p.nonpos;
+        p.log_sum += std::log(delta);
+    }
+}
+
+inline uint32_t float_bits(float v)
+{
+    uint32_t u;
+    std::memcpy(&u, &v, 4);
+    return u;
+}
+
+// Sums n floats in double with 8 fixed lanes (vectorisable, and the same order every run)
+double sum_fixed_order(const float* v, int n)
+{
+    double lane[8] = {};
+    int i = 0;
+    for (; i + 8 <= n; i += 8)
+        for (int k = 0; k < 8; ++k)
+            lane[k] += double(v[i + k]);
+    double s = 0;
+    for (; i < n; ++i)
+        s += double(v[i]);
+    for (int k = 0; k < 8; ++k)
+        s += lane[k];
+    return s;
+}
+
+// Simple loops over L1-sized buffers that GCC vectorises (with -fno-trapping-math, set for
+// this file in src/CMakeLists.txt): integer sums, and min/max of non-negative floats taken on
+// their bit patterns, which order the same way as the values.
+uint32_t sum_u32(const uint32_t* __restrict v, int n)
+{
+    uint32_t s = 0;
+    for (int i = 0; i < n; ++i)
+        s += v[i];
+    return s;
+}
+uint32_t min_u32(const uint32_t* __restrict v, int n)
+{
+    uint32_t m = 0xffffffffu;
+    for (int i = 0; i < n; ++i)
+        m = v[i] < m ? v[i] : m;
+    return m;
+}
+uint32_t max_u32(const uint32_t* __restrict v, int n)
+{
+    uint32_t m = 0;
+    for (int i = 0; i < n; ++i)
+        m = v[i] > m ? v[i] : m;
+    return m;
+}
+float float_from_bits(uint32_t u)
+{
+    float v;
+    std::memcpy(&v, &u, 4);
+    return v;
+}
+
+// Gathers n <= kBlock contiguous RGBA pixels. Float luminance and libmvec's logf (util/vecmath.h):
+// each term's error is a few 1e-7 relative, far below what subsampling costs (docs/benchmarks.md).
+// Returns false, having added nothing, when float cannot represent the block exactly enough:
+// Y overflowing float, or delta + Y below FLT_MIN (delta = 0 with denormal Y); the caller then
+// takes the block through gather_pixel_double.
+bool gather_block_float(const float* __restrict px, int n, const float wf[3], float delta, Partial& p)
+{
+    alignas(64) float x[kBlock], lx[kBlock], yv[kBlock], ylo[kBlock];
+    alignas(64) uint32_t flags[kBlock];
+    constexpr float kMax = std::numeric_limits<float>::max();
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    const float w0 = wf[0], w1 = wf[1], w2 = wf[2];
+    // Classify and form delta + max(Y, 0): branch-free, no reductions
+    for (int i = 0; i < n; ++i) {
+        const float r = px[4 * i], g = px[4 * i + 1], b = px[4 * i + 2];
+        const bool fin = (std::fabs(r) <= kMax) & (std::fabs(g) <= kMax) & (std::fabs(b) <= kMax);
+        const float Y = w0 * r + w1 * g + w2 * b;
+        const bool pos = fin & (Y > 0.0f);
+        const bool neg = fin & ((r < 0.0f) | (g < 0.0f) | (b < 0.0f));
+        const float Yp = pos ? Y : 0.0f;
+        x[i] = fin ? delta + Yp : 1.0f;  // ln 1 = 0: non-finite pixels add nothing
+        yv[i] = Yp;
+        ylo[i] = pos ? Y : kInf;
+        flags[i] = uint32_t(fin) | (uint32_t(pos) << 10) | (uint32_t(neg) << 20);  // 10-bit counters
+    }
+    // Reduce (all values below are >= +0, so their bits order as they do)
+    uint32_t ux[kBlock], uy[kBlock], ul[kBlock];
+    std::memcpy(ux, x, sizeof(float) * size_t(n));
+    std::memcpy(uy, yv, sizeof(float) * size_t(n));
+    std::memcpy(ul, ylo, sizeof(float) * size_t(n));
+    const float hi = float_from_bits(max_u32(uy, n));
+    const float lo = float_from_bits(min_u32(ul, n));
+    const float xlo = float_from_bits(min_u32(ux, n));
+    if (!(hi <= kMax) || xlo < std::numeric_limits<float>::min())
+        return false;
+    const uint32_t counts = sum_u32(flags, n);
+    const uint32_t nfin = counts & 0x3ff, npos = (counts >> 10) & 0x3ff, nneg = counts >> 20;
+    log_batch(x, lx, n);
+    p.log_sum += sum_fixed_order(lx, n);
+    p.sum += sum_fixed_order(yv, n);
+    p.finite += nfin;
+    p.pos += npos;
+    p.nonpos += nfin - npos;
+    p.negch += nneg;
+    if (npos) {
+        p.min = std::min(p.min, double(lo));
+        p.max = std::max(p.max, double(hi));
+    }
+    if (nfin != uint32_t(n))  // NaN or Inf: tell them apart (rare)
+        for (int i = 0; i < n; ++i) {
+            const float* c = px + 4 * i;
+            if (std::isnan(c[0]) || std::isnan(c[1]) || std::isnan(c[2]))
+                ++p.nan;
+            else if (std::isinf(c[0]) || std::isinf(c[1]) || std::isinf(c[2]))
+                ++p.inf;
+        }
+    return true;
+}
 }  // namespace
 
 ImageStats compute_stats(const Image& img, const Vec3& w, const StatsOptions& o)
@@ -61,43 +207,42 @@ ImageStats compute_stats(const Image& img, const Vec3& w, const StatsOptions& o)
     const int bands = (img.height + kBandRows - 1) / kBandRows;
     std::vector<Partial> partial(size_t(std::max(bands, 0)));
     std::vector<std::vector<float>> positives(partial.size());
+    const float wf[3] = { float(w[0]), float(w[1]), float(w[2]) };
 
-    // Gather per band
+    // Gather per band, in blocks of kBlock pixels (subsampled pixels are packed first)
     auto band = [&](int64_t bi) {
         Partial p;
         std::vector<float>& pv = positives[bi];
+        std::vector<float> packed;
         const int y0 = int(bi) * kBandRows, y1 = std::min(img.height, y0 + kBandRows);
         for (int y = y0; y < y1; ++y) {
             if (y % stride)
                 continue;
             const float* row = img.pixel(size_t(y) * img.width);
-            for (int x = 0; x < img.width; x += stride) {
-                const float* c = row + size_t(x) * 4;
-                if (std::isnan(c[0]) || std::isnan(c[1]) || std::isnan(c[2])) {
-                    ++p.nan;
-                    continue;
-                }
-                if (std::isinf(c[0]) || std::isinf(c[1]) || std::isinf(c[2])) {
-                    ++p.inf;
-                    continue;
-                }
-                ++p.finite;
-                if (c[0] < 0 || c[1] < 0 || c[2] < 0)
-                    ++p.negch;
-                const double Y = w[0] * c[0] + w[1] * c[1] + w[2] * c[2];
-                if (Y > 0) {
-                    ++p.pos;
-                    p.min = std::min(p.min, Y);
-                    p.max = std::max(p.max, Y);
-                    p.sum += Y;
-                    p.log_sum += std::log(delta + Y);
-                    if (o.percentiles)
-                        pv.push_back(float(Y));
-                } else {
-                    ++p.nonpos;
-                    p.log_sum += std::log(delta);
-                }
+            int count = img.width;
+            if (stride > 1) {
+                count = (img.width + stride - 1) / stride;
+                packed.resize(size_t(count) * 4);
+                for (int i = 0; i < count; ++i)
+                    std::memcpy(&packed[size_t(i) * 4], row + size_t(i) * stride * 4, 4 * sizeof(float));
+                row = packed.data();
             }
+            for (int b0 = 0; b0 < count; b0 += kBlock) {
+                const int nb = std::min(kBlock, count - b0);
+                const float* px = row + size_t(b0) * 4;
+                if (o.precise || !gather_block_float(px, nb, wf, float(delta), p))
+                    for (int i = 0; i < nb; ++i)
+                        gather_pixel_double(px + size_t(i) * 4, w, delta, p, nullptr);
+            }
+            if (o.percentiles)
+                for (int i = 0; i < count; ++i) {
+                    const float* c = row + size_t(i) * 4;
+                    if (std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2])) {
+                        const double Y = w[0] * c[0] + w[1] * c[1] + w[2] * c[2];
+                        if (Y > 0)
+                            pv.push_back(float(Y));
+                    }
+                }
         }
         partial[bi] = p;
     };

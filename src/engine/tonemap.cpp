@@ -182,6 +182,45 @@ private:
     std::vector<float> t_;
 };
 
+constexpr int kApplyBlock = 256;         // pixels per block (the buffer stays in L1)
+constexpr float kRatioFloatLimit = 1e18f;  // s Y at or above this goes through the double path
+
+struct RatioCoeffs {
+    float wr, wg, wb;  // luminance weights
+    float s;           // exposure scale
+    float iw2;         // 1 / L_white^2 (0: no burn-out)
+    float rf;          // 1: Reinhard's L / (1 + L) family, 0: identity curve
+    float top;         // 1 (clip) or +Inf (none)
+};
+
+// Luminance-ratio tone mapping of n RGBA pixels, `in` to `out` (no overlap), branch-free so that
+// it vectorises: Cd = C k with k = Ld / L = s (1 + L / W^2) / (1 + L) (Reinhard 2002, eq. 4 over
+// L = s Y) or k = s (identity); Y = 0 implies C = 0, negative channels count as 0.
+// Returns false when some pixel has s Y >= kRatioFloatLimit (+Inf, overflow, huge scale): the
+// caller redoes those pixels in double.
+bool ratio_block(const float* __restrict in, float* __restrict out, int n, const RatioCoeffs& c)
+{
+    alignas(64) uint32_t big[kApplyBlock];
+    const float wr = c.wr, wg = c.wg, wb = c.wb, s = c.s, iw2 = c.iw2, rf = c.rf, top = c.top;
+    for (int i = 0; i < n; ++i) {
+        const float* p = in + 4 * i;
+        float* o = out + 4 * i;
+        const float r = p[0] > 0.0f ? p[0] : 0.0f, g = p[1] > 0.0f ? p[1] : 0.0f, b = p[2] > 0.0f ? p[2] : 0.0f;
+        const float L = s * (wr * r + wg * g + wb * b);
+        const float k = s * (1.0f + L * iw2) / (1.0f + L * rf);
+        const float cr = r * k, cg = g * k, cb = b * k;
+        o[0] = cr < top ? cr : top;
+        o[1] = cg < top ? cg : top;
+        o[2] = cb < top ? cb : top;
+        o[3] = p[3];
+        big[i] = !(L < kRatioFloatLimit);
+    }
+    uint32_t any = 0;
+    for (int i = 0; i < n; ++i)
+        any |= big[i];
+    return any == 0;
+}
+
 // The common case in float: luminance-ratio colour (saturation 1), Rec.709 input, clip or none. The
 // double path handles what float could overflow (Y or s Y above 1e18) and every other setup.
 bool fast_eligible(const ToneSetup& t, const Image& src)
@@ -197,9 +236,8 @@ void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w
                  double gamma, int nthreads)
 {
     if (fast_eligible(t, src)) {
-        const EncodeTable enc(display, gamma);
         const bool linear = display == Display::Linear;
-        const float wr = float(w[0]), wg = float(w[1]), wb = float(w[2]), s = float(t.scale);
+        const float s = float(t.scale);
         const bool burn = t.curve == Curve::Reinhard && std::isfinite(t.white);
         const float iw2 = burn ? float(1.0 / (t.white * t.white)) : 0.0f;
         const bool reinhard = t.curve == Curve::Reinhard;
@@ -213,42 +251,44 @@ void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w
             shell.rgba.resize(src.rgba.size());
             dst = std::move(shell);
         }
+        const EncodeTable enc(display, gamma);
+        const RatioCoeffs rc{ float(w[0]), float(w[1]), float(w[2]), s, iw2, reinhard ? 1.0f : 0.0f, top };
         OIIO::parallel_for_range(int64_t(0), int64_t(src.height), [&](int64_t y0, int64_t y1) {
+            alignas(64) float buf[4 * kApplyBlock];
             for (int64_t y = y0; y < y1; ++y) {
                 const float* in = src.pixel(size_t(y) * src.width);
                 float* out = dst.pixel(size_t(y) * src.width);
-                // Branch-free pass: Cd = C * k with k = Ld / Y = s (1 + L/W^2) / (1 + L) (Reinhard)
-                // or s (identity curve); Y = 0 implies C = 0. Flags what float cannot take.
-                int unusual = 0;
-                for (int x = 0; x < src.width; ++x) {
-                    const float* p = in + size_t(x) * 4;
-                    float* o = out + size_t(x) * 4;
-                    const float r = p[0] > 0.0f ? p[0] : 0.0f, g = p[1] > 0.0f ? p[1] : 0.0f, b = p[2] > 0.0f ? p[2] : 0.0f;
-                    const float L = s * (wr * r + wg * g + wb * b);
-                    const float k = reinhard ? s * (1.0f + L * iw2) / (1.0f + L) : s;
-                    o[0] = std::min(r * k, top);
-                    o[1] = std::min(g * k, top);
-                    o[2] = std::min(b * k, top);
-                    o[3] = p[3];
-                    unusual |= !(L < 1e18f);  // +Inf, overflow, huge scale
-                }
-                // Rare pixels through the double path (+Inf is the frame's white there)
-                if (unusual)
-                    for (int x = 0; x < src.width; ++x) {
-                        const float* p = in + size_t(x) * 4;
-                        const float r = p[0] > 0.0f ? p[0] : 0.0f, g = p[1] > 0.0f ? p[1] : 0.0f, b = p[2] > 0.0f ? p[2] : 0.0f;
-                        if (s * (wr * r + wg * g + wb * b) < 1e18f)
-                            continue;
-                        double d[3];
-                        tonemap_pixel(t, w, p, d);
-                        apply_gamut(t.gamut, w, d);
-                        for (int i = 0; i < 3; ++i)
-                            out[size_t(x) * 4 + i] = float(d[i]);
+                for (int x0 = 0; x0 < src.width; x0 += kApplyBlock) {
+                    const int n = std::min(kApplyBlock, src.width - x0);
+                    const float* pin = in + size_t(x0) * 4;
+                    // Tone-map into the block buffer (in and out may be the same image)
+                    if (!ratio_block(pin, buf, n, rc))
+                        // Rare pixels through the double path (+Inf is the frame's white there)
+                        for (int x = 0; x < n; ++x) {
+                            const float* p = pin + size_t(x) * 4;
+                            const float r = p[0] > 0.0f ? p[0] : 0.0f, g = p[1] > 0.0f ? p[1] : 0.0f,
+                                        b = p[2] > 0.0f ? p[2] : 0.0f;
+                            if (s * (rc.wr * r + rc.wg * g + rc.wb * b) < kRatioFloatLimit)
+                                continue;
+                            double d[3];
+                            tonemap_pixel(t, w, p, d);
+                            apply_gamut(t.gamut, w, d);
+                            for (int i = 0; i < 3; ++i)
+                                buf[size_t(x) * 4 + i] = float(d[i]);
+                        }
+                    // Encode and store
+                    float* pout = out + size_t(x0) * 4;
+                    if (linear) {
+                        std::memcpy(pout, buf, sizeof(float) * 4 * size_t(n));
+                    } else {
+                        for (int x = 0; x < n; ++x) {
+                            pout[4 * x] = enc(buf[4 * x]);
+                            pout[4 * x + 1] = enc(buf[4 * x + 1]);
+                            pout[4 * x + 2] = enc(buf[4 * x + 2]);
+                            pout[4 * x + 3] = buf[4 * x + 3];
+                        }
                     }
-                if (!linear)
-                    for (int x = 0; x < src.width; ++x)
-                        for (int i = 0; i < 3; ++i)
-                            out[size_t(x) * 4 + i] = enc(out[size_t(x) * 4 + i]);
+                }
             }
         }, par(nthreads));
         dst.chromaticities = rec709_chromaticities();
@@ -284,8 +324,10 @@ void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w
     dst.chromaticities = rec709_chromaticities();
 }
 
-ToneResult tonemap_image(const Image& in, const Params& p, Display display, const Calibration& cal,
-                         int nthreads)
+namespace {
+
+// Statistics and the resolved setup: everything but the per-pixel pass
+ToneResult measure_and_resolve(const Image& in, const Params& p, const Calibration& cal, int nthreads)
 {
     ToneResult r;
     r.calibration = cal;
@@ -297,7 +339,24 @@ ToneResult tonemap_image(const Image& in, const Params& p, Display display, cons
     so.percentiles = needs_percentiles(p);
     r.stats = compute_stats(in, r.weights, so);
     r.setup = p.op == OperatorId::Night ? resolve_night(p, in, r.stats, cal, nthreads) : resolve_setup(p, r.stats, cal);
+    return r;
+}
+
+}  // namespace
+
+ToneResult tonemap_image(const Image& in, const Params& p, Display display, const Calibration& cal,
+                         int nthreads)
+{
+    ToneResult r = measure_and_resolve(in, p, cal, nthreads);
     apply_setup(r.image, in, r.setup, r.weights, display, p.gamma, nthreads);
+    return r;
+}
+
+ToneResult tonemap_image(Image&& in, const Params& p, Display display, const Calibration& cal, int nthreads)
+{
+    ToneResult r = measure_and_resolve(in, p, cal, nthreads);
+    r.image = std::move(in);
+    apply_setup(r.image, r.image, r.setup, r.weights, display, p.gamma, nthreads);
     return r;
 }
 

@@ -56,6 +56,8 @@ double encode_display(Display d, double linear, double gamma);
 // Full pipeline: statistics, setup, per-pixel map, conversion to Rec.709, encoding.
 ToneResult tonemap_image(const Image& in, const Params& p, Display display, const Calibration& cal,
                          int nthreads = 0);
+// The same, in place: `in` becomes the result's image (no second frame in memory).
+ToneResult tonemap_image(Image&& in, const Params& p, Display display, const Calibration& cal, int nthreads = 0);
 
 // Applies a resolved setup to every pixel (no statistics); the spatial plugin steps and the
 // benchmarks use it directly. `dst` may alias `src`.
