@@ -94,6 +94,30 @@ TEST(BloomFft, EqualsDirectOnRandomHdr)
     EXPECT_EQ(run_bloom(img, 1.0, BloomMethod::Direct).rgba, img.rgba);
 }
 
+// The same in double, before the float output rounds the difference away: odd and even
+// frame sizes (the fft pairs rows, and the last row of an odd frame has no partner)
+TEST(BloomFft, EqualsDirectInDoubleForOddAndEvenSizes)
+{
+    for (auto [w, h] : { std::pair{ 97, 61 }, std::pair{ 64, 50 }, std::pair{ 33, 1 }, std::pair{ 1, 40 } }) {
+        const Image img = random_hdr(w, h, unsigned(w * 131 + h));
+        std::vector<std::vector<double>> planes(3, std::vector<double>(size_t(w) * h));
+        for (size_t i = 0; i < img.pixel_count(); ++i)
+            for (int c = 0; c < 3; ++c)
+                planes[size_t(c)][i] = img.pixel(i)[c];
+        for (double r : { 2.0, 8.0, 32.0, 150.0 }) {
+            auto d = planes, f = planes;
+            bloom_planes(d, w, h, r, BloomMethod::Direct);
+            bloom_planes(f, w, h, r, BloomMethod::FFT);
+            double worst = 0;
+            for (int c = 0; c < 3; ++c)
+                for (size_t i = 0; i < d[size_t(c)].size(); ++i)
+                    worst = std::max(worst, std::fabs(f[size_t(c)][i] - d[size_t(c)][i]) / std::fabs(d[size_t(c)][i]));
+            EXPECT_LE(worst, kFftRelTolerance) << w << "x" << h << " r = " << r;
+            std::printf("[ bloom ] %dx%d r = %g: fft vs direct in double, max relative %.2e\n", w, h, r, worst);
+        }
+    }
+}
+
 TEST(Bloom, EnergyIsConservedAwayFromBorders)
 {
     Image img = Image::make(80, 80);

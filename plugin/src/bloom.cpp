@@ -151,13 +151,16 @@ void direct(std::vector<Plane>& planes, int w, int h, double r, int nthreads, Pr
 }
 
 // The FFT length >= n that kissfft runs fastest: a 2^a 3^b 5^c (its fast radices) in
-// [n, 2n] minimising m * (sum of its prime factors), the butterfly work per element
-int smooth_size(int n)
+// [n, 2n] minimising m * (sum of its prime factors), the butterfly work per element; even
+// when `even` (the row length, which the real-pair split needs)
+int smooth_size(int n, bool even = false)
 {
     n = std::max(n, 1);
     int best = 0;
     double best_cost = 0;
-    for (int m = n; m <= 2 * n; ++m) {
+    for (int m = n; m <= 2 * n + 1; ++m) {
+        if (even && m % 2)
+            continue;
         int v = m, sum = 0;
         for (int p : { 2, 3, 5 })
             while (v % p == 0) {
@@ -175,123 +178,211 @@ int smooth_size(int n)
     return best;
 }
 
-// 1D FFTs of the rows y with rows[y] set, in place, multi-threaded
-void fft_rows(std::vector<cpx>& a, int pw, int ph, bool inverse, const std::vector<char>& rows, int nthreads,
-              Progress& prog)
+// Normalisation weights W(x, y) = sum of f over the kernel offsets that land in the frame,
+// exactly and without a transform: in column x the in-frame part of kernel row dy is one span,
+// whose sum C_x(dy) comes from that row's prefix sums; W is the sum of C_x(dy) over the dy that
+// keep y + dy in the frame, a difference of prefix sums Q over dy. O(w (2K + h)).
+Plane frame_weights(const KernelRows& k, int w, int h, int nthreads)
 {
-    OIIO::parallel_for_range(int64_t(0), int64_t(ph), [&](int64_t y0, int64_t y1) {
-        kissfft<double> f(size_t(pw), inverse);  // one plan per task: no shared scratch
-        std::vector<cpx> tmp(static_cast<size_t>(pw));
-        for (int64_t y = y0; y < y1; ++y) {
-            if (!rows[size_t(y)])
-                continue;
-            cpx* row = a.data() + size_t(y) * pw;
-            f.transform(row, tmp.data());
-            std::copy(tmp.begin(), tmp.end(), row);
+    Plane W(size_t(w) * size_t(h));
+    const int K = k.K;
+    OIIO::parallel_for_range(int64_t(0), int64_t(w), [&](int64_t x0, int64_t x1) {
+        std::vector<double> Q(size_t(2 * K + 2), 0.0);
+        for (int64_t xx = x0; xx < x1; ++xx) {
+            const int x = int(xx);
+            for (int dy = -K; dy <= K; ++dy) {
+                const int s = k.span[dy + K];
+                const int lo = std::max(-s, -x), hi = std::min(s, w - 1 - x);
+                const double c = (s >= 0 && lo <= hi) ? k.prefix[dy + K][hi + s + 1] - k.prefix[dy + K][lo + s] : 0.0;
+                Q[size_t(dy + K + 1)] = Q[size_t(dy + K)] + c;
+            }
+            for (int y = 0; y < h; ++y) {
+                const int a = std::max(-K, -y), b = std::min(K, h - 1 - y);
+                W[size_t(y) * w + x] = Q[size_t(b + K + 1)] - Q[size_t(a + K)];
+            }
         }
-        prog.add(y1 - y0);
     }, par(nthreads));
+    return W;
 }
 
-// 1D FFTs of every column, in blocks of kB columns gathered row by row (contiguous reads)
-void fft_cols(std::vector<cpx>& a, int pw, int ph, bool inverse, int nthreads, Progress& prog)
-{
-    constexpr int64_t kB = 16;
-    const int64_t blocks = (pw + kB - 1) / kB;
-    OIIO::parallel_for_range(int64_t(0), blocks, [&](int64_t b0, int64_t b1) {
-        kissfft<double> f(size_t(ph), inverse);
-        std::vector<cpx> cols(static_cast<size_t>(ph * kB)), tmp(static_cast<size_t>(ph));
-        for (int64_t b = b0; b < b1; ++b) {
-            const int64_t x0 = b * kB, nb = std::min<int64_t>(kB, pw - x0);
-            for (int y = 0; y < ph; ++y)
-                for (int64_t j = 0; j < nb; ++j)
-                    cols[size_t(j) * ph + y] = a[size_t(y) * pw + size_t(x0 + j)];
-            for (int64_t j = 0; j < nb; ++j) {
-                f.transform(&cols[size_t(j) * ph], tmp.data());
-                std::copy(tmp.begin(), tmp.end(), cols.begin() + j * ph);
+// Linear convolution of real planes with the kernel by 2D FFT (kissfft, double), padded to
+// pw x ph >= (w + K) x (h + K) so that the circular convolution equals the linear one on the
+// frame. Real input halves the work twice over:
+//   - rows: two real rows a, b go through one complex FFT of z = a + i b, and
+//     A[u] = (Z[u] + conj Z[-u]) / 2, B[u] = (Z[u] - conj Z[-u]) / 2i;
+//   - columns: the row spectra are Hermitian, so only columns u in [0, pw/2] are transformed;
+//     the inverse row pass rebuilds u > pw/2 as conj(X[pw - u]) and again pairs two rows.
+// The kernel is even in x and y, so its spectrum is real: one real factor per frequency.
+class RealConvolver {
+public:
+    RealConvolver(const KernelRows& k, int w, int h, int nthreads, Progress& prog)
+        : w_(w), h_(h), pw_(smooth_size(w + k.K, true)), ph_(smooth_size(h + k.K)), hw_(pw_ / 2 + 1),
+          nthreads_(nthreads), prog_(prog), spec_(size_t(hw_) * ph_)
+    {
+        // The kernel centred at the origin with wrap-around: rows dy mod ph, columns dx mod pw
+        const int K = k.K;
+        auto kernel_row = [&](int y, double* row) {
+            const int dy = y <= K ? y : y - ph_;
+            if (dy < -K || dy > K)
+                return false;
+            std::fill(row, row + pw_, 0.0);
+            const int s = k.span[dy + K];
+            for (int dx = -s; dx <= s; ++dx)
+                row[(dx + pw_) % pw_] = k.w[dy + K][dx + s];
+            return true;
+        };
+        forward_rows(ph_, kernel_row);
+        OIIO::parallel_for_range(int64_t(0), int64_t(hw_), [&](int64_t u0, int64_t u1) {
+            const kissfft<double> fwd_col(size_t(ph_), false);  // one plan per task: no shared scratch
+            std::vector<cpx> tmp(static_cast<size_t>(ph_));
+            for (int64_t u = u0; u < u1; ++u) {
+                fwd_col.transform(&spec_[size_t(u) * ph_], tmp.data());
+                std::copy(tmp.begin(), tmp.end(), spec_.begin() + u * ph_);
             }
-            for (int y = 0; y < ph; ++y)
-                for (int64_t j = 0; j < nb; ++j)
-                    a[size_t(y) * pw + size_t(x0 + j)] = cols[size_t(j) * ph + y];
-        }
-        prog.add((b1 - b0) * kB * ph / std::max(pw, 1));
-    }, par(nthreads));
-}
+            prog_.add(u1 - u0);
+        }, par(nthreads_));
+        kspec_.resize(spec_.size());
+        const double norm = 1.0 / (double(pw_) * double(ph_));  // the inverse transforms' 1/N
+        for (size_t i = 0; i < spec_.size(); ++i)
+            kspec_[i] = spec_[i].real() * norm;
+    }
+
+    // p (w x h) := (p convolved with the kernel) / wsum
+    void convolve(Plane& p, const Plane& wsum)
+    {
+        auto plane_row = [&](int y, double* row) {
+            if (y >= h_)
+                return false;
+            std::copy(p.begin() + size_t(y) * w_, p.begin() + size_t(y + 1) * w_, row);
+            std::fill(row + w_, row + pw_, 0.0);
+            return true;
+        };
+        forward_rows(h_, plane_row);
+        // Columns: transform, multiply by the kernel's spectrum, transform back
+        OIIO::parallel_for_range(int64_t(0), int64_t(hw_), [&](int64_t u0, int64_t u1) {
+            const kissfft<double> fwd_col(size_t(ph_), false), inv_col(size_t(ph_), true);
+            std::vector<cpx> tmp(static_cast<size_t>(ph_));
+            for (int64_t u = u0; u < u1; ++u) {
+                cpx* col = &spec_[size_t(u) * ph_];
+                const double* ks = &kspec_[size_t(u) * ph_];
+                fwd_col.transform(col, tmp.data());
+                for (int v = 0; v < ph_; ++v)
+                    tmp[size_t(v)] *= ks[v];
+                inv_col.transform(tmp.data(), col);
+            }
+            prog_.add(2 * (u1 - u0));
+        }, par(nthreads_));
+        inverse_rows(p, wsum);
+    }
+
+    // Progress units (one per column FFT pair or row step) for the kernel and for each plane
+    static int64_t progress_units(const KernelRows& k, int w, int h, int nplanes)
+    {
+        const int64_t hw = smooth_size(w + k.K, true) / 2 + 1, ph = smooth_size(h + k.K);
+        const int64_t step = 2 * kPairs, kernel = (ph + step - 1) / step + hw;
+        return kernel + nplanes * (2 * ((h + step - 1) / step) + 2 * hw);
+    }
+
+private:
+    static constexpr int kPairs = 4;  // row pairs per task step: 2 kPairs contiguous values per column
+
+    // spec_ := the half spectra (u in [0, pw/2]) of rows [0, rows) along x, column-major;
+    // row(y, buf) fills pw values, or returns false for a row of zeros
+    template <class RowFn>
+    void forward_rows(int rows, RowFn row)
+    {
+        // Rows at and beyond `rows` (rounded up to a pair) are not written below: clear them
+        const int written = std::min(ph_, rows + (rows % 2));
+        if (written < ph_)
+            OIIO::parallel_for(int64_t(0), int64_t(hw_), [&](int64_t u) {
+                std::fill(spec_.begin() + u * ph_ + written, spec_.begin() + (u + 1) * ph_, cpx());
+            }, par(nthreads_));
+        const int64_t steps = (int64_t(rows) + 2 * kPairs - 1) / (2 * kPairs);
+        OIIO::parallel_for_range(int64_t(0), steps, [&](int64_t s0, int64_t s1) {
+            const kissfft<double> fwd_row(size_t(pw_), false);
+            std::vector<double> a(static_cast<size_t>(pw_)), b(static_cast<size_t>(pw_));
+            std::vector<cpx> z(static_cast<size_t>(pw_)), Z(size_t(pw_) * kPairs);
+            for (int64_t st = s0; st < s1; ++st) {
+                const int y0 = int(st) * 2 * kPairs;
+                bool any[kPairs] = {};
+                for (int q = 0; q < kPairs; ++q) {
+                    const int y = y0 + 2 * q;
+                    const bool ha = y < rows && row(y, a.data()), hb = y + 1 < rows && row(y + 1, b.data());
+                    any[q] = ha || hb;
+                    if (!any[q])
+                        continue;
+                    // Pack two real rows
+                    for (int x = 0; x < pw_; ++x)
+                        z[size_t(x)] = cpx(ha ? a[size_t(x)] : 0.0, hb ? b[size_t(x)] : 0.0);
+                    fwd_row.transform(z.data(), &Z[size_t(q) * pw_]);
+                }
+                // Split and store column-major: rows y0 .. y0 + 2 kPairs - 1 are contiguous per column
+                for (int u = 0; u < hw_; ++u) {
+                    cpx* col = &spec_[size_t(u) * ph_];
+                    for (int q = 0; q < kPairs; ++q) {
+                        const int y = y0 + 2 * q;
+                        if (!any[q] || y >= ph_)  // all-zero rows: spec_ still holds its initial zeros
+                            continue;
+                        const cpx zu = Z[size_t(q) * pw_ + u], zm = std::conj(Z[size_t(q) * pw_ + (pw_ - u) % pw_]);
+                        col[y] = 0.5 * (zu + zm);
+                        if (y + 1 < ph_)
+                            col[y + 1] = cpx(0.0, -0.5) * (zu - zm);
+                    }
+                }
+            }
+            prog_.add(s1 - s0);
+        }, par(nthreads_));
+    }
+
+    // p := rows [0, h) of the inverse transform along x of spec_ (two rows per complex FFT), / wsum
+    void inverse_rows(Plane& p, const Plane& wsum)
+    {
+        const int64_t steps = (int64_t(h_) + 2 * kPairs - 1) / (2 * kPairs);
+        OIIO::parallel_for_range(int64_t(0), steps, [&](int64_t s0, int64_t s1) {
+            const kissfft<double> inv_row(size_t(pw_), true);
+            std::vector<cpx> Z(size_t(pw_) * kPairs), z(static_cast<size_t>(pw_));
+            for (int64_t st = s0; st < s1; ++st) {
+                const int y0 = int(st) * 2 * kPairs;
+                const int pairs = std::min(kPairs, (h_ - y0 + 1) / 2);
+                // Z = X + i Y over the full row, X and Y Hermitian
+                for (int u = 0; u < hw_; ++u) {
+                    const cpx* col = &spec_[size_t(u) * ph_];
+                    for (int q = 0; q < pairs; ++q) {
+                        const int y = y0 + 2 * q;
+                        const cpx X = col[y], Y = col[y + 1];
+                        Z[size_t(q) * pw_ + u] = X + cpx(0.0, 1.0) * Y;
+                        if (u > 0 && u < pw_ - u)
+                            Z[size_t(q) * pw_ + (pw_ - u)] = std::conj(X) + cpx(0.0, 1.0) * std::conj(Y);
+                    }
+                }
+                for (int q = 0; q < pairs; ++q) {
+                    const int y = y0 + 2 * q;
+                    inv_row.transform(&Z[size_t(q) * pw_], z.data());
+                    const size_t r0 = size_t(y) * w_, r1 = r0 + w_;
+                    for (int x = 0; x < w_; ++x)
+                        p[r0 + x] = z[size_t(x)].real() / wsum[r0 + x];
+                    if (y + 1 < h_)
+                        for (int x = 0; x < w_; ++x)
+                            p[r1 + x] = z[size_t(x)].imag() / wsum[r1 + x];
+                }
+            }
+            prog_.add(s1 - s0);
+        }, par(nthreads_));
+    }
+
+    int w_, h_, pw_, ph_, hw_, nthreads_;
+    Progress& prog_;
+    std::vector<cpx> spec_;     // hw x ph, column-major
+    std::vector<double> kspec_;  // the kernel's (real) spectrum, same layout, times 1/N
+};
 
 void fft_bloom(std::vector<Plane>& planes, int w, int h, double r, int nthreads, Progress& prog)
 {
     const KernelRows k = kernel_rows(r);
-    // Pad so circular convolution equals linear convolution on [0,w) x [0,h)
-    const int pw = smooth_size(w + k.K), ph = smooth_size(h + k.K);
-    const size_t n = size_t(pw) * ph;
-    const OIIO::paropt popt = par(nthreads);
-    // Kernel, centred at the origin with wrap-around; its spectrum is real (f is even).
-    // Forward transforms skip the rows that are all zero.
-    std::vector<cpx> kern(n, 0.0);
-    std::vector<char> krows(size_t(ph), 0), rows(size_t(ph), 0), all_rows(size_t(ph), 1);
-    for (int dy = -k.K; dy <= k.K; ++dy) {
-        const int s = k.span[dy + k.K];
-        const size_t y = size_t((dy + ph) % ph);
-        krows[y] = 1;
-        for (int dx = -s; dx <= s; ++dx)
-            kern[y * pw + size_t((dx + pw) % pw)] = k.w[dy + k.K][dx + s];
-    }
-    for (int y = 0; y < h; ++y)
-        rows[size_t(y)] = 1;
-    fft_rows(kern, pw, ph, false, krows, nthreads, prog);
-    fft_cols(kern, pw, ph, false, nthreads, prog);
-    std::vector<double> kspec(n);
-    OIIO::parallel_for(int64_t(0), int64_t(ph), [&](int64_t y) {
-        for (int x = 0; x < pw; ++x)
-            kspec[size_t(y) * pw + x] = kern[size_t(y) * pw + x].real();
-    }, popt);
-    std::vector<cpx>().swap(kern);
-
-    // Two real planes per complex FFT: (p0 + i p1), (p2 + i frame indicator), ...
-    const size_t nplanes = planes.size() + 1;  // + the indicator, for the weights
-    auto plane = [&](size_t c, size_t i) { return c < planes.size() ? planes[c][i] : (c == planes.size() ? 1.0 : 0.0); };
-    std::vector<Plane> conv(nplanes + (nplanes % 2), Plane(size_t(w) * h));
-    std::vector<cpx> a(n);
-    for (size_t pair = 0; pair < nplanes; pair += 2) {
-        // Pack, transform, multiply by the kernel spectrum, transform back, unpack
-        OIIO::parallel_for(int64_t(0), int64_t(ph), [&](int64_t y) {
-            cpx* row = a.data() + size_t(y) * pw;
-            if (y >= h) {
-                std::fill(row, row + pw, cpx());
-                return;
-            }
-            for (int x = 0; x < w; ++x) {
-                const size_t i = size_t(y) * w + x;
-                row[x] = cpx(plane(pair, i), plane(pair + 1, i));
-            }
-            std::fill(row + w, row + pw, cpx());
-        }, popt);
-        fft_rows(a, pw, ph, false, rows, nthreads, prog);
-        fft_cols(a, pw, ph, false, nthreads, prog);
-        OIIO::parallel_for(int64_t(0), int64_t(ph), [&](int64_t y) {
-            for (int x = 0; x < pw; ++x)
-                a[size_t(y) * pw + x] *= kspec[size_t(y) * pw + x];
-        }, popt);
-        fft_cols(a, pw, ph, true, nthreads, prog);
-        fft_rows(a, pw, ph, true, rows, nthreads, prog);  // only the rows inside the frame are needed
-        const double norm = 1.0 / double(n);
-        OIIO::parallel_for(int64_t(0), int64_t(h), [&](int64_t y) {
-            for (int x = 0; x < w; ++x) {
-                const cpx v = a[size_t(y) * pw + x] * norm;
-                conv[pair][size_t(y) * w + x] = v.real();
-                conv[pair + 1][size_t(y) * w + x] = v.imag();
-            }
-        }, popt);
-    }
-    // Normalise by the weights
-    const Plane& wsum = conv[planes.size()];
-    OIIO::parallel_for(int64_t(0), int64_t(h), [&](int64_t y) {
-        for (size_t c = 0; c < planes.size(); ++c)
-            for (int x = 0; x < w; ++x) {
-                const size_t i = size_t(y) * w + x;
-                planes[c][i] = conv[c][i] / wsum[i];
-            }
-    }, popt);
+    RealConvolver conv(k, w, h, nthreads, prog);
+    const Plane wsum = frame_weights(k, w, h, nthreads);
+    for (Plane& p : planes)
+        conv.convolve(p, wsum);
 }
 
 // Fitted to f over the disc, least squares with area weight (see bloom.h)
@@ -519,9 +610,7 @@ void bloom_planes(std::vector<Plane>& planes, int w, int h, double r, BloomMetho
         Progress p(progress, h);
         direct(planes, w, h, r, nthreads, p);
     } else if (m == BloomMethod::FFT) {
-        const int K = kernel_rows(r).K;
-        const int ph = smooth_size(h + K);
-        Progress p(progress, int64_t(ph) * 2 * (1 + 2 * int64_t((planes.size() + 2) / 2)));  // row + column passes
+        Progress p(progress, RealConvolver::progress_units(kernel_rows(r), w, h, int(planes.size())));
         fft_bloom(planes, w, h, r, nthreads, p);
     } else {
         Progress p(progress, kFastTerms);

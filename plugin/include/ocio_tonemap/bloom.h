@@ -25,7 +25,10 @@
 //   direct  O(N r^2) reference, double accumulation.
 //   fft     exact up to rounding: double-precision FFT (kissfft, BSD-3), padded so the circular
 //           convolution equals the linear one (borders identical to direct); O(N log N), cost
-//           nearly independent of r.
+//           nearly independent of r. Real input: two rows per complex row FFT and only the
+//           pw/2 + 1 Hermitian columns transformed; the kernel's spectrum is real (f is even).
+//           The border weights sum_q f are exact sums of kernel spans (prefix sums), not a
+//           transform.
 //   fast    sum of four Gaussians, sigma = 0.02r, 0.06r, 0.13r, 0.25r (chosen by a continuous
 //           least-squares fit over the disc: kernel error 0.023 of its peak), with weights
 //           refitted on the pixel grid for each r; each Gaussian by a separable exact kernel
