@@ -1,5 +1,5 @@
 add_library(otm_core STATIC
-  core/color.cpp core/image.cpp core/stats.cpp util/format.cpp util/vecmath.cpp
+  core/color.cpp core/image.cpp core/stats.cpp util/format.cpp
   operators/registry.cpp operators/gamma/gamma.cpp operators/normalize/normalize.cpp
   operators/ward94/ward94.cpp operators/reinhard/reinhard.cpp operators/night/night.cpp
   engine/calibration.cpp engine/tonemap.cpp
@@ -12,12 +12,9 @@ target_compile_definitions(otm_core PRIVATE OTM_PROJECT_VERSION="${PROJECT_VERSI
 target_link_libraries(otm_core PUBLIC OpenColorIO::OpenColorIO OpenImageIO::OpenImageIO
                                       OpenEXR::OpenEXR Imath::Imath Threads::Threads)
 set_target_properties(otm_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-# Compile-time only (never at link time, where GCC would set flush-to-zero for the whole
-# program): lets the one loop in vecmath.cpp call libmvec (see util/vecmath.h)
+# The statistics' and the engine's block loops vectorise only when FP compares may not trap
+# (nothing here reads the FP environment); results are the same either way
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(util/vecmath.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math;-fopenmp-simd")
-  # The statistics' and the engine's block loops vectorise only when FP compares may not trap
-  # (nothing here reads the FP environment)
   set_source_files_properties(core/stats.cpp engine/tonemap.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
 endif()
 

@@ -178,14 +178,17 @@ int smooth_size(int n, bool even = false)
     return best;
 }
 
-// Normalisation weights W(x, y) = sum of f over the kernel offsets that land in the frame,
-// exactly and without a transform: in column x the in-frame part of kernel row dy is one span,
-// whose sum C_x(dy) comes from that row's prefix sums; W is the sum of C_x(dy) over the dy that
-// keep y + dy in the frame, a difference of prefix sums Q over dy. O(w (2K + h)).
-Plane frame_weights(const KernelRows& k, int w, int h, int nthreads)
+// Reciprocal normalisation weights 1 / W(x, y), W = sum of f over the kernel offsets that land
+// in the frame, exactly and without a transform: in column x the in-frame part of kernel row dy
+// is one span, whose sum C_x(dy) comes from that row's prefix sums; W is the sum of C_x(dy)
+// over the dy that keep y + dy in the frame, a difference of prefix sums Q over dy. Rows at
+// least K from the top and bottom share one row of weights. O(w (2K + min(h, 2K))) + a copy.
+Plane inverse_frame_weights(const KernelRows& k, int w, int h, int nthreads)
 {
-    Plane W(size_t(w) * size_t(h));
+    Plane iw(size_t(w) * size_t(h));
     const int K = k.K;
+    const int top = std::min(K, h), bottom = std::max(top, h - K);  // rows [top, bottom) are interior
+    std::vector<double> interior(static_cast<size_t>(w));
     OIIO::parallel_for_range(int64_t(0), int64_t(w), [&](int64_t x0, int64_t x1) {
         std::vector<double> Q(size_t(2 * K + 2), 0.0);
         for (int64_t xx = x0; xx < x1; ++xx) {
@@ -196,13 +199,22 @@ Plane frame_weights(const KernelRows& k, int w, int h, int nthreads)
                 const double c = (s >= 0 && lo <= hi) ? k.prefix[dy + K][hi + s + 1] - k.prefix[dy + K][lo + s] : 0.0;
                 Q[size_t(dy + K + 1)] = Q[size_t(dy + K)] + c;
             }
-            for (int y = 0; y < h; ++y) {
+            auto at = [&](int y) {
                 const int a = std::max(-K, -y), b = std::min(K, h - 1 - y);
-                W[size_t(y) * w + x] = Q[size_t(b + K + 1)] - Q[size_t(a + K)];
-            }
+                return 1.0 / (Q[size_t(b + K + 1)] - Q[size_t(a + K)]);
+            };
+            for (int y = 0; y < top; ++y)
+                iw[size_t(y) * w + x] = at(y);
+            for (int y = bottom; y < h; ++y)
+                iw[size_t(y) * w + x] = at(y);
+            if (top < bottom)
+                interior[size_t(x)] = at(top);
         }
     }, par(nthreads));
-    return W;
+    OIIO::parallel_for(int64_t(top), int64_t(bottom), [&](int64_t y) {
+        std::copy(interior.begin(), interior.end(), iw.begin() + y * w);
+    }, par(nthreads));
+    return iw;
 }
 
 // Linear convolution of real planes with the kernel by 2D FFT (kissfft, double), padded to
@@ -247,8 +259,8 @@ public:
             kspec_[i] = spec_[i].real() * norm;
     }
 
-    // p (w x h) := (p convolved with the kernel) / wsum
-    void convolve(Plane& p, const Plane& wsum)
+    // p (w x h) := (p convolved with the kernel) * inv_wsum
+    void convolve(Plane& p, const Plane& inv_wsum)
     {
         auto plane_row = [&](int y, double* row) {
             if (y >= h_)
@@ -272,7 +284,7 @@ public:
             }
             prog_.add(2 * (u1 - u0));
         }, par(nthreads_));
-        inverse_rows(p, wsum);
+        inverse_rows(p, inv_wsum);
     }
 
     // Progress units (one per column FFT pair or row step) for the kernel and for each plane
@@ -334,8 +346,8 @@ private:
         }, par(nthreads_));
     }
 
-    // p := rows [0, h) of the inverse transform along x of spec_ (two rows per complex FFT), / wsum
-    void inverse_rows(Plane& p, const Plane& wsum)
+    // p := rows [0, h) of the inverse transform along x of spec_ (two rows per complex FFT), * inv_wsum
+    void inverse_rows(Plane& p, const Plane& inv_wsum)
     {
         const int64_t steps = (int64_t(h_) + 2 * kPairs - 1) / (2 * kPairs);
         OIIO::parallel_for_range(int64_t(0), steps, [&](int64_t s0, int64_t s1) {
@@ -360,10 +372,10 @@ private:
                     inv_row.transform(&Z[size_t(q) * pw_], z.data());
                     const size_t r0 = size_t(y) * w_, r1 = r0 + w_;
                     for (int x = 0; x < w_; ++x)
-                        p[r0 + x] = z[size_t(x)].real() / wsum[r0 + x];
+                        p[r0 + x] = z[size_t(x)].real() * inv_wsum[r0 + x];
                     if (y + 1 < h_)
                         for (int x = 0; x < w_; ++x)
-                            p[r1 + x] = z[size_t(x)].imag() / wsum[r1 + x];
+                            p[r1 + x] = z[size_t(x)].imag() * inv_wsum[r1 + x];
                 }
             }
             prog_.add(s1 - s0);
@@ -380,9 +392,9 @@ void fft_bloom(std::vector<Plane>& planes, int w, int h, double r, int nthreads,
 {
     const KernelRows k = kernel_rows(r);
     RealConvolver conv(k, w, h, nthreads, prog);
-    const Plane wsum = frame_weights(k, w, h, nthreads);
+    const Plane inv_wsum = inverse_frame_weights(k, w, h, nthreads);
     for (Plane& p : planes)
-        conv.convolve(p, wsum);
+        conv.convolve(p, inv_wsum);
 }
 
 // Fitted to f over the disc, least squares with area weight (see bloom.h)

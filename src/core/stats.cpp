@@ -1,7 +1,6 @@
 #include "core/stats.h"
 
 #include "util/parallel.h"
-#include "util/vecmath.h"
 
 #include <OpenImageIO/parallel.h>
 
@@ -44,10 +43,13 @@ namespace {
 constexpr int kBandRows = 64;
 constexpr int kBlock = 256;  // pixels per vector block (its buffers stay in L1)
 static_assert(kBlock < 1024, "gather_block_float packs its counts in 10 bits");
+static_assert(kBlock <= 8 * 32, "accumulate_log_sum: at most 32 mantissas per lane per block");
 
 struct Partial {
     uint64_t finite = 0, nan = 0, inf = 0, nonpos = 0, negch = 0, pos = 0;
     double log_sum = 0, sum = 0;
+    double lane[8] = { 1, 1, 1, 1, 1, 1, 1, 1 };  // the float path's log-sum as a product m 2^lane_exp
+    int64_t lane_exp = 0;
     double min = std::numeric_limits<double>::infinity(), max = 0;
 };
 
@@ -113,18 +115,22 @@ uint32_t sum_u32(const uint32_t* __restrict v, int n)
         s += v[i];
     return s;
 }
-uint32_t min_u32(const uint32_t* __restrict v, int n)
+uint32_t min_bits(const float* __restrict v, int n)
 {
     uint32_t m = 0xffffffffu;
-    for (int i = 0; i < n; ++i)
-        m = v[i] < m ? v[i] : m;
+    for (int i = 0; i < n; ++i) {
+        const uint32_t u = float_bits(v[i]);
+        m = u < m ? u : m;
+    }
     return m;
 }
-uint32_t max_u32(const uint32_t* __restrict v, int n)
+uint32_t max_bits(const float* __restrict v, int n)
 {
     uint32_t m = 0;
-    for (int i = 0; i < n; ++i)
-        m = v[i] > m ? v[i] : m;
+    for (int i = 0; i < n; ++i) {
+        const uint32_t u = float_bits(v[i]);
+        m = u > m ? u : m;
+    }
     return m;
 }
 float float_from_bits(uint32_t u)
@@ -134,14 +140,49 @@ float float_from_bits(uint32_t u)
     return v;
 }
 
-// Gathers n <= kBlock contiguous RGBA pixels. Float luminance and libmvec's logf (util/vecmath.h):
-// each term's error is a few 1e-7 relative, far below what subsampling costs (docs/benchmarks.md).
+// Adds sum ln v[i] for n <= kBlock positive normal floats to p, without a logarithm per value:
+// v = m 2^e with m in [1, 2) read from the bits, so sum ln v = ln 2 sum e + ln prod m. The
+// mantissas multiply into 8 double lanes (2^-53 rounding per product; at most 32 per lane per
+// block, so a lane stays below 2^32 before frexp renormalises it), and finish_log_sum takes
+// 8 logarithms per band: as accurate as summing exact logs of the floats.
+void accumulate_log_sum(const float* __restrict v, int n, Partial& p)
+{
+    int32_t esum = 0;
+    for (int i = 0; i < n; ++i)
+        esum += int32_t(float_bits(v[i]) >> 23) - 127;
+    double lane[8];
+    std::copy(p.lane, p.lane + 8, lane);
+    int i = 0;
+    for (; i + 8 <= n; i += 8)
+        for (int k = 0; k < 8; ++k)
+            lane[k] *= double(float_from_bits((float_bits(v[i + k]) & 0x007fffffu) | 0x3f800000u));
+    for (; i < n; ++i)
+        lane[i % 8] *= double(float_from_bits((float_bits(v[i]) & 0x007fffffu) | 0x3f800000u));
+    p.lane_exp += esum;
+    for (int k = 0; k < 8; ++k) {
+        int e = 0;
+        p.lane[k] = std::frexp(lane[k], &e);
+        p.lane_exp += e;
+    }
+}
+
+void finish_log_sum(Partial& p)
+{
+    double s = double(p.lane_exp) * 0.69314718055994530942;  // ln 2
+    for (double l : p.lane)
+        s += std::log(l);
+    p.log_sum += s;
+}
+
+// Gathers n <= kBlock contiguous RGBA pixels. Float luminance and delta + Y (2^-24 relative each),
+// exact logs of those floats (log_sum_positive): far below what subsampling costs
+// (docs/benchmarks.md).
 // Returns false, having added nothing, when float cannot represent the block exactly enough:
 // Y overflowing float, or delta + Y below FLT_MIN (delta = 0 with denormal Y); the caller then
 // takes the block through gather_pixel_double.
 bool gather_block_float(const float* __restrict px, int n, const float wf[3], float delta, Partial& p)
 {
-    alignas(64) float x[kBlock], lx[kBlock], yv[kBlock], ylo[kBlock];
+    alignas(64) float x[kBlock], yv[kBlock], ylo[kBlock];
     alignas(64) uint32_t flags[kBlock];
     constexpr float kMax = std::numeric_limits<float>::max();
     constexpr float kInf = std::numeric_limits<float>::infinity();
@@ -160,19 +201,14 @@ bool gather_block_float(const float* __restrict px, int n, const float wf[3], fl
         flags[i] = uint32_t(fin) | (uint32_t(pos) << 10) | (uint32_t(neg) << 20);  // 10-bit counters
     }
     // Reduce (all values below are >= +0, so their bits order as they do)
-    uint32_t ux[kBlock], uy[kBlock], ul[kBlock];
-    std::memcpy(ux, x, sizeof(float) * size_t(n));
-    std::memcpy(uy, yv, sizeof(float) * size_t(n));
-    std::memcpy(ul, ylo, sizeof(float) * size_t(n));
-    const float hi = float_from_bits(max_u32(uy, n));
-    const float lo = float_from_bits(min_u32(ul, n));
-    const float xlo = float_from_bits(min_u32(ux, n));
+    const float hi = float_from_bits(max_bits(yv, n));
+    const float lo = float_from_bits(min_bits(ylo, n));
+    const float xlo = float_from_bits(min_bits(x, n));
     if (!(hi <= kMax) || xlo < std::numeric_limits<float>::min())
         return false;
     const uint32_t counts = sum_u32(flags, n);
     const uint32_t nfin = counts & 0x3ff, npos = (counts >> 10) & 0x3ff, nneg = counts >> 20;
-    log_batch(x, lx, n);
-    p.log_sum += sum_fixed_order(lx, n);
+    accumulate_log_sum(x, n, p);
     p.sum += sum_fixed_order(yv, n);
     p.finite += nfin;
     p.pos += npos;
@@ -230,6 +266,10 @@ ImageStats compute_stats(const Image& img, const Vec3& w, const StatsOptions& o)
             for (int b0 = 0; b0 < count; b0 += kBlock) {
                 const int nb = std::min(kBlock, count - b0);
                 const float* px = row + size_t(b0) * 4;
+                // Ask for the next block while this one computes (the pass is memory-bound)
+                const int next = std::min(kBlock, count - b0 - nb);
+                for (int i = 0; i < next * 4; i += 16)
+                    __builtin_prefetch(px + size_t(nb) * 4 + size_t(i));
                 if (o.precise || !gather_block_float(px, nb, wf, float(delta), p))
                     for (int i = 0; i < nb; ++i)
                         gather_pixel_double(px + size_t(i) * 4, w, delta, p, nullptr);
@@ -244,6 +284,7 @@ ImageStats compute_stats(const Image& img, const Vec3& w, const StatsOptions& o)
                     }
                 }
         }
+        finish_log_sum(p);
         partial[bi] = p;
     };
     const OIIO::paropt opt = par(o.nthreads);

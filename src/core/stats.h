@@ -7,10 +7,11 @@
 //   - the log-average takes every finite pixel, with Y <= 0 treated as 0, so that
 //     log(delta + Y) stays finite (Reinhard 2002, eq. 1); with no finite pixel it is delta;
 //   - min, max and percentiles are over finite pixels with Y > 0.
-// Precision: by default luminance and log(delta + Y) are computed in float (libmvec's vector
-// logf, util/vecmath.h) and summed in double; the log-average is then within kStatsFloatRel of
-// the double formula (tests/test_core.cpp, on 1e-30..1e30 data), about twice as fast at 4K
-// (docs/benchmarks.md). StatsOptions::precise computes every pixel in double instead.
+// Precision: by default luminance and delta + Y are computed in float, in vectorised blocks of
+// 256 pixels, and their logarithms exactly (mantissa products and exponent sums, see stats.cpp),
+// summed in double; the log-average is then within kStatsFloatRel of the double formula
+// (tests/test_core.cpp, on 1e-30..1e30 data) at about 3x the speed (docs/benchmarks.md).
+// StatsOptions::precise computes every pixel in double instead.
 // Reduction order: the frame is cut into fixed 64-row bands whatever the thread count; each
 // band's partial sums (double) are merged in band order, so the result is identical run to run
 // and for any nthreads.
@@ -56,11 +57,11 @@ struct StatsOptions {
     bool precise = false;     // true: double luminance and log for every pixel (see above)
 };
 
-// Relative bound of the float path's log-average, mean, min and max against the double formula.
-// Per pixel: float rounding of w . RGB and of delta + Y (2^-24 each), and logf's error, about
-// 1 ulp of |ln(delta + Y)| <= 88 (< 1.1e-5); the log-average carries the mean of the latter.
-// At most 0.003 8-bit codes after any operator here.
-constexpr double kStatsFloatRel = 1e-5;
+// Relative bound of the float path's log-average, mean, min and max against the double formula,
+// for non-negative RGB (a negative channel can cancel Y in any precision): at most 6 float
+// roundings (2^-24 each) per pixel in w . RGB and delta + Y; the logs of those floats are exact
+// to double rounding. Measured: 2.4e-9 on random data, 2.5e-8 on a constant frame.
+constexpr double kStatsFloatRel = 1e-6;
 
 ImageStats compute_stats(const Image& img, const Vec3& weights, const StatsOptions& options = {});
 

@@ -261,6 +261,10 @@ void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w
                 for (int x0 = 0; x0 < src.width; x0 += kApplyBlock) {
                     const int n = std::min(kApplyBlock, src.width - x0);
                     const float* pin = in + size_t(x0) * 4;
+                    // Ask for the next block while this one computes (the pass is memory-bound)
+                    const int next = std::min(kApplyBlock, src.width - x0 - n);
+                    for (int i = 0; i < next * 4; i += 16)
+                        __builtin_prefetch(pin + size_t(n) * 4 + size_t(i));
                     // Tone-map into the block buffer (in and out may be the same image)
                     if (!ratio_block(pin, buf, n, rc))
                         // Rare pixels through the double path (+Inf is the frame's white there)
