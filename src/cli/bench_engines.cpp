@@ -362,6 +362,14 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
     const size_t bytes = big.rgba.size() * sizeof(float);
     std::vector<float> dst(big.rgba.size());
     const double t_memcpy = best_time([&] { std::memcpy(dst.data(), big.rgba.data(), bytes); }, 5);
+    // The same copy cut into row bands over all threads (what the memory system can give us)
+    const size_t row_floats = size_t(big.width) * 4;
+    const double t_parcopy = best_time([&] {
+        OIIO::parallel_for(int64_t(0), int64_t(big.height), [&](int64_t y) {
+            std::memcpy(dst.data() + size_t(y) * row_floats, big.rgba.data() + size_t(y) * row_floats,
+                        row_floats * sizeof(float));
+        }, par(0));
+    }, 5);
     Image out4k;
     const double t_engine = best_time([&] {
         ToneResult r = tonemap_image(big, Params{}, Display::SRGB, cal);
@@ -369,28 +377,40 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
     }, 4);
     md << "\n### The physical limit (" << big.width << "x" << big.height << " RGBA float, "
        << g3(double(bytes) / (1 << 20)) << " MiB, in memory, all threads)\n\n";
-    md << "| path | time (ms) | x memcpy |\n|---|---|---|\n";
-    md << "| memcpy of the same buffer | " << g3(t_memcpy * 1e3) << " | 1x |\n";
-    md << "| exact engine, reinhard: statistics + apply (new output image) | " << g3(t_engine * 1e3) << " | "
-       << g3(t_engine / t_memcpy) << "x |\n";
+    md << "Ratios are to one `std::memcpy` of the buffer (the issue's measure); the parallel copy "
+          "shows what all threads can move.\n\n";
+    md << "| path | time (ms) | x memcpy | x parallel copy |\n|---|---|---|---|\n";
+    auto limit_row = [&](const std::string& name, double t) {
+        md << "| " << name << " | " << g3(t * 1e3) << " | " << g3(t / t_memcpy) << "x | " << g3(t / t_parcopy)
+           << "x |\n";
+    };
+    limit_row("memcpy of the same buffer (one call)", t_memcpy);
+    limit_row("copy in row bands, all threads", t_parcopy);
     {
-        // The same in place, without allocating the output (what a host with its own buffer pays)
+        // In place, without allocating the output (what a host with its own buffer pays)
         StatsOptions so;
         so.percentiles = false;
         Image work = big;
+        const double t_copy = best_time([&] { work.rgba = big.rgba; }, 4);
         const double t_inplace = best_time([&] {
             const ImageStats st = compute_stats(big, wts, so);
             const ToneSetup ts = resolve_setup(Params{}, st, cal);
             work.rgba = big.rgba;
             apply_setup(work, work, ts, wts, Display::SRGB, 2.2);
-        }, 4) - best_time([&] { work.rgba = big.rgba; }, 4);
-        md << "| exact engine, reinhard: statistics + apply in place | " << g3(t_inplace * 1e3) << " | "
-           << g3(t_inplace / t_memcpy) << "x |\n";
+        }, 4) - t_copy;
+        limit_row("exact engine, reinhard: statistics + apply in place (sRGB out)", t_inplace);
         ImageStats st;
         const double t_stats = best_time([&] { st = compute_stats(big, wts, so); }, 4);
-        md << "| of which statistics (log-average, min, max) | " << g3(t_stats * 1e3) << " | " << g3(t_stats / t_memcpy)
-           << "x |\n";
+        limit_row("of which statistics (log-average, min, max; float blocks, the default)", t_stats);
+        StatsOptions precise = so;
+        precise.precise = true;
+        ImageStats sp;
+        const double t_precise = best_time([&] { sp = compute_stats(big, wts, precise); }, 3);
+        limit_row("statistics in double per pixel (StatsOptions::precise), for comparison: log-average "
+                      + g3(std::fabs(st.log_average / sp.log_average - 1)) + " relative from the default's",
+                  t_precise);
     }
+    limit_row("exact engine, reinhard: statistics + apply into a new image", t_engine);
 
     const std::string report = "Machine: " + machine_description() + ".\n\n" + md.str();
     std::fputs(report.c_str(), stdout);

@@ -1,11 +1,15 @@
 #include "core/image.h"
 
+#include "util/parallel.h"
+
 #include <ImfArray.h>
 #include <ImfChromaticitiesAttribute.h>
 #include <ImfHeader.h>
 #include <ImfRgbaFile.h>
 #include <ImfStandardAttributes.h>
+#include <Imath/half.h>
 #include <OpenImageIO/imageio.h>
+#include <OpenImageIO/parallel.h>
 
 #include <algorithm>
 #include <atomic>
@@ -19,6 +23,15 @@
 namespace fs = std::filesystem;
 
 namespace otm {
+
+Image Image::make_for_overwrite(int w, int h)
+{
+    Image img;
+    img.width = w;
+    img.height = h;
+    img.rgba.resize(size_t(w) * size_t(h) * 4);
+    return img;
+}
 
 Image Image::make(int w, int h)
 {
@@ -106,6 +119,41 @@ static bool needs_exr_rgba(const OIIO::ImageSpec& spec)
     return false;
 }
 
+namespace {
+
+// img (w x h RGBA float) := nc-channel (3 or 4) interleaved half rows, alpha 1 when nc = 3
+void widen_half_rows(const Imath::half* src, int nc, Image& img)
+{
+    const size_t w = size_t(img.width);
+    OIIO::parallel_for(int64_t(0), int64_t(img.height), [&](int64_t y) {
+        const Imath::half* s = src + size_t(y) * w * nc;
+        float* d = img.pixel(size_t(y) * w);
+        for (size_t x = 0; x < w; ++x) {
+            d[4 * x] = float(s[nc * x]);
+            d[4 * x + 1] = float(s[nc * x + 1]);
+            d[4 * x + 2] = float(s[nc * x + 2]);
+            d[4 * x + 3] = nc == 4 ? float(s[nc * x + 3]) : 1.0f;
+        }
+    }, par(0));
+}
+
+// nc-channel (3 or 4) interleaved half rows := the first nc channels of img, rounded to nearest
+std::vector<Imath::half> narrow_to_half_rows(const Image& img, int nc)
+{
+    const size_t w = size_t(img.width);
+    std::vector<Imath::half> out(w * img.height * nc);
+    OIIO::parallel_for(int64_t(0), int64_t(img.height), [&](int64_t y) {
+        const float* s = img.pixel(size_t(y) * w);
+        Imath::half* d = out.data() + size_t(y) * w * nc;
+        for (size_t x = 0; x < w; ++x)
+            for (int c = 0; c < nc; ++c)
+                d[nc * x + c] = Imath::half(s[4 * x + c]);
+    }, par(0));
+    return out;
+}
+
+}  // namespace
+
 Image read_image(const std::string& path)
 {
     check_readable_file(path);
@@ -156,7 +204,9 @@ Image read_image(const std::string& path)
         r = g = b = y;
     }
 
-    Image img = Image::make(spec.width, spec.height);
+    const bool in_order = r == 0 && g == 1 && b == 2 && (a < 0 || a == 3);
+    const bool native_half = in_order && spec.format == OIIO::TypeDesc::HALF && spec.channelformats.empty();
+    Image img = native_half ? Image::make_for_overwrite(spec.width, spec.height) : Image::make(spec.width, spec.height);
     img.has_alpha = a >= 0;
     img.luminance_only = lum;
     const int nc = spec.nchannels;
@@ -165,7 +215,14 @@ Image read_image(const std::string& path)
         std::replace(err.begin(), err.end(), '\n', ' ');
         throw Error(path + ": cannot read pixels (" + err + ")");
     };
-    if (r == 0 && g == 1 && b == 2 && (a < 0 || a == 3)) {
+    if (native_half) {
+        // Half R, G, B[, A] in order: read natively, then widen to float on all threads
+        const int nread = a == 3 ? 4 : 3;
+        std::vector<Imath::half> buf(size_t(spec.width) * spec.height * nread);
+        if (!in->read_image(0, 0, 0, nread, OIIO::TypeDesc::HALF, buf.data()))
+            fail();
+        widen_half_rows(buf.data(), nread, img);
+    } else if (in_order) {
         // R, G, B[, A] in order: straight into the RGBA buffer (alpha stays 1 without A)
         const int nread = a == 3 ? 4 : 3;
         if (!in->read_image(0, 0, 0, nread, OIIO::TypeDesc::FLOAT, img.rgba.data(), 4 * sizeof(float)))
@@ -252,8 +309,14 @@ void write_image(const std::string& path, const Image& img, const WriteOptions& 
     auto o = OIIO::ImageOutput::create(path);
     bool ok = o->open(tmp.string(), spec);
     if (ok) {
-        // The first nc channels of the RGBA buffer, by stride (no copy)
-        ok = o->write_image(OIIO::TypeDesc::FLOAT, img.rgba.data(), 4 * sizeof(float));
+        if (spec.format == OIIO::TypeDesc::HALF) {
+            // Narrow to half on all threads; OIIO then writes without converting
+            const std::vector<Imath::half> h = narrow_to_half_rows(img, nc);
+            ok = o->write_image(OIIO::TypeDesc::HALF, h.data());
+        } else {
+            // The first nc channels of the RGBA buffer, by stride (no copy)
+            ok = o->write_image(OIIO::TypeDesc::FLOAT, img.rgba.data(), 4 * sizeof(float));
+        }
         ok = o->close() && ok;
     }
     if (!ok) {

@@ -8,12 +8,41 @@
 #include "core/color.h"
 
 #include <cstddef>
+#include <memory>
+#include <new>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace otm {
+
+// std::allocator, except that resize() leaves new elements default-initialised (for float:
+// uninitialised) instead of zeroing them: a 4K RGBA float frame is 127 MiB, and zeroing it on one
+// thread before a reader or the engine overwrites every value costs as much as the tone mapping.
+// Copies, assign(n, v) and every other constructor still initialise.
+template <class T>
+struct DefaultInitAllocator : std::allocator<T> {
+    template <class U>
+    struct rebind {
+        using other = DefaultInitAllocator<U>;
+    };
+    DefaultInitAllocator() = default;
+    template <class U>
+    DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
+    template <class U>
+    void construct(U* p) noexcept
+    {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... A>
+    void construct(U* p, A&&... a)
+    {
+        ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+    }
+};
+using PixelBuffer = std::vector<float, DefaultInitAllocator<float>>;
 
 // Every user-facing failure is an otm::Error whose what() is one line that names the file or
 // parameter (and the valid range where there is one).
@@ -25,7 +54,7 @@ struct Image {
     int width = 0;
     int height = 0;
     bool has_alpha = false;
-    std::vector<float> rgba;  // width * height * 4
+    PixelBuffer rgba;  // width * height * 4
     Chromaticities chromaticities = rec709_chromaticities();
     bool chromaticities_from_file = false;
     // OpenEXR `whiteLuminance`: cd/m^2 of RGB (1,1,1). Radiance files get 179 (see calibration.h).
@@ -36,7 +65,9 @@ struct Image {
     size_t pixel_count() const { return size_t(width) * size_t(height); }
     float* pixel(size_t i) { return &rgba[i * 4]; }
     const float* pixel(size_t i) const { return &rgba[i * 4]; }
-    static Image make(int w, int h);
+    static Image make(int w, int h);  // black, alpha 1
+    // Pixels left uninitialised, for producers that write every value of rgba
+    static Image make_for_overwrite(int w, int h);
 };
 
 // Reads the first part/subimage of EXR (scanline, tiled, multi-part, luminance/chroma),
