@@ -11,9 +11,9 @@
 #include "operators/gamma/gamma.h"
 #include "scenes/scenes.h"
 #include "util/format.h"
+#include "util/parallel.h"
 
 #include <Imath/half.h>
-#include "util/parallel.h"
 
 #include <OpenImageIO/parallel.h>
 
@@ -462,23 +462,48 @@ int bench_peers(const std::string& self, const std::string& shared_hdr, const st
         for (const char* f : { "ScanLines/MtTamWest.exr", "ScanLines/Cannon.exr", "Tiles/GoldenGate.exr", "ScanLines/Desk.exr" })
             inputs.push_back({ f, shared_hdr + "/" + f });
     std::ostringstream md;
-    md << "| input | I/O floor (oiiotool copy, s) | ours end to end (s) | ours processing (s) | oiiotool --ociolook processing (s) "
-          "| pfstmo_reinhard02 processing (s) | ours vs pfstmo speed | tone mapping over I/O floor | max rel. diff vs pfstmo |\n";
-    md << "|---|---|---|---|---|---|---|---|---|\n";
-    const int reps = quick ? 1 : 3;
+    md << "| input | I/O floor (oiiotool copy, s) | ours end to end (s) | ours processing, end to end - floor (s) "
+          "| ours processing in process (s) | pfstmo processing / ours in process "
+          "| oiiotool --ociolook processing (s) | pfstmo_reinhard02 processing (s) | pfstmo / ours end-to-end processing "
+          "| tone mapping over I/O floor | max rel. diff vs pfstmo |\n";
+    md << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+    const int reps = quick ? 1 : 3, pair_reps = quick ? 1 : 6;
     for (const auto& [name, in] : inputs) {
         const std::string o = work + "/out.exr";
-        const double floor_t = time_command("oiiotool " + q(in) + " -d half --compression zip -o " + q(o), reps);
+        const std::string floor_cmd = "oiiotool " + q(in) + " -d half --compression zip -o " + q(o);
         const std::string ours_cmd = q(self) + " apply " + q(in) + " -o " + q(work + "/ours.exr")
                                      + " --operator reinhard --key 0.18 --white max --delta 1e-5 --display linear --gamut none --depth half";
-        const double ours_t = time_command(ours_cmd, reps);
+        // The floor and ours alternate, so that drift in the shared machine's speed hits both
+        double floor_t = 1e30, ours_t = 1e30;
+        for (int i = 0; i < pair_reps; ++i) {
+            floor_t = std::min(floor_t, time_command(floor_cmd, 1));
+            ours_t = std::min(ours_t, time_command(ours_cmd, 1));
+        }
         const double look_t = time_command("oiiotool --colorconfig " + q(config) + " " + q(in)
                                                + " --ociolook:from=\"Linear Rec.709\":to=\"Display Linear\" \"Photographic key 0.18\""
                                                  " -d half --compression zip -o " + q(o),
                                            reps);
         const double pfs_floor = time_command("pfsinexr " + q(in) + " | pfsoutexr " + q(o), reps);
         const double pfs_t = time_command("pfsinexr " + q(in) + " | pfstmo_reinhard02 --key 0.18 | pfsoutexr " + q(work + "/pfs.exr"), reps);
-        const double ours_proc = std::max(ours_t - floor_t, 1e-4), pfs_proc = std::max(pfs_t - pfs_floor, 1e-4);
+        // Our processing measured inside one process as well: statistics + apply on the decoded frame
+        // (the end-to-end difference below is noise-limited once it is a few per cent of the floor)
+        Params pp;
+        pp.op = OperatorId::Reinhard;
+        pp.key = 0.18;
+        pp.white_mode = WhiteMode::Max;
+        pp.delta = 1e-5;
+        pp.gamut = GamutPolicy::None;
+        const Image decoded = read_image(in);
+        const Calibration dcal = resolve_calibration(decoded, std::nullopt);
+        Image scratch;
+        const double inproc_t = best_time([&] {
+            scratch = decoded;
+            ToneResult tr = tonemap_image(std::move(scratch), pp, Display::Linear, dcal);
+            scratch = std::move(tr.image);
+        }, 3) - best_time([&] { scratch = decoded; }, 3);
+        // Processing as the difference of two timings: below 2 % of the floor it is noise, not speed
+        const double ours_proc = ours_t - floor_t, pfs_proc = pfs_t - pfs_floor;
+        const double noise = 0.02 * floor_t;
         // Accuracy against pfstmo (which fails on non-positive pixels)
         const Image a = read_image(work + "/ours.exr"), b = read_image(work + "/pfs.exr");
         double worst = 0;
@@ -493,18 +518,27 @@ int bench_peers(const std::string& self, const std::string& shared_hdr, const st
         const std::string acc = garbage > a.pixel_count() ? "pfstmo output invalid (" + std::to_string(garbage / 3)
                                                                  + " pixels at 65504 or NaN: non-positive input)"
                                                            : g3(worst);
+        const std::string speed = ours_proc > noise ? g3(pfs_proc / ours_proc) + "x"
+                                                    : "ours within the I/O noise (< " + g3(noise) + " s)";
         md << "| " << name << " | " << g3(floor_t) << " | " << g3(ours_t) << " | " << g3(ours_proc) << " | "
-           << g3(std::max(look_t - floor_t, 1e-4)) << " | " << g3(pfs_proc) << " | " << g3(pfs_proc / ours_proc) << "x | "
+           << g3(inproc_t) << " | " << g3(pfs_proc / inproc_t) << "x | "
+           << g3(look_t - floor_t) << " | " << g3(pfs_proc) << " | " << speed << " | "
            << g3(100 * ours_proc / floor_t) << " % | " << acc << " |\n";
         std::fprintf(stderr, "bench peers: %s done\n", name.c_str());
     }
     const std::string report = "Machine: " + machine_description() + ". Best of " + std::to_string(reps)
-                               + " runs of each command. Processing = end to end minus the I/O floor of the same "
+                               + " runs of each command (" + std::to_string(pair_reps)
+                               + ", alternating, for the I/O floor and ours). Processing = end to end minus the I/O floor of the same "
                                  "tool chain (oiiotool copy for ours and oiiotool; pfsinexr | pfsoutexr for pfstmo). "
                                  "Ours: `apply --operator reinhard --key 0.18 --white max --delta 1e-5 --display linear "
-                                 "--depth half`, the settings pfstmo_reinhard02 uses. On the small real images (under 1.1 Mpix) "
-                                 "processing is the difference of two timings of about 0.3 s and lies within their "
-                                 "run-to-run noise: read their speed ratios as noise; the 4K frame is the measurement.\n\n"
+                                 "--depth half`, the settings pfstmo_reinhard02 uses. Ours reads half EXRs natively and widens "
+                                 "and narrows them on all threads, so its I/O can beat the floor's: a negative "
+                                 "processing time means ours ran faster end to end than the plain copy. On the small real "
+                                 "images (under 1.1 Mpix) processing is the difference of two timings of about 0.3 s and "
+                                 "lies within their run-to-run noise; the 4K frame is the measurement. 'In process' times the same "
+                                 "statistics + apply on the decoded frame inside one process (best of 3), the "
+                                 "noise-free measure of our processing; pfstmo's processing is its pipeline minus "
+                                 "pfsinexr | pfsoutexr.\n\n"
                                + md.str();
     std::fputs(report.c_str(), stdout);
     if (!out_md.empty()) {
