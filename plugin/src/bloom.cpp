@@ -399,31 +399,32 @@ void fft_bloom(std::vector<Plane>& planes, int w, int h, double r, int nthreads,
 
 // Fitted to f over the disc, least squares with area weight (see bloom.h)
 
-// One pass of a box filter of odd width bw along a line, zero outside
-void box_line(const double* in, double* out, int n, int stride, int bw)
+// One pass of a box filter of odd width bw along a line, zero outside; the running sum is double
+void box_line(const double* in, double* out, int n, int bw)
 {
     const int hr = bw / 2;
-    double s = 0;
+    double sum = 0;
     for (int i = 0; i <= std::min(hr, n - 1); ++i)
-        s += in[size_t(i) * stride];
+        sum += in[i];
+    const double inv = 1.0 / bw;
     for (int i = 0; i < n; ++i) {
-        out[size_t(i) * stride] = s / bw;
+        out[i] = sum * inv;
         const int add = i + hr + 1, rem = i - hr;
         if (add < n)
-            s += in[size_t(add) * stride];
+            sum += in[add];
         if (rem >= 0)
-            s -= in[size_t(rem) * stride];
+            sum -= in[rem];
     }
 }
 
-void gauss_line(const double* in, double* out, int n, int stride, const std::vector<double>& g)
+void gauss_line(const double* in, double* out, int n, const std::vector<double>& g)
 {
     const int R = int(g.size()) / 2;
     for (int i = 0; i < n; ++i) {
-        double s = 0;
+        double sum = 0;
         for (int j = std::max(-R, -i); j <= std::min(R, n - 1 - i); ++j)
-            s += g[j + R] * in[size_t(i + j) * stride];
-        out[size_t(i) * stride] = s;
+            sum += g[size_t(j + R)] * in[i + j];
+        out[i] = sum;
     }
 }
 
@@ -478,37 +479,90 @@ BlurPlan blur_plan(double sigma)
     return b;
 }
 
-// Separable convolution with plan.kernel1d along x and y, zero padding.
-void gaussian_blur(Plane& p, int w, int h, const BlurPlan& plan, int nthreads)
+// Half-width of zero padding that a plan's passes need: a later box pass must see what an
+// earlier one spread beyond the frame, or borders lose energy
+int blur_pad(const BlurPlan& plan)
 {
-    const std::vector<double>& g = plan.g;
-    const std::vector<int>& boxes = plan.boxes;
-    // Box passes run over a line padded with zeros by the cascade's half-width: a later pass
-    // must see what an earlier one spread beyond the frame, or borders lose energy
     int pad = 0;
-    for (int bw : boxes)
+    for (int bw : plan.boxes)
         pad += bw / 2;
-    auto pass = [&](int lines, int len, int line_step, int stride) {
-        OIIO::parallel_for(int64_t(0), int64_t(lines), [&](int64_t l) {
-            const int n = len + 2 * pad;
-            std::vector<double> a(static_cast<size_t>(n), 0.0), b(static_cast<size_t>(n), 0.0);
-            for (int i = 0; i < len; ++i)
-                a[size_t(i + pad)] = p[size_t(l) * line_step + size_t(i) * stride];
-            if (g.empty()) {
-                for (int bw : boxes) {
-                    box_line(a.data(), b.data(), n, 1, bw);
-                    a.swap(b);
-                }
-            } else {
-                gauss_line(a.data(), b.data(), n, 1, g);
-                a.swap(b);
+    return pad;
+}
+
+// The plan along one line of n values (in place), zero outside; a, b: scratch of n + 2 pad
+void blur_line(double* v, int n, const BlurPlan& plan, std::vector<double>& a, std::vector<double>& b)
+{
+    const int pad = blur_pad(plan), m = n + 2 * pad;
+    a.assign(size_t(m), 0.0);
+    b.resize(size_t(m));
+    std::copy(v, v + n, a.begin() + pad);
+    if (plan.g.empty()) {
+        for (int bw : plan.boxes) {
+            box_line(a.data(), b.data(), m, bw);
+            a.swap(b);
+        }
+    } else {
+        gauss_line(a.data(), b.data(), m, plan.g);
+        a.swap(b);
+    }
+    std::copy(a.begin() + pad, a.begin() + pad + n, v);
+}
+
+// Runs the plan along axis 0 of an n x kLanes array (lanes contiguous: v[i * kLanes + l]),
+// which holds each line padded by blur_pad(plan) zeros at both ends; the kLanes independent
+// lines vectorise. Returns the buffer that holds the result (a or b).
+constexpr int kLanes = 8;
+double* cascade_lanes(double* a, double* b, int n, const BlurPlan& plan)
+{
+    if (!plan.g.empty()) {
+        const int R = int(plan.g.size()) / 2;
+        for (int i = 0; i < n; ++i) {
+            double acc[kLanes] = {};
+            for (int j = std::max(-R, -i); j <= std::min(R, n - 1 - i); ++j) {
+                const double g = plan.g[size_t(j + R)];
+                const double* in = a + size_t(i + j) * kLanes;
+                for (int l = 0; l < kLanes; ++l)
+                    acc[l] += g * in[l];
             }
-            for (int i = 0; i < len; ++i)
-                p[size_t(l) * line_step + size_t(i) * stride] = a[size_t(i + pad)];
-        }, par(nthreads));
-    };
-    pass(h, w, w, 1);  // rows
-    pass(w, h, 1, w);  // columns
+            std::copy(acc, acc + kLanes, b + size_t(i) * kLanes);
+        }
+        return b;
+    }
+    for (int bw : plan.boxes) {
+        // Running sums (double) along the line, one per lane
+        const int hr = bw / 2;
+        const double inv = 1.0 / bw;
+        double sum[kLanes] = {};
+        for (int j = 0; j <= std::min(hr, n - 1); ++j)
+            for (int l = 0; l < kLanes; ++l)
+                sum[l] += a[size_t(j) * kLanes + l];
+        for (int i = 0; i < n; ++i) {
+            double* out = b + size_t(i) * kLanes;
+            for (int l = 0; l < kLanes; ++l)
+                out[l] = sum[l] * inv;
+            if (i + hr + 1 < n) {
+                const double* add = a + size_t(i + hr + 1) * kLanes;
+                for (int l = 0; l < kLanes; ++l)
+                    sum[l] += add[l];
+            }
+            if (i - hr >= 0) {
+                const double* rem = a + size_t(i - hr) * kLanes;
+                for (int l = 0; l < kLanes; ++l)
+                    sum[l] -= rem[l];
+            }
+        }
+        std::swap(a, b);
+    }
+    return a;
+}
+
+// The plan applied to a line of n ones: the blur of the frame's indicator along one axis. The
+// blur of the 2D indicator is the product of the x and y ones (the filter is separable).
+std::vector<double> blurred_ones(int n, const BlurPlan& plan)
+{
+    std::vector<double> v(size_t(n), 1.0), a, b;
+    blur_line(v.data(), n, plan, a, b);
+    return v;
 }
 
 constexpr int kFastTerms = 4;
@@ -565,28 +619,102 @@ std::array<double, kFastTerms> fast_weights(double r, const std::array<BlurPlan,
     return a;
 }
 
+// Each plane p := sum_g a_g G_g(p) / sum_g a_g G_g(1), G_g the separable blur by plans[g]
+// with zero outside the frame, so the denominator (the blurred frame indicator) is a product
+// of 1D blurs of ones. Rows go first, kLanes rows at a time transposed into lanes, into one
+// float buffer per blur (rounding 2^-24, far below the fast method's error); the columns then
+// run in strips of kLanes columns and sum the blurs before writing the plane back once.
+void weighted_blurs(std::vector<Plane>& planes, int w, int h, const std::vector<BlurPlan>& plans,
+                    const std::vector<double>& weight, int nthreads, Progress& prog)
+{
+    const size_t G = plans.size();
+    int maxpad = 0;
+    std::vector<int> pad(G);
+    std::vector<std::vector<double>> nx(G), ny(G);
+    for (size_t g = 0; g < G; ++g) {
+        pad[g] = blur_pad(plans[g]);
+        maxpad = std::max(maxpad, pad[g]);
+        nx[g] = blurred_ones(w, plans[g]);
+        ny[g] = blurred_ones(h, plans[g]);
+    }
+    Plane wsum(size_t(w) * h);
+    OIIO::parallel_for(int64_t(0), int64_t(h), [&](int64_t y) {
+        for (int x = 0; x < w; ++x) {
+            double norm = 0;
+            for (size_t g = 0; g < G; ++g)
+                norm += weight[g] * nx[g][size_t(x)] * ny[g][size_t(y)];
+            wsum[size_t(y) * w + x] = norm;
+        }
+    }, par(nthreads));
+    std::vector<std::vector<float>> T(G, std::vector<float>(size_t(w) * h));
+    const int64_t bands = (h + kLanes - 1) / kLanes, strips = (w + kLanes - 1) / kLanes;
+    for (Plane& p : planes) {
+        // Rows
+        // (every blur pads by maxpad: zeros beyond a blur's reach change nothing inside the frame)
+        OIIO::parallel_for_range(int64_t(0), bands, [&](int64_t b0, int64_t b1) {
+            const int m = w + 2 * maxpad;
+            const size_t n = size_t(m) * kLanes;
+            std::vector<double> band_lanes(n), A(n), B(n);
+            for (int64_t band = b0; band < b1; ++band) {
+                const int y0 = int(band) * kLanes, ny_ = std::min(kLanes, h - y0);
+                std::fill(band_lanes.begin(), band_lanes.end(), 0.0);
+                for (int x = 0; x < w; ++x)
+                    for (int l = 0; l < ny_; ++l)
+                        band_lanes[size_t(x + maxpad) * kLanes + l] = p[size_t(y0 + l) * w + x];
+                for (size_t g = 0; g < G; ++g) {
+                    std::copy(band_lanes.begin(), band_lanes.end(), A.begin());
+                    const double* res = cascade_lanes(A.data(), B.data(), m, plans[g]);
+                    for (int l = 0; l < ny_; ++l) {
+                        float* out = &T[g][size_t(y0 + l) * w];
+                        const double* in = res + size_t(maxpad) * kLanes + l;
+                        for (int x = 0; x < w; ++x)
+                            out[x] = float(in[size_t(x) * kLanes]);
+                    }
+                }
+            }
+        }, par(nthreads));
+        // Columns, summed over the blurs, then normalised
+        OIIO::parallel_for_range(int64_t(0), strips, [&](int64_t s0, int64_t s1) {
+            const size_t n = size_t(h + 2 * maxpad) * kLanes;
+            std::vector<double> A(n), B(n), acc(size_t(h) * kLanes);
+            for (int64_t st = s0; st < s1; ++st) {
+                const int x0 = int(st) * kLanes, nx_ = std::min(kLanes, w - x0);
+                std::fill(acc.begin(), acc.end(), 0.0);
+                for (size_t g = 0; g < G; ++g) {
+                    const int m = h + 2 * pad[g];
+                    std::fill(A.begin(), A.begin() + size_t(pad[g]) * kLanes, 0.0);
+                    std::fill(A.begin() + size_t(h + pad[g]) * kLanes, A.begin() + size_t(m) * kLanes, 0.0);
+                    for (int y = 0; y < h; ++y) {
+                        const float* in = &T[g][size_t(y) * w + x0];
+                        double* a = &A[size_t(y + pad[g]) * kLanes];
+                        for (int l = 0; l < kLanes; ++l)
+                            a[l] = l < nx_ ? double(in[l]) : 0.0;
+                    }
+                    const double* res = cascade_lanes(A.data(), B.data(), m, plans[g]);
+                    for (int y = 0; y < h; ++y)
+                        for (int l = 0; l < kLanes; ++l)
+                            acc[size_t(y) * kLanes + l] += weight[g] * res[size_t(y + pad[g]) * kLanes + l];
+                }
+                for (int y = 0; y < h; ++y)
+                    for (int l = 0; l < nx_; ++l) {
+                        const double norm = wsum[size_t(y) * w + x0 + l];
+                        double& v = p[size_t(y) * w + x0 + l];
+                        v = norm > 0 ? acc[size_t(y) * kLanes + l] / norm : v;
+                    }
+            }
+        }, par(nthreads));
+        prog.add(1);
+    }
+}
+
 void fast_bloom(std::vector<Plane>& planes, int w, int h, double r, int nthreads, Progress& prog)
 {
-    std::vector<Plane> all = planes;
-    all.emplace_back(size_t(w) * h, 1.0);
-    std::vector<Plane> sum(all.size(), Plane(size_t(w) * h, 0.0));
     std::array<BlurPlan, kFastTerms> plans;
     for (int g = 0; g < kFastTerms; ++g)
         plans[g] = blur_plan(kFastSigma[g] * r);
     const std::array<double, kFastTerms> weight = fast_weights(r, plans);
-    for (int g = 0; g < kFastTerms; ++g) {
-        for (size_t c = 0; c < all.size(); ++c) {
-            Plane p = all[c];
-            gaussian_blur(p, w, h, plans[g], nthreads);
-            for (size_t i = 0; i < p.size(); ++i)
-                sum[c][i] += weight[g] * p[i];
-        }
-        prog.add(1);
-    }
-    const Plane& wsum = sum.back();
-    for (size_t c = 0; c < planes.size(); ++c)
-        for (size_t i = 0; i < planes[c].size(); ++i)
-            planes[c][i] = wsum[i] > 0 ? sum[c][i] / wsum[i] : planes[c][i];
+    weighted_blurs(planes, w, h, std::vector<BlurPlan>(plans.begin(), plans.end()),
+                   std::vector<double>(weight.begin(), weight.end()), nthreads, prog);
 }
 
 }  // namespace
@@ -595,14 +723,8 @@ void blur_planes_gaussian(std::vector<Plane>& planes, int w, int h, double sigma
 {
     if (!(sigma > 0) || w <= 0 || h <= 0)
         return;
-    const BlurPlan plan = blur_plan(sigma);
-    Plane ones(size_t(w) * h, 1.0);
-    gaussian_blur(ones, w, h, plan, nthreads);
-    for (Plane& p : planes) {
-        gaussian_blur(p, w, h, plan, nthreads);
-        for (size_t i = 0; i < p.size(); ++i)
-            p[i] /= ones[i];
-    }
+    Progress none({}, 1);
+    weighted_blurs(planes, w, h, { blur_plan(sigma) }, { 1.0 }, nthreads, none);
 }
 
 void bloom_direct_rows(std::vector<Plane>& planes, int w, int h, double r, int y0, int y1, int nthreads)
@@ -625,7 +747,7 @@ void bloom_planes(std::vector<Plane>& planes, int w, int h, double r, BloomMetho
         Progress p(progress, RealConvolver::progress_units(kernel_rows(r), w, h, int(planes.size())));
         fft_bloom(planes, w, h, r, nthreads, p);
     } else {
-        Progress p(progress, kFastTerms);
+        Progress p(progress, int64_t(planes.size()));
         fast_bloom(planes, w, h, r, nthreads, p);
     }
     if (progress)
