@@ -8,7 +8,9 @@
 #include <OpenImageIO/imageio.h>
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
+#include <limits>
 
 using namespace otm;
 using namespace otm::test;
@@ -107,6 +109,71 @@ TEST(Formats, RoundTripEveryFloatFormat)
             EXPECT_EQ(back.source_format, "hdr");
         }
     }
+}
+
+// Half EXRs take a native path (read as half, widened on all threads; written from a half
+// buffer narrowed on all threads): bit for bit what OpenImageIO's own conversion gives, for every
+// one of the 65536 half values (read) and for floats across and beyond the half range (write)
+TEST(Formats, HalfPathsMatchOpenImageIOBitForBit)
+{
+    const std::string dir = temp_dir("half_paths");
+    for (int nc : { 3, 4 }) {
+        // Every half bit pattern, as RGB(A) channels of a 128 x 128 (x nc / 3) image
+        const int w = 128, h = 65536 * 1 / (128 * nc) + 1;
+        std::vector<uint16_t> bits(size_t(w) * h * nc);
+        for (size_t i = 0; i < bits.size(); ++i)
+            bits[i] = uint16_t(i & 0xffff);
+        const std::string path = dir + "/all_half_" + std::to_string(nc) + ".exr";
+        {
+            auto o = OIIO::ImageOutput::create(path);
+            OIIO::ImageSpec spec(w, h, nc, OIIO::TypeDesc::HALF);
+            ASSERT_TRUE(o->open(path, spec));
+            ASSERT_TRUE(o->write_image(OIIO::TypeDesc::HALF, bits.data()));
+            o->close();
+        }
+        const Image ours = read_image(path);
+        auto in = OIIO::ImageInput::open(path);
+        ASSERT_TRUE(in);
+        std::vector<float> ref(size_t(w) * h * nc);
+        ASSERT_TRUE(in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, ref.data()));
+        size_t mismatches = 0;
+        for (size_t i = 0; i < ours.pixel_count(); ++i)
+            for (int c = 0; c < 4; ++c) {
+                const float expect = c < nc ? ref[i * nc + c] : 1.0f;  // alpha 1 without A
+                if (std::memcmp(&ours.pixel(i)[c], &expect, 4) != 0 && !(std::isnan(expect) && std::isnan(ours.pixel(i)[c])))
+                    ++mismatches;
+            }
+        EXPECT_EQ(mismatches, 0u) << nc << " channels";
+    }
+    // Write: floats from denormal to beyond the half range, signed zeros, Inf and NaN
+    Image img = Image::make(256, 64);
+    for (size_t i = 0; i < img.pixel_count(); ++i)
+        for (int c = 0; c < 4; ++c) {
+            const double e = -30.0 + 50.0 * double((i * 4 + size_t(c)) % 9973) / 9973.0;  // 2^-30 .. 2^20
+            img.pixel(i)[c] = float((i % 2 ? -1.0 : 1.0) * std::exp2(e));
+        }
+    const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+    const float special[6] = { 0.0f, -0.0f, inf, -inf, nan, 65520.0f };
+    for (int k = 0; k < 6; ++k)
+        img.pixel(size_t(k))[0] = special[k];
+    img.has_alpha = true;
+    WriteOptions wo;
+    wo.depth = PixelDepth::Half;
+    write_image(dir + "/ours.exr", img, wo);
+    const std::string ref_path = dir + "/oiio.exr";
+    {
+        auto o = OIIO::ImageOutput::create(ref_path);
+        OIIO::ImageSpec spec(img.width, img.height, 4, OIIO::TypeDesc::HALF);
+        ASSERT_TRUE(o->open(ref_path, spec));
+        ASSERT_TRUE(o->write_image(OIIO::TypeDesc::FLOAT, img.rgba.data()));
+        o->close();
+    }
+    std::vector<uint16_t> a(img.rgba.size()), b(img.rgba.size());
+    auto ia = OIIO::ImageInput::open(dir + "/ours.exr"), ib = OIIO::ImageInput::open(ref_path);
+    ASSERT_TRUE(ia && ib);
+    ASSERT_TRUE(ia->read_image(0, 0, 0, 4, OIIO::TypeDesc::HALF, a.data()));
+    ASSERT_TRUE(ib->read_image(0, 0, 0, 4, OIIO::TypeDesc::HALF, b.data()));
+    EXPECT_EQ(a, b);
 }
 
 TEST(Formats, UninterpretableChannelsGiveOneLineError)

@@ -345,7 +345,7 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
     md << "| stride | time (ms) | speed-up | log-average | error (stops) |\n|---|---|---|---|---|\n";
     const Image big = make_scene("sunlit_interior", quick ? 960 : 3840, quick ? 540 : 2160);
     const Vec3 wts = luminance_weights(big.chromaticities);
-    double t_full = 0, la_full = 0;
+    double t_full = 0, la_full = 0, t4 = 0, stops4 = 0;
     for (int stride : { 1, 2, 4, 8, 16 }) {
         StatsOptions so;
         so.stride = stride;
@@ -354,9 +354,19 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
         const double t = best_time([&] { st = compute_stats(big, wts, so); }, 3);
         if (stride == 1)
             t_full = t, la_full = st.log_average;
+        const double stops = std::fabs(std::log2(st.log_average / la_full));
+        if (stride == 4)
+            t4 = t, stops4 = stops;
         md << "| " << stride << " | " << g3(t * 1e3) << " | " << g3(t_full / t) << "x | " << g3(st.log_average) << " | "
-           << g3(std::fabs(std::log2(st.log_average / la_full))) << " |\n";
+           << g3(stops) << " |\n";
     }
+    // An exposure error of e stops scales display-linear values by 2^e: at most (2^e - 1) * 255 codes
+    md << "\nRecommended default: full resolution (stride 1). The whole pass takes " << g3(t_full * 1e3)
+       << " ms on this 4K frame, so subsampling can save no more than that per frame, and its error is a "
+          "bias that moves with the content from frame to frame. For interactive preview, stride 4: "
+       << g3(t_full / t4) << "x faster for " << g3(stops4) << " stops, an exposure change of "
+       << g3((std::exp2(stops4) - 1) * 100) << " % (at most " << g3((std::exp2(stops4) - 1) * 255)
+       << " 8-bit codes before display encoding).\n";
 
     // The physical limit: memcpy of the same buffer, and the exact engine (stats + apply)
     const size_t bytes = big.rgba.size() * sizeof(float);
