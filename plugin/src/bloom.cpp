@@ -150,9 +150,12 @@ void direct(std::vector<Plane>& planes, int w, int h, double r, int nthreads, Pr
         std::copy(out[c].begin(), out[c].end(), planes[c].begin() + size_t(y0) * w);
 }
 
-// The FFT length >= n that kissfft runs fastest: a 2^a 3^b 5^c (its fast radices) in
-// [n, 2n] minimising m * (sum of its prime factors), the butterfly work per element; even
-// when `even` (the row length, which the real-pair split needs)
+// The FFT length >= n that kissfft runs fastest: a 2^a 3^b 5^c (its fast radices) in [n, 2n]
+// (even when `even`: the row length, which the real-pair split needs), by a model of kissfft's
+// cost fitted to its timings here (double, lengths 1125..4096): time per element ~ 6.9 + s, with
+// s the butterfly stages in kissfft's factorisation (radix 4 first, then 2, 3, 5), and powers of
+// two 35 % slower than that (2048: 13.2 ns per element, 2000: 9.1). A fixed model, not a
+// timing at run time, so that the length and hence every output bit are the same every run.
 int smooth_size(int n, bool even = false)
 {
     n = std::max(n, 1);
@@ -161,15 +164,20 @@ int smooth_size(int n, bool even = false)
     for (int m = n; m <= 2 * n + 1; ++m) {
         if (even && m % 2)
             continue;
-        int v = m, sum = 0;
+        int v = m, stages = 0;
+        while (v % 4 == 0) {
+            v /= 4;
+            ++stages;
+        }
         for (int p : { 2, 3, 5 })
             while (v % p == 0) {
                 v /= p;
-                sum += p;
+                ++stages;
             }
         if (v != 1)
             continue;
-        const double cost = double(m) * std::max(sum, 1);
+        const bool pow2 = (m & (m - 1)) == 0;
+        const double cost = double(m) * (6.9 + stages) * (pow2 && m >= 1024 ? 1.35 : 1.0);
         if (best == 0 || cost < best_cost) {
             best = m;
             best_cost = cost;
