@@ -304,7 +304,7 @@ public:
     }
 
 private:
-    static constexpr int kPairs = 4;  // row pairs per task step: 2 kPairs contiguous values per column
+    static constexpr int kPairs = 8;  // row pairs per task step: 2 kPairs contiguous values per column
 
     // spec_ := the half spectra (u in [0, pw/2]) of rows [0, rows) along x, column-major;
     // row(y, buf) fills pw values, or returns false for a row of zeros
