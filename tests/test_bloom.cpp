@@ -12,7 +12,7 @@ using namespace otm;
 
 namespace {
 constexpr double kFftRelTolerance = 1e-5;  // the bound; double FFT reaches ~1e-12
-// fast (three fitted Gaussians) against direct, on random HDR frames with bright spots
+// fast (four fitted Gaussians) against direct, on random HDR frames with bright spots
 // (BloomFast.ErrorIsMeasuredAndBounded prints the measured values). Relative to each pixel the
 // error is largest near the kernel's rim, where f is tiny and the fit's 0.048 residual is not,
 // so we state the mean and 99th percentile of the per-pixel relative error and the worst

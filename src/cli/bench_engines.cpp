@@ -400,14 +400,14 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
         // In place, without allocating the output (what a host with its own buffer pays)
         StatsOptions so;
         so.percentiles = false;
+        // (the frame is tone-mapped again each run: the cost does not depend on the values, and no
+        // copy has to be timed and subtracted)
         Image work = big;
-        const double t_copy = best_time([&] { work.rgba = big.rgba; }, 4);
         const double t_inplace = best_time([&] {
-            const ImageStats st = compute_stats(big, wts, so);
+            const ImageStats st = compute_stats(work, wts, so);
             const ToneSetup ts = resolve_setup(Params{}, st, cal);
-            work.rgba = big.rgba;
             apply_setup(work, work, ts, wts, Display::SRGB, 2.2);
-        }, 4) - t_copy;
+        }, 6);
         limit_row("exact engine, reinhard: statistics + apply in place (sRGB out)", t_inplace);
         ImageStats st;
         const double t_stats = best_time([&] { st = compute_stats(big, wts, so); }, 4);
@@ -528,10 +528,13 @@ int bench_peers(const std::string& self, const std::string& shared_hdr, const st
         const std::string acc = garbage > a.pixel_count() ? "pfstmo output invalid (" + std::to_string(garbage / 3)
                                                                  + " pixels at 65504 or NaN: non-positive input)"
                                                            : g3(worst);
-        const std::string speed = ours_proc > noise ? g3(pfs_proc / ours_proc) + "x"
-                                                    : "ours within the I/O noise (< " + g3(noise) + " s)";
+        const std::string speed = pfs_proc <= 0.02 * pfs_floor ? "pfstmo within its I/O noise"
+                                  : ours_proc > noise          ? g3(pfs_proc / ours_proc) + "x"
+                                                               : "ours within the I/O noise (< " + g3(noise) + " s)";
+        const std::string inproc_speed = pfs_proc <= 0.02 * pfs_floor ? "pfstmo within its I/O noise"
+                                                                      : g3(pfs_proc / inproc_t) + "x";
         md << "| " << name << " | " << g3(floor_t) << " | " << g3(ours_t) << " | " << g3(ours_proc) << " | "
-           << g3(inproc_t) << " | " << g3(pfs_proc / inproc_t) << "x | "
+           << g3(inproc_t) << " | " << inproc_speed << " | "
            << g3(look_t - floor_t) << " | " << g3(pfs_proc) << " | " << speed << " | "
            << g3(100 * ours_proc / floor_t) << " % | " << acc << " |\n";
         std::fprintf(stderr, "bench peers: %s done\n", name.c_str());

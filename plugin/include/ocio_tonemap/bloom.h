@@ -32,7 +32,8 @@
 //   fast    sum of four Gaussians, sigma = 0.02r, 0.06r, 0.13r, 0.25r (chosen by a continuous
 //           least-squares fit over the disc: kernel error 0.023 of its peak), with weights
 //           refitted on the pixel grid for each r; each Gaussian by a separable exact kernel
-//           (sigma < 3 px) or three box passes (Kovesi 2010); O(N) for large r. Its error
+//           (sigma < 3 px) or four box passes (Kovesi 2010), run on 8-wide lanes, the frame
+//           indicator's blur as a product of 1D blurs; O(N) for large r. Its error
 //           against direct is measured in tests/test_bloom.cpp and docs/.
 #pragma once
 
