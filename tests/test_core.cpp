@@ -459,6 +459,50 @@ TEST(Stats, FloatPathHandsBlocksItCannotRepresentToDouble)
     EXPECT_EQ(a.max, b.max);
 }
 
+TEST(Stats, StrideTakesEveryStrideThPixelInXAndY)
+{
+    // stride s = the statistics of the image made of the pixels (x, y) with x % s = y % s = 0
+    const Image img = make_scene("sunlit_interior", 613, 301);  // widths not a multiple of s
+    const Vec3 w = luminance_weights(rec709_chromaticities());
+    for (int stride : { 2, 3, 16 }) {
+        const int sw = (img.width + stride - 1) / stride, sh = (img.height + stride - 1) / stride;
+        Image sub = Image::make(sw, sh);
+        for (int y = 0; y < sh; ++y)
+            for (int x = 0; x < sw; ++x)
+                std::memcpy(sub.pixel(size_t(y) * sw + x), img.pixel(size_t(y) * stride * img.width + size_t(x) * stride),
+                            4 * sizeof(float));
+        StatsOptions o;
+        o.stride = stride;
+        const ImageStats a = compute_stats(img, w, o), b = compute_stats(sub, w);
+        EXPECT_EQ(a.finite_count, uint64_t(sw) * sh) << stride;
+        EXPECT_EQ(a.positive_count, b.positive_count) << stride;
+        EXPECT_NEAR(a.log_average, b.log_average, b.log_average * 1e-12) << stride;
+        EXPECT_EQ(a.max, b.max) << stride;
+        EXPECT_EQ(a.p50, b.p50) << stride;
+    }
+}
+
+TEST(Engine, InPlaceEqualsNewImageBitForBit)
+{
+    // The block kernel reads and writes the same rows in place; extreme values take the double path
+    Image img = make_scene("sunlit_interior", 300, 41);
+    const float extremes[6] = { 1e30f, 3e38f, kInfF, kNaN, -5.0f, 1e-40f };
+    for (int k = 0; k < 6; ++k)
+        img.pixel(size_t(17 * k + 3))[k % 3] = extremes[k];
+    for (Display d : { Display::SRGB, Display::Linear, Display::Gamma })
+        for (OperatorId op : { OperatorId::Reinhard, OperatorId::Normalize, OperatorId::Gamma }) {
+            Params p;
+            p.op = op;
+            p.white_mode = WhiteMode::Max;
+            const ToneResult a = tonemap_image(img, p, d, reference_calibration(), 2);
+            Image copy = img;
+            const ToneResult b = tonemap_image(std::move(copy), p, d, reference_calibration(), 2);
+            ASSERT_EQ(a.image.rgba.size(), b.image.rgba.size());
+            EXPECT_EQ(std::memcmp(a.image.rgba.data(), b.image.rgba.data(), a.image.rgba.size() * sizeof(float)), 0)
+                << int(d) << " " << int(op);
+        }
+}
+
 TEST(Stats, IdenticalForAnyThreadCount)
 {
     Image img = make_scene("sunlit_interior", 300, 517);
