@@ -2,6 +2,7 @@
 
 #include "util/format.h"
 
+#include "util/huge_array.h"
 #include "util/parallel.h"
 
 #include <OpenImageIO/parallel.h>
@@ -261,7 +262,7 @@ public:
             }
             prog_.add(u1 - u0);
         }, par(nthreads_));
-        kspec_.resize(spec_.size());
+        kspec_ = HugeArray<double>(spec_.size());
         const double norm = 1.0 / (double(pw_) * double(ph_));  // the inverse transforms' 1/N
         for (size_t i = 0; i < spec_.size(); ++i)
             kspec_[i] = spec_[i].real() * norm;
@@ -392,8 +393,8 @@ private:
 
     int w_, h_, pw_, ph_, hw_, nthreads_;
     Progress& prog_;
-    std::vector<cpx> spec_;     // hw x ph, column-major
-    std::vector<double> kspec_;  // the kernel's (real) spectrum, same layout, times 1/N
+    HugeArray<cpx> spec_;     // hw x ph, column-major
+    HugeArray<double> kspec_;  // the kernel's (real) spectrum, same layout, times 1/N
 };
 
 void fft_bloom(std::vector<Plane>& planes, int w, int h, double r, int nthreads, Progress& prog)

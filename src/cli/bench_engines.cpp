@@ -370,7 +370,7 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
 
     // The physical limit: memcpy of the same buffer, and the exact engine (stats + apply)
     const size_t bytes = big.rgba.size() * sizeof(float);
-    std::vector<float> dst(big.rgba.size());
+    PixelBuffer dst(big.rgba.size());  // the same allocator (huge pages) as the frame
     const double t_memcpy = best_time([&] { std::memcpy(dst.data(), big.rgba.data(), bytes); }, 5);
     // The same copy cut into row bands over all threads (what the memory system can give us)
     const size_t row_floats = size_t(big.width) * 4;

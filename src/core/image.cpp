@@ -20,9 +20,22 @@
 #include <random>
 #include <system_error>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 namespace fs = std::filesystem;
 
 namespace otm {
+
+void advise_huge_pages(void* p, size_t bytes) noexcept
+{
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    madvise(p, bytes, MADV_HUGEPAGE);  // advice only: ignored where THP is off
+#else
+    (void)p, (void)bytes;
+#endif
+}
 
 Image Image::make_for_overwrite(int w, int h)
 {

@@ -8,6 +8,7 @@
 #include "core/color.h"
 
 #include <cstddef>
+#include <cstdlib>
 #include <memory>
 #include <new>
 #include <optional>
@@ -18,10 +19,17 @@
 
 namespace otm {
 
-// std::allocator, except that resize() leaves new elements default-initialised (for float:
-// uninitialised) instead of zeroing them: a 4K RGBA float frame is 127 MiB, and zeroing it on one
-// thread before a reader or the engine overwrites every value costs as much as the tone mapping.
-// Copies, assign(n, v) and every other constructor still initialise.
+// madvise(MADV_HUGEPAGE) on Linux, nothing elsewhere (image.cpp)
+void advise_huge_pages(void* p, size_t bytes) noexcept;
+
+// The allocator of pixel buffers. Two differences from std::allocator:
+//   - resize() leaves new elements default-initialised (for float: uninitialised) instead of
+//     zeroing them: a 4K RGBA float frame is 127 MiB, and zeroing it on one thread before a
+//     reader or the engine overwrites every value costs as much as the tone mapping. Copies,
+//     assign(n, v) and every other constructor still initialise.
+//   - blocks of 4 MiB and more sit on 2 MiB-aligned memory advised for transparent huge pages
+//     (Linux): the streaming passes then take far fewer TLB misses and page faults, and the
+//     hardware prefetcher is not stopped at every 4 KiB page boundary.
 template <class T>
 struct DefaultInitAllocator : std::allocator<T> {
     template <class U>
@@ -31,6 +39,25 @@ struct DefaultInitAllocator : std::allocator<T> {
     DefaultInitAllocator() = default;
     template <class U>
     DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
+    static constexpr size_t kHuge = size_t(2) << 20, kHugeFrom = size_t(4) << 20;
+    T* allocate(size_t n)
+    {
+        const size_t bytes = n * sizeof(T);
+        if (bytes < kHugeFrom)
+            return std::allocator<T>::allocate(n);
+        void* p = std::aligned_alloc(kHuge, (bytes + kHuge - 1) / kHuge * kHuge);
+        if (!p)
+            throw std::bad_alloc();
+        advise_huge_pages(p, (bytes + kHuge - 1) / kHuge * kHuge);
+        return static_cast<T*>(p);
+    }
+    void deallocate(T* p, size_t n) noexcept
+    {
+        if (n * sizeof(T) < kHugeFrom)
+            std::allocator<T>::deallocate(p, n);
+        else
+            std::free(p);
+    }
     template <class U>
     void construct(U* p) noexcept
     {
