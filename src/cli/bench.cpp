@@ -95,7 +95,7 @@ int bench_bloom(const std::string& out_path, bool quick)
             for (BloomMethod m : { BloomMethod::FFT, BloomMethod::Fast }) {
                 Planes p = src;
                 double t = 1e30;
-                for (int rep = 0; rep < 3; ++rep) {
+                for (int rep = 0; rep < 5; ++rep) {
                     p = src;
                     const auto t0 = std::chrono::steady_clock::now();
                     bloom_planes(p, s.w, s.h, r, m);
@@ -164,7 +164,7 @@ int bench_bloom(const std::string& out_path, bool quick)
         notes << ".\n";
     }
     const std::string report = "Machine: " + machine_description() + ". All threads. Scene: built-in `lights`. "
-                               "Best of 3 runs.\n"
+                               "Best of 3 (direct) or 5 (fft, fast) runs.\n"
                                "Direct times marked (est.) were measured on a band of rows through the middle of "
                                "the frame and scaled to the frame height; errors are against direct on that band "
                                "(relative to each pixel's direct value).\n\n"

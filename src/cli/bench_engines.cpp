@@ -237,8 +237,9 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
         {
             Image out;
             const Vec3 w = luminance_weights(img.chromaticities);
-            const double t1 = best_time([&] { apply_setup(out, img, setup, w, disp, look.params.gamma, 1); }, 2);
-            const double tn = best_time([&] { apply_setup(out, img, setup, w, disp, look.params.gamma, 0); }, 2);
+            // (tens of ms a run: more runs, so that a burst of load on the shared machine rarely spans all)
+            const double t1 = best_time([&] { apply_setup(out, img, setup, w, disp, look.params.gamma, 1); }, 5);
+            const double tn = best_time([&] { apply_setup(out, img, setup, w, disp, look.params.gamma, 0); }, 5);
             add("exact engine", out, t1, tn);
         }
         // OCIO half-domain LUT, float input, at three optimisation levels
@@ -250,8 +251,8 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
             if (p.is_adaptive())
                 p.set_exposure(ad.exposure);
             Image out;
-            const double t1 = best_time([&] { out = img; p.apply(out, 1, false); }, 2);
-            const double tn = best_time([&] { out = img; p.apply(out, 0, false); }, 2);
+            const double t1 = best_time([&] { out = img; p.apply(out, 1, false); }, 3);
+            const double tn = best_time([&] { out = img; p.apply(out, 0, false); }, 3);
             add(name, out, t1, tn);
         }
         // OCIO half-domain LUT, half input
