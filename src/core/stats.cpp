@@ -53,8 +53,8 @@ struct Partial {
     double min = std::numeric_limits<double>::infinity(), max = 0;
 };
 
-// The reference: one pixel in double (rows the float kernel cannot take, see below)
-void gather_pixel_double(const float* c, const Vec3& w, double delta, Partial& p, std::vector<float>* pv)
+// The reference: one pixel in double (StatsOptions::precise, and blocks the float kernel cannot take)
+void gather_pixel_double(const float* c, const Vec3& w, double delta, Partial& p)
 {
     if (std::isnan(c[0]) || std::isnan(c[1]) || std::isnan(c[2])) {
         ++p.nan;
@@ -74,8 +74,6 @@ void gather_pixel_double(const float* c, const Vec3& w, double delta, Partial& p
         p.max = std::max(p.max, Y);
         p.sum += Y;
         p.log_sum += std::log(delta + Y);
-        if (pv)
-            pv->push_back(float(Y));
     } else {
         ++p.nonpos;
         p.log_sum += std::log(delta);
@@ -272,7 +270,7 @@ ImageStats compute_stats(const Image& img, const Vec3& w, const StatsOptions& o)
                     __builtin_prefetch(px + size_t(nb) * 4 + size_t(i));
                 if (o.precise || !gather_block_float(px, nb, wf, float(delta), p))
                     for (int i = 0; i < nb; ++i)
-                        gather_pixel_double(px + size_t(i) * 4, w, delta, p, nullptr);
+                        gather_pixel_double(px + size_t(i) * 4, w, delta, p);
             }
             if (o.percentiles)
                 for (int i = 0; i < count; ++i) {
