@@ -196,11 +196,11 @@ struct RatioCoeffs {
 // Luminance-ratio tone mapping of n RGBA pixels, `in` to `out` (no overlap), branch-free so that
 // it vectorises: Cd = C k with k = Ld / L = s (1 + L / W^2) / (1 + L) (Reinhard 2002, eq. 4 over
 // L = s Y) or k = s (identity); Y = 0 implies C = 0, negative channels count as 0.
-// Returns false when some pixel has s Y >= kRatioFloatLimit (+Inf, overflow, huge scale): the
-// caller redoes those pixels in double.
-bool ratio_block(const float* __restrict in, float* __restrict out, int n, const RatioCoeffs& c)
+// big[i] := 1 where s Y >= kRatioFloatLimit (+Inf, overflow, huge scale): the caller redoes those
+// pixels in double. Returns whether any pixel is flagged.
+bool ratio_block(const float* __restrict in, float* __restrict out, int n, const RatioCoeffs& c,
+                 uint32_t* __restrict big)
 {
-    alignas(64) uint32_t big[kApplyBlock];
     const float wr = c.wr, wg = c.wg, wb = c.wb, s = c.s, iw2 = c.iw2, rf = c.rf, top = c.top;
     for (int i = 0; i < n; ++i) {
         const float* p = in + 4 * i;
@@ -218,7 +218,7 @@ bool ratio_block(const float* __restrict in, float* __restrict out, int n, const
     uint32_t any = 0;
     for (int i = 0; i < n; ++i)
         any |= big[i];
-    return any == 0;
+    return any != 0;
 }
 
 // The common case in float: luminance-ratio colour (saturation 1), Rec.709 input, clip or none. The
@@ -256,6 +256,7 @@ void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w
         const RatioCoeffs rc{ float(w[0]), float(w[1]), float(w[2]), s, iw2, reinhard ? 1.0f : 0.0f, top };
         OIIO::parallel_for_range(int64_t(0), int64_t(src.height), [&](int64_t y0, int64_t y1) {
             alignas(64) float buf[4 * kApplyBlock];
+            alignas(64) uint32_t big[kApplyBlock];
             for (int64_t y = y0; y < y1; ++y) {
                 const float* in = src.pixel(size_t(y) * src.width);
                 float* out = dst.pixel(size_t(y) * src.width);
@@ -267,14 +268,12 @@ void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w
                     for (int i = 0; i < next * 4; i += 16)
                         __builtin_prefetch(pin + size_t(n) * 4 + size_t(i));
                     // Tone-map into the block buffer (in and out may be the same image)
-                    if (!ratio_block(pin, buf, n, rc))
+                    if (ratio_block(pin, buf, n, rc, big))
                         // Rare pixels through the double path (+Inf is the frame's white there)
                         for (int x = 0; x < n; ++x) {
-                            const float* p = pin + size_t(x) * 4;
-                            const float r = p[0] > 0.0f ? p[0] : 0.0f, g = p[1] > 0.0f ? p[1] : 0.0f,
-                                        b = p[2] > 0.0f ? p[2] : 0.0f;
-                            if (s * (rc.wr * r + rc.wg * g + rc.wb * b) < kRatioFloatLimit)
+                            if (!big[x])
                                 continue;
+                            const float* p = pin + size_t(x) * 4;
                             double d[3];
                             tonemap_pixel(t, w, p, d);
                             apply_gamut(t.gamut, w, d);
