@@ -1,5 +1,6 @@
 #include "core/stats.h"
 
+#include "util/bits.h"
 #include "util/parallel.h"
 
 #include <OpenImageIO/parallel.h>
@@ -80,13 +81,6 @@ void gather_pixel_double(const float* c, const Vec3& w, double delta, Partial& p
     }
 }
 
-inline uint32_t float_bits(float v)
-{
-    uint32_t u;
-    std::memcpy(&u, &v, 4);
-    return u;
-}
-
 // Sums n floats in double with 8 fixed lanes (vectorisable, and the same order every run)
 double sum_fixed_order(const float* v, int n)
 {
@@ -131,13 +125,6 @@ uint32_t max_bits(const float* __restrict v, int n)
     }
     return m;
 }
-float float_from_bits(uint32_t u)
-{
-    float v;
-    std::memcpy(&v, &u, 4);
-    return v;
-}
-
 // Adds sum ln v[i] for n <= kBlock positive normal floats to p, without a logarithm per value:
 // v = m 2^e with m in [1, 2) read from the bits, so sum ln v = ln 2 sum e + ln prod m. The
 // mantissas multiply into 8 double lanes (2^-53 rounding per product; at most 32 per lane per
@@ -173,7 +160,7 @@ void finish_log_sum(Partial& p)
 }
 
 // Gathers n <= kBlock contiguous RGBA pixels. Float luminance and delta + Y (2^-24 relative each),
-// exact logs of those floats (log_sum_positive): far below what subsampling costs
+// exact logs of those floats (accumulate_log_sum): far below what subsampling costs
 // (docs/benchmarks.md).
 // Returns false, having added nothing, when float cannot represent the block exactly enough:
 // Y overflowing float, or delta + Y below FLT_MIN (delta = 0 with denormal Y); the caller then
@@ -264,10 +251,7 @@ ImageStats compute_stats(const Image& img, const Vec3& w, const StatsOptions& o)
             for (int b0 = 0; b0 < count; b0 += kBlock) {
                 const int nb = std::min(kBlock, count - b0);
                 const float* px = row + size_t(b0) * 4;
-                // Ask for the next block while this one computes (the pass is memory-bound)
-                const int next = std::min(kBlock, count - b0 - nb);
-                for (int i = 0; i < next * 4; i += 16)
-                    __builtin_prefetch(px + size_t(nb) * 4 + size_t(i));
+                prefetch_rgba(px + size_t(nb) * 4, std::min(kBlock, count - b0 - nb));
                 if (o.precise || !gather_block_float(px, nb, wf, float(delta), p))
                     for (int i = 0; i < nb; ++i)
                         gather_pixel_double(px + size_t(i) * 4, w, delta, p);

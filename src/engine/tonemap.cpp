@@ -2,8 +2,8 @@
 
 #include "operators/gamma/gamma.h"
 #include "operators/night/night.h"
+#include "util/bits.h"
 #include "util/format.h"
-
 #include "util/parallel.h"
 
 #include <OpenImageIO/parallel.h>
@@ -144,10 +144,10 @@ class EncodeTable {
 public:
     EncodeTable(Display d, double gamma) : d_(d), g_(gamma)
     {
-        const uint32_t top = bits(1.0f) >> 15;
+        const uint32_t top = float_bits(1.0f) >> 15;
         t_.resize(top - kBase + 2);
         for (uint32_t i = 0; i < t_.size(); ++i)
-            t_[i] = float(encode_display(d, double(from_bits((kBase + i) << 15)), gamma));
+            t_[i] = float(encode_display(d, double(float_from_bits((kBase + i) << 15)), gamma));
     }
     float operator()(float v) const
     {
@@ -155,7 +155,7 @@ public:
             return 0.0f;
         if (v >= 1.0f)
             return 1.0f;
-        const uint32_t b = bits(v);
+        const uint32_t b = float_bits(v);
         if (b < (kBase << 15))
             return d_ == Display::SRGB ? 12.92f * v : float(encode_display(d_, v, g_));
         const uint32_t i = (b >> 15) - kBase;
@@ -164,19 +164,7 @@ public:
     }
 
 private:
-    static uint32_t bits(float v)
-    {
-        uint32_t u;
-        std::memcpy(&u, &v, 4);
-        return u;
-    }
-    static float from_bits(uint32_t u)
-    {
-        float v;
-        std::memcpy(&v, &u, 4);
-        return v;
-    }
-    static constexpr uint32_t kBase = (127u - 24u) << 8;  // bits(2^-24) >> 15
+    static constexpr uint32_t kBase = (127u - 24u) << 8;  // float_bits(2^-24) >> 15
     Display d_;
     double g_;
     std::vector<float> t_;
@@ -263,10 +251,7 @@ void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w
                 for (int x0 = 0; x0 < src.width; x0 += kApplyBlock) {
                     const int n = std::min(kApplyBlock, src.width - x0);
                     const float* pin = in + size_t(x0) * 4;
-                    // Ask for the next block while this one computes (the pass is memory-bound)
-                    const int next = std::min(kApplyBlock, src.width - x0 - n);
-                    for (int i = 0; i < next * 4; i += 16)
-                        __builtin_prefetch(pin + size_t(n) * 4 + size_t(i));
+                    prefetch_rgba(pin + size_t(n) * 4, std::min(kApplyBlock, src.width - x0 - n));
                     // Tone-map into the block buffer (in and out may be the same image)
                     if (ratio_block(pin, buf, n, rc, big))
                         // Rare pixels through the double path (+Inf is the frame's white there)
