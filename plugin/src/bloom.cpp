@@ -2,7 +2,6 @@
 
 #include "util/format.h"
 
-#include "util/huge_array.h"
 #include "util/parallel.h"
 
 #include <OpenImageIO/parallel.h>
@@ -238,7 +237,7 @@ class RealConvolver {
 public:
     RealConvolver(const KernelRows& k, int w, int h, int nthreads, Progress& prog)
         : w_(w), h_(h), pw_(smooth_size(w + k.K, true)), ph_(smooth_size(h + k.K)), hw_(pw_ / 2 + 1),
-          nthreads_(nthreads), prog_(prog), spec_(size_t(hw_) * ph_)
+          nthreads_(nthreads), prog_(prog), spec_(size_t(hw_) * ph_, cpx())
     {
         // The kernel centred at the origin with wrap-around: rows dy mod ph, columns dx mod pw
         const int K = k.K;
@@ -262,7 +261,7 @@ public:
             }
             prog_.add(u1 - u0);
         }, par(nthreads_));
-        kspec_ = HugeArray<double>(spec_.size());
+        kspec_.resize(spec_.size());  // every value written below
         const double norm = 1.0 / (double(pw_) * double(ph_));  // the inverse transforms' 1/N
         for (size_t i = 0; i < spec_.size(); ++i)
             kspec_[i] = spec_[i].real() * norm;
@@ -393,8 +392,9 @@ private:
 
     int w_, h_, pw_, ph_, hw_, nthreads_;
     Progress& prog_;
-    HugeArray<cpx> spec_;     // hw x ph, column-major
-    HugeArray<double> kspec_;  // the kernel's (real) spectrum, same layout, times 1/N
+    // On huge pages (DefaultInitAllocator): the row passes step through it a column at a time
+    std::vector<cpx, DefaultInitAllocator<cpx>> spec_;     // hw x ph, column-major, zeros at first
+    std::vector<double, DefaultInitAllocator<double>> kspec_;  // the kernel's (real) spectrum, same layout, times 1/N
 };
 
 void fft_bloom(std::vector<Plane>& planes, int w, int h, double r, int nthreads, Progress& prog)

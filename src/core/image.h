@@ -22,7 +22,8 @@ namespace otm {
 // madvise(MADV_HUGEPAGE) on Linux, nothing elsewhere (image.cpp)
 void advise_huge_pages(void* p, size_t bytes) noexcept;
 
-// The allocator of pixel buffers. Two differences from std::allocator:
+// The allocator of pixel buffers (and of the bloom FFT's spectrum). Two differences from
+// std::allocator:
 //   - resize() leaves new elements default-initialised (for float: uninitialised) instead of
 //     zeroing them: a 4K RGBA float frame is 127 MiB, and zeroing it on one thread before a
 //     reader or the engine overwrites every value costs as much as the tone mapping. Copies,
@@ -45,10 +46,11 @@ struct DefaultInitAllocator : std::allocator<T> {
         const size_t bytes = n * sizeof(T);
         if (bytes < kHugeFrom)
             return std::allocator<T>::allocate(n);
-        void* p = std::aligned_alloc(kHuge, (bytes + kHuge - 1) / kHuge * kHuge);
+        const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;  // aligned_alloc wants a multiple
+        void* p = std::aligned_alloc(kHuge, rounded);
         if (!p)
             throw std::bad_alloc();
-        advise_huge_pages(p, (bytes + kHuge - 1) / kHuge * kHuge);
+        advise_huge_pages(p, rounded);
         return static_cast<T*>(p);
     }
     void deallocate(T* p, size_t n) noexcept
