@@ -406,37 +406,6 @@ void fft_bloom(std::vector<Plane>& planes, int w, int h, double r, int nthreads,
         conv.convolve(p, inv_wsum);
 }
 
-// Fitted to f over the disc, least squares with area weight (see bloom.h)
-
-// One pass of a box filter of odd width bw along a line, zero outside; the running sum is double
-void box_line(const double* in, double* out, int n, int bw)
-{
-    const int hr = bw / 2;
-    double sum = 0;
-    for (int i = 0; i <= std::min(hr, n - 1); ++i)
-        sum += in[i];
-    const double inv = 1.0 / bw;
-    for (int i = 0; i < n; ++i) {
-        out[i] = sum * inv;
-        const int add = i + hr + 1, rem = i - hr;
-        if (add < n)
-            sum += in[add];
-        if (rem >= 0)
-            sum -= in[rem];
-    }
-}
-
-void gauss_line(const double* in, double* out, int n, const std::vector<double>& g)
-{
-    const int R = int(g.size()) / 2;
-    for (int i = 0; i < n; ++i) {
-        double sum = 0;
-        for (int j = std::max(-R, -i); j <= std::min(R, n - 1 - i); ++j)
-            sum += g[size_t(j + R)] * in[i + j];
-        out[i] = sum;
-    }
-}
-
 // How one Gaussian is realised: the exact sampled kernel for small sigma, else box passes
 // whose variances sum to about sigma^2 (Kovesi 2010); `sigma` is then the cascade's actual
 // standard deviation, sqrt(sum (w^2 - 1) / 12), which the weight fit uses.
@@ -498,25 +467,6 @@ int blur_pad(const BlurPlan& plan)
     return pad;
 }
 
-// The plan along one line of n values (in place), zero outside; a, b: scratch of n + 2 pad
-void blur_line(double* v, int n, const BlurPlan& plan, std::vector<double>& a, std::vector<double>& b)
-{
-    const int pad = blur_pad(plan), m = n + 2 * pad;
-    a.assign(size_t(m), 0.0);
-    b.resize(size_t(m));
-    std::copy(v, v + n, a.begin() + pad);
-    if (plan.g.empty()) {
-        for (int bw : plan.boxes) {
-            box_line(a.data(), b.data(), m, bw);
-            a.swap(b);
-        }
-    } else {
-        gauss_line(a.data(), b.data(), m, plan.g);
-        a.swap(b);
-    }
-    std::copy(a.begin() + pad, a.begin() + pad + n, v);
-}
-
 // Runs the plan along axis 0 of an n x kLanes array (lanes contiguous: v[i * kLanes + l]),
 // which holds each line padded by blur_pad(plan) zeros at both ends; the kLanes independent
 // lines vectorise. Returns the buffer that holds the result (a or b).
@@ -569,8 +519,15 @@ double* cascade_lanes(double* a, double* b, int n, const BlurPlan& plan)
 // blur of the 2D indicator is the product of the x and y ones (the filter is separable).
 std::vector<double> blurred_ones(int n, const BlurPlan& plan)
 {
-    std::vector<double> v(size_t(n), 1.0), a, b;
-    blur_line(v.data(), n, plan, a, b);
+    // Lane 0 of the lane kernel, so that it is the same arithmetic as the planes' passes
+    const int pad = blur_pad(plan), m = n + 2 * pad;
+    std::vector<double> a(size_t(m) * kLanes, 0.0), b(a.size());
+    for (int i = 0; i < n; ++i)
+        a[size_t(i + pad) * kLanes] = 1.0;
+    const double* res = cascade_lanes(a.data(), b.data(), m, plan);
+    std::vector<double> v(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i)
+        v[size_t(i)] = res[size_t(i + pad) * kLanes];
     return v;
 }
 
