@@ -504,14 +504,14 @@ int bench_peers(const std::string& self, const std::string& shared_hdr, const st
         pp.white_mode = WhiteMode::Max;
         pp.delta = 1e-5;
         pp.gamut = GamutPolicy::None;
-        const Image decoded = read_image(in);
-        const Calibration dcal = resolve_calibration(decoded, std::nullopt);
-        Image scratch;
+        // (in place, again on its own output each run, as the in-memory engine row: the cost does
+        // not depend on the values, and no copy has to be timed and subtracted)
+        Image frame = read_image(in);
+        const Calibration dcal = resolve_calibration(frame, std::nullopt);
         const double inproc_t = best_time([&] {
-            scratch = decoded;
-            ToneResult tr = tonemap_image(std::move(scratch), pp, Display::Linear, dcal);
-            scratch = std::move(tr.image);
-        }, 3) - best_time([&] { scratch = decoded; }, 3);
+            ToneResult tr = tonemap_image(std::move(frame), pp, Display::Linear, dcal);
+            frame = std::move(tr.image);
+        }, 3);
         // Processing as the difference of two timings: below 2 % of the floor it is noise, not speed
         const double ours_proc = ours_t - floor_t, pfs_proc = pfs_t - pfs_floor;
         const double noise = 0.02 * floor_t;
