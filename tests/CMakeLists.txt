@@ -23,6 +23,7 @@ add_test(NAME config.ocio26_parity
 set_tests_properties(config.ocio26_parity PROPERTIES LABELS config SKIP_RETURN_CODE 77)
 otm_test(test_plugin plugin ocio_tonemap_plugin)
 otm_test(test_bloom bloom ocio_tonemap_plugin)
+target_include_directories(test_bloom PRIVATE ${PROJECT_SOURCE_DIR}/plugin/src)
 otm_test(test_extremes extremes ocio_tonemap_plugin)
 otm_test(test_badinput badinput)
 

@@ -1,4 +1,5 @@
 // Bloom: the lecture's kernel, exact fft against direct, energy, borders, threshold, NaN policy.
+#include "bloom_detail.h"  // plugin/src: the fft method per instruction set
 #include "helpers.h"
 #include "ocio_tonemap/bloom.h"
 #include "scenes/scenes.h"
@@ -116,6 +117,44 @@ TEST(BloomFft, EqualsDirectInDoubleForOddAndEvenSizes)
             std::printf("[ bloom ] %dx%d r = %g: fft vs direct in double, max relative %.2e\n", w, h, r, worst);
         }
     }
+}
+
+// The fft method runs kissfft on lanes of 2 (SSE2), 4 (AVX2) or 8 (AVX-512) doubles, picked
+// at run time. Every set that this CPU runs must give the same bits as the 2-lane baseline
+// (same IEEE operations, no FMA contraction; lanes hold different rows and columns in each
+// set, so a lane that leaked into another would show), and equal direct in double.
+TEST(BloomFft, EveryInstructionSetGivesTheSameBits)
+{
+    using detail::FftIsa;
+    for (auto [w, h] : { std::pair{ 97, 61 }, std::pair{ 64, 50 }, std::pair{ 33, 1 }, std::pair{ 203, 37 } }) {
+        const Image img = random_hdr(w, h, unsigned(w * 7 + h));
+        std::vector<std::vector<double>> planes(3, std::vector<double>(size_t(w) * h));
+        for (size_t i = 0; i < img.pixel_count(); ++i)
+            for (int c = 0; c < 3; ++c)
+                planes[size_t(c)][i] = img.pixel(i)[c];
+        for (double r : { 8.0, 32.0 }) {
+            auto d = planes, base = planes;
+            bloom_planes(d, w, h, r, BloomMethod::Direct);
+            detail::fft_bloom(FftIsa::SSE2, base, w, h, r);
+            for (FftIsa isa : { FftIsa::SSE2, FftIsa::AVX2, FftIsa::AVX512 }) {
+                if (!detail::fft_isa_supported(isa)) {
+                    std::printf("[ bloom ] %s: not run by this CPU or build\n", detail::fft_isa_name(isa));
+                    continue;
+                }
+                auto f = planes;
+                detail::fft_bloom(isa, f, w, h, r);
+                double worst = 0;
+                for (int c = 0; c < 3; ++c)
+                    for (size_t i = 0; i < f[size_t(c)].size(); ++i)
+                        worst = std::max(worst, std::fabs(f[size_t(c)][i] - d[size_t(c)][i]) / std::fabs(d[size_t(c)][i]));
+                EXPECT_LE(worst, kFftRelTolerance) << detail::fft_isa_name(isa) << " " << w << "x" << h << " r = " << r;
+                EXPECT_TRUE(f == base) << detail::fft_isa_name(isa) << " " << w << "x" << h << " r = " << r
+                                       << ": not bit-identical to sse2";
+            }
+        }
+    }
+    std::printf("[ bloom ] fft default instruction set here: %s (%d doubles per lane)\n",
+                detail::fft_isa_name(detail::fft_isa_default()), detail::fft_isa_lanes(detail::fft_isa_default()));
 }
 
 TEST(Bloom, EnergyIsConservedAwayFromBorders)

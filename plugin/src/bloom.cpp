@@ -1,18 +1,17 @@
 #include "ocio_tonemap/bloom.h"
 
+#include "bloom_detail.h"
 #include "util/format.h"
 
 #include "util/parallel.h"
 
 #include <OpenImageIO/parallel.h>
-#include <kissfft/kissfft.hh>
 
 #include <algorithm>
 #include <array>
 #include <atomic>
 #include <cmath>
-#include <complex>
-#include <mutex>
+#include <cstdlib>
 
 namespace otm {
 
@@ -50,43 +49,7 @@ void validate(const BloomOptions& o)
         throw Error("--threshold: " + fmt_num(*o.threshold) + " is out of range; expected threshold > 0 (x display white)");
 }
 
-namespace {
-
-using Plane = std::vector<double>;
-using cpx = std::complex<double>;
-
-// Calls `progress` with monotone fractions, at most every 1 %
-class Progress {
-public:
-    Progress(std::function<void(double)> f, int64_t total) : f_(std::move(f)), total_(std::max<int64_t>(total, 1)) {}
-    void add(int64_t n)
-    {
-        if (!f_)
-            return;
-        const int64_t done = done_ += n;
-        const int pct = int(100 * done / total_);
-        std::lock_guard<std::mutex> lock(m_);
-        if (pct > last_) {
-            last_ = pct;
-            f_(double(done) / double(total_));
-        }
-    }
-
-private:
-    std::function<void(double)> f_;
-    int64_t total_;
-    std::atomic<int64_t> done_{ 0 };
-    std::mutex m_;
-    int last_ = -1;
-};
-
-// Kernel rows: for |dy| < r, the half-width s(dy) and weights f(sqrt(dx^2 + dy^2)) for dx in [-s, s]
-struct KernelRows {
-    int K = 0;  // max |dx| = max |dy|
-    std::vector<int> span;              // per dy + K
-    std::vector<std::vector<double>> w;  // per dy + K, index dx + span
-    std::vector<std::vector<double>> prefix;  // prefix sums of w
-};
+namespace detail {
 
 KernelRows kernel_rows(double r)
 {
@@ -110,6 +73,108 @@ KernelRows kernel_rows(double r)
     }
     return k;
 }
+
+// The FFT length >= n that kissfft runs fastest: a 2^a 3^b 5^c (its fast radices) in [n, 2n]
+// (even when `even`: the row length, which the real-pair split needs), by a model of kissfft's
+// cost fitted to its timings here (double, lengths 1125..4096): time per element ~ 6.9 + s, with
+// s the butterfly stages in kissfft's factorisation (radix 4 first, then 2, 3, 5), and powers of
+// two 35 % slower than that (2048: 13.2 ns per element, 2000: 9.1). A fixed model, not a
+// timing at run time, so that the length and hence every output bit are the same every run.
+int smooth_size(int n, bool even)
+{
+    n = std::max(n, 1);
+    int best = 0;
+    double best_cost = 0;
+    for (int m = n; m <= 2 * n + 1; ++m) {
+        if (even && m % 2)
+            continue;
+        int v = m, stages = 0;
+        while (v % 4 == 0) {
+            v /= 4;
+            ++stages;
+        }
+        for (int p : { 2, 3, 5 })
+            while (v % p == 0) {
+                v /= p;
+                ++stages;
+            }
+        if (v != 1)
+            continue;
+        const bool pow2 = (m & (m - 1)) == 0;
+        const double cost = double(m) * (6.9 + stages) * (pow2 && m >= 1024 ? 1.35 : 1.0);
+        if (best == 0 || cost < best_cost) {
+            best = m;
+            best_cost = cost;
+        }
+    }
+    return best;
+}
+
+const char* fft_isa_name(FftIsa isa)
+{
+    return isa == FftIsa::AVX512 ? "avx512" : isa == FftIsa::AVX2 ? "avx2" : "sse2";
+}
+
+int fft_isa_lanes(FftIsa isa) { return isa == FftIsa::AVX512 ? 8 : isa == FftIsa::AVX2 ? 4 : 2; }
+
+bool fft_isa_supported(FftIsa isa)
+{
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+    // __builtin_cpu_supports also checks that the OS saves the wide registers (XCR0)
+    if (isa == FftIsa::AVX512)
+        return fft_avx512::built() && __builtin_cpu_supports("avx512f");
+    if (isa == FftIsa::AVX2)
+        return fft_avx2::built() && __builtin_cpu_supports("avx2");
+#else
+    if (isa != FftIsa::SSE2)
+        return false;
+#endif
+    return true;
+}
+
+FftIsa fft_isa_default()
+{
+    static const FftIsa isa = [] {
+        if (const char* e = std::getenv("OTM_FFT_ISA"))
+            for (FftIsa i : { FftIsa::SSE2, FftIsa::AVX2, FftIsa::AVX512 })
+                if (std::string(e) == fft_isa_name(i) && fft_isa_supported(i))
+                    return i;
+        for (FftIsa i : { FftIsa::AVX512, FftIsa::AVX2 })
+            if (fft_isa_supported(i))
+                return i;
+        return FftIsa::SSE2;
+    }();
+    return isa;
+}
+
+void fft_convolve(FftIsa isa, std::vector<Plane>& planes, int w, int h, const KernelRows& k, const Plane& inv_wsum,
+                  int nthreads, Progress& prog)
+{
+    if (!fft_isa_supported(isa))
+        throw Error(std::string("bloom fft: instruction set ") + fft_isa_name(isa) + " is not supported here");
+    if (isa == FftIsa::AVX512)
+        fft_avx512::convolve(planes, w, h, k, inv_wsum, nthreads, prog);
+    else if (isa == FftIsa::AVX2)
+        fft_avx2::convolve(planes, w, h, k, inv_wsum, nthreads, prog);
+    else
+        fft_sse2::convolve(planes, w, h, k, inv_wsum, nthreads, prog);
+}
+
+int64_t fft_progress_units(FftIsa isa, const KernelRows& k, int w, int h, int nplanes)
+{
+    return isa == FftIsa::AVX512 ? fft_avx512::progress_units(k, w, h, nplanes)
+           : isa == FftIsa::AVX2 ? fft_avx2::progress_units(k, w, h, nplanes)
+                                 : fft_sse2::progress_units(k, w, h, nplanes);
+}
+
+}  // namespace detail
+
+namespace {
+
+using detail::KernelRows;
+using detail::Plane;
+using detail::Progress;
+using detail::kernel_rows;
 
 void direct(std::vector<Plane>& planes, int w, int h, double r, int nthreads, Progress& prog, int y0 = 0,
             int y1 = -1)
@@ -150,42 +215,6 @@ void direct(std::vector<Plane>& planes, int w, int h, double r, int nthreads, Pr
         std::copy(out[c].begin(), out[c].end(), planes[c].begin() + size_t(y0) * w);
 }
 
-// The FFT length >= n that kissfft runs fastest: a 2^a 3^b 5^c (its fast radices) in [n, 2n]
-// (even when `even`: the row length, which the real-pair split needs), by a model of kissfft's
-// cost fitted to its timings here (double, lengths 1125..4096): time per element ~ 6.9 + s, with
-// s the butterfly stages in kissfft's factorisation (radix 4 first, then 2, 3, 5), and powers of
-// two 35 % slower than that (2048: 13.2 ns per element, 2000: 9.1). A fixed model, not a
-// timing at run time, so that the length and hence every output bit are the same every run.
-int smooth_size(int n, bool even = false)
-{
-    n = std::max(n, 1);
-    int best = 0;
-    double best_cost = 0;
-    for (int m = n; m <= 2 * n + 1; ++m) {
-        if (even && m % 2)
-            continue;
-        int v = m, stages = 0;
-        while (v % 4 == 0) {
-            v /= 4;
-            ++stages;
-        }
-        for (int p : { 2, 3, 5 })
-            while (v % p == 0) {
-                v /= p;
-                ++stages;
-            }
-        if (v != 1)
-            continue;
-        const bool pow2 = (m & (m - 1)) == 0;
-        const double cost = double(m) * (6.9 + stages) * (pow2 && m >= 1024 ? 1.35 : 1.0);
-        if (best == 0 || cost < best_cost) {
-            best = m;
-            best_cost = cost;
-        }
-    }
-    return best;
-}
-
 // Reciprocal normalisation weights 1 / W(x, y), W = sum of f over the kernel offsets that land
 // in the frame, exactly and without a transform: in column x the in-frame part of kernel row dy
 // is one span, whose sum C_x(dy) comes from that row's prefix sums; W is the sum of C_x(dy)
@@ -223,187 +252,6 @@ Plane inverse_frame_weights(const KernelRows& k, int w, int h, int nthreads)
         std::copy(interior.begin(), interior.end(), iw.begin() + y * w);
     }, par(nthreads));
     return iw;
-}
-
-// Linear convolution of real planes with the kernel by 2D FFT (kissfft, double), padded to
-// pw x ph >= (w + K) x (h + K) so that the circular convolution equals the linear one on the
-// frame. Real input halves the work twice over:
-//   - rows: two real rows a, b go through one complex FFT of z = a + i b, and
-//     A[u] = (Z[u] + conj Z[-u]) / 2, B[u] = (Z[u] - conj Z[-u]) / 2i;
-//   - columns: the row spectra are Hermitian, so only columns u in [0, pw/2] are transformed;
-//     the inverse row pass rebuilds u > pw/2 as conj(X[pw - u]) and again pairs two rows.
-// The kernel is even in x and y, so its spectrum is real: one real factor per frequency.
-class RealConvolver {
-public:
-    RealConvolver(const KernelRows& k, int w, int h, int nthreads, Progress& prog)
-        : w_(w), h_(h), pw_(smooth_size(w + k.K, true)), ph_(smooth_size(h + k.K)), hw_(pw_ / 2 + 1),
-          nthreads_(nthreads), prog_(prog), spec_(size_t(hw_) * ph_, cpx())
-    {
-        // The kernel centred at the origin with wrap-around: rows dy mod ph, columns dx mod pw
-        const int K = k.K;
-        auto kernel_row = [&](int y, double* row) {
-            const int dy = y <= K ? y : y - ph_;
-            if (dy < -K || dy > K)
-                return false;
-            std::fill(row, row + pw_, 0.0);
-            const int s = k.span[dy + K];
-            for (int dx = -s; dx <= s; ++dx)
-                row[(dx + pw_) % pw_] = k.w[dy + K][dx + s];
-            return true;
-        };
-        forward_rows(ph_, kernel_row);
-        OIIO::parallel_for_range(int64_t(0), int64_t(hw_), [&](int64_t u0, int64_t u1) {
-            const kissfft<double> fwd_col(size_t(ph_), false);  // one plan per task: no shared scratch
-            std::vector<cpx> tmp(static_cast<size_t>(ph_));
-            for (int64_t u = u0; u < u1; ++u) {
-                fwd_col.transform(&spec_[size_t(u) * ph_], tmp.data());
-                std::copy(tmp.begin(), tmp.end(), spec_.begin() + u * ph_);
-            }
-            prog_.add(u1 - u0);
-        }, par(nthreads_));
-        kspec_.resize(spec_.size());  // every value written below
-        const double norm = 1.0 / (double(pw_) * double(ph_));  // the inverse transforms' 1/N
-        for (size_t i = 0; i < spec_.size(); ++i)
-            kspec_[i] = spec_[i].real() * norm;
-    }
-
-    // p (w x h) := (p convolved with the kernel) * inv_wsum
-    void convolve(Plane& p, const Plane& inv_wsum)
-    {
-        auto plane_row = [&](int y, double* row) {
-            if (y >= h_)
-                return false;
-            std::copy(p.begin() + size_t(y) * w_, p.begin() + size_t(y + 1) * w_, row);
-            std::fill(row + w_, row + pw_, 0.0);
-            return true;
-        };
-        forward_rows(h_, plane_row);
-        // Columns: transform, multiply by the kernel's spectrum, transform back
-        OIIO::parallel_for_range(int64_t(0), int64_t(hw_), [&](int64_t u0, int64_t u1) {
-            const kissfft<double> fwd_col(size_t(ph_), false), inv_col(size_t(ph_), true);
-            std::vector<cpx> tmp(static_cast<size_t>(ph_));
-            for (int64_t u = u0; u < u1; ++u) {
-                cpx* col = &spec_[size_t(u) * ph_];
-                const double* ks = &kspec_[size_t(u) * ph_];
-                fwd_col.transform(col, tmp.data());
-                for (int v = 0; v < ph_; ++v)
-                    tmp[size_t(v)] *= ks[v];
-                inv_col.transform(tmp.data(), col);
-            }
-            prog_.add(2 * (u1 - u0));
-        }, par(nthreads_));
-        inverse_rows(p, inv_wsum);
-    }
-
-    // Progress units (one per column FFT pair or row step) for the kernel and for each plane
-    static int64_t progress_units(const KernelRows& k, int w, int h, int nplanes)
-    {
-        const int64_t hw = smooth_size(w + k.K, true) / 2 + 1, ph = smooth_size(h + k.K);
-        const int64_t step = 2 * kPairs, kernel = (ph + step - 1) / step + hw;
-        return kernel + nplanes * (2 * ((h + step - 1) / step) + 2 * hw);
-    }
-
-private:
-    static constexpr int kPairs = 8;  // row pairs per task step: 2 kPairs contiguous values per column
-
-    // spec_ := the half spectra (u in [0, pw/2]) of rows [0, rows) along x, column-major;
-    // row(y, buf) fills pw values, or returns false for a row of zeros
-    template <class RowFn>
-    void forward_rows(int rows, RowFn row)
-    {
-        // Rows at and beyond `rows` (rounded up to a pair) are not written below: clear them
-        const int written = std::min(ph_, rows + (rows % 2));
-        if (written < ph_)
-            OIIO::parallel_for(int64_t(0), int64_t(hw_), [&](int64_t u) {
-                std::fill(spec_.begin() + u * ph_ + written, spec_.begin() + (u + 1) * ph_, cpx());
-            }, par(nthreads_));
-        const int64_t steps = (int64_t(rows) + 2 * kPairs - 1) / (2 * kPairs);
-        OIIO::parallel_for_range(int64_t(0), steps, [&](int64_t s0, int64_t s1) {
-            const kissfft<double> fwd_row(size_t(pw_), false);
-            std::vector<double> a(static_cast<size_t>(pw_)), b(static_cast<size_t>(pw_));
-            std::vector<cpx> z(static_cast<size_t>(pw_)), Z(size_t(pw_) * kPairs);
-            for (int64_t st = s0; st < s1; ++st) {
-                const int y0 = int(st) * 2 * kPairs;
-                bool any[kPairs] = {};
-                for (int q = 0; q < kPairs; ++q) {
-                    const int y = y0 + 2 * q;
-                    const bool ha = y < rows && row(y, a.data()), hb = y + 1 < rows && row(y + 1, b.data());
-                    any[q] = ha || hb;
-                    if (!any[q])
-                        continue;
-                    // Pack two real rows
-                    for (int x = 0; x < pw_; ++x)
-                        z[size_t(x)] = cpx(ha ? a[size_t(x)] : 0.0, hb ? b[size_t(x)] : 0.0);
-                    fwd_row.transform(z.data(), &Z[size_t(q) * pw_]);
-                }
-                // Split and store column-major: rows y0 .. y0 + 2 kPairs - 1 are contiguous per column
-                for (int u = 0; u < hw_; ++u) {
-                    cpx* col = &spec_[size_t(u) * ph_];
-                    for (int q = 0; q < kPairs; ++q) {
-                        const int y = y0 + 2 * q;
-                        if (!any[q] || y >= ph_)  // all-zero rows: spec_ still holds its initial zeros
-                            continue;
-                        const cpx zu = Z[size_t(q) * pw_ + u], zm = std::conj(Z[size_t(q) * pw_ + (pw_ - u) % pw_]);
-                        col[y] = 0.5 * (zu + zm);
-                        if (y + 1 < ph_)
-                            col[y + 1] = cpx(0.0, -0.5) * (zu - zm);
-                    }
-                }
-            }
-            prog_.add(s1 - s0);
-        }, par(nthreads_));
-    }
-
-    // p := rows [0, h) of the inverse transform along x of spec_ (two rows per complex FFT), * inv_wsum
-    void inverse_rows(Plane& p, const Plane& inv_wsum)
-    {
-        const int64_t steps = (int64_t(h_) + 2 * kPairs - 1) / (2 * kPairs);
-        OIIO::parallel_for_range(int64_t(0), steps, [&](int64_t s0, int64_t s1) {
-            const kissfft<double> inv_row(size_t(pw_), true);
-            std::vector<cpx> Z(size_t(pw_) * kPairs), z(static_cast<size_t>(pw_));
-            for (int64_t st = s0; st < s1; ++st) {
-                const int y0 = int(st) * 2 * kPairs;
-                const int pairs = std::min(kPairs, (h_ - y0 + 1) / 2);
-                // Z = X + i Y over the full row, X and Y Hermitian
-                for (int u = 0; u < hw_; ++u) {
-                    const cpx* col = &spec_[size_t(u) * ph_];
-                    for (int q = 0; q < pairs; ++q) {
-                        const int y = y0 + 2 * q;
-                        const cpx X = col[y], Y = col[y + 1];
-                        Z[size_t(q) * pw_ + u] = X + cpx(0.0, 1.0) * Y;
-                        if (u > 0 && u < pw_ - u)
-                            Z[size_t(q) * pw_ + (pw_ - u)] = std::conj(X) + cpx(0.0, 1.0) * std::conj(Y);
-                    }
-                }
-                for (int q = 0; q < pairs; ++q) {
-                    const int y = y0 + 2 * q;
-                    inv_row.transform(&Z[size_t(q) * pw_], z.data());
-                    const size_t r0 = size_t(y) * w_, r1 = r0 + w_;
-                    for (int x = 0; x < w_; ++x)
-                        p[r0 + x] = z[size_t(x)].real() * inv_wsum[r0 + x];
-                    if (y + 1 < h_)
-                        for (int x = 0; x < w_; ++x)
-                            p[r1 + x] = z[size_t(x)].imag() * inv_wsum[r1 + x];
-                }
-            }
-            prog_.add(s1 - s0);
-        }, par(nthreads_));
-    }
-
-    int w_, h_, pw_, ph_, hw_, nthreads_;
-    Progress& prog_;
-    // On huge pages (DefaultInitAllocator): the row passes step through it a column at a time
-    std::vector<cpx, DefaultInitAllocator<cpx>> spec_;     // hw x ph, column-major, zeros at first
-    std::vector<double, DefaultInitAllocator<double>> kspec_;  // the kernel's (real) spectrum, same layout, times 1/N
-};
-
-void fft_bloom(std::vector<Plane>& planes, int w, int h, double r, int nthreads, Progress& prog)
-{
-    const KernelRows k = kernel_rows(r);
-    RealConvolver conv(k, w, h, nthreads, prog);
-    const Plane inv_wsum = inverse_frame_weights(k, w, h, nthreads);
-    for (Plane& p : planes)
-        conv.convolve(p, inv_wsum);
 }
 
 // How one Gaussian is realised: the exact sampled kernel for small sigma, else box passes
@@ -685,6 +533,17 @@ void fast_bloom(std::vector<Plane>& planes, int w, int h, double r, int nthreads
 
 }  // namespace
 
+void detail::fft_bloom(FftIsa isa, std::vector<Plane>& planes, int w, int h, double r, int nthreads,
+                       const std::function<void(double)>& progress)
+{
+    if (r <= 1.0 || w <= 0 || h <= 0)
+        return;
+    const KernelRows k = kernel_rows(r);
+    Progress prog(progress, fft_progress_units(isa, k, w, h, int(planes.size())));
+    const Plane inv_wsum = inverse_frame_weights(k, w, h, nthreads);
+    fft_convolve(isa, planes, w, h, k, inv_wsum, nthreads, prog);
+}
+
 void blur_planes_gaussian(std::vector<Plane>& planes, int w, int h, double sigma, int nthreads)
 {
     if (!(sigma > 0) || w <= 0 || h <= 0)
@@ -710,8 +569,7 @@ void bloom_planes(std::vector<Plane>& planes, int w, int h, double r, BloomMetho
         Progress p(progress, h);
         direct(planes, w, h, r, nthreads, p);
     } else if (m == BloomMethod::FFT) {
-        Progress p(progress, RealConvolver::progress_units(kernel_rows(r), w, h, int(planes.size())));
-        fft_bloom(planes, w, h, r, nthreads, p);
+        detail::fft_bloom(detail::fft_isa_default(), planes, w, h, r, nthreads, progress);
     } else {
         Progress p(progress, int64_t(planes.size()));
         fast_bloom(planes, w, h, r, nthreads, p);

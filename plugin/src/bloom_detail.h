@@ -1,0 +1,85 @@
+// Internal to the bloom: the kernel's row spans, progress reporting, and the fft method's
+// convolution, which is compiled once per instruction set (bloom_fft_<isa>.cpp) and picked at
+// run time.
+#pragma once
+
+#include <algorithm>
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <vector>
+
+namespace otm::detail {
+
+using Plane = std::vector<double>;
+
+// Kernel rows: for |dy| <= K, the half-width s(dy) and weights f(sqrt(dx^2 + dy^2)) for dx in [-s, s]
+struct KernelRows {
+    int K = 0;                                // max |dx| = max |dy|
+    std::vector<int> span;                    // per dy + K
+    std::vector<std::vector<double>> w;       // per dy + K, index dx + span
+    std::vector<std::vector<double>> prefix;  // prefix sums of w
+};
+KernelRows kernel_rows(double r);
+
+// Calls `progress` with monotone fractions, at most every 1 %
+class Progress {
+public:
+    Progress(std::function<void(double)> f, int64_t total) : f_(std::move(f)), total_(std::max<int64_t>(total, 1)) {}
+    void add(int64_t n)
+    {
+        if (!f_)
+            return;
+        const int64_t done = done_ += n;
+        const int pct = int(100 * done / total_);
+        std::lock_guard<std::mutex> lock(m_);
+        if (pct > last_) {
+            last_ = pct;
+            f_(double(done) / double(total_));
+        }
+    }
+
+private:
+    std::function<void(double)> f_;
+    int64_t total_;
+    std::atomic<int64_t> done_{ 0 };
+    std::mutex m_;
+    int last_ = -1;
+};
+
+// The FFT length >= n that kissfft runs fastest (bloom.cpp); `even` for the row length
+int smooth_size(int n, bool even = false);
+
+// Instruction sets the fft method is built for. Each runs kissfft on lanes of 2, 4 or 8
+// doubles (several transforms at once: kissfft's scalar type is a lane vector) with the same
+// IEEE operations in the same order, so every set gives bit-identical results.
+enum class FftIsa { SSE2, AVX2, AVX512 };
+const char* fft_isa_name(FftIsa isa);
+int fft_isa_lanes(FftIsa isa);
+bool fft_isa_supported(FftIsa isa);  // this build has it and this CPU and OS run it
+// The widest supported set, or the one named by the environment variable OTM_FFT_ISA
+// (sse2, avx2, avx512) where that is supported
+FftIsa fft_isa_default();
+
+// For every plane p (w x h): p := (p convolved with the kernel k) * inv_wsum, by 2D FFT
+void fft_convolve(FftIsa isa, std::vector<Plane>& planes, int w, int h, const KernelRows& k,
+                  const Plane& inv_wsum, int nthreads, Progress& prog);
+int64_t fft_progress_units(FftIsa isa, const KernelRows& k, int w, int h, int nplanes);
+// The fft method on one instruction set: bloom_planes(..., BloomMethod::FFT) with `isa`
+void fft_bloom(FftIsa isa, std::vector<Plane>& planes, int w, int h, double r, int nthreads = 0,
+               const std::function<void(double)>& progress = {});
+
+#define OTM_FFT_DECLARE(ns)                                                                           \
+    namespace ns {                                                                                    \
+    void convolve(std::vector<Plane>& planes, int w, int h, const KernelRows& k, const Plane& inv_wsum, \
+                  int nthreads, Progress& prog);                                                      \
+    int64_t progress_units(const KernelRows& k, int w, int h, int nplanes);                           \
+    bool built(); /* compiled for its instruction set */                                             \
+    }
+OTM_FFT_DECLARE(fft_sse2)
+OTM_FFT_DECLARE(fft_avx2)
+OTM_FFT_DECLARE(fft_avx512)
+#undef OTM_FFT_DECLARE
+
+}  // namespace otm::detail

@@ -1,0 +1,329 @@
+// The fft method's convolution, for one instruction set. Included only by bloom_fft_<isa>.cpp,
+// which defines
+//   OTM_FFT_NS      the namespace (fft_sse2, fft_avx2, fft_avx512),
+//   OTM_FFT_LANES   doubles per lane vector (2, 4, 8),
+//   OTM_FFT_TARGET  the GCC target string for the code below, or nothing for the baseline,
+//   OTM_FFT_BUILT   whether the code is built for that instruction set.
+//
+// Linear convolution of real planes with the kernel by 2D FFT (kissfft, double), padded to
+// pw x ph >= (w + K) x (h + K) so that the circular convolution equals the linear one on the
+// frame. kissfft's scalar type is a vector V of L doubles, so one call transforms L rows or L
+// columns at once, each in its own lane, with kissfft's own butterflies. Real input halves the
+// work twice over:
+//   - rows: two real rows a, b go through one complex FFT of z = a + i b, and
+//     A[u] = (Z[u] + conj Z[-u]) / 2, B[u] = (Z[u] - conj Z[-u]) / 2i;
+//   - columns: the row spectra are Hermitian, so only columns u in [0, pw/2] are transformed;
+//     the inverse row pass rebuilds u > pw/2 as conj(X[pw - u]) and again pairs two rows.
+// The kernel is even in x and y, so its spectrum is real: one real factor per frequency.
+//
+// Why a target region and not a per-file -mavx512f: only code defined inside the region gets
+// the wider instructions. Inline library functions instantiated here for ordinary types
+// (std::vector<double>, ...) keep the baseline code they have in every other file, so the
+// linker cannot pick an AVX-512 copy of them for the rest of the program. Everything defined
+// in the region is internal (an unnamed namespace, or kissfft<V> for the internal V), and V
+// holds plain doubles, so it is passed the same way whatever the target.
+#include "bloom_detail.h"
+#include "core/image.h"
+#include "util/parallel.h"
+
+#include <OpenImageIO/parallel.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <sstream>  // what <complex> includes, so that only <complex> itself is in the region
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#if defined(OTM_FFT_TARGET)
+#if defined(_GLIBCXX_COMPLEX)
+#error "<complex> must first be included below, inside the target region"
+#endif
+#pragma GCC push_options
+#define OTM_FFT_PRAGMA(x) _Pragma(#x)
+#define OTM_FFT_TARGET_PRAGMA(t) OTM_FFT_PRAGMA(GCC target(t))
+OTM_FFT_TARGET_PRAGMA(OTM_FFT_TARGET)
+#endif
+
+#include <complex>
+
+namespace otm::detail {
+namespace OTM_FFT_NS {
+namespace {
+
+constexpr int L = OTM_FFT_LANES;
+
+// L doubles, one transform per lane. kissfft asks of its scalar type: arithmetic, construction
+// from a number ((scalar_t)-1, scalar_t(0.5)), std::acos of one (through the conversion to
+// double) and exp, cos, sin for the twiddles, which are the same in every lane.
+// No function takes or returns the raw vector, so no call's convention depends on the target.
+struct V {
+    alignas(L * sizeof(double)) double x[L];
+
+    V() = default;  // trivial: buffers of V stay uninitialised until written
+    V(double d)
+    {
+        for (int l = 0; l < L; ++l)
+            x[l] = d;
+    }
+    operator double() const { return x[0]; }  // for kissfft's std::acos((scalar_t)-1) only
+};
+
+// a op b lane by lane, as one vector operation
+#define OTM_FFT_LANE_OP(op)                                                  \
+    inline V operator op(const V& a, const V& b)                             \
+    {                                                                        \
+        typedef double raw __attribute__((vector_size(L * sizeof(double)))); \
+        raw va, vb;                                                          \
+        __builtin_memcpy(&va, a.x, sizeof va);                               \
+        __builtin_memcpy(&vb, b.x, sizeof vb);                               \
+        va = va op vb;                                                       \
+        V r;                                                                 \
+        __builtin_memcpy(r.x, &va, sizeof va);                               \
+        return r;                                                            \
+    }                                                                        \
+    inline V& operator op##=(V& a, const V& b) { return a = a op b; }
+OTM_FFT_LANE_OP(+)
+OTM_FFT_LANE_OP(-)
+OTM_FFT_LANE_OP(*)
+OTM_FFT_LANE_OP(/)
+#undef OTM_FFT_LANE_OP
+inline V operator-(const V& a) { return V(0.0) - a; }
+// Mixed with a number (kissfft: i * phinc): exact matches, so the conversion to double is never chosen
+template <class S, class = std::enable_if_t<std::is_arithmetic_v<S>>>
+inline V operator*(S a, const V& b) { return V(double(a)) * b; }
+template <class S, class = std::enable_if_t<std::is_arithmetic_v<S>>>
+inline V operator*(const V& a, S b) { return a * V(double(b)); }
+inline bool operator>=(const V& a, int b) { return a.x[0] >= b; }  // std::polar's assertion
+inline V exp(const V& a) { return V(std::exp(a.x[0])); }
+inline V cos(const V& a) { return V(std::cos(a.x[0])); }
+inline V sin(const V& a) { return V(std::sin(a.x[0])); }
+
+}  // namespace
+}  // namespace OTM_FFT_NS
+}  // namespace otm::detail
+
+#include <kissfft/kissfft.hh>  // its templates take the region's target too
+
+namespace otm::detail {
+namespace OTM_FFT_NS {
+namespace {
+
+using C = std::complex<V>;  // lanes: re in doubles [0, L), im in [L, 2L)
+using Fft = kissfft<V>;
+static_assert(sizeof(C) == 2 * sizeof(V), "std::complex<V> must be {re, im}");
+
+inline double* lanes(C* z) { return reinterpret_cast<double*>(z); }
+inline const double* lanes(const C* z) { return reinterpret_cast<const double*>(z); }
+
+constexpr int kRows = 2 * L;  // rows per row-pass step: L pairs, one per lane
+
+class Convolver {
+public:
+    Convolver(const KernelRows& k, int w, int h, int nthreads, Progress& prog)
+        : w_(w), h_(h), pw_(smooth_size(w + k.K, true)), ph_(smooth_size(h + k.K)), hw_(pw_ / 2 + 1),
+          nb_((hw_ + L - 1) / L), ps_((ph_ + kRows - 1) / kRows * kRows), nthreads_(nthreads), prog_(prog),
+          spec_(size_t(nb_) * ps_ * 2), kspec_(size_t(nb_) * ps_)
+    {
+        // The kernel centred at the origin with wrap-around: rows dy mod ph, columns dx mod pw
+        const int K = k.K;
+        auto kernel_row = [&](int y, double* row) {
+            const int dy = y <= K ? y : y - ph_;
+            if (dy < -K || dy > K)
+                return false;
+            std::fill(row, row + pw_, 0.0);
+            const int s = k.span[dy + K];
+            for (int dx = -s; dx <= s; ++dx)
+                row[(dx + pw_) % pw_] = k.w[dy + K][dx + s];
+            return true;
+        };
+        forward_rows(ph_, kernel_row);
+        const double norm = 1.0 / (double(pw_) * double(ph_));  // the inverse transforms' 1/N
+        OIIO::parallel_for_range(int64_t(0), int64_t(nb_), [&](int64_t b0, int64_t b1) {
+            const Fft fwd_col(size_t(ph_), false);  // one plan per task: no shared scratch
+            std::vector<C> tmp(static_cast<size_t>(ph_));
+            for (int64_t b = b0; b < b1; ++b) {
+                fwd_col.transform(block(b), tmp.data());
+                V* ks = &kspec_[size_t(b) * ps_];
+                for (int v = 0; v < ph_; ++v)
+                    ks[v] = tmp[size_t(v)].real() * V(norm);
+            }
+            prog_.add(b1 - b0);
+        }, par(nthreads_));
+    }
+
+    // p (w x h) := (p convolved with the kernel) * inv_wsum
+    void convolve(Plane& p, const Plane& inv_wsum)
+    {
+        auto plane_row = [&](int y, double* row) {
+            std::copy(p.begin() + size_t(y) * w_, p.begin() + size_t(y + 1) * w_, row);
+            std::fill(row + w_, row + pw_, 0.0);
+            return true;
+        };
+        forward_rows(h_, plane_row);
+        // Columns: transform, multiply by the kernel's spectrum, transform back
+        OIIO::parallel_for_range(int64_t(0), int64_t(nb_), [&](int64_t b0, int64_t b1) {
+            const Fft fwd_col(size_t(ph_), false), inv_col(size_t(ph_), true);
+            std::vector<C> tmp(static_cast<size_t>(ph_));
+            for (int64_t b = b0; b < b1; ++b) {
+                const V* ks = &kspec_[size_t(b) * ps_];
+                fwd_col.transform(block(b), tmp.data());
+                for (int v = 0; v < ph_; ++v)
+                    tmp[size_t(v)] *= ks[v];
+                inv_col.transform(tmp.data(), block(b));
+            }
+            prog_.add(2 * (b1 - b0));
+        }, par(nthreads_));
+        inverse_rows(p, inv_wsum);
+    }
+
+    // Progress units (one per column block or row step) for the kernel and for each plane
+    static int64_t progress_units(const KernelRows& k, int w, int h, int nplanes)
+    {
+        const int64_t nb = (smooth_size(w + k.K, true) / 2 + 1 + L - 1) / L, ph = smooth_size(h + k.K);
+        const int64_t kernel = (ph + kRows - 1) / kRows + nb;
+        return kernel + nplanes * (2 * ((h + kRows - 1) / kRows) + 2 * nb);
+    }
+
+private:
+    // Spectrum layout: column block b holds columns u = b L + l (lane l) for rows v in [0, ps)
+    C* block(int64_t b) { return reinterpret_cast<C*>(&spec_[size_t(b) * ps_ * 2]); }
+
+    // spectrum rows [0, ph) := the half spectra (u in [0, pw/2]) along x of rows [0, rows)
+    // (zero beyond); row(y, buf) fills pw values, or returns false for a row of zeros
+    template <class RowFn>
+    void forward_rows(int rows, RowFn row)
+    {
+        const int64_t steps = (int64_t(rows) + kRows - 1) / kRows;
+        const int written = int(std::min<int64_t>(steps * kRows, ps_));
+        if (written < ps_)
+            OIIO::parallel_for(int64_t(0), int64_t(nb_), [&](int64_t b) {
+                std::fill(block(b) + written, block(b) + ps_, C());
+            }, par(nthreads_));
+        OIIO::parallel_for_range(int64_t(0), steps, [&](int64_t s0, int64_t s1) {
+            const Fft fwd_row(size_t(pw_), false);
+            std::vector<double> buf(static_cast<size_t>(pw_));
+            std::vector<C> z(static_cast<size_t>(pw_)), Z(static_cast<size_t>(pw_));
+            double* zl = lanes(z.data());
+            for (int64_t st = s0; st < s1; ++st) {
+                const int y0 = int(st) * kRows;
+                // Pack row pair q into lane q: re = row y0 + 2q, im = row y0 + 2q + 1
+                bool any = false;
+                for (int j = 0; j < kRows; ++j) {
+                    const int y = y0 + j, q = j / 2, off = (j % 2) * L + q;
+                    if (y < rows && row(y, buf.data())) {
+                        any = true;
+                        for (int x = 0; x < pw_; ++x)
+                            zl[size_t(x) * 2 * L + off] = buf[size_t(x)];
+                    } else {
+                        for (int x = 0; x < pw_; ++x)
+                            zl[size_t(x) * 2 * L + off] = 0.0;
+                    }
+                }
+                if (!any) {
+                    for (int b = 0; b < nb_; ++b)
+                        std::fill(block(b) + y0, block(b) + y0 + kRows, C());
+                    continue;
+                }
+                fwd_row.transform(z.data(), Z.data());
+                // Split into the pair's spectra and transpose lanes (pairs) into blocks (columns)
+                for (int b = 0; b < nb_; ++b) {
+                    double* out = lanes(block(b) + y0);  // rows y0 .. y0 + 2L - 1 of columns b L ..
+                    for (int l = 0; l < L; ++l) {
+                        const int u = std::min(b * L + l, hw_ - 1);  // lanes past pw/2: a repeat, unused
+                        const V zr = Z[size_t(u)].real(), zi = Z[size_t(u)].imag();
+                        const V mr = Z[size_t((pw_ - u) % pw_)].real(), mi = Z[size_t((pw_ - u) % pw_)].imag();
+                        // A = (Z[u] + conj Z[-u]) / 2, B = (Z[u] - conj Z[-u]) / 2i
+                        const V ar = V(0.5) * (zr + mr), ai = V(0.5) * (zi - mi);
+                        const V br = V(0.5) * (zi + mi), bi = V(0.5) * (mr - zr);
+                        for (int q = 0; q < L; ++q) {
+                            double* ra = out + size_t(2 * q) * 2 * L;  // row y0 + 2q
+                            double* rb = ra + 2 * L;                   // row y0 + 2q + 1
+                            ra[l] = ar.x[q];
+                            ra[L + l] = ai.x[q];
+                            rb[l] = br.x[q];
+                            rb[L + l] = bi.x[q];
+                        }
+                    }
+                }
+            }
+            prog_.add(s1 - s0);
+        }, par(nthreads_));
+    }
+
+    // p := rows [0, h) of the inverse transform along x of the spectrum (two rows per lane), * inv_wsum
+    void inverse_rows(Plane& p, const Plane& inv_wsum)
+    {
+        const int64_t steps = (int64_t(h_) + kRows - 1) / kRows;
+        OIIO::parallel_for_range(int64_t(0), steps, [&](int64_t s0, int64_t s1) {
+            const Fft inv_row(size_t(pw_), true);
+            std::vector<C> Z(static_cast<size_t>(pw_)), z(static_cast<size_t>(pw_));
+            double* Zl = lanes(Z.data());
+            const double* zl = lanes(z.data());
+            for (int64_t st = s0; st < s1; ++st) {
+                const int y0 = int(st) * kRows;
+                // Z = X + i Y over the full row, X and Y Hermitian; lane q for rows y0 + 2q, y0 + 2q + 1
+                for (int b = 0; b < nb_; ++b) {
+                    const double* in = lanes(block(b) + y0);
+                    for (int l = 0; l < L && b * L + l < hw_; ++l) {
+                        const int u = b * L + l;
+                        double* zu = Zl + size_t(u) * 2 * L;
+                        double* zm = Zl + size_t(pw_ - u) * 2 * L;
+                        const bool mirror = u > 0 && u < pw_ - u;
+                        for (int q = 0; q < L; ++q) {
+                            const double* ra = in + size_t(2 * q) * 2 * L;
+                            const double* rb = ra + 2 * L;
+                            const double xr = ra[l], xi = ra[L + l], yr = rb[l], yi = rb[L + l];
+                            zu[q] = xr - yi;
+                            zu[L + q] = xi + yr;
+                            if (mirror) {  // conj X + i conj Y
+                                zm[q] = xr + yi;
+                                zm[L + q] = yr - xi;
+                            }
+                        }
+                    }
+                }
+                inv_row.transform(Z.data(), z.data());
+                for (int j = 0; j < kRows && y0 + j < h_; ++j) {
+                    const int q = j / 2, off = (j % 2) * L + q;
+                    const size_t r0 = size_t(y0 + j) * w_;
+                    for (int x = 0; x < w_; ++x)
+                        p[r0 + x] = zl[size_t(x) * 2 * L + off] * inv_wsum[r0 + x];
+                }
+            }
+            prog_.add(s1 - s0);
+        }, par(nthreads_));
+    }
+
+    int w_, h_, pw_, ph_, hw_, nb_, ps_, nthreads_;
+    Progress& prog_;
+    // On huge pages (DefaultInitAllocator); V is trivial, so nothing is zeroed before use
+    std::vector<V, DefaultInitAllocator<V>> spec_;   // nb blocks x ps rows of C (two V each)
+    std::vector<V, DefaultInitAllocator<V>> kspec_;  // the kernel's (real) spectrum, same layout, times 1/N
+};
+
+}  // namespace
+
+void convolve(std::vector<Plane>& planes, int w, int h, const KernelRows& k, const Plane& inv_wsum, int nthreads,
+              Progress& prog)
+{
+    Convolver conv(k, w, h, nthreads, prog);
+    for (Plane& p : planes)
+        conv.convolve(p, inv_wsum);
+}
+
+int64_t progress_units(const KernelRows& k, int w, int h, int nplanes)
+{
+    return Convolver::progress_units(k, w, h, nplanes);
+}
+
+bool built() { return OTM_FFT_BUILT; }
+
+}  // namespace OTM_FFT_NS
+}  // namespace otm::detail
+
+#if defined(OTM_FFT_TARGET)
+#pragma GCC pop_options
+#endif
