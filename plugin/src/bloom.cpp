@@ -110,6 +110,44 @@ int smooth_size(int n, bool even)
     return best;
 }
 
+// 1 / W(x, y) exactly and without a transform: in column x the in-frame part of kernel row dy
+// is one span, whose sum C_x(dy) comes from that row's prefix sums; W is the sum of C_x(dy)
+// over the dy that keep y + dy in the frame, a difference of prefix sums Q over dy.
+// O(w (2K + min(h, 2K))).
+FrameWeights frame_weights(const KernelRows& k, int w, int h, int nthreads)
+{
+    FrameWeights fw;
+    const int K = k.K;
+    fw.w = w;
+    fw.top = std::min(K, h);
+    fw.bottom = std::max(fw.top, h - K);
+    fw.rows.resize(size_t(fw.top + 1 + (h - fw.bottom)) * size_t(w));
+    OIIO::parallel_for_range(int64_t(0), int64_t(w), [&](int64_t x0, int64_t x1) {
+        std::vector<double> Q(size_t(2 * K + 2), 0.0);
+        for (int64_t xx = x0; xx < x1; ++xx) {
+            const int x = int(xx);
+            for (int dy = -K; dy <= K; ++dy) {
+                const int s = k.span[dy + K];
+                const int lo = std::max(-s, -x), hi = std::min(s, w - 1 - x);
+                const double c = (s >= 0 && lo <= hi) ? k.prefix[dy + K][hi + s + 1] - k.prefix[dy + K][lo + s] : 0.0;
+                Q[size_t(dy + K + 1)] = Q[size_t(dy + K)] + c;
+            }
+            auto at = [&](int y) {
+                const int a = std::max(-K, -y), b = std::min(K, h - 1 - y);
+                return 1.0 / (Q[size_t(b + K + 1)] - Q[size_t(a + K)]);
+            };
+            auto set = [&](int y, double v) { fw.rows[fw.offset(y) + size_t(x)] = v; };
+            for (int y = 0; y < fw.top; ++y)
+                set(y, at(y));
+            for (int y = fw.bottom; y < h; ++y)
+                set(y, at(y));
+            if (fw.top < fw.bottom)
+                set(fw.top, at(fw.top));
+        }
+    }, par(nthreads));
+    return fw;
+}
+
 const char* fft_isa_name(FftIsa isa)
 {
     return isa == FftIsa::AVX512 ? "avx512" : isa == FftIsa::AVX2 ? "avx2" : "sse2";
@@ -147,7 +185,7 @@ FftIsa fft_isa_default()
     return isa;
 }
 
-void fft_convolve(FftIsa isa, std::vector<Plane>& planes, int w, int h, const KernelRows& k, const Plane& inv_wsum,
+void fft_convolve(FftIsa isa, std::vector<Plane>& planes, int w, int h, const KernelRows& k, const FrameWeights& inv_wsum,
                   int nthreads, Progress& prog)
 {
     if (!fft_isa_supported(isa))
@@ -215,44 +253,6 @@ void direct(std::vector<Plane>& planes, int w, int h, double r, int nthreads, Pr
         std::copy(out[c].begin(), out[c].end(), planes[c].begin() + size_t(y0) * w);
 }
 
-// Reciprocal normalisation weights 1 / W(x, y), W = sum of f over the kernel offsets that land
-// in the frame, exactly and without a transform: in column x the in-frame part of kernel row dy
-// is one span, whose sum C_x(dy) comes from that row's prefix sums; W is the sum of C_x(dy)
-// over the dy that keep y + dy in the frame, a difference of prefix sums Q over dy. Rows at
-// least K from the top and bottom share one row of weights. O(w (2K + min(h, 2K))) + a copy.
-Plane inverse_frame_weights(const KernelRows& k, int w, int h, int nthreads)
-{
-    Plane iw(size_t(w) * size_t(h));
-    const int K = k.K;
-    const int top = std::min(K, h), bottom = std::max(top, h - K);  // rows [top, bottom) are interior
-    std::vector<double> interior(static_cast<size_t>(w));
-    OIIO::parallel_for_range(int64_t(0), int64_t(w), [&](int64_t x0, int64_t x1) {
-        std::vector<double> Q(size_t(2 * K + 2), 0.0);
-        for (int64_t xx = x0; xx < x1; ++xx) {
-            const int x = int(xx);
-            for (int dy = -K; dy <= K; ++dy) {
-                const int s = k.span[dy + K];
-                const int lo = std::max(-s, -x), hi = std::min(s, w - 1 - x);
-                const double c = (s >= 0 && lo <= hi) ? k.prefix[dy + K][hi + s + 1] - k.prefix[dy + K][lo + s] : 0.0;
-                Q[size_t(dy + K + 1)] = Q[size_t(dy + K)] + c;
-            }
-            auto at = [&](int y) {
-                const int a = std::max(-K, -y), b = std::min(K, h - 1 - y);
-                return 1.0 / (Q[size_t(b + K + 1)] - Q[size_t(a + K)]);
-            };
-            for (int y = 0; y < top; ++y)
-                iw[size_t(y) * w + x] = at(y);
-            for (int y = bottom; y < h; ++y)
-                iw[size_t(y) * w + x] = at(y);
-            if (top < bottom)
-                interior[size_t(x)] = at(top);
-        }
-    }, par(nthreads));
-    OIIO::parallel_for(int64_t(top), int64_t(bottom), [&](int64_t y) {
-        std::copy(interior.begin(), interior.end(), iw.begin() + y * w);
-    }, par(nthreads));
-    return iw;
-}
 
 // How one Gaussian is realised: the exact sampled kernel for small sigma, else box passes
 // whose variances sum to about sigma^2 (Kovesi 2010); `sigma` is then the cascade's actual
@@ -540,7 +540,7 @@ void detail::fft_bloom(FftIsa isa, std::vector<Plane>& planes, int w, int h, dou
         return;
     const KernelRows k = kernel_rows(r);
     Progress prog(progress, fft_progress_units(isa, k, w, h, int(planes.size())));
-    const Plane inv_wsum = inverse_frame_weights(k, w, h, nthreads);
+    const FrameWeights inv_wsum = frame_weights(k, w, h, nthreads);
     fft_convolve(isa, planes, w, h, k, inv_wsum, nthreads, prog);
 }
 

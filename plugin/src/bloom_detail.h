@@ -48,6 +48,21 @@ private:
     int last_ = -1;
 };
 
+// Reciprocal normalisation weights 1 / W(x, y), W = sum of f over the kernel offsets inside the
+// frame (bloom.cpp). Rows within K of the top or bottom each have their own; the rows between
+// share one, so this holds (2K + 1) x w values, not w x h.
+struct FrameWeights {
+    int w = 0, top = 0, bottom = 0;  // rows [top, bottom) are interior
+    std::vector<double> rows;        // rows 0 .. top - 1, the interior row, rows bottom .. h - 1
+    size_t offset(int y) const  // of row y in `rows`
+    {
+        const int i = y < top ? y : y < bottom ? top : top + 1 + (y - bottom);
+        return size_t(i) * size_t(w);
+    }
+    const double* row(int y) const { return rows.data() + offset(y); }
+};
+FrameWeights frame_weights(const KernelRows& k, int w, int h, int nthreads);
+
 // The FFT length >= n that kissfft runs fastest (bloom.cpp); `even` for the row length
 int smooth_size(int n, bool even = false);
 
@@ -64,7 +79,7 @@ FftIsa fft_isa_default();
 
 // For every plane p (w x h): p := (p convolved with the kernel k) * inv_wsum, by 2D FFT
 void fft_convolve(FftIsa isa, std::vector<Plane>& planes, int w, int h, const KernelRows& k,
-                  const Plane& inv_wsum, int nthreads, Progress& prog);
+                  const FrameWeights& inv_wsum, int nthreads, Progress& prog);
 int64_t fft_progress_units(FftIsa isa, const KernelRows& k, int w, int h, int nplanes);
 // The fft method on one instruction set: bloom_planes(..., BloomMethod::FFT) with `isa`
 void fft_bloom(FftIsa isa, std::vector<Plane>& planes, int w, int h, double r, int nthreads = 0,
@@ -72,7 +87,7 @@ void fft_bloom(FftIsa isa, std::vector<Plane>& planes, int w, int h, double r, i
 
 #define OTM_FFT_DECLARE(ns)                                                                           \
     namespace ns {                                                                                    \
-    void convolve(std::vector<Plane>& planes, int w, int h, const KernelRows& k, const Plane& inv_wsum, \
+    void convolve(std::vector<Plane>& planes, int w, int h, const KernelRows& k, const FrameWeights& inv_wsum, \
                   int nthreads, Progress& prog);                                                      \
     int64_t progress_units(const KernelRows& k, int w, int h, int nplanes);                           \
     bool built(); /* compiled for its instruction set */                                             \

@@ -116,9 +116,42 @@ using Fft = kissfft<V>;
 static_assert(sizeof(C) == 2 * sizeof(V), "std::complex<V> must be {re, im}");
 
 inline double* lanes(C* z) { return reinterpret_cast<double*>(z); }
+inline const double* zl2(const std::vector<C>& z, int i) { return reinterpret_cast<const double*>(&z[size_t(i)]); }
 inline const double* lanes(const C* z) { return reinterpret_cast<const double*>(z); }
 
 constexpr int kRows = 2 * L;  // rows per row-pass step: L pairs, one per lane
+
+// An L x L block of doubles in L vectors, for the transposes between rows and lanes
+typedef double Raw __attribute__((vector_size(L * sizeof(double))));
+typedef long long RawIndex __attribute__((vector_size(L * sizeof(long long))));
+
+inline Raw load(const double* p)
+{
+    Raw r;
+    __builtin_memcpy(&r, p, sizeof r);
+    return r;
+}
+inline void store(double* p, Raw r) { __builtin_memcpy(p, &r, sizeof r); }
+
+// m := its transpose. At each step H = L/2, ..., 1, rows i and i + H (bit H of i clear) swap
+// the H x H blocks off their diagonal: after all steps every element has moved from (i, l)
+// to (l, i).
+inline void transpose(Raw (&m)[L])
+{
+    for (int H = L / 2; H >= 1; H /= 2) {
+        RawIndex lo, hi;
+        for (int l = 0; l < L; ++l) {
+            lo[l] = (l & H) ? L + l - H : l;  // row i keeps its lanes without bit H, takes row j's
+            hi[l] = (l & H) ? L + l : l + H;  // row j keeps its lanes with bit H, takes row i's
+        }
+        for (int i = 0; i < L; ++i)
+            if (!(i & H)) {
+                const Raw a = m[i], b = m[i + H];
+                m[i] = __builtin_shuffle(a, b, lo);
+                m[i + H] = __builtin_shuffle(a, b, hi);
+            }
+    }
+}
 
 class Convolver {
 public:
@@ -129,17 +162,18 @@ public:
     {
         // The kernel centred at the origin with wrap-around: rows dy mod ph, columns dx mod pw
         const int K = k.K;
-        auto kernel_row = [&](int y, double* row) {
-            const int dy = y <= K ? y : y - ph_;
-            if (dy < -K || dy > K)
-                return false;
-            std::fill(row, row + pw_, 0.0);
+        std::vector<double> krows(size_t(2 * K + 1) * pw_, 0.0);
+        for (int dy = -K; dy <= K; ++dy) {
+            double* row = &krows[size_t(dy + K) * pw_];
             const int s = k.span[dy + K];
             for (int dx = -s; dx <= s; ++dx)
                 row[(dx + pw_) % pw_] = k.w[dy + K][dx + s];
-            return true;
+        }
+        auto kernel_row = [&](int y) -> const double* {
+            const int dy = y <= K ? y : y - ph_;
+            return dy < -K || dy > K ? nullptr : &krows[size_t(dy + K) * pw_];
         };
-        forward_rows(ph_, kernel_row);
+        forward_rows(ph_, pw_, kernel_row);
         const double norm = 1.0 / (double(pw_) * double(ph_));  // the inverse transforms' 1/N
         OIIO::parallel_for_range(int64_t(0), int64_t(nb_), [&](int64_t b0, int64_t b1) {
             const Fft fwd_col(size_t(ph_), false);  // one plan per task: no shared scratch
@@ -155,14 +189,9 @@ public:
     }
 
     // p (w x h) := (p convolved with the kernel) * inv_wsum
-    void convolve(Plane& p, const Plane& inv_wsum)
+    void convolve(Plane& p, const FrameWeights& inv_wsum)
     {
-        auto plane_row = [&](int y, double* row) {
-            std::copy(p.begin() + size_t(y) * w_, p.begin() + size_t(y + 1) * w_, row);
-            std::fill(row + w_, row + pw_, 0.0);
-            return true;
-        };
-        forward_rows(h_, plane_row);
+        forward_rows(h_, w_, [&](int y) { return p.data() + size_t(y) * w_; });
         // Columns: transform, multiply by the kernel's spectrum, transform back
         OIIO::parallel_for_range(int64_t(0), int64_t(nb_), [&](int64_t b0, int64_t b1) {
             const Fft fwd_col(size_t(ph_), false), inv_col(size_t(ph_), true);
@@ -192,9 +221,10 @@ private:
     C* block(int64_t b) { return reinterpret_cast<C*>(&spec_[size_t(b) * ps_ * 2]); }
 
     // spectrum rows [0, ph) := the half spectra (u in [0, pw/2]) along x of rows [0, rows)
-    // (zero beyond); row(y, buf) fills pw values, or returns false for a row of zeros
+    // (zero beyond); row(y) gives the n <= pw values of row y (zero beyond n), or null for a row
+    // of zeros
     template <class RowFn>
-    void forward_rows(int rows, RowFn row)
+    void forward_rows(int rows, int n, RowFn row)
     {
         const int64_t steps = (int64_t(rows) + kRows - 1) / kRows;
         const int written = int(std::min<int64_t>(steps * kRows, ps_));
@@ -204,48 +234,66 @@ private:
             }, par(nthreads_));
         OIIO::parallel_for_range(int64_t(0), steps, [&](int64_t s0, int64_t s1) {
             const Fft fwd_row(size_t(pw_), false);
-            std::vector<double> buf(static_cast<size_t>(pw_));
             std::vector<C> z(static_cast<size_t>(pw_)), Z(static_cast<size_t>(pw_));
             double* zl = lanes(z.data());
+            const std::vector<double> zeros(static_cast<size_t>(n), 0.0);
             for (int64_t st = s0; st < s1; ++st) {
                 const int y0 = int(st) * kRows;
                 // Pack row pair q into lane q: re = row y0 + 2q, im = row y0 + 2q + 1
+                // (z as doubles: per x, re of lanes 0..L-1, then im: row y0 + j goes to (j % 2) L + j / 2)
+                const double* src[kRows];
                 bool any = false;
                 for (int j = 0; j < kRows; ++j) {
-                    const int y = y0 + j, q = j / 2, off = (j % 2) * L + q;
-                    if (y < rows && row(y, buf.data())) {
-                        any = true;
-                        for (int x = 0; x < pw_; ++x)
-                            zl[size_t(x) * 2 * L + off] = buf[size_t(x)];
-                    } else {
-                        for (int x = 0; x < pw_; ++x)
-                            zl[size_t(x) * 2 * L + off] = 0.0;
-                    }
+                    const double* r = y0 + j < rows ? row(y0 + j) : nullptr;
+                    any = any || r;
+                    src[(j % 2) * L + j / 2] = r ? r : zeros.data();
                 }
                 if (!any) {
                     for (int b = 0; b < nb_; ++b)
                         std::fill(block(b) + y0, block(b) + y0 + kRows, C());
                     continue;
                 }
+                int x = 0;
+                for (; x + L <= n; x += L)  // L values of each row: two L x L blocks per step
+                    for (int half = 0; half < 2; ++half) {
+                        Raw m[L];
+                        for (int q = 0; q < L; ++q)
+                            m[q] = load(src[half * L + q] + x);
+                        transpose(m);
+                        for (int i = 0; i < L; ++i)
+                            store(zl + size_t(x + i) * kRows + half * L, m[i]);
+                    }
+                for (; x < n; ++x)
+                    for (int j = 0; j < kRows; ++j)
+                        zl[size_t(x) * kRows + j] = src[j][x];
+                std::fill(zl + size_t(n) * kRows, zl + size_t(pw_) * kRows, 0.0);
                 fwd_row.transform(z.data(), Z.data());
                 // Split into the pair's spectra and transpose lanes (pairs) into blocks (columns)
                 for (int b = 0; b < nb_; ++b) {
                     double* out = lanes(block(b) + y0);  // rows y0 .. y0 + 2L - 1 of columns b L ..
+                    Raw ar[L], ai[L], br[L], bi[L];
                     for (int l = 0; l < L; ++l) {
                         const int u = std::min(b * L + l, hw_ - 1);  // lanes past pw/2: a repeat, unused
-                        const V zr = Z[size_t(u)].real(), zi = Z[size_t(u)].imag();
-                        const V mr = Z[size_t((pw_ - u) % pw_)].real(), mi = Z[size_t((pw_ - u) % pw_)].imag();
+                        const double* zu = zl2(Z, u);
+                        const double* zm = zl2(Z, (pw_ - u) % pw_);
+                        const Raw zr = load(zu), zi = load(zu + L), mr = load(zm), mi = load(zm + L);
                         // A = (Z[u] + conj Z[-u]) / 2, B = (Z[u] - conj Z[-u]) / 2i
-                        const V ar = V(0.5) * (zr + mr), ai = V(0.5) * (zi - mi);
-                        const V br = V(0.5) * (zi + mi), bi = V(0.5) * (mr - zr);
-                        for (int q = 0; q < L; ++q) {
-                            double* ra = out + size_t(2 * q) * 2 * L;  // row y0 + 2q
-                            double* rb = ra + 2 * L;                   // row y0 + 2q + 1
-                            ra[l] = ar.x[q];
-                            ra[L + l] = ai.x[q];
-                            rb[l] = br.x[q];
-                            rb[L + l] = bi.x[q];
-                        }
+                        ar[l] = 0.5 * (zr + mr);
+                        ai[l] = 0.5 * (zi - mi);
+                        br[l] = 0.5 * (zi + mi);
+                        bi[l] = 0.5 * (mr - zr);
+                    }
+                    transpose(ar);
+                    transpose(ai);
+                    transpose(br);
+                    transpose(bi);
+                    for (int q = 0; q < L; ++q) {
+                        double* ra = out + size_t(2 * q) * 2 * L;  // row y0 + 2q
+                        double* rb = ra + 2 * L;                   // row y0 + 2q + 1
+                        store(ra, ar[q]);
+                        store(ra + L, ai[q]);
+                        store(rb, br[q]);
+                        store(rb + L, bi[q]);
                     }
                 }
             }
@@ -254,7 +302,7 @@ private:
     }
 
     // p := rows [0, h) of the inverse transform along x of the spectrum (two rows per lane), * inv_wsum
-    void inverse_rows(Plane& p, const Plane& inv_wsum)
+    void inverse_rows(Plane& p, const FrameWeights& inv_wsum)
     {
         const int64_t steps = (int64_t(h_) + kRows - 1) / kRows;
         OIIO::parallel_for_range(int64_t(0), steps, [&](int64_t s0, int64_t s1) {
@@ -267,30 +315,59 @@ private:
                 // Z = X + i Y over the full row, X and Y Hermitian; lane q for rows y0 + 2q, y0 + 2q + 1
                 for (int b = 0; b < nb_; ++b) {
                     const double* in = lanes(block(b) + y0);
+                    Raw xr[L], xi[L], yr[L], yi[L];  // row q: lanes l (columns); transposed: row l, lanes q
+                    for (int q = 0; q < L; ++q) {
+                        const double* ra = in + size_t(2 * q) * 2 * L;
+                        xr[q] = load(ra);
+                        xi[q] = load(ra + L);
+                        yr[q] = load(ra + 2 * L);
+                        yi[q] = load(ra + 3 * L);
+                    }
+                    transpose(xr);
+                    transpose(xi);
+                    transpose(yr);
+                    transpose(yi);
                     for (int l = 0; l < L && b * L + l < hw_; ++l) {
                         const int u = b * L + l;
                         double* zu = Zl + size_t(u) * 2 * L;
-                        double* zm = Zl + size_t(pw_ - u) * 2 * L;
-                        const bool mirror = u > 0 && u < pw_ - u;
-                        for (int q = 0; q < L; ++q) {
-                            const double* ra = in + size_t(2 * q) * 2 * L;
-                            const double* rb = ra + 2 * L;
-                            const double xr = ra[l], xi = ra[L + l], yr = rb[l], yi = rb[L + l];
-                            zu[q] = xr - yi;
-                            zu[L + q] = xi + yr;
-                            if (mirror) {  // conj X + i conj Y
-                                zm[q] = xr + yi;
-                                zm[L + q] = yr - xi;
-                            }
+                        store(zu, xr[l] - yi[l]);
+                        store(zu + L, xi[l] + yr[l]);
+                        if (u > 0 && u < pw_ - u) {  // conj X + i conj Y
+                            double* zm = Zl + size_t(pw_ - u) * 2 * L;
+                            store(zm, xr[l] + yi[l]);
+                            store(zm + L, yr[l] - xi[l]);
                         }
                     }
                 }
                 inv_row.transform(Z.data(), z.data());
-                for (int j = 0; j < kRows && y0 + j < h_; ++j) {
-                    const int q = j / 2, off = (j % 2) * L + q;
-                    const size_t r0 = size_t(y0 + j) * w_;
-                    for (int x = 0; x < w_; ++x)
-                        p[r0 + x] = zl[size_t(x) * 2 * L + off] * inv_wsum[r0 + x];
+                // Row y0 + j is lane (j % 2) L + j / 2 of z, as packed
+                double* dst[kRows];
+                const double* iw[kRows];
+                const int nrows = std::min(kRows, h_ - y0);
+                for (int j = 0; j < nrows; ++j) {
+                    dst[(j % 2) * L + j / 2] = p.data() + size_t(y0 + j) * w_;
+                    iw[(j % 2) * L + j / 2] = inv_wsum.row(y0 + j);
+                }
+                if (nrows == kRows) {
+                    int x = 0;
+                    for (; x + L <= w_; x += L)
+                        for (int half = 0; half < 2; ++half) {
+                            Raw m[L];
+                            for (int i = 0; i < L; ++i)
+                                m[i] = load(zl + size_t(x + i) * kRows + half * L);
+                            transpose(m);
+                            for (int q = 0; q < L; ++q)
+                                store(dst[half * L + q] + x, m[q] * load(iw[half * L + q] + x));
+                        }
+                    for (; x < w_; ++x)
+                        for (int j = 0; j < kRows; ++j)
+                            dst[j][x] = zl[size_t(x) * kRows + j] * iw[j][x];
+                } else {
+                    for (int j = 0; j < nrows; ++j) {
+                        const int o = (j % 2) * L + j / 2;
+                        for (int x = 0; x < w_; ++x)
+                            dst[o][x] = zl[size_t(x) * kRows + o] * iw[o][x];
+                    }
                 }
             }
             prog_.add(s1 - s0);
@@ -306,7 +383,7 @@ private:
 
 }  // namespace
 
-void convolve(std::vector<Plane>& planes, int w, int h, const KernelRows& k, const Plane& inv_wsum, int nthreads,
+void convolve(std::vector<Plane>& planes, int w, int h, const KernelRows& k, const FrameWeights& inv_wsum, int nthreads,
               Progress& prog)
 {
     Convolver conv(k, w, h, nthreads, prog);
