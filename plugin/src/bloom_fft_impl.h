@@ -160,31 +160,56 @@ public:
           nb_((hw_ + L - 1) / L), ps_((ph_ + kRows - 1) / kRows * kRows), nthreads_(nthreads), prog_(prog),
           spec_(size_t(nb_) * ps_ * 2), kspec_(size_t(nb_) * ps_)
     {
-        // The kernel centred at the origin with wrap-around: rows dy mod ph, columns dx mod pw
+        // The kernel centred at the origin with wrap-around, at offsets |dx| <= pw/2 and
+        // |dy| <= ph/2 only: then it is even on the torus too (index pw - i holds dx = -i), which
+        // the real spectrum below relies on. The offsets left out (only when pw or ph < 2K + 1,
+        // i.e. a frame narrower than K) exceed any offset between two pixels of the frame.
         const int K = k.K;
         std::vector<double> krows(size_t(2 * K + 1) * pw_, 0.0);
         for (int dy = -K; dy <= K; ++dy) {
             double* row = &krows[size_t(dy + K) * pw_];
             const int s = k.span[dy + K];
             for (int dx = -s; dx <= s; ++dx)
-                row[(dx + pw_) % pw_] = k.w[dy + K][dx + s];
+                if (2 * std::abs(dx) <= pw_)
+                    row[(dx + pw_) % pw_] = k.w[dy + K][dx + s];
         }
         auto kernel_row = [&](int y) -> const double* {
-            const int dy = y <= K ? y : y - ph_;
+            const int dy = 2 * y <= ph_ ? y : y - ph_;
             return dy < -K || dy > K ? nullptr : &krows[size_t(dy + K) * pw_];
         };
         forward_rows(ph_, pw_, kernel_row);
+        // Columns. The kernel is even in x, so its row spectra are real (their imaginary parts
+        // are rounding, dropped), and even in y, so each column's transform is real too: columns
+        // u and u + 1 (u even) go through one complex transform as its real and imaginary parts
+        // and come out as the real and imaginary parts. Lane j of the transform for blocks
+        // 2c, 2c + 1 holds columns 2Lc + 2j and 2Lc + 2j + 1: every column has the same partner
+        // whatever L, so every instruction set still gives the same bits.
         const double norm = 1.0 / (double(pw_) * double(ph_));  // the inverse transforms' 1/N
-        OIIO::parallel_for_range(int64_t(0), int64_t(nb_), [&](int64_t b0, int64_t b1) {
+        OIIO::parallel_for_range(int64_t(0), int64_t((nb_ + 1) / 2), [&](int64_t c0, int64_t c1) {
             const Fft fwd_col(size_t(ph_), false);  // one plan per task: no shared scratch
-            std::vector<C> tmp(static_cast<size_t>(ph_));
-            for (int64_t b = b0; b < b1; ++b) {
-                fwd_col.transform(block(b), tmp.data());
-                V* ks = &kspec_[size_t(b) * ps_];
+            std::vector<C> in(static_cast<size_t>(ph_)), out(static_cast<size_t>(ph_));
+            double* il = lanes(in.data());
+            const double* ol = lanes(out.data());
+            for (int64_t c = c0; c < c1; ++c) {
+                const int nblocks = std::min<int>(2, nb_ - int(2 * c));
+                // Column 2Lc + i is lane i % L of block 2c + i / L (zero past the last block)
+                auto column = [&](int i, int v) {
+                    return i / L < nblocks ? lanes(block(2 * c + i / L) + v)[i % L] : 0.0;
+                };
                 for (int v = 0; v < ph_; ++v)
-                    ks[v] = tmp[size_t(v)].real() * V(norm);
+                    for (int j = 0; j < L; ++j) {
+                        il[size_t(v) * 2 * L + j] = column(2 * j, v);
+                        il[size_t(v) * 2 * L + L + j] = column(2 * j + 1, v);
+                    }
+                fwd_col.transform(in.data(), out.data());
+                for (int i = 0; i < nblocks * L; ++i) {
+                    double* ks = kspec_[size_t(2 * c + i / L) * ps_].x + i % L;
+                    const int part = (i % 2) * L + i / 2;  // re or im of lane i / 2
+                    for (int v = 0; v < ph_; ++v)
+                        ks[size_t(v) * L] = ol[size_t(v) * 2 * L + part] * norm;
+                }
+                prog_.add(nblocks);
             }
-            prog_.add(b1 - b0);
         }, par(nthreads_));
     }
 
