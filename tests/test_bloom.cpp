@@ -157,6 +157,31 @@ TEST(BloomFft, EveryInstructionSetGivesTheSameBits)
                 detail::fft_isa_name(detail::fft_isa_default()), detail::fft_isa_lanes(detail::fft_isa_default()));
 }
 
+TEST(BloomFft, UnknownInstructionSetIsAnError)
+{
+    std::string list;
+    for (const std::string& n : bloom_fft_isas())
+        list += (list.empty() ? "" : ", ") + n;
+    ASSERT_FALSE(bloom_fft_isas().empty());
+    EXPECT_EQ(bloom_fft_isas().front(), "sse2");  // the baseline runs everywhere
+    std::vector<std::vector<double>> planes(1, std::vector<double>(16, 1.0));
+    try {
+        bloom_planes_fft(planes, 4, 4, 8, "neon");
+        ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()), "bloom fft: instruction set 'neon' does not run here; expected one of " + list);
+    }
+    // The same through the environment, on the command line: one line, non-zero exit, no output
+    const std::string dir = test::temp_dir("bloom_isa_env");
+    test::write_exr(dir + "/in.exr", random_hdr(32, 24, 5), PixelDepth::Half);
+    const test::RunResult r = test::run("OTM_FFT_ISA=neon " + test::quote(OTM_CLI) + " bloom " + test::quote(dir + "/in.exr") + " -o "
+                            + test::quote(dir + "/out.exr") + " --radius 8");
+    EXPECT_NE(r.code, 0);
+    EXPECT_NE(r.output.find("OTM_FFT_ISA: 'neon' does not run here; expected one of " + list), std::string::npos)
+        << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/out.exr"));
+}
+
 TEST(Bloom, EnergyIsConservedAwayFromBorders)
 {
     Image img = Image::make(80, 80);

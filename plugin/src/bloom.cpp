@@ -173,10 +173,16 @@ bool fft_isa_supported(FftIsa isa)
 FftIsa fft_isa_default()
 {
     static const FftIsa isa = [] {
-        if (const char* e = std::getenv("OTM_FFT_ISA"))
+        if (const char* e = std::getenv("OTM_FFT_ISA")) {
+            std::string list;
             for (FftIsa i : { FftIsa::SSE2, FftIsa::AVX2, FftIsa::AVX512 })
-                if (std::string(e) == fft_isa_name(i) && fft_isa_supported(i))
-                    return i;
+                if (fft_isa_supported(i)) {
+                    if (std::string(e) == fft_isa_name(i))
+                        return i;
+                    list += (list.empty() ? "" : ", ") + std::string(fft_isa_name(i));
+                }
+            throw Error(std::string("OTM_FFT_ISA: '") + e + "' does not run here; expected one of " + list);
+        }
         for (FftIsa i : { FftIsa::AVX512, FftIsa::AVX2 })
             if (fft_isa_supported(i))
                 return i;
@@ -544,6 +550,28 @@ void detail::fft_bloom(FftIsa isa, std::vector<Plane>& planes, int w, int h, dou
     fft_convolve(isa, planes, w, h, k, inv_wsum, nthreads, prog);
 }
 
+std::vector<std::string> bloom_fft_isas()
+{
+    std::vector<std::string> out;
+    for (detail::FftIsa i : { detail::FftIsa::SSE2, detail::FftIsa::AVX2, detail::FftIsa::AVX512 })
+        if (detail::fft_isa_supported(i))
+            out.push_back(detail::fft_isa_name(i));
+    return out;
+}
+
+std::string bloom_fft_isa() { return detail::fft_isa_name(detail::fft_isa_default()); }
+
+void bloom_planes_fft(std::vector<Plane>& planes, int w, int h, double r, const std::string& isa, int nthreads)
+{
+    for (detail::FftIsa i : { detail::FftIsa::SSE2, detail::FftIsa::AVX2, detail::FftIsa::AVX512 })
+        if (isa == detail::fft_isa_name(i) && detail::fft_isa_supported(i))
+            return detail::fft_bloom(i, planes, w, h, r, nthreads);
+    std::string list;
+    for (const std::string& n : bloom_fft_isas())
+        list += (list.empty() ? "" : ", ") + n;
+    throw Error("bloom fft: instruction set '" + isa + "' does not run here; expected one of " + list);
+}
+
 void blur_planes_gaussian(std::vector<Plane>& planes, int w, int h, double sigma, int nthreads)
 {
     if (!(sigma > 0) || w <= 0 || h <= 0)
@@ -637,7 +665,8 @@ bool bloom(Image& dst, const Image& src, const BloomOptions& o, const ToneSetup*
         for (int ch = 0; ch < 3; ++ch)
             p[ch] = float(double(s[ch]) + o.mix * (spread[ch][i] - bright[ch][i]));
     }
-    rep.reason = std::string("bloom ") + bloom_method_name(o.method) + " r = " + fmt_num(o.radius) + " px, mix "
+    rep.reason = std::string("bloom ") + bloom_method_name(o.method)
+                 + (o.method == BloomMethod::FFT ? " (" + bloom_fft_isa() + " lanes)" : std::string()) + " r = " + fmt_num(o.radius) + " px, mix "
                  + fmt_num(o.mix) + ", " + std::to_string(rep.bright_pixels) + " pixels"
                  + (o.threshold ? " above " + fmt_num(*o.threshold) + " x display white" : "");
     if (report)

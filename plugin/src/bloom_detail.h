@@ -74,7 +74,7 @@ const char* fft_isa_name(FftIsa isa);
 int fft_isa_lanes(FftIsa isa);
 bool fft_isa_supported(FftIsa isa);  // this build has it and this CPU and OS run it
 // The widest supported set, or the one named by the environment variable OTM_FFT_ISA
-// (sse2, avx2, avx512) where that is supported
+// (sse2, avx2, avx512); throws otm::Error if that names a set that does not run here
 FftIsa fft_isa_default();
 
 // For every plane p (w x h): p := (p convolved with the kernel k) * inv_wsum, by 2D FFT

@@ -92,16 +92,29 @@ int bench_bloom(const std::string& out_path, bool quick)
                 td = std::min(td, seconds_since(t0) * double(s.h) / band);
             }
             rows.push_back({ s.name, "direct", r, td, band < s.h });
-            for (BloomMethod m : { BloomMethod::FFT, BloomMethod::Fast }) {
+            // fft on its default instruction set, then at r = 32 on every other set this CPU runs
+            struct Variant {
+                BloomMethod m;
+                std::string isa;  // fft only; empty: the default
+            };
+            std::vector<Variant> variants = { { BloomMethod::FFT, "" }, { BloomMethod::Fast, "" } };
+            if (r == 32)
+                for (const std::string& isa : bloom_fft_isas())
+                    if (isa != bloom_fft_isa())
+                        variants.push_back({ BloomMethod::FFT, isa });
+            for (const Variant& var : variants) {
                 Planes p = src;
                 double t = 1e30;
                 for (int rep = 0; rep < 5; ++rep) {
                     p = src;
                     const auto t0 = std::chrono::steady_clock::now();
-                    bloom_planes(p, s.w, s.h, r, m);
+                    if (var.isa.empty())
+                        bloom_planes(p, s.w, s.h, r, var.m);
+                    else
+                        bloom_planes_fft(p, s.w, s.h, r, var.isa);
                     t = std::min(t, seconds_since(t0));
                 }
-                Row row{ s.name, bloom_method_name(m), r, t, false };
+                Row row{ s.name, var.isa.empty() ? bloom_method_name(var.m) : "fft (" + var.isa + ")", r, t, false };
                 // Error against direct on the band
                 double worst = 0, mean = 0, worst_abs = 0, peak = 0;
                 size_t n = 0;
@@ -158,13 +171,22 @@ int bench_bloom(const std::string& out_path, bool quick)
     for (const Size& s : sizes) {
         notes << "- " << s.name << ": fft at r = 32 is " << fmt_num(find(s.name, "direct", 32) / find(s.name, "fft", 32))
               << "x faster than direct (target >= 50x)";
+        for (const std::string& isa : bloom_fft_isas())
+            if (isa != bloom_fft_isa())
+                notes << " (" << isa << ": " << fmt_num(find(s.name, "direct", 32) / find(s.name, "fft (" + isa + ")", 32))
+                      << "x)";
         if (!quick)
             notes << "; fft at r = 128 costs " << fmt_num(find(s.name, "fft", 128) / find(s.name, "fft", 8))
                   << "x fft at r = 8 (target <= 1.3x)";
         notes << ".\n";
     }
+    std::string isas;
+    for (const std::string& n : bloom_fft_isas())
+        isas += (isas.empty() ? "" : ", ") + n;
     const std::string report = "Machine: " + machine_description() + ". All threads. Scene: built-in `lights`. "
                                "Best of 3 (direct) or 5 (fft, fast) runs.\n"
+                               "fft runs kissfft on " + bloom_fft_isa() + " lanes here (sets this CPU runs: " + isas
+                               + "; every set gives the same bits); rows `fft (set)` time the others at r = 32.\n"
                                "Direct times marked (est.) were measured on a band of rows through the middle of "
                                "the frame and scaled to the frame height; errors are against direct on that band "
                                "(relative to each pixel's direct value).\n\n"

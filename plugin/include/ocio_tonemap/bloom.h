@@ -25,10 +25,12 @@
 //   direct  O(N r^2) reference, double accumulation.
 //   fft     exact up to rounding: double-precision FFT (kissfft, BSD-3), padded so the circular
 //           convolution equals the linear one (borders identical to direct); O(N log N), cost
-//           nearly independent of r. Real input: two rows per complex row FFT and only the
-//           pw/2 + 1 Hermitian columns transformed; the kernel's spectrum is real (f is even).
-//           The border weights sum_q f are exact sums of kernel spans (prefix sums), not a
-//           transform.
+//           nearly independent of r. kissfft runs on lanes of 2, 4 or 8 doubles (SSE2, AVX2,
+//           AVX-512, the widest the CPU runs, picked at run time): each call transforms that many
+//           rows or columns, one per lane, and every set gives the same bits. Real input: two
+//           rows per complex row FFT and only the pw/2 + 1 Hermitian columns transformed; the
+//           kernel's spectrum is real (f is even), two columns per transform. The border weights
+//           sum_q f are exact sums of kernel spans (prefix sums), not a transform.
 //   fast    sum of four Gaussians, sigma = 0.02r, 0.06r, 0.13r, 0.25r (chosen by a continuous
 //           least-squares fit over the disc: kernel error 0.023 of its peak), with weights
 //           refitted on the pixel grid for each r; each Gaussian by a separable exact kernel
@@ -76,6 +78,16 @@ void validate(const BloomOptions& o);
 // Normalised bloom of planar channels (w x h each, in place), no mix and no bright pass.
 void bloom_planes(std::vector<std::vector<double>>& planes, int w, int h, double r, BloomMethod m,
                   int nthreads = 0, const std::function<void(double)>& progress = {});
+
+// The fft method's instruction sets ("sse2", "avx2", "avx512": lanes of 2, 4, 8 doubles) that
+// this build and CPU run, narrowest first; the one it uses is the widest, or the one the
+// environment variable OTM_FFT_ISA names where that runs here.
+std::vector<std::string> bloom_fft_isas();
+std::string bloom_fft_isa();
+// bloom_planes(..., BloomMethod::FFT) on the named instruction set; throws otm::Error naming
+// the sets that run here if `isa` is not one of them
+void bloom_planes_fft(std::vector<std::vector<double>>& planes, int w, int h, double r, const std::string& isa,
+                      int nthreads = 0);
 
 // The direct method for output rows [y0, y1) only (the rest of `planes` is left as it was);
 // benchmarks time it on a band and check the other methods against it.
