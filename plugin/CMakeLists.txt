@@ -1,6 +1,7 @@
 # ocio-tonemap plugin: measures images and drives the config's dynamic properties.
-add_library(ocio_tonemap_plugin STATIC src/plugin.cpp src/bloom.cpp src/bloom_fft_sse2.cpp src/bloom_fft_avx2.cpp
-  src/bloom_fft_avx512.cpp src/night.cpp src/auto.cpp)
+set(OTM_FFT_SOURCES src/bloom_fft_sse2_f64.cpp src/bloom_fft_avx2_f64.cpp src/bloom_fft_avx512_f64.cpp
+  src/bloom_fft_sse2_f32.cpp src/bloom_fft_avx2_f32.cpp src/bloom_fft_avx512_f32.cpp)
+add_library(ocio_tonemap_plugin STATIC src/plugin.cpp src/bloom.cpp ${OTM_FFT_SOURCES} src/night.cpp src/auto.cpp)
 add_library(ocio_tonemap::plugin ALIAS ocio_tonemap_plugin)
 target_include_directories(ocio_tonemap_plugin PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -8,8 +9,7 @@ target_link_libraries(ocio_tonemap_plugin PUBLIC otm_core)
 set_target_properties(ocio_tonemap_plugin PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The fft method's lanes: no contraction into FMA, which only some instruction sets have, so that
 # every set rounds the same and gives the same bits (bloom_fft_impl.h)
-set_source_files_properties(src/bloom_fft_sse2.cpp src/bloom_fft_avx2.cpp src/bloom_fft_avx512.cpp
-  PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+set_source_files_properties(${OTM_FFT_SOURCES} PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 install(TARGETS ocio_tonemap_plugin ARCHIVE DESTINATION lib)
 install(DIRECTORY include/ DESTINATION include)
 

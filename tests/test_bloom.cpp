@@ -3,6 +3,7 @@
 #include "helpers.h"
 #include "ocio_tonemap/bloom.h"
 #include "scenes/scenes.h"
+#include "util/format.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,15 +14,15 @@ using namespace otm;
 
 namespace {
 constexpr double kFftRelTolerance = 1e-5;  // the bound; double FFT reaches ~1e-12
-// fast (four fitted Gaussians) against direct, on random HDR frames with bright spots
-// (BloomFast.ErrorIsMeasuredAndBounded prints the measured values). Relative to each pixel the
-// error is largest near the kernel's rim, where f is tiny and the fit's 0.048 residual is not,
-// so we state the mean and 99th percentile of the per-pixel relative error and the worst
-// error relative to the frame's brightest bloomed value.
-// Measured: mean 0.011, p99 0.175, worst 0.011 of the peak (r = 8 and 32).
-constexpr double kFastMeanRelError = 0.02;
-constexpr double kFastP99RelError = 0.25;
-constexpr double kFastPeakRelError = 0.02;
+// fast (the fft method in float) against direct, on random HDR frames with bright spots
+// (BloomFast.ErrorIsMeasuredAndBounded prints the measured values): the mean and 99th
+// percentile of the per-pixel relative error, and the worst error relative to the frame's
+// brightest bloomed value. Float rounds at 6e-8; the transforms' sums grow that by their
+// length and by the peak's ratio to each pixel. Measured: mean 4.3e-6, p99 4.0e-5, worst
+// 3.7e-7 of the peak (r = 8 and 32).
+constexpr double kFastMeanRelError = 2e-5;
+constexpr double kFastP99RelError = 2e-4;
+constexpr double kFastPeakRelError = 2e-6;
 
 // Random HDR frame: log-uniform background 0.01..1 and a few spots up to 1e4
 Image random_hdr(int w, int h, unsigned seed)
@@ -119,13 +120,15 @@ TEST(BloomFft, EqualsDirectInDoubleForOddAndEvenSizes)
     }
 }
 
-// The fft method runs kissfft on lanes of 2 (SSE2), 4 (AVX2) or 8 (AVX-512) doubles, picked
-// at run time. Every set that this CPU runs must give the same bits as the 2-lane baseline
-// (same IEEE operations, no FMA contraction; lanes hold different rows and columns in each
-// set, so a lane that leaked into another would show), and equal direct in double.
+// The fft and fast methods run kissfft on lanes of 16, 32 or 64 bytes (SSE2, AVX2, AVX-512:
+// 2, 4, 8 doubles or 4, 8, 16 floats), picked at run time. Every set that this CPU runs must
+// give the same bits as the 16-byte baseline (same IEEE operations, no FMA contraction; lanes
+// hold different rows and columns in each set, so a lane that leaked into another would show),
+// and equal direct: fft per pixel in double, fast relative to the frame's peak.
 TEST(BloomFft, EveryInstructionSetGivesTheSameBits)
 {
     using detail::FftIsa;
+    using detail::FftPrecision;
     for (auto [w, h] : { std::pair{ 97, 61 }, std::pair{ 64, 50 }, std::pair{ 33, 1 }, std::pair{ 203, 37 } }) {
         const Image img = random_hdr(w, h, unsigned(w * 7 + h));
         std::vector<std::vector<double>> planes(3, std::vector<double>(size_t(w) * h));
@@ -133,28 +136,65 @@ TEST(BloomFft, EveryInstructionSetGivesTheSameBits)
             for (int c = 0; c < 3; ++c)
                 planes[size_t(c)][i] = img.pixel(i)[c];
         for (double r : { 8.0, 32.0 }) {
-            auto d = planes, base = planes;
+            auto d = planes;
             bloom_planes(d, w, h, r, BloomMethod::Direct);
-            detail::fft_bloom(FftIsa::SSE2, base, w, h, r);
-            for (FftIsa isa : { FftIsa::SSE2, FftIsa::AVX2, FftIsa::AVX512 }) {
-                if (!detail::fft_isa_supported(isa)) {
-                    std::printf("[ bloom ] %s: not run by this CPU or build\n", detail::fft_isa_name(isa));
-                    continue;
+            double peak = 0;
+            for (const auto& p : d)
+                peak = std::max(peak, *std::max_element(p.begin(), p.end()));
+            for (FftPrecision prec : { FftPrecision::Double, FftPrecision::Single }) {
+                const char* pname = prec == FftPrecision::Double ? "double" : "float";
+                auto base = planes;
+                detail::fft_bloom(FftIsa::SSE2, prec, base, w, h, r);
+                for (FftIsa isa : { FftIsa::SSE2, FftIsa::AVX2, FftIsa::AVX512 }) {
+                    if (!detail::fft_isa_supported(isa)) {
+                        std::printf("[ bloom ] %s: not run by this CPU or build\n", detail::fft_isa_name(isa));
+                        continue;
+                    }
+                    auto f = planes;
+                    detail::fft_bloom(isa, prec, f, w, h, r);
+                    double worst = 0, worst_abs = 0;
+                    for (int c = 0; c < 3; ++c)
+                        for (size_t i = 0; i < f[size_t(c)].size(); ++i) {
+                            const double e = std::fabs(f[size_t(c)][i] - d[size_t(c)][i]);
+                            worst = std::max(worst, e / std::fabs(d[size_t(c)][i]));
+                            worst_abs = std::max(worst_abs, e);
+                        }
+                    const std::string what = std::string(detail::fft_isa_name(isa)) + " " + pname + " "
+                                             + std::to_string(w) + "x" + std::to_string(h) + " r = " + fmt_num(r);
+                    if (prec == FftPrecision::Double)
+                        EXPECT_LE(worst, kFftRelTolerance) << what;
+                    else
+                        EXPECT_LE(worst_abs / peak, kFastPeakRelError) << what;
+                    EXPECT_TRUE(f == base) << what << ": not bit-identical to sse2";
                 }
-                auto f = planes;
-                detail::fft_bloom(isa, f, w, h, r);
-                double worst = 0;
-                for (int c = 0; c < 3; ++c)
-                    for (size_t i = 0; i < f[size_t(c)].size(); ++i)
-                        worst = std::max(worst, std::fabs(f[size_t(c)][i] - d[size_t(c)][i]) / std::fabs(d[size_t(c)][i]));
-                EXPECT_LE(worst, kFftRelTolerance) << detail::fft_isa_name(isa) << " " << w << "x" << h << " r = " << r;
-                EXPECT_TRUE(f == base) << detail::fft_isa_name(isa) << " " << w << "x" << h << " r = " << r
-                                       << ": not bit-identical to sse2";
             }
         }
     }
-    std::printf("[ bloom ] fft default instruction set here: %s (%d doubles per lane)\n",
-                detail::fft_isa_name(detail::fft_isa_default()), detail::fft_isa_lanes(detail::fft_isa_default()));
+    std::printf("[ bloom ] fft default instruction set here: %s (%d doubles or %d floats per lane)\n",
+                detail::fft_isa_name(detail::fft_isa_default()),
+                detail::fft_isa_lanes(detail::fft_isa_default(), detail::FftPrecision::Double),
+                detail::fft_isa_lanes(detail::fft_isa_default(), detail::FftPrecision::Single));
+}
+
+// fast transforms in float: each plane is scaled by a power of two to at most 1 first, so
+// values near the float maximum (and tiny ones beside them) neither overflow nor smear
+TEST(BloomFast, HugeValuesDoNotOverflowTheFloatTransforms)
+{
+    Image img = random_hdr(64, 48, 3);
+    for (size_t i : { size_t(100), size_t(1500), size_t(3000) })
+        for (int c = 0; c < 3; ++c)
+            img.pixel(i)[c] = 3.0e38f;  // FLT_MAX is 3.4e38
+    img.pixel(700)[1] = 1e-30f;
+    const Image d = run_bloom(img, 8, BloomMethod::Direct), f = run_bloom(img, 8, BloomMethod::Fast);
+    double peak = 0, worst_abs = 0;
+    for (size_t i = 0; i < d.pixel_count(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            ASSERT_TRUE(std::isfinite(f.pixel(i)[c])) << "pixel " << i;
+            peak = std::max(peak, double(d.pixel(i)[c]));
+            worst_abs = std::max(worst_abs, std::fabs(double(f.pixel(i)[c]) - d.pixel(i)[c]));
+        }
+    EXPECT_GT(peak, 1e37);
+    EXPECT_LE(worst_abs / peak, kFastPeakRelError);
 }
 
 TEST(BloomFft, UnknownInstructionSetIsAnError)
@@ -302,7 +342,7 @@ TEST(BloomFast, ErrorIsMeasuredAndBounded)
                 worst_abs = std::max(worst_abs, e);
             }
         peak_rel = std::max(peak_rel, worst_abs / peak);
-        std::printf("[ bloom ] fast r = %g: worst/peak %.4f\n", r, worst_abs / peak);
+        std::printf("[ bloom ] fast r = %g: worst/peak %.2e\n", r, worst_abs / peak);
     }
     double mean = 0;
     for (double e : rel)
@@ -310,7 +350,7 @@ TEST(BloomFast, ErrorIsMeasuredAndBounded)
     mean /= double(rel.size());
     std::sort(rel.begin(), rel.end());
     const double p99 = rel[size_t(0.99 * double(rel.size() - 1))];
-    std::printf("[ bloom ] fast vs direct: mean relative %.4f, p99 relative %.4f, max %.3f, worst/peak %.4f\n",
+    std::printf("[ bloom ] fast vs direct: mean relative %.2e, p99 relative %.2e, max %.2e, worst/peak %.2e\n",
                 mean, p99, rel.back(), peak_rel);
     EXPECT_LE(mean, kFastMeanRelError);
     EXPECT_LE(p99, kFastP99RelError);

@@ -153,16 +153,20 @@ const char* fft_isa_name(FftIsa isa)
     return isa == FftIsa::AVX512 ? "avx512" : isa == FftIsa::AVX2 ? "avx2" : "sse2";
 }
 
-int fft_isa_lanes(FftIsa isa) { return isa == FftIsa::AVX512 ? 8 : isa == FftIsa::AVX2 ? 4 : 2; }
+int fft_isa_lanes(FftIsa isa, FftPrecision prec)
+{
+    const int bytes = isa == FftIsa::AVX512 ? 64 : isa == FftIsa::AVX2 ? 32 : 16;
+    return bytes / (prec == FftPrecision::Double ? 8 : 4);
+}
 
 bool fft_isa_supported(FftIsa isa)
 {
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
     // __builtin_cpu_supports also checks that the OS saves the wide registers (XCR0)
     if (isa == FftIsa::AVX512)
-        return fft_avx512::built() && __builtin_cpu_supports("avx512f");
+        return fft_avx512_f64::built() && fft_avx512_f32::built() && __builtin_cpu_supports("avx512f");
     if (isa == FftIsa::AVX2)
-        return fft_avx2::built() && __builtin_cpu_supports("avx2");
+        return fft_avx2_f64::built() && fft_avx2_f32::built() && __builtin_cpu_supports("avx2");
 #else
     if (isa != FftIsa::SSE2)
         return false;
@@ -191,24 +195,29 @@ FftIsa fft_isa_default()
     return isa;
 }
 
-void fft_convolve(FftIsa isa, std::vector<Plane>& planes, int w, int h, const KernelRows& k, const FrameWeights& inv_wsum,
-                  int nthreads, Progress& prog)
+void fft_convolve(FftIsa isa, FftPrecision prec, std::vector<Plane>& planes, int w, int h, const KernelRows& k,
+                  const FrameWeights& inv_wsum, int nthreads, Progress& prog)
 {
     if (!fft_isa_supported(isa))
         throw Error(std::string("bloom fft: instruction set ") + fft_isa_name(isa) + " is not supported here");
-    if (isa == FftIsa::AVX512)
-        fft_avx512::convolve(planes, w, h, k, inv_wsum, nthreads, prog);
-    else if (isa == FftIsa::AVX2)
-        fft_avx2::convolve(planes, w, h, k, inv_wsum, nthreads, prog);
-    else
-        fft_sse2::convolve(planes, w, h, k, inv_wsum, nthreads, prog);
+    auto* f = prec == FftPrecision::Double ? (isa == FftIsa::AVX512 ? fft_avx512_f64::convolve
+                                              : isa == FftIsa::AVX2 ? fft_avx2_f64::convolve
+                                                                    : fft_sse2_f64::convolve)
+                                           : (isa == FftIsa::AVX512 ? fft_avx512_f32::convolve
+                                              : isa == FftIsa::AVX2 ? fft_avx2_f32::convolve
+                                                                    : fft_sse2_f32::convolve);
+    f(planes, w, h, k, inv_wsum, nthreads, prog);
 }
 
-int64_t fft_progress_units(FftIsa isa, const KernelRows& k, int w, int h, int nplanes)
+int64_t fft_progress_units(FftIsa isa, FftPrecision prec, const KernelRows& k, int w, int h, int nplanes)
 {
-    return isa == FftIsa::AVX512 ? fft_avx512::progress_units(k, w, h, nplanes)
-           : isa == FftIsa::AVX2 ? fft_avx2::progress_units(k, w, h, nplanes)
-                                 : fft_sse2::progress_units(k, w, h, nplanes);
+    auto* f = prec == FftPrecision::Double ? (isa == FftIsa::AVX512 ? fft_avx512_f64::progress_units
+                                              : isa == FftIsa::AVX2 ? fft_avx2_f64::progress_units
+                                                                    : fft_sse2_f64::progress_units)
+                                           : (isa == FftIsa::AVX512 ? fft_avx512_f32::progress_units
+                                              : isa == FftIsa::AVX2 ? fft_avx2_f32::progress_units
+                                                                    : fft_sse2_f32::progress_units);
+    return f(k, w, h, nplanes);
 }
 
 }  // namespace detail
@@ -385,64 +394,10 @@ std::vector<double> blurred_ones(int n, const BlurPlan& plan)
     return v;
 }
 
-constexpr int kFastTerms = 4;
-constexpr double kFastSigma[kFastTerms] = { 0.02, 0.06, 0.13, 0.25 };
-
-// Weights of the four blurs for radius r: least squares against f on the pixel grid, with
-// each blur's actual 2D kernel (kernel1d x kernel1d: the sampled Gaussian, or the box
-// cascade), over offsets up to 1.6 r so that the tails beyond r are penalised too.
-std::array<double, kFastTerms> fast_weights(double r, const std::array<BlurPlan, kFastTerms>& plans)
-{
-    double A[kFastTerms][kFastTerms] = {}, b[kFastTerms] = {};
-    int R = int(std::ceil(1.6 * r));
-    for (const BlurPlan& p : plans)
-        R = std::max(R, int(p.kernel1d.size() / 2));
-    auto tap = [](const BlurPlan& p, int d) {
-        const int c = int(p.kernel1d.size() / 2);
-        return (d + c >= 0 && d + c < int(p.kernel1d.size())) ? p.kernel1d[size_t(d + c)] : 0.0;
-    };
-    for (int dy = -R; dy <= R; ++dy)
-        for (int dx = -R; dx <= R; ++dx) {
-            const double d2 = double(dx * dx + dy * dy);
-            double g[kFastTerms];
-            for (int i = 0; i < kFastTerms; ++i)
-                g[i] = tap(plans[i], dx) * tap(plans[i], dy);
-            const double f = bloom_kernel(std::sqrt(d2), r);
-            for (int i = 0; i < kFastTerms; ++i) {
-                b[i] += g[i] * f;
-                for (int j = 0; j < kFastTerms; ++j)
-                    A[i][j] += g[i] * g[j];
-            }
-        }
-    // Solve the normal equations (Gaussian elimination with partial pivoting)
-    for (int c = 0; c < kFastTerms; ++c) {
-        int piv = c;
-        for (int r2 = c + 1; r2 < kFastTerms; ++r2)
-            if (std::fabs(A[r2][c]) > std::fabs(A[piv][c]))
-                piv = r2;
-        std::swap(A[c], A[piv]);
-        std::swap(b[c], b[piv]);
-        for (int r2 = c + 1; r2 < kFastTerms; ++r2) {
-            const double k = A[r2][c] / A[c][c];
-            for (int j = c; j < kFastTerms; ++j)
-                A[r2][j] -= k * A[c][j];
-            b[r2] -= k * b[c];
-        }
-    }
-    std::array<double, kFastTerms> a{};
-    for (int c = kFastTerms - 1; c >= 0; --c) {
-        double v = b[c];
-        for (int j = c + 1; j < kFastTerms; ++j)
-            v -= A[c][j] * a[j];
-        a[c] = v / A[c][c];
-    }
-    return a;
-}
-
 // Each plane p := sum_g a_g G_g(p) / sum_g a_g G_g(1), G_g the separable blur by plans[g]
 // with zero outside the frame, so the denominator (the blurred frame indicator) is a product
 // of 1D blurs of ones. Rows go first, kLanes rows at a time transposed into lanes, into one
-// float buffer per blur (rounding 2^-24, far below the fast method's error); the columns then
+// float buffer per blur (rounding 2^-24); the columns then
 // run in strips of kLanes columns and sum the blurs before writing the plane back once.
 void weighted_blurs(std::vector<Plane>& planes, int w, int h, const std::vector<BlurPlan>& plans,
                     const std::vector<double>& weight, int nthreads, Progress& prog)
@@ -527,27 +482,17 @@ void weighted_blurs(std::vector<Plane>& planes, int w, int h, const std::vector<
     }
 }
 
-void fast_bloom(std::vector<Plane>& planes, int w, int h, double r, int nthreads, Progress& prog)
-{
-    std::array<BlurPlan, kFastTerms> plans;
-    for (int g = 0; g < kFastTerms; ++g)
-        plans[g] = blur_plan(kFastSigma[g] * r);
-    const std::array<double, kFastTerms> weight = fast_weights(r, plans);
-    weighted_blurs(planes, w, h, std::vector<BlurPlan>(plans.begin(), plans.end()),
-                   std::vector<double>(weight.begin(), weight.end()), nthreads, prog);
-}
-
 }  // namespace
 
-void detail::fft_bloom(FftIsa isa, std::vector<Plane>& planes, int w, int h, double r, int nthreads,
+void detail::fft_bloom(FftIsa isa, FftPrecision prec, std::vector<Plane>& planes, int w, int h, double r, int nthreads,
                        const std::function<void(double)>& progress)
 {
     if (r <= 1.0 || w <= 0 || h <= 0)
         return;
     const KernelRows k = kernel_rows(r);
-    Progress prog(progress, fft_progress_units(isa, k, w, h, int(planes.size())));
+    Progress prog(progress, fft_progress_units(isa, prec, k, w, h, int(planes.size())));
     const FrameWeights inv_wsum = frame_weights(k, w, h, nthreads);
-    fft_convolve(isa, planes, w, h, k, inv_wsum, nthreads, prog);
+    fft_convolve(isa, prec, planes, w, h, k, inv_wsum, nthreads, prog);
 }
 
 std::vector<std::string> bloom_fft_isas()
@@ -565,7 +510,7 @@ void bloom_planes_fft(std::vector<Plane>& planes, int w, int h, double r, const 
 {
     for (detail::FftIsa i : { detail::FftIsa::SSE2, detail::FftIsa::AVX2, detail::FftIsa::AVX512 })
         if (isa == detail::fft_isa_name(i) && detail::fft_isa_supported(i))
-            return detail::fft_bloom(i, planes, w, h, r, nthreads);
+            return detail::fft_bloom(i, detail::FftPrecision::Double, planes, w, h, r, nthreads);
     std::string list;
     for (const std::string& n : bloom_fft_isas())
         list += (list.empty() ? "" : ", ") + n;
@@ -597,10 +542,9 @@ void bloom_planes(std::vector<Plane>& planes, int w, int h, double r, BloomMetho
         Progress p(progress, h);
         direct(planes, w, h, r, nthreads, p);
     } else if (m == BloomMethod::FFT) {
-        detail::fft_bloom(detail::fft_isa_default(), planes, w, h, r, nthreads, progress);
+        detail::fft_bloom(detail::fft_isa_default(), detail::FftPrecision::Double, planes, w, h, r, nthreads, progress);
     } else {
-        Progress p(progress, int64_t(planes.size()));
-        fast_bloom(planes, w, h, r, nthreads, p);
+        detail::fft_bloom(detail::fft_isa_default(), detail::FftPrecision::Single, planes, w, h, r, nthreads, progress);
     }
     if (progress)
         progress(1.0);
@@ -666,7 +610,10 @@ bool bloom(Image& dst, const Image& src, const BloomOptions& o, const ToneSetup*
             p[ch] = float(double(s[ch]) + o.mix * (spread[ch][i] - bright[ch][i]));
     }
     rep.reason = std::string("bloom ") + bloom_method_name(o.method)
-                 + (o.method == BloomMethod::FFT ? " (" + bloom_fft_isa() + " lanes)" : std::string()) + " r = " + fmt_num(o.radius) + " px, mix "
+                 + (o.method == BloomMethod::FFT    ? " (" + bloom_fft_isa() + " lanes, double)"
+                    : o.method == BloomMethod::Fast ? " (" + bloom_fft_isa() + " lanes, float)"
+                                                    : std::string())
+                 + " r = " + fmt_num(o.radius) + " px, mix "
                  + fmt_num(o.mix) + ", " + std::to_string(rep.bright_pixels) + " pixels"
                  + (o.threshold ? " above " + fmt_num(*o.threshold) + " x display white" : "");
     if (report)

@@ -66,35 +66,42 @@ FrameWeights frame_weights(const KernelRows& k, int w, int h, int nthreads);
 // The FFT length >= n that kissfft runs fastest (bloom.cpp); `even` for the row length
 int smooth_size(int n, bool even = false);
 
-// Instruction sets the fft method is built for. Each runs kissfft on lanes of 2, 4 or 8
-// doubles (several transforms at once: kissfft's scalar type is a lane vector) with the same
-// IEEE operations in the same order, so every set gives bit-identical results.
+// Instruction sets the fft and fast methods are built for. Each runs kissfft on lanes of
+// 16, 32 or 64 bytes (2, 4, 8 doubles; 4, 8, 16 floats): kissfft's scalar type is a lane
+// vector, so each call runs that many transforms at once, with the same IEEE operations in the
+// same order in every lane, so every set gives bit-identical results.
 enum class FftIsa { SSE2, AVX2, AVX512 };
+// The transforms' precision: Double for the fft method, Single for the fast one
+enum class FftPrecision { Double, Single };
 const char* fft_isa_name(FftIsa isa);
-int fft_isa_lanes(FftIsa isa);
+int fft_isa_lanes(FftIsa isa, FftPrecision prec = FftPrecision::Double);
 bool fft_isa_supported(FftIsa isa);  // this build has it and this CPU and OS run it
 // The widest supported set, or the one named by the environment variable OTM_FFT_ISA
 // (sse2, avx2, avx512); throws otm::Error if that names a set that does not run here
 FftIsa fft_isa_default();
 
 // For every plane p (w x h): p := (p convolved with the kernel k) * inv_wsum, by 2D FFT
-void fft_convolve(FftIsa isa, std::vector<Plane>& planes, int w, int h, const KernelRows& k,
+void fft_convolve(FftIsa isa, FftPrecision prec, std::vector<Plane>& planes, int w, int h, const KernelRows& k,
                   const FrameWeights& inv_wsum, int nthreads, Progress& prog);
-int64_t fft_progress_units(FftIsa isa, const KernelRows& k, int w, int h, int nplanes);
-// The fft method on one instruction set: bloom_planes(..., BloomMethod::FFT) with `isa`
-void fft_bloom(FftIsa isa, std::vector<Plane>& planes, int w, int h, double r, int nthreads = 0,
+int64_t fft_progress_units(FftIsa isa, FftPrecision prec, const KernelRows& k, int w, int h, int nplanes);
+// The normalised bloom by FFT on one instruction set and precision: bloom_planes(...,
+// BloomMethod::FFT or Fast) with `isa`
+void fft_bloom(FftIsa isa, FftPrecision prec, std::vector<Plane>& planes, int w, int h, double r, int nthreads = 0,
                const std::function<void(double)>& progress = {});
 
-#define OTM_FFT_DECLARE(ns)                                                                           \
-    namespace ns {                                                                                    \
+#define OTM_FFT_DECLARE(ns)                                                                                 \
+    namespace ns {                                                                                          \
     void convolve(std::vector<Plane>& planes, int w, int h, const KernelRows& k, const FrameWeights& inv_wsum, \
-                  int nthreads, Progress& prog);                                                      \
-    int64_t progress_units(const KernelRows& k, int w, int h, int nplanes);                           \
-    bool built(); /* compiled for its instruction set */                                             \
+                  int nthreads, Progress& prog);                                                            \
+    int64_t progress_units(const KernelRows& k, int w, int h, int nplanes);                                 \
+    bool built(); /* compiled for its instruction set */                                                   \
     }
-OTM_FFT_DECLARE(fft_sse2)
-OTM_FFT_DECLARE(fft_avx2)
-OTM_FFT_DECLARE(fft_avx512)
+OTM_FFT_DECLARE(fft_sse2_f64)
+OTM_FFT_DECLARE(fft_avx2_f64)
+OTM_FFT_DECLARE(fft_avx512_f64)
+OTM_FFT_DECLARE(fft_sse2_f32)
+OTM_FFT_DECLARE(fft_avx2_f32)
+OTM_FFT_DECLARE(fft_avx512_f32)
 #undef OTM_FFT_DECLARE
 
 }  // namespace otm::detail

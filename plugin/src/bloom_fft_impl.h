@@ -1,7 +1,8 @@
 // The fft method's convolution, for one instruction set. Included only by bloom_fft_<isa>.cpp,
 // which defines
 //   OTM_FFT_NS      the namespace (fft_sse2, fft_avx2, fft_avx512),
-//   OTM_FFT_LANES   doubles per lane vector (2, 4, 8),
+//   OTM_FFT_T       the transforms' scalar: double (the fft method) or float (fast),
+//   OTM_FFT_BYTES   bytes per lane vector (16, 32, 64),
 //   OTM_FFT_TARGET  the GCC target string for the code below, or nothing for the baseline,
 //   OTM_FFT_BUILT   whether the code is built for that instruction set.
 //
@@ -31,6 +32,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <sstream>  // what <complex> includes, so that only <complex> itself is in the region
 #include <type_traits>
@@ -53,29 +55,30 @@ namespace otm::detail {
 namespace OTM_FFT_NS {
 namespace {
 
-constexpr int L = OTM_FFT_LANES;
+using T = OTM_FFT_T;
+constexpr int L = OTM_FFT_BYTES / int(sizeof(T));
 
-// L doubles, one transform per lane. kissfft asks of its scalar type: arithmetic, construction
-// from a number ((scalar_t)-1, scalar_t(0.5)), std::acos of one (through the conversion to
-// double) and exp, cos, sin for the twiddles, which are the same in every lane.
+// L values of T, one transform per lane. kissfft asks of its scalar type: arithmetic,
+// construction from a number ((scalar_t)-1, scalar_t(0.5)), std::acos of one (through the
+// conversion to T) and exp, cos, sin for the twiddles, which are the same in every lane.
 // No function takes or returns the raw vector, so no call's convention depends on the target.
 struct V {
-    alignas(L * sizeof(double)) double x[L];
+    alignas(OTM_FFT_BYTES) T x[L];
 
     V() = default;  // trivial: buffers of V stay uninitialised until written
     V(double d)
     {
         for (int l = 0; l < L; ++l)
-            x[l] = d;
+            x[l] = T(d);
     }
-    operator double() const { return x[0]; }  // for kissfft's std::acos((scalar_t)-1) only
+    operator T() const { return x[0]; }  // for kissfft's std::acos((scalar_t)-1) only
 };
 
 // a op b lane by lane, as one vector operation
 #define OTM_FFT_LANE_OP(op)                                                  \
     inline V operator op(const V& a, const V& b)                             \
     {                                                                        \
-        typedef double raw __attribute__((vector_size(L * sizeof(double)))); \
+        typedef T raw __attribute__((vector_size(OTM_FFT_BYTES)));           \
         raw va, vb;                                                          \
         __builtin_memcpy(&va, a.x, sizeof va);                               \
         __builtin_memcpy(&vb, b.x, sizeof vb);                               \
@@ -111,27 +114,40 @@ namespace otm::detail {
 namespace OTM_FFT_NS {
 namespace {
 
-using C = std::complex<V>;  // lanes: re in doubles [0, L), im in [L, 2L)
+using C = std::complex<V>;  // lanes: re in values [0, L), im in [L, 2L)
 using Fft = kissfft<V>;
 static_assert(sizeof(C) == 2 * sizeof(V), "std::complex<V> must be {re, im}");
 
-inline double* lanes(C* z) { return reinterpret_cast<double*>(z); }
-inline const double* zl2(const std::vector<C>& z, int i) { return reinterpret_cast<const double*>(&z[size_t(i)]); }
-inline const double* lanes(const C* z) { return reinterpret_cast<const double*>(z); }
+inline T* lanes(C* z) { return reinterpret_cast<T*>(z); }
+inline const T* lanes(const C* z) { return reinterpret_cast<const T*>(z); }
 
 constexpr int kRows = 2 * L;  // rows per row-pass step: L pairs, one per lane
 
-// An L x L block of doubles in L vectors, for the transposes between rows and lanes
-typedef double Raw __attribute__((vector_size(L * sizeof(double))));
-typedef long long RawIndex __attribute__((vector_size(L * sizeof(long long))));
+// An L x L block of T in L vectors, for the transposes between rows and lanes
+typedef T Raw __attribute__((vector_size(OTM_FFT_BYTES)));
+typedef std::conditional_t<sizeof(T) == 8, long long, int> IndexT;
+typedef IndexT RawIndex __attribute__((vector_size(OTM_FFT_BYTES)));
 
-inline Raw load(const double* p)
+inline Raw load(const T* p)
 {
     Raw r;
     __builtin_memcpy(&r, p, sizeof r);
     return r;
 }
-inline void store(double* p, Raw r) { __builtin_memcpy(p, &r, sizeof r); }
+inline void store(T* p, Raw r) { __builtin_memcpy(p, &r, sizeof r); }
+// L planar values (double) times s, as T; and back: d := double(m) * iw * s
+inline Raw load_scaled(const double* p, double s)
+{
+    Raw r;
+    for (int i = 0; i < L; ++i)
+        r[i] = T(p[i] * s);
+    return r;
+}
+inline void store_scaled(double* d, Raw m, const double* iw, double s)
+{
+    for (int i = 0; i < L; ++i)
+        d[i] = double(m[i]) * iw[i] * s;
+}
 
 // m := its transpose. At each step H = L/2, ..., 1, rows i and i + H (bit H of i clear) swap
 // the H x H blocks off their diagonal: after all steps every element has moved from (i, l)
@@ -177,24 +193,24 @@ public:
             const int dy = 2 * y <= ph_ ? y : y - ph_;
             return dy < -K || dy > K ? nullptr : &krows[size_t(dy + K) * pw_];
         };
-        forward_rows(ph_, pw_, kernel_row);
+        forward_rows(ph_, pw_, kernel_row, 1.0);
         // Columns. The kernel is even in x, so its row spectra are real (their imaginary parts
         // are rounding, dropped), and even in y, so each column's transform is real too: columns
         // u and u + 1 (u even) go through one complex transform as its real and imaginary parts
         // and come out as the real and imaginary parts. Lane j of the transform for blocks
         // 2c, 2c + 1 holds columns 2Lc + 2j and 2Lc + 2j + 1: every column has the same partner
         // whatever L, so every instruction set still gives the same bits.
-        const double norm = 1.0 / (double(pw_) * double(ph_));  // the inverse transforms' 1/N
+        const T norm = T(1.0 / (double(pw_) * double(ph_)));  // the inverse transforms' 1/N
         OIIO::parallel_for_range(int64_t(0), int64_t((nb_ + 1) / 2), [&](int64_t c0, int64_t c1) {
             const Fft fwd_col(size_t(ph_), false);  // one plan per task: no shared scratch
             std::vector<C> in(static_cast<size_t>(ph_)), out(static_cast<size_t>(ph_));
-            double* il = lanes(in.data());
-            const double* ol = lanes(out.data());
+            T* il = lanes(in.data());
+            const T* ol = lanes(out.data());
             for (int64_t c = c0; c < c1; ++c) {
                 const int nblocks = std::min<int>(2, nb_ - int(2 * c));
                 // Column 2Lc + i is lane i % L of block 2c + i / L (zero past the last block)
                 auto column = [&](int i, int v) {
-                    return i / L < nblocks ? lanes(block(2 * c + i / L) + v)[i % L] : 0.0;
+                    return i / L < nblocks ? lanes(block(2 * c + i / L) + v)[i % L] : T(0);
                 };
                 for (int v = 0; v < ph_; ++v)
                     for (int j = 0; j < L; ++j) {
@@ -203,7 +219,7 @@ public:
                     }
                 fwd_col.transform(in.data(), out.data());
                 for (int i = 0; i < nblocks * L; ++i) {
-                    double* ks = kspec_[size_t(2 * c + i / L) * ps_].x + i % L;
+                    T* ks = kspec_[size_t(2 * c + i / L) * ps_].x + i % L;
                     const int part = (i % 2) * L + i / 2;  // re or im of lane i / 2
                     for (int v = 0; v < ph_; ++v)
                         ks[size_t(v) * L] = ol[size_t(v) * 2 * L + part] * norm;
@@ -216,7 +232,36 @@ public:
     // p (w x h) := (p convolved with the kernel) * inv_wsum
     void convolve(Plane& p, const FrameWeights& inv_wsum)
     {
-        forward_rows(h_, w_, [&](int y) { return p.data() + size_t(y) * w_; });
+        // In float, the plane is divided by its largest magnitude first, so that no sum in the
+        // transforms overflows (an HDR frame may hold values up to the float maximum); in double
+        // the scale is 1 and nothing changes
+        double scale = 1.0, unscale = 1.0;
+        if (sizeof(T) < sizeof(double)) {
+            // The largest |value| as the largest bit pattern without the sign (same order for
+            // non-negative doubles; an integer max that vectorises), per band, merged in order
+            const int64_t bands = std::min<int64_t>(h_, 64);
+            std::vector<uint64_t> band_max(static_cast<size_t>(bands), 0);
+            OIIO::parallel_for(int64_t(0), bands, [&](int64_t b) {
+                const size_t i0 = p.size() * size_t(b) / size_t(bands), i1 = p.size() * size_t(b + 1) / size_t(bands);
+                uint64_t m = 0;
+                for (size_t i = i0; i < i1; ++i) {
+                    uint64_t u;
+                    __builtin_memcpy(&u, &p[i], sizeof u);
+                    m = std::max<uint64_t>(m, u & 0x7fffffffffffffffull);
+                }
+                band_max[size_t(b)] = m;
+            }, par(nthreads_));
+            const uint64_t m = *std::max_element(band_max.begin(), band_max.end());
+            double peak;
+            __builtin_memcpy(&peak, &m, sizeof peak);
+            if (peak > 0 && std::isfinite(peak)) {  // a power of two: the scaling itself is exact
+                int e;
+                std::frexp(peak, &e);  // peak < 2^e
+                scale = std::ldexp(1.0, -e);
+                unscale = std::ldexp(1.0, e);
+            }
+        }
+        forward_rows(h_, w_, [&](int y) { return p.data() + size_t(y) * w_; }, scale);
         // Columns: transform, multiply by the kernel's spectrum, transform back
         OIIO::parallel_for_range(int64_t(0), int64_t(nb_), [&](int64_t b0, int64_t b1) {
             const Fft fwd_col(size_t(ph_), false), inv_col(size_t(ph_), true);
@@ -230,7 +275,7 @@ public:
             }
             prog_.add(2 * (b1 - b0));
         }, par(nthreads_));
-        inverse_rows(p, inv_wsum);
+        inverse_rows(p, inv_wsum, unscale);
     }
 
     // Progress units (one per column block or row step) for the kernel and for each plane
@@ -245,11 +290,11 @@ private:
     // Spectrum layout: column block b holds columns u = b L + l (lane l) for rows v in [0, ps)
     C* block(int64_t b) { return reinterpret_cast<C*>(&spec_[size_t(b) * ps_ * 2]); }
 
-    // spectrum rows [0, ph) := the half spectra (u in [0, pw/2]) along x of rows [0, rows)
-    // (zero beyond); row(y) gives the n <= pw values of row y (zero beyond n), or null for a row
-    // of zeros
+    // spectrum rows [0, ph) := the half spectra (u in [0, pw/2]) along x of rows [0, rows) times
+    // `scale` (zero beyond); row(y) gives the n <= pw values of row y (zero beyond n), or null
+    // for a row of zeros
     template <class RowFn>
-    void forward_rows(int rows, int n, RowFn row)
+    void forward_rows(int rows, int n, RowFn row, double scale)
     {
         const int64_t steps = (int64_t(rows) + kRows - 1) / kRows;
         const int written = int(std::min<int64_t>(steps * kRows, ps_));
@@ -260,12 +305,12 @@ private:
         OIIO::parallel_for_range(int64_t(0), steps, [&](int64_t s0, int64_t s1) {
             const Fft fwd_row(size_t(pw_), false);
             std::vector<C> z(static_cast<size_t>(pw_)), Z(static_cast<size_t>(pw_));
-            double* zl = lanes(z.data());
+            T* zl = lanes(z.data());
             const std::vector<double> zeros(static_cast<size_t>(n), 0.0);
             for (int64_t st = s0; st < s1; ++st) {
                 const int y0 = int(st) * kRows;
                 // Pack row pair q into lane q: re = row y0 + 2q, im = row y0 + 2q + 1
-                // (z as doubles: per x, re of lanes 0..L-1, then im: row y0 + j goes to (j % 2) L + j / 2)
+                // (z as values: per x, re of lanes 0..L-1, then im: row y0 + j goes to (j % 2) L + j / 2)
                 const double* src[kRows];
                 bool any = false;
                 for (int j = 0; j < kRows; ++j) {
@@ -283,38 +328,38 @@ private:
                     for (int half = 0; half < 2; ++half) {
                         Raw m[L];
                         for (int q = 0; q < L; ++q)
-                            m[q] = load(src[half * L + q] + x);
+                            m[q] = load_scaled(src[half * L + q] + x, scale);
                         transpose(m);
                         for (int i = 0; i < L; ++i)
                             store(zl + size_t(x + i) * kRows + half * L, m[i]);
                     }
                 for (; x < n; ++x)
                     for (int j = 0; j < kRows; ++j)
-                        zl[size_t(x) * kRows + j] = src[j][x];
-                std::fill(zl + size_t(n) * kRows, zl + size_t(pw_) * kRows, 0.0);
+                        zl[size_t(x) * kRows + j] = T(src[j][x] * scale);
+                std::fill(zl + size_t(n) * kRows, zl + size_t(pw_) * kRows, T(0));
                 fwd_row.transform(z.data(), Z.data());
                 // Split into the pair's spectra and transpose lanes (pairs) into blocks (columns)
                 for (int b = 0; b < nb_; ++b) {
-                    double* out = lanes(block(b) + y0);  // rows y0 .. y0 + 2L - 1 of columns b L ..
+                    T* out = lanes(block(b) + y0);  // rows y0 .. y0 + 2L - 1 of columns b L ..
                     Raw ar[L], ai[L], br[L], bi[L];
                     for (int l = 0; l < L; ++l) {
                         const int u = std::min(b * L + l, hw_ - 1);  // lanes past pw/2: a repeat, unused
-                        const double* zu = zl2(Z, u);
-                        const double* zm = zl2(Z, (pw_ - u) % pw_);
+                        const T* zu = lanes(&Z[size_t(u)]);
+                        const T* zm = lanes(&Z[size_t((pw_ - u) % pw_)]);
                         const Raw zr = load(zu), zi = load(zu + L), mr = load(zm), mi = load(zm + L);
                         // A = (Z[u] + conj Z[-u]) / 2, B = (Z[u] - conj Z[-u]) / 2i
-                        ar[l] = 0.5 * (zr + mr);
-                        ai[l] = 0.5 * (zi - mi);
-                        br[l] = 0.5 * (zi + mi);
-                        bi[l] = 0.5 * (mr - zr);
+                        ar[l] = T(0.5) * (zr + mr);
+                        ai[l] = T(0.5) * (zi - mi);
+                        br[l] = T(0.5) * (zi + mi);
+                        bi[l] = T(0.5) * (mr - zr);
                     }
                     transpose(ar);
                     transpose(ai);
                     transpose(br);
                     transpose(bi);
                     for (int q = 0; q < L; ++q) {
-                        double* ra = out + size_t(2 * q) * 2 * L;  // row y0 + 2q
-                        double* rb = ra + 2 * L;                   // row y0 + 2q + 1
+                        T* ra = out + size_t(2 * q) * 2 * L;  // row y0 + 2q
+                        T* rb = ra + 2 * L;                   // row y0 + 2q + 1
                         store(ra, ar[q]);
                         store(ra + L, ai[q]);
                         store(rb, br[q]);
@@ -326,23 +371,24 @@ private:
         }, par(nthreads_));
     }
 
-    // p := rows [0, h) of the inverse transform along x of the spectrum (two rows per lane), * inv_wsum
-    void inverse_rows(Plane& p, const FrameWeights& inv_wsum)
+    // p := rows [0, h) of the inverse transform along x of the spectrum (two rows per lane),
+    // * inv_wsum * unscale
+    void inverse_rows(Plane& p, const FrameWeights& inv_wsum, double unscale)
     {
         const int64_t steps = (int64_t(h_) + kRows - 1) / kRows;
         OIIO::parallel_for_range(int64_t(0), steps, [&](int64_t s0, int64_t s1) {
             const Fft inv_row(size_t(pw_), true);
             std::vector<C> Z(static_cast<size_t>(pw_)), z(static_cast<size_t>(pw_));
-            double* Zl = lanes(Z.data());
-            const double* zl = lanes(z.data());
+            T* Zl = lanes(Z.data());
+            const T* zl = lanes(z.data());
             for (int64_t st = s0; st < s1; ++st) {
                 const int y0 = int(st) * kRows;
                 // Z = X + i Y over the full row, X and Y Hermitian; lane q for rows y0 + 2q, y0 + 2q + 1
                 for (int b = 0; b < nb_; ++b) {
-                    const double* in = lanes(block(b) + y0);
+                    const T* in = lanes(block(b) + y0);
                     Raw xr[L], xi[L], yr[L], yi[L];  // row q: lanes l (columns); transposed: row l, lanes q
                     for (int q = 0; q < L; ++q) {
-                        const double* ra = in + size_t(2 * q) * 2 * L;
+                        const T* ra = in + size_t(2 * q) * 2 * L;
                         xr[q] = load(ra);
                         xi[q] = load(ra + L);
                         yr[q] = load(ra + 2 * L);
@@ -354,11 +400,11 @@ private:
                     transpose(yi);
                     for (int l = 0; l < L && b * L + l < hw_; ++l) {
                         const int u = b * L + l;
-                        double* zu = Zl + size_t(u) * 2 * L;
+                        T* zu = Zl + size_t(u) * 2 * L;
                         store(zu, xr[l] - yi[l]);
                         store(zu + L, xi[l] + yr[l]);
                         if (u > 0 && u < pw_ - u) {  // conj X + i conj Y
-                            double* zm = Zl + size_t(pw_ - u) * 2 * L;
+                            T* zm = Zl + size_t(pw_ - u) * 2 * L;
                             store(zm, xr[l] + yi[l]);
                             store(zm + L, yr[l] - xi[l]);
                         }
@@ -382,16 +428,16 @@ private:
                                 m[i] = load(zl + size_t(x + i) * kRows + half * L);
                             transpose(m);
                             for (int q = 0; q < L; ++q)
-                                store(dst[half * L + q] + x, m[q] * load(iw[half * L + q] + x));
+                                store_scaled(dst[half * L + q] + x, m[q], iw[half * L + q] + x, unscale);
                         }
                     for (; x < w_; ++x)
                         for (int j = 0; j < kRows; ++j)
-                            dst[j][x] = zl[size_t(x) * kRows + j] * iw[j][x];
+                            dst[j][x] = double(zl[size_t(x) * kRows + j]) * iw[j][x] * unscale;
                 } else {
                     for (int j = 0; j < nrows; ++j) {
                         const int o = (j % 2) * L + j / 2;
                         for (int x = 0; x < w_; ++x)
-                            dst[o][x] = zl[size_t(x) * kRows + o] * iw[o][x];
+                            dst[o][x] = double(zl[size_t(x) * kRows + o]) * iw[o][x] * unscale;
                     }
                 }
             }

@@ -31,12 +31,11 @@
 //           rows per complex row FFT and only the pw/2 + 1 Hermitian columns transformed; the
 //           kernel's spectrum is real (f is even), two columns per transform. The border weights
 //           sum_q f are exact sums of kernel spans (prefix sums), not a transform.
-//   fast    sum of four Gaussians, sigma = 0.02r, 0.06r, 0.13r, 0.25r (chosen by a continuous
-//           least-squares fit over the disc: kernel error 0.023 of its peak), with weights
-//           refitted on the pixel grid for each r; each Gaussian by a separable exact kernel
-//           (sigma < 3 px) or four box passes (Kovesi 2010), run on 8-wide lanes, the frame
-//           indicator's blur as a product of 1D blurs; O(N) for large r. Its error
-//           against direct is measured in tests/test_bloom.cpp and docs/.
+//   fast    the fft method in single precision: the same transforms on lanes of twice as many
+//           floats (each plane first scaled by a power of two to at most 1, so that no sum
+//           overflows float), about 1.5x faster. Its error against direct is measured in
+//           tests/test_bloom.cpp and docs/bloom.md: ~4e-7 of the frame's peak, ~4e-6 per pixel
+//           on average; the largest relative errors are in pixels far darker than the peak.
 #pragma once
 
 #include "core/image.h"

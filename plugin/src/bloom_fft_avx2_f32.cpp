@@ -1,8 +1,9 @@
-// The fft method's convolution on lanes of 8 doubles (AVX512); see bloom_fft_impl.h.
-#define OTM_FFT_NS fft_avx512
-#define OTM_FFT_LANES 8
+// The fast method's convolution: kissfft on lanes of 8 floats (AVX2); see bloom_fft_impl.h.
+#define OTM_FFT_NS fft_avx2_f32
+#define OTM_FFT_T float
+#define OTM_FFT_BYTES 32
 #if defined(__GNUC__) && !defined(__clang__) && (defined(__x86_64__) || defined(__i386__))
-#define OTM_FFT_TARGET "avx512f"
+#define OTM_FFT_TARGET "avx2"
 #define OTM_FFT_BUILT true
 #else
 #define OTM_FFT_BUILT false  // the lanes still work, without the wider instructions
