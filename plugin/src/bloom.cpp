@@ -74,12 +74,18 @@ KernelRows kernel_rows(double r)
     return k;
 }
 
-// The FFT length >= n that kissfft runs fastest: a 2^a 3^b 5^c (its fast radices) in [n, 2n]
-// (even when `even`: the row length, which the real-pair split needs), by a model of kissfft's
-// cost fitted to its timings here (double, lengths 1125..4096): time per element ~ 6.9 + s, with
-// s the butterfly stages in kissfft's factorisation (radix 4 first, then 2, 3, 5), and powers of
-// two 35 % slower than that (2048: 13.2 ns per element, 2000: 9.1). A fixed model, not a
-// timing at run time, so that the length and hence every output bit are the same every run.
+// The FFT length >= n that the convolution runs fastest: a 2^a 3^b 5^c (kissfft's fast
+// radices) in [n, 2n] (even when `even`: the row length, which the real-pair split needs), by
+// a model of the cost per element of the padded frame:
+//   6.0 + 0.76 s4 + 0.61 s2 + 0.77 s3 + 0.94 s5,
+// s_p the butterfly stages of radix p in kissfft's factorisation (radix 4 first, then 2, 3, 5).
+// The stage costs are ns per element and lane, fitted to kissfft on 2-double lanes here for
+// all 54 such lengths in 1000..4400 (rms error 2 %; on 8-double lanes the picks cost 0.5 % more
+// than the best on average). The 6.0 is the passes around the transforms (packing, splitting
+// and transposing rows and lanes), which take about 1.5x the transforms' time in the profile
+// and also grow with the length. One model for every instruction set, so that every set pads
+// alike and gives the same bits, and a fixed one, not a timing at run time, so that every run
+// does too.
 int smooth_size(int n, bool even)
 {
     n = std::max(n, 1);
@@ -88,20 +94,20 @@ int smooth_size(int n, bool even)
     for (int m = n; m <= 2 * n + 1; ++m) {
         if (even && m % 2)
             continue;
-        int v = m, stages = 0;
+        int v = m;
+        double per_element = 6.0;
         while (v % 4 == 0) {
             v /= 4;
-            ++stages;
+            per_element += 0.76;
         }
-        for (int p : { 2, 3, 5 })
+        for (auto [p, c] : { std::pair{ 2, 0.61 }, std::pair{ 3, 0.77 }, std::pair{ 5, 0.94 } })
             while (v % p == 0) {
                 v /= p;
-                ++stages;
+                per_element += c;
             }
         if (v != 1)
             continue;
-        const bool pow2 = (m & (m - 1)) == 0;
-        const double cost = double(m) * (6.9 + stages) * (pow2 && m >= 1024 ? 1.35 : 1.0);
+        const double cost = double(m) * per_element;
         if (best == 0 || cost < best_cost) {
             best = m;
             best_cost = cost;

@@ -61,8 +61,11 @@ constexpr int L = OTM_FFT_BYTES / int(sizeof(T));
 // L values of T, one transform per lane. kissfft asks of its scalar type: arithmetic,
 // construction from a number ((scalar_t)-1, scalar_t(0.5)), std::acos of one (through the
 // conversion to T) and exp, cos, sin for the twiddles, which are the same in every lane.
-// No function takes or returns the raw vector, so no call's convention depends on the target.
+// The values are a plain array, so V is passed and constructed like any struct of numbers,
+// also by the library code outside the region (std::vector<std::complex<V>>). A vector
+// member instead makes GCC 12 fail there (internal compiler error in convert_move).
 struct V {
+    typedef T Raw __attribute__((vector_size(OTM_FFT_BYTES)));
     alignas(OTM_FFT_BYTES) T x[L];
 
     V() = default;  // trivial: buffers of V stay uninitialised until written
@@ -72,22 +75,25 @@ struct V {
             x[l] = T(d);
     }
     operator T() const { return x[0]; }  // for kissfft's std::acos((scalar_t)-1) only
+    // The lanes as one vector (GCC's vector types may alias their element type)
+    Raw& raw() { return *reinterpret_cast<Raw*>(x); }
+    const Raw& raw() const { return *reinterpret_cast<const Raw*>(x); }
 };
 
-// a op b lane by lane, as one vector operation
-#define OTM_FFT_LANE_OP(op)                                                  \
-    inline V operator op(const V& a, const V& b)                             \
-    {                                                                        \
-        typedef T raw __attribute__((vector_size(OTM_FFT_BYTES)));           \
-        raw va, vb;                                                          \
-        __builtin_memcpy(&va, a.x, sizeof va);                               \
-        __builtin_memcpy(&vb, b.x, sizeof vb);                               \
-        va = va op vb;                                                       \
-        V r;                                                                 \
-        __builtin_memcpy(r.x, &va, sizeof va);                               \
-        return r;                                                            \
-    }                                                                        \
-    inline V& operator op##=(V& a, const V& b) { return a = a op b; }
+// a op b lane by lane, as one vector operation: a load, the operation and a store, small
+// enough that GCC inlines std::complex<V>'s operators into kissfft's butterflies
+#define OTM_FFT_LANE_OP(op)                                                      \
+    inline V operator op(const V& a, const V& b)                                 \
+    {                                                                            \
+        V r;                                                                     \
+        r.raw() = a.raw() op b.raw();                                            \
+        return r;                                                                \
+    }                                                                            \
+    inline V& operator op##=(V& a, const V& b)                                   \
+    {                                                                            \
+        a.raw() = a.raw() op b.raw();                                            \
+        return a;                                                                \
+    }
 OTM_FFT_LANE_OP(+)
 OTM_FFT_LANE_OP(-)
 OTM_FFT_LANE_OP(*)
@@ -173,8 +179,8 @@ class Convolver {
 public:
     Convolver(const KernelRows& k, int w, int h, int nthreads, Progress& prog)
         : w_(w), h_(h), pw_(smooth_size(w + k.K, true)), ph_(smooth_size(h + k.K)), hw_(pw_ / 2 + 1),
-          nb_((hw_ + L - 1) / L), ps_((ph_ + kRows - 1) / kRows * kRows), nthreads_(nthreads), prog_(prog),
-          spec_(size_t(nb_) * ps_ * 2), kspec_(size_t(nb_) * ps_)
+          nb_((hw_ + L - 1) / L), ps_((ph_ + kRows - 1) / kRows * kRows), bs_(2 * ps_ + 2), nthreads_(nthreads), prog_(prog),
+          spec_(size_t(nb_) * bs_), kspec_(size_t(nb_) * ps_)
     {
         // The kernel centred at the origin with wrap-around, at offsets |dx| <= pw/2 and
         // |dy| <= ph/2 only: then it is even on the torus too (index pw - i holds dx = -i), which
@@ -219,7 +225,7 @@ public:
                     }
                 fwd_col.transform(in.data(), out.data());
                 for (int i = 0; i < nblocks * L; ++i) {
-                    T* ks = kspec_[size_t(2 * c + i / L) * ps_].x + i % L;
+                    T* ks = reinterpret_cast<T*>(&kspec_[size_t(2 * c + i / L) * ps_]) + i % L;
                     const int part = (i % 2) * L + i / 2;  // re or im of lane i / 2
                     for (int v = 0; v < ph_; ++v)
                         ks[size_t(v) * L] = ol[size_t(v) * 2 * L + part] * norm;
@@ -288,7 +294,10 @@ public:
 
 private:
     // Spectrum layout: column block b holds columns u = b L + l (lane l) for rows v in [0, ps)
-    C* block(int64_t b) { return reinterpret_cast<C*>(&spec_[size_t(b) * ps_ * 2]); }
+    // Blocks are bs = 2 ps + 2 V apart: one extra complex value, so that the row passes, which
+    // touch the same rows of every block in turn, do not find them all at one offset modulo
+    // 4 KiB (the same cache sets) when ps is a multiple of 32
+    C* block(int64_t b) { return reinterpret_cast<C*>(&spec_[size_t(b) * bs_]); }
 
     // spectrum rows [0, ph) := the half spectra (u in [0, pw/2]) along x of rows [0, rows) times
     // `scale` (zero beyond); row(y) gives the n <= pw values of row y (zero beyond n), or null
@@ -445,10 +454,10 @@ private:
         }, par(nthreads_));
     }
 
-    int w_, h_, pw_, ph_, hw_, nb_, ps_, nthreads_;
+    int w_, h_, pw_, ph_, hw_, nb_, ps_, bs_, nthreads_;
     Progress& prog_;
     // On huge pages (DefaultInitAllocator); V is trivial, so nothing is zeroed before use
-    std::vector<V, DefaultInitAllocator<V>> spec_;   // nb blocks x ps rows of C (two V each)
+    std::vector<V, DefaultInitAllocator<V>> spec_;   // nb blocks of ps rows of C (two V each), bs V apart
     std::vector<V, DefaultInitAllocator<V>> kspec_;  // the kernel's (real) spectrum, same layout, times 1/N
 };
 

@@ -68,7 +68,7 @@ apply options (default in brackets):
 
 bloom options:
   --radius R                          kernel radius in px, [0, 4096] (lecture: 8, 32) [8]
-  --method direct|fft|fast            direct O(N r^2) reference, fft exact, fast approximate [fft]
+  --method direct|fft|fast            direct O(N r^2) reference, fft exact (double), fast (float) [fft]
   --mix A                             out = (1-A) I + A bloom(I), [0, 1] [1]
   --threshold T                       bloom only energy above T x display white of --operator [none]
 
