@@ -180,7 +180,7 @@ public:
     Convolver(const KernelRows& k, int w, int h, int nthreads, Progress& prog)
         : w_(w), h_(h), pw_(smooth_size(w + k.K, true)), ph_(smooth_size(h + k.K)), hw_(pw_ / 2 + 1),
           nb_((hw_ + L - 1) / L), ps_((ph_ + kRows - 1) / kRows * kRows), bs_(2 * ps_ + 2), nthreads_(nthreads), prog_(prog),
-          spec_(size_t(nb_) * bs_), kspec_(size_t(nb_) * ps_)
+          spec_(size_t(nb_) * bs_), kspec_(size_t(nb_) * (ph_ / 2 + 1))
     {
         // The kernel centred at the origin with wrap-around, at offsets |dx| <= pw/2 and
         // |dy| <= ph/2 only: then it is even on the torus too (index pw - i holds dx = -i), which
@@ -225,9 +225,9 @@ public:
                     }
                 fwd_col.transform(in.data(), out.data());
                 for (int i = 0; i < nblocks * L; ++i) {
-                    T* ks = reinterpret_cast<T*>(&kspec_[size_t(2 * c + i / L) * ps_]) + i % L;
+                    T* ks = reinterpret_cast<T*>(&kspec_[size_t(2 * c + i / L) * (ph_ / 2 + 1)]) + i % L;
                     const int part = (i % 2) * L + i / 2;  // re or im of lane i / 2
-                    for (int v = 0; v < ph_; ++v)
+                    for (int v = 0; v <= ph_ / 2; ++v)
                         ks[size_t(v) * L] = ol[size_t(v) * 2 * L + part] * norm;
                 }
                 prog_.add(nblocks);
@@ -273,10 +273,12 @@ public:
             const Fft fwd_col(size_t(ph_), false), inv_col(size_t(ph_), true);
             std::vector<C> tmp(static_cast<size_t>(ph_));
             for (int64_t b = b0; b < b1; ++b) {
-                const V* ks = &kspec_[size_t(b) * ps_];
+                const V* ks = &kspec_[size_t(b) * (ph_ / 2 + 1)];
                 fwd_col.transform(block(b), tmp.data());
-                for (int v = 0; v < ph_; ++v)
+                for (int v = 0; v <= ph_ / 2; ++v)
                     tmp[size_t(v)] *= ks[v];
+                for (int v = ph_ / 2 + 1; v < ph_; ++v)  // the spectrum is even in v too
+                    tmp[size_t(v)] *= ks[ph_ - v];
                 inv_col.transform(tmp.data(), block(b));
             }
             prog_.add(2 * (b1 - b0));
@@ -458,7 +460,8 @@ private:
     Progress& prog_;
     // On huge pages (DefaultInitAllocator); V is trivial, so nothing is zeroed before use
     std::vector<V, DefaultInitAllocator<V>> spec_;   // nb blocks of ps rows of C (two V each), bs V apart
-    std::vector<V, DefaultInitAllocator<V>> kspec_;  // the kernel's (real) spectrum, same layout, times 1/N
+    // The kernel's spectrum times 1/N: real, and even in v, so rows v in [0, ph/2] of each block
+    std::vector<V, DefaultInitAllocator<V>> kspec_;
 };
 
 }  // namespace
