@@ -155,6 +155,18 @@ inline void store_scaled(double* d, Raw m, const double* iw, double s)
         d[i] = double(m[i]) * iw[i] * s;
 }
 
+// Prefetches the kRows rows of one block that a row pass step touches (kRows C values)
+inline void prefetch_rows(const T* p, bool write)
+{
+    const char* c = reinterpret_cast<const char*>(p);
+    for (size_t off = 0; off < size_t(kRows) * sizeof(C); off += 64) {
+        if (write)
+            __builtin_prefetch(c + off, 1);
+        else
+            __builtin_prefetch(c + off, 0);
+    }
+}
+
 // m := its transpose. At each step H = L/2, ..., 1, rows i and i + H (bit H of i clear) swap
 // the H x H blocks off their diagonal: after all steps every element has moved from (i, l)
 // to (l, i).
@@ -352,6 +364,8 @@ private:
                 // Split into the pair's spectra and transpose lanes (pairs) into blocks (columns)
                 for (int b = 0; b < nb_; ++b) {
                     T* out = lanes(block(b) + y0);  // rows y0 .. y0 + 2L - 1 of columns b L ..
+                    if (b + 2 < nb_)
+                        prefetch_rows(lanes(block(b + 2) + y0), true);
                     Raw ar[L], ai[L], br[L], bi[L];
                     for (int l = 0; l < L; ++l) {
                         const int u = std::min(b * L + l, hw_ - 1);  // lanes past pw/2: a repeat, unused
@@ -397,6 +411,8 @@ private:
                 // Z = X + i Y over the full row, X and Y Hermitian; lane q for rows y0 + 2q, y0 + 2q + 1
                 for (int b = 0; b < nb_; ++b) {
                     const T* in = lanes(block(b) + y0);
+                    if (b + 2 < nb_)  // blocks lie far apart: too many streams for the hardware prefetcher
+                        prefetch_rows(lanes(block(b + 2) + y0), false);
                     Raw xr[L], xi[L], yr[L], yi[L];  // row q: lanes l (columns); transposed: row l, lanes q
                     for (int q = 0; q < L; ++q) {
                         const T* ra = in + size_t(2 * q) * 2 * L;
