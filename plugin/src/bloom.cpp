@@ -201,29 +201,39 @@ FftIsa fft_isa_default()
     return isa;
 }
 
+namespace {
+
+// Each instruction set and precision's entry points, [precision][instruction set]
+struct FftEntry {
+    decltype(&fft_sse2_f64::convolve) convolve;
+    decltype(&fft_sse2_f64::progress_units) progress_units;
+};
+const FftEntry& fft_entry(FftIsa isa, FftPrecision prec)
+{
+    static const FftEntry table[2][3] = {
+        { { fft_sse2_f64::convolve, fft_sse2_f64::progress_units },
+          { fft_avx2_f64::convolve, fft_avx2_f64::progress_units },
+          { fft_avx512_f64::convolve, fft_avx512_f64::progress_units } },
+        { { fft_sse2_f32::convolve, fft_sse2_f32::progress_units },
+          { fft_avx2_f32::convolve, fft_avx2_f32::progress_units },
+          { fft_avx512_f32::convolve, fft_avx512_f32::progress_units } },
+    };
+    return table[prec == FftPrecision::Double ? 0 : 1][int(isa)];
+}
+
+}  // namespace
+
 void fft_convolve(FftIsa isa, FftPrecision prec, std::vector<Plane>& planes, int w, int h, const KernelRows& k,
                   const FrameWeights& inv_wsum, int nthreads, Progress& prog)
 {
     if (!fft_isa_supported(isa))
         throw Error(std::string("bloom fft: instruction set ") + fft_isa_name(isa) + " is not supported here");
-    auto* f = prec == FftPrecision::Double ? (isa == FftIsa::AVX512 ? fft_avx512_f64::convolve
-                                              : isa == FftIsa::AVX2 ? fft_avx2_f64::convolve
-                                                                    : fft_sse2_f64::convolve)
-                                           : (isa == FftIsa::AVX512 ? fft_avx512_f32::convolve
-                                              : isa == FftIsa::AVX2 ? fft_avx2_f32::convolve
-                                                                    : fft_sse2_f32::convolve);
-    f(planes, w, h, k, inv_wsum, nthreads, prog);
+    fft_entry(isa, prec).convolve(planes, w, h, k, inv_wsum, nthreads, prog);
 }
 
 int64_t fft_progress_units(FftIsa isa, FftPrecision prec, const KernelRows& k, int w, int h, int nplanes)
 {
-    auto* f = prec == FftPrecision::Double ? (isa == FftIsa::AVX512 ? fft_avx512_f64::progress_units
-                                              : isa == FftIsa::AVX2 ? fft_avx2_f64::progress_units
-                                                                    : fft_sse2_f64::progress_units)
-                                           : (isa == FftIsa::AVX512 ? fft_avx512_f32::progress_units
-                                              : isa == FftIsa::AVX2 ? fft_avx2_f32::progress_units
-                                                                    : fft_sse2_f32::progress_units);
-    return f(k, w, h, nplanes);
+    return fft_entry(isa, prec).progress_units(k, w, h, nplanes);
 }
 
 }  // namespace detail

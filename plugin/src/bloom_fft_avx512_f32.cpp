@@ -2,10 +2,5 @@
 #define OTM_FFT_NS fft_avx512_f32
 #define OTM_FFT_T float
 #define OTM_FFT_BYTES 64
-#if defined(__GNUC__) && !defined(__clang__) && (defined(__x86_64__) || defined(__i386__))
-#define OTM_FFT_TARGET "avx512f"
-#define OTM_FFT_BUILT true
-#else
-#define OTM_FFT_BUILT false  // the lanes still work, without the wider instructions
-#endif
+#define OTM_FFT_ISA_TARGET "avx512f"
 #include "bloom_fft_impl.h"

@@ -1,10 +1,10 @@
-// The fft method's convolution, for one instruction set. Included only by bloom_fft_<isa>.cpp,
-// which defines
-//   OTM_FFT_NS      the namespace (fft_sse2, fft_avx2, fft_avx512),
-//   OTM_FFT_T       the transforms' scalar: double (the fft method) or float (fast),
-//   OTM_FFT_BYTES   bytes per lane vector (16, 32, 64),
-//   OTM_FFT_TARGET  the GCC target string for the code below, or nothing for the baseline,
-//   OTM_FFT_BUILT   whether the code is built for that instruction set.
+// The fft and fast methods' convolution, for one instruction set and precision. Included only
+// by bloom_fft_<isa>_<f64|f32>.cpp, which define
+//   OTM_FFT_NS          the namespace (fft_sse2_f64, ..., fft_avx512_f32),
+//   OTM_FFT_T           the transforms' scalar: double (the fft method) or float (fast),
+//   OTM_FFT_BYTES       bytes per lane vector (16, 32, 64),
+//   OTM_FFT_ISA_TARGET  the GCC target string for the code below; none for the SSE2 baseline.
+// OTM_FFT_BUILT says whether the code is built for that target (GCC on x86 only).
 //
 // Linear convolution of real planes with the kernel by 2D FFT (kissfft, double), padded to
 // pw x ph >= (w + K) x (h + K) so that the circular convolution equals the linear one on the
@@ -38,6 +38,17 @@
 #include <type_traits>
 #include <utility>
 #include <vector>
+
+#if defined(OTM_FFT_ISA_TARGET)
+#if defined(__GNUC__) && !defined(__clang__) && (defined(__x86_64__) || defined(__i386__))
+#define OTM_FFT_TARGET OTM_FFT_ISA_TARGET
+#define OTM_FFT_BUILT true
+#else
+#define OTM_FFT_BUILT false  // the lanes still work, without the wider instructions
+#endif
+#else
+#define OTM_FFT_BUILT true
+#endif
 
 #if defined(OTM_FFT_TARGET)
 #if defined(_GLIBCXX_COMPLEX)

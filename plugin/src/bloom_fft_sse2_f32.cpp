@@ -2,5 +2,4 @@
 #define OTM_FFT_NS fft_sse2_f32
 #define OTM_FFT_T float
 #define OTM_FFT_BYTES 16
-#define OTM_FFT_BUILT true
 #include "bloom_fft_impl.h"
