@@ -146,10 +146,8 @@ TEST(BloomFft, EveryInstructionSetGivesTheSameBits)
                 auto base = planes;
                 detail::fft_bloom(FftIsa::SSE2, prec, base, w, h, r);
                 for (FftIsa isa : { FftIsa::SSE2, FftIsa::AVX2, FftIsa::AVX512 }) {
-                    if (!detail::fft_isa_supported(isa)) {
-                        std::printf("[ bloom ] %s: not run by this CPU or build\n", detail::fft_isa_name(isa));
+                    if (!detail::fft_isa_supported(isa))
                         continue;
-                    }
                     auto f = planes;
                     detail::fft_bloom(isa, prec, f, w, h, r);
                     double worst = 0, worst_abs = 0;
@@ -170,6 +168,9 @@ TEST(BloomFft, EveryInstructionSetGivesTheSameBits)
             }
         }
     }
+    for (FftIsa isa : { FftIsa::AVX2, FftIsa::AVX512 })
+        if (!detail::fft_isa_supported(isa))
+            std::printf("[ bloom ] %s: not run by this CPU or build\n", detail::fft_isa_name(isa));
     std::printf("[ bloom ] fft default instruction set here: %s (%d doubles or %d floats per lane)\n",
                 detail::fft_isa_name(detail::fft_isa_default()),
                 detail::fft_isa_lanes(detail::fft_isa_default(), detail::FftPrecision::Double),

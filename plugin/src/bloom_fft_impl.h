@@ -192,8 +192,15 @@ inline void transpose(Raw (&m)[L])
         for (int i = 0; i < L; ++i)
             if (!(i & H)) {
                 const Raw a = m[i], b = m[i + H];
+#if defined(__clang__)  // no __builtin_shuffle (clang builds: the fuzzer and sanitizers)
+                for (int l = 0; l < L; ++l) {
+                    m[i][l] = lo[l] < L ? a[lo[l]] : b[lo[l] - L];
+                    m[i + H][l] = hi[l] < L ? a[hi[l]] : b[hi[l] - L];
+                }
+#else
                 m[i] = __builtin_shuffle(a, b, lo);
                 m[i + H] = __builtin_shuffle(a, b, hi);
+#endif
             }
     }
 }

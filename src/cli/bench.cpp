@@ -185,8 +185,8 @@ int bench_bloom(const std::string& out_path, bool quick)
         isas += (isas.empty() ? "" : ", ") + n;
     const std::string report = "Machine: " + machine_description() + ". All threads. Scene: built-in `lights`. "
                                "Best of 3 (direct) or 5 (fft, fast) runs.\n"
-                               "fft runs kissfft on " + bloom_fft_isa() + " lanes here (sets this CPU runs: " + isas
-                               + "; every set gives the same bits); rows `fft (set)` time the others at r = 32.\n"
+                               "fft (double) and fast (float) run kissfft on " + bloom_fft_isa() + " lanes here (sets this CPU runs: "
+                               + isas + "; every set gives the same bits); rows `fft (set)` time the others at r = 32.\n"
                                "Direct times marked (est.) were measured on a band of rows through the middle of "
                                "the frame and scaled to the frame height; errors are against direct on that band "
                                "(relative to each pixel's direct value).\n\n"
