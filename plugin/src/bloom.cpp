@@ -2,16 +2,15 @@
 
 #include "bloom_detail.h"
 #include "util/format.h"
-
 #include "util/parallel.h"
 
 #include <OpenImageIO/parallel.h>
 
 #include <algorithm>
-#include <array>
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <string>
+#include <utility>
 
 namespace otm {
 

@@ -6,10 +6,10 @@
 //   OTM_FFT_ISA_TARGET  the GCC target string for the code below; none for the SSE2 baseline.
 // OTM_FFT_BUILT says whether the code is built for that target (GCC on x86 only).
 //
-// Linear convolution of real planes with the kernel by 2D FFT (kissfft, double), padded to
+// Linear convolution of real planes with the kernel by 2D FFT (kissfft, in T), padded to
 // pw x ph >= (w + K) x (h + K) so that the circular convolution equals the linear one on the
-// frame. kissfft's scalar type is a vector V of L doubles, so one call transforms L rows or L
-// columns at once, each in its own lane, with kissfft's own butterflies. Real input halves the
+// frame. kissfft's scalar type is a vector V of L values of T, so one call transforms L rows or
+// L columns at once, each in its own lane, with kissfft's own butterflies. Real input halves the
 // work twice over:
 //   - rows: two real rows a, b go through one complex FFT of z = a + i b, and
 //     A[u] = (Z[u] + conj Z[-u]) / 2, B[u] = (Z[u] - conj Z[-u]) / 2i;
@@ -21,8 +21,10 @@
 // the wider instructions. Inline library functions instantiated here for ordinary types
 // (std::vector<double>, ...) keep the baseline code they have in every other file, so the
 // linker cannot pick an AVX-512 copy of them for the rest of the program. Everything defined
-// in the region is internal (an unnamed namespace, or kissfft<V> for the internal V), and V
-// holds plain doubles, so it is passed the same way whatever the target.
+// in the region is internal (an unnamed namespace, or kissfft<V> and std::complex<V> for the
+// internal V), and V holds a plain array, so it is passed the same way whatever the target.
+// <complex> is first included inside the region, so that std::complex<V>'s operators share
+// the target and inline into kissfft's butterflies; these files use no other std::complex.
 #include "bloom_detail.h"
 #include "core/image.h"
 #include "util/parallel.h"
