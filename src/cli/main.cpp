@@ -84,6 +84,10 @@ bloom options:
              --night-noise S          seeded luminance noise, [0,1] [0 = off]; --seed N [1]
              --fov DEG                field of view for the acuity blur, (0,180) [60]; --no-acuity
              (and the reinhard options for the curve after the night map; --key auto is the default)
+
+environment:
+  OCIO                                the config for --engine ocio when --config is not given
+  OTM_FFT_ISA sse2|avx2|avx512        lanes for bloom fft and fast (same bits) [the widest this CPU runs]
 )";
 
 struct Options {
