@@ -78,7 +78,7 @@ constexpr int L = OTM_FFT_BYTES / int(sizeof(T));
 // also by the library code outside the region (std::vector<std::complex<V>>). A vector
 // member instead makes GCC 12 fail there (internal compiler error in convert_move).
 struct V {
-    typedef T Raw __attribute__((vector_size(OTM_FFT_BYTES)));
+    typedef T Raw __attribute__((vector_size(OTM_FFT_BYTES), may_alias));
     alignas(OTM_FFT_BYTES) T x[L];
 
     V() = default;  // trivial: buffers of V stay uninitialised until written
@@ -88,7 +88,7 @@ struct V {
             x[l] = T(d);
     }
     operator T() const { return x[0]; }  // for kissfft's std::acos((scalar_t)-1) only
-    // The lanes as one vector (GCC's vector types may alias their element type)
+    // The lanes as one vector (declared may_alias: it views the array of T)
     Raw& raw() { return *reinterpret_cast<Raw*>(x); }
     const Raw& raw() const { return *reinterpret_cast<const Raw*>(x); }
 };
