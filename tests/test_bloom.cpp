@@ -5,6 +5,8 @@
 #include "scenes/scenes.h"
 #include "util/format.h"
 
+#include <OpenImageIO/strutil.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -200,9 +202,7 @@ TEST(BloomFast, HugeValuesDoNotOverflowTheFloatTransforms)
 
 TEST(BloomFft, UnknownInstructionSetIsAnError)
 {
-    std::string list;
-    for (const std::string& n : bloom_fft_isas())
-        list += (list.empty() ? "" : ", ") + n;
+    const std::string list = OIIO::Strutil::join(bloom_fft_isas(), ", ");
     ASSERT_FALSE(bloom_fft_isas().empty());
     EXPECT_EQ(bloom_fft_isas().front(), "sse2");  // the baseline runs everywhere
     std::vector<std::vector<double>> planes(1, std::vector<double>(16, 1.0));

@@ -5,10 +5,12 @@
 #include "util/parallel.h"
 
 #include <OpenImageIO/parallel.h>
+#include <OpenImageIO/strutil.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -179,18 +181,22 @@ bool fft_isa_supported(FftIsa isa)
     return true;
 }
 
+std::optional<FftIsa> fft_isa_named(const std::string& name)
+{
+    for (FftIsa i : { FftIsa::SSE2, FftIsa::AVX2, FftIsa::AVX512 })
+        if (name == fft_isa_name(i) && fft_isa_supported(i))
+            return i;
+    return std::nullopt;
+}
+
 FftIsa fft_isa_default()
 {
     static const FftIsa isa = [] {
         if (const char* e = std::getenv("OTM_FFT_ISA")) {
-            std::string list;
-            for (FftIsa i : { FftIsa::SSE2, FftIsa::AVX2, FftIsa::AVX512 })
-                if (fft_isa_supported(i)) {
-                    if (std::string(e) == fft_isa_name(i))
-                        return i;
-                    list += (list.empty() ? "" : ", ") + std::string(fft_isa_name(i));
-                }
-            throw Error(std::string("OTM_FFT_ISA: '") + e + "' does not run here; expected one of " + list);
+            if (const auto i = fft_isa_named(e))
+                return *i;
+            throw Error(std::string("OTM_FFT_ISA: '") + e + "' does not run here; expected one of "
+                        + OIIO::Strutil::join(bloom_fft_isas(), ", "));
         }
         for (FftIsa i : { FftIsa::AVX512, FftIsa::AVX2 })
             if (fft_isa_supported(i))
@@ -523,13 +529,11 @@ std::string bloom_fft_isa() { return detail::fft_isa_name(detail::fft_isa_defaul
 
 void bloom_planes_fft(std::vector<Plane>& planes, int w, int h, double r, const std::string& isa, int nthreads)
 {
-    for (detail::FftIsa i : { detail::FftIsa::SSE2, detail::FftIsa::AVX2, detail::FftIsa::AVX512 })
-        if (isa == detail::fft_isa_name(i) && detail::fft_isa_supported(i))
-            return detail::fft_bloom(i, detail::FftPrecision::Double, planes, w, h, r, nthreads);
-    std::string list;
-    for (const std::string& n : bloom_fft_isas())
-        list += (list.empty() ? "" : ", ") + n;
-    throw Error("bloom fft: instruction set '" + isa + "' does not run here; expected one of " + list);
+    const auto i = detail::fft_isa_named(isa);
+    if (!i)
+        throw Error("bloom fft: instruction set '" + isa + "' does not run here; expected one of "
+                    + OIIO::Strutil::join(bloom_fft_isas(), ", "));
+    detail::fft_bloom(*i, detail::FftPrecision::Double, planes, w, h, r, nthreads);
 }
 
 void blur_planes_gaussian(std::vector<Plane>& planes, int w, int h, double sigma, int nthreads)

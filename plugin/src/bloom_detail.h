@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <functional>
 #include <mutex>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace otm::detail {
@@ -76,6 +78,7 @@ enum class FftPrecision { Double, Single };
 const char* fft_isa_name(FftIsa isa);
 int fft_isa_lanes(FftIsa isa, FftPrecision prec = FftPrecision::Double);
 bool fft_isa_supported(FftIsa isa);  // this build has it and this CPU and OS run it
+std::optional<FftIsa> fft_isa_named(const std::string& name);  // the supported set of that name
 // The widest supported set, or the one named by the environment variable OTM_FFT_ISA
 // (sse2, avx2, avx512); throws otm::Error if that names a set that does not run here
 FftIsa fft_isa_default();

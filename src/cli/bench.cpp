@@ -7,6 +7,7 @@
 #include "scenes/scenes.h"
 #include "util/format.h"
 
+#include <OpenImageIO/strutil.h>
 #include <OpenImageIO/sysutil.h>
 
 #include <algorithm>
@@ -180,13 +181,10 @@ int bench_bloom(const std::string& out_path, bool quick)
                   << "x fft at r = 8 (target <= 1.3x)";
         notes << ".\n";
     }
-    std::string isas;
-    for (const std::string& n : bloom_fft_isas())
-        isas += (isas.empty() ? "" : ", ") + n;
     const std::string report = "Machine: " + machine_description() + ". All threads. Scene: built-in `lights`. "
                                "Best of 3 (direct) or 5 (fft, fast) runs.\n"
                                "fft (double) and fast (float) run kissfft on " + bloom_fft_isa() + " lanes here (sets this CPU runs: "
-                               + isas + "; every set gives the same bits); rows `fft (set)` time the others at r = 32.\n"
+                               + OIIO::Strutil::join(bloom_fft_isas(), ", ") + "; every set gives the same bits); rows `fft (set)` time the others at r = 32.\n"
                                "Direct times marked (est.) were measured on a band of rows through the middle of "
                                "the frame and scaled to the frame height; errors are against direct on that band "
                                "(relative to each pixel's direct value).\n\n"

@@ -10,6 +10,7 @@
 #include <Imath/half.h>
 #include <OpenImageIO/imageio.h>
 #include <OpenImageIO/parallel.h>
+#include <OpenImageIO/strutil.h>
 
 #include <algorithm>
 #include <atomic>
@@ -207,10 +208,7 @@ Image read_image(const std::string& path)
                 y = colour;
         }
         if (y < 0) {
-            std::string names;
-            for (const auto& n : spec.channelnames)
-                names += (names.empty() ? "" : ",") + n;
-            throw Error(path + ": cannot interpret channels (" + names
+            throw Error(path + ": cannot interpret channels (" + OIIO::Strutil::join(spec.channelnames, ",")
                         + "); expected R,G,B[,A] or a single luminance channel Y[,A]");
         }
         lum = true;
