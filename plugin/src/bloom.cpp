@@ -415,91 +415,61 @@ std::vector<double> blurred_ones(int n, const BlurPlan& plan)
     return v;
 }
 
-// Each plane p := sum_g a_g G_g(p) / sum_g a_g G_g(1), G_g the separable blur by plans[g]
-// with zero outside the frame, so the denominator (the blurred frame indicator) is a product
-// of 1D blurs of ones. Rows go first, kLanes rows at a time transposed into lanes, into one
-// float buffer per blur (rounding 2^-24); the columns then
-// run in strips of kLanes columns and sum the blurs before writing the plane back once.
-void weighted_blurs(std::vector<Plane>& planes, int w, int h, const std::vector<BlurPlan>& plans,
-                    const std::vector<double>& weight, int nthreads, Progress& prog)
+// Each plane p := G(p) / G(1), G the separable blur by `plan` with zero outside the frame, so
+// the denominator (the blurred frame indicator) is a product of 1D blurs of ones. Rows go
+// first, kLanes rows at a time transposed into lanes, into a float buffer (rounding 2^-24);
+// the columns then run in strips of kLanes columns and write the plane back once.
+void normalised_blur(std::vector<Plane>& planes, int w, int h, const BlurPlan& plan, int nthreads)
 {
-    const size_t G = plans.size();
-    int maxpad = 0;
-    std::vector<int> pad(G);
-    std::vector<std::vector<double>> nx(G), ny(G);
-    for (size_t g = 0; g < G; ++g) {
-        pad[g] = blur_pad(plans[g]);
-        maxpad = std::max(maxpad, pad[g]);
-        nx[g] = blurred_ones(w, plans[g]);
-        ny[g] = blurred_ones(h, plans[g]);
-    }
-    Plane wsum(size_t(w) * h);
-    OIIO::parallel_for(int64_t(0), int64_t(h), [&](int64_t y) {
-        for (int x = 0; x < w; ++x) {
-            double norm = 0;
-            for (size_t g = 0; g < G; ++g)
-                norm += weight[g] * nx[g][size_t(x)] * ny[g][size_t(y)];
-            wsum[size_t(y) * w + x] = norm;
-        }
-    }, par(nthreads));
-    std::vector<std::vector<float>> T(G, std::vector<float>(size_t(w) * h));
+    const int pad = blur_pad(plan);
+    const std::vector<double> nx = blurred_ones(w, plan), ny = blurred_ones(h, plan);
+    std::vector<float> T(size_t(w) * h);
     const int64_t bands = (h + kLanes - 1) / kLanes, strips = (w + kLanes - 1) / kLanes;
     for (Plane& p : planes) {
         // Rows
-        // (every blur pads by maxpad: zeros beyond a blur's reach change nothing inside the frame)
         OIIO::parallel_for_range(int64_t(0), bands, [&](int64_t b0, int64_t b1) {
-            const int m = w + 2 * maxpad;
+            const int m = w + 2 * pad;
             const size_t n = size_t(m) * kLanes;
-            std::vector<double> band_lanes(n), A(n), B(n);
+            std::vector<double> A(n), B(n);
             for (int64_t band = b0; band < b1; ++band) {
                 const int y0 = int(band) * kLanes, ny_ = std::min(kLanes, h - y0);
-                std::fill(band_lanes.begin(), band_lanes.end(), 0.0);
+                std::fill(A.begin(), A.end(), 0.0);
                 for (int x = 0; x < w; ++x)
                     for (int l = 0; l < ny_; ++l)
-                        band_lanes[size_t(x + maxpad) * kLanes + l] = p[size_t(y0 + l) * w + x];
-                for (size_t g = 0; g < G; ++g) {
-                    std::copy(band_lanes.begin(), band_lanes.end(), A.begin());
-                    const double* res = cascade_lanes(A.data(), B.data(), m, plans[g]);
-                    for (int l = 0; l < ny_; ++l) {
-                        float* out = &T[g][size_t(y0 + l) * w];
-                        const double* in = res + size_t(maxpad) * kLanes + l;
-                        for (int x = 0; x < w; ++x)
-                            out[x] = float(in[size_t(x) * kLanes]);
-                    }
+                        A[size_t(x + pad) * kLanes + l] = p[size_t(y0 + l) * w + x];
+                const double* res = cascade_lanes(A.data(), B.data(), m, plan);
+                for (int l = 0; l < ny_; ++l) {
+                    float* out = &T[size_t(y0 + l) * w];
+                    const double* in = res + size_t(pad) * kLanes + l;
+                    for (int x = 0; x < w; ++x)
+                        out[x] = float(in[size_t(x) * kLanes]);
                 }
             }
         }, par(nthreads));
-        // Columns, summed over the blurs, then normalised
+        // Columns, then normalised
         OIIO::parallel_for_range(int64_t(0), strips, [&](int64_t s0, int64_t s1) {
-            const size_t n = size_t(h + 2 * maxpad) * kLanes;
-            std::vector<double> A(n), B(n), acc(size_t(h) * kLanes);
+            const int m = h + 2 * pad;
+            const size_t n = size_t(m) * kLanes;
+            std::vector<double> A(n), B(n);
             for (int64_t st = s0; st < s1; ++st) {
                 const int x0 = int(st) * kLanes, nx_ = std::min(kLanes, w - x0);
-                std::fill(acc.begin(), acc.end(), 0.0);
-                for (size_t g = 0; g < G; ++g) {
-                    const int m = h + 2 * pad[g];
-                    std::fill(A.begin(), A.begin() + size_t(pad[g]) * kLanes, 0.0);
-                    std::fill(A.begin() + size_t(h + pad[g]) * kLanes, A.begin() + size_t(m) * kLanes, 0.0);
-                    for (int y = 0; y < h; ++y) {
-                        const float* in = &T[g][size_t(y) * w + x0];
-                        double* a = &A[size_t(y + pad[g]) * kLanes];
-                        for (int l = 0; l < kLanes; ++l)
-                            a[l] = l < nx_ ? double(in[l]) : 0.0;
-                    }
-                    const double* res = cascade_lanes(A.data(), B.data(), m, plans[g]);
-                    for (int y = 0; y < h; ++y)
-                        for (int l = 0; l < kLanes; ++l)
-                            acc[size_t(y) * kLanes + l] += weight[g] * res[size_t(y + pad[g]) * kLanes + l];
+                std::fill(A.begin(), A.begin() + size_t(pad) * kLanes, 0.0);
+                std::fill(A.begin() + size_t(h + pad) * kLanes, A.end(), 0.0);
+                for (int y = 0; y < h; ++y) {
+                    const float* in = &T[size_t(y) * w + x0];
+                    double* a = &A[size_t(y + pad) * kLanes];
+                    for (int l = 0; l < kLanes; ++l)
+                        a[l] = l < nx_ ? double(in[l]) : 0.0;
                 }
+                const double* res = cascade_lanes(A.data(), B.data(), m, plan);
                 for (int y = 0; y < h; ++y)
                     for (int l = 0; l < nx_; ++l) {
-                        const double norm = wsum[size_t(y) * w + x0 + l];
+                        const double norm = nx[size_t(x0 + l)] * ny[size_t(y)];
                         double& v = p[size_t(y) * w + x0 + l];
-                        v = norm > 0 ? acc[size_t(y) * kLanes + l] / norm : v;
+                        v = norm > 0 ? res[size_t(y + pad) * kLanes + l] / norm : v;
                     }
             }
         }, par(nthreads));
-        prog.add(1);
     }
 }
 
@@ -540,8 +510,7 @@ void blur_planes_gaussian(std::vector<Plane>& planes, int w, int h, double sigma
 {
     if (!(sigma > 0) || w <= 0 || h <= 0)
         return;
-    Progress none({}, 1);
-    weighted_blurs(planes, w, h, { blur_plan(sigma) }, { 1.0 }, nthreads, none);
+    normalised_blur(planes, w, h, blur_plan(sigma), nthreads);
 }
 
 void bloom_direct_rows(std::vector<Plane>& planes, int w, int h, double r, int y0, int y1, int nthreads)
