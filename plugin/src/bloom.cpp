@@ -529,10 +529,10 @@ void bloom_planes(std::vector<Plane>& planes, int w, int h, double r, BloomMetho
     if (m == BloomMethod::Direct) {
         Progress p(progress, h);
         direct(planes, w, h, r, nthreads, p);
-    } else if (m == BloomMethod::FFT) {
-        detail::fft_bloom(detail::fft_isa_default(), detail::FftPrecision::Double, planes, w, h, r, nthreads, progress);
-    } else {
-        detail::fft_bloom(detail::fft_isa_default(), detail::FftPrecision::Single, planes, w, h, r, nthreads, progress);
+    } else {  // fft in double, fast in float
+        detail::fft_bloom(detail::fft_isa_default(),
+                          m == BloomMethod::FFT ? detail::FftPrecision::Double : detail::FftPrecision::Single, planes,
+                          w, h, r, nthreads, progress);
     }
     if (progress)
         progress(1.0);
@@ -598,9 +598,9 @@ bool bloom(Image& dst, const Image& src, const BloomOptions& o, const ToneSetup*
             p[ch] = float(double(s[ch]) + o.mix * (spread[ch][i] - bright[ch][i]));
     }
     rep.reason = std::string("bloom ") + bloom_method_name(o.method)
-                 + (o.method == BloomMethod::FFT    ? " (" + bloom_fft_isa() + " lanes, double)"
-                    : o.method == BloomMethod::Fast ? " (" + bloom_fft_isa() + " lanes, float)"
-                                                    : std::string())
+                 + (o.method == BloomMethod::Direct
+                        ? std::string()
+                        : " (" + bloom_fft_isa() + " lanes, " + (o.method == BloomMethod::FFT ? "double)" : "float)"))
                  + " r = " + fmt_num(o.radius) + " px, mix "
                  + fmt_num(o.mix) + ", " + std::to_string(rep.bright_pixels) + " pixels"
                  + (o.threshold ? " above " + fmt_num(*o.threshold) + " x display white" : "");
