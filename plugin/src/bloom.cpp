@@ -226,8 +226,6 @@ const FftEntry& fft_entry(FftIsa isa, FftPrecision prec)
     return table[prec == FftPrecision::Double ? 0 : 1][int(isa)];
 }
 
-}  // namespace
-
 void fft_convolve(FftIsa isa, FftPrecision prec, std::vector<Plane>& planes, int w, int h, const KernelRows& k,
                   const FrameWeights& inv_wsum, int nthreads, Progress& prog)
 {
@@ -240,6 +238,8 @@ int64_t fft_progress_units(FftIsa isa, FftPrecision prec, const KernelRows& k, i
 {
     return fft_entry(isa, prec).progress_units(k, w, h, nplanes);
 }
+
+}  // namespace
 
 }  // namespace detail
 

@@ -1,6 +1,6 @@
-// Internal to the bloom: the kernel's row spans, progress reporting, and the fft method's
-// convolution, which is compiled once per instruction set (bloom_fft_<isa>.cpp) and picked at
-// run time.
+// Internal to the bloom: the kernel's row spans, progress reporting, and the fft and fast
+// methods' convolution, compiled once per instruction set and precision
+// (bloom_fft_<isa>_<f64|f32>.cpp) and picked at run time.
 #pragma once
 
 #include <algorithm>
@@ -83,15 +83,13 @@ std::optional<FftIsa> fft_isa_named(const std::string& name);  // the supported 
 // (sse2, avx2, avx512); throws otm::Error if that names a set that does not run here
 FftIsa fft_isa_default();
 
-// For every plane p (w x h): p := (p convolved with the kernel k) * inv_wsum, by 2D FFT
-void fft_convolve(FftIsa isa, FftPrecision prec, std::vector<Plane>& planes, int w, int h, const KernelRows& k,
-                  const FrameWeights& inv_wsum, int nthreads, Progress& prog);
-int64_t fft_progress_units(FftIsa isa, FftPrecision prec, const KernelRows& k, int w, int h, int nplanes);
 // The normalised bloom by FFT on one instruction set and precision: bloom_planes(...,
 // BloomMethod::FFT or Fast) with `isa`
 void fft_bloom(FftIsa isa, FftPrecision prec, std::vector<Plane>& planes, int w, int h, double r, int nthreads = 0,
                const std::function<void(double)>& progress = {});
 
+// Each set and precision's entry points. convolve: for every plane p (w x h),
+// p := (p convolved with the kernel k) * inv_wsum, by 2D FFT.
 #define OTM_FFT_DECLARE(ns)                                                                                 \
     namespace ns {                                                                                          \
     void convolve(std::vector<Plane>& planes, int w, int h, const KernelRows& k, const FrameWeights& inv_wsum, \

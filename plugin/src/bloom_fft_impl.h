@@ -194,7 +194,7 @@ inline void transpose(Raw (&m)[L])
         for (int i = 0; i < L; ++i)
             if (!(i & H)) {
                 const Raw a = m[i], b = m[i + H];
-#if defined(__clang__)  // no __builtin_shuffle (clang builds: the fuzzer and sanitizers)
+#if defined(__clang__)  // no __builtin_shuffle (the clang build: the fuzzer)
                 for (int l = 0; l < L; ++l) {
                     m[i][l] = lo[l] < L ? a[lo[l]] : b[lo[l] - L];
                     m[i + H][l] = hi[l] < L ? a[hi[l]] : b[hi[l] - L];
@@ -207,12 +207,27 @@ inline void transpose(Raw (&m)[L])
     }
 }
 
+// The padded transform sizes, from the kernel and the frame alone
+struct Layout {
+    int pw, ph;  // transform lengths along x and y
+    int hw, nb;  // columns u in [0, pw/2], and blocks of L of them
+    Layout(const KernelRows& k, int w, int h)
+        : pw(smooth_size(w + k.K, true)), ph(smooth_size(h + k.K)), hw(pw / 2 + 1), nb((hw + L - 1) / L)
+    {
+    }
+};
+
 class Convolver {
 public:
     Convolver(const KernelRows& k, int w, int h, int nthreads, Progress& prog)
-        : w_(w), h_(h), pw_(smooth_size(w + k.K, true)), ph_(smooth_size(h + k.K)), hw_(pw_ / 2 + 1),
-          nb_((hw_ + L - 1) / L), ps_((ph_ + kRows - 1) / kRows * kRows), bs_(2 * ps_ + 2), nthreads_(nthreads), prog_(prog),
-          spec_(size_t(nb_) * bs_), kspec_(size_t(nb_) * (ph_ / 2 + 1))
+        : Convolver(k, w, h, Layout(k, w, h), nthreads, prog)
+    {
+    }
+
+    Convolver(const KernelRows& k, int w, int h, const Layout& s, int nthreads, Progress& prog)
+        : w_(w), h_(h), pw_(s.pw), ph_(s.ph), hw_(s.hw), nb_(s.nb), kh_(ph_ / 2 + 1),
+          ps_((ph_ + kRows - 1) / kRows * kRows), bs_(2 * ps_ + 2), nthreads_(nthreads), prog_(prog),
+          spec_(size_t(nb_) * bs_), kspec_(size_t(nb_) * kh_)
     {
         // The kernel centred at the origin with wrap-around, at offsets |dx| <= pw/2 and
         // |dy| <= ph/2 only: then it is even on the torus too (index pw - i holds dx = -i), which
@@ -257,9 +272,9 @@ public:
                     }
                 fwd_col.transform(in.data(), out.data());
                 for (int i = 0; i < nblocks * L; ++i) {
-                    T* ks = reinterpret_cast<T*>(&kspec_[size_t(2 * c + i / L) * (ph_ / 2 + 1)]) + i % L;
+                    T* ks = reinterpret_cast<T*>(&kspec_[size_t(2 * c + i / L) * kh_]) + i % L;
                     const int part = (i % 2) * L + i / 2;  // re or im of lane i / 2
-                    for (int v = 0; v <= ph_ / 2; ++v)
+                    for (int v = 0; v < kh_; ++v)
                         ks[size_t(v) * L] = ol[size_t(v) * 2 * L + part] * norm;
                 }
                 prog_.add(nblocks);
@@ -305,11 +320,11 @@ public:
             const Fft fwd_col(size_t(ph_), false), inv_col(size_t(ph_), true);
             std::vector<C> tmp(static_cast<size_t>(ph_));
             for (int64_t b = b0; b < b1; ++b) {
-                const V* ks = &kspec_[size_t(b) * (ph_ / 2 + 1)];
+                const V* ks = &kspec_[size_t(b) * kh_];
                 fwd_col.transform(block(b), tmp.data());
-                for (int v = 0; v <= ph_ / 2; ++v)
+                for (int v = 0; v < kh_; ++v)
                     tmp[size_t(v)] *= ks[v];
-                for (int v = ph_ / 2 + 1; v < ph_; ++v)  // the spectrum is even in v too
+                for (int v = kh_; v < ph_; ++v)  // the spectrum is even in v too
                     tmp[size_t(v)] *= ks[ph_ - v];
                 inv_col.transform(tmp.data(), block(b));
             }
@@ -321,9 +336,9 @@ public:
     // Progress units (one per column block or row step) for the kernel and for each plane
     static int64_t progress_units(const KernelRows& k, int w, int h, int nplanes)
     {
-        const int64_t nb = (smooth_size(w + k.K, true) / 2 + 1 + L - 1) / L, ph = smooth_size(h + k.K);
-        const int64_t kernel = (ph + kRows - 1) / kRows + nb;
-        return kernel + nplanes * (2 * ((h + kRows - 1) / kRows) + 2 * nb);
+        const Layout s(k, w, h);
+        const int64_t kernel = (s.ph + kRows - 1) / kRows + s.nb;
+        return kernel + nplanes * (2 * ((h + kRows - 1) / kRows) + 2 * int64_t(s.nb));
     }
 
 private:
@@ -466,38 +481,36 @@ private:
                     dst[(j % 2) * L + j / 2] = p.data() + size_t(y0 + j) * w_;
                     iw[(j % 2) * L + j / 2] = inv_wsum.row(y0 + j);
                 }
-                if (nrows == kRows) {
-                    int x = 0;
-                    for (; x + L <= w_; x += L)
+                // L values of every row at a time while all kRows rows are in the frame, then the
+                // rest (the frame's right edge, or its last, partial step) value by value
+                int x0 = 0;
+                if (nrows == kRows)
+                    for (; x0 + L <= w_; x0 += L)
                         for (int half = 0; half < 2; ++half) {
                             Raw m[L];
                             for (int i = 0; i < L; ++i)
-                                m[i] = load(zl + size_t(x + i) * kRows + half * L);
+                                m[i] = load(zl + size_t(x0 + i) * kRows + half * L);
                             transpose(m);
                             for (int q = 0; q < L; ++q)
-                                store_scaled(dst[half * L + q] + x, m[q], iw[half * L + q] + x, unscale);
+                                store_scaled(dst[half * L + q] + x0, m[q], iw[half * L + q] + x0, unscale);
                         }
-                    for (; x < w_; ++x)
-                        for (int j = 0; j < kRows; ++j)
-                            dst[j][x] = double(zl[size_t(x) * kRows + j]) * iw[j][x] * unscale;
-                } else {
-                    for (int j = 0; j < nrows; ++j) {
-                        const int o = (j % 2) * L + j / 2;
-                        for (int x = 0; x < w_; ++x)
-                            dst[o][x] = double(zl[size_t(x) * kRows + o]) * iw[o][x] * unscale;
-                    }
+                for (int j = 0; j < nrows; ++j) {
+                    const int o = (j % 2) * L + j / 2;
+                    for (int x = x0; x < w_; ++x)
+                        dst[o][x] = double(zl[size_t(x) * kRows + o]) * iw[o][x] * unscale;
                 }
             }
             prog_.add(s1 - s0);
         }, par(nthreads_));
     }
 
-    int w_, h_, pw_, ph_, hw_, nb_, ps_, bs_, nthreads_;
+    int w_, h_, pw_, ph_, hw_, nb_;
+    int kh_;  // rows v in [0, ph/2] of the kernel's spectrum, which is even in v
+    int ps_, bs_, nthreads_;
     Progress& prog_;
     // On huge pages (DefaultInitAllocator); V is trivial, so nothing is zeroed before use
     std::vector<V, DefaultInitAllocator<V>> spec_;   // nb blocks of ps rows of C (two V each), bs V apart
-    // The kernel's spectrum times 1/N: real, and even in v, so rows v in [0, ph/2] of each block
-    std::vector<V, DefaultInitAllocator<V>> kspec_;
+    std::vector<V, DefaultInitAllocator<V>> kspec_;  // the kernel's real spectrum times 1/N: kh rows a block
 };
 
 }  // namespace
