@@ -43,6 +43,16 @@ Image random_hdr(int w, int h, unsigned seed)
     return img;
 }
 
+// R, G and B of `img` as planes in double, the input of bloom_planes
+std::vector<std::vector<double>> rgb_planes(const Image& img)
+{
+    std::vector<std::vector<double>> planes(3, std::vector<double>(img.pixel_count()));
+    for (size_t i = 0; i < img.pixel_count(); ++i)
+        for (int c = 0; c < 3; ++c)
+            planes[size_t(c)][i] = img.pixel(i)[c];
+    return planes;
+}
+
 Image run_bloom(const Image& in, double r, BloomMethod m, double mix = 1.0)
 {
     BloomOptions o;
@@ -104,10 +114,7 @@ TEST(BloomFft, EqualsDirectInDoubleForOddAndEvenSizes)
 {
     for (auto [w, h] : { std::pair{ 97, 61 }, std::pair{ 64, 50 }, std::pair{ 33, 1 }, std::pair{ 1, 40 } }) {
         const Image img = random_hdr(w, h, unsigned(w * 131 + h));
-        std::vector<std::vector<double>> planes(3, std::vector<double>(size_t(w) * h));
-        for (size_t i = 0; i < img.pixel_count(); ++i)
-            for (int c = 0; c < 3; ++c)
-                planes[size_t(c)][i] = img.pixel(i)[c];
+        const std::vector<std::vector<double>> planes = rgb_planes(img);
         for (double r : { 2.0, 8.0, 32.0, 150.0 }) {
             auto d = planes, f = planes;
             bloom_planes(d, w, h, r, BloomMethod::Direct);
@@ -133,10 +140,7 @@ TEST(BloomFft, EveryInstructionSetGivesTheSameBits)
     using detail::FftPrecision;
     for (auto [w, h] : { std::pair{ 97, 61 }, std::pair{ 64, 50 }, std::pair{ 33, 1 }, std::pair{ 203, 37 } }) {
         const Image img = random_hdr(w, h, unsigned(w * 7 + h));
-        std::vector<std::vector<double>> planes(3, std::vector<double>(size_t(w) * h));
-        for (size_t i = 0; i < img.pixel_count(); ++i)
-            for (int c = 0; c < 3; ++c)
-                planes[size_t(c)][i] = img.pixel(i)[c];
+        const std::vector<std::vector<double>> planes = rgb_planes(img);
         for (double r : { 8.0, 32.0 }) {
             auto d = planes;
             bloom_planes(d, w, h, r, BloomMethod::Direct);
