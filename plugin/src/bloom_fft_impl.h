@@ -27,6 +27,7 @@
 // the target and inline into kissfft's butterflies; these files use no other std::complex.
 #include "bloom_detail.h"
 #include "core/image.h"
+#include "util/bits.h"
 #include "util/parallel.h"
 
 #include <OpenImageIO/parallel.h>
@@ -168,18 +169,6 @@ inline void store_scaled(double* d, Raw m, const double* iw, double s)
         d[i] = double(m[i]) * iw[i] * s;
 }
 
-// Prefetches the kRows rows of one block that a row pass step touches (kRows C values)
-inline void prefetch_rows(const T* p, bool write)
-{
-    const char* c = reinterpret_cast<const char*>(p);
-    for (size_t off = 0; off < size_t(kRows) * sizeof(C); off += 64) {
-        if (write)
-            __builtin_prefetch(c + off, 1);
-        else
-            __builtin_prefetch(c + off, 0);
-    }
-}
-
 // m := its transpose. At each step H = L/2, ..., 1, rows i and i + H (bit H of i clear) swap
 // the H x H blocks off their diagonal: after all steps every element has moved from (i, l)
 // to (l, i).
@@ -297,16 +286,11 @@ public:
             OIIO::parallel_for(int64_t(0), bands, [&](int64_t b) {
                 const size_t i0 = p.size() * size_t(b) / size_t(bands), i1 = p.size() * size_t(b + 1) / size_t(bands);
                 uint64_t m = 0;
-                for (size_t i = i0; i < i1; ++i) {
-                    uint64_t u;
-                    __builtin_memcpy(&u, &p[i], sizeof u);
-                    m = std::max<uint64_t>(m, u & 0x7fffffffffffffffull);
-                }
+                for (size_t i = i0; i < i1; ++i)
+                    m = std::max<uint64_t>(m, double_bits(p[i]) & 0x7fffffffffffffffull);
                 band_max[size_t(b)] = m;
             }, par(nthreads_));
-            const uint64_t m = *std::max_element(band_max.begin(), band_max.end());
-            double peak;
-            __builtin_memcpy(&peak, &m, sizeof peak);
+            const double peak = double_from_bits(*std::max_element(band_max.begin(), band_max.end()));
             if (peak > 0 && std::isfinite(peak)) {  // a power of two: the scaling itself is exact
                 int e;
                 std::frexp(peak, &e);  // peak < 2^e
@@ -399,8 +383,8 @@ private:
                 // Split into the pair's spectra and transpose lanes (pairs) into blocks (columns)
                 for (int b = 0; b < nb_; ++b) {
                     T* out = lanes(block(b) + y0);  // rows y0 .. y0 + 2L - 1 of columns b L ..
-                    if (b + 2 < nb_)
-                        prefetch_rows(lanes(block(b + 2) + y0), true);
+                    if (b + 2 < nb_)  // the kRows rows of a block two ahead
+                        prefetch_lines<true>(block(b + 2) + y0, size_t(kRows) * sizeof(C));
                     Raw ar[L], ai[L], br[L], bi[L];
                     for (int l = 0; l < L; ++l) {
                         const int u = std::min(b * L + l, hw_ - 1);  // lanes past pw/2: a repeat, unused
@@ -447,7 +431,7 @@ private:
                 for (int b = 0; b < nb_; ++b) {
                     const T* in = lanes(block(b) + y0);
                     if (b + 2 < nb_)  // blocks lie far apart: too many streams for the hardware prefetcher
-                        prefetch_rows(lanes(block(b + 2) + y0), false);
+                        prefetch_lines(block(b + 2) + y0, size_t(kRows) * sizeof(C));
                     Raw xr[L], xi[L], yr[L], yi[L];  // row q: lanes l (columns); transposed: row l, lanes q
                     for (int q = 0; q < L; ++q) {
                         const T* ra = in + size_t(2 * q) * 2 * L;
