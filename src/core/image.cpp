@@ -226,16 +226,15 @@ Image read_image(const std::string& path)
         std::replace(err.begin(), err.end(), '\n', ' ');
         throw Error(path + ": cannot read pixels (" + err + ")");
     };
+    const int nread = a == 3 ? 4 : 3;  // channels read when they are R, G, B[, A] in order
     if (native_half) {
         // Half R, G, B[, A] in order: read natively, then widen to float on all threads
-        const int nread = a == 3 ? 4 : 3;
         std::vector<Imath::half> buf(size_t(spec.width) * spec.height * nread);
         if (!in->read_image(0, 0, 0, nread, OIIO::TypeDesc::HALF, buf.data()))
             fail();
         widen_half_rows(buf.data(), nread, img);
     } else if (in_order) {
         // R, G, B[, A] in order: straight into the RGBA buffer (alpha stays 1 without A)
-        const int nread = a == 3 ? 4 : 3;
         if (!in->read_image(0, 0, 0, nread, OIIO::TypeDesc::FLOAT, img.rgba.data(), 4 * sizeof(float)))
             fail();
     } else {
