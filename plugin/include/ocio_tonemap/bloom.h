@@ -33,7 +33,7 @@
 //           sum_q f are exact sums of kernel spans (prefix sums), not a transform.
 //   fast    the fft method in single precision: the same transforms on lanes of twice as many
 //           floats (each plane first scaled by a power of two to at most 1, so that no sum
-//           overflows float), 1.4x to 1.7x faster. Its error against direct is measured in
+//           overflows float), about 1.4x faster. Its error against direct is measured in
 //           tests/test_bloom.cpp and docs/bloom.md: ~5e-7 of the frame's peak, ~2e-5 per pixel
 //           on average; the largest relative errors (~1e-3) are in pixels far darker than the
 //           peak.
