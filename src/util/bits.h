@@ -8,33 +8,22 @@
 
 namespace otm {
 
-// The IEEE-754 bits of a float and back (memcpy: defined behaviour, compiled to a move)
-inline uint32_t float_bits(float v)
+// The object representation of v as a To of the same size (C++20's std::bit_cast; memcpy is
+// defined behaviour and compiles to a move)
+template <class To, class From>
+inline To bit_cast(const From& v)
 {
-    uint32_t u;
-    std::memcpy(&u, &v, 4);
-    return u;
-}
-inline float float_from_bits(uint32_t u)
-{
-    float v;
-    std::memcpy(&v, &u, 4);
-    return v;
+    static_assert(sizeof(To) == sizeof(From), "bit_cast: sizes differ");
+    To t;
+    std::memcpy(&t, &v, sizeof t);
+    return t;
 }
 
-// The IEEE-754 bits of a double
-inline uint64_t double_bits(double v)
-{
-    uint64_t u;
-    std::memcpy(&u, &v, 8);
-    return u;
-}
-inline double double_from_bits(uint64_t u)
-{
-    double v;
-    std::memcpy(&v, &u, 8);
-    return v;
-}
+// The IEEE-754 bits of a float or double, and back
+inline uint32_t float_bits(float v) { return bit_cast<uint32_t>(v); }
+inline float float_from_bits(uint32_t u) { return bit_cast<float>(u); }
+inline uint64_t double_bits(double v) { return bit_cast<uint64_t>(v); }
+inline double double_from_bits(uint64_t u) { return bit_cast<double>(u); }
 
 // Asks for the `bytes` at p (to read, or to write when Write), one request per 64-byte line:
 // issued for the next block while the current one computes, since these passes are
