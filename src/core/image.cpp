@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <random>
 #include <system_error>
 
@@ -135,22 +136,6 @@ static bool needs_exr_rgba(const OIIO::ImageSpec& spec)
 
 namespace {
 
-// img (w x h RGBA float) := nc-channel (3 or 4) interleaved half rows, alpha 1 when nc = 3
-void widen_half_rows(const Imath::half* src, int nc, Image& img)
-{
-    const size_t w = size_t(img.width);
-    OIIO::parallel_for(int64_t(0), int64_t(img.height), [&](int64_t y) {
-        const Imath::half* s = src + size_t(y) * w * nc;
-        float* d = img.pixel(size_t(y) * w);
-        for (size_t x = 0; x < w; ++x) {
-            d[4 * x] = float(s[nc * x]);
-            d[4 * x + 1] = float(s[nc * x + 1]);
-            d[4 * x + 2] = float(s[nc * x + 2]);
-            d[4 * x + 3] = nc == 4 ? float(s[nc * x + 3]) : 1.0f;
-        }
-    }, par(0));
-}
-
 // nc-channel (3 or 4) interleaved half rows := the first nc channels of img, rounded to nearest
 std::vector<Imath::half> narrow_to_half_rows(const Image& img, int nc)
 {
@@ -215,41 +200,49 @@ Image read_image(const std::string& path)
         r = g = b = y;
     }
 
-    const bool in_order = r == 0 && g == 1 && b == 2 && (a < 0 || a == 3);
-    const bool native_half = in_order && spec.format == OIIO::TypeDesc::HALF && spec.channelformats.empty();
-    Image img = native_half ? Image::make_for_overwrite(spec.width, spec.height) : Image::make(spec.width, spec.height);
-    img.has_alpha = a >= 0;
-    img.luminance_only = lum;
+    // Every channel in the file's own sample type. Scanline files go through
+    // read_native_scanlines: ImageInput::read_image allocates a buffer of at least 256
+    // scanlines whatever the image's height (8 GB for a fuzzed 2.7M-pixel-wide float file).
+    // Tiled files, and files with a type per channel (read as float), take read_image.
+    const bool uniform = spec.channelformats.empty();
+    const OIIO::TypeDesc native = uniform ? spec.format : OIIO::TypeDesc(OIIO::TypeDesc::FLOAT);
     const int nc = spec.nchannels;
-    auto fail = [&] {
+    const size_t w = size_t(spec.width), h = size_t(spec.height), pixel_bytes = native.size() * size_t(nc);
+    std::unique_ptr<unsigned char[]> buf(new unsigned char[pixel_bytes * w * h]);  // every byte read below
+    const bool ok = uniform && spec.tile_width == 0
+                        ? in->read_native_scanlines(0, 0, spec.y, spec.y + spec.height, spec.z, 0, nc, buf.get())
+                        : in->read_image(0, 0, 0, nc, native, buf.get());
+    if (!ok) {
         std::string err = in->geterror();
         std::replace(err.begin(), err.end(), '\n', ' ');
         throw Error(path + ": cannot read pixels (" + err + ")");
-    };
-    const int nread = a == 3 ? 4 : 3;  // channels read when they are R, G, B[, A] in order
-    if (native_half) {
-        // Half R, G, B[, A] in order: read natively, then widen to float on all threads
-        std::vector<Imath::half> buf(size_t(spec.width) * spec.height * nread);
-        if (!in->read_image(0, 0, 0, nread, OIIO::TypeDesc::HALF, buf.data()))
-            fail();
-        widen_half_rows(buf.data(), nread, img);
-    } else if (in_order) {
-        // R, G, B[, A] in order: straight into the RGBA buffer (alpha stays 1 without A)
-        if (!in->read_image(0, 0, 0, nread, OIIO::TypeDesc::FLOAT, img.rgba.data(), 4 * sizeof(float)))
-            fail();
-    } else {
-        std::vector<float> buf(size_t(spec.width) * spec.height * nc);
-        if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, buf.data()))
-            fail();
-        for (size_t i = 0; i < img.pixel_count(); ++i) {
-            const float* s = &buf[i * nc];
-            float* p = img.pixel(i);
-            p[0] = s[r];
-            p[1] = s[g];
-            p[2] = s[b];
-            p[3] = a >= 0 ? s[a] : 1.0f;
-        }
     }
+    // To RGBA float, by OIIO's conversion on all threads: R, G, B[, A] in order in one pass,
+    // other layouts one channel at a time
+    Image img = Image::make_for_overwrite(spec.width, spec.height);
+    img.has_alpha = a >= 0;
+    img.luminance_only = lum;
+    auto convert = [&](int src_channel, int count, int dst_channel) {
+        OIIO::parallel_convert_image(count, spec.width, spec.height, 1, buf.get() + size_t(src_channel) * native.size(),
+                                     native, OIIO::stride_t(pixel_bytes), OIIO::stride_t(pixel_bytes * w),
+                                     OIIO::AutoStride, img.rgba.data() + dst_channel, OIIO::TypeDesc::FLOAT,
+                                     4 * sizeof(float), OIIO::stride_t(4 * sizeof(float) * w), OIIO::AutoStride);
+    };
+    if (r == 0 && g == 1 && b == 2 && (a < 0 || a == 3)) {
+        convert(0, a == 3 ? 4 : 3, 0);
+    } else {
+        convert(r, 1, 0);
+        convert(g, 1, 1);
+        convert(b, 1, 2);
+        if (a >= 0)
+            convert(a, 1, 3);
+    }
+    if (a < 0)
+        OIIO::parallel_for(int64_t(0), int64_t(h), [&](int64_t y) {
+            float* p = img.pixel(size_t(y) * w);
+            for (size_t x = 0; x < w; ++x)
+                p[4 * x + 3] = 1.0f;
+        }, par(0));
     img.source_format = in->format_name();
     if (const OIIO::ParamValue* c = spec.find_attribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8))) {
         const float* v = static_cast<const float*>(c->data());
