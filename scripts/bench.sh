@@ -12,13 +12,13 @@ if [[ ! -x build/plot-venv/bin/python ]]; then
   python3 -m venv build/plot-venv
   build/plot-venv/bin/pip install -q --disable-pip-version-check matplotlib
 fi
-B=build/bin/ocio-tonemap
+B=build/bin/ocio-tonemap-bench
 mkdir -p build/bench docs
 shared=""
 [[ -d ../shared/hdr/openexr-images ]] && shared="$(cd ../shared/hdr/openexr-images && pwd)"
-$B bench engines $quick --out build/bench/engines.md --csv docs/benchmarks.csv
-$B bench peers $quick --shared "$shared" --work build/bench --out build/bench/peers.md
-$B bench bloom $quick --out docs/bloom.md
+$B engines $quick --out build/bench/engines.md --csv docs/benchmarks.csv
+$B peers $quick --shared "$shared" --work build/bench --out build/bench/peers.md
+$B bloom $quick --out docs/bloom.md
 build/plot-venv/bin/python scripts/plot_bench.py docs/benchmarks.csv docs/pareto.png
 {
   echo "# Speed and accuracy"

@@ -1,6 +1,7 @@
 // Shared test helpers: paths, the CLI runner, and the real-image set in ../shared/hdr.
 #pragma once
 
+#include "io/image_io.h"
 #include "core/image.h"
 
 #include <gtest/gtest.h>

@@ -4,7 +4,7 @@
 #include "config/config_builder.h"
 #include "config/naming.h"
 #include "helpers.h"
-#include "ocio_tonemap/gpu.h"
+#include "gpu/gpu.h"
 #include "ocio_tonemap/plugin.h"
 #include "scenes/scenes.h"
 

@@ -553,7 +553,7 @@ bool bloom(Image& dst, const Image& src, const BloomOptions& o, const ToneSetup*
     if (o.threshold) {
         if (!tone)
             throw Error("--threshold: needs a tone-mapping operator to define display white");
-        yt = inverse_tone_curve(tone->curve, *o.threshold, tone->white) / tone->scale;
+        yt = tone->inverse_curve(*o.threshold) / tone->scale;
         rep.scene_threshold = yt;
     }
     std::vector<Plane> bright(3, Plane(n, 0.0));

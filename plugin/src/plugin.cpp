@@ -12,40 +12,20 @@
 
 namespace otm::plugin {
 
-const LookDef& find_look(const std::string& name)
-{
-    static const std::vector<LookDef> looks = all_looks();
-    for (const LookDef& l : looks)
-        if (l.name == name)
-            return l;
-    std::string names;
-    for (const LookDef& l : looks)
-        names += (names.empty() ? "'" : ", '") + l.name + "'";
-    throw Error("--look: unknown look '" + name + "'; expected one of " + names);
-}
-
 Adaptation measure(const Image& img, const LookDef& look, std::optional<double> nits, int nthreads)
 {
     Adaptation a;
-    StatsOptions so;
-    so.delta = look.params.delta;
-    so.robust_max_percentile = look.params.max_percentile;
-    so.nthreads = nthreads;
-    a.stats = compute_stats(img, luminance_weights(img.chromaticities), so);
+    a.stats = compute_stats(img, luminance_weights(img.chromaticities), stats_options(look.params, nthreads));
     a.calibration = resolve_calibration(img, nits ? nits : look.params.nits_per_unit);
-    a.setup = look.params.op == OperatorId::Night ? resolve_night(look.params, img, a.stats, a.calibration, nthreads)
-                                                  : resolve_setup(look.params, a.stats, a.calibration);
+    a.setup = resolve_setup(look.params, img, a.stats, a.calibration, nthreads);
     a.exposure = exposure_for_scale(a.setup.scale);
     return a;
 }
 
 LookProcessor::LookProcessor(OCIO::ConstConfigRcPtr config, const std::string& look, const std::string& src,
                              const std::string& dst, OCIO::OptimizationFlags flags)
-    : look_(&find_look(look))
+    : look_(recognise_look(config, look))
 {
-    if (!config->getLook(look.c_str()))
-        throw Error("--config: " + std::string(config->getName()) + " has no look '" + look
-                    + "' (is it an ocio-tonemap config?)");
     // Own processor per instance: no cache, so dynamic values are never shared
     auto cfg = config->createEditableCopy();
     cfg->setProcessorCacheFlags(OCIO::PROCESSOR_CACHE_OFF);
@@ -59,7 +39,7 @@ LookProcessor::LookProcessor(OCIO::ConstConfigRcPtr config, const std::string& l
     } catch (const OCIO::Exception& e) {
         throw Error("--look '" + look + "': OpenColorIO cannot build it (" + e.what() + ")");
     }
-    if (look_->shape != LookShape::Exponent && processor_->hasDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY)) {
+    if (look_.adaptive() && processor_->hasDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY)) {
         try {
             auto dp = cpu_->getDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY);
             dynamic_ = OCIO::DynamicPropertyValue::AsGradingPrimary(dp);
@@ -72,7 +52,7 @@ LookProcessor::LookProcessor(OCIO::ConstConfigRcPtr config, const std::string& l
 void LookProcessor::set_exposure(double stops)
 {
     if (!dynamic_)
-        throw Error("--look '" + look_->name
+        throw Error("--look '" + look_.name
                     + "': the processor has no dynamic exposure (a gamma look, or optimisation flags such as "
                       "OPTIMIZATION_DRAFT / OCIO_OPTIMIZATION_FLAGS stripped it)");
     OCIO::GradingPrimary v = dynamic_->getValue();
@@ -84,12 +64,12 @@ double LookProcessor::exposure() const { return dynamic_ ? dynamic_->getValue().
 
 Adaptation LookProcessor::adapt(const Image& img, std::optional<double> nits, int nthreads)
 {
-    if (look_->shape == LookShape::Exponent) {
+    if (!look_.adaptive()) {
         Adaptation a;
         a.setup.explain = "gamma look: nothing to measure";
         return a;
     }
-    Adaptation a = measure(img, *look_, nits, nthreads);
+    Adaptation a = measure(img, look_, nits, nthreads);
     set_exposure(a.exposure);
     return a;
 }

@@ -10,7 +10,7 @@
 namespace otm {
 
 Args::Args(int argc, char** argv, int first, const std::vector<std::string>& valued,
-           const std::vector<std::string>& flags)
+           const std::vector<std::string>& flags, const std::string& command)
 {
     auto in = [](const std::vector<std::string>& v, const std::string& s) {
         return std::find(v.begin(), v.end(), s) != v.end();
@@ -38,7 +38,8 @@ Args::Args(int argc, char** argv, int first, const std::vector<std::string>& val
                 }
                 values_[a] = value;
             } else {
-                throw Error(a + ": unknown option; see 'ocio-tonemap help'");
+                throw Error(a + ": unknown option" + (command.empty() ? "" : " of '" + command + "'")
+                            + "; see 'ocio-tonemap help'");
             }
         } else {
             positional.push_back(a);

@@ -11,9 +11,10 @@ namespace otm {
 
 class Args {
 public:
-    // `flags` take no value; every other option listed in `valued` takes one.
+    // `flags` take no value; every other option listed in `valued` takes one. Any other option
+    // is an error naming it (and `command`, where given).
     Args(int argc, char** argv, int first, const std::vector<std::string>& valued,
-         const std::vector<std::string>& flags);
+         const std::vector<std::string>& flags, const std::string& command = "");
     std::vector<std::string> positional;
     bool has(const std::string& opt) const { return values_.count(opt) != 0; }
     bool flag(const std::string& opt) const { return flags_.count(opt) != 0; }

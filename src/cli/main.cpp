@@ -1,6 +1,6 @@
 // ocio-tonemap: one function per command (after pbrt-v4's cmd/ tools).
+#include "io/image_io.h"
 #include "cli/args.h"
-#include "cli/bench.h"
 #include "config/config_builder.h"
 #include "config/naming.h"
 #include "ocio_tonemap/auto.h"
@@ -11,12 +11,16 @@
 #include "core/stats.h"
 #include "engine/calibration.h"
 #include "engine/tonemap.h"
-#include "operators/operator.h"
+#include "operators/registry.h"
+#include "pipeline/pipeline.h"
 #include "scenes/scenes.h"
+#include "util/clock.h"
 #include "util/format.h"
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
+
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -43,9 +47,6 @@ commands:
   scenes -o DIR [--size WxH]          write the built-in HDR scenes as EXR
   demo [--out DIR] [--size WxH]       every operator on every built-in scene, PNGs + contact sheet
   make-config DIR                     generate the OCIO config (config.ocio + luts/) into DIR
-  bench bloom [--out FILE] [--quick]  time the bloom methods side by side (docs/bloom.md)
-  bench engines [--out F] [--csv F]   every look through every engine and LUT method (docs/benchmarks.md)
-  bench peers [--shared DIR]          pfstmo_reinhard02, oiiotool --ociolook and ours on the same files
   help                                this text
 
 apply options (default in brackets):
@@ -107,21 +108,27 @@ const std::vector<std::string> kApplyValued = { "-o", "--operator", "--display",
                                                 "--night-weight", "--night-noise", "--seed", "--fov", "--report" };
 const std::vector<std::string> kApplyFlags = { "--force", "--per-channel", "--json", "--no-acuity" };
 
+// "gamma, normalize, ward94, reinhard, night"
+std::string operator_names()
+{
+    std::string names;
+    for (const Operator* op : operators())
+        names += (names.empty() ? "" : ", ") + op->name();
+    return names;
+}
+
 Options parse_options(const Args& a)
 {
     Options o;
     Params& p = o.params;
     if (auto op = a.str("--operator")) {
-        const OperatorInfo* info = find_operator(*op);
+        const Operator* info = find_operator(*op);
         if (*op == "auto")
             o.auto_operator = true;
         else if (!info)
-            throw Error("--operator: unknown operator '" + *op
-                        + "'; expected gamma, normalize, ward94, reinhard, night or auto");
+            throw Error("--operator: unknown operator '" + *op + "'; expected " + operator_names() + " or auto");
         else
-            p.op = info->id;
-        if (info && info->id == OperatorId::Night && !a.has("--key"))
-            p.key_auto = true;
+            p = info->defaults();
     }
     if (auto d = a.str("--display")) {
         o.display_given = true;
@@ -134,7 +141,7 @@ Options parse_options(const Args& a)
         else
             throw Error("--display: unknown display '" + *d + "'; expected srgb, gamma or linear");
     }
-    if (!o.display_given && p.op == OperatorId::Gamma)
+    if (!o.display_given && operator_info(p.op).is_display_encoding())
         o.display = Display::Gamma;
     if (auto e = a.str("--engine"); e && *e != "exact" && *e != "ocio")
         throw Error("--engine: unknown engine '" + *e + "'; expected exact or ocio");
@@ -177,9 +184,8 @@ Options parse_options(const Args& a)
     if (auto v = a.num("--nits-per-unit"))
         p.nits_per_unit = *v;
     if (auto k = a.str("--key")) {
-        if (*k == "auto")
-            p.key_auto = true;
-        else
+        p.key_auto = *k == "auto";
+        if (!p.key_auto)
             p.key = *a.num("--key");
     }
     if (auto v = a.num("--delta"))
@@ -250,36 +256,33 @@ Image load(const std::string& path, WorkingSpace ws)
     return img;
 }
 
-std::string stats_json(const ImageStats& s, double auto_key)
+nlohmann::ordered_json jnum(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); }
+
+nlohmann::ordered_json stats_json(const ImageStats& s, const std::vector<Figure>& figures)
 {
-    std::ostringstream j;
-    auto kv = [&](const char* k, const std::string& v, bool last = false) {
-        j << "  \"" << k << "\": " << v << (last ? "\n" : ",\n");
-    };
-    auto num = [](double v) { return std::isfinite(v) ? fmt_full(v) : std::string("null"); };
-    j << "{\n";
-    kv("width", std::to_string(s.width));
-    kv("height", std::to_string(s.height));
-    kv("pixel_count", std::to_string(s.pixel_count));
-    kv("log_average", num(s.log_average));
-    kv("delta", num(s.delta));
-    kv("min", num(s.min));
-    kv("max", num(s.max));
-    kv("mean", num(s.mean));
-    kv("p1", num(s.p1));
-    kv("p50", num(s.p50));
-    kv("p99", num(s.p99));
-    kv("p99_9", num(s.p999));
-    kv("dynamic_range_stops", num(s.dynamic_range_stops()));
-    kv("dynamic_range_orders", num(s.dynamic_range_orders()));
-    kv("robust_range_stops", num(s.robust_range_stops()));
-    kv("nan_count", std::to_string(s.nan_count));
-    kv("inf_count", std::to_string(s.inf_count));
-    kv("nonpositive_count", std::to_string(s.nonpositive_count));
-    kv("negative_channel_count", std::to_string(s.negative_channel_count));
-    kv("auto_key", num(auto_key), true);
-    j << "}\n";
-    return j.str();
+    nlohmann::ordered_json j;
+    j["width"] = s.width;
+    j["height"] = s.height;
+    j["pixel_count"] = s.pixel_count;
+    j["log_average"] = jnum(s.log_average);
+    j["delta"] = jnum(s.delta);
+    j["min"] = jnum(s.min);
+    j["max"] = jnum(s.max);
+    j["mean"] = jnum(s.mean);
+    j["p1"] = jnum(s.p1);
+    j["p50"] = jnum(s.p50);
+    j["p99"] = jnum(s.p99);
+    j["p99_9"] = jnum(s.p999);
+    j["dynamic_range_stops"] = jnum(s.dynamic_range_stops());
+    j["dynamic_range_orders"] = jnum(s.dynamic_range_orders());
+    j["robust_range_stops"] = jnum(s.robust_range_stops());
+    j["nan_count"] = s.nan_count;
+    j["inf_count"] = s.inf_count;
+    j["nonpositive_count"] = s.nonpositive_count;
+    j["negative_channel_count"] = s.negative_channel_count;
+    for (const Figure& f : figures)
+        j[f.key] = jnum(f.value);
+    return j;
 }
 
 int cmd_analyze(int argc, char** argv)
@@ -292,10 +295,9 @@ int cmd_analyze(int argc, char** argv)
     const Recommendation rec = recommend(img, o.params.nits_per_unit, o.params.delta);
     const ImageStats& s = rec.stats;
     if (a.flag("--json")) {
-        std::string j = stats_json(s, rec.auto_key);
-        j.erase(j.rfind('}'));  // reopen the object for the recommendation
-        j.insert(j.rfind('\n'), ",");
-        std::cout << j << "  \"recommendation\": " << rec.json() << "}\n";
+        nlohmann::ordered_json j = stats_json(s, rec.figures);
+        j["recommendation"] = rec.to_json();
+        std::cout << j.dump(2) << "\n";
         return 0;
     }
     const Calibration& cal = rec.calibration;
@@ -310,7 +312,8 @@ int cmd_analyze(int argc, char** argv)
                 (unsigned long long)s.nan_count, (unsigned long long)s.inf_count,
                 (unsigned long long)s.nonpositive_count, (unsigned long long)s.negative_channel_count,
                 (unsigned long long)s.pixel_count);
-    std::printf("  auto key      %g (Reinhard 2002 JGT)\n", rec.auto_key);
+    for (const Figure& f : rec.figures)
+        std::printf("  %-13s %g (%s)\n", f.key.c_str(), f.value, f.label.c_str());
     std::printf("recommendation (apply --operator auto):\n");
     for (const Decision& d : rec.decisions)
         std::printf("  %-10s %-12s %s\n", d.name.c_str(), d.value.c_str(), d.reason.c_str());
@@ -341,6 +344,12 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, const std
     const auto look_name = a.str("--look");
     if (!look_name)
         throw Error("--look: required with --engine ocio; see 'ocio-tonemap list' for the looks");
+    if (o.params.gamut == GamutPolicy::Scale || o.params.gamut == GamutPolicy::Desaturate)
+        throw Error(std::string("--gamut: ") + (o.params.gamut == GamutPolicy::Scale ? "scale" : "desaturate")
+                    + " is not available with --engine ocio (an OCIO display clips each channel); expected clip "
+                      "or none, or --engine exact");
+    if (o.auto_operator)
+        throw Error("--operator: auto is not available with --engine ocio; expected --look NAME");
     const std::string config_path = a.str("--config").value_or(default_config());
     std::error_code ec;
     if (!fs::is_regular_file(config_path, ec))
@@ -353,9 +362,9 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, const std
         std::replace(m.begin(), m.end(), '\n', ' ');
         throw Error("--config: " + config_path + ": cannot load (" + m + ")");
     }
-    const LookDef& look = plugin::find_look(*look_name);
+    const LookDef look = recognise_look(config, *look_name);
     std::string dst = names::kDisplayLinear;
-    if (look.shape != LookShape::Exponent) {
+    if (!look.display_encoded) {
         if (o.display == Display::SRGB)
             dst = names::kSRGBDisplay;
         else if (o.display == Display::Gamma) {
@@ -399,50 +408,13 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, const std
     return 0;
 }
 
-// --operator auto: only the effects the scene's statistics call for, each with its reason
-int apply_auto(const Args& a, const Options& o, Image img, const std::string& in, const std::string& out)
+// The --report FILE of apply --operator auto: its folder must exist before any work
+void check_report_dir(const std::string& report)
 {
-    const Recommendation rec = recommend(img, o.params.nits_per_unit);
-    for (const Decision& d : rec.decisions)
-        std::fprintf(stderr, "auto: %-10s %-12s %s\n", d.name.c_str(), d.value.c_str(), d.reason.c_str());
-    const Params& p = rec.params;
-    const Vec3 w = luminance_weights(img.chromaticities);
-    const ToneSetup& setup = rec.setup;
-    if (rec.bloom) {
-        BloomReport br;
-        Image bloomed;
-        bloom(bloomed, img, rec.bloom_options, &setup, &br);
-        img = std::move(bloomed);
-        std::fprintf(stderr, "auto: %s\n", br.reason.c_str());
-    }
-    if (rec.night) {
-        NightSpatialOptions no;
-        no.la_nits = rec.la_nits;
-        no.fov_degrees = o.params.fov_degrees;
-        no.noise = o.params.night_noise;
-        no.seed = o.params.night_seed;
-        std::fprintf(stderr, "auto: night %s\n", night_spatial(img, no).reason.c_str());
-    }
-    Image result;
-    apply_setup(result, img, setup, w, o.display, o.params.gamma);
-    WriteOptions wo;
-    wo.depth = o.depth;
-    wo.force = a.flag("--force");
-    wo.chromaticities = rec709_chromaticities();
-    if (auto report = a.str("--report")) {
-        std::error_code ec;
-        if (!fs::is_directory(fs::path(*report).has_parent_path() ? fs::path(*report).parent_path() : fs::path("."), ec))
-            throw Error("--report: " + *report + ": directory does not exist");
-    }
-    write_image(out, result, wo, in);
-    if (auto report = a.str("--report")) {
-        std::ofstream f(*report);
-        f << rec.json();
-        if (!f)
-            throw Error("--report: " + *report + ": cannot write");
-    }
-    std::fprintf(stderr, "auto (%s): %s -> %s\n", operator_info(p.op).name.c_str(), in.c_str(), out.c_str());
-    return 0;
+    std::error_code ec;
+    const fs::path p(report);
+    if (!fs::is_directory(p.has_parent_path() ? p.parent_path() : fs::path("."), ec))
+        throw Error("--report: " + report + ": directory does not exist");
 }
 
 int cmd_apply(int argc, char** argv)
@@ -454,52 +426,71 @@ int cmd_apply(int argc, char** argv)
         return apply_ocio(a, o, in, out);
     if (a.has("--look") || a.has("--config"))
         throw Error("--look/--config: only with --engine ocio");
+    if (a.has("--report") && !o.auto_operator)
+        throw Error("--report: only with --operator auto");
+    if (auto r = a.str("--report"))
+        check_report_dir(*r);
     Image img = load(in, o.ws);
-    const Calibration cal = resolve_calibration(img, o.params.nits_per_unit);
-    ToneResult r;
-    if (o.auto_operator)
-        return apply_auto(a, o, img, in, out);
-    if (o.params.op == OperatorId::Night) {
-        // Spatial night part first (acuity blur, noise), then the per-pixel map and the curve
-        NightSpatialOptions no;
-        no.la_nits = night_adaptation(o.params, compute_stats(img, luminance_weights(img.chromaticities)), cal).la_nits;
-        no.fov_degrees = o.params.fov_degrees;
-        no.acuity = o.params.night_acuity;
-        no.noise = o.params.night_noise;
-        no.seed = o.params.night_seed;
-        const NightSpatialReport rep = night_spatial(img, no);
-        std::fprintf(stderr, "night: %s\n", rep.reason.c_str());
+    // Choose the pipeline: the options given, or what the scene's statistics call for
+    Pipeline pl;
+    pl.tone = o.params;
+    pl.display = o.display;
+    if (a.has("--bloom-radius"))
+        pl.bloom = parse_bloom(a, "--bloom-");
+    std::optional<Recommendation> rec;
+    const char* prefix = "";
+    if (o.auto_operator) {
+        rec = recommend(img, o.params.nits_per_unit, o.params.delta);
+        for (const Decision& d : rec->decisions)
+            std::fprintf(stderr, "auto: %-10s %-12s %s\n", d.name.c_str(), d.value.c_str(), d.reason.c_str());
+        // The policy picks the operator and its parameters; the user's other options stay
+        Params t = rec->params;
+        t.gamma = o.params.gamma;
+        t.gamut = o.params.gamut;
+        t.nits_per_unit = o.params.nits_per_unit;
+        t.night_acuity = o.params.night_acuity;
+        t.night_noise = o.params.night_noise;
+        t.night_seed = o.params.night_seed;
+        t.fov_degrees = o.params.fov_degrees;
+        pl.tone = t;
+        if (rec->bloom && !pl.bloom) {
+            BloomOptions bo = rec->bloom_options;
+            bo.progress = parse_bloom(a, "--bloom-").progress;
+            pl.bloom = bo;
+        }
+        prefix = "auto: ";
     }
-    if (a.has("--bloom-radius")) {
-        // Bloom the scene-linear image, then tone-map it with the setup measured before bloom
-        const BloomOptions bo = parse_bloom(a, "--bloom-");
-        r.weights = luminance_weights(img.chromaticities);
-        StatsOptions so;
-        so.delta = o.params.delta;
-        so.robust_max_percentile = o.params.max_percentile;
-        r.stats = compute_stats(img, r.weights, so);
-        r.setup = resolve_setup(o.params, r.stats, cal);
-        Image bloomed;
-        BloomReport rep;
-        bloom(bloomed, img, bo, &r.setup, &rep);
-        std::fprintf(stderr, "%s\n", rep.reason.c_str());
-        apply_setup(r.image, bloomed, r.setup, r.weights, o.display, o.params.gamma);
-    } else {
-        r = tonemap_image(std::move(img), o.params, o.display, cal);
-    }
+    const PipelineResult r = run_pipeline(pl, std::move(img));
+    for (const std::string& line : r.log)
+        std::fprintf(stderr, "%s%s\n", prefix, line.c_str());
     WriteOptions w;
     w.depth = o.depth;
     w.force = a.flag("--force");
     w.chromaticities = rec709_chromaticities();
-    write_image(out, r.image, w, in);
-    std::fprintf(stderr, "%s: %s -> %s\n", operator_info(o.params.op).name.c_str(), in.c_str(), out.c_str());
-    std::fprintf(stderr, "  %s\n", r.setup.explain.c_str());
+    write_image(out, r.tone.image, w, in);
+    if (auto report = a.str("--report")) {
+        std::ofstream f(*report);
+        f << rec->json();
+        if (!f)
+            throw Error("--report: " + *report + ": cannot write");
+    }
+    std::fprintf(stderr, "%s%s: %s -> %s\n", o.auto_operator ? "auto " : "",
+                 operator_info(pl.tone.op).name().c_str(), in.c_str(), out.c_str());
+    std::fprintf(stderr, "  %s\n", r.tone.setup.explain.c_str());
     return 0;
 }
 
+// bloom's own options: the kernel's, and those of the operator whose display white the bright
+// pass uses; apply's output options (display, engine, gamut, report...) are refused
+const std::vector<std::string> kBloomValued = { "-o", "--radius", "--method", "--mix", "--threshold", "--operator",
+                                                "--working-space", "--depth", "--gamma", "--max-percentile",
+                                                "--ld-max", "--nits-per-unit", "--key", "--delta", "--white",
+                                                "--saturation", "--night-weight", "--fov" };
+const std::vector<std::string> kBloomFlags = { "--force", "--per-channel" };
+
 int cmd_bloom(int argc, char** argv)
 {
-    Args a(argc, argv, 2, kApplyValued, kApplyFlags);
+    Args a(argc, argv, 2, kBloomValued, kBloomFlags, "bloom");
     const auto [in, out] = input_and_output(a, "bloom");
     if (!a.has("--radius"))
         throw Error("--radius: required; expected 0 <= radius <= 4096 pixels (the lecture uses 8 and 32)");
@@ -509,13 +500,8 @@ int cmd_bloom(int argc, char** argv)
         throw Error(out + ": bloom writes scene-linear HDR; use .exr or .hdr");
     const Image img = load(in, o.ws);
     ToneSetup setup;
-    if (bo.threshold) {
-        StatsOptions so;
-        so.delta = o.params.delta;
-        so.robust_max_percentile = o.params.max_percentile;
-        setup = resolve_setup(o.params, compute_stats(img, luminance_weights(img.chromaticities), so),
-                              resolve_calibration(img, o.params.nits_per_unit));
-    }
+    if (bo.threshold)
+        setup = measure(img, o.params).setup;
     Image result;
     BloomReport rep;
     bloom(result, img, bo, &setup, &rep);
@@ -531,9 +517,9 @@ int cmd_bloom(int argc, char** argv)
 
 int cmd_list(int, char**)
 {
-    for (const auto& op : operators()) {
-        std::printf("%-10s %s\n", op.name.c_str(), op.summary.c_str());
-        for (const auto& o : op.options)
+    for (const Operator* op : operators()) {
+        std::printf("%-10s %s\n", op->name().c_str(), op->summary().c_str());
+        for (const auto& o : op->options())
             std::printf("    %-26s default %-10s range %-20s %s\n", o.flag.c_str(), o.default_value.c_str(),
                         o.range.c_str(), o.help.c_str());
     }
@@ -586,6 +572,15 @@ bool label(OIIO::ImageBuf& buf, int x, int y, const std::string& text)
                                            OIIO::ImageBufAlgo::TextAlignY::Top, 1);
 }
 
+// Pastes the RGB of `tile` into `sheet` with its top-left corner at (x, y)
+void paste_tile(OIIO::ImageBuf& sheet, const Image& tile, int x, int y)
+{
+    const OIIO::ImageBuf src(OIIO::ImageSpec(tile.width, tile.height, 4, OIIO::TypeDesc::FLOAT),
+                             const_cast<float*>(tile.rgba.data()));
+    if (!OIIO::ImageBufAlgo::paste(sheet, x, y, 0, 0, src, OIIO::ROI(0, tile.width, 0, tile.height, 0, 1, 0, 3)))
+        throw Error("contact sheet: cannot paste a tile (" + sheet.geterror() + ")");
+}
+
 int cmd_demo(int argc, char** argv)
 {
     Args a(argc, argv, 2, { "--out", "--size" }, {});
@@ -605,18 +600,13 @@ int cmd_demo(int argc, char** argv)
         const Calibration cal = resolve_calibration(img, std::nullopt);
         int col = 0;
         for (const LookDef& look : looks) {
-            const Display d = look.params.op == OperatorId::Gamma ? Display::Gamma : Display::SRGB;
+            const Display d = look.display_encoded ? Display::Gamma : Display::SRGB;
             ToneResult r = tonemap_image(img, look.params, d, cal);
             const std::string path = (fs::path(dir) / (scene.name + "_" + look.id + ".png")).string();
             WriteOptions wo;
             wo.write_alpha = false;
             write_image(path, r.image, wo);
-            // Paste into the sheet
-            for (int y = 0; y < h; ++y)
-                for (int x = 0; x < w; ++x) {
-                    const float* p = r.image.pixel(size_t(y) * w + x);
-                    sheet.setpixel(col * w + x, row * (h + pad) + pad + y, p, 3);
-                }
+            paste_tile(sheet, r.image, col * w, row * (h + pad) + pad);
             labelled = label(sheet, col * w + 4, row * (h + pad) + 3, scene.name + " / " + look.name) && labelled;
             ++col;
         }
@@ -624,9 +614,9 @@ int cmd_demo(int argc, char** argv)
     }
     {
         const Image img = make_scene("lights", w, h);
-        const LookDef& look = plugin::find_look("Photographic key 0.18");
+        const LookDef& look = find_look("Photographic key 0.18");
         const Vec3 wts = luminance_weights(img.chromaticities);
-        const ToneSetup setup = resolve_setup(look.params, compute_stats(img, wts), resolve_calibration(img, std::nullopt));
+        const ToneSetup setup = measure(img, look.params).setup;
         int col = 0;
         for (double r : { 0.0, 8.0, 32.0 }) {
             Image bloomed = img, out;
@@ -641,9 +631,7 @@ int cmd_demo(int argc, char** argv)
             WriteOptions wo;
             wo.write_alpha = false;
             write_image((fs::path(dir) / ("lights_" + name + ".png")).string(), out, wo);
-            for (int y = 0; y < h; ++y)
-                for (int x = 0; x < w; ++x)
-                    sheet.setpixel(col * w + x, row * (h + pad) + pad + y, out.pixel(size_t(y) * w + x), 3);
+            paste_tile(sheet, out, col * w, row * (h + pad) + pad);
             labelled = label(sheet, col * w + 4, row * (h + pad) + 3,
                              "lights / " + (r > 0 ? "bloom r = " + fmt_num(r) + " px, mix 0.3" : std::string("no bloom")))
                        && labelled;
@@ -652,9 +640,9 @@ int cmd_demo(int argc, char** argv)
     }
     const std::string sheet_path = (fs::path(dir) / "contact_sheet.png").string();
     Image sheet_img = Image::make(sheet.spec().width, sheet.spec().height);
-    for (int y = 0; y < sheet.spec().height; ++y)
-        for (int x = 0; x < sheet.spec().width; ++x)
-            sheet.getpixel(x, y, sheet_img.pixel(size_t(y) * sheet.spec().width + x), 3);
+    if (!sheet.get_pixels(OIIO::ROI(0, sheet.spec().width, 0, sheet.spec().height, 0, 1, 0, 3), OIIO::TypeDesc::FLOAT,
+                          sheet_img.rgba.data(), 4 * sizeof(float)))
+        throw Error(sheet_path + ": cannot assemble the contact sheet (" + sheet.geterror() + ")");
     WriteOptions wo;
     wo.write_alpha = false;
     write_image(sheet_path, sheet_img, wo);
@@ -664,19 +652,6 @@ int cmd_demo(int argc, char** argv)
     if (!labelled)
         std::printf("  (no labels: install fonts-dejavu-core for them)\n");
     return 0;
-}
-
-int cmd_bench(int argc, char** argv)
-{
-    Args a(argc, argv, 2, { "--out", "--csv", "--shared", "--work" }, { "--quick" });
-    if (a.positional.size() == 1 && a.positional[0] == "peers")
-        return bench_peers(fs::canonical("/proc/self/exe").string(), a.str("--shared").value_or(""),
-                           a.str("--work").value_or("build/bench"), a.str("--out").value_or(""), a.flag("--quick"));
-    if (a.positional.size() == 1 && a.positional[0] == "bloom")
-        return bench_bloom(a.str("--out").value_or(""), a.flag("--quick"));
-    if (a.positional.size() == 1 && a.positional[0] == "engines")
-        return bench_engines(a.str("--out").value_or(""), a.str("--csv").value_or(""), a.flag("--quick"));
-    throw Error("bench: expected 'bench bloom', 'bench engines' or 'bench peers'");
 }
 
 int cmd_make_config(int argc, char** argv)
@@ -711,8 +686,6 @@ int main(int argc, char** argv)
             return cmd_scenes(argc, argv);
         if (cmd == "demo")
             return cmd_demo(argc, argv);
-        if (cmd == "bench")
-            return cmd_bench(argc, argv);
         if (cmd == "make-config")
             return cmd_make_config(argc, argv);
         if (cmd == "help" || cmd == "--help" || cmd == "-h") {

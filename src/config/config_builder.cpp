@@ -3,12 +3,15 @@
 #include "config/naming.h"
 #include "core/color.h"
 #include "core/image.h"
-#include "operators/night/night.h"
+#include "operators/registry.h"
 #include "util/format.h"
 
 #include <Imath/half.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -18,62 +21,22 @@ namespace fs = std::filesystem;
 
 namespace otm {
 
-double exposure_for_scale(double s)
-{
-    if (!(s > 0) || !std::isfinite(s))
-        return 0.0;
-    return std::clamp(std::log2(s), -126.0, 126.0);
-}
-
 double look_default_exposure(const LookDef& look)
 {
-    const ToneSetup t = operator_info(look.params.op).setup(look.params, reference_stats(), reference_calibration());
-    return exposure_for_scale(t.scale);
+    for (const PackStep& s : look.package().steps)
+        if (s.kind == PackStep::Kind::DynamicScale)
+            return s.value;
+    return 0.0;
 }
 
-std::string look_curve_id(const LookDef& look)
-{
-    const ToneSetup t = operator_info(look.params.op).setup(look.params, reference_stats(), reference_calibration());
-    std::string id = t.curve == Curve::Reinhard ? "reinhard" : "identity";
-    if (std::isfinite(t.white))
-        id += "_white_" + fmt_id(t.white);
-    if (look.shape == LookShape::NightScotopicCurve)
-        return "night_scotopic_" + id;
-    return id + (look.shape == LookShape::ScaleRgbCurve ? "_rgb" : "_Y");
-}
-
-static OCIO::MatrixTransformRcPtr matrix(const Mat3& m)
+static OCIO::MatrixTransformRcPtr matrix(const Mat3& m, const Vec3& offset = { 0, 0, 0 })
 {
     const double m44[16] = { m[0], m[1], m[2], 0, m[3], m[4], m[5], 0, m[6], m[7], m[8], 0, 0, 0, 0, 1 };
+    const double off[4] = { offset[0], offset[1], offset[2], 0 };
     auto t = OCIO::MatrixTransform::Create();
     t->setMatrix(m44);
+    t->setOffset(off);
     return t;
-}
-
-OCIO::GroupTransformRcPtr make_scale_transform(const LookDef& look)
-{
-    auto g = OCIO::GroupTransform::Create();
-    g->getFormatMetadata().setID(transform_id(look.id + "_scale").c_str());
-    g->getFormatMetadata().addChildElement(OCIO::METADATA_DESCRIPTION,
-                                           ("Image-adaptive scale of look '" + look.name
-                                            + "': 2^exposure. Dynamic; default for a scene of log-average 0.18.")
-                                               .c_str());
-    auto gp = OCIO::GradingPrimaryTransform::Create(OCIO::GRADING_LIN);
-    OCIO::GradingPrimary v(OCIO::GRADING_LIN);
-    v.m_exposure.m_master = look_default_exposure(look);
-    gp->setValue(v);
-    gp->makeDynamic();
-    g->appendTransform(gp);
-    return g;
-}
-
-// A half-domain LUT1D: one entry per half-float code (65536), exact at every half value
-static OCIO::Lut1DTransformRcPtr half_domain_lut()
-{
-    auto lut = OCIO::Lut1DTransform::Create();
-    lut->setInputHalfDomain(true);
-    lut->setLength(65536);
-    return lut;
 }
 
 // The value of half code i
@@ -84,117 +47,180 @@ static float half_code(unsigned i)
     return float(h);
 }
 
-// Night, fully scotopic, in xyY (operators/night/night.h): V = Y (1.33/x - 1.68), since
-// (X + Y + Z)/X = 1/x. Products become sums of logs:
-//   LUT1D a:  (x, y, Y) -> (log2 g(x), 0, log2 Y),  g(x) = 1.33/x - 1.68 (log2 of 0 as -64)
-//   Matrix:   -> (0.25, 0.25, log2 g + log2 Y = log2 V)      (Thompson 2002 chromaticity)
-//   LUT1D b:  -> (0.25, 0.25, f(2^b) = f(V))                  (the tone curve on V)
-static OCIO::GroupTransformRcPtr make_night_curve(const LookDef& look, const ToneSetup& t)
+// A half-domain LUT1D: one entry per half-float code (65536), exact at every half value
+static OCIO::TransformRcPtr half_domain_lut(const PackStep& s)
 {
-    auto g = OCIO::GroupTransform::Create();
-    g->getFormatMetadata().setID(transform_id("curve_" + look_curve_id(look)).c_str());
-    g->getFormatMetadata().addChildElement(
-        OCIO::METADATA_DESCRIPTION,
-        "Scotopic luminance V = Y (1.33/x - 1.68) (Larson, Rushmeier and Piatko 1997, eq. 3) in xyY, shown at "
-        "chromaticity (0.25, 0.25) (Thompson et al. 2002), with Reinhard 2002 eq. 3 on V.");
-    constexpr float kLogZero = -64.0f;
-    auto a = half_domain_lut();
-    auto b = half_domain_lut();
+    auto lut = OCIO::Lut1DTransform::Create();
+    lut->setInputHalfDomain(true);
+    lut->setLength(65536);
+    float o[3];
     for (unsigned i = 0; i < 65536; ++i) {
-        const float v = half_code(i);
-        const bool finite = std::isfinite(v);
-        const double gx = (finite && v > 0) ? 1.33 / v - 1.68 : 0.0;
-        const float lg = gx > 0 ? float(std::log2(gx)) : kLogZero;
-        const float ly = (finite && v > 0) ? float(std::log2(double(v))) : (v == INFINITY ? 16.0f : kLogZero);
-        a->setValue(i, lg, 0.0f, ly);
-        const float id = finite ? v : 0.0f;
-        // log2 V below -100 only arises from a log2 0 (-64) term: V = 0, black
-        const float f = (std::isnan(v) || v < -100.0f) ? 0.0f : float(tone_curve(t.curve, std::exp2(double(v)), t.white));
-        b->setValue(i, id, id, f);
+        s.lut(half_code(i), o);
+        lut->setValue(i, o[0], o[1], o[2]);
     }
-    g->appendTransform(a);
-    auto m = OCIO::MatrixTransform::Create();
-    const double m44[16] = { 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 1, 0, 0, 0, 0, 1 };
-    const double off[4] = { kScotopicX, kScotopicY, 0, 0 };
-    m->setMatrix(m44);
-    m->setOffset(off);
-    g->appendTransform(m);
-    g->appendTransform(b);
-    return g;
+    return lut;
 }
 
-OCIO::GroupTransformRcPtr make_curve_transform(const LookDef& look)
+// A log2 shaper over [2^-24, 2^16] and an n-entry LUT1D of the same channel functions
+static OCIO::TransformRcPtr shaper_lut(const PackStep& s, int n)
 {
-    const ToneSetup t = operator_info(look.params.op).setup(look.params, reference_stats(), reference_calibration());
-    if (look.shape == LookShape::NightScotopicCurve)
-        return make_night_curve(look, t);
-    const bool rgb = look.shape == LookShape::ScaleRgbCurve;
+    const double lo = -24, hi = 16;
     auto g = OCIO::GroupTransform::Create();
-    g->getFormatMetadata().setID(transform_id("curve_" + look_curve_id(look)).c_str());
-    g->getFormatMetadata().addChildElement(
-        OCIO::METADATA_DESCRIPTION,
-        (std::string("Tone curve ") + look_curve_id(look) + " on every half-float code"
-         + (rgb ? " of R, G and B." : " of Y (channels x, y identity).")
-         + (std::isfinite(t.white) ? " Reinhard 2002 eq. 4, Lwhite " + fmt_num(t.white) : " Reinhard 2002 eq. 3"))
-            .c_str());
-    auto lut = half_domain_lut();
-    for (unsigned i = 0; i < 65536; ++i) {
-        const float v = half_code(i);
-        // f of the code; NaN codes give 0, +Inf gives white
-        const float f = std::isnan(v) ? 0.0f : float(tone_curve(t.curve, double(v), t.white));
-        const float id = std::isfinite(v) ? v : 0.0f;
-        if (rgb)
-            lut->setValue(i, f, f, f);
-        else
-            lut->setValue(i, id, id, f);
+    auto log = OCIO::LogAffineTransform::Create();
+    log->setBase(2);
+    const double s3[3] = { 1 / (hi - lo), 1 / (hi - lo), 1 / (hi - lo) };
+    const double o3[3] = { -lo / (hi - lo), -lo / (hi - lo), -lo / (hi - lo) };
+    log->setLogSideSlopeValue(s3);
+    log->setLogSideOffsetValue(o3);
+    g->appendTransform(log);
+    auto lut = OCIO::Lut1DTransform::Create();
+    lut->setLength(unsigned(n));
+    float o[3];
+    for (int k = 0; k < n; ++k) {
+        s.lut(float(std::exp2(lo + (hi - lo) * k / double(n - 1))), o);
+        lut->setValue(unsigned(k), o[0], o[1], o[2]);
     }
     g->appendTransform(lut);
     return g;
 }
 
-static OCIO::TransformRcPtr clamp_negative()
+static OCIO::TransformRcPtr grading_primary(double stops)
 {
-    auto r = OCIO::RangeTransform::Create();
-    r->setMinInValue(0.0);
-    r->setMinOutValue(0.0);
-    return r;
+    auto gp = OCIO::GradingPrimaryTransform::Create(OCIO::GRADING_LIN);
+    OCIO::GradingPrimary v(OCIO::GRADING_LIN);
+    v.m_exposure.m_master = stops;
+    gp->setValue(v);
+    gp->makeDynamic();
+    return gp;
 }
 
-static OCIO::TransformRcPtr file(const std::string& name)
+static std::string step_file(const PackStep& s)
 {
-    auto f = OCIO::FileTransform::Create();
-    f->setSrc(name.c_str());
-    f->setInterpolation(OCIO::INTERP_LINEAR);
-    return f;
+    return s.kind == PackStep::Kind::DynamicScale ? look_scale_file(s.id) : curve_file(s.id);
 }
 
-static OCIO::TransformRcPtr look_transform(const LookDef& look)
+// One step as its OCIO transform, inline (file-backed steps as the file's content)
+static OCIO::TransformRcPtr step_transform(const PackStep& s, const Packaging& pk)
 {
-    if (look.shape == LookShape::Exponent) {
+    using K = PackStep::Kind;
+    switch (s.kind) {
+    case K::ClampNegative: {
+        auto r = OCIO::RangeTransform::Create();
+        r->setMinInValue(0.0);
+        r->setMinOutValue(0.0);
+        return r;
+    }
+    case K::Exponent: {
         auto e = OCIO::ExponentTransform::Create();
-        const double inv = 1.0 / look.params.gamma;
-        const double v[4] = { inv, inv, inv, 1.0 };
+        const double v[4] = { s.value, s.value, s.value, 1.0 };
         e->setValue(v);
         e->setNegativeStyle(OCIO::NEGATIVE_CLAMP);
         return e;
     }
-    auto g = OCIO::GroupTransform::Create();
-    g->appendTransform(clamp_negative());
-    g->appendTransform(file(look_scale_file(look.id)));
-    if (look.shape == LookShape::ScaleLuminanceCurve || look.shape == LookShape::NightScotopicCurve) {
-        const Mat3 toXYZ = rgb_to_xyz(rec709_chromaticities());
-        g->appendTransform(matrix(toXYZ));
-        auto ff = OCIO::FixedFunctionTransform::Create(OCIO::FIXED_FUNCTION_XYZ_TO_xyY);
-        g->appendTransform(ff);
-        g->appendTransform(file(curve_file(look_curve_id(look))));
+    case K::DynamicScale: return grading_primary(pk.exposure.value_or(s.value));
+    case K::Matrix: return matrix(s.matrix, s.offset);
+    case K::ToxyY: return OCIO::FixedFunctionTransform::Create(OCIO::FIXED_FUNCTION_XYZ_TO_xyY);
+    case K::FromxyY: {
         auto inv = OCIO::FixedFunctionTransform::Create(OCIO::FIXED_FUNCTION_XYZ_TO_xyY);
         inv->setDirection(OCIO::TRANSFORM_DIR_INVERSE);
-        g->appendTransform(inv);
-        g->appendTransform(matrix(invert(toXYZ)));
-    } else if (look.shape == LookShape::ScaleRgbCurve) {
-        g->appendTransform(file(curve_file(look_curve_id(look))));
+        return inv;
+    }
+    case K::HalfLut:
+        return pk.lut == LutMethod::Shaper && s.linear_domain ? shaper_lut(s, pk.shaper_size) : half_domain_lut(s);
+    }
+    throw Error("internal: unknown packaging step");
+}
+
+// The file-backed step as the CTF it is written to, with its id and description
+static OCIO::GroupTransformRcPtr step_file_transform(const PackStep& s, const LookDef& look)
+{
+    auto g = OCIO::GroupTransform::Create();
+    const std::string base = step_file(s);
+    g->getFormatMetadata().setID(transform_id(base.substr(0, base.size() - 4)).c_str());
+    const std::string desc = s.kind == PackStep::Kind::DynamicScale
+                                 ? "Image-adaptive scale of look '" + look.name
+                                       + "': 2^exposure. Dynamic; default for a scene of log-average 0.18."
+                                 : s.description;
+    g->getFormatMetadata().addChildElement(OCIO::METADATA_DESCRIPTION, desc.c_str());
+    g->appendTransform(step_transform(s, Packaging{}));
+    return g;
+}
+
+static bool file_backed(const PackStep& s)
+{
+    return s.kind == PackStep::Kind::DynamicScale || s.kind == PackStep::Kind::HalfLut;
+}
+
+OCIO::TransformRcPtr look_transform(const LookDef& look, const Packaging& pk)
+{
+    const LookPackage p = look.package();
+    if (p.steps.size() == 1 && !file_backed(p.steps[0]))
+        return step_transform(p.steps[0], pk);
+    auto g = OCIO::GroupTransform::Create();
+    for (const PackStep& s : p.steps) {
+        if (pk.files && file_backed(s)) {
+            auto f = OCIO::FileTransform::Create();
+            f->setSrc(step_file(s).c_str());
+            f->setInterpolation(OCIO::INTERP_LINEAR);
+            g->appendTransform(f);
+        } else {
+            g->appendTransform(step_transform(s, pk));
+        }
     }
     return g;
+}
+
+std::string look_tag(const LookDef& look)
+{
+    nlohmann::json params;
+    look.op().params_to_json(look.params, params);
+    nlohmann::json j = { { "operator", look.op().name() }, { "id", look.id }, { "params", params } };
+    return std::string(kLookTagPrefix) + j.dump();
+}
+
+std::vector<std::string> tagged_looks(const OCIO::ConstConfigRcPtr& config)
+{
+    std::vector<std::string> names;
+    for (int i = 0; i < config->getNumLooks(); ++i) {
+        const char* name = config->getLookNameByIndex(i);
+        if (std::string(config->getLook(name)->getDescription()).find(kLookTagPrefix) != std::string::npos)
+            names.push_back(name);
+    }
+    return names;
+}
+
+LookDef recognise_look(const OCIO::ConstConfigRcPtr& config, const std::string& name)
+{
+    auto unknown = [&](const std::string& why) {
+        std::string names;
+        for (const std::string& n : tagged_looks(config))
+            names += (names.empty() ? "'" : ", '") + n + "'";
+        return Error("--look: " + why + "; expected one of " + (names.empty() ? std::string("(none)") : names));
+    };
+    auto look = config->getLook(name.c_str());
+    if (!look)
+        throw unknown("unknown look '" + name + "'");
+    const std::string desc = look->getDescription();
+    const size_t at = desc.rfind(kLookTagPrefix);
+    if (at == std::string::npos)
+        throw unknown("look '" + name + "' is not an ocio-tonemap look (its description has no '"
+                      + std::string(kLookTagPrefix) + "' line)");
+    const std::string text = desc.substr(at + std::strlen(kLookTagPrefix));
+    const nlohmann::json j = nlohmann::json::parse(text.substr(0, text.find('\n')), nullptr, false);
+    const Operator* op = j.is_object() && j.contains("operator") && j["operator"].is_string()
+                             ? find_operator(j["operator"].get<std::string>())
+                             : nullptr;
+    if (!op)
+        throw unknown("look '" + name + "' has a tag this version cannot read: " + text.substr(0, 80));
+    LookDef l;
+    l.name = name;
+    l.id = j.value("id", name);
+    l.description = desc.substr(0, at);
+    l.params.op = op->id();
+    if (j.contains("params") && j["params"].is_object())
+        op->params_from_json(j["params"], l.params);
+    l.display_encoded = !l.adaptive();
+    return l;
 }
 
 static OCIO::ColorSpaceRcPtr colorspace(const char* name, const char* family, const std::string& desc,
@@ -322,7 +348,7 @@ OCIO::ConfigRcPtr make_config()
         auto look = OCIO::Look::Create();
         look->setName(l.name.c_str());
         look->setProcessSpace(kSceneLinear);
-        look->setDescription(l.description.c_str());
+        look->setDescription((l.description + "\n" + look_tag(l)).c_str());
         look->setTransform(look_transform(l));
         config->addLook(look);
     }
@@ -334,13 +360,13 @@ OCIO::ConfigRcPtr make_config()
                          : std::string(disp) == "Gamma 2.2" ? kGamma22Display : kGamma18Display;
         config->addDisplayView(disp, kUntonemappedView, cs, "");
         for (const LookDef& l : looks)
-            if (l.shape != LookShape::Exponent)
+            if (!l.display_encoded)
                 config->addDisplayView(disp, l.name.c_str(), cs, l.name.c_str());
     }
     config->addDisplayView("Raw", "Raw", kRaw, "");
     config->addDisplayView("Raw", "Display Linear", kDisplayLinear, "");
     for (const LookDef& l : looks)
-        if (l.shape == LookShape::Exponent)
+        if (l.display_encoded)
             config->addDisplayView("Raw", l.name.c_str(), kDisplayLinear, l.name.c_str());
 
     // File rules: everything is scene-linear unless a host says otherwise
@@ -367,14 +393,10 @@ void write_config(const std::string& dir)
     auto config = make_config();
     auto raw = OCIO::Config::CreateRaw();
     std::map<std::string, OCIO::GroupTransformRcPtr> files;
-    for (const LookDef& l : all_looks()) {
-        if (l.shape == LookShape::Exponent)
-            continue;
-        files[look_scale_file(l.id)] = make_scale_transform(l);
-        const std::string curve = curve_file(look_curve_id(l));
-        if (l.shape != LookShape::Scale && !files.count(curve))
-            files[curve] = make_curve_transform(l);
-    }
+    for (const LookDef& l : all_looks())
+        for (const PackStep& s : l.package().steps)
+            if (file_backed(s) && !files.count(step_file(s)))
+                files[step_file(s)] = step_file_transform(s, l);
     for (const auto& [name, g] : files) {
         std::ostringstream os;
         g->write(raw, "Color Transform Format", os);

@@ -1,40 +1,58 @@
-// Generates the OCIO config from the operator registry (operators/operator.h), so the config
-// and the exact engine share one definition per operator.
+// The OCIO adapter: generates the config from the operator registry (operators/registry.h),
+// so the config and the engine share one definition per operator.
 //
-// Each look is packaged by its LookShape:
-//   Exponent:            ExponentTransform 1/g (negatives clamp)
-//   Scale:               Range clamp(min 0) -> <id>_scale.ctf
-//   ScaleLuminanceCurve: Range clamp(min 0) -> <id>_scale.ctf -> Matrix RGB->XYZ -> XYZ_TO_xyY
-//                        -> curve_<id>.ctf (half-domain LUT1D: x, y identity, f on Y)
-//                        -> xyY_TO_XYZ -> Matrix XYZ->RGB
-//   ScaleRgbCurve:       Range clamp(min 0) -> <id>_scale.ctf -> curve_<id>.ctf (f on R, G, B)
-// <id>_scale.ctf is a CTF v2 GradingPrimary (style linear) whose Exposure master is
-// log2(s) with s the look's scale for reference_stats(), and is a DynamicParameter PRIMARY, so
-// a host's own DYNAMIC_PROPERTY_EXPOSURE does not clash (shared/NOTES.md).
-// A half-domain LUT1D has one entry per half-float code: exact at every half value, linear
-// between adjacent codes for float input, clamped above 65504.
+// Each look is its operator's package(): a list of generic steps (operators/package.h) that
+// this file turns into transforms, the same for every operator:
+//   ClampNegative  RangeTransform min 0        Exponent  ExponentTransform, negatives clamp
+//   DynamicScale   FileTransform <id>_scale.ctf: a CTF v2 GradingPrimary (style linear) whose
+//                  Exposure master is log2(s), s the look's scale for reference_stats(), and a
+//                  DynamicParameter PRIMARY, so a host's own DYNAMIC_PROPERTY_EXPOSURE does not
+//                  clash (shared/NOTES.md)
+//   Matrix         MatrixTransform             ToxyY / FromxyY  FixedFunction XYZ_TO_xyY
+//   HalfLut        FileTransform curve_<id>.ctf: a half-domain LUT1D, one entry per half-float
+//                  code: exact at every half value, linear between adjacent codes for float
+//                  input, clamped above 65504
+// Every look's description ends with a tag line, "ocio-tonemap-look: {JSON}", that names its
+// operator and parameters: the plugin recognises looks from the config itself by it.
 #pragma once
 
 #include "operators/operator.h"
 
 #include <OpenColorIO/OpenColorIO.h>
 
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace otm {
 
 namespace OCIO = OCIO_NAMESPACE;
 
-// The GradingPrimary exposure (stops) that realises scale s: log2(s), finite for any s.
-double exposure_for_scale(double s);
-// Default exposure of a look: the scale it has for reference_stats().
+// Default exposure of a look: the stops of its dynamic scale for reference_stats() (0 if none).
 double look_default_exposure(const LookDef& look);
-// Curve id shared by looks with the same curve, e.g. "reinhard_Y", "reinhard_white_4_Y".
-std::string look_curve_id(const LookDef& look);
 
-// The look's CTF scale transform and curve LUT, as written to the config folder.
-OCIO::GroupTransformRcPtr make_scale_transform(const LookDef& look);
-OCIO::GroupTransformRcPtr make_curve_transform(const LookDef& look);
+// How look_transform() builds a look: with FileTransforms into the config's `luts` folder (the
+// config), or inline; with half-domain LUTs, or a log2 shaper + N-entry LUT (the benchmark's
+// LUT methods; LUTs on logarithms keep the half domain); with the default exposure or another.
+enum class LutMethod { HalfDomain, Shaper };
+struct Packaging {
+    bool files = true;
+    LutMethod lut = LutMethod::HalfDomain;
+    int shaper_size = 4096;
+    std::optional<double> exposure;  // inline only: the dynamic scale's value, stops
+};
+OCIO::TransformRcPtr look_transform(const LookDef& look, const Packaging& packaging = {});
+
+// The look's tag line, the last line of its description in the config.
+constexpr const char* kLookTagPrefix = "ocio-tonemap-look: ";
+std::string look_tag(const LookDef& look);
+
+// Recognises an ocio-tonemap look in any config (ours, or one a studio merged our looks into)
+// by its tag line: its operator and parameters. Throws otm::Error "--look: unknown look 'X';
+// expected one of 'A', ..." (the config's tagged looks) for a look that is absent or not ours.
+LookDef recognise_look(const OCIO::ConstConfigRcPtr& config, const std::string& name);
+// The names of the config's ocio-tonemap looks, in config order.
+std::vector<std::string> tagged_looks(const OCIO::ConstConfigRcPtr& config);
 
 // The config in memory; its FileTransforms name files in the `luts` search path.
 OCIO::ConfigRcPtr make_config();

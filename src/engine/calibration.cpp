@@ -1,6 +1,8 @@
 #include "engine/calibration.h"
 
-#include "operators/ward94/ward94.h"
+#include "core/units.h"
+
+#include <cmath>
 #include "util/format.h"
 
 namespace otm {

@@ -1,7 +1,6 @@
 #include "engine/tonemap.h"
 
 #include "operators/gamma/gamma.h"
-#include "operators/night/night.h"
 #include "util/bits.h"
 #include "util/format.h"
 #include "util/parallel.h"
@@ -15,57 +14,6 @@
 
 namespace otm {
 
-ToneSetup resolve_setup(const Params& p, const ImageStats& s, const Calibration& cal)
-{
-    ToneSetup t = operator_info(p.op).setup(p, s, cal);
-    t.gamut = p.gamut;
-    return t;
-}
-
-NightAdaptation night_adaptation(const Params& p, const ImageStats& photopic, const Calibration& cal)
-{
-    NightAdaptation n;
-    n.la_nits = photopic.log_average * cal.nits_per_unit;
-    n.weight = p.night_weight ? *p.night_weight : mesopic_weight(n.la_nits);
-    return n;
-}
-
-Image night_map_image(const Image& in, double weight, int nthreads)
-{
-    Image out = in;
-    const Mat3 m = rgb_to_xyz(in.chromaticities), inv = invert(m);
-    OIIO::parallel_for(int64_t(0), int64_t(in.height), [&](int64_t y) {
-        for (int x = 0; x < in.width; ++x) {
-            float* p = out.pixel(size_t(y) * in.width + x);
-            if (p[0] == INFINITY || p[1] == INFINITY || p[2] == INFINITY)
-                continue;
-            double c[3] = { p[0] > 0 ? p[0] : 0.0, p[1] > 0 ? p[1] : 0.0, p[2] > 0 ? p[2] : 0.0 };
-            night_pixel(m, inv, weight, c);
-            for (int i = 0; i < 3; ++i)
-                p[i] = float(c[i]);
-        }
-    }, par(nthreads));
-    return out;
-}
-
-ToneSetup resolve_night(const Params& p, const Image& in, const ImageStats& photopic, const Calibration& cal,
-                        int nthreads)
-{
-    const NightAdaptation na = night_adaptation(p, photopic, cal);
-    StatsOptions so;
-    so.delta = p.delta;
-    so.robust_max_percentile = p.max_percentile;
-    so.nthreads = nthreads;
-    const Image mapped = night_map_image(in, na.weight, nthreads);
-    ToneSetup t = resolve_setup(p, compute_stats(mapped, luminance_weights(in.chromaticities), so), cal);
-    t.night = true;
-    t.night_weight = na.weight;
-    t.adaptation_nits = na.la_nits;
-    t.explain = "La = " + fmt_num(na.la_nits) + " cd/m^2 (" + vision_class_name(vision_class(na.la_nits))
-                + "), mesopic weight w = " + fmt_num(na.weight) + "; curve on the night-mapped image: " + t.explain;
-    return t;
-}
-
 void tonemap_pixel(const ToneSetup& t, const Vec3& w, const float in[3], double out[3])
 {
     // Sanitize: NaN, -Inf and negatives to 0; +Inf makes the pixel white
@@ -78,11 +26,11 @@ void tonemap_pixel(const ToneSetup& t, const Vec3& w, const float in[3], double 
         }
         c[i] = (v > 0.0f) ? double(v) : 0.0;  // NaN compares false
     }
-    if (t.night)
-        night_pixel(t.to_xyz, t.from_xyz, t.night_weight, c);
+    if (t.op)
+        t.op->premap(t, c);
     if (t.per_channel) {
         for (int i = 0; i < 3; ++i)
-            out[i] = tone_curve(t.curve, t.scale * c[i], t.white);
+            out[i] = t.curve(t.scale * c[i]);
         return;
     }
     // Luminance and curve
@@ -91,7 +39,7 @@ void tonemap_pixel(const ToneSetup& t, const Vec3& w, const float in[3], double 
         out[0] = out[1] = out[2] = 0.0;
         return;
     }
-    const double Ld = tone_curve(t.curve, t.scale * Y, t.white);
+    const double Ld = t.curve(t.scale * Y);
     // Colour by luminance ratio, Cd = (Cw/Lw)^s Ld
     for (int i = 0; i < 3; ++i) {
         const double ratio = c[i] / Y;
@@ -170,65 +118,22 @@ private:
     std::vector<float> t_;
 };
 
-constexpr int kApplyBlock = 256;         // pixels per block (the buffer stays in L1)
-constexpr float kRatioFloatLimit = 1e18f;  // s Y at or above this goes through the double path
+constexpr int kApplyBlock = 256;  // pixels per block (the buffer stays in L1)
 
-struct RatioCoeffs {
-    float wr, wg, wb;  // luminance weights
-    float s;           // exposure scale
-    float iw2;         // 1 / L_white^2 (0: no burn-out)
-    float rf;          // 1: Reinhard's L / (1 + L) family, 0: identity curve
-    float top;         // 1 (clip) or +Inf (none)
-};
-
-// Luminance-ratio tone mapping of n RGBA pixels, `in` to `out` (no overlap), branch-free so that
-// it vectorises: Cd = C k with k = Ld / L = s (1 + L / W^2) / (1 + L) (Reinhard 2002, eq. 4 over
-// L = s Y) or k = s (identity); Y = 0 implies C = 0, negative channels count as 0.
-// big[i] := 1 where s Y >= kRatioFloatLimit (+Inf, overflow, huge scale): the caller redoes those
-// pixels in double. Returns whether any pixel is flagged.
-bool ratio_block(const float* __restrict in, float* __restrict out, int n, const RatioCoeffs& c,
-                 uint32_t* __restrict big)
-{
-    const float wr = c.wr, wg = c.wg, wb = c.wb, s = c.s, iw2 = c.iw2, rf = c.rf, top = c.top;
-    for (int i = 0; i < n; ++i) {
-        const float* p = in + 4 * i;
-        float* o = out + 4 * i;
-        const float r = p[0] > 0.0f ? p[0] : 0.0f, g = p[1] > 0.0f ? p[1] : 0.0f, b = p[2] > 0.0f ? p[2] : 0.0f;
-        const float L = s * (wr * r + wg * g + wb * b);
-        const float k = s * (1.0f + L * iw2) / (1.0f + L * rf);
-        const float cr = r * k, cg = g * k, cb = b * k;
-        o[0] = cr < top ? cr : top;
-        o[1] = cg < top ? cg : top;
-        o[2] = cb < top ? cb : top;
-        o[3] = p[3];
-        big[i] = !(L < kRatioFloatLimit);
-    }
-    uint32_t any = 0;
-    for (int i = 0; i < n; ++i)
-        any |= big[i];
-    return any != 0;
-}
-
-// The common case in float: luminance-ratio colour (saturation 1), Rec.709 input, clip or none. The
-// double path handles what float could overflow (Y or s Y above 1e18) and every other setup.
+// The fast path serves the operator's luminance-ratio kernel, Rec.709 input, clip or none
 bool fast_eligible(const ToneSetup& t, const Image& src)
 {
-    return (!t.night || t.night_weight >= 1.0) && !t.per_channel && t.saturation == 1.0
-           && (t.gamut == GamutPolicy::Clip || t.gamut == GamutPolicy::None)
+    return t.op && t.op->has_fast_path(t) && (t.gamut == GamutPolicy::Clip || t.gamut == GamutPolicy::None)
            && src.chromaticities.approx_equal(rec709_chromaticities(), 1e-5);
 }
 
 }  // namespace
 
 void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w, Display display,
-                 double gamma, int nthreads)
+                 double gamma, int nthreads, EnginePath path)
 {
-    if (fast_eligible(t, src)) {
+    if (path == EnginePath::Fast && fast_eligible(t, src)) {
         const bool linear = display == Display::Linear;
-        const float s = float(t.scale);
-        const bool burn = t.curve == Curve::Reinhard && std::isfinite(t.white);
-        const float iw2 = burn ? float(1.0 / (t.white * t.white)) : 0.0f;
-        const bool reinhard = t.curve == Curve::Reinhard;
         const float top = t.gamut == GamutPolicy::Clip ? 1.0f : INFINITY;
         if (&dst != &src) {
             Image shell;  // everything but the pixels, which the loop writes
@@ -241,7 +146,7 @@ void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w
             dst = std::move(shell);
         }
         const EncodeTable enc(display, gamma);
-        const RatioCoeffs rc{ float(w[0]), float(w[1]), float(w[2]), s, iw2, reinhard ? 1.0f : 0.0f, top };
+        const KernelArgs ka{ float(w[0]), float(w[1]), float(w[2]), top };
         OIIO::parallel_for_range(int64_t(0), int64_t(src.height), [&](int64_t y0, int64_t y1) {
             alignas(64) float buf[4 * kApplyBlock];
             alignas(64) uint32_t big[kApplyBlock];
@@ -253,7 +158,7 @@ void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w
                     const float* pin = in + size_t(x0) * 4;
                     prefetch_rgba(pin + size_t(n) * 4, std::min(kApplyBlock, src.width - x0 - n));
                     // Tone-map into the block buffer (in and out may be the same image)
-                    if (ratio_block(pin, buf, n, rc, big))
+                    if (t.op->fast_block(t, ka, pin, buf, n, big))
                         // Rare pixels through the double path (+Inf is the frame's white there)
                         for (int x = 0; x < n; ++x) {
                             if (!big[x])
@@ -321,13 +226,8 @@ ToneResult measure_and_resolve(const Image& in, const Params& p, const Calibrati
     ToneResult r;
     r.calibration = cal;
     r.weights = luminance_weights(in.chromaticities);
-    StatsOptions so;
-    so.delta = p.delta;
-    so.robust_max_percentile = p.max_percentile;
-    so.nthreads = nthreads;
-    so.percentiles = needs_percentiles(p);
-    r.stats = compute_stats(in, r.weights, so);
-    r.setup = p.op == OperatorId::Night ? resolve_night(p, in, r.stats, cal, nthreads) : resolve_setup(p, r.stats, cal);
+    r.stats = compute_stats(in, r.weights, stats_options(p, nthreads));
+    r.setup = resolve_setup(p, in, r.stats, cal, nthreads);
     return r;
 }
 

@@ -1,5 +1,10 @@
-// The exact ("analytic") engine: applies an operator (operators/operator.h) to an image in
-// double precision per pixel.
+// The engine: applies a resolved operator (operators/operator.h) to an image. Two paths:
+//   reference  double precision per pixel: the operator's curve() and premap(), the colour
+//              step, the gamut policy and the exact encoding formulas;
+//   fast       (the default where the operator has one) the operator's float block kernel
+//              (operators/kernel.h) and table-interpolated encoding; pixels the float path
+//              cannot hold (s Y >= 1e18, +Inf) go through the reference. Its error against the
+//              reference is bounded in tests/test_core.cpp (kFastPathTol).
 //
 // Input policy, per pixel (the same in stats, engine and the tests):
 //   - a NaN channel is treated as 0 (and counted by compute_stats);
@@ -14,6 +19,7 @@
 #include "core/image.h"
 #include "core/stats.h"
 #include "operators/operator.h"
+#include "operators/registry.h"
 
 namespace otm {
 
@@ -27,21 +33,6 @@ struct ToneResult {
     Vec3 weights;
 };
 
-// Resolves the operator's scale and white for these statistics.
-ToneSetup resolve_setup(const Params& p, const ImageStats& s, const Calibration& cal);
-
-// Night: La (log-average photopic luminance, cd/m^2) and the mesopic weight w (or the
-// --night-weight override).
-struct NightAdaptation {
-    double la_nits = 0, weight = 1;
-};
-NightAdaptation night_adaptation(const Params& p, const ImageStats& photopic, const Calibration& cal);
-// The per-pixel night map of every pixel (policy first: NaN/negatives as 0; +Inf kept).
-Image night_map_image(const Image& in, double weight, int nthreads = 0);
-// Full night resolution: photopic stats -> La, w -> stats of the night-mapped image -> curve.
-ToneSetup resolve_night(const Params& p, const Image& in, const ImageStats& photopic, const Calibration& cal,
-                        int nthreads = 0);
-
 // One pixel: scene-linear working-space RGB in, display-linear RGB out, before the gamut
 // policy (channels may exceed 1). Pure; any float input gives finite output.
 void tonemap_pixel(const ToneSetup& t, const Vec3& w, const float in[3], double out[3]);
@@ -53,7 +44,8 @@ void apply_gamut(GamutPolicy g, const Vec3& w, double rgb[3]);
 // Encodes display-linear RGB in place for the display (Linear: unchanged).
 double encode_display(Display d, double linear, double gamma);
 
-// Full pipeline: statistics, setup, per-pixel map, conversion to Rec.709, encoding.
+// Statistics, setup, per-pixel map, conversion to Rec.709, encoding: the per-pixel part of the
+// pipeline (pipeline/pipeline.h adds the spatial steps).
 ToneResult tonemap_image(const Image& in, const Params& p, Display display, const Calibration& cal,
                          int nthreads = 0);
 // The same, in place: `in` becomes the result's image (no second frame in memory).
@@ -61,7 +53,8 @@ ToneResult tonemap_image(Image&& in, const Params& p, Display display, const Cal
 
 // Applies a resolved setup to every pixel (no statistics); the spatial plugin steps and the
 // benchmarks use it directly. `dst` may alias `src`.
+enum class EnginePath { Fast, Reference };
 void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w, Display display,
-                 double gamma, int nthreads = 0);
+                 double gamma, int nthreads = 0, EnginePath path = EnginePath::Fast);
 
 }  // namespace otm

@@ -1,19 +1,27 @@
-// The common shape of a global tone-mapping operator.
+// The common shape of a global tone-mapping operator, and the interface each one implements.
 //
 // Every operator in this project is, for one image, the map
 //     L  = s * Y                          (s: the image-adaptive scale)
 //     Ld = f(L)                           (f: the operator's tone curve, display-linear [0, 1])
 //     C_d = (C_w / Y)^sat * Ld            (luminance-ratio colour, Reinhard 2002 sec. 3 / Schlick 1994)
 //  or C_d = f(s * C_w)                    (per-channel variant)
-// where Y is the luminance of the working-space RGB C_w. The exact engine (engine/tonemap.h)
-// evaluates this in double precision per pixel; the OCIO config (ocio/config_builder.h)
-// packages the very same s and f as a dynamic GradingPrimary exposure = log2(s) followed by a
-// LUT of f, so both come from one definition per operator: operators/<name>/<name>.{h,cpp}.
+// where Y is the luminance of the working-space RGB C_w.
+//
+// One operator lives in one folder, operators/<name>/, behind the `Operator` interface below:
+// its options (docs and validation), the statistics it needs, how it resolves s and f against
+// an image's statistics, f itself in double precision (the reference), its float block kernel
+// (the fast path, tested against the reference), its looks, and the OCIO packaging of each
+// look as a list of generic steps (operators/package.h). The engine, the config builder, the
+// plugin, the auto policy, the bench and the CLI loop over the registry (operators/registry.h)
+// and never switch on a particular operator.
 #pragma once
 
 #include "core/stats.h"
+#include "operators/package.h"
 
-#include <functional>
+#include <nlohmann/json_fwd.hpp>
+
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <string>
@@ -21,9 +29,11 @@
 
 namespace otm {
 
+class Operator;
+
+// The registry's keys (operators/registry.cpp lists one entry per operator).
 enum class OperatorId { Gamma, Normalize, Ward94, Reinhard, Night };
 enum class WhiteMode { None, Value, Max, Auto };  // Reinhard 2002 eq. 4 L_white
-enum class Curve { Identity, Reinhard };
 // What happens to a display-linear channel above 1 (or below 0) after the colour step.
 //   clip:        clamp each channel to [0, 1] (what every OCIO display does; the default)
 //   scale:       divide RGB by its largest channel when above 1 (keeps hue and RGB ratios, dims)
@@ -34,16 +44,17 @@ enum class GamutPolicy { Clip, Scale, Desaturate, None };
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Every option of every operator, with its default. Ranges are checked by validate().
+// The options of every operator, with their defaults. Each operator documents and validates
+// its own (Operator::options, Operator::validate); the CLI fills this from the command line.
 struct Params {
     OperatorId op = OperatorId::Reinhard;
     double gamma = 2.2;                 // gamma: g in [1, 3]; also the `--display gamma` exponent
     double max_percentile = 99.9;       // normalize: Lmax percentile in (0, 100]; 100 = true maximum
     double ld_max = 100.0;              // ward94: display maximum luminance, cd/m^2, (0, 1e4]
-    std::optional<double> nits_per_unit;  // ward94: cd/m^2 per scene unit, overrides the file
+    std::optional<double> nits_per_unit;  // ward94, night: cd/m^2 per scene unit, overrides the file
     double key = 0.18;                  // reinhard: key a in (0, 1]
     bool key_auto = false;              // reinhard: Reinhard 2002 JGT automatic key
-    double delta = kDefaultDelta;       // reinhard: log-average delta in (0, 1]
+    double delta = kDefaultDelta;       // log-average delta in (0, 1] (every log-average statistic)
     WhiteMode white_mode = WhiteMode::None;
     double white = kInf;                // reinhard: L_white for WhiteMode::Value, > 0
     bool per_channel = false;           // reinhard: curve per RGB channel instead of luminance
@@ -54,23 +65,27 @@ struct Params {
     double night_noise = 0.0;            // std. dev. of seeded luminance noise, [0, 1]; 0 = off
     unsigned night_seed = 1;
     double fov_degrees = 60.0;           // horizontal field of view for the acuity blur, (0, 180)
-    bool night_acuity = true;            // the plugin's acuity blur (spatial)
+    bool night_acuity = true;            // the acuity blur (spatial)
 };
 
-// The operator resolved against one image's statistics.
+// The operator resolved against one image's statistics: everything the per-pixel map needs.
 struct ToneSetup {
+    const Operator* op = nullptr;  // who resolved it: its curve, pre-map and kernel (nullptr: identity)
     double scale = 1.0;    // s, multiplies relative scene-linear values
-    double white = kInf;   // L_white in scaled units (kInf: none)
-    Curve curve = Curve::Identity;
+    double white = kInf;   // L_white in scaled units (kInf: none); used by the operator's curve
     bool per_channel = false;
     double saturation = 1.0;
     GamutPolicy gamut = GamutPolicy::Clip;
-    // Night map before the curve (operators/night/night.h)
+    // Night map before the curve (operators/night/night.h); data for op->premap()
     bool night = false;
     double night_weight = 1.0;      // w of the mesopic blend
     double adaptation_nits = 0.0;   // La, cd/m^2
     Mat3 to_xyz = identity3(), from_xyz = identity3();  // working space <-> XYZ, set by the engine
     std::string explain;   // one line: how s and white were derived, with the numbers
+
+    // The curve f (display-linear) and its inverse, as the resolving operator defines them.
+    double curve(double L) const;
+    double inverse_curve(double Ld) const;
 };
 
 // Calibration of relative scene values to cd/m^2 (engine/calibration.h).
@@ -79,61 +94,128 @@ struct Calibration {
     std::string source;
 };
 
-// How a look is packaged as OCIO transforms (ocio/config_builder.cpp maps each to ops).
-enum class LookShape {
-    Exponent,             // per-channel L^(1/g): gamma correction
-    Scale,                // dynamic exposure only (normalize, ward94)
-    ScaleLuminanceCurve,  // dynamic exposure, then f on Y in xyY (chromaticity kept)
-    ScaleRgbCurve,        // dynamic exposure, then f on each channel
-    NightScotopicCurve,   // dynamic exposure, scotopic V in xyY, blue shift, f on V
-};
-
 struct LookDef {
     std::string name;         // display name, no ',' or ':' (OCIO look-list separators)
     std::string id;           // file-name-safe id
     std::string description;  // names the paper and equation, and the default assumption
     Params params;
-    LookShape shape;
+    // True for looks that encode for the display themselves (gamma correction): they sit under
+    // the Raw display's Display Linear, not under an encoded display.
+    bool display_encoded = false;
+    // The operator that owns the look (registry); its package() gives the OCIO steps.
+    const Operator& op() const;
+    LookPackage package() const;
+    bool adaptive() const;    // whether the package has a dynamic scale for the plugin to set
 };
 
 struct OptionDoc {
     std::string flag, default_value, range, help;
 };
 
-struct OperatorInfo {
-    OperatorId id;
-    std::string name;     // CLI name
-    std::string summary;  // one line, with its citation
-    std::vector<OptionDoc> options;
-    std::function<ToneSetup(const Params&, const ImageStats&, const Calibration&)> setup;
-    std::function<std::vector<LookDef>()> looks;
+// One decision of the auto policy: what was chosen and why, with the numbers.
+struct Decision {
+    std::string name;    // "tone_curve", "burn_out", "night", "bloom", "key"
+    std::string value;   // "normalize", "yes", "no", "0.146"...
+    std::string reason;  // measured numbers against the threshold
 };
 
-// The registry: every operator, in a fixed order (operators/registry.cpp).
-const std::vector<OperatorInfo>& operators();
-const OperatorInfo& operator_info(OperatorId id);
-const OperatorInfo* find_operator(const std::string& name);
-// Every look of every operator, in registry order.
-std::vector<LookDef> all_looks();
+// A named figure of a scene that an operator's policy computes (analyze prints each, and its
+// --json has it under `key`), e.g. Reinhard's automatic key.
+struct Figure {
+    std::string key;    // JSON key, e.g. "auto_key"
+    double value;
+    std::string label;  // e.g. "auto key (Reinhard 2002 JGT)"
+};
+
+// What the auto policy knows of a scene before it picks an operator.
+struct SceneFacts {
+    const ImageStats& stats;
+    const Calibration& calibration;
+    double la_nits;     // adaptation luminance: log-average in cd/m^2
+    double delta;       // the log-average's delta
+};
+
+// Float block kernel arguments: luminance weights, the clamp ceiling of the gamut policy.
+struct KernelArgs {
+    float wr, wg, wb;  // luminance weights
+    float top;         // 1 (clip) or +Inf (none)
+};
+
+class Operator {
+public:
+    virtual ~Operator() = default;
+    virtual OperatorId id() const = 0;
+    virtual std::string name() const = 0;     // CLI name and the config's look-tag operator
+    virtual std::string summary() const = 0;  // one line, with its citation
+    virtual std::vector<OptionDoc> options() const = 0;
+    // The parameters `--operator NAME` starts from (its own defaults, then the options given).
+    virtual Params defaults() const
+    {
+        Params p;
+        p.op = id();
+        return p;
+    }
+    // True for an operator that is itself a display encoding (gamma correction): `apply` then
+    // defaults to `--display gamma`, and its looks sit under the Raw display.
+    virtual bool is_display_encoding() const { return false; }
+    // Throws otm::Error naming the first of this operator's parameters out of range, e.g.
+    //   "--key: 0 is out of range; expected 0 < key <= 1, or auto"
+    virtual void validate(const Params&) const {}
+    // Whether it needs the percentiles (p1, p99, robust max) or only the log-average, minimum
+    // and maximum: percentiles cost a partial sort of every pixel.
+    virtual bool needs_percentiles(const Params&) const { return false; }
+    // Resolves s and f for these statistics (pure). Sets setup.op.
+    virtual ToneSetup resolve(const Params&, const ImageStats&, const Calibration&) const = 0;
+    // Resolves for the image itself, given its statistics: operators whose statistic is of a
+    // mapped image (night) override; the default is resolve(p, stats, cal).
+    virtual ToneSetup resolve_image(const Params& p, const Image& img, const ImageStats& stats,
+                                    const Calibration& cal, int nthreads) const;
+
+    // The curve f in double precision (the reference) and its inverse: the scaled L with
+    // f(L) = Ld, or +Inf when f never reaches Ld. Default: the identity (values above 1 clip).
+    virtual double curve(const ToneSetup&, double L) const;
+    virtual double inverse_curve(const ToneSetup&, double Ld) const;
+    // Per-pixel map before the curve, on finite non-negative working-space RGB (night).
+    virtual void premap(const ToneSetup&, double /*rgb*/[3]) const {}
+
+    // The fast path: whether `fast_block` serves this setup (luminance-ratio colour, no pre-map).
+    virtual bool has_fast_path(const ToneSetup& t) const;
+    // Luminance-ratio tone mapping of n RGBA pixels `in` to `out` (no overlap) in float:
+    // C_d = C k(L), k = f(L)/Y. big[i] := 1 where the float path cannot hold the pixel (s Y at
+    // or above kFloatLimit: +Inf, overflow, a huge scale); the engine redoes those in double.
+    // Returns whether any pixel is flagged. Default: the identity curve, k = s.
+    virtual bool fast_block(const ToneSetup& t, const KernelArgs& a, const float* in, float* out, int n,
+                            uint32_t* big) const;
+    static constexpr float kFloatLimit = 1e18f;
+
+    virtual std::vector<LookDef> looks() const = 0;
+    // The look as OCIO steps (the config builder turns them into transforms and files).
+    virtual LookPackage package(const LookDef&) const = 0;
+    // This operator's fields of Params as JSON (the config's look tags) and back.
+    virtual void params_to_json(const Params&, nlohmann::json&) const {}
+    virtual void params_from_json(const nlohmann::json&, Params&) const {}
+
+    // The auto policy: operators with a rank >= 0 are offered the scene in rank order; the
+    // first that returns params is chosen. `log` receives the operator's decisions either way.
+    virtual int auto_rank() const { return -1; }
+    virtual std::optional<Params> auto_pick(const SceneFacts&, std::vector<Decision>& /*log*/) const
+    {
+        return std::nullopt;
+    }
+    // Figures of the scene this operator's policy reports whatever is chosen.
+    virtual void scene_figures(const SceneFacts&, std::vector<Figure>& /*out*/) const {}
+};
 
 // The scene a look assumes when no plugin measured the image: log-average 0.18, maximum and
 // robust maximum 1.0, calibrated at the default nits_per_unit. Looks' dynamic defaults come
-// from setup(params, reference_stats(), reference_calibration()).
+// from resolve(params, reference_stats(), reference_calibration()).
 ImageStats reference_stats();
 Calibration reference_calibration();
 
-// Whether the operator needs the percentiles (p1, p99, robust max) or only the log-average,
-// minimum and maximum: percentiles cost a partial sort of every pixel.
-bool needs_percentiles(const Params& p);
+// Throws otm::Error "FLAG: V is out of range; expected RANGE" unless `ok` (operators' validate()).
+void check_range(bool ok, const std::string& flag, double v, const std::string& range);
 
-// Throws otm::Error naming the first parameter out of range, e.g.
-//   "--key: 0 is out of range; expected 0 < key <= 1"
-void validate(const Params& p);
-
-// The operator's tone curve f (display-linear). `white` is used by Curve::Reinhard only.
-double tone_curve(Curve c, double L, double white);
-// Its inverse: the scaled L with f(L) = Ld, or +Inf when the curve never reaches Ld
-// (Reinhard eq. 3 for Ld >= 1). Reinhard eq. 4 inverted: L^2/W^2 + (1 - Ld) L - Ld = 0.
-double inverse_tone_curve(Curve c, double Ld, double white);
+// The GradingPrimary exposure (stops) that realises scale s: log2(s), finite for any s.
+double exposure_for_scale(double s);
 
 }  // namespace otm

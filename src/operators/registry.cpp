@@ -1,51 +1,134 @@
+#include "operators/registry.h"
+
 #include "core/image.h"
-#include "operators/gamma/gamma.h"
-#include "operators/normalize/normalize.h"
-#include "operators/operator.h"
-#include "operators/reinhard/reinhard.h"
-#include "operators/ward94/ward94.h"
+#include "core/units.h"
+#include "operators/kernel.h"
 #include "util/format.h"
 
 #include <cmath>
 
 namespace otm {
 
-OperatorInfo gamma_operator();
-OperatorInfo normalize_operator();
-OperatorInfo ward94_operator();
-OperatorInfo reinhard_operator();
-OperatorInfo night_operator();
+// One line per operator (each defined in operators/<name>/)
+const Operator& gamma_operator();
+const Operator& normalize_operator();
+const Operator& ward94_operator();
+const Operator& reinhard_operator();
+const Operator& night_operator();
 
-const std::vector<OperatorInfo>& operators()
+const std::vector<const Operator*>& operators()
 {
-    static const std::vector<OperatorInfo> ops = { gamma_operator(), normalize_operator(), ward94_operator(),
-                                                   reinhard_operator(), night_operator() };
+    static const std::vector<const Operator*> ops = { &gamma_operator(), &normalize_operator(), &ward94_operator(),
+                                                      &reinhard_operator(), &night_operator() };
     return ops;
 }
 
-const OperatorInfo& operator_info(OperatorId id)
+const Operator& default_operator() { return operator_info(Params{}.op); }
+
+const Operator& operator_info(OperatorId id)
 {
-    for (const auto& op : operators())
-        if (op.id == id)
-            return op;
+    for (const Operator* op : operators())
+        if (op->id() == id)
+            return *op;
     throw Error("internal: operator id not registered");
 }
 
-const OperatorInfo* find_operator(const std::string& name)
+const Operator* find_operator(const std::string& name)
 {
-    for (const auto& op : operators())
-        if (op.name == name)
-            return &op;
+    for (const Operator* op : operators())
+        if (op->name() == name)
+            return op;
     return nullptr;
 }
 
-std::vector<LookDef> all_looks()
+const std::vector<LookDef>& all_looks()
 {
-    std::vector<LookDef> looks;
-    for (const auto& op : operators())
-        for (auto& l : op.looks())
-            looks.push_back(std::move(l));
+    static const std::vector<LookDef> looks = [] {
+        std::vector<LookDef> v;
+        for (const Operator* op : operators())
+            for (auto& l : op->looks())
+                v.push_back(std::move(l));
+        return v;
+    }();
     return looks;
+}
+
+const LookDef& find_look(const std::string& name)
+{
+    for (const LookDef& l : all_looks())
+        if (l.name == name)
+            return l;
+    std::string names;
+    for (const LookDef& l : all_looks())
+        names += (names.empty() ? "'" : ", '") + l.name + "'";
+    throw Error("--look: unknown look '" + name + "'; expected one of " + names);
+}
+
+void validate(const Params& p)
+{
+    for (const Operator* op : operators())
+        op->validate(p);
+}
+
+StatsOptions stats_options(const Params& p, int nthreads)
+{
+    StatsOptions so;
+    so.delta = p.delta;
+    so.robust_max_percentile = p.max_percentile;
+    so.percentiles = operator_info(p.op).needs_percentiles(p);
+    so.nthreads = nthreads;
+    return so;
+}
+
+ToneSetup resolve_setup(const Params& p, const Image& img, const ImageStats& stats, const Calibration& cal, int nthreads)
+{
+    ToneSetup t = operator_info(p.op).resolve_image(p, img, stats, cal, nthreads);
+    t.gamut = p.gamut;
+    return t;
+}
+
+ToneSetup resolve_setup(const Params& p, const ImageStats& stats, const Calibration& cal)
+{
+    ToneSetup t = operator_info(p.op).resolve(p, stats, cal);
+    t.gamut = p.gamut;
+    return t;
+}
+
+// --- the Operator defaults and the shared pieces of operator.h / package.h ---
+
+ToneSetup Operator::resolve_image(const Params& p, const Image&, const ImageStats& stats, const Calibration& cal,
+                                  int) const
+{
+    return resolve(p, stats, cal);
+}
+
+double Operator::curve(const ToneSetup&, double L) const { return L > 0 ? L : 0.0; }
+
+double Operator::inverse_curve(const ToneSetup&, double Ld) const { return Ld > 0 ? Ld : 0.0; }
+
+bool Operator::has_fast_path(const ToneSetup& t) const { return !t.per_channel && t.saturation == 1.0; }
+
+bool Operator::fast_block(const ToneSetup& t, const KernelArgs& a, const float* in, float* out, int n,
+                          uint32_t* big) const
+{
+    const float s = float(t.scale);
+    return ratio_block(in, out, n, a, big, [s](float) { return s; }, s);
+}
+
+double ToneSetup::curve(double L) const { return op ? op->curve(*this, L) : (L > 0 ? L : 0.0); }
+
+double ToneSetup::inverse_curve(double Ld) const { return op ? op->inverse_curve(*this, Ld) : (Ld > 0 ? Ld : 0.0); }
+
+const Operator& LookDef::op() const { return operator_info(params.op); }
+
+LookPackage LookDef::package() const { return op().package(*this); }
+
+bool LookDef::adaptive() const
+{
+    for (const PackStep& s : package().steps)
+        if (s.kind == PackStep::Kind::DynamicScale)
+            return true;
+    return false;
 }
 
 ImageStats reference_stats()
@@ -62,69 +145,50 @@ ImageStats reference_stats()
 
 Calibration reference_calibration() { return { kDefaultNitsPerUnit, "default --nits-per-unit" }; }
 
-bool needs_percentiles(const Params& p)
-{
-    switch (p.op) {
-    case OperatorId::Gamma: return false;
-    case OperatorId::Normalize: return p.max_percentile < 100.0;
-    case OperatorId::Ward94: return false;
-    case OperatorId::Reinhard:
-    case OperatorId::Night: return p.key_auto || p.white_mode == WhiteMode::Auto;
-    }
-    return true;
-}
-
-static void check(bool ok, const std::string& flag, double v, const std::string& range)
+void check_range(bool ok, const std::string& flag, double v, const std::string& range)
 {
     if (!ok)
         throw Error(flag + ": " + fmt_num(v) + " is out of range; expected " + range);
 }
 
-void validate(const Params& p)
+double exposure_for_scale(double s)
 {
-    check(p.gamma >= kMinGamma && p.gamma <= kMaxGamma, "--gamma", p.gamma, "1 <= gamma <= 3");
-    check(p.max_percentile > 0 && p.max_percentile <= 100, "--max-percentile", p.max_percentile,
-          "0 < percentile <= 100");
-    check(p.ld_max > 0 && p.ld_max <= 1e4, "--ld-max", p.ld_max, "0 < ld-max <= 10000 cd/m^2");
-    if (p.nits_per_unit)
-        check(*p.nits_per_unit > 0 && *p.nits_per_unit <= 1e9, "--nits-per-unit", *p.nits_per_unit,
-              "0 < nits-per-unit <= 1e9 cd/m^2");
-    if (!p.key_auto)
-        check(p.key > 0 && p.key <= 1, "--key", p.key, "0 < key <= 1, or auto");
-    check(p.delta > 0 && p.delta <= 1, "--delta", p.delta, "0 < delta <= 1");
-    if (p.white_mode == WhiteMode::Value)
-        check(p.white > 0 && !std::isnan(p.white), "--white", p.white, "white > 0, or max, auto, none");
-    check(p.saturation >= 0 && p.saturation <= 2, "--saturation", p.saturation, "0 <= saturation <= 2");
-    if (p.night_weight)
-        check(*p.night_weight >= 0 && *p.night_weight <= 1, "--night-weight", *p.night_weight, "0 <= weight <= 1");
-    check(p.night_noise >= 0 && p.night_noise <= 1, "--night-noise", p.night_noise, "0 <= noise <= 1");
-    check(p.fov_degrees > 0 && p.fov_degrees < 180, "--fov", p.fov_degrees, "0 < fov < 180 degrees");
-}
-
-double tone_curve(Curve c, double L, double white)
-{
-    switch (c) {
-    case Curve::Identity: return (L > 0) ? L : 0.0;
-    case Curve::Reinhard: return reinhard_curve(L, white);
-    }
-    return 0.0;
-}
-
-}  // namespace otm
-
-namespace otm {
-
-double inverse_tone_curve(Curve c, double Ld, double white)
-{
-    if (!(Ld > 0))
+    if (!(s > 0) || !std::isfinite(s))
         return 0.0;
-    if (c == Curve::Identity)
-        return Ld;
-    if (std::isinf(white))
-        return Ld < 1.0 ? Ld / (1.0 - Ld) : kInf;
-    // Positive root of L^2/W^2 + (1 - Ld) L - Ld = 0
-    const double a = 1.0 / (white * white), b = 1.0 - Ld, cc = -Ld;
-    return (-b + std::sqrt(b * b - 4 * a * cc)) / (2 * a);
+    return std::clamp(std::log2(s), -126.0, 126.0);
+}
+
+PackStep pack_step(PackStep::Kind k)
+{
+    PackStep s;
+    s.kind = k;
+    return s;
+}
+
+PackStep pack_matrix(const Mat3& m, const Vec3& offset)
+{
+    PackStep s = pack_step(PackStep::Kind::Matrix);
+    s.matrix = m;
+    s.offset = offset;
+    return s;
+}
+
+PackStep pack_dynamic_scale(const LookDef& look)
+{
+    PackStep s = pack_step(PackStep::Kind::DynamicScale);
+    s.id = look.id;
+    s.value = exposure_for_scale(look.op().resolve(look.params, reference_stats(), reference_calibration()).scale);
+    return s;
+}
+
+std::vector<PackStep> pack_to_xyY()
+{
+    return { pack_matrix(rgb_to_xyz(rec709_chromaticities())), pack_step(PackStep::Kind::ToxyY) };
+}
+
+std::vector<PackStep> pack_from_xyY()
+{
+    return { pack_step(PackStep::Kind::FromxyY), pack_matrix(invert(rgb_to_xyz(rec709_chromaticities()))) };
 }
 
 }  // namespace otm

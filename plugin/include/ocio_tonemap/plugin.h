@@ -6,6 +6,9 @@
 // the look's operator needs (the operator registry says which: log-average for photographic,
 // log-average in cd/m^2 for Ward 1994, robust maximum for normalisation), turns it into the
 // exposure log2(s), and sets it on a CPU processor, without rebuilding the processor.
+// Looks are recognised from the config itself: each of ours ends its description with a tag
+// line naming its operator and parameters (config/config_builder.h), so a regenerated, renamed
+// or merged config works without a rebuild of the host.
 //
 // Host use, in a few lines:
 //     auto config = OCIO::Config::CreateFromFile("ocio/config.ocio");
@@ -30,9 +33,6 @@ namespace otm::plugin {
 
 namespace OCIO = OCIO_NAMESPACE;
 
-// Our look of that name (operators registry); throws otm::Error naming the look and listing ours.
-const LookDef& find_look(const std::string& name);
-
 struct Adaptation {
     double exposure = 0.0;  // stops: the dynamic value, log2(scale)
     ToneSetup setup;        // scale and white, as the exact engine resolves them
@@ -46,11 +46,12 @@ Adaptation measure(const Image& img, const LookDef& look, std::optional<double> 
 
 class LookProcessor {
 public:
-    // Builds src -> (look) -> dst. Throws otm::Error if the config lacks the look or spaces.
+    // Builds src -> (look) -> dst. Throws otm::Error if the config lacks the look or spaces, or
+    // the look is not an ocio-tonemap look.
     LookProcessor(OCIO::ConstConfigRcPtr config, const std::string& look, const std::string& src,
                   const std::string& dst, OCIO::OptimizationFlags flags = OCIO::OPTIMIZATION_DEFAULT);
 
-    const LookDef& look() const { return *look_; }
+    const LookDef& look() const { return look_; }
     // True when the processor kept the look's dynamic property (false for gamma looks, or
     // when optimisation flags such as OPTIMIZATION_DRAFT stripped it).
     bool is_adaptive() const { return bool(dynamic_); }
@@ -71,7 +72,7 @@ public:
     OCIO::ConstCPUProcessorRcPtr cpu() const { return cpu_; }
 
 private:
-    const LookDef* look_;
+    LookDef look_;
     OCIO::ConstProcessorRcPtr processor_;
     OCIO::ConstCPUProcessorRcPtr cpu_;
     OCIO::DynamicPropertyGradingPrimaryRcPtr dynamic_;

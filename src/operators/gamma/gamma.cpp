@@ -3,21 +3,38 @@
 #include "operators/operator.h"
 #include "util/format.h"
 
+#include <nlohmann/json.hpp>
+
 namespace otm {
 
-OperatorInfo gamma_operator()
-{
-    OperatorInfo op;
-    op.id = OperatorId::Gamma;
-    op.name = "gamma";
-    op.summary = "gamma correction only, Ld = L^(1/g) (lecture; no tone compression)";
-    op.options = { { "--gamma G", fmt_num(kDefaultGamma), "[1, 3]", "display exponent g" } };
-    op.setup = [](const Params& p, const ImageStats&, const Calibration&) {
+namespace {
+
+class GammaOperator final : public Operator {
+public:
+    OperatorId id() const override { return OperatorId::Gamma; }
+    std::string name() const override { return "gamma"; }
+    std::string summary() const override
+    {
+        return "gamma correction only, Ld = L^(1/g) (lecture; no tone compression)";
+    }
+    std::vector<OptionDoc> options() const override
+    {
+        return { { "--gamma G", fmt_num(kDefaultGamma), "[1, 3]", "display exponent g" } };
+    }
+    bool is_display_encoding() const override { return true; }
+    void validate(const Params& p) const override
+    {
+        check_range(p.gamma >= kMinGamma && p.gamma <= kMaxGamma, "--gamma", p.gamma, "1 <= gamma <= 3");
+    }
+    ToneSetup resolve(const Params& p, const ImageStats&, const Calibration&) const override
+    {
         ToneSetup t;
+        t.op = this;
         t.explain = "no scaling; values above 1 clip; encoded with g = " + fmt_num(p.gamma);
         return t;
-    };
-    op.looks = [] {
+    }
+    std::vector<LookDef> looks() const override
+    {
         std::vector<LookDef> looks;
         for (double g : { 2.2, 1.7 }) {
             LookDef l;
@@ -29,11 +46,27 @@ OperatorInfo gamma_operator()
                               "only with a display colour space that does no encoding of its own (Raw).";
             l.params.op = OperatorId::Gamma;
             l.params.gamma = g;
-            l.shape = LookShape::Exponent;
+            l.display_encoded = true;
             looks.push_back(l);
         }
         return looks;
-    };
+    }
+    // Per-channel L^(1/g); negatives clamp
+    LookPackage package(const LookDef& look) const override
+    {
+        PackStep e = pack_step(PackStep::Kind::Exponent);
+        e.value = 1.0 / look.params.gamma;
+        return { { e } };
+    }
+    void params_to_json(const Params& p, nlohmann::json& j) const override { j["gamma"] = p.gamma; }
+    void params_from_json(const nlohmann::json& j, Params& p) const override { p.gamma = j.value("gamma", p.gamma); }
+};
+
+}  // namespace
+
+const Operator& gamma_operator()
+{
+    static const GammaOperator op;
     return op;
 }
 

@@ -1,39 +1,128 @@
 #include "operators/night/night.h"
 
 #include "operators/operator.h"
+#include "operators/registry.h"
 #include "operators/reinhard/reinhard.h"
 #include "util/format.h"
+#include "util/parallel.h"
+
+#include <OpenImageIO/parallel.h>
+
+#include <nlohmann/json.hpp>
 
 namespace otm {
 
-OperatorInfo reinhard_operator();
-
-OperatorInfo night_operator()
+NightAdaptation night_adaptation(const Params& p, const ImageStats& photopic, const Calibration& cal)
 {
-    OperatorInfo op;
-    op.id = OperatorId::Night;
-    op.name = "night";
-    op.summary = "night rendering: scotopic V (Larson 1997), blue shift and mesopic blend (Jensen 2000, "
-                 "Thompson 2002), then the photographic curve";
-    op.options = {
-        { "--night-weight W", "from La", "[0, 1]", "photopic weight of the mesopic blend (1 = identity)" },
-        { "--night-noise S", "0 (off)", "[0, 1]", "seeded luminance noise, std. dev. relative" },
-        { "--seed N", "1", "", "noise seed" },
-        { "--fov DEG", "60", "(0, 180)", "horizontal field of view, for the acuity blur" },
-        { "--no-acuity", "", "", "skip the acuity blur" },
-        { "--key, --delta, --white", "as reinhard", "", "the curve after the night map" },
-    };
-    // The curve is Reinhard's, on the night-mapped image's statistics; the engine adds the
-    // night map and La (engine/tonemap.cpp, which measures the photopic image first)
-    op.setup = [](const Params& p, const ImageStats& s, const Calibration& cal) {
-        ToneSetup t = reinhard_operator().setup(p, s, cal);
+    NightAdaptation n;
+    n.la_nits = photopic.log_average * cal.nits_per_unit;
+    n.weight = p.night_weight ? *p.night_weight : mesopic_weight(n.la_nits);
+    return n;
+}
+
+Image night_map_image(const Image& in, double weight, int nthreads)
+{
+    Image out = in;
+    const Mat3 m = rgb_to_xyz(in.chromaticities), inv = invert(m);
+    OIIO::parallel_for(int64_t(0), int64_t(in.height), [&](int64_t y) {
+        for (int x = 0; x < in.width; ++x) {
+            float* p = out.pixel(size_t(y) * in.width + x);
+            if (p[0] == INFINITY || p[1] == INFINITY || p[2] == INFINITY)
+                continue;
+            double c[3] = { p[0] > 0 ? p[0] : 0.0, p[1] > 0 ? p[1] : 0.0, p[2] > 0 ? p[2] : 0.0 };
+            night_pixel(m, inv, weight, c);
+            for (int i = 0; i < 3; ++i)
+                p[i] = float(c[i]);
+        }
+    }, par(nthreads));
+    return out;
+}
+
+namespace {
+
+const Operator& curve_op() { return reinhard_operator(); }
+
+class NightOperator final : public Operator {
+public:
+    OperatorId id() const override { return OperatorId::Night; }
+    std::string name() const override { return "night"; }
+    std::string summary() const override
+    {
+        return "night rendering: scotopic V (Larson 1997), blue shift and mesopic blend (Jensen 2000, "
+               "Thompson 2002), then the photographic curve";
+    }
+    std::vector<OptionDoc> options() const override
+    {
+        return {
+            { "--night-weight W", "from La", "[0, 1]", "photopic weight of the mesopic blend (1 = identity)" },
+            { "--night-noise S", "0 (off)", "[0, 1]", "seeded luminance noise, std. dev. relative" },
+            { "--seed N", "1", "", "noise seed" },
+            { "--fov DEG", "60", "(0, 180)", "horizontal field of view, for the acuity blur" },
+            { "--no-acuity", "", "", "skip the acuity blur" },
+            { "--key, --delta, --white", "as reinhard", "", "the curve after the night map" },
+        };
+    }
+    // The curve after the night map uses the automatic key unless --key says otherwise
+    Params defaults() const override
+    {
+        Params p;
+        p.op = id();
+        p.key_auto = true;
+        return p;
+    }
+    void validate(const Params& p) const override
+    {
+        if (p.night_weight)
+            check_range(*p.night_weight >= 0 && *p.night_weight <= 1, "--night-weight", *p.night_weight,
+                        "0 <= weight <= 1");
+        check_range(p.night_noise >= 0 && p.night_noise <= 1, "--night-noise", p.night_noise, "0 <= noise <= 1");
+        check_range(p.fov_degrees > 0 && p.fov_degrees < 180, "--fov", p.fov_degrees, "0 < fov < 180 degrees");
+    }
+    bool needs_percentiles(const Params& p) const override { return curve_op().needs_percentiles(p); }
+    // The photographic curve on these statistics; La and w from the same statistics (alone,
+    // they are the scene's; resolve_image measures the night-mapped image for the curve)
+    ToneSetup resolve(const Params& p, const ImageStats& s, const Calibration& cal) const override
+    {
+        ToneSetup t = curve_op().resolve(p, s, cal);
+        t.op = this;
         t.night = true;
-        // resolve_night() replaces La and w with the photopic image's; alone, s is the scene's
-        t.adaptation_nits = s.log_average * cal.nits_per_unit;
-        t.night_weight = p.night_weight ? *p.night_weight : mesopic_weight(t.adaptation_nits);
+        const NightAdaptation na = night_adaptation(p, s, cal);
+        t.adaptation_nits = na.la_nits;
+        t.night_weight = na.weight;
         return t;
-    };
-    op.looks = [] {
+    }
+    // La and w from the photopic image, then the curve on the night-mapped image's statistics
+    ToneSetup resolve_image(const Params& p, const Image& img, const ImageStats& photopic, const Calibration& cal,
+                            int nthreads) const override
+    {
+        const NightAdaptation na = night_adaptation(p, photopic, cal);
+        const Image mapped = night_map_image(img, na.weight, nthreads);
+        ToneSetup t = resolve(p, compute_stats(mapped, luminance_weights(img.chromaticities), stats_options(p, nthreads)),
+                              cal);
+        t.night_weight = na.weight;
+        t.adaptation_nits = na.la_nits;
+        t.explain = "La = " + fmt_num(na.la_nits) + " cd/m^2 (" + vision_class_name(vision_class(na.la_nits))
+                    + "), mesopic weight w = " + fmt_num(na.weight) + "; curve on the night-mapped image: " + t.explain;
+        return t;
+    }
+    double curve(const ToneSetup& t, double L) const override { return curve_op().curve(t, L); }
+    double inverse_curve(const ToneSetup& t, double Ld) const override { return curve_op().inverse_curve(t, Ld); }
+    void premap(const ToneSetup& t, double rgb[3]) const override
+    {
+        night_pixel(t.to_xyz, t.from_xyz, t.night_weight, rgb);
+    }
+    // Photopic (w = 1): the night map is the identity, the photographic kernel serves
+    bool has_fast_path(const ToneSetup& t) const override
+    {
+        return t.night_weight >= 1.0 && curve_op().has_fast_path(t);
+    }
+    bool fast_block(const ToneSetup& t, const KernelArgs& a, const float* in, float* out, int n,
+                    uint32_t* big) const override
+    {
+        return curve_op().fast_block(t, a, in, out, n, big);
+    }
+    std::vector<LookDef> looks() const override
+    {
         LookDef l;
         l.name = "Night scotopic";
         l.id = "night_scotopic";
@@ -48,9 +137,96 @@ OperatorInfo night_operator()
         l.params.op = OperatorId::Night;
         l.params.night_weight = 0.0;
         l.params.night_acuity = false;
-        l.shape = LookShape::NightScotopicCurve;
-        return std::vector<LookDef>{ l };
-    };
+        return { l };
+    }
+    // Fully scotopic in xyY: V = Y (1.33/x - 1.68), since (X + Y + Z)/X = 1/x. Products become
+    // sums of logs:
+    //   LUT1D a:  (x, y, Y) -> (log2 g(x), 0, log2 Y),  g(x) = 1.33/x - 1.68 (log2 of 0 as -64)
+    //   Matrix:   -> (0.25, 0.25, log2 g + log2 Y = log2 V)      (Thompson 2002 chromaticity)
+    //   LUT1D b:  -> (0.25, 0.25, f(2^b) = f(V))                  (the tone curve on V)
+    LookPackage package(const LookDef& look) const override
+    {
+        const ToneSetup t = resolve(look.params, reference_stats(), reference_calibration());
+        LookPackage pk{ { pack_step(PackStep::Kind::ClampNegative), pack_dynamic_scale(look) } };
+        for (const PackStep& s : pack_to_xyY())
+            pk.steps.push_back(s);
+        constexpr float kLogZero = -64.0f;
+        PackStep a = pack_step(PackStep::Kind::HalfLut);
+        a.id = "night_scotopic_log";
+        a.description = "Scotopic luminance V = Y (1.33/x - 1.68) (Larson, Rushmeier and Piatko 1997, eq. 3) in "
+                        "xyY, as logarithms: (x, y, Y) -> (log2(1.33/x - 1.68), 0, log2 Y); log2 0 is -64.";
+        a.linear_domain = false;
+        a.lut = [](float v, float o[3]) {
+            const bool finite = std::isfinite(v);
+            const double gx = (finite && v > 0) ? 1.33 / v - 1.68 : 0.0;
+            o[0] = gx > 0 ? float(std::log2(gx)) : kLogZero;
+            o[1] = 0.0f;
+            o[2] = (finite && v > 0) ? float(std::log2(double(v))) : (v == INFINITY ? 16.0f : kLogZero);
+        };
+        pk.steps.push_back(a);
+        // (x, y, Y) <- (0.25, 0.25, log2 g + log2 Y)
+        pk.steps.push_back(pack_matrix({ 0, 0, 0, 0, 0, 0, 1, 0, 1 }, { kScotopicX, kScotopicY, 0 }));
+        PackStep b = pack_step(PackStep::Kind::HalfLut);
+        b.id = std::string("night_scotopic_reinhard") + (std::isfinite(t.white) ? "_white_" + fmt_id(t.white) : "");
+        b.description = "Reinhard 2002 eq. 3 on the scotopic luminance V = 2^v, shown at chromaticity (0.25, 0.25) "
+                        "(Thompson et al. 2002).";
+        b.linear_domain = false;
+        b.lut = [t, this](float v, float o[3]) {
+            const float id = std::isfinite(v) ? v : 0.0f;
+            // log2 V below -100 only arises from a log2 0 (-64) term: V = 0, black
+            o[0] = o[1] = id;
+            o[2] = (std::isnan(v) || v < -100.0f) ? 0.0f : float(curve(t, std::exp2(double(v))));
+        };
+        pk.steps.push_back(b);
+        for (const PackStep& s : pack_from_xyY())
+            pk.steps.push_back(s);
+        return pk;
+    }
+    void params_to_json(const Params& p, nlohmann::json& j) const override
+    {
+        reinhard_params_to_json(p, j);
+        if (p.night_weight)
+            j["night_weight"] = *p.night_weight;
+        j["night_noise"] = p.night_noise;
+        j["seed"] = p.night_seed;
+        j["fov"] = p.fov_degrees;
+        j["acuity"] = p.night_acuity;
+    }
+    void params_from_json(const nlohmann::json& j, Params& p) const override
+    {
+        reinhard_params_from_json(j, p);
+        if (j.contains("night_weight"))
+            p.night_weight = j["night_weight"].get<double>();
+        p.night_noise = j.value("night_noise", p.night_noise);
+        p.night_seed = j.value("seed", p.night_seed);
+        p.fov_degrees = j.value("fov", p.fov_degrees);
+        p.night_acuity = j.value("acuity", p.night_acuity);
+    }
+    // Auto: the night model when La is below the CIE 191:2010 photopic limit (mesopic or scotopic)
+    int auto_rank() const override { return 0; }
+    std::optional<Params> auto_pick(const SceneFacts& f, std::vector<Decision>& log) const override
+    {
+        const VisionClass v = vision_class(f.la_nits);
+        const bool night = v != VisionClass::Photopic;
+        log.push_back({ "night", night ? "yes" : "no",
+                        "La = " + fmt_num(f.la_nits) + " cd/m^2 (" + f.calibration.source + ") is "
+                            + vision_class_name(v) + (night ? ": below" : ": at or above")
+                            + " the CIE 191:2010 photopic limit " + fmt_num(kMesopicHigh) + " cd/m^2" });
+        if (!night)
+            return std::nullopt;
+        Params p;
+        p.op = id();
+        log.push_back({ "tone_curve", "night", "the night model, then the photographic curve with the automatic key" });
+        reinhard_auto_params(f, p, log);
+        return p;
+    }
+};
+
+}  // namespace
+
+const Operator& night_operator()
+{
+    static const NightOperator op;
     return op;
 }
 

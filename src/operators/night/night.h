@@ -20,6 +20,8 @@
 #pragma once
 
 #include "core/color.h"
+#include "core/image.h"
+#include "operators/operator.h"
 
 #include <algorithm>
 #include <cmath>
@@ -77,5 +79,14 @@ inline void night_pixel(const Mat3& m, const Mat3& inv, double w, double rgb[3])
     for (int i = 0; i < 3; ++i)
         rgb[i] = w * rgb[i] + (1.0 - w) * s[i];
 }
+
+// Night: La (log-average photopic luminance, cd/m^2) and the mesopic weight w (or the
+// --night-weight override).
+struct NightAdaptation {
+    double la_nits = 0, weight = 1;
+};
+NightAdaptation night_adaptation(const Params& p, const ImageStats& photopic, const Calibration& cal);
+// The per-pixel night map of every pixel (policy first: NaN/negatives as 0; +Inf kept).
+Image night_map_image(const Image& in, double weight, int nthreads = 0);
 
 }  // namespace otm

@@ -3,26 +3,47 @@
 #include "operators/operator.h"
 #include "util/format.h"
 
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+
 namespace otm {
 
-OperatorInfo normalize_operator()
-{
-    OperatorInfo op;
-    op.id = OperatorId::Normalize;
-    op.name = "normalize";
-    op.summary = "Ld = L / Lmax (lecture, 'Normalizing the Intensities'); low dynamic range only";
-    op.options = { { "--max-percentile P", fmt_num(kDefaultMaxPercentile), "(0, 100]",
-                     "Lmax is this percentile of positive luminance; 100 = true maximum" } };
-    op.setup = [](const Params& p, const ImageStats& s, const Calibration&) {
+namespace {
+
+class NormalizeOperator final : public Operator {
+public:
+    OperatorId id() const override { return OperatorId::Normalize; }
+    std::string name() const override { return "normalize"; }
+    std::string summary() const override
+    {
+        return "Ld = L / Lmax (lecture, 'Normalizing the Intensities'); low dynamic range only";
+    }
+    std::vector<OptionDoc> options() const override
+    {
+        return { { "--max-percentile P", fmt_num(kDefaultMaxPercentile), "(0, 100]",
+                   "Lmax is this percentile of positive luminance; 100 = true maximum" } };
+    }
+    void validate(const Params& p) const override
+    {
+        check_range(p.max_percentile > 0 && p.max_percentile <= 100, "--max-percentile", p.max_percentile,
+                    "0 < percentile <= 100");
+    }
+    bool needs_percentiles(const Params& p) const override { return p.max_percentile < 100.0; }
+    ToneSetup resolve(const Params& p, const ImageStats& s, const Calibration&) const override
+    {
         ToneSetup t;
+        t.op = this;
         const bool true_max = p.max_percentile >= 100.0;
         const double lmax = true_max ? s.max : s.robust_max;
         t.scale = normalize_scale(lmax);
-        t.explain = "Lmax = " + fmt_num(lmax) + (true_max ? " (true maximum)" : " (p" + fmt_num(s.robust_max_percentile) + ")")
+        t.explain = "Lmax = " + fmt_num(lmax)
+                    + (true_max ? " (true maximum)" : " (p" + fmt_num(s.robust_max_percentile) + ")")
                     + ", s = 1/Lmax = " + fmt_num(t.scale);
         return t;
-    };
-    op.looks = [] {
+    }
+    std::vector<LookDef> looks() const override
+    {
         LookDef l;
         l.name = "Normalize";
         l.id = "normalize";
@@ -31,9 +52,42 @@ OperatorInfo normalize_operator()
                         "ocio-tonemap plugin sets to the image's 99.9th-percentile luminance; without "
                         "the plugin the look assumes Lmax = 1 (identity).";
         l.params.op = OperatorId::Normalize;
-        l.shape = LookShape::Scale;
-        return std::vector<LookDef>{ l };
-    };
+        return { l };
+    }
+    // Clamp negatives, then the dynamic scale 1/Lmax: the identity curve needs no LUT
+    LookPackage package(const LookDef& look) const override
+    {
+        return { { pack_step(PackStep::Kind::ClampNegative), pack_dynamic_scale(look) } };
+    }
+    void params_to_json(const Params& p, nlohmann::json& j) const override { j["max_percentile"] = p.max_percentile; }
+    void params_from_json(const nlohmann::json& j, Params& p) const override
+    {
+        p.max_percentile = j.value("max_percentile", p.max_percentile);
+    }
+    // Auto: normalisation alone when the robust range spans at most kLdrOrders orders
+    int auto_rank() const override { return 1; }
+    std::optional<Params> auto_pick(const SceneFacts& f, std::vector<Decision>& log) const override
+    {
+        const ImageStats& s = f.stats;
+        const double orders = (s.p1 > 0 && s.p999 > s.p1) ? std::log10(s.p999 / s.p1) : 0.0;
+        if (orders > kLdrOrders)
+            return std::nullopt;
+        Params p;
+        p.op = id();
+        p.delta = f.delta;
+        log.push_back({ "tone_curve", "normalize",
+                        "robust range p1..p99.9 is " + fmt_num(orders) + " orders <= " + fmt_num(kLdrOrders)
+                            + ": normalisation keeps every level" });
+        log.push_back({ "burn_out", "no", "normalisation maps Lmax to white" });
+        return p;
+    }
+};
+
+}  // namespace
+
+const Operator& normalize_operator()
+{
+    static const NormalizeOperator op;
     return op;
 }
 

@@ -10,6 +10,9 @@
 namespace otm {
 
 constexpr double kDefaultMaxPercentile = 99.9;
+// Auto policy: normalisation alone when the robust range p1..p99.9 spans at most this many
+// orders of magnitude (an 8-bit display shows about 2.4, so normalisation keeps every level).
+constexpr double kLdrOrders = 2.0;
 
 inline double normalize_scale(double lmax) { return (lmax > 0 && lmax < 1e300) ? 1.0 / lmax : 1.0; }
 

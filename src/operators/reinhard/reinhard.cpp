@@ -1,28 +1,59 @@
 #include "operators/reinhard/reinhard.h"
 
+#include "operators/kernel.h"
 #include "operators/operator.h"
 #include "util/format.h"
 
+#include <nlohmann/json.hpp>
+
 namespace otm {
 
-OperatorInfo reinhard_operator()
+namespace {
+
+const char* white_mode_name(WhiteMode m)
 {
-    OperatorInfo op;
-    op.id = OperatorId::Reinhard;
-    op.name = "reinhard";
-    op.summary = "Reinhard et al. 2002 photographic operator, global, eq. 1-4 (SIGGRAPH)";
-    op.options = {
-        { "--key A|auto", fmt_num(kDefaultKey), "(0, 1]", "key a; auto = Reinhard 2002 JGT eq. 1 on p1/p99" },
-        { "--delta D", fmt_num(kDefaultDelta), "(0, 1]", "log-average offset, eq. 1" },
-        { "--white W|max|auto|none", "none", "W > 0", "Lwhite of eq. 4 in scaled units; max = max scaled L (pfstools); auto = JGT eq. 2" },
-        { "--per-channel", "off", "", "apply the curve to R, G, B instead of luminance" },
-        { "--saturation S", "1", "[0, 2]", "colour exponent, Cd = (Cw/Lw)^S Ld" },
-    };
-    op.setup = [](const Params& p, const ImageStats& s, const Calibration&) {
+    return m == WhiteMode::None ? "none" : m == WhiteMode::Value ? "value" : m == WhiteMode::Max ? "max" : "auto";
+}
+
+class ReinhardOperator final : public Operator {
+public:
+    OperatorId id() const override { return OperatorId::Reinhard; }
+    std::string name() const override { return "reinhard"; }
+    std::string summary() const override
+    {
+        return "Reinhard et al. 2002 photographic operator, global, eq. 1-4 (SIGGRAPH)";
+    }
+    std::vector<OptionDoc> options() const override
+    {
+        return {
+            { "--key A|auto", fmt_num(kDefaultKey), "(0, 1]", "key a; auto = Reinhard 2002 JGT eq. 1 on p1/p99" },
+            { "--delta D", fmt_num(kDefaultDelta), "(0, 1]", "log-average offset, eq. 1" },
+            { "--white W|max|auto|none", "none", "W > 0",
+              "Lwhite of eq. 4 in scaled units; max = max scaled L (pfstools); auto = JGT eq. 2" },
+            { "--per-channel", "off", "", "apply the curve to R, G, B instead of luminance" },
+            { "--saturation S", "1", "[0, 2]", "colour exponent, Cd = (Cw/Lw)^S Ld" },
+        };
+    }
+    void validate(const Params& p) const override
+    {
+        if (!p.key_auto)
+            check_range(p.key > 0 && p.key <= 1, "--key", p.key, "0 < key <= 1, or auto");
+        check_range(p.delta > 0 && p.delta <= 1, "--delta", p.delta, "0 < delta <= 1");
+        if (p.white_mode == WhiteMode::Value)
+            check_range(p.white > 0 && !std::isnan(p.white), "--white", p.white, "white > 0, or max, auto, none");
+        check_range(p.saturation >= 0 && p.saturation <= 2, "--saturation", p.saturation, "0 <= saturation <= 2");
+    }
+    // The JGT estimates read the 1st and 99th percentiles
+    bool needs_percentiles(const Params& p) const override
+    {
+        return p.key_auto || p.white_mode == WhiteMode::Auto;
+    }
+    ToneSetup resolve(const Params& p, const ImageStats& s, const Calibration&) const override
+    {
         ToneSetup t;
+        t.op = this;
         const double key = p.key_auto ? reinhard_auto_key(s.log_average, s.p1, s.p99) : p.key;
         t.scale = reinhard_scale(key, s.log_average);
-        t.curve = Curve::Reinhard;
         t.per_channel = p.per_channel;
         t.saturation = p.saturation;
         switch (p.white_mode) {
@@ -35,8 +66,19 @@ OperatorInfo reinhard_operator()
                     + fmt_num(key) + (p.key_auto ? " (JGT auto)" : "") + ", s = key/log-average = "
                     + fmt_num(t.scale) + ", Lwhite = " + fmt_num(t.white);
         return t;
-    };
-    op.looks = [] {
+    }
+    double curve(const ToneSetup& t, double L) const override { return reinhard_curve(L, t.white); }
+    double inverse_curve(const ToneSetup& t, double Ld) const override { return reinhard_inverse_curve(Ld, t.white); }
+    // k = Ld / Y = s (1 + L / W^2) / (1 + L), eq. 4 over L = s Y (eq. 3 when W = +Inf)
+    bool fast_block(const ToneSetup& t, const KernelArgs& a, const float* in, float* out, int n,
+                    uint32_t* big) const override
+    {
+        const float s = float(t.scale);
+        const float iw2 = std::isfinite(t.white) ? float(1.0 / (t.white * t.white)) : 0.0f;
+        return ratio_block(in, out, n, a, big, [s, iw2](float L) { return s * (1.0f + L * iw2) / (1.0f + L); }, s);
+    }
+    std::vector<LookDef> looks() const override
+    {
         const std::string assume = " The scale a/L~w is a dynamic property (GradingPrimary exposure = "
                                    "log2(a/L~w)) that the ocio-tonemap plugin sets from the image's "
                                    "log-average luminance; without the plugin the look assumes L~w = 0.18.";
@@ -52,7 +94,6 @@ OperatorInfo reinhard_operator()
             l.params.white_mode = std::isinf(white) ? WhiteMode::None : WhiteMode::Value;
             l.params.white = white;
             l.params.per_channel = per_channel;
-            l.shape = per_channel ? LookShape::ScaleRgbCurve : LookShape::ScaleLuminanceCurve;
             looks.push_back(l);
         };
         make("Photographic key 0.18", "photographic_key_0p18",
@@ -74,12 +115,131 @@ OperatorInfo reinhard_operator()
              kDefaultKey, kBurnOutWhitePreset, false);
         make("Photographic per-channel", "photographic_per_channel",
              "Reinhard et al. 2002 curve (SIGGRAPH, eq. 2-3; Jensen CSE168 'Photographic Tonemapping') applied "
-             "to R, G and B separately, a common variant: Cd = Cs/(1+Cs) with Cs = (a/L~w) Cw, key 0.18. Desaturates bright colours toward "
-             "white instead of keeping chromaticity.",
+             "to R, G and B separately, a common variant: Cd = Cs/(1+Cs) with Cs = (a/L~w) Cw, key 0.18. "
+             "Desaturates bright colours toward white instead of keeping chromaticity.",
              kDefaultKey, kInf, true);
         return looks;
-    };
+    }
+    // Clamp negatives, the dynamic scale a/L~w, then the curve on every half code: of Y in xyY
+    // (chromaticity kept), or of R, G and B for the per-channel variant
+    LookPackage package(const LookDef& look) const override
+    {
+        const ToneSetup t = resolve(look.params, reference_stats(), reference_calibration());
+        LookPackage pk{ { pack_step(PackStep::Kind::ClampNegative), pack_dynamic_scale(look) } };
+        const bool rgb = look.params.per_channel;
+        PackStep lut = pack_step(PackStep::Kind::HalfLut);
+        lut.id = std::string("reinhard") + (std::isfinite(t.white) ? "_white_" + fmt_id(t.white) : "")
+                 + (rgb ? "_rgb" : "_Y");
+        lut.description = "Tone curve " + lut.id + " on every half-float code"
+                          + (rgb ? " of R, G and B." : " of Y (channels x, y identity).")
+                          + (std::isfinite(t.white) ? " Reinhard 2002 eq. 4, Lwhite " + fmt_num(t.white)
+                                                    : std::string(" Reinhard 2002 eq. 3"));
+        const double white = t.white;
+        // f of the code; NaN codes give 0, +Inf gives white; x and y pass (non-finite as 0)
+        lut.lut = [rgb, white](float v, float o[3]) {
+            const float f = std::isnan(v) ? 0.0f : float(reinhard_curve(double(v), white));
+            const float id = std::isfinite(v) ? v : 0.0f;
+            o[0] = rgb ? f : id;
+            o[1] = rgb ? f : id;
+            o[2] = f;
+        };
+        if (!rgb)
+            for (const PackStep& s : pack_to_xyY())
+                pk.steps.push_back(s);
+        pk.steps.push_back(lut);
+        if (!rgb)
+            for (const PackStep& s : pack_from_xyY())
+                pk.steps.push_back(s);
+        return pk;
+    }
+    void params_to_json(const Params& p, nlohmann::json& j) const override { reinhard_params_to_json(p, j); }
+    void params_from_json(const nlohmann::json& j, Params& p) const override { reinhard_params_from_json(j, p); }
+    // Auto: the photographic operator for every scene the operators ranked before it decline
+    int auto_rank() const override { return 2; }
+    std::optional<Params> auto_pick(const SceneFacts& f, std::vector<Decision>& log) const override
+    {
+        const double orders = (f.stats.p1 > 0 && f.stats.p999 > f.stats.p1) ? std::log10(f.stats.p999 / f.stats.p1) : 0.0;
+        Params p;
+        p.op = id();
+        log.push_back({ "tone_curve", "photographic", "robust range p1..p99.9 is " + fmt_num(orders) + " orders" });
+        reinhard_auto_params(f, p, log);
+        return p;
+    }
+    void scene_figures(const SceneFacts& f, std::vector<Figure>& out) const override
+    {
+        out.push_back({ "auto_key", reinhard_auto_key(f.stats.log_average, f.stats.p1, f.stats.p99),
+                        "auto key (Reinhard 2002 JGT)" });
+    }
+};
+
+}  // namespace
+
+const Operator& reinhard_operator()
+{
+    static const ReinhardOperator op;
     return op;
+}
+
+double reinhard_inverse_curve(double Ld, double white)
+{
+    if (!(Ld > 0))
+        return 0.0;
+    if (std::isinf(white))
+        return Ld < 1.0 ? Ld / (1.0 - Ld) : kInf;
+    // Positive root of L^2/W^2 + (1 - Ld) L - Ld = 0
+    const double a = 1.0 / (white * white), b = 1.0 - Ld, c = -Ld;
+    return (-b + std::sqrt(b * b - 4 * a * c)) / (2 * a);
+}
+
+void reinhard_auto_params(const SceneFacts& f, Params& p, std::vector<Decision>& log)
+{
+    const ImageStats& s = f.stats;
+    const double key = reinhard_auto_key(s.log_average, s.p1, s.p99);
+    p.key_auto = true;
+    p.delta = f.delta;
+    log.push_back({ "key", fmt_num(key),
+                    "Reinhard 2002 JGT eq. 1 from log-average " + fmt_num(s.log_average) + ", p1 " + fmt_num(s.p1)
+                        + ", p99 " + fmt_num(s.p99) });
+    const double scale = reinhard_scale(key, s.log_average);
+    const double white = reinhard_auto_white(s.p1, s.p99);
+    const bool burn = scale * s.max > white;
+    if (burn)
+        p.white_mode = WhiteMode::Auto;
+    log.push_back({ "burn_out", burn ? "yes" : "no",
+                    "scaled Lmax " + fmt_num(scale * s.max) + (burn ? " > " : " <= ") + "Lwhite " + fmt_num(white)
+                        + " (JGT eq. 2)" });
+}
+
+void reinhard_params_to_json(const Params& p, nlohmann::json& j)
+{
+    if (p.key_auto)
+        j["key"] = "auto";
+    else
+        j["key"] = p.key;
+    j["delta"] = p.delta;
+    j["white_mode"] = white_mode_name(p.white_mode);
+    if (p.white_mode == WhiteMode::Value)
+        j["white"] = p.white;
+    j["per_channel"] = p.per_channel;
+    j["saturation"] = p.saturation;
+}
+
+void reinhard_params_from_json(const nlohmann::json& j, Params& p)
+{
+    if (j.contains("key")) {
+        if (j["key"].is_string())
+            p.key_auto = j["key"] == "auto";
+        else
+            p.key = j["key"].get<double>();
+    }
+    p.delta = j.value("delta", p.delta);
+    const std::string wm = j.value("white_mode", std::string(white_mode_name(p.white_mode)));
+    for (WhiteMode m : { WhiteMode::None, WhiteMode::Value, WhiteMode::Max, WhiteMode::Auto })
+        if (wm == white_mode_name(m))
+            p.white_mode = m;
+    p.white = j.value("white", p.white);
+    p.per_channel = j.value("per_channel", p.per_channel);
+    p.saturation = j.value("saturation", p.saturation);
 }
 
 }  // namespace otm

@@ -21,8 +21,13 @@
 // for eq. 3 and [0, 1] for L <= Lwhite with eq. 4.
 #pragma once
 
+#include "operators/operator.h"
+
+#include <nlohmann/json_fwd.hpp>
+
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace otm {
 
@@ -63,5 +68,17 @@ inline double reinhard_auto_white(double lmin, double lmax)
         return std::numeric_limits<double>::infinity();  // no range: no burn-out
     return 1.5 * std::pow(2.0, std::log2(lmax) - std::log2(lmin) - 5.0);
 }
+
+// Eq. 4 inverted: the scaled L with f(L) = Ld, the positive root of L^2/W^2 + (1 - Ld) L - Ld = 0;
+// +Inf when eq. 3 never reaches Ld (Ld >= 1 with W = +Inf).
+double reinhard_inverse_curve(double Ld, double white);
+
+// The operator (registry), and the pieces the night operator reuses for its curve.
+const Operator& reinhard_operator();
+// The auto policy's photographic parameters: JGT key, burn-out (white = auto) when the scaled
+// maximum exceeds the JGT eq. 2 white. Logs the "key" and "burn_out" decisions.
+void reinhard_auto_params(const SceneFacts& f, Params& p, std::vector<Decision>& log);
+void reinhard_params_to_json(const Params& p, nlohmann::json& j);
+void reinhard_params_from_json(const nlohmann::json& j, Params& p);
 
 }  // namespace otm

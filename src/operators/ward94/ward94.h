@@ -20,15 +20,14 @@
 //   Valid input: Lwa > 0 (clamped to 1e-10 cd/m^2), Ld_max in (0, 1e4].
 #pragma once
 
+#include "core/units.h"
+
 #include <algorithm>
 #include <cmath>
 
 namespace otm {
 
 constexpr double kDefaultLdMax = 100.0;          // cd/m^2
-constexpr double kRadianceEfficacy = 179.0;      // lm/W, Radiance WHTEFFICACY
-constexpr double kDefaultNitsPerUnit = 100.0;    // cd/m^2 for relative scene value 1.0
-constexpr double kPeakLuminousEfficacy = 683.0;  // lm/W at 555 nm (CIE; the lecture's constant)
 
 // Blackwell 1981 threshold as used by Ward 1994, eq. 2. La in cd/m^2, result in cd/m^2.
 inline double blackwell_threshold(double la) { return 0.0594 * std::pow(1.219 + std::pow(la, 0.4), 2.5); }

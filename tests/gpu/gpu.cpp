@@ -1,4 +1,4 @@
-#include "ocio_tonemap/gpu.h"
+#include "gpu/gpu.h"
 
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/osmesa.h>

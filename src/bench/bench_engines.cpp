@@ -1,12 +1,14 @@
 // ocio-tonemap bench engines: the speed/accuracy trade of every engine and LUT method, the
 // statistics' subsampling, the memcpy floor, and the peers, measured side by side in one run.
-#include "cli/bench.h"
+#include "io/image_io.h"
+#include "bench/bench.h"
 
 #include "config/config_builder.h"
 #include "config/naming.h"
 #include "core/image.h"
 #include "engine/calibration.h"
 #include "engine/tonemap.h"
+#include "operators/registry.h"
 #include "ocio_tonemap/plugin.h"
 #include "operators/gamma/gamma.h"
 #include "scenes/scenes.h"
@@ -105,7 +107,7 @@ std::vector<double> reference(const Image& in, const ToneSetup& t0, const LookDe
             tonemap_pixel(t, w, in.pixel(i), o);
             apply_gamut(GamutPolicy::Clip, w, o);
             for (int c = 0; c < 3; ++c)
-                ref[i * 3 + c] = look.shape == LookShape::Exponent ? gamma_encode(o[c], look.params.gamma) : srgb_encode(o[c]);
+                ref[i * 3 + c] = look.display_encoded ? gamma_encode(o[c], look.params.gamma) : srgb_encode(o[c]);
         }
     }, par(0));
     return ref;
@@ -146,61 +148,46 @@ void apply_rows(const OCIO::ConstCPUProcessorRcPtr& cpu, const Image& in, Image&
     }, par(nt));
 }
 
-// A look with its half-domain curve replaced by a log2 shaper (2^-24 .. 2^16) and an N-entry LUT1D
-OCIO::ConstProcessorRcPtr shaper_processor(const LookDef& look, int n, double exposure)
+// The look inline, its half-domain LUTs replaced by a log2 shaper and an N-entry LUT1D, with a
+// fixed exposure, then the config's sRGB display encoding
+OCIO::ConstProcessorRcPtr shaper_processor(const OCIO::ConstConfigRcPtr& config, const LookDef& look, int n,
+                                           double exposure)
 {
-    const ToneSetup t = operator_info(look.params.op).setup(look.params, reference_stats(), reference_calibration());
-    const double lo = -24, hi = 16;
+    Packaging pk;
+    pk.files = false;
+    pk.lut = LutMethod::Shaper;
+    pk.shaper_size = n;
+    pk.exposure = exposure;
     auto g = OCIO::GroupTransform::Create();
-    auto clampneg = OCIO::RangeTransform::Create();
-    clampneg->setMinInValue(0);
-    clampneg->setMinOutValue(0);
-    g->appendTransform(clampneg);
-    auto ex = OCIO::ExposureContrastTransform::Create();
-    ex->setExposure(exposure);
-    ex->setStyle(OCIO::EXPOSURE_CONTRAST_LINEAR);
-    g->appendTransform(ex);
-    const bool lum = look.shape == LookShape::ScaleLuminanceCurve;
-    const Mat3 m = rgb_to_xyz(rec709_chromaticities());
-    auto mat = [](const Mat3& a) {
-        const double m44[16] = { a[0], a[1], a[2], 0, a[3], a[4], a[5], 0, a[6], a[7], a[8], 0, 0, 0, 0, 1 };
-        auto t = OCIO::MatrixTransform::Create();
-        t->setMatrix(m44);
-        return t;
-    };
-    if (lum) {
-        g->appendTransform(mat(m));
-        g->appendTransform(OCIO::FixedFunctionTransform::Create(OCIO::FIXED_FUNCTION_XYZ_TO_xyY));
-    }
-    auto log = OCIO::LogAffineTransform::Create();
-    log->setBase(2);
-    const double s3[3] = { 1 / (hi - lo), 1 / (hi - lo), 1 / (hi - lo) }, o3[3] = { -lo / (hi - lo), -lo / (hi - lo), -lo / (hi - lo) };
-    log->setLogSideSlopeValue(s3);
-    log->setLogSideOffsetValue(o3);
-    g->appendTransform(log);
-    auto lut = OCIO::Lut1DTransform::Create();
-    lut->setLength(unsigned(n));
-    for (int k = 0; k < n; ++k) {
-        const double v = std::exp2(lo + (hi - lo) * k / double(n - 1));
-        const float f = float(tone_curve(t.curve, v, t.white));
-        lut->setValue(unsigned(k), lum ? float(v) : f, lum ? float(v) : f, f);
-    }
-    g->appendTransform(lut);
-    if (lum) {
-        auto inv = OCIO::FixedFunctionTransform::Create(OCIO::FIXED_FUNCTION_XYZ_TO_xyY);
-        inv->setDirection(OCIO::TRANSFORM_DIR_INVERSE);
-        g->appendTransform(inv);
-        g->appendTransform(mat(invert(m)));
-    }
-    auto srgb = OCIO::ExponentWithLinearTransform::Create();
-    const double gm[4] = { 2.4, 2.4, 2.4, 1 }, of[4] = { 0.055, 0.055, 0.055, 0 };
-    srgb->setGamma(gm);
-    srgb->setOffset(of);
-    srgb->setDirection(OCIO::TRANSFORM_DIR_INVERSE);
-    g->appendTransform(srgb);
-    auto raw = OCIO::Config::CreateRaw()->createEditableCopy();
-    raw->setProcessorCacheFlags(OCIO::PROCESSOR_CACHE_OFF);
-    return raw->getProcessor(g);
+    g->appendTransform(look_transform(look, pk));
+    g->appendTransform(OCIO::ColorSpaceTransform::Create());
+    auto cst = OCIO::DynamicPtrCast<OCIO::ColorSpaceTransform>(g->getTransform(1));
+    cst->setSrc(names::kSceneLinear);
+    cst->setDst(names::kSRGBDisplay);
+    auto cfg = config->createEditableCopy();
+    cfg->setProcessorCacheFlags(OCIO::PROCESSOR_CACHE_OFF);
+    return cfg->getProcessor(g);
+}
+
+bool has_step(const LookDef& look, PackStep::Kind k)
+{
+    for (const PackStep& s : look.package().steps)
+        if (s.kind == k)
+            return true;
+    return false;
+}
+
+// Whether every LUT of the look takes linear input, so a log2 shaper can replace its half domain
+bool shaper_applies(const LookDef& look)
+{
+    bool any = false;
+    for (const PackStep& s : look.package().steps)
+        if (s.kind == PackStep::Kind::HalfLut) {
+            if (!s.linear_domain)
+                return false;
+            any = true;
+        }
+    return any;
 }
 
 }  // namespace
@@ -219,14 +206,14 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
     csv << "look,path,max8,p99_8,max10,p99_10,max_dE_ITP,mpix_1thread,mpix_all\n";
 
     for (const LookDef& look : all_looks()) {
-        if (quick && look.shape != LookShape::ScaleLuminanceCurve)
+        if (quick && !(shaper_applies(look) && has_step(look, PackStep::Kind::ToxyY)))  // the luminance-curve looks
             continue;
         plugin::LookProcessor lp(config, look.name, names::kSceneLinear,
-                                 look.shape == LookShape::Exponent ? names::kDisplayLinear : names::kSRGBDisplay);
+                                 look.display_encoded ? names::kDisplayLinear : names::kSRGBDisplay);
         const plugin::Adaptation ad = lp.adapt(img);
         const ToneSetup setup = lp.is_adaptive() ? ad.setup : resolve_setup(look.params, reference_stats(), reference_calibration());
         const std::vector<double> ref = reference(img, setup, look);
-        const Display disp = look.shape == LookShape::Exponent ? Display::Gamma : Display::SRGB;
+        const Display disp = look.display_encoded ? Display::Gamma : Display::SRGB;
         auto add = [&](const std::string& path, const Image& out, double t1, double tn) {
             Row r{ look.name, path, measure(out, ref), mpix / t1, mpix / tn };
             rows.push_back(r);
@@ -247,7 +234,7 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
                                    std::pair{ OCIO::OPTIMIZATION_LOSSLESS, "OCIO LOSSLESS" },
                                    std::pair{ OCIO::OPTIMIZATION_GOOD, "OCIO GOOD" } }) {
             plugin::LookProcessor p(config, look.name, names::kSceneLinear,
-                                    look.shape == LookShape::Exponent ? names::kDisplayLinear : names::kSRGBDisplay, flag);
+                                    look.display_encoded ? names::kDisplayLinear : names::kSRGBDisplay, flag);
             if (p.is_adaptive())
                 p.set_exposure(ad.exposure);
             Image out;
@@ -280,16 +267,16 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
             add("OCIO half-domain LUT, half in", out, t1, tn);
         }
         // Log-shaper LUT1D of N entries (per-channel and luminance curves only)
-        if (look.shape == LookShape::ScaleLuminanceCurve || look.shape == LookShape::ScaleRgbCurve)
+        if (shaper_applies(look))
             for (int n : { 256, 1024, 4096, 16384 }) {
-                auto cpu = shaper_processor(look, n, ad.exposure)->getDefaultCPUProcessor();
+                auto cpu = shaper_processor(config, look, n, ad.exposure)->getDefaultCPUProcessor();
                 Image out;
                 const double t1 = best_time([&] { apply_rows(cpu, img, out, 1); }, 1);
                 const double tn = best_time([&] { apply_rows(cpu, img, out, 0); }, 1);
                 add("log-shaper LUT1D " + std::to_string(n), out, t1, tn);
             }
         // Baked 3D LUTs (what ociobakelut makes), against the look's default (non-adaptive) scale
-        if (look.shape != LookShape::Exponent && !quick) {
+        if (!look.display_encoded && !quick) {
             const ToneSetup def = resolve_setup(look.params, reference_stats(), reference_calibration());
             const std::vector<double> dref = reference(img, def, look);
             for (int n : { 17, 33, 65 }) {
@@ -498,8 +485,7 @@ int bench_peers(const std::string& self, const std::string& shared_hdr, const st
         const double pfs_t = time_command("pfsinexr " + q(in) + " | pfstmo_reinhard02 --key 0.18 | pfsoutexr " + q(work + "/pfs.exr"), reps);
         // Our processing measured inside one process as well: statistics + apply on the decoded frame
         // (the end-to-end difference below is noise-limited once it is a few per cent of the floor)
-        Params pp;
-        pp.op = OperatorId::Reinhard;
+        Params pp = find_operator("reinhard")->defaults();  // the peer's operator
         pp.key = 0.18;
         pp.white_mode = WhiteMode::Max;
         pp.delta = 1e-5;

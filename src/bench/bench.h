@@ -1,11 +1,12 @@
 #pragma once
 
+#include "util/clock.h"
+
 #include <chrono>
 #include <string>
 
 namespace otm {
 
-double seconds_since(std::chrono::steady_clock::time_point t0);
 std::string machine_description();
 // Times direct, fft and fast bloom at r = 8, 32, 128 on 1080p and 4K; writes a Markdown table.
 int bench_bloom(const std::string& out_path, bool quick);
@@ -13,7 +14,7 @@ int bench_bloom(const std::string& out_path, bool quick);
 // subsampling; the memcpy floor. Markdown to out_md, one CSV row per (look, path) to out_csv.
 int bench_engines(const std::string& out_md, const std::string& out_csv, bool quick);
 // Peers on the same files: pfstmo_reinhard02, oiiotool --ociolook, our CLI, and the I/O floor.
-int bench_peers(const std::string& self, const std::string& shared_hdr, const std::string& work,
+int bench_peers(const std::string& cli, const std::string& shared_hdr, const std::string& work,
                 const std::string& out_md, bool quick);
 
 }  // namespace otm

@@ -1,0 +1,57 @@
+// ocio-tonemap-bench: the speed/accuracy benchmarks (docs/benchmarks.md, docs/bloom.md), a
+// program of its own beside the CLI (which ships without them); scripts/bench.sh runs it.
+#include "bench/bench.h"
+#include "cli/args.h"
+#include "core/image.h"
+
+#include <OpenColorIO/OpenColorIO.h>
+
+#include <cstdio>
+#include <filesystem>
+
+namespace fs = std::filesystem;
+using namespace otm;
+
+namespace {
+
+const char* kUsage = R"(usage: ocio-tonemap-bench COMMAND [options]
+
+commands:
+  bloom [--out FILE] [--quick]                 time the bloom methods side by side (docs/bloom.md)
+  engines [--out F] [--csv F] [--quick]        every look through every engine and LUT method
+  peers [--shared DIR] [--work DIR] [--out F]  pfstmo_reinhard02, oiiotool --ociolook and ours on the same files
+)";
+
+int run(int argc, char** argv)
+{
+    Args a(argc, argv, 1, { "--out", "--csv", "--shared", "--work" }, { "--quick" }, "ocio-tonemap-bench");
+    const std::string cmd = a.positional.size() == 1 ? a.positional[0] : "";
+    if (cmd == "peers") {
+        // The CLI under test sits beside this program
+        const fs::path cli = fs::canonical("/proc/self/exe").parent_path() / "ocio-tonemap";
+        return bench_peers(cli.string(), a.str("--shared").value_or(""), a.str("--work").value_or("build/bench"),
+                           a.str("--out").value_or(""), a.flag("--quick"));
+    }
+    if (cmd == "bloom")
+        return bench_bloom(a.str("--out").value_or(""), a.flag("--quick"));
+    if (cmd == "engines")
+        return bench_engines(a.str("--out").value_or(""), a.str("--csv").value_or(""), a.flag("--quick"));
+    std::fputs(kUsage, stderr);
+    return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    try {
+        return run(argc, argv);
+    } catch (const Error& e) {
+        std::fprintf(stderr, "ocio-tonemap-bench: %s\n", e.what());
+    } catch (const OCIO_NAMESPACE::Exception& e) {
+        std::fprintf(stderr, "ocio-tonemap-bench: OpenColorIO: %s\n", e.what());
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "ocio-tonemap-bench: %s\n", e.what());
+    }
+    return 1;
+}

@@ -1,0 +1,49 @@
+#include "pipeline/pipeline.h"
+
+#include "engine/calibration.h"
+#include "ocio_tonemap/night.h"
+
+namespace otm {
+
+ToneResult measure(const Image& img, const Params& tone, int nthreads)
+{
+    ToneResult r;
+    r.calibration = resolve_calibration(img, tone.nits_per_unit);
+    r.weights = luminance_weights(img.chromaticities);
+    r.stats = compute_stats(img, r.weights, stats_options(tone, nthreads));
+    r.setup = resolve_setup(tone, img, r.stats, r.calibration, nthreads);
+    return r;
+}
+
+PipelineResult run_pipeline(const Pipeline& p, Image&& img)
+{
+    PipelineResult out;
+    // Statistics and setup of the scene as given
+    out.tone = measure(img, p.tone, p.nthreads);
+    const ToneSetup& t = out.tone.setup;
+    // Night acuity and noise
+    if (t.night) {
+        NightSpatialOptions no;
+        no.la_nits = t.adaptation_nits;
+        no.fov_degrees = p.tone.fov_degrees;
+        no.acuity = p.tone.night_acuity;
+        no.noise = p.tone.night_noise;
+        no.seed = p.tone.night_seed;
+        no.nthreads = p.nthreads;
+        out.log.push_back("night " + night_spatial(img, no).reason);
+    }
+    // Bloom, with the threshold from the setup's curve
+    if (p.bloom) {
+        BloomReport rep;
+        Image bloomed;
+        bloom(bloomed, img, *p.bloom, &t, &rep);
+        img = std::move(bloomed);
+        out.log.push_back(rep.reason);
+    }
+    // Tone map, gamut and encode, in place
+    out.tone.image = std::move(img);
+    apply_setup(out.tone.image, out.tone.image, t, out.tone.weights, p.display, p.tone.gamma, p.nthreads);
+    return out;
+}
+
+}  // namespace otm
