@@ -1,4 +1,6 @@
 find_package(GTest REQUIRED)
+# Parses the CLI's analyze --json and --report output in the tests (Debian nlohmann-json3-dev)
+find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
 
 function(otm_test name label)
@@ -13,7 +15,7 @@ endfunction()
 
 otm_test(test_core core)
 otm_test(test_io core)
-otm_test(test_cli core)
+otm_test(test_cli core nlohmann_json::nlohmann_json)
 otm_test(test_config config ocio_tonemap_plugin)
 
 # The config in OCIO 2.6 (PyPI wheel in build/venv, made by scripts/setup.sh --venv)
@@ -24,7 +26,7 @@ set_tests_properties(config.ocio26_parity PROPERTIES LABELS config SKIP_RETURN_C
 otm_test(test_plugin plugin ocio_tonemap_plugin)
 otm_test(test_bloom bloom ocio_tonemap_plugin)
 target_include_directories(test_bloom PRIVATE ${PROJECT_SOURCE_DIR}/plugin/src)
-otm_test(test_extremes extremes ocio_tonemap_plugin)
+otm_test(test_extremes extremes ocio_tonemap_plugin nlohmann_json::nlohmann_json)
 otm_test(test_badinput badinput)
 
 # libFuzzer target (configure with CXX=clang++ -DOCIO_TONEMAP_FUZZ=ON; see scripts/fuzz.sh)
@@ -34,7 +36,7 @@ if(OCIO_TONEMAP_FUZZ)
   target_link_options(fuzz_read_tonemap PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(fuzz_read_tonemap PRIVATE otm_core ocio_tonemap_plugin)
 endif()
-otm_test(test_adaptive adaptive ocio_tonemap_plugin)
+otm_test(test_adaptive adaptive ocio_tonemap_plugin nlohmann_json::nlohmann_json)
 if(OTM_HAVE_OSMESA)
   otm_test(test_gpu gpu ocio_tonemap_gpu)
 endif()

@@ -3,6 +3,9 @@
 #include "core/image.h"
 #include "core/stats.h"
 #include "helpers.h"
+#include "operators/reinhard/reinhard.h"
+
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <fstream>
@@ -19,19 +22,124 @@ constexpr double kPfsRelTolerance = 1.5e-3;
 constexpr double kPfsAbsTolerance = 1e-6;
 
 bool have(const std::string& tool) { return run("command -v " + tool + " >/dev/null").code == 0; }
+
+using json = nlohmann::json;
+
+// A count: a JSON unsigned integer (not a float, not a string) equal to `expected`.
+void expect_count(const json& j, const char* key, uint64_t expected)
+{
+    ASSERT_TRUE(j.contains(key)) << key << " missing\n" << j.dump(2);
+    ASSERT_TRUE(j[key].is_number_unsigned()) << key << " is " << j[key].dump();
+    EXPECT_EQ(j[key].get<uint64_t>(), expected) << key;
+}
+
+// A real value: a JSON number equal to `expected` (printed with %.17g, so exactly) when it is
+// finite, null when it is not. A whole number such as 0 parses as an integer: any number type.
+void expect_real(const json& j, const char* key, double expected)
+{
+    ASSERT_TRUE(j.contains(key)) << key << " missing\n" << j.dump(2);
+    if (!std::isfinite(expected)) {
+        EXPECT_TRUE(j[key].is_null()) << key << " is " << j[key].dump() << ", expected null for " << expected;
+        return;
+    }
+    ASSERT_TRUE(j[key].is_number()) << key << " is " << j[key].dump();
+    EXPECT_EQ(j[key].get<double>(), expected) << key;
+}
 }  // namespace
 
 TEST(Cli, AnalyzeJsonHasTheContractKeys)
 {
     const std::string dir = temp_dir("cli_analyze");
     ASSERT_EQ(run(quote(cli()) + " scenes -o " + quote(dir) + " --size 64x48").code, 0);
-    const RunResult r = run(quote(cli()) + " analyze --json " + quote(dir + "/overcast.exr"));
+    const std::string file = dir + "/overcast.exr";
+    const RunResult r = run(quote(cli()) + " analyze --json " + quote(file));
     ASSERT_EQ(r.code, 0) << r.output;
-    for (const char* k : { "width", "height", "log_average", "min", "max", "p1", "p50", "p99",
-                           "dynamic_range_stops", "nan_count", "inf_count", "nonpositive_count", "auto_key" })
-        EXPECT_NE(r.output.find(std::string("\"") + k + "\":"), std::string::npos) << k;
-    EXPECT_NE(r.output.find("\"width\": 64,"), std::string::npos);
+    ASSERT_FALSE(r.output.empty());
     EXPECT_EQ(r.output.front(), '{');
+    // The whole output is one JSON document (parse throws on trailing text or a syntax error)
+    json j;
+    ASSERT_NO_THROW(j = json::parse(r.output)) << r.output;
+    ASSERT_TRUE(j.is_object()) << r.output;
+
+    // The statistics the CLI reports are those of the file, value for value: %.17g round-trips
+    // a double, so the parsed numbers equal compute_stats' (any thread count gives the same
+    // bits, Stats.IdenticalForAnyThreadCount). Non-finite values would be null.
+    const Image img = read_image(file);
+    ASSERT_EQ(img.width, 64);
+    ASSERT_EQ(img.height, 48);
+    const ImageStats s = compute_stats(img, luminance_weights(img.chromaticities));
+    const double auto_key = reinhard_auto_key(s.log_average, s.p1, s.p99);
+    expect_count(j, "width", 64);
+    expect_count(j, "height", 48);
+    expect_count(j, "pixel_count", 64 * 48);
+    expect_real(j, "log_average", s.log_average);
+    expect_real(j, "delta", kDefaultDelta);
+    expect_real(j, "min", s.min);
+    expect_real(j, "max", s.max);
+    expect_real(j, "mean", s.mean);
+    expect_real(j, "p1", s.p1);
+    expect_real(j, "p50", s.p50);
+    expect_real(j, "p99", s.p99);
+    expect_real(j, "p99_9", s.p999);
+    expect_real(j, "dynamic_range_stops", s.dynamic_range_stops());
+    expect_real(j, "dynamic_range_orders", s.dynamic_range_orders());
+    expect_real(j, "robust_range_stops", s.robust_range_stops());
+    expect_count(j, "nan_count", 0);
+    expect_count(j, "inf_count", 0);
+    expect_count(j, "nonpositive_count", s.nonpositive_count);
+    expect_count(j, "negative_channel_count", s.negative_channel_count);
+    expect_real(j, "auto_key", auto_key);
+    // Overcast is a clean frame: every pixel positive, the statistics finite and ordered
+    EXPECT_EQ(s.nonpositive_count, 0u);
+    EXPECT_GT(s.min, 0.0);
+    EXPECT_LE(s.min, s.p1);
+    EXPECT_LE(s.p1, s.p50);
+    EXPECT_LE(s.p50, s.p99);
+    EXPECT_LE(s.p99, s.max);
+
+    // The recommendation (plugin/src/auto.cpp Recommendation::json): its own statistics
+    // object repeats the top-level values
+    ASSERT_TRUE(j.contains("recommendation")) << r.output;
+    const json& rec = j["recommendation"];
+    ASSERT_TRUE(rec.is_object());
+    ASSERT_TRUE(rec.contains("statistics") && rec["statistics"].is_object());
+    const json& rs = rec["statistics"];
+    for (const char* k : { "width", "height", "log_average", "min", "max", "p1", "p50", "p99", "p99_9",
+                           "dynamic_range_stops", "nan_count", "inf_count", "nonpositive_count" }) {
+        ASSERT_TRUE(rs.contains(k)) << k;
+        EXPECT_EQ(rs[k], j[k]) << k;
+    }
+    EXPECT_EQ(rs.size(), 13u) << rs.dump();
+    ASSERT_TRUE(rec.contains("calibration") && rec["calibration"].is_object());
+    ASSERT_TRUE(rec["calibration"].contains("nits_per_unit"));
+    ASSERT_TRUE(rec["calibration"]["nits_per_unit"].is_number());
+    EXPECT_EQ(rec["calibration"]["nits_per_unit"].get<double>(), *img.white_luminance);  // the file's attribute
+    ASSERT_TRUE(rec["calibration"].contains("source"));
+    EXPECT_TRUE(rec["calibration"]["source"].is_string());
+    ASSERT_TRUE(rec.contains("adaptation_nits") && rec["adaptation_nits"].is_number());
+    EXPECT_EQ(rec["adaptation_nits"].get<double>(), s.log_average * *img.white_luminance);
+    ASSERT_TRUE(rec.contains("vision"));
+    EXPECT_EQ(rec["vision"], "photopic");
+    ASSERT_TRUE(rec.contains("auto_key"));
+    EXPECT_EQ(rec["auto_key"], j["auto_key"]);
+    ASSERT_TRUE(rec.contains("decisions") && rec["decisions"].is_array());
+    std::vector<std::string> names;
+    for (const json& d : rec["decisions"]) {
+        ASSERT_TRUE(d.is_object());
+        ASSERT_TRUE(d.contains("name") && d["name"].is_string()) << d.dump();
+        ASSERT_TRUE(d.contains("value") && d["value"].is_string()) << d.dump();
+        ASSERT_TRUE(d.contains("reason") && d["reason"].is_string()) << d.dump();
+        EXPECT_FALSE(d["reason"].get<std::string>().empty()) << d.dump();
+        names.push_back(d["name"]);
+    }
+    EXPECT_EQ(names, (std::vector<std::string>{ "night", "tone_curve", "key", "burn_out", "bloom" }));
+    ASSERT_TRUE(rec.contains("operator"));
+    EXPECT_EQ(rec["operator"], "normalize");  // overcast: range within 2 orders
+    ASSERT_TRUE(rec.contains("bloom"));
+    EXPECT_EQ(rec["bloom"], false);
+    ASSERT_TRUE(rec.contains("night"));
+    EXPECT_EQ(rec["night"], false);
+    EXPECT_EQ(j.size(), 21u) << "20 statistics keys and the recommendation";
 }
 
 TEST(Cli, ApplyEveryOperatorAndDisplay)
