@@ -11,6 +11,7 @@
 #include "operators/gamma/gamma.h"
 
 #include <Imath/half.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -22,6 +23,48 @@ using namespace otm::test;
 namespace {
 const float kNaN = std::numeric_limits<float>::quiet_NaN();
 const float kInfF = std::numeric_limits<float>::infinity();
+using json = nlohmann::json;
+
+// Tolerance of a display value computed by the engine against the paper's formula evaluated by
+// hand (mpmath, 40 digits): the float statistics path (log-average within kStatsFloatRel =
+// 1e-6 relative, which moves Ld = L/(1+L) by at most 0.85e-6 relative), the engine's sRGB /
+// gamma table (<= 4.7e-7 relative, engine/tonemap.cpp) and float output rounding (6e-8).
+constexpr double kEngineTol = 2e-6;
+
+// Expects every pixel of `img` to be RGB (r, g, b) exactly, alpha `a`.
+void expect_every_pixel(const Image& img, float r, float g, float b, float a, const std::string& what)
+{
+    for (size_t i = 0; i < img.pixel_count(); ++i) {
+        const float* q = img.pixel(i);
+        ASSERT_EQ(q[0], r) << what << " pixel " << i;
+        ASSERT_EQ(q[1], g) << what << " pixel " << i;
+        ASSERT_EQ(q[2], b) << what << " pixel " << i;
+        ASSERT_EQ(q[3], a) << what << " pixel " << i;
+    }
+}
+
+// The analyze --json output as JSON (the whole output must parse)
+json analyze_json(const std::string& file)
+{
+    const RunResult a = run(quote(cli()) + " analyze --json " + quote(file));
+    EXPECT_EQ(a.code, 0) << a.output;
+    try {
+        return json::parse(a.output);
+    } catch (const json::exception& e) {
+        ADD_FAILURE() << "analyze --json is not JSON: " << e.what() << "\n" << a.output;
+        return json();
+    }
+}
+
+// A count in the analyze --json output: an unsigned integer
+uint64_t json_count(const json& j, const char* key)
+{
+    if (!j.is_object() || !j.contains(key) || !j[key].is_number_unsigned()) {
+        ADD_FAILURE() << key << " is not an unsigned integer in\n" << j.dump(2);
+        return ~uint64_t(0);
+    }
+    return j[key].get<uint64_t>();
+}
 
 // Every extreme value of the issue
 std::vector<float> extreme_values()
@@ -135,7 +178,7 @@ TEST(Extremes, StatisticsAndAdaptiveValuesStayFinite)
     // NaN and Inf are counted, never summed
     const ImageStats g = compute_stats(extreme_grid(), luminance_weights(rec709_chromaticities()));
     EXPECT_EQ(g.nan_count, 5u);      // the NaN column, 5 patterns
-    EXPECT_GE(g.inf_count, 10u);     // +Inf and -Inf columns
+    EXPECT_EQ(g.inf_count, 10u);     // +Inf and -Inf columns, 5 patterns each (65520 is finite in float)
 }
 
 TEST(Extremes, ExactEngineEveryOperatorAndLook)
@@ -169,18 +212,66 @@ TEST(Extremes, ExactEngineEveryOperatorAndLook)
             }
         }
         expect_monotone(tonemap_image(grey_ramp(), p, Display::Linear, reference_calibration()).image, name);
-        // All black gives black
-        const Image black = Image::make(5, 5);
-        const ToneResult rb = tonemap_image(black, p, Display::SRGB, reference_calibration());
-        for (float v : rb.image.rgba)
-            ASSERT_TRUE(v == 0.0f || v == 1.0f);  // RGB 0, alpha 1
-        // +Inf is white, NaN is black
-        Image inf = Image::make(2, 1);
-        inf.pixel(0)[1] = kInfF;
-        inf.pixel(1)[0] = inf.pixel(1)[1] = inf.pixel(1)[2] = kNaN;
-        const ToneResult ri = tonemap_image(inf, p, Display::Linear, reference_calibration());
-        EXPECT_EQ(ri.image.pixel(0)[0], 1.0f) << name;
-        EXPECT_EQ(ri.image.pixel(1)[0], 0.0f) << name;
+        for (Display d : { Display::SRGB, Display::Gamma, Display::Linear }) {
+            const std::string what = name + " display " + std::to_string(int(d));
+            // All black gives black: Y = 0, so L = 0 and Ld = 0 (eq. 2-4; every operator maps 0
+            // to 0), encoded 0 by sRGB and gamma; alpha (1 from Image::make) passes through
+            const Image black = Image::make(5, 5);
+            expect_every_pixel(tonemap_image(black, p, d, reference_calibration()).image, 0.0f, 0.0f, 0.0f, 1.0f,
+                               what + " black frame");
+            // Input policy (engine/tonemap.h), one pixel per rule:
+            //   +Inf in one channel: display white (1, 1, 1);  NaN in every channel: 0;
+            //   negatives and -Inf: 0 (so the pixel has Y = 0 and is black)
+            Image pol = Image::make(3, 1);
+            pol.pixel(0)[1] = kInfF;
+            pol.pixel(1)[0] = pol.pixel(1)[1] = pol.pixel(1)[2] = kNaN;
+            pol.pixel(2)[0] = -1.0f, pol.pixel(2)[1] = -kInfF, pol.pixel(2)[2] = -1e30f;
+            const ToneResult ri = tonemap_image(pol, p, d, reference_calibration());
+            for (int c = 0; c < 3; ++c) {
+                EXPECT_EQ(ri.image.pixel(0)[c], 1.0f) << what << " +Inf pixel, channel " << c;
+                EXPECT_EQ(ri.image.pixel(1)[c], 0.0f) << what << " NaN pixel, channel " << c;
+                EXPECT_EQ(ri.image.pixel(2)[c], 0.0f) << what << " negative pixel, channel " << c;
+            }
+            for (size_t i = 0; i < 3; ++i)
+                EXPECT_EQ(ri.image.pixel(i)[3], 1.0f) << what << " alpha of pixel " << i;
+        }
+    }
+}
+
+TEST(Extremes, ExactEngineDefaultReinhardOnExtremeFramesByHand)
+{
+    // Params{}: Reinhard 2002 eq. 1-3, key a = 0.18, delta = 1e-5, no white, clip. Values by
+    // hand (mpmath) from the RP 177 weights 0.21263900587151036, 0.71516867876775593,
+    // 0.072192315360733715 (sum 1):
+    //   constant 3.0 frame: Lw = 3, L~w = 3 + 1e-5 (eq. 1), L = 0.18 * 3 / 3.00001 = 0.17999940
+    //     (eq. 2), Ld = L / (1 + L) = 0.15254194197191533 (eq. 3), grey;
+    //     sRGB: 1.055 Ld^(1/2.4) - 0.055 = 0.42694556620252671; gamma 2.2: Ld^(1/2.2) = 0.42541549571910349
+    //   1x1 frame (1e10, 0, 0): Lw = 0.212639 * 1e10, L = 0.18 Lw / (Lw + 1e-5), Ld = 0.18/1.18
+    //     (to 1e-16), R = 1e10 / Lw * Ld = 0.7173771917158551, G = B = 0;
+    //     sRGB 0.86364407482492107, gamma 2.2: 0.85986587002444327
+    const Params p;
+    ASSERT_EQ(p.op, OperatorId::Reinhard);
+    ASSERT_EQ(p.key, 0.18);
+    Image c = Image::make(9, 4);
+    for (size_t i = 0; i < c.pixel_count(); ++i)
+        c.pixel(i)[0] = c.pixel(i)[1] = c.pixel(i)[2] = 3.0f;
+    Image one = Image::make(1, 1);
+    one.pixel(0)[0] = 1e10f;  // exact in float
+    struct Expect {
+        Display d;
+        double grey, red;
+    };
+    for (const Expect& e : { Expect{ Display::Linear, 0.15254194197191533, 0.7173771917158551 },
+                             Expect{ Display::SRGB, 0.42694556620252671, 0.86364407482492107 },
+                             Expect{ Display::Gamma, 0.42541549571910349, 0.85986587002444327 } }) {
+        const ToneResult rc = tonemap_image(c, p, e.d, reference_calibration());
+        for (size_t i = 0; i < rc.image.pixel_count(); ++i)
+            for (int ch = 0; ch < 3; ++ch)
+                ASSERT_NEAR(rc.image.pixel(i)[ch], e.grey, kEngineTol) << "display " << int(e.d) << " pixel " << i;
+        const ToneResult r1 = tonemap_image(one, p, e.d, reference_calibration());
+        EXPECT_NEAR(r1.image.pixel(0)[0], e.red, kEngineTol) << "display " << int(e.d);
+        EXPECT_EQ(r1.image.pixel(0)[1], 0.0f) << "display " << int(e.d);
+        EXPECT_EQ(r1.image.pixel(0)[2], 0.0f) << "display " << int(e.d);
     }
 }
 
@@ -221,8 +312,8 @@ TEST(Extremes, OcioCpuThroughThePluginEveryLook)
         Image black = Image::make(4, 4);
         lp.adapt(black);
         lp.apply(black);
-        for (size_t i = 0; i < black.pixel_count(); ++i)
-            EXPECT_EQ(black.pixel(i)[1], 0.0f) << l.name;
+        // Display-linear black for every look (exposure and curve map 0 to 0), alpha kept
+        expect_every_pixel(black, 0.0f, 0.0f, 0.0f, 1.0f, l.name + " black frame");
     }
 }
 
@@ -275,10 +366,26 @@ TEST(Extremes, ThroughTheFilePathHalfAndFloat)
                 expect_display_range(read_image(out), op.name + " " + engine);
             }
     }
-    // analyze reports the NaN and Inf counts
-    const RunResult a = run(quote(cli()) + " analyze --json " + quote(dir + "/grid_float.exr"));
-    ASSERT_EQ(a.code, 0);
-    EXPECT_NE(a.output.find("\"nan_count\": 5,"), std::string::npos) << a.output;
+    // analyze reports the NaN and Inf counts, as integers, at the top level and in the
+    // recommendation's statistics, and finite statistics as numbers
+    const json a = analyze_json(dir + "/grid_float.exr");
+    const ImageStats g = compute_stats(grid, luminance_weights(rec709_chromaticities()));
+    ASSERT_EQ(g.nan_count, 5u);
+    ASSERT_EQ(g.inf_count, 10u);
+    EXPECT_EQ(json_count(a, "nan_count"), 5u) << a.dump(2);   // the NaN column, 5 patterns
+    EXPECT_EQ(json_count(a, "inf_count"), 10u) << a.dump(2);  // the +Inf and -Inf columns
+    EXPECT_EQ(json_count(a, "pixel_count"), grid.pixel_count());
+    EXPECT_EQ(json_count(a, "nonpositive_count"), g.nonpositive_count);
+    EXPECT_EQ(json_count(a, "negative_channel_count"), g.negative_channel_count);
+    ASSERT_TRUE(a.contains("recommendation") && a["recommendation"].contains("statistics")) << a.dump(2);
+    EXPECT_EQ(json_count(a["recommendation"]["statistics"], "nan_count"), 5u);
+    EXPECT_EQ(json_count(a["recommendation"]["statistics"], "inf_count"), 10u);
+    for (const char* k : { "log_average", "min", "max", "mean", "p1", "p50", "p99", "p99_9", "auto_key" }) {
+        ASSERT_TRUE(a.contains(k)) << k;
+        ASSERT_TRUE(a[k].is_number()) << k << " is " << a[k].dump() << ": the statistics must stay finite";
+    }
+    EXPECT_EQ(a["log_average"].get<double>(), g.log_average);
+    EXPECT_EQ(a["max"].get<double>(), g.max);
 }
 
 TEST(Extremes, RealTestImages)
@@ -293,8 +400,14 @@ TEST(Extremes, RealTestImages)
             ASSERT_EQ(r.code, 0) << f << " " << op.name << "\n" << r.output;
             expect_display_range(read_image(out), std::string(f) + " " + op.name);
         }
-    const RunResult a = run(quote(cli()) + " analyze --json " + quote(shared_hdr() + "/TestImages/BrightRingsNanInf.exr"));
-    ASSERT_EQ(a.code, 0);
-    EXPECT_EQ(a.output.find("\"nan_count\": 0,"), std::string::npos) << "BrightRingsNanInf has NaN pixels\n" << a.output;
-    EXPECT_EQ(a.output.find("\"inf_count\": 0,"), std::string::npos) << a.output;
+    // BrightRingsNanInf has NaN and Inf pixels: the counts are those of the file, as integers
+    const std::string rings = shared_hdr() + "/TestImages/BrightRingsNanInf.exr";
+    const Image ri = read_image(rings);
+    const ImageStats rs = compute_stats(ri, luminance_weights(ri.chromaticities));
+    ASSERT_GT(rs.nan_count, 0u) << "BrightRingsNanInf has NaN pixels";
+    ASSERT_GT(rs.inf_count, 0u) << "BrightRingsNanInf has Inf pixels";
+    const json a = analyze_json(rings);
+    EXPECT_EQ(json_count(a, "nan_count"), rs.nan_count) << a.dump(2);
+    EXPECT_EQ(json_count(a, "inf_count"), rs.inf_count) << a.dump(2);
+    EXPECT_EQ(json_count(a, "pixel_count"), ri.pixel_count());
 }
