@@ -22,6 +22,16 @@ using namespace otm;
 namespace {
 constexpr double kExact = 1e-12;      // pure double formulas
 constexpr double kFloatRel = 2e-7;    // one float rounding
+// The engine's output (float) against a formula evaluated by hand: the float statistics path
+// puts the log-average within kStatsFloatRel = 1e-6 relative, which moves the display value by
+// less than 1e-6; float output rounding adds 3e-8 at most below 1.
+constexpr double kEngineAbs = 1e-6;
+
+// Rec.709 luminance weights (SMPTE RP 177: the Y row of RGB->XYZ from the BT.709 xy primaries
+// and D65), evaluated independently of color.cpp at 40 digits (mpmath), rounded to double:
+constexpr double kW709[3] = { 0.21263900587151036, 0.71516867876775593, 0.072192315360733715 };
+// color.cpp derives them with a double 3x3 solve: a few ulps from the exact values
+constexpr double kWeightsTol = 1e-14;
 const float kNaN = std::numeric_limits<float>::quiet_NaN();
 const float kInfF = std::numeric_limits<float>::infinity();
 
@@ -48,6 +58,9 @@ TEST(Color, Rec709LuminanceWeightsFromPrimaries)
     EXPECT_NEAR(w[1], 0.7151687, 5e-7);
     EXPECT_NEAR(w[2], 0.0721923, 5e-7);
     EXPECT_NEAR(w[0] + w[1] + w[2], 1.0, kExact);
+    // and to double precision against the 40-digit evaluation
+    for (int i = 0; i < 3; ++i)
+        EXPECT_NEAR(w[i], kW709[i], kWeightsTol) << i;
     // The lecture's 0.21/0.72/0.07 are these, rounded to two decimals
     EXPECT_NEAR(w[0], 0.21, 0.005);
     EXPECT_NEAR(w[1], 0.72, 0.005);
@@ -90,10 +103,17 @@ TEST(Gamma, HandValues)
 
 TEST(Gamma, SRGBHandValues)
 {
-    EXPECT_NEAR(srgb_encode(0.0031308), 12.92 * 0.0031308, kExact);
-    EXPECT_NEAR(srgb_encode(0.18), 1.055 * std::pow(0.18, 1 / 2.4) - 0.055, kExact);
-    EXPECT_NEAR(srgb_encode(0.18), 0.4613561, 1e-6);
+    // IEC 61966-2-1, evaluated by hand (mpmath, 40 digits):
+    //   linear segment at the break: 12.92 * 0.0031308 = 0.040449936
+    //   0.18: 1.055 * 0.18^(1/2.4) - 0.055 = 0.46135612950044165
+    //   0.5:  1.055 * 0.5^(1/2.4) - 0.055 = 0.73535698305244949
+    //   decode 0.5: ((0.5 + 0.055) / 1.055)^2.4 = 0.21404114048223244
+    EXPECT_NEAR(srgb_encode(0.0031308), 0.040449936, kExact);
+    EXPECT_NEAR(srgb_encode(0.18), 0.46135612950044165, kExact);
+    EXPECT_NEAR(srgb_encode(0.5), 0.73535698305244949, kExact);
     EXPECT_NEAR(srgb_encode(1.0), 1.0, kExact);
+    EXPECT_NEAR(srgb_decode(0.5), 0.21404114048223244, kExact);
+    EXPECT_NEAR(srgb_decode(0.040449936), 0.0031308, kExact);  // the linear segment, inverted
     EXPECT_NEAR(srgb_decode(srgb_encode(0.37)), 0.37, 1e-12);
     EXPECT_EQ(srgb_encode(std::nan("")), 0.0);
 }
@@ -131,12 +151,17 @@ TEST(Ward94, ScaleFactorWorkedByHand)
     //   50^0.4 = 4.7817625, 18^0.4 = 3.1776715
     //   (1.219 + 4.7817625) / (1.219 + 3.1776715) = 6.0007625 / 4.3966715 = 1.3648421
     //   1.3648421^2.5 = 2.1762363;  m = 2.1762363 / 100
-    EXPECT_NEAR(ward94_scale_factor(18.0, 100.0), 0.021762363, 1e-9);
+    //   (40 digits, mpmath: m = 0.021762362724172903)
+    EXPECT_NEAR(ward94_scale_factor(18.0, 100.0), 0.021762362724172903, kExact);
     // Blackwell: dL(La) = 0.0594 (1.219 + La^0.4)^2.5; at La = 1: 0.0594 * 2.219^2.5
-    //   2.219^2.5 = 4.923961 * 1.489631 = 7.334887; * 0.0594 = 0.4356923
-    EXPECT_NEAR(blackwell_threshold(1.0), 0.0594 * std::pow(2.219, 2.5), kExact);
-    EXPECT_NEAR(blackwell_threshold(1.0), 0.4356923, 1e-6);
-    // Ward's premise: dL(Lda) = m * Ld_max * dL(Lwa)
+    //   2.219^2.5 = 2.219^2 * 2.219^0.5 = 4.923961 * 1.4896308 = 7.3348841; * 0.0594 = 0.43569212
+    //   (40 digits: 0.4356921152613148)
+    EXPECT_NEAR(blackwell_threshold(1.0), 0.4356921152613148, kExact);
+    // At the world and display adaptation levels above (40 digits):
+    //   dL(18) = 0.0594 * 4.3966715^2.5 = 2.4076674216933273, dL(50) = 0.0594 * 6.0007625^2.5 = 5.2396531750064348
+    EXPECT_NEAR(blackwell_threshold(18.0), 2.4076674216933273, kExact);
+    EXPECT_NEAR(blackwell_threshold(50.0), 5.2396531750064348, kExact);
+    // Ward's premise: dL(Lda) = m * Ld_max * dL(Lwa): 5.2396531750 = 0.0217623627 * 100 * 2.4076674217
     const double m = ward94_scale_factor(18.0, 100.0);
     EXPECT_NEAR(blackwell_threshold(50.0), m * 100.0 * blackwell_threshold(18.0), 1e-12);
 }
@@ -151,10 +176,13 @@ TEST(Ward94, UsesAbsoluteLuminanceFromCalibration)
     Params p;
     p.op = OperatorId::Ward94;
     ToneResult r = tonemap_image(img, p, Display::Linear, cal, 1);
-    const double lwa = (0.5 + kDefaultDelta) * 200.0;
-    const double m = ward94_scale_factor(lwa, 100.0);
-    EXPECT_NEAR(r.setup.scale, m * 200.0, m * 200.0 * kStatsFloatRel);
-    EXPECT_NEAR(r.image.pixel(3)[0], 0.5 * m * 200.0, 1e-6);
+    // By hand (mpmath, 40 digits): Lwa = 0.50001 * 200 = 100.002 cd/m^2, Lda = 50:
+    //   m = (1/100) ((1.219 + 50^0.4) / (1.219 + 100.002^0.4))^2.5 = 0.005671880703633837
+    //   s = m * 200 = 1.1343761407267674; pixel 0.5 * s = 0.5671880703633837
+    // m varies as Lwa^-0.84 here, so the float log-average's kStatsFloatRel bounds s too
+    constexpr double kScale = 1.1343761407267674;
+    EXPECT_NEAR(r.setup.scale, kScale, kScale * kStatsFloatRel);
+    EXPECT_NEAR(r.image.pixel(3)[0], 0.5671880703633837, kEngineAbs);
     // --nits-per-unit overrides the attribute; Radiance files default to 179
     EXPECT_EQ(resolve_calibration(img, 42.0).nits_per_unit, 42.0);
     Image hdr = img;
@@ -170,7 +198,7 @@ TEST(Ward94, UsesAbsoluteLuminanceFromCalibration)
 TEST(Reinhard, CurveHandValues)
 {
     EXPECT_NEAR(reinhard_curve(1.0, kInf), 0.5, kExact);            // 1/(1+1)
-    EXPECT_NEAR(reinhard_curve(0.18, kInf), 0.18 / 1.18, kExact);
+    EXPECT_NEAR(reinhard_curve(0.18, kInf), 0.15254237288135593, kExact);  // 0.18 / 1.18 = 9/59
     EXPECT_NEAR(reinhard_curve(3.0, kInf), 0.75, kExact);
     // eq. 4: L = Lwhite maps to exactly 1
     EXPECT_NEAR(reinhard_curve(4.0, 4.0), 1.0, kExact);
@@ -185,17 +213,28 @@ TEST(Reinhard, CurveHandValues)
 
 TEST(Reinhard, ConstantImageMapsToTheKey)
 {
-    // L~w = exp(log(delta + 0.5)) = 0.5 + delta; L = a/L~w * 0.5
-    for (double key : { 0.18, 0.5 }) {
+    // L~w = exp(log(delta + 0.5)) = 0.5 + delta = 0.50001 (eq. 1); s = a / L~w (eq. 2);
+    // L = s * 0.5; Ld = L / (1 + L) (eq. 3). By hand (mpmath, 40 digits):
+    //   a = 0.18: s = 0.35999280014399712, L = 0.17999640007199856, Ld = 0.15253978746122947
+    //   a = 0.5:  s = 0.999980000399992,   L = 0.499990000199996,   Ld = 0.33332888894814736
+    // "Maps to the key": L = a (1 - 2e-5), delta / 0.5 = 2e-5 being the pull of delta on L~w
+    constexpr double kDeltaPull = kDefaultDelta / 0.5;
+    struct Case {
+        double key, scale, Ld;
+    };
+    for (const Case& k : { Case{ 0.18, 0.35999280014399712, 0.15253978746122947 },
+                           Case{ 0.5, 0.999980000399992, 0.33332888894814736 } }) {
         Image img = constant_image(8, 8, 0.5f, 0.5f, 0.5f);
         Params p;
-        p.key = key;
+        p.key = k.key;
         ToneResult r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
-        const double L = key / (0.5 + kDefaultDelta) * 0.5;
-        EXPECT_NEAR(r.stats.log_average, 0.5 + kDefaultDelta, (0.5 + kDefaultDelta) * kStatsFloatRel);
-        EXPECT_NEAR(L, key, 1e-4);  // "maps to the key"
+        EXPECT_NEAR(r.stats.log_average, 0.50001, 0.50001 * kStatsFloatRel);
+        EXPECT_NEAR(r.setup.scale, k.scale, k.scale * kStatsFloatRel);
+        // "maps to the key": within the pull of delta, plus the float log-average's error
+        EXPECT_NEAR(r.setup.scale * 0.5, k.key, k.key * (kDeltaPull + kStatsFloatRel));
+        EXPECT_LT(r.setup.scale * 0.5, k.key);                                // delta only lowers it
         for (int c = 0; c < 3; ++c)
-            EXPECT_NEAR(r.image.pixel(10)[c], L / (1 + L), kFloatRel);
+            EXPECT_NEAR(r.image.pixel(10)[c], k.Ld, kFloatRel);
     }
 }
 
@@ -204,8 +243,9 @@ TEST(Reinhard, AutomaticKeyAndWhiteWorkedByHand)
     // L~w = 0.05, Lmin = 0.001, Lmax = 10:
     //   log2: -4.3219281, -9.9657843, 3.3219281
     //   (2(-4.3219281) + 9.9657843 - 3.3219281) / (3.3219281 + 9.9657843) = -2 / 13.2877124 = -0.1505150
-    //   a = 0.18 * 4^-0.1505150 = 0.18 * 0.8116883 = 0.1461039
-    EXPECT_NEAR(reinhard_auto_key(0.05, 0.001, 10.0), 0.146101087, 1e-8);
+    //   a = 0.18 * 4^-0.1505150 = 0.18 * 0.8116727 = 0.1461011
+    //   (40 digits, mpmath: 0.14610108689674436)
+    EXPECT_NEAR(reinhard_auto_key(0.05, 0.001, 10.0), 0.14610108689674436, kExact);
     // Lwhite = 1.5 * 2^(13.2877124 - 5) = 1.5 * 312.5 = 468.75
     EXPECT_NEAR(reinhard_auto_white(0.001, 10.0), 468.75, 1e-9);
     // A scene whose log-average is the geometric mean of Lmin and Lmax has key 0.18
@@ -222,11 +262,13 @@ TEST(Reinhard, WhiteMaxIsMaxScaledLuminance)
     Params p;
     p.white_mode = WhiteMode::Max;
     ToneResult r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
-    // L~w = exp((log(0.1+d) + log(10+d))/2), s = 0.18 / L~w, Lwhite = s * 10
-    // (the pixels are floats: 0.1f = 0.10000000149)
-    const double lw = std::exp((std::log(double(0.1f) + kDefaultDelta) + std::log(10.0 + kDefaultDelta)) / 2);
-    EXPECT_NEAR(r.setup.scale, 0.18 / lw, 0.18 / lw * kStatsFloatRel);
-    EXPECT_NEAR(r.setup.white, 0.18 / lw * 10.0, 0.18 / lw * 10.0 * 2 * kStatsFloatRel);  // scale and max
+    // L~w = exp((log(0.1+d) + log(10+d))/2) = sqrt(0.10001000149 * 10.00001), s = 0.18 / L~w,
+    // Lwhite = s * 10 (the pixels are floats: 0.1f = 0.10000000149). By hand (mpmath, 40 digits):
+    //   L~w = 1.0000505062251487, s = 0.17999090933860823, Lwhite = 1.7999090933860823
+    constexpr double kScale = 0.17999090933860823, kWhite = 1.7999090933860823;
+    EXPECT_NEAR(r.stats.log_average, 1.0000505062251487, 1.0000505062251487 * kStatsFloatRel);
+    EXPECT_NEAR(r.setup.scale, kScale, kScale * kStatsFloatRel);
+    EXPECT_NEAR(r.setup.white, kWhite, kWhite * 2 * kStatsFloatRel);  // scale and max
     EXPECT_NEAR(r.image.pixel(1)[1], 1.0, kFloatRel);  // the brightest pixel reaches white
 }
 
@@ -237,18 +279,22 @@ TEST(Reinhard, LuminanceRatioKeepsChromaticity)
     Params p;
     p.gamut = GamutPolicy::None;
     ToneResult r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
-    const Vec3 w = luminance_weights(rec709_chromaticities());
-    const double Y = w[0] * 0.4 + w[1] * 0.2 + w[2] * 0.1;
-    const double L = 0.18 / (Y + kDefaultDelta) * Y;
-    const double Ld = L / (1 + L);
-    EXPECT_NEAR(r.image.pixel(0)[0], 0.4 / Y * Ld, 1e-6);
-    EXPECT_NEAR(r.image.pixel(0)[1], 0.2 / Y * Ld, 1e-6);
-    EXPECT_NEAR(r.image.pixel(0)[2], 0.1 / Y * Ld, 1e-6);
+    // By hand (mpmath, 40 digits) with kW709 and the float inputs 0.4f, 0.2f, 0.1f:
+    //   Y = 0.23530857314459963; one pixel: L~w = Y + 1e-5, L = 0.18 Y / (Y + 1e-5),
+    //   Ld = L / (1 + L) = 0.15253687930583265;
+    //   Cd = Cw / Y * Ld = 0.2592967685628245, 0.12964838428141225, 0.064824192140706125
+    constexpr double kLd = 0.15253687930583265;
+    EXPECT_NEAR(r.image.pixel(0)[0], 0.2592967685628245, kEngineAbs);
+    EXPECT_NEAR(r.image.pixel(0)[1], 0.12964838428141225, kEngineAbs);
+    EXPECT_NEAR(r.image.pixel(0)[2], 0.064824192140706125, kEngineAbs);
+    // The chromaticity is the input's: R:G:B = 4:2:1
+    EXPECT_NEAR(r.image.pixel(0)[0] / r.image.pixel(0)[2], 4.0, 4.0 * 2 * kFloatRel);
+    EXPECT_NEAR(r.image.pixel(0)[1] / r.image.pixel(0)[2], 2.0, 2.0 * 2 * kFloatRel);
     // Saturation exponent 0 gives grey Ld
     p.saturation = 0.0;
     r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
     for (int c = 0; c < 3; ++c)
-        EXPECT_NEAR(r.image.pixel(0)[c], Ld, 1e-6);
+        EXPECT_NEAR(r.image.pixel(0)[c], kLd, kEngineAbs);
 }
 
 TEST(Reinhard, PerChannelVariant)
@@ -257,11 +303,12 @@ TEST(Reinhard, PerChannelVariant)
     Params p;
     p.per_channel = true;
     ToneResult r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
-    const Vec3 w = luminance_weights(rec709_chromaticities());
-    const double s = 0.18 / (w[0] * 0.4 + w[1] * 0.2 + w[2] * 0.1 + kDefaultDelta);
-    const double in[3] = { 0.4, 0.2, 0.1 };
+    // The scale from the luminance, the curve per channel. By hand (mpmath, 40 digits):
+    //   s = 0.18 / (Y + 1e-5), Y = 0.23530857314459963 (kW709, float inputs);
+    //   s C / (1 + s C) = 0.23428457344700109, 0.1326853523075163, 0.071056772607380854
+    const double expected[3] = { 0.23428457344700109, 0.1326853523075163, 0.071056772607380854 };
     for (int c = 0; c < 3; ++c)
-        EXPECT_NEAR(r.image.pixel(0)[c], s * in[c] / (1 + s * in[c]), 1e-6);
+        EXPECT_NEAR(r.image.pixel(0)[c], expected[c], kEngineAbs) << c;
 }
 
 TEST(Gamut, PoliciesByHand)
@@ -277,12 +324,15 @@ TEST(Gamut, PoliciesByHand)
     EXPECT_NEAR(b[1], 0.25, kExact);
     EXPECT_NEAR(b[2], 0.125, kExact);
     double c[3] = { 2.0, 0.5, 0.25 };
-    const double Y = w[0] * 2.0 + w[1] * 0.5 + w[2] * 0.25;  // 0.8005...
     apply_gamut(GamutPolicy::Desaturate, w, c);
-    const double k = (1 - Y) / (2.0 - Y);
+    // Blend toward grey Y until the largest channel is 1. By hand (mpmath, 40 digits, kW709):
+    //   Y = 0.80091042996708211, k = (1 - Y) / (2 - Y) = 0.16603394359226426,
+    //   C' = Y + k (C - Y) = 1, 0.75094908461160361, 0.70944059871353755
+    constexpr double kY = 0.80091042996708211;
     EXPECT_NEAR(c[0], 1.0, kExact);
-    EXPECT_NEAR(c[1], Y + k * (0.5 - Y), kExact);
-    EXPECT_NEAR(w[0] * c[0] + w[1] * c[1] + w[2] * c[2], Y, 1e-12);  // luminance kept
+    EXPECT_NEAR(c[1], 0.75094908461160361, kExact);
+    EXPECT_NEAR(c[2], 0.70944059871353755, kExact);
+    EXPECT_NEAR(kW709[0] * c[0] + kW709[1] * c[1] + kW709[2] * c[2], kY, kExact);  // luminance kept
     double d[3] = { 3.0, std::nan(""), -1.0 };
     apply_gamut(GamutPolicy::None, w, d);
     EXPECT_EQ(d[0], 3.0);
@@ -352,15 +402,16 @@ TEST(Stats, CountsNaNInfAndZerosWithoutSummingThem)
     // Grey Y = v (weights sum to 1 within 1e-7)
     EXPECT_NEAR(s.min, 2.0, 1e-6);
     EXPECT_NEAR(s.max, 8.0, 1e-6);
-    // log-average over the 5 finite pixels, non-positive as 0
-    const double la = std::exp((std::log(2 + 1e-5) + std::log(4 + 1e-5) + std::log(8 + 1e-5) + 2 * std::log(1e-5)) / 5);
-    EXPECT_NEAR(s.log_average, la, la * 1e-6);
+    // log-average over the 5 finite pixels, non-positive as 0 (eq. 1). By hand (mpmath, 40 digits):
+    //   exp((ln 2.00001 + ln 4.00001 + ln 8.00001 + 2 ln 1e-5) / 5) = 0.022974007304342921
+    constexpr double kLogAverage = 0.022974007304342921;
+    EXPECT_NEAR(s.log_average, kLogAverage, kLogAverage * kStatsFloatRel);
     // Percentiles of {2, 4, 8}, linear interpolation: p50 = 4, p1 = 2 + 0.02*2, p99 = 4 + 0.98*4
     EXPECT_NEAR(s.p50, 4.0, 1e-6);
     EXPECT_NEAR(s.p1, 2.04, 1e-5);
     EXPECT_NEAR(s.p99, 7.92, 1e-5);
     EXPECT_NEAR(s.dynamic_range_stops(), 2.0, 1e-6);
-    EXPECT_NEAR(s.dynamic_range_orders(), std::log10(4.0), 1e-6);
+    EXPECT_NEAR(s.dynamic_range_orders(), 0.60205999132796240, 1e-6);  // log10(8 / 2) = 2 log10 2
     EXPECT_TRUE(std::isfinite(s.log_average));
 }
 
@@ -546,9 +597,11 @@ TEST(Engine, NaNIsZeroAndInfIsWhite)
     EXPECT_EQ(out[2], 1.0);
     const float neg[3] = { -1.0f, 1.0f, -kInfF };
     tonemap_pixel(t, w, neg, out);
-    // Only G counts: Y = w_g, Ld = Y/(1+Y), G_d = 1/Y * Ld
+    // Only G counts: Y = w_g, Ld = Y/(1+Y), G_d = 1/Y * Ld = 1 / (1 + 0.71516867876775593)
+    //   = 0.58303303481406797 (mpmath, 40 digits)
     EXPECT_EQ(out[0], 0.0);
-    EXPECT_NEAR(out[1], 1.0 / (1.0 + w[1]), 1e-12);
+    EXPECT_NEAR(out[1], 0.58303303481406797, kExact);
+    EXPECT_EQ(out[2], 0.0);
 }
 
 TEST(Engine, OutputAlwaysInDisplayRangeAndMonotone)
