@@ -7,6 +7,8 @@
 #include "operators/night/night.h"
 #include "scenes/scenes.h"
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -21,6 +23,15 @@ const Decision& decision(const Recommendation& r, const std::string& name)
         if (d.name == name)
             return d;
     throw Error("no decision " + name);
+}
+
+std::vector<std::string> lines_of(const std::string& text)
+{
+    std::vector<std::string> v;
+    std::istringstream is(text);
+    for (std::string l; std::getline(is, l);)
+        v.push_back(l);
+    return v;
 }
 }  // namespace
 
@@ -169,10 +180,45 @@ TEST(Auto, CliRunsOnlyWhatIsNeededAndWritesTheReport)
     std::ifstream f(dir + "/o.json");
     std::stringstream js;
     js << f.rdbuf();
-    EXPECT_NE(js.str().find("\"operator\": \"normalize\""), std::string::npos) << js.str();
-    EXPECT_NE(js.str().find("\"bloom\": false"), std::string::npos);
-    EXPECT_NE(js.str().find("\"night\": false"), std::string::npos);
-    EXPECT_NE(js.str().find("\"reason\": \"robust range p1..p99.9 is"), std::string::npos);
+    nlohmann::json rep;
+    ASSERT_NO_THROW(rep = nlohmann::json::parse(js.str())) << js.str();
+    ASSERT_TRUE(rep.is_object()) << js.str();
+    ASSERT_TRUE(rep.contains("operator"));
+    EXPECT_EQ(rep["operator"], "normalize") << js.str();
+    ASSERT_TRUE(rep.contains("bloom"));
+    EXPECT_EQ(rep["bloom"], false);
+    ASSERT_TRUE(rep.contains("night"));
+    EXPECT_EQ(rep["night"], false);
+    ASSERT_TRUE(rep.contains("decisions") && rep["decisions"].is_array()) << js.str();
+    const nlohmann::json& ds = rep["decisions"];
+    // What ran is exactly what was printed: one "auto: NAME VALUE REASON" line per decision of
+    // the report, in order, then the summary line. A bloom or night step would add a line, so
+    // the absent texts above are absent because nothing else ran, not because a message changed.
+    const std::vector<std::string> lines = lines_of(r.output);
+    ASSERT_EQ(ds.size(), 5u) << js.str();  // night, tone_curve, key, burn_out, bloom
+    ASSERT_EQ(lines.size(), ds.size() + 1) << r.output;
+    std::vector<std::string> names;
+    for (size_t i = 0; i < ds.size(); ++i) {
+        ASSERT_TRUE(ds[i].contains("name") && ds[i]["name"].is_string()) << ds[i].dump();
+        ASSERT_TRUE(ds[i].contains("value") && ds[i]["value"].is_string()) << ds[i].dump();
+        ASSERT_TRUE(ds[i].contains("reason") && ds[i]["reason"].is_string()) << ds[i].dump();
+        const std::string name = ds[i]["name"], value = ds[i]["value"], reason = ds[i]["reason"];
+        names.push_back(name);
+        const std::string& l = lines[i];
+        EXPECT_EQ(l.rfind("auto: " + name + " ", 0), 0u) << l;
+        EXPECT_NE(l.find(" " + value + " "), std::string::npos) << l;
+        ASSERT_GE(l.size(), reason.size()) << l;
+        EXPECT_EQ(l.substr(l.size() - reason.size()), reason) << l;
+        if (name == "bloom" || name == "night") {
+            EXPECT_EQ(value, "no") << l;
+        }
+        if (name == "tone_curve") {
+            EXPECT_EQ(value, "normalize") << l;
+            EXPECT_EQ(reason.rfind("robust range p1..p99.9 is ", 0), 0u) << reason;
+        }
+    }
+    EXPECT_EQ(names, (std::vector<std::string>{ "night", "tone_curve", "key", "burn_out", "bloom" }));
+    EXPECT_EQ(lines.back(), "auto (normalize): " + dir + "/overcast.exr -> " + dir + "/o.png") << r.output;
     // Lights: bloom runs; night street: the night model runs
     r = run(quote(cli()) + " apply " + quote(dir + "/lights.exr") + " -o " + quote(dir + "/l.png") + " --operator auto");
     ASSERT_EQ(r.code, 0) << r.output;
