@@ -1,6 +1,4 @@
 find_package(GTest REQUIRED)
-# Parses the CLI's analyze --json and --report output in the tests (Debian nlohmann-json3-dev)
-find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
 
 function(otm_test name label)

@@ -195,7 +195,7 @@ TEST(Auto, CliRunsOnlyWhatIsNeededAndWritesTheReport)
     // the report, in order, then the summary line. A bloom or night step would add a line, so
     // the absent texts above are absent because nothing else ran, not because a message changed.
     const std::vector<std::string> lines = lines_of(r.output);
-    ASSERT_EQ(ds.size(), 5u) << js.str();  // night, tone_curve, key, burn_out, bloom
+    ASSERT_EQ(ds.size(), 4u) << js.str();  // night, tone_curve, burn_out, bloom (normalisation has no key)
     ASSERT_EQ(lines.size(), ds.size() + 1) << r.output;
     std::vector<std::string> names;
     for (size_t i = 0; i < ds.size(); ++i) {
@@ -217,7 +217,7 @@ TEST(Auto, CliRunsOnlyWhatIsNeededAndWritesTheReport)
             EXPECT_EQ(reason.rfind("robust range p1..p99.9 is ", 0), 0u) << reason;
         }
     }
-    EXPECT_EQ(names, (std::vector<std::string>{ "night", "tone_curve", "key", "burn_out", "bloom" }));
+    EXPECT_EQ(names, (std::vector<std::string>{ "night", "tone_curve", "burn_out", "bloom" }));
     EXPECT_EQ(lines.back(), "auto (normalize): " + dir + "/overcast.exr -> " + dir + "/o.png") << r.output;
     // Lights: bloom runs; night street: the night model runs
     r = run(quote(cli()) + " apply " + quote(dir + "/lights.exr") + " -o " + quote(dir + "/l.png") + " --operator auto");

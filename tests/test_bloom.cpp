@@ -1,4 +1,6 @@
 // Bloom: the lecture's kernel, exact fft against direct, energy, borders, threshold, NaN policy.
+#include "operators/reinhard/reinhard.h"
+#include "operators/registry.h"
 #include "bloom_detail.h"  // plugin/src: the fft method per instruction set
 #include "helpers.h"
 #include "ocio_tonemap/bloom.h"
@@ -290,10 +292,10 @@ TEST(Bloom, ThresholdSkipsFramesWithNothingAboveWhite)
     EXPECT_EQ(rep.reason, "bloom skipped: no pixel above 1 x display white (scene luminance 1)");
     EXPECT_EQ(out.rgba, img.rgba);
     // Reinhard eq. 3 never reaches white: always skipped at threshold 1
-    t.curve = Curve::Reinhard;
+    t.op = &reinhard_operator();
     EXPECT_FALSE(bloom(out, make_scene("lights", 64, 48), o, &t, &rep));
     // Lights scene through a linear scale: bulbs are above white, so only they bloom
-    t.curve = Curve::Identity;
+    t.op = nullptr;  // the identity curve
     const Image lights = make_scene("lights", 320, 240);
     EXPECT_TRUE(bloom(out, lights, o, &t, &rep));
     EXPECT_GT(rep.bright_pixels, 0u);

@@ -132,7 +132,9 @@ TEST(Cli, AnalyzeJsonHasTheContractKeys)
         EXPECT_FALSE(d["reason"].get<std::string>().empty()) << d.dump();
         names.push_back(d["name"]);
     }
-    EXPECT_EQ(names, (std::vector<std::string>{ "night", "tone_curve", "key", "burn_out", "bloom" }));
+    // Overcast goes to normalisation, which has no key: the photographic operator's automatic key
+    // is the top-level auto_key figure, not a decision
+    EXPECT_EQ(names, (std::vector<std::string>{ "night", "tone_curve", "burn_out", "bloom" }));
     ASSERT_TRUE(rec.contains("operator"));
     EXPECT_EQ(rec["operator"], "normalize");  // overcast: range within 2 orders
     ASSERT_TRUE(rec.contains("bloom"));

@@ -1,5 +1,6 @@
 // The generated OCIO config: byte-identical regeneration, ociocheck, and OCIO CPU against the
 // exact engine for every look, on a dense luminance grid and on the real images.
+#include "operators/registry.h"
 #include "config/config_builder.h"
 #include "config/naming.h"
 #include "core/stats.h"
@@ -95,7 +96,7 @@ Image exact(const Image& in, const LookDef& look, const ToneSetup& t)
 {
     Image out;
     apply_setup(out, in, t, luminance_weights(in.chromaticities), Display::Linear, look.params.gamma, 0);
-    if (look.shape == LookShape::Exponent)
+    if (look.display_encoded)
         for (size_t i = 0; i < out.pixel_count(); ++i)
             for (int c = 0; c < 3; ++c)
                 out.pixel(i)[c] = float(gamma_encode(out.pixel(i)[c], look.params.gamma));
@@ -189,7 +190,7 @@ TEST(Config, EveryAdaptiveLookHasTheDynamicProperty)
     auto cfg = load_config();
     for (const LookDef& l : all_looks()) {
         plugin::LookProcessor lp(cfg, l.name, names::kSceneLinear, names::kSRGBDisplay);
-        EXPECT_EQ(lp.is_adaptive(), l.shape != LookShape::Exponent) << l.name;
+        EXPECT_EQ(lp.is_adaptive(), !l.display_encoded) << l.name;
         if (lp.is_adaptive()) {
             EXPECT_NEAR(lp.exposure(), look_default_exposure(l), 1e-6) << l.name;
         }
@@ -305,7 +306,7 @@ TEST(Hosts, OiiotoolOciolookAndOciodisplay)
         ASSERT_EQ(r.code, 0) << r.output;
         const Errors e = compare(read_image(out_lin), ref);
         EXPECT_LE(e.linear, kDisplayLinearTolerance) << l.name;
-        if (l.shape == LookShape::Exponent)
+        if (l.display_encoded)
             continue;
         // --ociodisplay sRGB <view> gives the sRGB encoding of the same values
         const std::string out_srgb = dir + "/" + l.id + "_srgb.exr";
@@ -332,7 +333,7 @@ TEST(Hosts, BlenderListsAndRendersOurViews)
     const Image scene = make_scene("sunlit_interior", 96, 64);
     const std::string in = dir + "/in.exr", out = dir + "/out.png";
     write_exr(in, scene, PixelDepth::Float);
-    const LookDef& look = plugin::find_look("Photographic key 0.18");
+    const LookDef& look = find_look("Photographic key 0.18");
     const RunResult r = run("OCIO=" + quote(config_path()) + " blender -b --factory-startup --python "
                             + quote(source_dir() + "/tests/py/blender_render.py") + " -- " + quote(in) + " "
                             + quote(out) + " " + quote(look.name));

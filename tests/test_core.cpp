@@ -1,5 +1,6 @@
 // Hand-computed values for every formula, statistics with NaN/Inf/zeros, validation text,
 // determinism, and the built-in scenes.
+#include "operators/registry.h"
 #include "core/color.h"
 #include "core/stats.h"
 #include "engine/calibration.h"
@@ -585,7 +586,7 @@ TEST(Engine, NaNIsZeroAndInfIsWhite)
 {
     const Vec3 w = luminance_weights(rec709_chromaticities());
     ToneSetup t;
-    t.curve = Curve::Reinhard;
+    t.op = &reinhard_operator();
     t.scale = 1.0;
     double out[3];
     const float nan_pixel[3] = { kNaN, kNaN, kNaN };
@@ -612,15 +613,15 @@ TEST(Engine, OutputAlwaysInDisplayRangeAndMonotone)
         img.pixel(i)[0] = img.pixel(i)[1] = img.pixel(i)[2] = float(std::pow(10.0, i - 30));
     for (const auto& op : operators()) {
         Params p;
-        p.op = op.id;
+        p.op = op->id();
         ToneResult r = tonemap_image(img, p, Display::SRGB, reference_calibration(), 1);
         float prev = -1;
         for (int i = 0; i <= 60; ++i) {
             const float v = r.image.pixel(i)[1];
-            ASSERT_TRUE(std::isfinite(v)) << op.name << " at 1e" << i - 30;
+            ASSERT_TRUE(std::isfinite(v)) << op->name() << " at 1e" << i - 30;
             ASSERT_GE(v, 0.0f);
             ASSERT_LE(v, 1.0f);
-            ASSERT_GE(v, prev) << op.name << " not monotone at 1e" << i - 30;
+            ASSERT_GE(v, prev) << op->name() << " not monotone at 1e" << i - 30;
             prev = v;
         }
     }

@@ -2,6 +2,7 @@
 // engine (every look's parameters and every operator), OCIO CPU through the plugin, and bloom.
 // Required everywhere: finite output inside the display range, monotone in input luminance,
 // finite statistics and adaptive values, and black for an all-black frame.
+#include "operators/registry.h"
 #include "config/config_builder.h"
 #include "config/naming.h"
 #include "engine/tonemap.h"
@@ -188,7 +189,7 @@ TEST(Extremes, ExactEngineEveryOperatorAndLook)
         all.push_back(l.params);
     for (const auto& op : operators()) {
         Params p;
-        p.op = op.id;
+        p.op = op->id();
         all.push_back(p);
     }
     Params burn;
@@ -204,7 +205,7 @@ TEST(Extremes, ExactEngineEveryOperatorAndLook)
         all.push_back(p);
     }
     for (const Params& p : all) {
-        const std::string name = operator_info(p.op).name;
+        const std::string name = operator_info(p.op).name();
         for (const Image& img : extreme_images()) {
             for (Display d : { Display::SRGB, Display::Gamma, Display::Linear }) {
                 ToneResult r = tonemap_image(img, p, d, reference_calibration());
@@ -355,15 +356,15 @@ TEST(Extremes, ThroughTheFilePathHalfAndFloat)
                 if (std::string(engine) == "ocio") {
                     std::string look;
                     for (const LookDef& l : all_looks())
-                        if (l.params.op == op.id && look.empty())
+                        if (l.params.op == op->id() && look.empty())
                             look = l.name;
                     cmd += " --engine ocio --config " + quote(config_path()) + " --look " + quote(look);
                 } else {
-                    cmd += " --operator " + op.name;
+                    cmd += " --operator " + op->name();
                 }
                 const RunResult r = run(cmd);
                 ASSERT_EQ(r.code, 0) << cmd << "\n" << r.output;
-                expect_display_range(read_image(out), op.name + " " + engine);
+                expect_display_range(read_image(out), op->name() + " " + engine);
             }
     }
     // analyze reports the NaN and Inf counts, as integers, at the top level and in the
@@ -396,9 +397,9 @@ TEST(Extremes, RealTestImages)
         for (const auto& op : operators()) {
             const std::string out = dir + "/out.exr";
             const RunResult r = run(quote(cli()) + " apply " + quote(shared_hdr() + "/" + f) + " -o " + quote(out)
-                                    + " --display linear --operator " + op.name);
-            ASSERT_EQ(r.code, 0) << f << " " << op.name << "\n" << r.output;
-            expect_display_range(read_image(out), std::string(f) + " " + op.name);
+                                    + " --display linear --operator " + op->name());
+            ASSERT_EQ(r.code, 0) << f << " " << op->name() << "\n" << r.output;
+            expect_display_range(read_image(out), std::string(f) + " " + op->name());
         }
     // BrightRingsNanInf has NaN and Inf pixels: the counts are those of the file, as integers
     const std::string rings = shared_hdr() + "/TestImages/BrightRingsNanInf.exr";

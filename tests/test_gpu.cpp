@@ -1,6 +1,7 @@
 // The GPU path: the OCIO-generated GLSL of our looks on Mesa's OSMesa, against the CPU
 // processor, for several dynamic values without recompiling, and alongside a host's own
 // dynamic exposure.
+#include "operators/registry.h"
 #include "config/config_builder.h"
 #include "config/naming.h"
 #include "helpers.h"
@@ -36,7 +37,7 @@ TEST(GpuLook, MatchesCpuForSeveralValues)
     const Image img = make_scene("sunlit_interior", 96, 64);
     for (const LookDef& l : all_looks()) {
         plugin::LookProcessor lp(cfg, l.name, names::kSceneLinear,
-                                 l.shape == LookShape::Exponent ? names::kDisplayLinear : names::kSRGBDisplay);
+                                 l.display_encoded ? names::kDisplayLinear : names::kSRGBDisplay);
         plugin::GpuRenderer gpu(lp.processor(), img.width, img.height);
         const unsigned prog = gpu.program();
         EXPECT_EQ(gpu.has_dynamic(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY), lp.is_adaptive()) << l.name;

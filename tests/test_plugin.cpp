@@ -1,4 +1,5 @@
 // The plugin: image-adaptive looks through OCIO, against the exact engine, via the CLI.
+#include "operators/registry.h"
 #include "config/config_builder.h"
 #include "config/naming.h"
 #include "engine/tonemap.h"
@@ -20,7 +21,7 @@ constexpr double kDisplayLinearTolerance = 3e-5;
 std::string exact_args(const LookDef& l)
 {
     const Params& p = l.params;
-    std::string a = " --operator " + operator_info(p.op).name;
+    std::string a = " --operator " + operator_info(p.op).name();
     if (p.op == OperatorId::Gamma)
         return a + " --gamma " + fmt_full(p.gamma) + " --display gamma";
     if (p.op == OperatorId::Night)
@@ -150,7 +151,7 @@ TEST(Plugin, ClearErrors)
                   "such as OPTIMIZATION_DRAFT / OCIO_OPTIMIZATION_FLAGS stripped it)");
     }
     // Unknown look
-    EXPECT_THROW(plugin::find_look("Drago 2003"), Error);
+    EXPECT_THROW(find_look("Drago 2003"), Error);
 }
 
 TEST(Plugin, DraftOptimisationIsDetected)

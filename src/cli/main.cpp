@@ -474,8 +474,11 @@ int cmd_apply(int argc, char** argv)
         if (!f)
             throw Error("--report: " + *report + ": cannot write");
     }
-    std::fprintf(stderr, "%s%s: %s -> %s\n", o.auto_operator ? "auto " : "",
-                 operator_info(pl.tone.op).name().c_str(), in.c_str(), out.c_str());
+    if (o.auto_operator) {
+        std::fprintf(stderr, "auto (%s): %s -> %s\n", operator_info(pl.tone.op).name().c_str(), in.c_str(), out.c_str());
+        return 0;
+    }
+    std::fprintf(stderr, "%s: %s -> %s\n", operator_info(pl.tone.op).name().c_str(), in.c_str(), out.c_str());
     std::fprintf(stderr, "  %s\n", r.tone.setup.explain.c_str());
     return 0;
 }

@@ -198,6 +198,9 @@ LookDef recognise_look(const OCIO::ConstConfigRcPtr& config, const std::string& 
         return Error("--look: " + why + "; expected one of " + (names.empty() ? std::string("(none)") : names));
     };
     auto look = config->getLook(name.c_str());
+    if (!look && tagged_looks(config).empty())
+        throw Error("--config: " + std::string(config->getName()) + " has no look '" + name
+                    + "' (is it an ocio-tonemap config?)");
     if (!look)
         throw unknown("unknown look '" + name + "'");
     const std::string desc = look->getDescription();
