@@ -26,6 +26,7 @@ otm_test(test_bloom bloom)
 target_include_directories(test_bloom PRIVATE ${PROJECT_SOURCE_DIR}/plugin/src)
 otm_test(test_extremes extremes)
 otm_test(test_badinput badinput)
+otm_test(test_pipeline pipeline)
 
 # libFuzzer target (configure with CXX=clang++ -DOCIO_TONEMAP_FUZZ=ON; see scripts/fuzz.sh)
 if(OCIO_TONEMAP_FUZZ)

@@ -57,9 +57,10 @@ NightSpatialReport night_spatial(Image& img, const NightSpatialOptions& o)
         }, par(o.nthreads));
         r.noisy = true;
     }
-    r.reason = "acuity " + fmt_num(r.acuity_cpd) + " cycles/degree at La " + fmt_num(o.la_nits) + " cd/m^2: "
-               + (r.blurred ? "blur sigma " + fmt_num(r.sigma_px) + " px"
-                            : "no blur (sigma " + fmt_num(r.sigma_px) + " px < 0.3)")
+    r.reason = (o.acuity ? "acuity " + fmt_num(r.acuity_cpd) + " cycles/degree at La " + fmt_num(o.la_nits) + " cd/m^2: "
+                               + (r.blurred ? "blur sigma " + fmt_num(r.sigma_px) + " px"
+                                            : "no blur (sigma " + fmt_num(r.sigma_px) + " px < 0.3)")
+                         : std::string("acuity off (--no-acuity)"))
                + (r.noisy ? ", noise " + fmt_num(o.noise) + " seed " + std::to_string(o.seed) : ", no noise");
     return r;
 }

@@ -1,0 +1,223 @@
+// One operator behind one interface, one pipeline for every entry point: the registry, the
+// engine's two paths against each other, the config's look tags, and the CLI's entry points
+// running the same steps in the same order.
+#include "helpers.h"
+
+#include "config/config_builder.h"
+#include "config/naming.h"
+#include "engine/calibration.h"
+#include "engine/tonemap.h"
+#include "io/image_io.h"
+#include "ocio_tonemap/plugin.h"
+#include "operators/night/night.h"
+#include "operators/registry.h"
+#include "pipeline/pipeline.h"
+#include "scenes/scenes.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+
+using namespace otm;
+using namespace otm::test;
+
+namespace {
+
+// Fast (float kernel, table encoding) against the double reference, per display-encoded
+// channel: float rounding of s Y and k (a few 2^-24 relative) and the encoding table's
+// piecewise-linear error (<= 4.7e-7, engine/tonemap.cpp) stay far below one 16-bit code (1.5e-5).
+constexpr double kFastPathTol = 2e-6;
+
+double max_abs_diff(const Image& a, const Image& b)
+{
+    double m = 0;
+    for (size_t i = 0; i < a.rgba.size(); ++i)
+        m = std::max(m, std::fabs(double(a.rgba[i]) - double(b.rgba[i])));
+    return m;
+}
+
+}  // namespace
+
+TEST(Registry, EveryOperatorOnceAndEveryLookOwnedByItsOperator)
+{
+    std::vector<std::string> names;
+    for (const Operator* op : operators()) {
+        names.push_back(op->name());
+        EXPECT_EQ(find_operator(op->name()), op);
+        EXPECT_EQ(&operator_info(op->id()), op);
+        EXPECT_EQ(op->defaults().op, op->id()) << op->name();
+    }
+    EXPECT_EQ(names, (std::vector<std::string>{ "gamma", "normalize", "ward94", "reinhard", "night" }));
+    EXPECT_EQ(find_operator("drago"), nullptr);
+    for (const LookDef& l : all_looks()) {
+        EXPECT_EQ(&l.op(), &operator_info(l.params.op)) << l.name;
+        EXPECT_FALSE(l.package().steps.empty()) << l.name;
+        EXPECT_EQ(l.adaptive(), !l.display_encoded) << l.name;
+    }
+}
+
+TEST(Engine, FastPathMatchesTheReferenceForEveryOperator)
+{
+    // The sunlit interior spans ~1e-3 .. 1e3 relative; add NaN, +Inf, a negative and a huge value
+    Image img = make_scene("sunlit_interior", 96, 64);
+    const float specials[][3] = { { NAN, 0.2f, 0.2f }, { INFINITY, 1, 1 }, { -1, 0.5f, 0.1f }, { 3e30f, 3e30f, 3e30f } };
+    for (int i = 0; i < 4; ++i)
+        for (int c = 0; c < 3; ++c)
+            img.pixel(size_t(i) * 17)[c] = specials[i][c];
+    int fast_setups = 0;
+    for (const Operator* op : operators())
+        for (WhiteMode wm : { WhiteMode::None, WhiteMode::Max }) {
+            Params p = op->defaults();
+            p.white_mode = wm;
+            p.night_weight = 1.0;  // photopic night: the identity map, so the fast path serves it
+            const ToneResult r = measure(img, p);
+            const bool fast = r.setup.op->has_fast_path(r.setup);
+            fast_setups += fast;
+            for (Display d : { Display::SRGB, Display::Linear }) {
+                Image a, b;
+                apply_setup(a, img, r.setup, r.weights, d, p.gamma, 0, EnginePath::Fast);
+                apply_setup(b, img, r.setup, r.weights, d, p.gamma, 0, EnginePath::Reference);
+                EXPECT_LE(max_abs_diff(a, b), kFastPathTol) << op->name() << " display " << int(d);
+                // The special pixels follow the input policy on both paths
+                EXPECT_EQ(a.pixel(0)[0], b.pixel(0)[0]) << op->name();
+                EXPECT_EQ(a.pixel(17)[0], 1.0f) << op->name();  // +Inf: white
+                EXPECT_EQ(a.pixel(34)[0], 0.0f) << op->name();  // negative: black
+            }
+        }
+    EXPECT_EQ(fast_setups, 10);  // every operator's luminance-ratio setup has a fast path
+}
+
+TEST(Config, LooksAreRecognisedFromTheConfigTags)
+{
+    const auto config = OCIO::Config::CreateFromFile(config_path().c_str());
+    EXPECT_EQ(tagged_looks(config).size(), all_looks().size());
+    for (const LookDef& l : all_looks()) {
+        const LookDef r = recognise_look(config, l.name);
+        EXPECT_EQ(r.params.op, l.params.op) << l.name;
+        EXPECT_EQ(r.id, l.id);
+        EXPECT_EQ(r.params.key, l.params.key) << l.name;
+        EXPECT_EQ(r.params.white_mode, l.params.white_mode) << l.name;
+        EXPECT_EQ(r.params.per_channel, l.params.per_channel) << l.name;
+        EXPECT_EQ(r.params.gamma, l.params.gamma) << l.name;
+        EXPECT_EQ(r.params.night_weight, l.params.night_weight) << l.name;
+        EXPECT_EQ(r.display_encoded, l.display_encoded) << l.name;
+    }
+    // A look renamed and re-keyed in a studio's copy of the config: recognised by its tag alone
+    auto edited = config->createEditableCopy();
+    auto look = config->getLook("Photographic key 0.5")->createEditableCopy();
+    look->setName("Show bright");
+    std::string desc = look->getDescription();
+    const size_t at = desc.find("\"key\":0.5");
+    ASSERT_NE(at, std::string::npos) << desc;
+    desc.replace(at, 9, "\"key\":0.25");
+    look->setDescription(desc.c_str());
+    edited->addLook(look);
+    const LookDef r = recognise_look(edited, "Show bright");
+    EXPECT_EQ(r.params.op, OperatorId::Reinhard);
+    EXPECT_EQ(r.params.key, 0.25);
+    // Measured for the tag's key: a 0.18 grey frame gets exposure log2(0.25/0.18)
+    Image grey = Image::make(8, 8);
+    for (size_t i = 0; i < grey.pixel_count(); ++i)
+        grey.pixel(i)[0] = grey.pixel(i)[1] = grey.pixel(i)[2] = 0.18f;
+    plugin::LookProcessor lp(edited, "Show bright", names::kSceneLinear, names::kSRGBDisplay);
+    lp.adapt(grey);
+    // log-average of 0.18 with delta 1e-5: exp(log(0.18 + 1e-5)) = 0.18001, within the float
+    // statistics' relative bound (core/stats.h), i.e. kStatsFloatRel / ln 2 in stops
+    EXPECT_NEAR(lp.exposure(), std::log2(0.25 / 0.18001), kStatsFloatRel / std::log(2.0));
+    // A look without a tag is refused with the config's own looks listed
+    auto plain = edited->createEditableCopy();
+    auto untagged = OCIO::Look::Create();
+    untagged->setName("Studio grade");
+    untagged->setProcessSpace(names::kSceneLinear);
+    untagged->setTransform(OCIO::MatrixTransform::Create());
+    plain->addLook(untagged);
+    try {
+        recognise_look(plain, "Studio grade");
+        ADD_FAILURE() << "an untagged look was accepted";
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()).rfind("--look: look 'Studio grade' is not an ocio-tonemap look (its "
+                                              "description has no 'ocio-tonemap-look: ' line); expected one of "
+                                              "'Gamma 2.2', ", 0), 0u)
+            << e.what();
+    }
+}
+
+TEST(Pipeline, NightWithAZeroEffectBloomEqualsNightAlone)
+{
+    const Image img = make_scene("night_street", 96, 64);
+    Pipeline a;
+    a.tone = operator_info(OperatorId::Night).defaults();
+    a.display = Display::Linear;
+    Pipeline b = a;
+    BloomOptions bo;
+    bo.radius = 8;
+    bo.mix = 0;  // no effect
+    b.bloom = bo;
+    const PipelineResult ra = run_pipeline(a, Image(img)), rb = run_pipeline(b, Image(img));
+    EXPECT_EQ(ra.tone.image.rgba, rb.tone.image.rgba);
+    EXPECT_EQ(ra.tone.setup.scale, rb.tone.setup.scale);
+    EXPECT_TRUE(ra.tone.setup.night);
+    ASSERT_FALSE(ra.log.empty());
+    EXPECT_EQ(ra.log[0].rfind("night acuity ", 0), 0u) << ra.log[0];
+}
+
+TEST(Pipeline, DeltaReachesTheAdaptationLuminance)
+{
+    // A frame of zeros and 1e-3: La = nits * exp(mean log(delta + Y)) depends on delta
+    Image img = Image::make(2, 1);
+    img.pixel(1)[0] = img.pixel(1)[1] = img.pixel(1)[2] = 1e-3f;
+    for (double delta : { 1e-5, 1e-2 }) {
+        Params p = operator_info(OperatorId::Night).defaults();
+        p.delta = delta;
+        p.nits_per_unit = 100.0;
+        const ToneResult r = measure(img, p);
+        // La = 100 sqrt(delta (delta + 1e-3)) cd/m^2 (Y of grey = its value: the weights sum to 1)
+        const double la = 100.0 * std::sqrt(delta * (delta + double(1e-3f)));
+        EXPECT_NEAR(r.setup.adaptation_nits, la, kStatsFloatRel * la) << delta;
+        EXPECT_EQ(r.stats.delta, delta);
+    }
+}
+
+TEST(Cli, EveryEntryPointRunsTheSameSteps)
+{
+    const std::string dir = temp_dir("pipeline_cli");
+    ASSERT_EQ(run(quote(cli()) + " scenes -o " + quote(dir) + " --size 96x64").code, 0);
+    const std::string night = quote(dir + "/night_street.exr");
+    // --operator night with and without a zero-effect bloom: the same file
+    RunResult r = run(quote(cli()) + " apply " + night + " -o " + quote(dir + "/n1.exr") + " --operator night --display linear");
+    ASSERT_EQ(r.code, 0) << r.output;
+    r = run(quote(cli()) + " apply " + night + " -o " + quote(dir + "/n2.exr")
+            + " --operator night --display linear --bloom-radius 8 --bloom-mix 0");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(read_image(dir + "/n1.exr").rgba, read_image(dir + "/n2.exr").rgba);
+    // --no-acuity under auto: the night model runs, without the blur
+    r = run(quote(cli()) + " apply " + night + " -o " + quote(dir + "/a.png") + " --operator auto --no-acuity");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("auto: night acuity off (--no-acuity)"), std::string::npos) << r.output;
+    r = run(quote(cli()) + " apply " + night + " -o " + quote(dir + "/b.png") + " --operator auto");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("auto: night acuity "), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("auto: night acuity off"), std::string::npos) << r.output;
+    // --engine ocio with a gamut policy no OCIO display has: refused, nothing written
+    for (const char* g : { "scale", "desaturate" }) {
+        r = run(quote(cli()) + " apply " + night + " -o " + quote(dir + "/g.png") + " --engine ocio --look 'Normalize' --gamut " + g);
+        EXPECT_EQ(r.code, 1) << r.output;
+        EXPECT_EQ(r.output, std::string("ocio-tonemap: --gamut: ") + g
+                                + " is not available with --engine ocio (an OCIO display clips each channel); expected "
+                                  "clip or none, or --engine exact\n");
+        EXPECT_FALSE(std::ifstream(dir + "/g.png").good());
+    }
+    // bloom refuses apply's options instead of ignoring them
+    for (const char* opt : { "--display linear", "--engine ocio", "--gamut scale", "--report x.json", "--bloom-radius 4" }) {
+        r = run(quote(cli()) + " bloom " + night + " -o " + quote(dir + "/bl.exr") + " --radius 4 " + opt);
+        EXPECT_EQ(r.code, 1) << opt << "\n" << r.output;
+        const std::string flag = std::string(opt).substr(0, std::string(opt).find(' '));
+        EXPECT_EQ(r.output, "ocio-tonemap: " + flag + ": unknown option of 'bloom'; see 'ocio-tonemap help'\n") << opt;
+    }
+    EXPECT_FALSE(std::ifstream(dir + "/bl.exr").good());
+    r = run(quote(cli()) + " bloom " + night + " -o " + quote(dir + "/bl.exr") + " --radius 4 --threshold 1 --key 0.3");
+    EXPECT_EQ(r.code, 0) << r.output;
+}
