@@ -37,7 +37,7 @@ using namespace otm;
 
 namespace {
 
-const char* kUsage = R"(usage: ocio-tonemap COMMAND [options]
+const char* kUsageHead = R"(usage: ocio-tonemap COMMAND [options]
 
 commands:
   analyze IN [--json]                 image statistics and the operator they call for
@@ -50,46 +50,60 @@ commands:
   help                                this text
 
 apply options (default in brackets):
-  --operator gamma|normalize|ward94|reinhard|night|auto     [reinhard]
+  --operator @OPERATORS@|auto     [@DEFAULT@]
                                       auto: what 'analyze' recommends (only the effects the scene needs)
   --report FILE                       with auto: write the decisions and statistics as JSON
-  --display srgb|gamma|linear         output encoding [srgb; gamma for --operator gamma]
+  --display srgb|gamma|linear         output encoding [srgb; gamma for a display-encoding operator]
                                       linear writes display-linear float (EXR)
-  --gamma G                           display / operator exponent, 1..3 [2.2]
-  --engine exact|ocio                 exact: analytic double-precision engine [exact]
+  --engine exact|ocio                 exact: the engine (double reference, float fast path) [exact]
                                       ocio: the OCIO config's look, adapted by the plugin
   --config PATH                       OCIO config for --engine ocio [$OCIO, else the bundled ocio/config.ocio]
   --look NAME                         look for --engine ocio (see 'list')
   --working-space rec709|acescg       primaries of files without a chromaticities attribute [rec709]
-  --gamut clip|scale|desaturate|none  channels above 1 after the colour step [clip]
+  --gamut clip|scale|desaturate|none  channels above 1 after the colour step [clip]; --engine ocio: clip, none
   --depth 8|16|half|float             output sample type [8 for PNG/JPEG, 16 for TIFF, float otherwise]
   --force                             allow OUT to be the same file as IN
   --bloom-radius R                    bloom before tone mapping, radius in px [off]
   --bloom-method direct|fft|fast      [fft]; --bloom-mix A [1]; --bloom-threshold T [none]
 
-bloom options:
+bloom options (and the operator options below, for the threshold's display white):
   --radius R                          kernel radius in px, [0, 4096] (lecture: 8, 32) [8]
   --method direct|fft|fast            direct O(N r^2) reference, fft exact (double), fast (float) [fft]
   --mix A                             out = (1-A) I + A bloom(I), [0, 1] [1]
   --threshold T                       bloom only energy above T x display white of --operator [none]
+  --operator, --working-space, --depth, --force
 
-  normalize: --max-percentile P       Lmax percentile of positive luminance, (0,100] [99.9]
-  ward94:    --ld-max N               display maximum, cd/m^2, (0,10000] [100]
-             --nits-per-unit N        cd/m^2 of scene value 1.0 [whiteLuminance; Radiance 179; else 100]
-  reinhard:  --key A|auto             key, (0,1] [0.18]; auto = Reinhard 2002 JGT
-             --delta D                log-average offset, (0,1] [1e-05]
-             --white W|max|auto|none  burn-out white in scaled units [none]
-             --per-channel            curve on R, G, B separately [off]
-             --saturation S           colour exponent, [0,2] [1]
-  night:     --night-weight W         photopic weight of the mesopic blend, [0,1] [from La, CIE 191]
-             --night-noise S          seeded luminance noise, [0,1] [0 = off]; --seed N [1]
-             --fov DEG                field of view for the acuity blur, (0,180) [60]; --no-acuity
-             (and the reinhard options for the curve after the night map; --key auto is the default)
+operator options (from each operator's own table):
+)";
 
+const char* kUsageTail = R"(
 environment:
   OCIO                                the config for --engine ocio when --config is not given
   OTM_FFT_ISA sse2|avx2|avx512        lanes for bloom fft and fast (same bits) [the widest this CPU runs]
 )";
+
+// The usage text: the commands, then every operator's options from the registry
+std::string usage()
+{
+    std::string u = kUsageHead, names;
+    for (const Operator* op : operators())
+        names += (names.empty() ? "" : "|") + op->name();
+    u.replace(u.find("@OPERATORS@"), 11, names);
+    u.replace(u.find("@DEFAULT@"), 9, default_operator().name());
+    char line[512];
+    for (const Operator* op : operators()) {
+        bool first = true;
+        for (const OptionDoc& d : op->options()) {
+            const std::string range = d.range.empty() ? "" : ", " + d.range;
+            const std::string def = d.default_value.empty() ? "" : " [" + d.default_value + "]";
+            std::snprintf(line, sizeof line, "  %-10s %-24s %s%s%s\n", first ? (op->name() + ":").c_str() : "",
+                          d.flag.c_str(), d.help.c_str(), range.c_str(), def.c_str());
+            u += line;
+            first = false;
+        }
+    }
+    return u + kUsageTail;
+}
 
 struct Options {
     bool auto_operator = false;
@@ -672,7 +686,7 @@ int cmd_make_config(int argc, char** argv)
 int main(int argc, char** argv)
 {
     if (argc < 2) {
-        std::fputs(kUsage, stderr);
+        std::fputs(usage().c_str(), stderr);
         return 2;
     }
     const std::string cmd = argv[1];
@@ -692,7 +706,7 @@ int main(int argc, char** argv)
         if (cmd == "make-config")
             return cmd_make_config(argc, argv);
         if (cmd == "help" || cmd == "--help" || cmd == "-h") {
-            std::fputs(kUsage, stdout);
+            std::fputs(usage().c_str(), stdout);
             return 0;
         }
         std::fprintf(stderr, "ocio-tonemap: unknown command '%s'; see 'ocio-tonemap help'\n", cmd.c_str());
