@@ -1,5 +1,6 @@
 // Hand-computed values for every formula, statistics with NaN/Inf/zeros, validation text,
 // determinism, and the built-in scenes.
+#include "core/encoding.h"
 #include "operators/registry.h"
 #include "core/color.h"
 #include "core/stats.h"
@@ -100,6 +101,24 @@ TEST(Gamma, HandValues)
     EXPECT_EQ(gamma_encode(std::nan(""), 2.2), 0.0);
     EXPECT_EQ(gamma_encode(INFINITY, 2.2), 1.0);
     EXPECT_EQ(gamma_encode(1.0, 1.7), 1.0);
+}
+
+TEST(Encoding, PqAndDeltaEItp)
+{
+    // SMPTE ST 2084 at 100 cd/m^2 (y = 0.01): 0.50807842151739486 (40-digit decimal arithmetic);
+    // 10000 cd/m^2 is code 1, black is 0
+    constexpr double kPqTol = 1e-14;  // two pow() calls in double: a few ulps
+    EXPECT_NEAR(pq_encode(0.01), 0.50807842151739486, kPqTol);
+    EXPECT_NEAR(pq_encode(1.0), 1.0, kPqTol);
+    EXPECT_NEAR(pq_encode(0.0), std::pow(3424.0 / 4096, 2523.0 / 4096 * 128), 1e-18);  // c1^m2, 7.3e-7
+    // Delta E ITP: zero for equal colours, symmetric, and white vs black is large
+    const double white[3] = { 1, 1, 1 }, black[3] = { 0, 0, 0 }, grey[3] = { 0.18, 0.18, 0.18 };
+    EXPECT_EQ(delta_e_itp(grey, grey), 0.0);
+    EXPECT_EQ(delta_e_itp(white, grey), delta_e_itp(grey, white));
+    // Neutral colours: each LMS row sums to 4096, so L = M = S = PQ(Y / 100) and I = PQ(Y / 100);
+    // the Ct and Cp rows sum to 0 (6610 - 13613 + 7003, 17933 - 17390 - 543), so
+    // dE = 720 |dI| = 720 (PQ(0.01) - PQ(0)) for white (Y = 1, 100 cd/m^2) against black
+    EXPECT_NEAR(delta_e_itp(white, black), 720 * (0.50807842151739486 - pq_encode(0.0)), 1e-6);
 }
 
 TEST(Gamma, SRGBHandValues)

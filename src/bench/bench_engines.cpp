@@ -10,7 +10,7 @@
 #include "engine/tonemap.h"
 #include "operators/registry.h"
 #include "ocio_tonemap/plugin.h"
-#include "operators/gamma/gamma.h"
+#include "core/encoding.h"
 #include "scenes/scenes.h"
 #include "util/format.h"
 #include "util/parallel.h"
@@ -35,33 +35,6 @@ namespace otm {
 namespace {
 
 namespace OCIO = OCIO_NAMESPACE;
-
-// ITU-R BT.2124 Delta E ITP from display-referred linear Rec.709 (100 cd/m^2 white)
-struct ITP {
-    double i, t, p;
-};
-double pq(double y)  // SMPTE ST 2084 inverse EOTF, y = L / 10000
-{
-    const double m1 = 2610.0 / 16384, m2 = 2523.0 / 4096 * 128, c1 = 3424.0 / 4096, c2 = 2413.0 / 4096 * 32,
-                 c3 = 2392.0 / 4096 * 32;
-    const double ym = std::pow(std::max(y, 0.0), m1);
-    return std::pow((c1 + c2 * ym) / (1 + c3 * ym), m2);
-}
-ITP to_itp(const double rgb709[3])
-{
-    // Rec.709 -> Rec.2020 (BT.2087), then BT.2100 LMS, PQ, ICtCp
-    static const Mat3 to2020 = rgb_to_rgb(rec709_chromaticities(), { 0.708, 0.292, 0.170, 0.797, 0.131, 0.046, 0.3127, 0.3290 });
-    const Vec3 c = apply(to2020, { rgb709[0] * 100 / 10000, rgb709[1] * 100 / 10000, rgb709[2] * 100 / 10000 });
-    const double L = pq((1688 * c[0] + 2146 * c[1] + 262 * c[2]) / 4096);
-    const double M = pq((683 * c[0] + 2951 * c[1] + 462 * c[2]) / 4096);
-    const double S = pq((99 * c[0] + 309 * c[1] + 3688 * c[2]) / 4096);
-    return { 0.5 * L + 0.5 * M, 0.5 * (6610 * L - 13613 * M + 7003 * S) / 4096, (17933 * L - 17390 * M - 543 * S) / 4096 };
-}
-double delta_e_itp(const double a[3], const double b[3])
-{
-    const ITP x = to_itp(a), y = to_itp(b);
-    return 720 * std::sqrt((x.i - y.i) * (x.i - y.i) + (x.t - y.t) * (x.t - y.t) + (x.p - y.p) * (x.p - y.p));
-}
 
 struct Errors {
     double max8 = 0, p99_8 = 0, max10 = 0, p99_10 = 0, max_de = 0;

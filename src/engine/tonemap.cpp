@@ -1,6 +1,6 @@
 #include "engine/tonemap.h"
 
-#include "operators/gamma/gamma.h"
+#include "core/encoding.h"
 #include "util/bits.h"
 #include "util/format.h"
 #include "util/parallel.h"
