@@ -486,6 +486,32 @@ void detail::fft_bloom(FftIsa isa, FftPrecision prec, std::vector<Plane>& planes
     fft_convolve(isa, prec, planes, w, h, k, inv_wsum, nthreads, prog);
 }
 
+void detail::fft_bloom_pocketfft(FftPrecision prec, std::vector<Plane>& planes, int w, int h, double r, int nthreads,
+                                 const std::function<void(double)>& progress)
+{
+    if (r <= 1.0 || w <= 0 || h <= 0)
+        return;
+    const KernelRows k = kernel_rows(r);
+    Progress prog(progress, pocket::progress_units(prec, k, w, h, int(planes.size())));
+    const FrameWeights inv_wsum = frame_weights(k, w, h, nthreads);
+    pocket::convolve(prec, planes, w, h, k, inv_wsum, nthreads, prog);
+}
+
+void bloom_planes_impl(std::vector<Plane>& planes, int w, int h, double r, BloomMethod m, const std::string& impl,
+                       int nthreads)
+{
+    const auto prec = m == BloomMethod::Fast ? detail::FftPrecision::Single : detail::FftPrecision::Double;
+    if (m == BloomMethod::Direct)
+        bloom_planes(planes, w, h, r, m, nthreads);
+    else if (impl == "pocketfft")
+        detail::fft_bloom_pocketfft(prec, planes, w, h, r, nthreads);
+    else if (const auto i = detail::fft_isa_named(impl))
+        detail::fft_bloom(*i, prec, planes, w, h, r, nthreads);
+    else
+        throw Error("bloom fft: implementation '" + impl + "' does not run here; expected pocketfft or one of "
+                    + OIIO::Strutil::join(bloom_fft_isas(), ", "));
+}
+
 std::vector<std::string> bloom_fft_isas()
 {
     std::vector<std::string> out;

@@ -88,6 +88,18 @@ FftIsa fft_isa_default();
 void fft_bloom(FftIsa isa, FftPrecision prec, std::vector<Plane>& planes, int w, int h, double r, int nthreads = 0,
                const std::function<void(double)>& progress = {});
 
+// The same by pocketfft (bloom_pocketfft.cpp), in the given precision
+void fft_bloom_pocketfft(FftPrecision prec, std::vector<Plane>& planes, int w, int h, double r, int nthreads = 0,
+                         const std::function<void(double)>& progress = {});
+namespace pocket {
+int fft_size_real(int n);     // the smallest 2^a 3^b 5^c >= n (pocketfft's good_size_real)
+int fft_size_complex(int n);  // the smallest 2^a 3^b 5^c 7^d 11^e >= n (good_size_cmplx)
+// For every plane p (w x h), p := (p convolved with the kernel k) * inv_wsum, by 2D FFT
+void convolve(FftPrecision prec, std::vector<Plane>& planes, int w, int h, const KernelRows& k,
+              const FrameWeights& inv_wsum, int nthreads, Progress& prog);
+int64_t progress_units(FftPrecision prec, const KernelRows& k, int w, int h, int nplanes);
+}  // namespace pocket
+
 // Each set and precision's entry points. convolve: for every plane p (w x h),
 // p := (p convolved with the kernel k) * inv_wsum, by 2D FFT.
 #define OTM_FFT_DECLARE(ns)                                                                                 \

@@ -89,6 +89,11 @@ std::string bloom_fft_isa();
 void bloom_planes_fft(std::vector<std::vector<double>>& planes, int w, int h, double r, const std::string& isa,
                       int nthreads = 0);
 
+// bloom_planes(..., m) on one implementation of the fft and fast methods: "pocketfft", or
+// today's kissfft lanes on one of bloom_fft_isas(); for the benchmark that compares them
+void bloom_planes_impl(std::vector<std::vector<double>>& planes, int w, int h, double r, BloomMethod m,
+                       const std::string& impl, int nthreads = 0);
+
 // The direct method for output rows [y0, y1) only (the rest of `planes` is left as it was);
 // benchmarks time it on a band and check the other methods against it.
 void bloom_direct_rows(std::vector<std::vector<double>>& planes, int w, int h, double r, int y0, int y1,
