@@ -153,7 +153,7 @@ int bench_bloom(const std::string& out_path, bool quick)
     };
     std::vector<AbCase> ab_cases = { { "4K", 3840, 2160, 32 }, { "1080p", 1920, 1080, 32 }, { "4K", 3840, 2160, 8 },
                                      { "4K", 3840, 2160, 128 } };
-    int rounds = 7;
+    int rounds = 9;
     if (quick) {
         ab_cases = { { "360p", 640, 360, 32 } };
         rounds = 3;
