@@ -7,7 +7,7 @@ cd "$root"
 
 packages=(build-essential cmake ninja-build pkg-config
           libopencolorio-dev opencolorio-tools libopenimageio-dev openimageio-tools
-          libopenexr-dev libimath-dev libgtest-dev libkissfft-dev fonts-dejavu-core)
+          libopenexr-dev libimath-dev libgtest-dev fonts-dejavu-core)
 if [[ " $* " == *" --test "* ]]; then
   packages+=(pfstools pfstmo python3-venv blender libosmesa6-dev xvfb x11-apps imagemagick)
 fi

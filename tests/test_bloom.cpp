@@ -1,11 +1,8 @@
 // Bloom: the lecture's kernel, exact fft against direct, energy, borders, threshold, NaN policy.
-#include "bloom_detail.h"  // plugin/src: the fft method per instruction set
 #include "helpers.h"
 #include "ocio_tonemap/bloom.h"
 #include "scenes/scenes.h"
 #include "util/format.h"
-
-#include <OpenImageIO/strutil.h>
 
 #include <algorithm>
 #include <cmath>
@@ -20,8 +17,8 @@ constexpr double kFftRelTolerance = 1e-5;  // the issue's bound; double FFT reac
 // (BloomFast.ErrorIsMeasuredAndBounded prints the measured values): the mean and 99th
 // percentile of the per-pixel relative error, and the worst error relative to the frame's
 // brightest bloomed value. Float rounds at 6e-8; the transforms' sums grow that by their
-// length and by the peak's ratio to each pixel. Measured: mean 4.3e-6, p99 4.0e-5, worst
-// 3.7e-7 of the peak (r = 8 and 32).
+// length and by the peak's ratio to each pixel. Measured (pocketfft): mean 3.4e-6, p99
+// 2.9e-5, worst 1.7e-7 of the peak (r = 8 and 32); up to 2.4e-7 of the peak on the odd sizes.
 constexpr double kFastMeanRelError = 2e-5;
 constexpr double kFastP99RelError = 2e-4;
 constexpr double kFastPeakRelError = 2e-6;
@@ -129,58 +126,45 @@ TEST(BloomFft, EqualsDirectInDoubleForOddAndEvenSizes)
     }
 }
 
-// The fft and fast methods run kissfft on lanes of 16, 32 or 64 bytes (SSE2, AVX2, AVX-512:
-// 2, 4, 8 doubles or 4, 8, 16 floats), picked at run time. Every set that this CPU runs must
-// give the same bits as the 16-byte baseline (same IEEE operations, no FMA contraction; lanes
-// hold different rows and columns in each set, so a lane that leaked into another would show),
-// and equal direct: fft per pixel in double, fast relative to the frame's peak.
-TEST(BloomFft, EveryInstructionSetGivesTheSameBits)
+// fast against direct, relative to the frame's brightest bloomed value, on the same odd and
+// even sizes (and a frame wider than tall by far, and one pixel wide)
+TEST(BloomFast, EqualsDirectRelativeToThePeakForOddAndEvenSizes)
 {
-    using detail::FftIsa;
-    using detail::FftPrecision;
-    for (auto [w, h] : { std::pair{ 97, 61 }, std::pair{ 64, 50 }, std::pair{ 33, 1 }, std::pair{ 203, 37 } }) {
+    for (auto [w, h] : { std::pair{ 97, 61 }, std::pair{ 64, 50 }, std::pair{ 33, 1 }, std::pair{ 1, 40 },
+                         std::pair{ 203, 37 } }) {
         const Image img = random_hdr(w, h, unsigned(w * 7 + h));
         const std::vector<std::vector<double>> planes = rgb_planes(img);
         for (double r : { 8.0, 32.0 }) {
-            auto d = planes;
+            auto d = planes, f = planes;
             bloom_planes(d, w, h, r, BloomMethod::Direct);
-            double peak = 0;
-            for (const auto& p : d)
-                peak = std::max(peak, *std::max_element(p.begin(), p.end()));
-            for (FftPrecision prec : { FftPrecision::Double, FftPrecision::Single }) {
-                const char* pname = prec == FftPrecision::Double ? "double" : "float";
-                auto base = planes;
-                detail::fft_bloom(FftIsa::SSE2, prec, base, w, h, r);
-                for (FftIsa isa : { FftIsa::SSE2, FftIsa::AVX2, FftIsa::AVX512 }) {
-                    if (!detail::fft_isa_supported(isa))
-                        continue;
-                    auto f = planes;
-                    detail::fft_bloom(isa, prec, f, w, h, r);
-                    double worst = 0, worst_abs = 0;
-                    for (int c = 0; c < 3; ++c)
-                        for (size_t i = 0; i < f[size_t(c)].size(); ++i) {
-                            const double e = std::fabs(f[size_t(c)][i] - d[size_t(c)][i]);
-                            worst = std::max(worst, e / std::fabs(d[size_t(c)][i]));
-                            worst_abs = std::max(worst_abs, e);
-                        }
-                    const std::string what = std::string(detail::fft_isa_name(isa)) + " " + pname + " "
-                                             + std::to_string(w) + "x" + std::to_string(h) + " r = " + fmt_num(r);
-                    if (prec == FftPrecision::Double)
-                        EXPECT_LE(worst, kFftRelTolerance) << what;
-                    else
-                        EXPECT_LE(worst_abs / peak, kFastPeakRelError) << what;
-                    EXPECT_TRUE(f == base) << what << ": not bit-identical to sse2";
+            bloom_planes(f, w, h, r, BloomMethod::Fast);
+            double peak = 0, worst_abs = 0;
+            for (int c = 0; c < 3; ++c)
+                for (size_t i = 0; i < d[size_t(c)].size(); ++i) {
+                    peak = std::max(peak, d[size_t(c)][i]);
+                    worst_abs = std::max(worst_abs, std::fabs(f[size_t(c)][i] - d[size_t(c)][i]));
                 }
-            }
+            EXPECT_LE(worst_abs / peak, kFastPeakRelError) << w << "x" << h << " r = " << r;
+            std::printf("[ bloom ] %dx%d r = %g: fast vs direct, worst / peak %.2e\n", w, h, r, worst_abs / peak);
         }
     }
-    for (FftIsa isa : { FftIsa::AVX2, FftIsa::AVX512 })
-        if (!detail::fft_isa_supported(isa))
-            std::printf("[ bloom ] %s: not run by this CPU or build\n", detail::fft_isa_name(isa));
-    std::printf("[ bloom ] fft default instruction set here: %s (%d doubles or %d floats per lane)\n",
-                detail::fft_isa_name(detail::fft_isa_default()),
-                detail::fft_isa_lanes(detail::fft_isa_default(), detail::FftPrecision::Double),
-                detail::fft_isa_lanes(detail::fft_isa_default(), detail::FftPrecision::Single));
+}
+
+// The transforms run on bands of rows and columns, each computed alone, so the result does not
+// depend on how many threads share the bands: the same bits on 1, 2 and 3 threads
+TEST(BloomFft, SameBitsOnAnyThreadCount)
+{
+    const int w = 203, h = 137;
+    const std::vector<std::vector<double>> planes = rgb_planes(random_hdr(w, h, 11));
+    for (BloomMethod m : { BloomMethod::FFT, BloomMethod::Fast }) {
+        auto one = planes;
+        bloom_planes(one, w, h, 32, m, 1);
+        for (int n : { 2, 3 }) {
+            auto many = planes;
+            bloom_planes(many, w, h, 32, m, n);
+            EXPECT_TRUE(many == one) << bloom_method_name(m) << " on " << n << " threads";
+        }
+    }
 }
 
 // fast transforms in float: each plane is scaled by a power of two to at most 1 first, so
@@ -202,29 +186,6 @@ TEST(BloomFast, HugeValuesDoNotOverflowTheFloatTransforms)
         }
     EXPECT_GT(peak, 1e37);
     EXPECT_LE(worst_abs / peak, kFastPeakRelError);
-}
-
-TEST(BloomFft, UnknownInstructionSetIsAnError)
-{
-    const std::string list = OIIO::Strutil::join(bloom_fft_isas(), ", ");
-    ASSERT_FALSE(bloom_fft_isas().empty());
-    EXPECT_EQ(bloom_fft_isas().front(), "sse2");  // the baseline runs everywhere
-    std::vector<std::vector<double>> planes(1, std::vector<double>(16, 1.0));
-    try {
-        bloom_planes_fft(planes, 4, 4, 8, "neon");
-        ADD_FAILURE() << "no error";
-    } catch (const Error& e) {
-        EXPECT_EQ(std::string(e.what()), "bloom fft: instruction set 'neon' does not run here; expected one of " + list);
-    }
-    // The same through the environment, on the command line: one line, non-zero exit, no output
-    const std::string dir = test::temp_dir("bloom_isa_env");
-    test::write_exr(dir + "/in.exr", random_hdr(32, 24, 5), PixelDepth::Half);
-    const test::RunResult r = test::run("OTM_FFT_ISA=neon " + test::quote(OTM_CLI) + " bloom " + test::quote(dir + "/in.exr") + " -o "
-                            + test::quote(dir + "/out.exr") + " --radius 8");
-    EXPECT_NE(r.code, 0);
-    EXPECT_NE(r.output.find("OTM_FFT_ISA: 'neon' does not run here; expected one of " + list), std::string::npos)
-        << r.output;
-    EXPECT_FALSE(std::filesystem::exists(dir + "/out.exr"));
 }
 
 TEST(Bloom, EnergyIsConservedAwayFromBorders)

@@ -5,11 +5,9 @@
 #include "util/parallel.h"
 
 #include <OpenImageIO/parallel.h>
-#include <OpenImageIO/strutil.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <optional>
 #include <string>
 #include <utility>
@@ -75,48 +73,6 @@ KernelRows kernel_rows(double r)
     return k;
 }
 
-// The FFT length >= n that the convolution runs fastest: a 2^a 3^b 5^c (kissfft's fast
-// radices) in [n, 2n] (even when `even`: the row length, which the real-pair split needs), by
-// a model of the cost per element of the padded frame:
-//   6.0 + 0.76 s4 + 0.61 s2 + 0.77 s3 + 0.94 s5,
-// s_p the butterfly stages of radix p in kissfft's factorisation (radix 4 first, then 2, 3, 5).
-// The stage costs are ns per element and lane, fitted to kissfft on 2-double lanes here for
-// all 54 such lengths in 1000..4400 (rms error 2 %; on 8-double lanes the picks cost 0.5 % more
-// than the best on average). The 6.0 is the passes around the transforms (packing, splitting
-// and transposing rows and lanes), which take about 1.5x the transforms' time in the profile
-// and also grow with the length. One model for every instruction set, so that every set pads
-// alike and gives the same bits, and a fixed one, not a timing at run time, so that every run
-// does too.
-int smooth_size(int n, bool even)
-{
-    n = std::max(n, 1);
-    int best = 0;
-    double best_cost = 0;
-    for (int m = n; m <= 2 * n + 1; ++m) {
-        if (even && m % 2)
-            continue;
-        int v = m;
-        double per_element = 6.0;
-        while (v % 4 == 0) {
-            v /= 4;
-            per_element += 0.76;
-        }
-        for (auto [p, c] : { std::pair{ 2, 0.61 }, std::pair{ 3, 0.77 }, std::pair{ 5, 0.94 } })
-            while (v % p == 0) {
-                v /= p;
-                per_element += c;
-            }
-        if (v != 1)
-            continue;
-        const double cost = double(m) * per_element;
-        if (best == 0 || cost < best_cost) {
-            best = m;
-            best_cost = cost;
-        }
-    }
-    return best;
-}
-
 // 1 / W(x, y) exactly and without a transform: in column x the in-frame part of kernel row dy
 // is one span, whose sum C_x(dy) comes from that row's prefix sums; W is the sum of C_x(dy)
 // over the dy that keep y + dy in the frame, a difference of prefix sums Q over dy.
@@ -154,92 +110,6 @@ FrameWeights frame_weights(const KernelRows& k, int w, int h, int nthreads)
     }, par(nthreads));
     return fw;
 }
-
-const char* fft_isa_name(FftIsa isa)
-{
-    return isa == FftIsa::AVX512 ? "avx512" : isa == FftIsa::AVX2 ? "avx2" : "sse2";
-}
-
-int fft_isa_lanes(FftIsa isa, FftPrecision prec)
-{
-    const int bytes = isa == FftIsa::AVX512 ? 64 : isa == FftIsa::AVX2 ? 32 : 16;
-    return bytes / (prec == FftPrecision::Double ? 8 : 4);
-}
-
-bool fft_isa_supported(FftIsa isa)
-{
-#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
-    // __builtin_cpu_supports also checks that the OS saves the wide registers (XCR0)
-    if (isa == FftIsa::AVX512)
-        return fft_avx512_f64::built() && fft_avx512_f32::built() && __builtin_cpu_supports("avx512f");
-    if (isa == FftIsa::AVX2)
-        return fft_avx2_f64::built() && fft_avx2_f32::built() && __builtin_cpu_supports("avx2");
-#else
-    if (isa != FftIsa::SSE2)
-        return false;
-#endif
-    return true;
-}
-
-std::optional<FftIsa> fft_isa_named(const std::string& name)
-{
-    for (FftIsa i : { FftIsa::SSE2, FftIsa::AVX2, FftIsa::AVX512 })
-        if (name == fft_isa_name(i) && fft_isa_supported(i))
-            return i;
-    return std::nullopt;
-}
-
-FftIsa fft_isa_default()
-{
-    static const FftIsa isa = [] {
-        if (const char* e = std::getenv("OTM_FFT_ISA")) {
-            if (const auto i = fft_isa_named(e))
-                return *i;
-            throw Error(std::string("OTM_FFT_ISA: '") + e + "' does not run here; expected one of "
-                        + OIIO::Strutil::join(bloom_fft_isas(), ", "));
-        }
-        for (FftIsa i : { FftIsa::AVX512, FftIsa::AVX2 })
-            if (fft_isa_supported(i))
-                return i;
-        return FftIsa::SSE2;
-    }();
-    return isa;
-}
-
-namespace {
-
-// Each instruction set and precision's entry points, [precision][instruction set]
-struct FftEntry {
-    decltype(&fft_sse2_f64::convolve) convolve;
-    decltype(&fft_sse2_f64::progress_units) progress_units;
-};
-const FftEntry& fft_entry(FftIsa isa, FftPrecision prec)
-{
-    static const FftEntry table[2][3] = {
-        { { fft_sse2_f64::convolve, fft_sse2_f64::progress_units },
-          { fft_avx2_f64::convolve, fft_avx2_f64::progress_units },
-          { fft_avx512_f64::convolve, fft_avx512_f64::progress_units } },
-        { { fft_sse2_f32::convolve, fft_sse2_f32::progress_units },
-          { fft_avx2_f32::convolve, fft_avx2_f32::progress_units },
-          { fft_avx512_f32::convolve, fft_avx512_f32::progress_units } },
-    };
-    return table[prec == FftPrecision::Double ? 0 : 1][int(isa)];
-}
-
-void fft_convolve(FftIsa isa, FftPrecision prec, std::vector<Plane>& planes, int w, int h, const KernelRows& k,
-                  const FrameWeights& inv_wsum, int nthreads, Progress& prog)
-{
-    if (!fft_isa_supported(isa))
-        throw Error(std::string("bloom fft: instruction set ") + fft_isa_name(isa) + " is not supported here");
-    fft_entry(isa, prec).convolve(planes, w, h, k, inv_wsum, nthreads, prog);
-}
-
-int64_t fft_progress_units(FftIsa isa, FftPrecision prec, const KernelRows& k, int w, int h, int nplanes)
-{
-    return fft_entry(isa, prec).progress_units(k, w, h, nplanes);
-}
-
-}  // namespace
 
 }  // namespace detail
 
@@ -475,19 +345,8 @@ void normalised_blur(std::vector<Plane>& planes, int w, int h, const BlurPlan& p
 
 }  // namespace
 
-void detail::fft_bloom(FftIsa isa, FftPrecision prec, std::vector<Plane>& planes, int w, int h, double r, int nthreads,
+void detail::fft_bloom(FftPrecision prec, std::vector<Plane>& planes, int w, int h, double r, int nthreads,
                        const std::function<void(double)>& progress)
-{
-    if (r <= 1.0 || w <= 0 || h <= 0)
-        return;
-    const KernelRows k = kernel_rows(r);
-    Progress prog(progress, fft_progress_units(isa, prec, k, w, h, int(planes.size())));
-    const FrameWeights inv_wsum = frame_weights(k, w, h, nthreads);
-    fft_convolve(isa, prec, planes, w, h, k, inv_wsum, nthreads, prog);
-}
-
-void detail::fft_bloom_pocketfft(FftPrecision prec, std::vector<Plane>& planes, int w, int h, double r, int nthreads,
-                                 const std::function<void(double)>& progress)
 {
     if (r <= 1.0 || w <= 0 || h <= 0)
         return;
@@ -495,41 +354,6 @@ void detail::fft_bloom_pocketfft(FftPrecision prec, std::vector<Plane>& planes, 
     Progress prog(progress, pocket::progress_units(prec, k, w, h, int(planes.size())));
     const FrameWeights inv_wsum = frame_weights(k, w, h, nthreads);
     pocket::convolve(prec, planes, w, h, k, inv_wsum, nthreads, prog);
-}
-
-void bloom_planes_impl(std::vector<Plane>& planes, int w, int h, double r, BloomMethod m, const std::string& impl,
-                       int nthreads)
-{
-    const auto prec = m == BloomMethod::Fast ? detail::FftPrecision::Single : detail::FftPrecision::Double;
-    if (m == BloomMethod::Direct)
-        bloom_planes(planes, w, h, r, m, nthreads);
-    else if (impl == "pocketfft")
-        detail::fft_bloom_pocketfft(prec, planes, w, h, r, nthreads);
-    else if (const auto i = detail::fft_isa_named(impl))
-        detail::fft_bloom(*i, prec, planes, w, h, r, nthreads);
-    else
-        throw Error("bloom fft: implementation '" + impl + "' does not run here; expected pocketfft or one of "
-                    + OIIO::Strutil::join(bloom_fft_isas(), ", "));
-}
-
-std::vector<std::string> bloom_fft_isas()
-{
-    std::vector<std::string> out;
-    for (detail::FftIsa i : { detail::FftIsa::SSE2, detail::FftIsa::AVX2, detail::FftIsa::AVX512 })
-        if (detail::fft_isa_supported(i))
-            out.push_back(detail::fft_isa_name(i));
-    return out;
-}
-
-std::string bloom_fft_isa() { return detail::fft_isa_name(detail::fft_isa_default()); }
-
-void bloom_planes_fft(std::vector<Plane>& planes, int w, int h, double r, const std::string& isa, int nthreads)
-{
-    const auto i = detail::fft_isa_named(isa);
-    if (!i)
-        throw Error("bloom fft: instruction set '" + isa + "' does not run here; expected one of "
-                    + OIIO::Strutil::join(bloom_fft_isas(), ", "));
-    detail::fft_bloom(*i, detail::FftPrecision::Double, planes, w, h, r, nthreads);
 }
 
 void blur_planes_gaussian(std::vector<Plane>& planes, int w, int h, double sigma, int nthreads)
@@ -556,8 +380,7 @@ void bloom_planes(std::vector<Plane>& planes, int w, int h, double r, BloomMetho
         Progress p(progress, h);
         direct(planes, w, h, r, nthreads, p);
     } else {  // fft in double, fast in float
-        detail::fft_bloom(detail::fft_isa_default(),
-                          m == BloomMethod::FFT ? detail::FftPrecision::Double : detail::FftPrecision::Single, planes,
+        detail::fft_bloom(m == BloomMethod::FFT ? detail::FftPrecision::Double : detail::FftPrecision::Single, planes,
                           w, h, r, nthreads, progress);
     }
     if (progress)
@@ -626,7 +449,7 @@ bool bloom(Image& dst, const Image& src, const BloomOptions& o, const ToneSetup*
     rep.reason = std::string("bloom ") + bloom_method_name(o.method)
                  + (o.method == BloomMethod::Direct
                         ? std::string()
-                        : " (" + bloom_fft_isa() + " lanes, " + (o.method == BloomMethod::FFT ? "double)" : "float)"))
+                        : std::string(o.method == BloomMethod::FFT ? " (pocketfft, double)" : " (pocketfft, float)"))
                  + " r = " + fmt_num(o.radius) + " px, mix "
                  + fmt_num(o.mix) + ", " + std::to_string(rep.bright_pixels) + " pixels"
                  + (o.threshold ? " above " + fmt_num(*o.threshold) + " x display white" : "");

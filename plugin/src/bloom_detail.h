@@ -1,6 +1,5 @@
-// Internal to the bloom: the kernel's row spans, progress reporting, and the fft and fast
-// methods' convolution, compiled once per instruction set and precision
-// (bloom_fft_<isa>_<f64|f32>.cpp) and picked at run time.
+// Internal to the bloom: the kernel's row spans, progress reporting, the border weights, and
+// the fft and fast methods' convolution by pocketfft (bloom_pocketfft.cpp).
 #pragma once
 
 #include <algorithm>
@@ -8,8 +7,6 @@
 #include <cstdint>
 #include <functional>
 #include <mutex>
-#include <optional>
-#include <string>
 #include <vector>
 
 namespace otm::detail {
@@ -65,56 +62,23 @@ struct FrameWeights {
 };
 FrameWeights frame_weights(const KernelRows& k, int w, int h, int nthreads);
 
-// The FFT length >= n that kissfft runs fastest (bloom.cpp); `even` for the row length
-int smooth_size(int n, bool even = false);
-
-// Instruction sets the fft and fast methods are built for. Each runs kissfft on lanes of
-// 16, 32 or 64 bytes (2, 4, 8 doubles; 4, 8, 16 floats): kissfft's scalar type is a lane
-// vector, so each call runs that many transforms at once, with the same IEEE operations in the
-// same order in every lane, so every set gives bit-identical results.
-enum class FftIsa { SSE2, AVX2, AVX512 };
 // The transforms' precision: Double for the fft method, Single for the fast one
 enum class FftPrecision { Double, Single };
-const char* fft_isa_name(FftIsa isa);
-int fft_isa_lanes(FftIsa isa, FftPrecision prec = FftPrecision::Double);
-bool fft_isa_supported(FftIsa isa);  // this build has it and this CPU and OS run it
-std::optional<FftIsa> fft_isa_named(const std::string& name);  // the supported set of that name
-// The widest supported set, or the one named by the environment variable OTM_FFT_ISA
-// (sse2, avx2, avx512); throws otm::Error if that names a set that does not run here
-FftIsa fft_isa_default();
 
-// The normalised bloom by FFT on one instruction set and precision: bloom_planes(...,
-// BloomMethod::FFT or Fast) with `isa`
-void fft_bloom(FftIsa isa, FftPrecision prec, std::vector<Plane>& planes, int w, int h, double r, int nthreads = 0,
+// The normalised bloom by FFT (pocketfft) in the given precision: bloom_planes(...,
+// BloomMethod::FFT or Fast)
+void fft_bloom(FftPrecision prec, std::vector<Plane>& planes, int w, int h, double r, int nthreads = 0,
                const std::function<void(double)>& progress = {});
-
-// The same by pocketfft (bloom_pocketfft.cpp), in the given precision
-void fft_bloom_pocketfft(FftPrecision prec, std::vector<Plane>& planes, int w, int h, double r, int nthreads = 0,
-                         const std::function<void(double)>& progress = {});
 namespace pocket {
-int fft_size_real(int n);     // the smallest 2^a 3^b 5^c >= n (pocketfft's good_size_real)
-int fft_size_complex(int n);  // the smallest 2^a 3^b 5^c 7^d 11^e >= n (good_size_cmplx)
+// Transform lengths: the smallest >= n that pocketfft runs fast (its good_size_real and
+// good_size_cmplx: products of 2, 3, 5 for the real row transforms, and also 7, 11 for the
+// complex column transforms)
+int fft_size_real(int n);
+int fft_size_complex(int n);
 // For every plane p (w x h), p := (p convolved with the kernel k) * inv_wsum, by 2D FFT
 void convolve(FftPrecision prec, std::vector<Plane>& planes, int w, int h, const KernelRows& k,
               const FrameWeights& inv_wsum, int nthreads, Progress& prog);
 int64_t progress_units(FftPrecision prec, const KernelRows& k, int w, int h, int nplanes);
 }  // namespace pocket
-
-// Each set and precision's entry points. convolve: for every plane p (w x h),
-// p := (p convolved with the kernel k) * inv_wsum, by 2D FFT.
-#define OTM_FFT_DECLARE(ns)                                                                                 \
-    namespace ns {                                                                                          \
-    void convolve(std::vector<Plane>& planes, int w, int h, const KernelRows& k, const FrameWeights& inv_wsum, \
-                  int nthreads, Progress& prog);                                                            \
-    int64_t progress_units(const KernelRows& k, int w, int h, int nplanes);                                 \
-    bool built(); /* compiled for its instruction set */                                                   \
-    }
-OTM_FFT_DECLARE(fft_sse2_f64)
-OTM_FFT_DECLARE(fft_avx2_f64)
-OTM_FFT_DECLARE(fft_avx512_f64)
-OTM_FFT_DECLARE(fft_sse2_f32)
-OTM_FFT_DECLARE(fft_avx2_f32)
-OTM_FFT_DECLARE(fft_avx512_f32)
-#undef OTM_FFT_DECLARE
 
 }  // namespace otm::detail

@@ -7,7 +7,6 @@
 #include "scenes/scenes.h"
 #include "util/format.h"
 
-#include <OpenImageIO/strutil.h>
 #include <OpenImageIO/sysutil.h>
 
 #include <algorithm>
@@ -93,34 +92,16 @@ int bench_bloom(const std::string& out_path, bool quick)
                 td = std::min(td, seconds_since(t0) * double(s.h) / band);
             }
             rows.push_back({ s.name, "direct", r, td, band < s.h });
-            // fft and fast on their default implementation, then on pocketfft, and at r = 32 fft on
-            // every other instruction set this CPU runs
-            struct Variant {
-                BloomMethod m;
-                std::string impl;  // empty: the default
-            };
-            std::vector<Variant> variants = { { BloomMethod::FFT, "" }, { BloomMethod::Fast, "" },
-                                              { BloomMethod::FFT, "pocketfft" }, { BloomMethod::Fast, "pocketfft" } };
-            if (r == 32)
-                for (const std::string& isa : bloom_fft_isas())
-                    if (isa != bloom_fft_isa())
-                        variants.push_back({ BloomMethod::FFT, isa });
-            for (const Variant& var : variants) {
+            for (BloomMethod m : { BloomMethod::FFT, BloomMethod::Fast }) {
                 Planes p = src;
                 double t = 1e30;
                 for (int rep = 0; rep < 5; ++rep) {
                     p = src;
                     const auto t0 = std::chrono::steady_clock::now();
-                    if (var.impl.empty())
-                        bloom_planes(p, s.w, s.h, r, var.m);
-                    else
-                        bloom_planes_impl(p, s.w, s.h, r, var.m, var.impl);
+                    bloom_planes(p, s.w, s.h, r, m);
                     t = std::min(t, seconds_since(t0));
                 }
-                Row row{ s.name,
-                         var.impl.empty() ? bloom_method_name(var.m)
-                                          : std::string(bloom_method_name(var.m)) + " (" + var.impl + ")",
-                         r, t, false };
+                Row row{ s.name, bloom_method_name(m), r, t, false };
                 // Error against direct on the band
                 double worst = 0, mean = 0, worst_abs = 0, peak = 0;
                 size_t n = 0;
@@ -142,66 +123,6 @@ int bench_bloom(const std::string& out_path, bool quick)
             }
             std::fprintf(stderr, "bench bloom: %s r = %g done\n", s.name, r);
         }
-    }
-    // Today's kissfft lanes against pocketfft, alternating: every round times each variant once,
-    // in turn, and each variant's median over the rounds is reported, so that a load burst from
-    // the other core hits all variants alike
-    struct AbCase {
-        const char* name;
-        int w, h;
-        double r;
-    };
-    std::vector<AbCase> ab_cases = { { "4K", 3840, 2160, 32 }, { "1080p", 1920, 1080, 32 }, { "4K", 3840, 2160, 8 },
-                                     { "4K", 3840, 2160, 128 } };
-    int rounds = 9;
-    if (quick) {
-        ab_cases = { { "360p", 640, 360, 32 } };
-        rounds = 3;
-    }
-    std::vector<std::string> impls = { bloom_fft_isa() };
-    if (bloom_fft_isa() != "sse2")
-        impls.push_back("sse2");
-    impls.push_back("pocketfft");
-    std::ostringstream ab_md;
-    ab_md << "| frame | r (px) | method | ";
-    for (const std::string& impl : impls)
-        ab_md << impl << (impl == "pocketfft" ? "" : " lanes") << " median (s) | ";
-    for (const std::string& impl : impls)
-        if (impl != "pocketfft")
-            ab_md << "pocketfft / " << impl << " | ";
-    ab_md << "\n|---|---|---|";
-    for (size_t i = 0; i < 2 * impls.size() - 1; ++i)
-        ab_md << "---|";
-    ab_md << "\n";
-    for (const AbCase& c : ab_cases) {
-        const Planes src = planes_of(make_scene("lights", c.w, c.h));
-        for (BloomMethod m : { BloomMethod::FFT, BloomMethod::Fast }) {
-            std::vector<std::vector<double>> times(impls.size());
-            for (int round = 0; round < rounds; ++round)
-                for (size_t i = 0; i < impls.size(); ++i) {
-                    Planes p = src;
-                    const auto t0 = std::chrono::steady_clock::now();
-                    bloom_planes_impl(p, c.w, c.h, c.r, m, impls[i]);
-                    times[i].push_back(seconds_since(t0));
-                }
-            std::vector<double> med;
-            for (auto& t : times) {
-                std::sort(t.begin(), t.end());
-                med.push_back(t[t.size() / 2]);
-            }
-            char buf[128];
-            ab_md << "| " << c.name << " | " << c.r << " | " << bloom_method_name(m) << " | ";
-            for (size_t i = 0; i < impls.size(); ++i) {
-                std::snprintf(buf, sizeof buf, "%.4f (%.4f..%.4f) | ", med[i], times[i].front(), times[i].back());
-                ab_md << buf;
-            }
-            for (size_t i = 0; i + 1 < impls.size(); ++i) {
-                std::snprintf(buf, sizeof buf, "%.2f | ", med.back() / med[i]);
-                ab_md << buf;
-            }
-            ab_md << "\n";
-        }
-        std::fprintf(stderr, "bench bloom: A/B %s r = %g done\n", c.name, c.r);
     }
     // Table
     std::ostringstream md;
@@ -237,10 +158,6 @@ int bench_bloom(const std::string& out_path, bool quick)
     for (const Size& s : sizes) {
         notes << "- " << s.name << ": fft at r = 32 is " << fmt_num(find(s.name, "direct", 32) / find(s.name, "fft", 32))
               << "x faster than direct (target >= 50x)";
-        for (const std::string& isa : bloom_fft_isas())
-            if (isa != bloom_fft_isa())
-                notes << " (" << isa << ": " << fmt_num(find(s.name, "direct", 32) / find(s.name, "fft (" + isa + ")", 32))
-                      << "x)";
         if (!quick)
             notes << "; fft at r = 128 costs " << fmt_num(find(s.name, "fft", 128) / find(s.name, "fft", 8))
                   << "x fft at r = 8 (target <= 1.3x)";
@@ -248,16 +165,12 @@ int bench_bloom(const std::string& out_path, bool quick)
     }
     const std::string report = "Machine: " + machine_description() + ". All threads. Scene: built-in `lights`. "
                                "Best of 3 (direct) or 5 (fft, fast) runs.\n"
-                               "fft (double) and fast (float) run kissfft on " + bloom_fft_isa() + " lanes here (sets this CPU runs: "
-                               + OIIO::Strutil::join(bloom_fft_isas(), ", ") + "; every set gives the same bits); rows `fft (set)` time the others at r = 32.\n"
+                               "fft (double) and fast (float) run pocketfft (third_party/pocketfft; "
+                               "docs/bloom-fft-comparison.md has the run that replaced the kissfft lanes).\n"
                                "Direct times marked (est.) were measured on a band of rows through the middle of "
                                "the frame and scaled to the frame height; errors are against direct on that band "
                                "(relative to each pixel's direct value).\n\n"
-                               + md.str() + "\n" + notes.str()
-                               + "\nkissfft lanes against pocketfft (pocketfft built for this build's baseline "
-                                 "instruction set), alternating: " + std::to_string(rounds) + " rounds, each timing "
-                                 "every variant once in turn; median (min..max) per variant; ratio > 1: the lanes "
-                                 "are faster.\n\n" + ab_md.str();
+                               + md.str() + "\n" + notes.str();
     std::fputs(report.c_str(), stdout);
     if (!out_path.empty()) {
         std::ofstream f(out_path);

@@ -23,20 +23,20 @@
 //
 // Methods (same result up to their error):
 //   direct  O(N r^2) reference, double accumulation.
-//   fft     exact up to rounding: double-precision FFT (kissfft, BSD-3), padded so the circular
-//           convolution equals the linear one (borders identical to direct); O(N log N), cost
-//           nearly independent of r. kissfft runs on lanes of 2, 4 or 8 doubles (SSE2, AVX2,
-//           AVX-512, the widest the CPU runs, picked at run time): each call transforms that many
-//           rows or columns, one per lane, and every set gives the same bits. Real input: two
-//           rows per complex row FFT and only the pw/2 + 1 Hermitian columns transformed; the
-//           kernel's spectrum is real (f is even), two columns per transform. The border weights
-//           sum_q f are exact sums of kernel spans (prefix sums), not a transform.
-//   fast    the fft method in single precision: the same transforms on lanes of twice as many
-//           floats (each plane first scaled by a power of two to at most 1, so that no sum
-//           overflows float), about 1.4x faster. Its error against direct is measured in
-//           tests/test_bloom.cpp and docs/bloom.md: ~5e-7 of the frame's peak, ~2e-5 per pixel
-//           on average; the largest relative errors (~1e-3) are in pixels far darker than the
-//           peak.
+//   fft     exact up to rounding: double-precision FFT (pocketfft, BSD-3, the FFT of numpy and
+//           SciPy; third_party/pocketfft), padded so the circular convolution equals the linear
+//           one (borders identical to direct); O(N log N), cost nearly independent of r. Real-
+//           to-complex transforms of the rows, complex transforms of the pw/2 + 1 Hermitian
+//           columns, complex-to-real transforms back of the frame's rows only; pocketfft runs
+//           several rows or columns at once in its own SIMD lanes (those of the build's target:
+//           SSE2 on a baseline x86-64 build). The kernel's spectrum is real (f is even), two
+//           columns per transform. The border weights sum_q f are exact sums of kernel spans
+//           (prefix sums), not a transform.
+//   fast    the fft method in single precision (each plane first scaled by a power of two to at
+//           most 1, so that no sum overflows float), about 1.5x faster. Its error against direct
+//           is measured in tests/test_bloom.cpp and docs/bloom.md: ~2e-7 of the frame's peak,
+//           ~2e-5 per pixel on average; the largest relative errors (~1e-3) are in pixels far
+//           darker than the peak.
 #pragma once
 
 #include "core/image.h"
@@ -78,21 +78,6 @@ void validate(const BloomOptions& o);
 // Normalised bloom of planar channels (w x h each, in place), no mix and no bright pass.
 void bloom_planes(std::vector<std::vector<double>>& planes, int w, int h, double r, BloomMethod m,
                   int nthreads = 0, const std::function<void(double)>& progress = {});
-
-// The fft method's instruction sets ("sse2", "avx2", "avx512": lanes of 2, 4, 8 doubles) that
-// this build and CPU run, narrowest first; the one it uses is the widest, or the one the
-// environment variable OTM_FFT_ISA names where that runs here.
-std::vector<std::string> bloom_fft_isas();
-std::string bloom_fft_isa();
-// bloom_planes(..., BloomMethod::FFT) on the named instruction set; throws otm::Error naming
-// the sets that run here if `isa` is not one of them
-void bloom_planes_fft(std::vector<std::vector<double>>& planes, int w, int h, double r, const std::string& isa,
-                      int nthreads = 0);
-
-// bloom_planes(..., m) on one implementation of the fft and fast methods: "pocketfft", or
-// today's kissfft lanes on one of bloom_fft_isas(); for the benchmark that compares them
-void bloom_planes_impl(std::vector<std::vector<double>>& planes, int w, int h, double r, BloomMethod m,
-                       const std::string& impl, int nthreads = 0);
 
 // The direct method for output rows [y0, y1) only (the rest of `planes` is left as it was);
 // benchmarks time it on a band and check the other methods against it.

@@ -1,6 +1,0 @@
-// The fft method's convolution: kissfft on lanes of 8 doubles (AVX512); see bloom_fft_impl.h.
-#define OTM_FFT_NS fft_avx512_f64
-#define OTM_FFT_T double
-#define OTM_FFT_BYTES 64
-#define OTM_FFT_ISA_TARGET "avx512f"
-#include "bloom_fft_impl.h"
