@@ -95,14 +95,57 @@ TEST(BloomKernel, MatchesTheFormulaAtSampledPoints)
 TEST(BloomFft, EqualsDirectOnRandomHdr)
 {
     const Image img = random_hdr(97, 61, 1);
-    for (double r : { 0.0, 1.0, 8.0, 32.0, 150.0 }) {  // 150 > the image
+    for (double r : { 1.5, 8.0, 32.0, 150.0 }) {  // 150 > the image
         const Image d = run_bloom(img, r, BloomMethod::Direct), f = run_bloom(img, r, BloomMethod::FFT);
         const double e = max_rel(d, f);
         EXPECT_LE(e, kFftRelTolerance) << "r = " << r;
         std::printf("[ bloom ] r = %g: fft vs direct max relative %.2e\n", r, e);
     }
-    // r = 0 and 1 are the identity
-    EXPECT_EQ(run_bloom(img, 1.0, BloomMethod::Direct).rgba, img.rgba);
+}
+
+// r <= 1: only the centre pixel has d < r, so every method gives back the input's pixels,
+// checked against values known independently of the code under test (set by a formula here)
+TEST(Bloom, RadiusAtMostOneGivesBackTheInputPixels)
+{
+    const int w = 7, h = 5;
+    auto expected = [](size_t i, int c) { return 0.25f * float(1 + 3 * i + size_t(c)); };  // exact in float
+    Image img = Image::make(w, h);
+    for (size_t i = 0; i < img.pixel_count(); ++i)
+        for (int c = 0; c < 3; ++c)
+            img.pixel(i)[c] = expected(i, c);
+    img.pixel(17)[0] = 1.0e4f;  // one bright pixel that a non-identity would spread
+    for (double r : { 0.0, 0.5, 1.0 })
+        for (BloomMethod m : { BloomMethod::Direct, BloomMethod::FFT, BloomMethod::Fast }) {
+            const std::string what = std::string(bloom_method_name(m)) + " r = " + fmt_num(r);
+            BloomOptions o;
+            o.radius = r;
+            o.method = m;
+            Image out;
+            BloomReport rep;
+            EXPECT_FALSE(bloom(out, img, o, nullptr, &rep)) << what;
+            EXPECT_EQ(rep.reason, "bloom skipped: radius <= 1 px is the identity") << what;
+            std::vector<std::vector<double>> planes = rgb_planes(img);
+            bloom_planes(planes, w, h, r, m);
+            for (size_t i = 0; i < img.pixel_count(); ++i)
+                for (int c = 0; c < 3; ++c) {
+                    const float want = i == 17 && c == 0 ? 1.0e4f : expected(i, c);
+                    ASSERT_EQ(out.pixel(i)[c], want) << what << " pixel " << i << " channel " << c;
+                    ASSERT_EQ(planes[size_t(c)][i], double(want)) << what << " (planes) pixel " << i << " channel " << c;
+                }
+        }
+    // Just above 1 it is not: in a 3x1 frame (16, 4, 1) at r = 1.5 the neighbours at d = 1 weigh
+    // f(1) = (1 - 1/1.5)^4 = 1/81, so out = (16 + 4/81) / (1 + 1/81) = 1300/82,
+    // (16/81 + 4 + 1/81) / (1 + 2/81) = 341/83 and (4/81 + 1) / (1 + 1/81) = 85/82
+    Image row = Image::make(3, 1);
+    const float v[3] = { 16.0f, 4.0f, 1.0f };
+    for (int i = 0; i < 3; ++i)
+        row.pixel(size_t(i))[0] = row.pixel(size_t(i))[1] = row.pixel(size_t(i))[2] = v[i];
+    const double want[3] = { 1300.0 / 82, 341.0 / 83, 85.0 / 82 };
+    for (BloomMethod m : { BloomMethod::Direct, BloomMethod::FFT, BloomMethod::Fast }) {
+        const Image out = run_bloom(row, 1.5, m);
+        for (int i = 0; i < 3; ++i)
+            EXPECT_NEAR(out.pixel(size_t(i))[1], want[i], 1e-5 * want[i]) << bloom_method_name(m) << " pixel " << i;
+    }
 }
 
 // The same in double, before the float output rounds the difference away: odd and even
