@@ -10,17 +10,14 @@ target_compile_definitions(otm_ocio PRIVATE OTM_PROJECT_VERSION="${PROJECT_VERSI
 set_target_properties(otm_ocio PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # otm_image: image files, the spatial steps (bloom, night blur), the auto policy, the pipeline.
-set(OTM_FFT_SOURCES src/bloom_fft_sse2_f64.cpp src/bloom_fft_avx2_f64.cpp src/bloom_fft_avx512_f64.cpp
-  src/bloom_fft_sse2_f32.cpp src/bloom_fft_avx2_f32.cpp src/bloom_fft_avx512_f32.cpp)
-add_library(otm_image STATIC src/bloom.cpp ${OTM_FFT_SOURCES} src/night.cpp src/auto.cpp
+add_library(otm_image STATIC src/bloom.cpp src/bloom_pocketfft.cpp src/night.cpp src/auto.cpp
   ../src/io/image_io.cpp ../src/pipeline/pipeline.cpp)
 add_library(ocio_tonemap::image ALIAS otm_image)
 target_include_directories(otm_image PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(otm_image PUBLIC otm_ops OpenImageIO::OpenImageIO OpenEXR::OpenEXR)
+# pocketfft (BSD-3, header-only, vendored): a system include, so that its code is not held to our warnings
+target_include_directories(otm_image SYSTEM PRIVATE ${PROJECT_SOURCE_DIR}/third_party/pocketfft)
 set_target_properties(otm_image PROPERTIES POSITION_INDEPENDENT_CODE ON)
-# The fft method's lanes: no contraction into FMA, which only some instruction sets have, so that
-# every set rounds the same and gives the same bits (bloom_fft_impl.h)
-set_source_files_properties(${OTM_FFT_SOURCES} PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 install(TARGETS otm_ocio otm_image ARCHIVE DESTINATION lib)
 install(DIRECTORY include/ DESTINATION include)

@@ -79,7 +79,6 @@ operator options (from each operator's own table):
 const char* kUsageTail = R"(
 environment:
   OCIO                                the config for --engine ocio when --config is not given
-  OTM_FFT_ISA sse2|avx2|avx512        lanes for bloom fft and fast (same bits) [the widest this CPU runs]
 )";
 
 // The usage text: the commands, then every operator's options from the registry
