@@ -1,4 +1,4 @@
-// ocio-tonemap bench: speed measured side by side in one run (see docs/benchmarks.md).
+// ocio-tonemap-bench: speed measured side by side in one run (see docs/benchmarks.md).
 #include "bench/bench.h"
 
 #include "cli/args.h"

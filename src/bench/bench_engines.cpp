@@ -1,4 +1,4 @@
-// ocio-tonemap bench engines: the speed/accuracy trade of every engine and LUT method, the
+// ocio-tonemap-bench engines: the speed/accuracy trade of every engine and LUT method, the
 // statistics' subsampling, the memcpy floor, and the peers, measured side by side in one run.
 #include "io/image_io.h"
 #include "bench/bench.h"
