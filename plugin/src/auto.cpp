@@ -46,11 +46,10 @@ Recommendation recommend(const Image& img, std::optional<double> nits, double de
         }
     if (!chosen)
         throw Error("internal: no operator took the scene in the auto policy");
-    r.night = operator_info(r.params.op).resolve(r.params, s, r.calibration).night;
-
     // Bloom: what does the chosen curve map to display white?
     r.setup = resolve_setup(r.params, img, s, r.calibration, nthreads);
     const ToneSetup& t = r.setup;
+    r.night = t.night;
     const double white_scene = t.inverse_curve(1.0) / t.scale;
     r.bloom = std::isfinite(white_scene) && s.max > kBloomOverWhite * white_scene;
     const double diag = std::hypot(double(img.width), double(img.height));

@@ -15,16 +15,18 @@ namespace otm::plugin {
 Adaptation measure(const Image& img, const LookDef& look, std::optional<double> nits, int nthreads)
 {
     Adaptation a;
-    a.stats = compute_stats(img, luminance_weights(img.chromaticities), stats_options(look.params, nthreads));
-    a.calibration = resolve_calibration(img, nits ? nits : look.params.nits_per_unit);
-    a.setup = resolve_setup(look.params, img, a.stats, a.calibration, nthreads);
+    ToneResult r = otm::measure(img, look.params, resolve_calibration(img, nits ? nits : look.params.nits_per_unit),
+                                nthreads);
+    a.stats = r.stats;
+    a.calibration = r.calibration;
+    a.setup = std::move(r.setup);
     a.exposure = exposure_for_scale(a.setup.scale);
     return a;
 }
 
 LookProcessor::LookProcessor(OCIO::ConstConfigRcPtr config, const std::string& look, const std::string& src,
                              const std::string& dst, OCIO::OptimizationFlags flags)
-    : look_(recognise_look(config, look))
+    : look_(recognise_look(config, look)), look_adaptive_(look_.adaptive())
 {
     // Own processor per instance: no cache, so dynamic values are never shared
     auto cfg = config->createEditableCopy();
@@ -39,7 +41,7 @@ LookProcessor::LookProcessor(OCIO::ConstConfigRcPtr config, const std::string& l
     } catch (const OCIO::Exception& e) {
         throw Error("--look '" + look + "': OpenColorIO cannot build it (" + e.what() + ")");
     }
-    if (look_.adaptive() && processor_->hasDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY)) {
+    if (look_adaptive_ && processor_->hasDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY)) {
         try {
             auto dp = cpu_->getDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY);
             dynamic_ = OCIO::DynamicPropertyValue::AsGradingPrimary(dp);
@@ -64,7 +66,7 @@ double LookProcessor::exposure() const { return dynamic_ ? dynamic_->getValue().
 
 Adaptation LookProcessor::adapt(const Image& img, std::optional<double> nits, int nthreads)
 {
-    if (!look_.adaptive()) {
+    if (!look_adaptive_) {
         Adaptation a;
         a.setup.explain = "gamma look: nothing to measure";
         return a;

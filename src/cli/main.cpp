@@ -19,6 +19,7 @@
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/strutil.h>
 
 #include <nlohmann/json.hpp>
 
@@ -36,6 +37,15 @@ namespace fs = std::filesystem;
 using namespace otm;
 
 namespace {
+
+// The registry's operator names, e.g. "gamma, normalize, ward94, reinhard, night"
+std::string operator_names(const char* sep)
+{
+    std::vector<std::string> names;
+    for (const Operator* op : operators())
+        names.push_back(op->name());
+    return OIIO::Strutil::join(names, sep);
+}
 
 const char* kUsageHead = R"(usage: ocio-tonemap COMMAND [options]
 
@@ -84,10 +94,8 @@ environment:
 // The usage text: the commands, then every operator's options from the registry
 std::string usage()
 {
-    std::string u = kUsageHead, names;
-    for (const Operator* op : operators())
-        names += (names.empty() ? "" : "|") + op->name();
-    u.replace(u.find("@OPERATORS@"), 11, names);
+    std::string u = kUsageHead;
+    u.replace(u.find("@OPERATORS@"), 11, operator_names("|"));
     u.replace(u.find("@DEFAULT@"), 9, default_operator().name());
     char line[512];
     for (const Operator* op : operators()) {
@@ -121,14 +129,6 @@ const std::vector<std::string> kApplyValued = { "-o", "--operator", "--display",
                                                 "--night-weight", "--night-noise", "--seed", "--fov", "--report" };
 const std::vector<std::string> kApplyFlags = { "--force", "--per-channel", "--json", "--no-acuity" };
 
-// "gamma, normalize, ward94, reinhard, night"
-std::string operator_names()
-{
-    std::string names;
-    for (const Operator* op : operators())
-        names += (names.empty() ? "" : ", ") + op->name();
-    return names;
-}
 
 Options parse_options(const Args& a)
 {
@@ -139,7 +139,7 @@ Options parse_options(const Args& a)
         if (*op == "auto")
             o.auto_operator = true;
         else if (!info)
-            throw Error("--operator: unknown operator '" + *op + "'; expected " + operator_names() + " or auto");
+            throw Error("--operator: unknown operator '" + *op + "'; expected " + operator_names(", ") + " or auto");
         else
             p = info->defaults();
     }

@@ -192,9 +192,7 @@ std::vector<std::string> tagged_looks(const OCIO::ConstConfigRcPtr& config)
 LookDef recognise_look(const OCIO::ConstConfigRcPtr& config, const std::string& name)
 {
     auto unknown = [&](const std::string& why) {
-        std::string names;
-        for (const std::string& n : tagged_looks(config))
-            names += (names.empty() ? "'" : ", '") + n + "'";
+        const std::string names = quoted_list(tagged_looks(config));
         return Error("--look: " + why + "; expected one of " + (names.empty() ? std::string("(none)") : names));
     };
     auto look = config->getLook(name.c_str());

@@ -20,6 +20,8 @@ double ImageStats::dynamic_range_orders() const
 {
     return (min > 0 && max > min) ? std::log10(max / min) : 0.0;
 }
+double ImageStats::robust_range_orders() const { return (p1 > 0 && p999 > p1) ? std::log10(p999 / p1) : 0.0; }
+
 double ImageStats::robust_range_stops() const
 {
     return (p1 > 0 && p99 > p1) ? std::log2(p99 / p1) : 0.0;

@@ -43,6 +43,7 @@ struct ImageStats {
     double dynamic_range_stops() const;   // log2(max/min), 0 without two positive values
     double dynamic_range_orders() const;  // log10(max/min)
     double robust_range_stops() const;    // log2(p99/p1)
+    double robust_range_orders() const;   // log10(p99.9/p1), 0 without two positive percentiles
 };
 
 // Default delta (Reinhard 2002, eq. 1 "a small value"); 1e-5 as pfstools 2.2 pfstmo_reinhard02.

@@ -218,10 +218,7 @@ void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w
     dst.chromaticities = rec709_chromaticities();
 }
 
-namespace {
-
-// Statistics and the resolved setup: everything but the per-pixel pass
-ToneResult measure_and_resolve(const Image& in, const Params& p, const Calibration& cal, int nthreads)
+ToneResult measure(const Image& in, const Params& p, const Calibration& cal, int nthreads)
 {
     ToneResult r;
     r.calibration = cal;
@@ -231,19 +228,17 @@ ToneResult measure_and_resolve(const Image& in, const Params& p, const Calibrati
     return r;
 }
 
-}  // namespace
-
 ToneResult tonemap_image(const Image& in, const Params& p, Display display, const Calibration& cal,
                          int nthreads)
 {
-    ToneResult r = measure_and_resolve(in, p, cal, nthreads);
+    ToneResult r = measure(in, p, cal, nthreads);
     apply_setup(r.image, in, r.setup, r.weights, display, p.gamma, nthreads);
     return r;
 }
 
 ToneResult tonemap_image(Image&& in, const Params& p, Display display, const Calibration& cal, int nthreads)
 {
-    ToneResult r = measure_and_resolve(in, p, cal, nthreads);
+    ToneResult r = measure(in, p, cal, nthreads);
     r.image = std::move(in);
     apply_setup(r.image, r.image, r.setup, r.weights, display, p.gamma, nthreads);
     return r;

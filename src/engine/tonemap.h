@@ -44,6 +44,9 @@ void apply_gamut(GamutPolicy g, const Vec3& w, double rgb[3]);
 // Encodes display-linear RGB in place for the display (Linear: unchanged).
 double encode_display(Display d, double linear, double gamma);
 
+// Statistics (stats_options(p)) and the resolved setup: everything but the per-pixel pass.
+ToneResult measure(const Image& in, const Params& p, const Calibration& cal, int nthreads = 0);
+
 // Statistics, setup, per-pixel map, conversion to Rec.709, encoding: the per-pixel part of the
 // pipeline (pipeline/pipeline.h adds the spatial steps).
 ToneResult tonemap_image(const Image& in, const Params& p, Display display, const Calibration& cal,

@@ -58,10 +58,10 @@ const LookDef& find_look(const std::string& name)
     for (const LookDef& l : all_looks())
         if (l.name == name)
             return l;
-    std::string names;
+    std::vector<std::string> names;
     for (const LookDef& l : all_looks())
-        names += (names.empty() ? "'" : ", '") + l.name + "'";
-    throw Error("--look: unknown look '" + name + "'; expected one of " + names);
+        names.push_back(l.name);
+    throw Error("--look: unknown look '" + name + "'; expected one of " + quoted_list(names));
 }
 
 void validate(const Params& p)

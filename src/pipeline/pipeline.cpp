@@ -7,12 +7,7 @@ namespace otm {
 
 ToneResult measure(const Image& img, const Params& tone, int nthreads)
 {
-    ToneResult r;
-    r.calibration = resolve_calibration(img, tone.nits_per_unit);
-    r.weights = luminance_weights(img.chromaticities);
-    r.stats = compute_stats(img, r.weights, stats_options(tone, nthreads));
-    r.setup = resolve_setup(tone, img, r.stats, r.calibration, nthreads);
-    return r;
+    return measure(img, tone, resolve_calibration(img, tone.nits_per_unit), nthreads);
 }
 
 PipelineResult run_pipeline(const Pipeline& p, Image&& img)

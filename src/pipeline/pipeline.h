@@ -41,7 +41,8 @@ struct PipelineResult {
 // Runs the steps on `img` (consumed: the result's image reuses its memory).
 PipelineResult run_pipeline(const Pipeline& p, Image&& img);
 
-// Steps 2 and 3 alone: the statistics and the resolved setup of `img` for `tone`.
+// Steps 2 and 3 alone: the statistics and the resolved setup of `img` for `tone`, calibrated
+// as the file and tone.nits_per_unit say.
 ToneResult measure(const Image& img, const Params& tone, int nthreads = 0);
 
 }  // namespace otm

@@ -40,4 +40,12 @@ std::string fmt_id(double v)
     return s;
 }
 
+std::string quoted_list(const std::vector<std::string>& names)
+{
+    std::string s;
+    for (const std::string& n : names)
+        s += (s.empty() ? "'" : ", '") + n + "'";
+    return s;
+}
+
 }  // namespace otm

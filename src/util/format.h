@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace otm {
 
@@ -9,6 +10,8 @@ namespace otm {
 std::string fmt_num(double v);
 // Full precision (17 significant digits) for machine-readable output.
 std::string fmt_full(double v);
+// Names for an error message: "'A', 'B', 'C'" ("" for none).
+std::string quoted_list(const std::vector<std::string>& names);
 // A value as an identifier fragment: 0.18 -> "0p18", 2.2 -> "2p2".
 std::string fmt_id(double v);
 

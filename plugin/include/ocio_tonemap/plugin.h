@@ -73,6 +73,7 @@ public:
 
 private:
     LookDef look_;
+    bool look_adaptive_;  // look_.adaptive(): its package has a dynamic scale
     OCIO::ConstProcessorRcPtr processor_;
     OCIO::ConstCPUProcessorRcPtr cpu_;
     OCIO::DynamicPropertyGradingPrimaryRcPtr dynamic_;

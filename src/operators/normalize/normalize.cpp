@@ -68,8 +68,7 @@ public:
     int auto_rank() const override { return 1; }
     std::optional<Params> auto_pick(const SceneFacts& f, std::vector<Decision>& log) const override
     {
-        const ImageStats& s = f.stats;
-        const double orders = (s.p1 > 0 && s.p999 > s.p1) ? std::log10(s.p999 / s.p1) : 0.0;
+        const double orders = f.stats.robust_range_orders();
         if (orders > kLdrOrders)
             return std::nullopt;
         Params p;

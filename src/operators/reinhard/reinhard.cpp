@@ -158,7 +158,7 @@ public:
     int auto_rank() const override { return 2; }
     std::optional<Params> auto_pick(const SceneFacts& f, std::vector<Decision>& log) const override
     {
-        const double orders = (f.stats.p1 > 0 && f.stats.p999 > f.stats.p1) ? std::log10(f.stats.p999 / f.stats.p1) : 0.0;
+        const double orders = f.stats.robust_range_orders();
         Params p;
         p.op = id();
         log.push_back({ "tone_curve", "photographic", "robust range p1..p99.9 is " + fmt_num(orders) + " orders" });
