@@ -10,8 +10,11 @@ add_library(otm_ops STATIC
   operators/registry.cpp operators/gamma/gamma.cpp operators/normalize/normalize.cpp
   operators/ward94/ward94.cpp operators/reinhard/reinhard.cpp operators/night/night.cpp
   engine/calibration.cpp engine/tonemap.cpp)
-target_include_directories(otm_ops PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
-                                          $<INSTALL_INTERFACE:include/ocio_tonemap_core>)
+# Public headers: plugin/include/ocio_tonemap/ only (they include nothing else of ours); src/
+# holds the internal headers, for this tree's targets only
+target_include_directories(otm_ops PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/plugin/include>
+                                          $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                          $<INSTALL_INTERFACE:include>)
 target_link_libraries(otm_ops PUBLIC Imath::Imath OpenImageIO::OpenImageIO_Util nlohmann_json::nlohmann_json
                                      Threads::Threads)
 set_target_properties(otm_ops PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -37,6 +40,4 @@ target_compile_definitions(ocio-tonemap-bench PRIVATE OTM_SOURCE_DIR="${PROJECT_
 
 install(TARGETS otm_ops ARCHIVE DESTINATION lib)
 install(TARGETS ocio-tonemap RUNTIME DESTINATION bin)
-install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION include/ocio_tonemap_core FILES_MATCHING PATTERN "*.h"
-        PATTERN "bench" EXCLUDE PATTERN "cli" EXCLUDE)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/ocio/ DESTINATION share/ocio-tonemap/ocio)

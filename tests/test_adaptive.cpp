@@ -1,6 +1,6 @@
 // Night rendering and "model only what the scene requires".
-#include "engine/calibration.h"
-#include "engine/tonemap.h"
+#include "ocio_tonemap/calibration.h"
+#include "ocio_tonemap/tonemap.h"
 #include "helpers.h"
 #include "ocio_tonemap/auto.h"
 #include "ocio_tonemap/night.h"

@@ -1,6 +1,6 @@
 // Bloom: the lecture's kernel, exact fft against direct, energy, borders, threshold, NaN policy.
 #include "operators/reinhard/reinhard.h"
-#include "operators/registry.h"
+#include "ocio_tonemap/registry.h"
 #include "helpers.h"
 #include "ocio_tonemap/bloom.h"
 #include "scenes/scenes.h"

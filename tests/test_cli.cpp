@@ -1,7 +1,7 @@
 // The command-line contract: analyze --json keys, apply on real files, and parity with
 // pfstools' pfstmo_reinhard02 (a peer, Debian pfstools 2.2).
-#include "core/image.h"
-#include "core/stats.h"
+#include "ocio_tonemap/image.h"
+#include "ocio_tonemap/stats.h"
 #include "helpers.h"
 #include "operators/reinhard/reinhard.h"
 

@@ -1,10 +1,10 @@
 // The generated OCIO config: byte-identical regeneration, ociocheck, and OCIO CPU against the
 // exact engine for every look, on a dense luminance grid and on the real images.
-#include "operators/registry.h"
-#include "config/config_builder.h"
-#include "config/naming.h"
-#include "core/stats.h"
-#include "engine/tonemap.h"
+#include "ocio_tonemap/registry.h"
+#include "ocio_tonemap/config.h"
+#include "ocio_tonemap/naming.h"
+#include "ocio_tonemap/stats.h"
+#include "ocio_tonemap/tonemap.h"
 #include "helpers.h"
 #include "ocio_tonemap/plugin.h"
 #include "operators/gamma/gamma.h"

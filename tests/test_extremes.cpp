@@ -2,10 +2,10 @@
 // engine (every look's parameters and every operator), OCIO CPU through the plugin, and bloom.
 // Required everywhere: finite output inside the display range, monotone in input luminance,
 // finite statistics and adaptive values, and black for an all-black frame.
-#include "operators/registry.h"
-#include "config/config_builder.h"
-#include "config/naming.h"
-#include "engine/tonemap.h"
+#include "ocio_tonemap/registry.h"
+#include "ocio_tonemap/config.h"
+#include "ocio_tonemap/naming.h"
+#include "ocio_tonemap/tonemap.h"
 #include "helpers.h"
 #include "ocio_tonemap/bloom.h"
 #include "ocio_tonemap/plugin.h"
@@ -220,7 +220,7 @@ TEST(Extremes, ExactEngineEveryOperatorAndLook)
             const Image black = Image::make(5, 5);
             expect_every_pixel(tonemap_image(black, p, d, reference_calibration()).image, 0.0f, 0.0f, 0.0f, 1.0f,
                                what + " black frame");
-            // Input policy (engine/tonemap.h), one pixel per rule:
+            // Input policy (ocio_tonemap/tonemap.h), one pixel per rule:
             //   +Inf in one channel: display white (1, 1, 1);  NaN in every channel: 0;
             //   negatives and -Inf: 0 (so the pixel has Y = 0 and is black)
             Image pol = Image::make(3, 1);

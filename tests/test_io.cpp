@@ -1,6 +1,6 @@
 // Reading every file layout the CLI promises, on the real images and on files written here.
-#include "core/image.h"
-#include "core/stats.h"
+#include "ocio_tonemap/image.h"
+#include "ocio_tonemap/stats.h"
 #include "helpers.h"
 #include "scenes/scenes.h"
 

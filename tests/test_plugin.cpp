@@ -1,8 +1,8 @@
 // The plugin: image-adaptive looks through OCIO, against the exact engine, via the CLI.
-#include "operators/registry.h"
-#include "config/config_builder.h"
-#include "config/naming.h"
-#include "engine/tonemap.h"
+#include "ocio_tonemap/registry.h"
+#include "ocio_tonemap/config.h"
+#include "ocio_tonemap/naming.h"
+#include "ocio_tonemap/tonemap.h"
 #include "helpers.h"
 #include "ocio_tonemap/plugin.h"
 #include "scenes/scenes.h"

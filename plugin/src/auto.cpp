@@ -1,6 +1,6 @@
 #include "ocio_tonemap/auto.h"
 
-#include "engine/calibration.h"
+#include "ocio_tonemap/calibration.h"
 #include "util/format.h"
 
 #include <algorithm>

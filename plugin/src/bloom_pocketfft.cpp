@@ -15,7 +15,7 @@
 // r2c / c2c / c2r API with nthreads = 1, parallelised over bands of rows or columns with
 // OIIO::parallel_for like the rest of the bloom.
 #include "bloom_detail.h"
-#include "core/image.h"
+#include "ocio_tonemap/image.h"
 #include "util/bits.h"
 #include "util/parallel.h"
 

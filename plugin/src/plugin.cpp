@@ -1,7 +1,7 @@
 #include "ocio_tonemap/plugin.h"
 
-#include "config/config_builder.h"
-#include "engine/tonemap.h"
+#include "ocio_tonemap/config.h"
+#include "ocio_tonemap/tonemap.h"
 #include "util/format.h"
 
 #include "util/parallel.h"

@@ -2,7 +2,7 @@
 #include "bench/bench.h"
 
 #include "cli/args.h"
-#include "core/image.h"
+#include "ocio_tonemap/image.h"
 #include "ocio_tonemap/bloom.h"
 #include "scenes/scenes.h"
 #include "util/format.h"

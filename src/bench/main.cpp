@@ -2,7 +2,7 @@
 // program of its own beside the CLI (which ships without them); scripts/bench.sh runs it.
 #include "bench/bench.h"
 #include "cli/args.h"
-#include "core/image.h"
+#include "ocio_tonemap/image.h"
 
 #include <OpenColorIO/OpenColorIO.h>
 

@@ -1,6 +1,6 @@
 #include "cli/args.h"
 
-#include "core/image.h"
+#include "ocio_tonemap/image.h"
 
 #include <algorithm>
 #include <cerrno>

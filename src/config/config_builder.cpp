@@ -1,9 +1,9 @@
-#include "config/config_builder.h"
+#include "ocio_tonemap/config.h"
 
-#include "config/naming.h"
-#include "core/color.h"
-#include "core/image.h"
-#include "operators/registry.h"
+#include "ocio_tonemap/naming.h"
+#include "ocio_tonemap/color.h"
+#include "ocio_tonemap/image.h"
+#include "ocio_tonemap/registry.h"
 #include "util/format.h"
 
 #include <Imath/half.h>

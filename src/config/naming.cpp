@@ -1,4 +1,4 @@
-#include "config/naming.h"
+#include "ocio_tonemap/naming.h"
 
 #ifndef OTM_PROJECT_VERSION
 #error "OTM_PROJECT_VERSION must come from CMake"

@@ -1,4 +1,4 @@
-#include "core/color.h"
+#include "ocio_tonemap/color.h"
 
 #include <cmath>
 

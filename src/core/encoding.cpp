@@ -1,4 +1,4 @@
-#include "core/encoding.h"
+#include "ocio_tonemap/encoding.h"
 
 namespace otm {
 

@@ -1,4 +1,4 @@
-#include "core/image.h"
+#include "ocio_tonemap/image.h"
 
 #if defined(__linux__)
 #include <sys/mman.h>

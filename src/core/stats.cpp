@@ -1,4 +1,4 @@
-#include "core/stats.h"
+#include "ocio_tonemap/stats.h"
 
 #include "util/bits.h"
 #include "util/parallel.h"

@@ -1,6 +1,6 @@
-#include "engine/calibration.h"
+#include "ocio_tonemap/calibration.h"
 
-#include "core/units.h"
+#include "ocio_tonemap/units.h"
 
 #include <cmath>
 #include "util/format.h"

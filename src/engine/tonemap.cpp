@@ -1,6 +1,6 @@
-#include "engine/tonemap.h"
+#include "ocio_tonemap/tonemap.h"
 
-#include "core/encoding.h"
+#include "ocio_tonemap/encoding.h"
 #include "util/bits.h"
 #include "util/format.h"
 #include "util/parallel.h"

@@ -1,4 +1,4 @@
-#include "io/image_io.h"
+#include "ocio_tonemap/image_io.h"
 
 #include "util/parallel.h"
 

@@ -6,7 +6,7 @@
 // overflow, a huge scale): the engine redoes those pixels in double.
 #pragma once
 
-#include "operators/operator.h"
+#include "ocio_tonemap/operator.h"
 
 #include <cstdint>
 

@@ -1,7 +1,7 @@
-#include "operators/registry.h"
+#include "ocio_tonemap/registry.h"
 
-#include "core/image.h"
-#include "core/units.h"
+#include "ocio_tonemap/image.h"
+#include "ocio_tonemap/units.h"
 #include "operators/kernel.h"
 #include "util/format.h"
 

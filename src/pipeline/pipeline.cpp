@@ -1,6 +1,6 @@
-#include "pipeline/pipeline.h"
+#include "ocio_tonemap/pipeline.h"
 
-#include "engine/calibration.h"
+#include "ocio_tonemap/calibration.h"
 #include "ocio_tonemap/night.h"
 
 namespace otm {

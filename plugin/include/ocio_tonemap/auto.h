@@ -7,15 +7,15 @@
 //                kBloomOverWhite (2 stops: a light source, not a clipped highlight); radius 1 %
 //                of the frame diagonal (the lecture's 8 px on an 800 px frame), bright pass at
 //                display white, mix 1 (energy above white is spread, energy is conserved).
-// The result is a pipeline (pipeline/pipeline.h): auto chooses, it never runs a step itself.
+// The result is a pipeline (ocio_tonemap/pipeline.h): auto chooses, it never runs a step itself.
 #pragma once
 
-#include "core/image.h"
-#include "engine/tonemap.h"
+#include "ocio_tonemap/image.h"
+#include "ocio_tonemap/tonemap.h"
 #include "ocio_tonemap/bloom.h"
-#include "operators/night/night.h"
-#include "operators/registry.h"
-#include "operators/operator.h"
+#include "ocio_tonemap/vision.h"
+#include "ocio_tonemap/registry.h"
+#include "ocio_tonemap/operator.h"
 
 #include <nlohmann/json.hpp>
 

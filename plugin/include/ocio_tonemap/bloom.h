@@ -39,8 +39,8 @@
 //           darker than the peak.
 #pragma once
 
-#include "core/image.h"
-#include "operators/operator.h"
+#include "ocio_tonemap/image.h"
+#include "ocio_tonemap/operator.h"
 
 #include <functional>
 #include <optional>

@@ -8,7 +8,7 @@
 //     noise to night images for the same reason: rod vision is noisy).
 #pragma once
 
-#include "core/image.h"
+#include "ocio_tonemap/image.h"
 
 #include <string>
 

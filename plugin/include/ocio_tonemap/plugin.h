@@ -7,7 +7,7 @@
 // log-average in cd/m^2 for Ward 1994, robust maximum for normalisation), turns it into the
 // exposure log2(s), and sets it on a CPU processor, without rebuilding the processor.
 // Looks are recognised from the config itself: each of ours ends its description with a tag
-// line naming its operator and parameters (config/config_builder.h), so a regenerated, renamed
+// line naming its operator and parameters (ocio_tonemap/config.h), so a regenerated, renamed
 // or merged config works without a rebuild of the host.
 //
 // Host use, in a few lines:
@@ -21,9 +21,9 @@
 // dynamic value (shared/NOTES.md: the cache shares dynamic values between equal processors).
 #pragma once
 
-#include "core/image.h"
-#include "engine/calibration.h"
-#include "operators/operator.h"
+#include "ocio_tonemap/image.h"
+#include "ocio_tonemap/calibration.h"
+#include "ocio_tonemap/operator.h"
 
 #include <OpenColorIO/OpenColorIO.h>
 

@@ -19,17 +19,16 @@
 //   seeded noise (off by default).
 #pragma once
 
-#include "core/color.h"
-#include "core/image.h"
-#include "operators/operator.h"
+#include "ocio_tonemap/color.h"
+#include "ocio_tonemap/vision.h"
+#include "ocio_tonemap/image.h"
+#include "ocio_tonemap/operator.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace otm {
 
-constexpr double kMesopicLow = 0.005;  // cd/m^2, CIE 191:2010 lower mesopic limit
-constexpr double kMesopicHigh = 5.0;   // cd/m^2, CIE 191:2010 upper mesopic limit
 constexpr double kScotopicX = 0.25, kScotopicY = 0.25;  // Thompson et al. 2002 blue shift
 
 // LRP 1997 eq. 3. XYZ in any consistent units; returns V in the same units, >= 0.
@@ -53,17 +52,6 @@ inline double mesopic_weight(double la_nits)
 inline double visual_acuity(double la_nits)
 {
     return 17.25 * std::atan(1.4 * std::log10(std::max(la_nits, 1e-12)) + 0.35) + 25.72;
-}
-
-enum class VisionClass { Photopic, Mesopic, Scotopic };
-inline VisionClass vision_class(double la_nits)
-{
-    return la_nits >= kMesopicHigh ? VisionClass::Photopic
-                                   : (la_nits <= kMesopicLow ? VisionClass::Scotopic : VisionClass::Mesopic);
-}
-inline const char* vision_class_name(VisionClass v)
-{
-    return v == VisionClass::Photopic ? "photopic" : v == VisionClass::Mesopic ? "mesopic" : "scotopic";
 }
 
 // The per-pixel night map on working-space RGB with matrix to XYZ `m` and its inverse `inv`.

@@ -21,7 +21,7 @@
 // for eq. 3 and [0, 1] for L <= Lwhite with eq. 4.
 #pragma once
 
-#include "operators/operator.h"
+#include "ocio_tonemap/operator.h"
 
 #include <nlohmann/json_fwd.hpp>
 

@@ -1,6 +1,6 @@
 #include "operators/ward94/ward94.h"
 
-#include "operators/operator.h"
+#include "ocio_tonemap/operator.h"
 #include "util/format.h"
 
 #include <nlohmann/json.hpp>

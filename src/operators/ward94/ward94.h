@@ -20,7 +20,7 @@
 //   Valid input: Lwa > 0 (clamped to 1e-10 cd/m^2), Ld_max in (0, 1e4].
 #pragma once
 
-#include "core/units.h"
+#include "ocio_tonemap/units.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
-// The OCIO adapter: generates the config from the operator registry (operators/registry.h),
+// The OCIO adapter: generates the config from the operator registry (ocio_tonemap/registry.h),
 // so the config and the engine share one definition per operator.
 //
-// Each look is its operator's package(): a list of generic steps (operators/package.h) that
+// Each look is its operator's package(): a list of generic steps (ocio_tonemap/package.h) that
 // this file turns into transforms, the same for every operator:
 //   ClampNegative  RangeTransform min 0        Exponent  ExponentTransform, negatives clamp
 //   DynamicScale   FileTransform <id>_scale.ctf: a CTF v2 GradingPrimary (style linear) whose
@@ -16,7 +16,7 @@
 // operator and parameters: the plugin recognises looks from the config itself by it.
 #pragma once
 
-#include "operators/operator.h"
+#include "ocio_tonemap/operator.h"
 
 #include <OpenColorIO/OpenColorIO.h>
 

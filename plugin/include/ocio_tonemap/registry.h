@@ -2,7 +2,7 @@
 // the functions that loop over it. Nothing outside an operator's folder names an operator.
 #pragma once
 
-#include "operators/operator.h"
+#include "ocio_tonemap/operator.h"
 
 #include <string>
 #include <vector>

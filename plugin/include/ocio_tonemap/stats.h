@@ -1,7 +1,7 @@
 // Image statistics that drive the adaptive operators, gathered in one pass.
 //
-// Luminance Y = w . RGB with w from the image's primaries (core/color.h).
-// NaN/Inf policy (also used by the engine, see engine/tonemap.h):
+// Luminance Y = w . RGB with w from the image's primaries (ocio_tonemap/color.h).
+// NaN/Inf policy (also used by the engine, see ocio_tonemap/tonemap.h):
 //   - a pixel with a NaN channel, or an infinite channel, is counted (nan_count, inf_count) and
 //     left out of every sum, minimum, maximum and percentile;
 //   - the log-average takes every finite pixel, with Y <= 0 treated as 0, so that
@@ -17,8 +17,8 @@
 // and for any nthreads.
 #pragma once
 
-#include "core/color.h"
-#include "core/image.h"
+#include "ocio_tonemap/color.h"
+#include "ocio_tonemap/image.h"
 
 #include <cstdint>
 

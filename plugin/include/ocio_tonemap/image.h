@@ -1,11 +1,11 @@
-// In-memory scene-linear image (file I/O: io/image_io.h).
+// In-memory scene-linear image (file I/O: ocio_tonemap/image_io.h).
 //
 // Pixels are interleaved float RGBA (alpha 1 when the file has none), in the primaries given
 // by `chromaticities`. Luminance-only files (Y, or a single R, G or B channel) are expanded to
 // R = G = B = Y, which has luminance Y in any primaries because the weights sum to 1.
 #pragma once
 
-#include "core/color.h"
+#include "ocio_tonemap/color.h"
 
 #include <cstddef>
 #include <cstdlib>

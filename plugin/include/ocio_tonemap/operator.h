@@ -11,13 +11,13 @@
 // its options (docs and validation), the statistics it needs, how it resolves s and f against
 // an image's statistics, f itself in double precision (the reference), its float block kernel
 // (the fast path, tested against the reference), its looks, and the OCIO packaging of each
-// look as a list of generic steps (operators/package.h). The engine, the config builder, the
-// plugin, the auto policy, the bench and the CLI loop over the registry (operators/registry.h)
+// look as a list of generic steps (ocio_tonemap/package.h). The engine, the config builder, the
+// plugin, the auto policy, the bench and the CLI loop over the registry (ocio_tonemap/registry.h)
 // and never switch on a particular operator.
 #pragma once
 
-#include "core/stats.h"
-#include "operators/package.h"
+#include "ocio_tonemap/stats.h"
+#include "ocio_tonemap/package.h"
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -88,7 +88,7 @@ struct ToneSetup {
     double inverse_curve(double Ld) const;
 };
 
-// Calibration of relative scene values to cd/m^2 (engine/calibration.h).
+// Calibration of relative scene values to cd/m^2 (ocio_tonemap/calibration.h).
 struct Calibration {
     double nits_per_unit = 100.0;
     std::string source;

@@ -1,4 +1,4 @@
-// The engine: applies a resolved operator (operators/operator.h) to an image. Two paths:
+// The engine: applies a resolved operator (ocio_tonemap/operator.h) to an image. Two paths:
 //   reference  double precision per pixel: the operator's curve() and premap(), the colour
 //              step, the gamut policy and the exact encoding formulas;
 //   fast       (the default where the operator has one) the operator's float block kernel
@@ -16,10 +16,10 @@
 // result converted to Rec.709 for display.
 #pragma once
 
-#include "core/image.h"
-#include "core/stats.h"
-#include "operators/operator.h"
-#include "operators/registry.h"
+#include "ocio_tonemap/image.h"
+#include "ocio_tonemap/stats.h"
+#include "ocio_tonemap/operator.h"
+#include "ocio_tonemap/registry.h"
 
 namespace otm {
 
@@ -48,7 +48,7 @@ double encode_display(Display d, double linear, double gamma);
 ToneResult measure(const Image& in, const Params& p, const Calibration& cal, int nthreads = 0);
 
 // Statistics, setup, per-pixel map, conversion to Rec.709, encoding: the per-pixel part of the
-// pipeline (pipeline/pipeline.h adds the spatial steps).
+// pipeline (ocio_tonemap/pipeline.h adds the spatial steps).
 ToneResult tonemap_image(const Image& in, const Params& p, Display display, const Calibration& cal,
                          int nthreads = 0);
 // The same, in place: `in` becomes the result's image (no second frame in memory).

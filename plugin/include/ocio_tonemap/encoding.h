@@ -7,7 +7,7 @@
 // Ranges: linear input any double; negative and NaN encode to 0, +Inf to 1.
 #pragma once
 
-#include "core/color.h"
+#include "ocio_tonemap/color.h"
 
 #include <algorithm>
 #include <cmath>

@@ -7,7 +7,7 @@
 //   Rec.709 xy with D65 (0.3127, 0.3290) gives (0.2126390, 0.7151687, 0.0721923), which
 //   BT.709 rounds to 0.2126/0.7152/0.0722; the lecture's 0.21/0.72/0.07 are these rounded. Its 683 lm/W is the luminous efficacy at 555 nm, which turns a spectral
 //   radiance in W/(sr m^2) into cd/m^2; RGB files carry no spectral units, so absolute
-//   luminance comes from the file's calibration instead (see engine/calibration.h).
+//   luminance comes from the file's calibration instead (see ocio_tonemap/calibration.h).
 //
 //   Chromatic adaptation between different whites uses the linear Bradford transform
 //   (Lam 1985; as in ACES and OpenColorIO-Config-ACES).

@@ -3,8 +3,8 @@
 // Radiance files; the default 100 cd/m^2.
 #pragma once
 
-#include "core/image.h"
-#include "operators/operator.h"
+#include "ocio_tonemap/image.h"
+#include "ocio_tonemap/operator.h"
 
 #include <optional>
 

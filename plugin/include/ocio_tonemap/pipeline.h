@@ -2,7 +2,7 @@
 // Pipeline, ocio_tonemap/auto.h), the plugin's hosts and every later one run these steps, in
 // this order:
 //   1. input policy   per pixel in every step: NaN as 0, +Inf as the frame's white, negatives
-//                     as 0 (engine/tonemap.h); the working space from the file's primaries
+//                     as 0 (ocio_tonemap/tonemap.h); the working space from the file's primaries
 //   2. statistics     of the scene as given, with the operator's delta and percentiles
 //                     (stats_options); measured once, before any spatial step, because the
 //                     eye adapts to the scene, and because steps 4 and 5 need them
@@ -17,7 +17,7 @@
 // A step that has nothing to do says so in the log, with the reason.
 #pragma once
 
-#include "engine/tonemap.h"
+#include "ocio_tonemap/tonemap.h"
 #include "ocio_tonemap/bloom.h"
 
 #include <optional>

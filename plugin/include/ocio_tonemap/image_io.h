@@ -1,7 +1,7 @@
 // Image file I/O (OpenImageIO, OpenEXR): the image layer. Nothing below it reads files.
 #pragma once
 
-#include "core/image.h"
+#include "ocio_tonemap/image.h"
 
 #include <optional>
 #include <string>
