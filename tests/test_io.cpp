@@ -208,3 +208,27 @@ TEST(Formats, WriteLeavesNothingBehindOnFailure)
         (void)e, ++n;
     EXPECT_EQ(n, 0);
 }
+
+TEST(Io, DegenerateChromaticitiesAreAOneLineError)
+{
+    // Red and green at the same xy: no triangle, so no RGB -> XYZ matrix
+    const std::string dir = temp_dir("io_chroma");
+    const std::string path = dir + "/degenerate.exr";
+    Image img = Image::make(4, 2);
+    WriteOptions w;
+    w.depth = PixelDepth::Half;
+    w.chromaticities = Chromaticities{ 0.64, 0.33, 0.64, 0.33, 0.15, 0.06, 0.3127, 0.329 };
+    write_image(path, img, w);
+    try {
+        read_image(path);
+        ADD_FAILURE() << "degenerate chromaticities were accepted";
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()), path + ": chromaticities attribute (0.64 0.33 0.64 0.33 0.15 0.06 0.3127 0.329) "
+                                                "is degenerate; expected finite xy, y != 0 (white y > 0) and primaries that span a triangle");
+    }
+    EXPECT_TRUE(rec709_chromaticities().valid());
+    EXPECT_TRUE(acescg_chromaticities().valid());
+    EXPECT_TRUE(ap0_chromaticities().valid());  // blue y = -0.077: imaginary, but a triangle
+    EXPECT_FALSE((Chromaticities{ 0.64, 0.0, 0.3, 0.6, 0.15, 0.06, 0.3127, 0.329 }.valid()));  // y = 0
+    EXPECT_FALSE((Chromaticities{ 0.64, 0.33, 0.3, NAN, 0.15, 0.06, 0.3127, 0.329 }.valid()));
+}

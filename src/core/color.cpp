@@ -1,5 +1,7 @@
 #include "ocio_tonemap/color.h"
 
+#include <Imath/ImathMatrix.h>
+
 #include <cmath>
 
 namespace otm {
@@ -40,15 +42,18 @@ Chromaticities chromaticities_of(WorkingSpace ws)
 
 Mat3 identity3() { return { 1, 0, 0, 0, 1, 0, 0, 0, 1 }; }
 
-Mat3 multiply(const Mat3& a, const Mat3& b)
+// Mat3 is row-major, as Imath's Matrix33 (x[row][col]); Imath does the products and inverses
+static Imath::M33d to_imath(const Mat3& m)
 {
-    Mat3 r{};
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-            r[i * 3 + j] = a[i * 3 + 0] * b[0 * 3 + j] + a[i * 3 + 1] * b[1 * 3 + j]
-                           + a[i * 3 + 2] * b[2 * 3 + j];
-    return r;
+    return Imath::M33d(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8]);
 }
+
+static Mat3 from_imath(const Imath::M33d& m)
+{
+    return { m[0][0], m[0][1], m[0][2], m[1][0], m[1][1], m[1][2], m[2][0], m[2][1], m[2][2] };
+}
+
+Mat3 multiply(const Mat3& a, const Mat3& b) { return from_imath(to_imath(a) * to_imath(b)); }
 
 Vec3 apply(const Mat3& m, const Vec3& v)
 {
@@ -56,16 +61,19 @@ Vec3 apply(const Mat3& m, const Vec3& v)
              m[6] * v[0] + m[7] * v[1] + m[8] * v[2] };
 }
 
-Mat3 invert(const Mat3& m)
+// Gauss-Jordan with partial pivoting; a singular matrix throws (primaries on a line)
+Mat3 invert(const Mat3& m) { return from_imath(to_imath(m).gjInverse(true)); }
+
+bool Chromaticities::valid() const
 {
-    const double a = m[0], b = m[1], c = m[2], d = m[3], e = m[4], f = m[5], g = m[6], h = m[7],
-                 i = m[8];
-    const double A = e * i - f * h, B = -(d * i - f * g), C = d * h - e * g;
-    const double det = a * A + b * B + c * C;
-    const double s = 1.0 / det;
-    return { A * s, -(b * i - c * h) * s, (b * f - c * e) * s,
-             B * s, (a * i - c * g) * s,  -(a * f - c * d) * s,
-             C * s, -(a * h - b * g) * s, (a * e - b * d) * s };
+    for (double v : { rx, ry, gx, gy, bx, by, wx, wy })
+        if (!std::isfinite(v))
+            return false;
+    // Primaries may be imaginary (ACES AP0's blue has y < 0), but not at y = 0
+    if (ry == 0 || gy == 0 || by == 0 || !(wy > 0))
+        return false;
+    // Twice the area of the primaries' triangle in xy
+    return std::fabs((gx - rx) * (by - ry) - (bx - rx) * (gy - ry)) > 1e-9;
 }
 
 static Vec3 xy_to_XYZ(double x, double y) { return { x / y, 1.0, (1.0 - x - y) / y }; }

@@ -1,5 +1,6 @@
 #include "ocio_tonemap/image_io.h"
 
+#include "util/format.h"
 #include "util/parallel.h"
 
 #include <ImfArray.h>
@@ -61,6 +62,18 @@ static void check_readable_file(const std::string& path)
 }
 
 // OpenEXR's RGBA interface reconstructs luminance/chroma (Y, RY, BY) files that OIIO 2.4 rejects.
+// A file's primaries must make an invertible RGB -> XYZ matrix
+static void check_chromaticities(const std::string& path, const Chromaticities& c)
+{
+    if (c.valid())
+        return;
+    std::string xy;
+    for (double v : { c.rx, c.ry, c.gx, c.gy, c.bx, c.by, c.wx, c.wy })
+        xy += (xy.empty() ? "" : " ") + fmt_num(v);
+    throw Error(path + ": chromaticities attribute (" + xy
+                + ") is degenerate; expected finite xy, y != 0 (white y > 0) and primaries that span a triangle");
+}
+
 static Image read_exr_rgba(const std::string& path)
 {
     try {
@@ -87,6 +100,7 @@ static Image read_exr_rgba(const std::string& path)
             const Imf::Chromaticities& c = Imf::chromaticities(hd);
             img.chromaticities = { c.red.x, c.red.y, c.green.x, c.green.y, c.blue.x, c.blue.y, c.white.x, c.white.y };
             img.chromaticities_from_file = true;
+            check_chromaticities(path, img.chromaticities);
         }
         if (Imf::hasWhiteLuminance(hd))
             img.white_luminance = Imf::whiteLuminance(hd);
@@ -219,6 +233,7 @@ Image read_image(const std::string& path)
         const float* v = static_cast<const float*>(c->data());
         img.chromaticities = { v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7] };
         img.chromaticities_from_file = true;
+        check_chromaticities(path, img.chromaticities);
     }
     if (const OIIO::ParamValue* wl = spec.find_attribute("whiteLuminance", OIIO::TypeDesc::FLOAT))
         img.white_luminance = *static_cast<const float*>(wl->data());

@@ -26,6 +26,9 @@ struct Chromaticities {
     double rx, ry, gx, gy, bx, by, wx, wy;
     bool operator==(const Chromaticities& o) const;
     bool approx_equal(const Chromaticities& o, double tol = 1e-4) const;
+    // Finite, primaries' y != 0, white y > 0, and primaries that span a triangle: rgb_to_xyz is
+    // then invertible
+    bool valid() const;
 };
 
 // ITU-R BT.709 primaries, D65 white (also sRGB, IEC 61966-2-1).
