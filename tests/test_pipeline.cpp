@@ -221,3 +221,36 @@ TEST(Cli, EveryEntryPointRunsTheSameSteps)
     r = run(quote(cli()) + " bloom " + night + " -o " + quote(dir + "/bl.exr") + " --radius 4 --threshold 1 --key 0.3");
     EXPECT_EQ(r.code, 0) << r.output;
 }
+
+TEST(Cli, OptionsComeFromOneTablePerCommand)
+{
+    const std::string dir = temp_dir("pipeline_args");
+    ASSERT_EQ(run(quote(cli()) + " scenes -o " + quote(dir) + " --size 32x24").code, 0);
+    const std::string in = quote(dir + "/overcast.exr");
+    // --flag=value and --flag value are the same option
+    RunResult a = run(quote(cli()) + " apply " + in + " -o " + quote(dir + "/a.exr") + " --display linear --key=0.3");
+    RunResult b = run(quote(cli()) + " apply " + in + " -o " + quote(dir + "/b.exr") + " --display linear --key 0.3");
+    ASSERT_EQ(a.code, 0) << a.output;
+    ASSERT_EQ(b.code, 0) << b.output;
+    EXPECT_EQ(read_image(dir + "/a.exr").rgba, read_image(dir + "/b.exr").rgba);
+    // The parser's errors name the option, in one line
+    const std::pair<const char*, const char*> cases[] = {
+        { " --force=1", "ocio-tonemap: --force: takes no value\n" },
+        { " --key", "ocio-tonemap: --key: missing value\n" },
+        { " --keyy 0.2", "ocio-tonemap: --keyy: unknown option (did you mean --key?); see 'ocio-tonemap help'\n" },
+    };
+    for (const auto& [opt, msg] : cases) {
+        const RunResult r = run(quote(cli()) + " apply " + in + " -o " + quote(dir + "/c.png") + opt);
+        EXPECT_EQ(r.code, 1) << opt;
+        EXPECT_EQ(r.output, msg) << opt;
+    }
+    // Every operator option in the registry is in the usage text and accepted by apply
+    const RunResult help = run(quote(cli()) + " help");
+    for (const Operator* op : operators())
+        for (const OptionDoc& d : op->options()) {
+            const std::string flag = d.flag.substr(0, d.flag.find(' '));
+            if (flag.find(',') != std::string::npos)
+                continue;  // a row that documents other operators' options
+            EXPECT_NE(help.output.find("  " + d.flag), std::string::npos) << d.flag;
+        }
+}

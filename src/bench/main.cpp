@@ -24,7 +24,11 @@ commands:
 
 int run(int argc, char** argv)
 {
-    Args a(argc, argv, 1, { "--out", "--csv", "--shared", "--work" }, { "--quick" }, "ocio-tonemap-bench");
+    Args a(argc, argv, 1,
+           { { "--out", "FILE", "Markdown output" }, { "--csv", "FILE", "engines: CSV output" },
+             { "--shared", "DIR", "peers: the real HDR images" }, { "--work", "DIR", "peers: scratch folder" },
+             { "--quick", "", "small frames, seconds" } },
+           "ocio-tonemap-bench");
     const std::string cmd = a.positional.size() == 1 ? a.positional[0] : "";
     if (cmd == "peers") {
         // The CLI under test sits beside this program

@@ -1,5 +1,6 @@
-// Strict command-line parsing: every option is declared with its default, numbers must parse
-// completely, and errors name the option and its valid range.
+// Command-line options: one table per command, from which OIIO's ArgParse parses, the usage
+// text is printed and errors are worded. Numbers must parse completely, and errors name the
+// option (and its valid range, from the operators' validation).
 #pragma once
 
 #include <map>
@@ -9,12 +10,24 @@
 
 namespace otm {
 
+struct OptionSpec {
+    std::string flag;     // "--key"
+    std::string metavar;  // "A|auto"; empty: a flag without a value
+    std::string help;     // one line, with the default in brackets
+};
+using OptionTable = std::vector<OptionSpec>;
+
+// The options of every operator in the registry (Operator::options), as a table.
+OptionTable operator_options();
+// A table as usage lines: "  --flag METAVAR               help".
+std::string usage_lines(const OptionTable& table);
+
 class Args {
 public:
-    // `flags` take no value; every other option listed in `valued` takes one. Any other option
-    // is an error naming it (and `command`, where given).
-    Args(int argc, char** argv, int first, const std::vector<std::string>& valued,
-         const std::vector<std::string>& flags, const std::string& command = "");
+    // Parses argv[first..] against `table` (OIIO ArgParse). Throws otm::Error naming the option:
+    // "X: unknown option[ of 'COMMAND'][ (did you mean Y?)]; see 'ocio-tonemap help'",
+    // "X: missing value", "X: takes no value". `--flag=value` is accepted for valued options.
+    Args(int argc, char** argv, int first, const OptionTable& table, const std::string& command = "");
     std::vector<std::string> positional;
     bool has(const std::string& opt) const { return values_.count(opt) != 0; }
     bool flag(const std::string& opt) const { return flags_.count(opt) != 0; }

@@ -47,7 +47,7 @@ std::string operator_names(const char* sep)
     return OIIO::Strutil::join(names, sep);
 }
 
-const char* kUsageHead = R"(usage: ocio-tonemap COMMAND [options]
+const char* kCommands = R"(usage: ocio-tonemap COMMAND [options]
 
 commands:
   analyze IN [--json]                 image statistics and the operator they call for
@@ -58,58 +58,86 @@ commands:
   demo [--out DIR] [--size WxH]       every operator on every built-in scene, PNGs + contact sheet
   make-config DIR                     generate the OCIO config (config.ocio + luts/) into DIR
   help                                this text
-
-apply options (default in brackets):
-  --operator @OPERATORS@|auto     [@DEFAULT@]
-                                      auto: what 'analyze' recommends (only the effects the scene needs)
-  --report FILE                       with auto: write the decisions and statistics as JSON
-  --display srgb|gamma|linear         output encoding [srgb; gamma for a display-encoding operator]
-                                      linear writes display-linear float (EXR)
-  --engine exact|ocio                 exact: the engine (double reference, float fast path) [exact]
-                                      ocio: the OCIO config's look, adapted by the plugin
-  --config PATH                       OCIO config for --engine ocio [$OCIO, else the bundled ocio/config.ocio]
-  --look NAME                         look for --engine ocio (see 'list')
-  --working-space rec709|acescg       primaries of files without a chromaticities attribute [rec709]
-  --gamut clip|scale|desaturate|none  channels above 1 after the colour step [clip]; --engine ocio: clip, none
-  --depth 8|16|half|float             output sample type [8 for PNG/JPEG, 16 for TIFF, float otherwise]
-  --force                             allow OUT to be the same file as IN
-  --bloom-radius R                    bloom before tone mapping, radius in px [off]
-  --bloom-method direct|fft|fast      [fft]; --bloom-mix A [1]; --bloom-threshold T [none]
-
-bloom options (and the operator options below, for the threshold's display white):
-  --radius R                          kernel radius in px, [0, 4096] (lecture: 8, 32) [8]
-  --method direct|fft|fast            direct O(N r^2) reference, fft exact (double), fast (float) [fft]
-  --mix A                             out = (1-A) I + A bloom(I), [0, 1] [1]
-  --threshold T                       bloom only energy above T x display white of --operator [none]
-  --operator, --working-space, --depth, --force
-
-operator options (from each operator's own table):
 )";
 
-const char* kUsageTail = R"(
-environment:
-  OCIO                                the config for --engine ocio when --config is not given
-)";
+// Each command's own options; apply and bloom add every operator's (operator_options()). The
+// parser, the usage text and the errors all come from these tables.
+const OptionTable kApplyOwn = {
+    { "-o", "OUT", "output image (PNG, TIFF, EXR, ...)" },
+    { "--operator", "NAME|auto", "an operator below [the default operator]; auto: what 'analyze' recommends" },
+    { "--report", "FILE", "with --operator auto: write the decisions and statistics as JSON" },
+    { "--display", "srgb|gamma|linear", "output encoding [srgb; gamma for a display-encoding operator]" },
+    { "--engine", "exact|ocio", "exact: the engine (double reference, float fast path); ocio: the config's look [exact]" },
+    { "--config", "PATH", "OCIO config for --engine ocio [$OCIO, else the bundled ocio/config.ocio]" },
+    { "--look", "NAME", "look for --engine ocio (see 'list')" },
+    { "--working-space", "rec709|acescg", "primaries of files without a chromaticities attribute [rec709]" },
+    { "--gamut", "clip|scale|desaturate|none", "channels above 1 after the colour step [clip]; --engine ocio: clip, none" },
+    { "--depth", "8|16|half|float", "output sample type [8 for PNG/JPEG, 16 for TIFF, float otherwise]" },
+    { "--force", "", "allow OUT to be the same file as IN" },
+    { "--bloom-radius", "R", "bloom before tone mapping, radius in px [off]" },
+    { "--bloom-method", "direct|fft|fast", "[fft]" },
+    { "--bloom-mix", "A", "[1]" },
+    { "--bloom-threshold", "T", "[none]" },
+};
+const OptionTable kBloomOwn = {
+    { "-o", "OUT", "output image (EXR or HDR: scene-linear)" },
+    { "--radius", "R", "kernel radius in px, [0, 4096] (lecture: 8, 32) [8]" },
+    { "--method", "direct|fft|fast", "direct O(N r^2) reference, fft exact (double), fast (float) [fft]" },
+    { "--mix", "A", "out = (1-A) I + A bloom(I), [0, 1] [1]" },
+    { "--threshold", "T", "bloom only energy above T x display white of --operator [none]" },
+    { "--operator", "NAME", "the operator whose display white --threshold uses [the default operator]" },
+    { "--working-space", "rec709|acescg", "primaries of files without a chromaticities attribute [rec709]" },
+    { "--depth", "half|float", "output sample type [float]" },
+    { "--force", "", "allow OUT to be the same file as IN" },
+};
+const OptionTable kAnalyzeOwn = {
+    { "--json", "", "statistics and the recommendation as JSON" },
+    { "--working-space", "rec709|acescg", "primaries of files without a chromaticities attribute [rec709]" },
+};
 
-// The usage text: the commands, then every operator's options from the registry
+OptionTable with_operator_options(OptionTable t)
+{
+    for (const OptionSpec& o : operator_options())
+        if (std::none_of(t.begin(), t.end(), [&](const OptionSpec& x) { return x.flag == o.flag; }))
+            t.push_back(o);
+    return t;
+}
+
+const OptionTable& apply_table()
+{
+    static const OptionTable t = with_operator_options(kApplyOwn);
+    return t;
+}
+
+const OptionTable& bloom_table()
+{
+    static const OptionTable t = with_operator_options(kBloomOwn);
+    return t;
+}
+
+const OptionTable& analyze_table()
+{
+    // Of the operators' options, only those the measurement uses
+    static const OptionTable t = [] {
+        OptionTable v = kAnalyzeOwn;
+        for (const OptionSpec& o : operator_options())
+            if (o.flag == "--nits-per-unit" || o.flag == "--delta")
+                v.push_back(o);
+        return v;
+    }();
+    return t;
+}
+
+// The usage text: the commands, then each table
 std::string usage()
 {
-    std::string u = kUsageHead;
-    u.replace(u.find("@OPERATORS@"), 11, operator_names("|"));
-    u.replace(u.find("@DEFAULT@"), 9, default_operator().name());
-    char line[512];
-    for (const Operator* op : operators()) {
-        bool first = true;
-        for (const OptionDoc& d : op->options()) {
-            const std::string range = d.range.empty() ? "" : ", " + d.range;
-            const std::string def = d.default_value.empty() ? "" : " [" + d.default_value + "]";
-            std::snprintf(line, sizeof line, "  %-10s %-24s %s%s%s\n", first ? (op->name() + ":").c_str() : "",
-                          d.flag.c_str(), d.help.c_str(), range.c_str(), def.c_str());
-            u += line;
-            first = false;
-        }
-    }
-    return u + kUsageTail;
+    std::string u = std::string(kCommands) + "\napply options:\n" + usage_lines(kApplyOwn) + "\nbloom options:\n"
+                    + usage_lines(kBloomOwn);
+    for (size_t at; (at = u.find("[the default operator]")) != std::string::npos;)
+        u.replace(at, 22, "[" + default_operator().name() + "]");
+    return u + "\nanalyze options:\n" + usage_lines(analyze_table())
+           + "\noperator options (apply; bloom, for --threshold):\n" + usage_lines(operator_options())
+           + "\nenvironment:\n  OCIO                               the config for --engine ocio when --config is not given\n";
 }
 
 struct Options {
@@ -120,15 +148,6 @@ struct Options {
     WorkingSpace ws = WorkingSpace::Rec709;
     PixelDepth depth = PixelDepth::Auto;
 };
-
-const std::vector<std::string> kApplyValued = { "-o", "--operator", "--display", "--gamma", "--engine",
-                                                "--working-space", "--gamut", "--depth", "--max-percentile", "--config", "--look",
-                                                "--ld-max", "--nits-per-unit", "--key", "--delta", "--white",
-                                                "--saturation", "--bloom-radius", "--bloom-method", "--bloom-mix",
-                                                "--bloom-threshold", "--radius", "--method", "--mix", "--threshold",
-                                                "--night-weight", "--night-noise", "--seed", "--fov", "--report" };
-const std::vector<std::string> kApplyFlags = { "--force", "--per-channel", "--json", "--no-acuity" };
-
 
 Options parse_options(const Args& a)
 {
@@ -300,7 +319,7 @@ nlohmann::ordered_json stats_json(const ImageStats& s, const std::vector<Figure>
 
 int cmd_analyze(int argc, char** argv)
 {
-    Args a(argc, argv, 2, { "--working-space", "--nits-per-unit", "--delta" }, { "--json" });
+    Args a(argc, argv, 2, analyze_table(), "analyze");
     if (a.positional.size() != 1)
         throw Error("analyze: expected one input file, got " + std::to_string(a.positional.size()));
     Options o = parse_options(a);
@@ -432,7 +451,7 @@ void check_report_dir(const std::string& report)
 
 int cmd_apply(int argc, char** argv)
 {
-    Args a(argc, argv, 2, kApplyValued, kApplyFlags);
+    Args a(argc, argv, 2, apply_table());
     const auto [in, out] = input_and_output(a, "apply");
     Options o = parse_options(a);
     if (a.str("--engine").value_or("exact") == "ocio")
@@ -496,17 +515,9 @@ int cmd_apply(int argc, char** argv)
     return 0;
 }
 
-// bloom's own options: the kernel's, and those of the operator whose display white the bright
-// pass uses; apply's output options (display, engine, gamut, report...) are refused
-const std::vector<std::string> kBloomValued = { "-o", "--radius", "--method", "--mix", "--threshold", "--operator",
-                                                "--working-space", "--depth", "--gamma", "--max-percentile",
-                                                "--ld-max", "--nits-per-unit", "--key", "--delta", "--white",
-                                                "--saturation", "--night-weight", "--fov" };
-const std::vector<std::string> kBloomFlags = { "--force", "--per-channel" };
-
 int cmd_bloom(int argc, char** argv)
 {
-    Args a(argc, argv, 2, kBloomValued, kBloomFlags, "bloom");
+    Args a(argc, argv, 2, bloom_table(), "bloom");
     const auto [in, out] = input_and_output(a, "bloom");
     if (!a.has("--radius"))
         throw Error("--radius: required; expected 0 <= radius <= 4096 pixels (the lecture uses 8 and 32)");
@@ -560,7 +571,7 @@ std::pair<int, int> parse_size(const Args& a, int w, int h)
 
 int cmd_scenes(int argc, char** argv)
 {
-    Args a(argc, argv, 2, { "-o", "--size" }, {});
+    Args a(argc, argv, 2, { { "-o", "DIR", "output folder" }, { "--size", "WxH", "[640x480]" } }, "scenes");
     auto dir = a.str("-o");
     if (!dir)
         throw Error("scenes: -o DIR is required");
@@ -599,7 +610,7 @@ void paste_tile(OIIO::ImageBuf& sheet, const Image& tile, int x, int y)
 
 int cmd_demo(int argc, char** argv)
 {
-    Args a(argc, argv, 2, { "--out", "--size" }, {});
+    Args a(argc, argv, 2, { { "--out", "DIR", "[out]" }, { "--size", "WxH", "[320x240]" } }, "demo");
     const std::string dir = a.str("--out").value_or("out");
     auto [w, h] = parse_size(a, 320, 240);
     fs::create_directories(dir);
@@ -672,7 +683,7 @@ int cmd_demo(int argc, char** argv)
 
 int cmd_make_config(int argc, char** argv)
 {
-    Args a(argc, argv, 2, {}, {});
+    Args a(argc, argv, 2, {}, "make-config");
     if (a.positional.size() != 1)
         throw Error("make-config: expected one output folder");
     write_config(a.positional[0]);
