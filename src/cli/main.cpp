@@ -29,6 +29,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -250,6 +251,19 @@ Options parse_options(const Args& a)
     return o;
 }
 
+// Reports bloom progress on stderr every 10 %, once a run has taken more than a second
+std::function<void(double)> bloom_progress()
+{
+    const auto start = std::chrono::steady_clock::now();
+    return [start, last = -1](double f) mutable {
+        const int tenth = int(f * 10);
+        if (tenth > last && seconds_since(start) > 1.0) {
+            last = tenth;
+            std::fprintf(stderr, "bloom: %d%%\n", tenth * 10);
+        }
+    };
+}
+
 BloomOptions parse_bloom(const Args& a, const std::string& prefix)
 {
     BloomOptions b;
@@ -265,16 +279,7 @@ BloomOptions parse_bloom(const Args& a, const std::string& prefix)
         b.mix = *m;
     if (auto t = a.num(prefix + "threshold"))
         b.threshold = *t;
-    // Report progress on stderr every 10 %, once a run has taken more than a second
-    const auto start = std::chrono::steady_clock::now();
-    b.progress = [start](double f) {
-        static int last = -1;
-        const int tenth = int(f * 10);
-        if (tenth > last && seconds_since(start) > 1.0) {
-            last = tenth;
-            std::fprintf(stderr, "bloom: %d%%\n", tenth * 10);
-        }
-    };
+    b.progress = bloom_progress();
     validate(b);
     return b;
 }
@@ -470,6 +475,7 @@ int cmd_apply(int argc, char** argv)
     if (a.has("--bloom-radius"))
         pl.bloom = parse_bloom(a, "--bloom-");
     std::optional<Recommendation> rec;
+    std::optional<ToneResult> measured;  // auto has measured the scene already
     const char* prefix = "";
     if (o.auto_operator) {
         rec = recommend(img, o.params.nits_per_unit, o.params.delta);
@@ -487,12 +493,16 @@ int cmd_apply(int argc, char** argv)
         pl.tone = t;
         if (rec->bloom && !pl.bloom) {
             BloomOptions bo = rec->bloom_options;
-            bo.progress = parse_bloom(a, "--bloom-").progress;
+            bo.progress = bloom_progress();
             pl.bloom = bo;
         }
+        // Its statistics and setup serve the pipeline (the user's options above change neither,
+        // but for the gamut policy the setup carries)
+        measured = ToneResult{ {}, rec->stats, rec->setup, rec->calibration, luminance_weights(img.chromaticities) };
+        measured->setup.gamut = t.gamut;
         prefix = "auto: ";
     }
-    const PipelineResult r = run_pipeline(pl, std::move(img));
+    const PipelineResult r = run_pipeline(pl, std::move(img), measured ? &*measured : nullptr);
     for (const std::string& line : r.log)
         std::fprintf(stderr, "%s%s\n", prefix, line.c_str());
     WriteOptions w;

@@ -10,11 +10,11 @@ ToneResult measure(const Image& img, const Params& tone, int nthreads)
     return measure(img, tone, resolve_calibration(img, tone.nits_per_unit), nthreads);
 }
 
-PipelineResult run_pipeline(const Pipeline& p, Image&& img)
+PipelineResult run_pipeline(const Pipeline& p, Image&& img, const ToneResult* measured)
 {
     PipelineResult out;
     // Statistics and setup of the scene as given
-    out.tone = measure(img, p.tone, p.nthreads);
+    out.tone = measured ? *measured : measure(img, p.tone, p.nthreads);
     const ToneSetup& t = out.tone.setup;
     // Night acuity and noise
     if (t.night) {

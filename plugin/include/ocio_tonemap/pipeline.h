@@ -38,8 +38,10 @@ struct PipelineResult {
     std::vector<std::string> log;   // one line per spatial step: what ran, and why
 };
 
-// Runs the steps on `img` (consumed: the result's image reuses its memory).
-PipelineResult run_pipeline(const Pipeline& p, Image&& img);
+// Runs the steps on `img` (consumed: the result's image reuses its memory). `measured`, when
+// given, is steps 2 and 3 already done for this image and p.tone (the auto policy's), and
+// is used instead of measuring again.
+PipelineResult run_pipeline(const Pipeline& p, Image&& img, const ToneResult* measured = nullptr);
 
 // Steps 2 and 3 alone: the statistics and the resolved setup of `img` for `tone`, calibrated
 // as the file and tone.nits_per_unit say.
