@@ -63,6 +63,11 @@ commands:
 
 // Each command's own options; apply and bloom add every operator's (operator_options()). The
 // parser, the usage text and the errors all come from these tables.
+// Rows more than one command has
+const OptionSpec kWorkingSpaceOption = { "--working-space", "rec709|acescg",
+                                         "primaries of files without a chromaticities attribute [rec709]" };
+const OptionSpec kForceOption = { "--force", "", "allow OUT to be the same file as IN" };
+
 const OptionTable kApplyOwn = {
     { "-o", "OUT", "output image (PNG, TIFF, EXR, ...)" },
     { "--operator", "NAME|auto", "an operator below [the default operator]; auto: what 'analyze' recommends" },
@@ -71,10 +76,10 @@ const OptionTable kApplyOwn = {
     { "--engine", "exact|ocio", "exact: the engine (double reference, float fast path); ocio: the config's look [exact]" },
     { "--config", "PATH", "OCIO config for --engine ocio [$OCIO, else the bundled ocio/config.ocio]" },
     { "--look", "NAME", "look for --engine ocio (see 'list')" },
-    { "--working-space", "rec709|acescg", "primaries of files without a chromaticities attribute [rec709]" },
+    kWorkingSpaceOption,
     { "--gamut", "clip|scale|desaturate|none", "channels above 1 after the colour step [clip]; --engine ocio: clip, none" },
     { "--depth", "8|16|half|float", "output sample type [8 for PNG/JPEG, 16 for TIFF, float otherwise]" },
-    { "--force", "", "allow OUT to be the same file as IN" },
+    kForceOption,
     { "--bloom-radius", "R", "bloom before tone mapping, radius in px [off]" },
     { "--bloom-method", "direct|fft|fast", "[fft]" },
     { "--bloom-mix", "A", "[1]" },
@@ -87,13 +92,13 @@ const OptionTable kBloomOwn = {
     { "--mix", "A", "out = (1-A) I + A bloom(I), [0, 1] [1]" },
     { "--threshold", "T", "bloom only energy above T x display white of --operator [none]" },
     { "--operator", "NAME", "the operator whose display white --threshold uses [the default operator]" },
-    { "--working-space", "rec709|acescg", "primaries of files without a chromaticities attribute [rec709]" },
+    kWorkingSpaceOption,
     { "--depth", "half|float", "output sample type [float]" },
-    { "--force", "", "allow OUT to be the same file as IN" },
+    kForceOption,
 };
 const OptionTable kAnalyzeOwn = {
     { "--json", "", "statistics and the recommendation as JSON" },
-    { "--working-space", "rec709|acescg", "primaries of files without a chromaticities attribute [rec709]" },
+    kWorkingSpaceOption,
 };
 
 OptionTable with_operator_options(OptionTable t)
