@@ -29,7 +29,7 @@ endif()
 add_library(otm_scenes STATIC scenes/scenes.cpp)
 target_link_libraries(otm_scenes PUBLIC otm_ops)
 
-add_executable(ocio-tonemap cli/main.cpp cli/args.cpp)
+add_executable(ocio-tonemap cli/main.cpp cli/args.cpp cli/progress.cpp)
 target_link_libraries(ocio-tonemap PRIVATE otm_image otm_ocio otm_scenes)
 target_compile_definitions(ocio-tonemap PRIVATE OTM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

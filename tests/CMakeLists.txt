@@ -13,6 +13,7 @@ endfunction()
 
 otm_test(test_core core)
 otm_test(test_io core)
+otm_test(test_plate io)
 otm_test(test_cli core)
 otm_test(test_config config)
 

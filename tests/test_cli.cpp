@@ -141,7 +141,9 @@ TEST(Cli, AnalyzeJsonHasTheContractKeys)
     EXPECT_EQ(rec["bloom"], false);
     ASSERT_TRUE(rec.contains("night"));
     EXPECT_EQ(rec["night"], false);
-    EXPECT_EQ(j.size(), 21u) << "20 statistics keys and the recommendation";
+    ASSERT_TRUE(j.contains("file"));  // the file's layout (windows, channels, parts)
+    EXPECT_EQ(j["file"]["data_window"], json({ 0, 0, j["width"].get<int>(), j["height"].get<int>() }));
+    EXPECT_EQ(j.size(), 22u) << "20 statistics keys, the file's layout and the recommendation";
 }
 
 TEST(Cli, ApplyEveryOperatorAndDisplay)
@@ -180,22 +182,24 @@ TEST(Cli, ErrorsNameTheParameterAndLeaveNoOutput)
     const std::string dir = temp_dir("cli_errors");
     ASSERT_EQ(run(quote(cli()) + " scenes -o " + quote(dir) + " --size 16x16").code, 0);
     const std::string in = quote(dir + "/overcast.exr"), out = dir + "/o.png";
+    // Exit status 2 for a command line the tool cannot run, 1 for a file it cannot use
     struct Case {
         std::string args, message;
+        int code;
     };
     const Case cases[] = {
-        { "apply " + in + " -o " + quote(out) + " --key 0", "--key: 0 is out of range; expected 0 < key <= 1, or auto" },
-        { "apply " + in + " -o " + quote(out) + " --key nan", "--key: nan is out of range; expected 0 < key <= 1, or auto" },
-        { "apply " + in + " -o " + quote(out) + " --key abc", "--key: 'abc' is not a number" },
-        { "apply " + in + " -o " + quote(out) + " --operator drago", "--operator: unknown operator 'drago'" },
-        { "apply " + quote(dir + "/none.exr") + " -o " + quote(out), dir + "/none.exr: no such file" },
-        { "apply " + in + " -o " + quote(out) + " --white -2", "--white: -2 is out of range" },
-        { "apply " + in + " -o " + quote(out) + " --gamma 0", "--gamma: 0 is out of range; expected 1 <= gamma <= 3" },
-        { "apply " + in + " -o " + in, "output is the same file as the input; pass --force to overwrite it" },
+        { "apply " + in + " -o " + quote(out) + " --key 0", "--key: 0 is out of range; expected 0 < key <= 1, or auto", 2 },
+        { "apply " + in + " -o " + quote(out) + " --key nan", "--key: nan is out of range; expected 0 < key <= 1, or auto", 2 },
+        { "apply " + in + " -o " + quote(out) + " --key abc", "--key: 'abc' is not a number", 2 },
+        { "apply " + in + " -o " + quote(out) + " --operator drago", "--operator: unknown operator 'drago'", 2 },
+        { "apply " + quote(dir + "/none.exr") + " -o " + quote(out), dir + "/none.exr: no such file", 1 },
+        { "apply " + in + " -o " + quote(out) + " --white -2", "--white: -2 is out of range", 2 },
+        { "apply " + in + " -o " + quote(out) + " --gamma 0", "--gamma: 0 is out of range; expected 1 <= gamma <= 3", 2 },
+        { "apply " + in + " -o " + in, "output is the same file as the input; pass --force to overwrite it", 1 },
     };
     for (const Case& c : cases) {
         const RunResult r = run(quote(cli()) + " " + c.args);
-        EXPECT_EQ(r.code, 1) << c.args;
+        EXPECT_EQ(r.code, c.code) << c.args;
         EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << "\n" << r.output;
         EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << "one line: " << r.output;
         EXPECT_FALSE(std::filesystem::exists(out)) << c.args;
@@ -220,7 +224,7 @@ TEST(Peer, ReinhardMatchesPfstmoReinhard02)
         const std::string pfs = dir + "/pfs.exr", ours = dir + "/ours.exr";
         ASSERT_EQ(run("pfsinexr " + quote(in) + " | pfstmo_reinhard02 --key 0.18 | pfsoutexr " + quote(pfs)).code, 0);
         const RunResult r = run(quote(cli()) + " apply " + quote(in) + " -o " + quote(ours)
-                                + " --operator reinhard --key 0.18 --white max --delta 1e-5 --display linear --gamut none");
+                                + " --operator reinhard --key 0.18 --white max --delta 1e-5 --display linear --gamut none --depth float");
         ASSERT_EQ(r.code, 0) << r.output;
         const Image a = read_image(pfs), b = read_image(ours);
         ASSERT_EQ(a.pixel_count(), b.pixel_count());

@@ -28,11 +28,27 @@ TEST(RealFiles, ScanlineTiledMultiResolutionAndMultiView)
     EXPECT_EQ(gg.height, 860);
     const Image bonita = read_image(d + "/MultiResolution/Bonita.exr");  // first mip level
     EXPECT_GT(bonita.width, 0);
-    const Image adj = read_image(d + "/MultiView/Adjuster.exr");  // unprefixed R,G,B = default view
+    // Multi-view: the view is chosen, never guessed; the default (first) view is unprefixed R,G,B
+    try {
+        read_image(d + "/MultiView/Adjuster.exr");
+        ADD_FAILURE() << "a multi-view file needs a view";
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()), d + "/MultiView/Adjuster.exr: multi-view file (views center, left, right); "
+                                             "choose one with --view NAME (the other views pass through untouched)");
+    }
+    ReadOptions centre;
+    centre.view = "center";
+    const Image adj = read_image(d + "/MultiView/Adjuster.exr", centre);
     EXPECT_FALSE(adj.luminance_only);
-    const Image fog = read_image(d + "/MultiView/Fog.exr");  // Y, right.Y
+    ReadOptions left, right;
+    left.view = "left", right.view = "right";
+    const Image fog = read_image(d + "/MultiView/Fog.exr", left);  // Y, right.Y
     EXPECT_TRUE(fog.luminance_only);
     EXPECT_EQ(fog.pixel(1234)[0], fog.pixel(1234)[2]);
+    const Image fog_right = read_image(d + "/MultiView/Fog.exr", right);
+    ASSERT_TRUE(file_info(fog_right));
+    EXPECT_EQ(file_info(fog_right)->colour_channels, std::vector<std::string>{ "right.Y" });
+    EXPECT_EQ(file_info(fog_right)->passthrough_channels, std::vector<std::string>{ "Y" });
 }
 
 TEST(RealFiles, ChromaticitiesAndWhiteLuminanceAttributes)

@@ -204,7 +204,7 @@ TEST(Cli, EveryEntryPointRunsTheSameSteps)
     // --engine ocio with a gamut policy no OCIO display has: refused, nothing written
     for (const char* g : { "scale", "desaturate" }) {
         r = run(quote(cli()) + " apply " + night + " -o " + quote(dir + "/g.png") + " --engine ocio --look 'Normalize' --gamut " + g);
-        EXPECT_EQ(r.code, 1) << r.output;
+        EXPECT_EQ(r.code, 2) << r.output;  // a usage error
         EXPECT_EQ(r.output, std::string("ocio-tonemap: --gamut: ") + g
                                 + " is not available with --engine ocio (an OCIO display clips each channel); expected "
                                   "clip or none, or --engine exact\n");
@@ -213,7 +213,7 @@ TEST(Cli, EveryEntryPointRunsTheSameSteps)
     // bloom refuses apply's options instead of ignoring them
     for (const char* opt : { "--display linear", "--engine ocio", "--gamut scale", "--report x.json", "--bloom-radius 4" }) {
         r = run(quote(cli()) + " bloom " + night + " -o " + quote(dir + "/bl.exr") + " --radius 4 " + opt);
-        EXPECT_EQ(r.code, 1) << opt << "\n" << r.output;
+        EXPECT_EQ(r.code, 2) << opt << "\n" << r.output;
         const std::string flag = std::string(opt).substr(0, std::string(opt).find(' '));
         EXPECT_EQ(r.output, "ocio-tonemap: " + flag + ": unknown option of 'bloom'; see 'ocio-tonemap help'\n") << opt;
     }
@@ -241,7 +241,7 @@ TEST(Cli, OptionsComeFromOneTablePerCommand)
     };
     for (const auto& [opt, msg] : cases) {
         const RunResult r = run(quote(cli()) + " apply " + in + " -o " + quote(dir + "/c.png") + opt);
-        EXPECT_EQ(r.code, 1) << opt;
+        EXPECT_EQ(r.code, 2) << opt;  // usage errors
         EXPECT_EQ(r.output, msg) << opt;
     }
     // Every operator option in the registry is in the usage text and accepted by apply

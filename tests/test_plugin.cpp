@@ -54,10 +54,11 @@ void engines_agree(const std::string& in, const std::string& dir)
     const Image src = read_image(in);
     for (const LookDef& l : all_looks()) {
         const std::string a = dir + "/exact.exr", b = dir + "/ocio.exr";
-        RunResult r = run(quote(cli()) + " apply " + quote(in) + " -o " + quote(a) + exact_args(l));
+        // Float output: a half input would otherwise give half (the default follows the input)
+        RunResult r = run(quote(cli()) + " apply " + quote(in) + " -o " + quote(a) + exact_args(l) + " --depth float");
         ASSERT_EQ(r.code, 0) << r.output;
         r = run(quote(cli()) + " apply " + quote(in) + " -o " + quote(b) + " --engine ocio --config "
-                + quote(config_path()) + " --look " + quote(l.name) + " --display linear");
+                + quote(config_path()) + " --look " + quote(l.name) + " --display linear --depth float");
         ASSERT_EQ(r.code, 0) << r.output;
         const double d = max_difference(read_image(a), read_image(b), true, src);
         EXPECT_LE(d, kDisplayLinearTolerance) << in << " " << l.name;

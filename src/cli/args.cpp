@@ -57,7 +57,7 @@ Args::Args(int argc, char** argv, int first, const OptionTable& table, const std
         const size_t eq = w.find('=');
         if (w.rfind("--", 0) == 0 && eq != std::string::npos && find(w.substr(0, eq))) {
             if (find(w.substr(0, eq))->metavar.empty())
-                throw Error(w.substr(0, eq) + ": takes no value");
+                throw UsageError(w.substr(0, eq) + ": takes no value");
             words.push_back(w.substr(0, eq));
             words.push_back(w.substr(eq + 1));
         } else {
@@ -86,12 +86,12 @@ Args::Args(int argc, char** argv, int first, const OptionTable& table, const std
     if (e.rfind("Invalid option", 0) == 0) {
         const size_t dm = e.find("(did you mean ");
         const std::string hint = dm == std::string::npos ? "" : " " + e.substr(dm, e.find(')', dm) - dm + 1);
-        throw Error(opt + ": unknown option" + (command.empty() ? "" : " of '" + command + "'") + hint
+        throw UsageError(opt + ": unknown option" + (command.empty() ? "" : " of '" + command + "'") + hint
                     + "; see 'ocio-tonemap help'");
     }
     if (e.rfind("Missing parameter", 0) == 0)
-        throw Error(opt + ": missing value");
-    throw Error("command line: " + e);
+        throw UsageError(opt + ": missing value");
+    throw UsageError("command line: " + e);
 }
 
 std::optional<std::string> Args::str(const std::string& opt) const
@@ -111,7 +111,7 @@ std::optional<double> Args::num(const std::string& opt) const
     char* end = nullptr;
     const double v = std::strtod(s->c_str(), &end);
     if (s->empty() || end != s->c_str() + s->size())
-        throw Error(opt + ": '" + *s + "' is not a number");
+        throw UsageError(opt + ": '" + *s + "' is not a number");
     return v;
 }
 
@@ -121,7 +121,7 @@ std::optional<int> Args::integer(const std::string& opt) const
     if (!v)
         return std::nullopt;
     if (!(std::fabs(*v) < 1e9) || std::floor(*v) != *v)
-        throw Error(opt + ": '" + *str(opt) + "' is not an integer");
+        throw UsageError(opt + ": '" + *str(opt) + "' is not an integer");
     return int(*v);
 }
 

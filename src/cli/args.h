@@ -3,12 +3,33 @@
 // option (and its valid range, from the operators' validation).
 #pragma once
 
+#include "ocio_tonemap/image.h"
+
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace otm {
+
+// A command line the tool cannot run (unknown option, missing value, bad range): exit status 2.
+// Runtime failures (files, data) are plain otm::Error: exit status 1.
+struct UsageError : Error {
+    using Error::Error;
+};
+
+// Runs f; an otm::Error it throws becomes a UsageError (option validation by the library)
+template <class F>
+auto as_usage(F&& f) -> decltype(f())
+{
+    try {
+        return f();
+    } catch (const UsageError&) {
+        throw;
+    } catch (const Error& e) {
+        throw UsageError(e.what());
+    }
+}
 
 struct OptionSpec {
     std::string flag;     // "--key"

@@ -1,6 +1,7 @@
 // ocio-tonemap: one function per command (after pbrt-v4's cmd/ tools).
 #include "ocio_tonemap/image_io.h"
 #include "cli/args.h"
+#include "cli/progress.h"
 #include "ocio_tonemap/config.h"
 #include "ocio_tonemap/naming.h"
 #include "ocio_tonemap/auto.h"
@@ -20,6 +21,7 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/strutil.h>
+#include <OpenEXR/OpenEXRConfig.h>
 
 #include <nlohmann/json.hpp>
 
@@ -33,6 +35,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 using namespace otm;
@@ -48,18 +51,42 @@ std::string operator_names(const char* sep)
     return OIIO::Strutil::join(names, sep);
 }
 
-const char* kCommands = R"(usage: ocio-tonemap COMMAND [options]
+const char* kCommands = R"(usage: ocio-tonemap [-v|-q] [--progress] COMMAND [options]
+       ocio-tonemap COMMAND --help        one command's options
+       ocio-tonemap --version
 
 commands:
   analyze IN [--json]                 image statistics and the operator they call for
   apply IN -o OUT [options]           tone-map one image
   list                                operators, their options and defaults
-  bloom IN -o OUT --radius R [options] the lecture's bloom on scene-linear HDR (writes float EXR)
+  bloom IN -o OUT --radius R [options] the lecture's bloom on scene-linear HDR (writes EXR)
   scenes -o DIR [--size WxH]          write the built-in HDR scenes as EXR
   demo [--out DIR] [--size WxH]       every operator on every built-in scene, PNGs + contact sheet
   make-config DIR                     generate the OCIO config (config.ocio + luts/) into DIR
-  help                                this text
+  help [COMMAND]                      this text, or one command's
+
+global options (before or after the command):
+  -v, --verbose                       more output: the file's layout, each step
+  -q, --quiet                         only warnings and errors
+  --progress                          progress on stderr even when it is not a terminal
+
+exit status: 0 done, 1 runtime error (a file, the data), 2 usage error (a command or option)
 )";
+
+// Global output level and progress (-v, -q, --progress)
+int g_verbosity = 1;  // 0 quiet, 1 normal, 2 verbose
+bool g_progress_forced = false;
+
+// Informational lines on stderr (not with -q)
+void info(const std::string& line)
+{
+    if (g_verbosity >= 1)
+        std::fprintf(stderr, "%s\n", line.c_str());
+}
+// Warnings: always
+void warn(const std::string& line) { std::fprintf(stderr, "ocio-tonemap: warning: %s\n", line.c_str()); }
+
+bool progress_enabled() { return g_verbosity >= 1 && (g_progress_forced || isatty(2)); }
 
 // Each command's own options; apply and bloom add every operator's (operator_options()). The
 // parser, the usage text and the errors all come from these tables.
@@ -67,6 +94,13 @@ commands:
 const OptionSpec kWorkingSpaceOption = { "--working-space", "rec709|acescg",
                                          "primaries of files without a chromaticities attribute [rec709]" };
 const OptionSpec kForceOption = { "--force", "", "allow OUT to be the same file as IN" };
+// Which pixels of a multi-part, multi-view or layered file to process
+const OptionSpec kPartOption = { "--part", "NAME|INDEX", "the part of a multi-part EXR to process; the others pass through" };
+const OptionSpec kViewOption = { "--view", "NAME", "the view of a multi-view (stereo) EXR; the others pass through" };
+const OptionSpec kLayerOption = { "--layer", "NAME", "colour channels NAME.R, NAME.G, NAME.B[, NAME.A] [R, G, B, A]" };
+const OptionSpec kCompressionOption = { "--compression", "NAME[:LEVEL]",
+                                        "EXR compression: none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab "
+                                        "[the EXR input's, else zip]" };
 
 const OptionTable kApplyOwn = {
     { "-o", "OUT", "output image (PNG, TIFF, EXR, ...)" },
@@ -78,8 +112,12 @@ const OptionTable kApplyOwn = {
     { "--look", "NAME", "look for --engine ocio (see 'list')" },
     kWorkingSpaceOption,
     { "--gamut", "clip|scale|desaturate|none", "channels above 1 after the colour step [clip]; --engine ocio: clip, none" },
-    { "--depth", "8|16|half|float", "output sample type [8 for PNG/JPEG, 16 for TIFF, float otherwise]" },
+    { "--depth", "8|16|half|float", "output sample type [8 for PNG/JPEG, 16 for TIFF; EXR: the EXR input's, else float]" },
+    kCompressionOption,
     kForceOption,
+    kPartOption,
+    kViewOption,
+    kLayerOption,
     { "--bloom-radius", "R", "bloom before tone mapping, radius in px [off]" },
     { "--bloom-method", "direct|fft|fast", "[fft]" },
     { "--bloom-mix", "A", "[1]" },
@@ -93,13 +131,22 @@ const OptionTable kBloomOwn = {
     { "--threshold", "T", "bloom only energy above T x display white of --operator [none]" },
     { "--operator", "NAME", "the operator whose display white --threshold uses [the default operator]" },
     kWorkingSpaceOption,
-    { "--depth", "half|float", "output sample type [float]" },
+    { "--depth", "half|float", "output sample type [EXR: the EXR input's, else float]" },
+    kCompressionOption,
     kForceOption,
+    kPartOption,
+    kViewOption,
+    kLayerOption,
 };
 const OptionTable kAnalyzeOwn = {
     { "--json", "", "statistics and the recommendation as JSON" },
     kWorkingSpaceOption,
+    kPartOption,
+    kViewOption,
+    kLayerOption,
 };
+const OptionTable kScenesOwn = { { "-o", "DIR", "output folder" }, { "--size", "WxH", "[640x480]" } };
+const OptionTable kDemoOwn = { { "--out", "DIR", "[out]" }, { "--size", "WxH", "[320x240]" } };
 
 OptionTable with_operator_options(OptionTable t)
 {
@@ -135,15 +182,66 @@ const OptionTable& analyze_table()
 }
 
 // The usage text: the commands, then each table
-std::string usage()
+std::string with_default_operator(std::string u)
 {
-    std::string u = std::string(kCommands) + "\napply options:\n" + usage_lines(kApplyOwn) + "\nbloom options:\n"
-                    + usage_lines(kBloomOwn);
     for (size_t at; (at = u.find("[the default operator]")) != std::string::npos;)
         u.replace(at, 22, "[" + default_operator().name() + "]");
-    return u + "\nanalyze options:\n" + usage_lines(analyze_table())
-           + "\noperator options (apply; bloom, for --threshold):\n" + usage_lines(operator_options())
-           + "\nenvironment:\n  OCIO                               the config for --engine ocio when --config is not given\n";
+    return u;
+}
+
+const char* kEnvironment = "\nenvironment:\n  OCIO                               the config for --engine ocio when --config is not given\n";
+
+std::string usage()
+{
+    return with_default_operator(std::string(kCommands) + "\napply options:\n" + usage_lines(kApplyOwn)
+                                 + "\nbloom options:\n" + usage_lines(kBloomOwn) + "\nanalyze options:\n"
+                                 + usage_lines(analyze_table()) + "\noperator options (apply; bloom, for --threshold):\n"
+                                 + usage_lines(operator_options()) + kEnvironment);
+}
+
+// One command's usage: what it does and its options only ("" for an unknown command)
+std::string command_usage(const std::string& cmd)
+{
+    struct Doc {
+        const char* name;
+        const char* synopsis;
+        const char* summary;
+        const OptionTable* table;
+        bool operator_options;
+    };
+    static const OptionTable none;
+    const Doc docs[] = {
+        { "analyze", "analyze IN [options]", "image statistics and the operator they call for", &analyze_table(), false },
+        { "apply", "apply IN -o OUT [options]", "tone-map one image", &kApplyOwn, true },
+        { "list", "list", "operators, their options and defaults, and the config's looks", &none, false },
+        { "bloom", "bloom IN -o OUT --radius R [options]", "the lecture's bloom on scene-linear HDR (EXR or HDR out)",
+          &kBloomOwn, true },
+        { "scenes", "scenes -o DIR [options]", "write the built-in HDR scenes as EXR", &kScenesOwn, false },
+        { "demo", "demo [options]", "every operator on every built-in scene: PNGs and a contact sheet", &kDemoOwn, false },
+        { "make-config", "make-config DIR", "generate the OCIO config (config.ocio + luts/) into DIR", &none, false },
+        { "help", "help [COMMAND]", "the usage of every command, or of one", &none, false },
+    };
+    for (const Doc& d : docs)
+        if (cmd == d.name) {
+            std::string u = std::string("usage: ocio-tonemap ") + d.synopsis + "\n  " + d.summary + "\n";
+            if (!d.table->empty())
+                u += "\noptions:\n" + usage_lines(*d.table);
+            if (d.operator_options)
+                u += "\noperator options:\n" + usage_lines(operator_options());
+            u += "\nglobal options: -v|--verbose, -q|--quiet, --progress, -h|--help\n";
+            if (cmd == "apply")
+                u += kEnvironment;
+            return with_default_operator(u);
+        }
+    return "";
+}
+
+std::string version_text()
+{
+    return "ocio-tonemap " + project_version() + " (OpenColorIO " + OCIO::GetVersion() + ", OpenImageIO "
+           + OIIO_VERSION_STRING + " [runtime " + std::to_string(OIIO::openimageio_version() / 10000) + "."
+           + std::to_string(OIIO::openimageio_version() / 100 % 100) + "."
+           + std::to_string(OIIO::openimageio_version() % 100) + "], OpenEXR " + OPENEXR_VERSION_STRING + ")\n";
 }
 
 struct Options {
@@ -155,7 +253,7 @@ struct Options {
     PixelDepth depth = PixelDepth::Auto;
 };
 
-Options parse_options(const Args& a)
+Options parse_options_unchecked(const Args& a)
 {
     Options o;
     Params& p = o.params;
@@ -164,7 +262,7 @@ Options parse_options(const Args& a)
         if (*op == "auto")
             o.auto_operator = true;
         else if (!info)
-            throw Error("--operator: unknown operator '" + *op + "'; expected " + operator_names(", ") + " or auto");
+            throw UsageError("--operator: unknown operator '" + *op + "'; expected " + operator_names(", ") + " or auto");
         else
             p = info->defaults();
     }
@@ -177,16 +275,16 @@ Options parse_options(const Args& a)
         else if (*d == "linear")
             o.display = Display::Linear;
         else
-            throw Error("--display: unknown display '" + *d + "'; expected srgb, gamma or linear");
+            throw UsageError("--display: unknown display '" + *d + "'; expected srgb, gamma or linear");
     }
     if (!o.display_given && operator_info(p.op).is_display_encoding())
         o.display = Display::Gamma;
     if (auto e = a.str("--engine"); e && *e != "exact" && *e != "ocio")
-        throw Error("--engine: unknown engine '" + *e + "'; expected exact or ocio");
+        throw UsageError("--engine: unknown engine '" + *e + "'; expected exact or ocio");
     if (auto ws = a.str("--working-space")) {
         auto w = parse_working_space(*ws);
         if (!w)
-            throw Error("--working-space: unknown space '" + *ws + "'; expected rec709 or acescg");
+            throw UsageError("--working-space: unknown space '" + *ws + "'; expected rec709 or acescg");
         o.ws = *w;
     }
     if (auto g = a.str("--gamut")) {
@@ -199,7 +297,7 @@ Options parse_options(const Args& a)
         else if (*g == "none")
             p.gamut = GamutPolicy::None;
         else
-            throw Error("--gamut: unknown policy '" + *g + "'; expected clip, scale, desaturate or none");
+            throw UsageError("--gamut: unknown policy '" + *g + "'; expected clip, scale, desaturate or none");
     }
     if (auto d = a.str("--depth")) {
         if (*d == "8")
@@ -211,7 +309,7 @@ Options parse_options(const Args& a)
         else if (*d == "float")
             o.depth = PixelDepth::Float;
         else
-            throw Error("--depth: unknown depth '" + *d + "'; expected 8, 16, half or float");
+            throw UsageError("--depth: unknown depth '" + *d + "'; expected 8, 16, half or float");
     }
     if (auto v = a.num("--gamma"))
         p.gamma = *v;
@@ -256,17 +354,25 @@ Options parse_options(const Args& a)
     return o;
 }
 
-// Reports bloom progress on stderr every 10 %, once a run has taken more than a second
+Options parse_options(const Args& a)
+{
+    return as_usage([&] { return parse_options_unchecked(a); });
+}
+
+std::unique_ptr<Progress> g_progress;  // set by main
+std::string g_command_line;            // for the output's ocio-tonemap:command
+
+// Starts a step of the progress report
+void step(const std::string& what)
+{
+    if (g_progress)
+        g_progress->step(what);
+}
+
+// Bloom's fraction done, for the progress report
 std::function<void(double)> bloom_progress()
 {
-    const auto start = std::chrono::steady_clock::now();
-    return [start, last = -1](double f) mutable {
-        const int tenth = int(f * 10);
-        if (tenth > last && seconds_since(start) > 1.0) {
-            last = tenth;
-            std::fprintf(stderr, "bloom: %d%%\n", tenth * 10);
-        }
-    };
+    return g_progress ? g_progress->fraction() : std::function<void(double)>{};
 }
 
 BloomOptions parse_bloom(const Args& a, const std::string& prefix)
@@ -277,7 +383,7 @@ BloomOptions parse_bloom(const Args& a, const std::string& prefix)
     if (auto m = a.str(prefix + "method")) {
         auto pm = parse_bloom_method(*m);
         if (!pm)
-            throw Error(prefix + "method: unknown method '" + *m + "'; expected direct, fft or fast");
+            throw UsageError(prefix + "method: unknown method '" + *m + "'; expected direct, fft or fast");
         b.method = *pm;
     }
     if (auto m = a.num(prefix + "mix"))
@@ -285,17 +391,113 @@ BloomOptions parse_bloom(const Args& a, const std::string& prefix)
     if (auto t = a.num(prefix + "threshold"))
         b.threshold = *t;
     b.progress = bloom_progress();
-    validate(b);
+    as_usage([&] { validate(b); });
     return b;
 }
 
-// The file's primaries win; otherwise the declared working space.
-Image load(const std::string& path, WorkingSpace ws)
+ReadOptions read_options(const Args& a)
 {
-    Image img = read_image(path);
+    ReadOptions r;
+    r.part = a.str("--part").value_or("");
+    r.view = a.str("--view").value_or("");
+    r.layer = a.str("--layer").value_or("");
+    return r;
+}
+
+// One line per fact of the file's layout, for analyze and -v
+std::vector<std::string> layout_lines(const FileInfo& f)
+{
+    std::vector<std::string> v;
+    auto window = [](int x, int y, int w, int h) {
+        return std::to_string(w) + "x" + std::to_string(h) + " at " + std::to_string(x) + "," + std::to_string(y);
+    };
+    v.push_back("data window   " + window(f.data_x, f.data_y, f.data_width, f.data_height)
+                + " (the statistics are of these pixels)");
+    v.push_back("display window " + window(f.display_x, f.display_y, f.display_width, f.display_height));
+    v.push_back("colour        " + OIIO::Strutil::join(f.colour_channels, ",") + " " + f.pixel_type
+                + (f.compression.empty() ? "" : ", " + f.compression)
+                + (f.tile_width ? ", tiles " + std::to_string(f.tile_width) + "x" + std::to_string(f.tile_height) : "")
+                + (f.mip_levels > 1 ? ", " + std::to_string(f.mip_levels) + " mip levels" : ""));
+    if (f.parts > 1)
+        v.push_back("part          " + std::to_string(f.part) + (f.part_name.empty() ? "" : " '" + f.part_name + "'")
+                    + " of " + std::to_string(f.parts));
+    if (!f.view.empty())
+        v.push_back("view          " + f.view);
+    if (!f.passthrough_channels.empty())
+        v.push_back("pass-through  " + OIIO::Strutil::join(f.passthrough_channels, ",") + " (untouched)");
+    if (f.parts > 1)
+        v.push_back("other parts   " + std::to_string(f.parts - 1) + " (untouched)");
+    v.push_back("attributes    " + std::to_string(f.attribute_count));
+    for (const std::string& n : f.notes)
+        v.push_back("note          " + n);
+    return v;
+}
+
+// The file's primaries win; otherwise the declared working space.
+Image load(const std::string& path, WorkingSpace ws, const ReadOptions& ro = {})
+{
+    step("reading " + path);
+    Image img = read_image(path, ro);
     if (!img.chromaticities_from_file)
         img.chromaticities = chromaticities_of(ws);
+    if (auto f = file_info(img)) {
+        if (g_verbosity >= 2)
+            for (const std::string& l : layout_lines(*f))
+                std::fprintf(stderr, "%s: %s\n", path.c_str(), l.c_str());
+        else
+            for (const std::string& n : f->notes)
+                info(n);
+    }
+    step("working on " + path);
     return img;
+}
+
+// -o OUT's sample type, compression and same-file rule
+WriteOptions write_options(const Args& a, PixelDepth depth)
+{
+    WriteOptions w;
+    w.depth = depth;
+    w.force = a.flag("--force");
+    if (auto c = a.str("--compression"))
+        w.compression = as_usage([&] { return parse_compression(*c); });
+    return w;
+}
+
+// What made the output, so that a shot can be re-rendered identically
+void add_provenance(WriteOptions& w, const ToneResult& t, const Params& p)
+{
+    w.attributes.push_back({ "Software", "ocio-tonemap " + project_version() });
+    w.attributes.push_back({ "ocio-tonemap:command", g_command_line });
+    if (!t.setup.op)
+        return;
+    w.attributes.push_back({ "ocio-tonemap:operator", t.setup.op->name() });
+    nlohmann::json j = nlohmann::json::object();
+    t.setup.op->params_to_json(p, j);
+    w.attributes.push_back({ "ocio-tonemap:params", j.dump() });
+    if (j.contains("key") && j["key"].is_number())
+        w.attributes.push_back({ "ocio-tonemap:key", j["key"].get<double>() });
+    w.attributes.push_back({ "ocio-tonemap:scale", t.setup.scale });
+    w.attributes.push_back({ "ocio-tonemap:exposure_stops", std::log2(t.setup.scale) });
+    if (std::isfinite(t.stats.log_average))
+        w.attributes.push_back({ "ocio-tonemap:log_average", t.stats.log_average });
+    if (std::isfinite(t.setup.white))
+        w.attributes.push_back({ "ocio-tonemap:white", t.setup.white });
+}
+
+// oiio:ColorSpace of a display encoding
+std::string display_color_space(Display d, double gamma)
+{
+    return d == Display::SRGB ? "sRGB" : d == Display::Linear ? "Linear" : "Gamma" + fmt_num(gamma);
+}
+
+// Writes OUT and says what of the input it could not hold
+void write_output(const std::string& out, const Image& img, const WriteOptions& w, const std::string& in)
+{
+    step("writing " + out);
+    for (const std::string& n : write_image(out, img, w, in))
+        warn(n);
+    if (g_progress)
+        g_progress->done();
 }
 
 nlohmann::ordered_json jnum(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); }
@@ -331,19 +533,41 @@ int cmd_analyze(int argc, char** argv)
 {
     Args a(argc, argv, 2, analyze_table(), "analyze");
     if (a.positional.size() != 1)
-        throw Error("analyze: expected one input file, got " + std::to_string(a.positional.size()));
+        throw UsageError("analyze: expected one input file, got " + std::to_string(a.positional.size()));
     Options o = parse_options(a);
-    const Image img = load(a.positional[0], o.ws);
+    const Image img = load(a.positional[0], o.ws, read_options(a));
     const Recommendation rec = recommend(img, o.params.nits_per_unit, o.params.delta);
     const ImageStats& s = rec.stats;
+    const std::optional<FileInfo> fi = file_info(img);
     if (a.flag("--json")) {
         nlohmann::ordered_json j = stats_json(s, rec.figures);
+        if (fi) {
+            nlohmann::ordered_json f;
+            f["part"] = fi->part;
+            f["parts"] = fi->parts;
+            f["part_name"] = fi->part_name;
+            f["view"] = fi->view;
+            f["data_window"] = { fi->data_x, fi->data_y, fi->data_width, fi->data_height };
+            f["display_window"] = { fi->display_x, fi->display_y, fi->display_width, fi->display_height };
+            f["colour_channels"] = fi->colour_channels;
+            f["passthrough_channels"] = fi->passthrough_channels;
+            f["pixel_type"] = fi->pixel_type;
+            f["compression"] = fi->compression;
+            f["tile_size"] = { fi->tile_width, fi->tile_height };
+            f["mip_levels"] = fi->mip_levels;
+            f["attribute_count"] = fi->attribute_count;
+            f["notes"] = fi->notes;
+            j["file"] = f;
+        }
         j["recommendation"] = rec.to_json();
         std::cout << j.dump(2) << "\n";
         return 0;
     }
     const Calibration& cal = rec.calibration;
     std::printf("%s: %d x %d, %s\n", a.positional[0].c_str(), s.width, s.height, img.source_format.c_str());
+    if (fi)
+        for (const std::string& l : layout_lines(*fi))
+            std::printf("  %s\n", l.c_str());
     std::printf("  log-average   %g (delta %g), %g cd/m^2 (%s)\n", s.log_average, s.delta,
                 s.log_average * cal.nits_per_unit, cal.source.c_str());
     std::printf("  min / max     %g / %g (positive finite luminance)\n", s.min, s.max);
@@ -373,10 +597,10 @@ std::string default_config()
 std::pair<std::string, std::string> input_and_output(const Args& a, const std::string& cmd)
 {
     if (a.positional.size() != 1)
-        throw Error(cmd + ": expected one input file, got " + std::to_string(a.positional.size()));
+        throw UsageError(cmd + ": expected one input file, got " + std::to_string(a.positional.size()));
     auto out = a.str("-o");
     if (!out)
-        throw Error(cmd + ": -o OUT is required");
+        throw UsageError(cmd + ": -o OUT is required");
     return { a.positional[0], *out };
 }
 
@@ -385,13 +609,13 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, const std
 {
     const auto look_name = a.str("--look");
     if (!look_name)
-        throw Error("--look: required with --engine ocio; see 'ocio-tonemap list' for the looks");
+        throw UsageError("--look: required with --engine ocio; see 'ocio-tonemap list' for the looks");
     if (o.params.gamut == GamutPolicy::Scale || o.params.gamut == GamutPolicy::Desaturate)
-        throw Error(std::string("--gamut: ") + (o.params.gamut == GamutPolicy::Scale ? "scale" : "desaturate")
+        throw UsageError(std::string("--gamut: ") + (o.params.gamut == GamutPolicy::Scale ? "scale" : "desaturate")
                     + " is not available with --engine ocio (an OCIO display clips each channel); expected clip "
                       "or none, or --engine exact");
     if (o.auto_operator)
-        throw Error("--operator: auto is not available with --engine ocio; expected --look NAME");
+        throw UsageError("--operator: auto is not available with --engine ocio; expected --look NAME");
     const std::string config_path = a.str("--config").value_or(default_config());
     std::error_code ec;
     if (!fs::is_regular_file(config_path, ec))
@@ -415,11 +639,11 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, const std
             else if (std::fabs(o.params.gamma - 1.8) < 1e-9)
                 dst = names::kGamma18Display;
             else
-                throw Error("--gamma: " + fmt_num(o.params.gamma)
+                throw UsageError("--gamma: " + fmt_num(o.params.gamma)
                             + " has no display colour space in the config; expected 2.2 or 1.8 with --engine ocio");
         }
     }
-    Image img = load(in, o.ws);
+    Image img = load(in, o.ws, read_options(a));
     // The config's looks work in Linear Rec.709
     if (!img.chromaticities.approx_equal(rec709_chromaticities(), 1e-5)) {
         const Mat3 m = rgb_to_rgb(img.chromaticities, rec709_chromaticities());
@@ -439,14 +663,19 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, const std
                 float& v = img.pixel(i)[c];
                 v = std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f);
             }
-    WriteOptions w;
-    w.depth = o.depth;
-    w.force = a.flag("--force");
+    WriteOptions w = write_options(a, o.depth);
     w.chromaticities = rec709_chromaticities();
-    write_image(out, img, w, in);
-    std::fprintf(stderr, "ocio look '%s' (%s -> %s): %s -> %s\n", look.name.c_str(), names::kSceneLinear, dst.c_str(),
-                 in.c_str(), out.c_str());
-    std::fprintf(stderr, "  dynamic exposure %g stops; %s\n", lp.exposure(), ad.setup.explain.c_str());
+    w.display_referred = true;
+    w.color_space = look.display_encoded ? "Gamma" + fmt_num(look.params.gamma)
+                                         : display_color_space(o.display, o.params.gamma);
+    ToneResult t;
+    t.setup = ad.setup;
+    t.stats = ad.stats;
+    add_provenance(w, t, look.params);
+    w.attributes.push_back({ "ocio-tonemap:look", look.name });
+    write_output(out, img, w, in);
+    info("ocio look '" + look.name + "' (" + names::kSceneLinear + " -> " + dst + "): " + in + " -> " + out);
+    info("  dynamic exposure " + fmt_num(lp.exposure()) + " stops; " + ad.setup.explain);
     return 0;
 }
 
@@ -467,12 +696,13 @@ int cmd_apply(int argc, char** argv)
     if (a.str("--engine").value_or("exact") == "ocio")
         return apply_ocio(a, o, in, out);
     if (a.has("--look") || a.has("--config"))
-        throw Error("--look/--config: only with --engine ocio");
+        throw UsageError("--look/--config: only with --engine ocio");
     if (a.has("--report") && !o.auto_operator)
-        throw Error("--report: only with --operator auto");
+        throw UsageError("--report: only with --operator auto");
     if (auto r = a.str("--report"))
         check_report_dir(*r);
-    Image img = load(in, o.ws);
+    WriteOptions w = write_options(a, o.depth);
+    Image img = load(in, o.ws, read_options(a));
     // Choose the pipeline: the options given, or what the scene's statistics call for
     Pipeline pl;
     pl.tone = o.params;
@@ -484,8 +714,11 @@ int cmd_apply(int argc, char** argv)
     const char* prefix = "";
     if (o.auto_operator) {
         rec = recommend(img, o.params.nits_per_unit, o.params.delta);
-        for (const Decision& d : rec->decisions)
-            std::fprintf(stderr, "auto: %-10s %-12s %s\n", d.name.c_str(), d.value.c_str(), d.reason.c_str());
+        for (const Decision& d : rec->decisions) {
+            char line[512];
+            std::snprintf(line, sizeof line, "auto: %-10s %-12s %s", d.name.c_str(), d.value.c_str(), d.reason.c_str());
+            info(line);
+        }
         // The policy picks the operator and its parameters; the user's other options stay
         Params t = rec->params;
         t.gamma = o.params.gamma;
@@ -507,14 +740,15 @@ int cmd_apply(int argc, char** argv)
         measured->setup.gamut = t.gamut;
         prefix = "auto: ";
     }
+    step("tone-mapping " + in);
     const PipelineResult r = run_pipeline(pl, std::move(img), measured ? &*measured : nullptr);
     for (const std::string& line : r.log)
-        std::fprintf(stderr, "%s%s\n", prefix, line.c_str());
-    WriteOptions w;
-    w.depth = o.depth;
-    w.force = a.flag("--force");
+        info(prefix + line);
     w.chromaticities = rec709_chromaticities();
-    write_image(out, r.tone.image, w, in);
+    w.display_referred = true;
+    w.color_space = display_color_space(pl.display, pl.tone.gamma);
+    add_provenance(w, r.tone, pl.tone);
+    write_output(out, r.tone.image, w, in);
     if (auto report = a.str("--report")) {
         std::ofstream f(*report);
         f << rec->json();
@@ -522,11 +756,11 @@ int cmd_apply(int argc, char** argv)
             throw Error("--report: " + *report + ": cannot write");
     }
     if (o.auto_operator) {
-        std::fprintf(stderr, "auto (%s): %s -> %s\n", operator_info(pl.tone.op).name().c_str(), in.c_str(), out.c_str());
+        info("auto (" + operator_info(pl.tone.op).name() + "): " + in + " -> " + out);
         return 0;
     }
-    std::fprintf(stderr, "%s: %s -> %s\n", operator_info(pl.tone.op).name().c_str(), in.c_str(), out.c_str());
-    std::fprintf(stderr, "  %s\n", r.tone.setup.explain.c_str());
+    info(operator_info(pl.tone.op).name() + ": " + in + " -> " + out);
+    info("  " + r.tone.setup.explain);
     return 0;
 }
 
@@ -535,25 +769,26 @@ int cmd_bloom(int argc, char** argv)
     Args a(argc, argv, 2, bloom_table(), "bloom");
     const auto [in, out] = input_and_output(a, "bloom");
     if (!a.has("--radius"))
-        throw Error("--radius: required; expected 0 <= radius <= 4096 pixels (the lecture uses 8 and 32)");
+        throw UsageError("--radius: required; expected 0 <= radius <= 4096 pixels (the lecture uses 8 and 32)");
     const BloomOptions bo = parse_bloom(a, "--");
     Options o = parse_options(a);
     if (is_integer_format(out))
-        throw Error(out + ": bloom writes scene-linear HDR; use .exr or .hdr");
-    const Image img = load(in, o.ws);
+        throw UsageError(out + ": bloom writes scene-linear HDR; use .exr or .hdr");
+    WriteOptions w = write_options(a, o.depth);
+    const Image img = load(in, o.ws, read_options(a));
     ToneSetup setup;
     if (bo.threshold)
         setup = measure(img, o.params).setup;
     Image result;
     BloomReport rep;
+    step("bloom " + in);
     bloom(result, img, bo, &setup, &rep);
-    WriteOptions w;
-    w.depth = o.depth == PixelDepth::Auto ? PixelDepth::Float : o.depth;
-    w.force = a.flag("--force");
     w.chromaticities = img.chromaticities;
     w.white_luminance = img.white_luminance;
-    write_image(out, result, w, in);
-    std::fprintf(stderr, "%s: %s -> %s\n", rep.reason.c_str(), in.c_str(), out.c_str());
+    w.attributes.push_back({ "Software", "ocio-tonemap " + project_version() });
+    w.attributes.push_back({ "ocio-tonemap:command", g_command_line });
+    write_output(out, result, w, in);
+    info(rep.reason + ": " + in + " -> " + out);
     return 0;
 }
 
@@ -578,7 +813,7 @@ std::pair<int, int> parse_size(const Args& a, int w, int h)
         char x = 0, extra = 0;
         if (std::sscanf(s->c_str(), "%d%c%d%c", &W, &x, &H, &extra) != 3 || x != 'x' || W < 1 || H < 1
             || W > 16384 || H > 16384)
-            throw Error("--size: '" + *s + "' is out of range; expected WxH with 1 <= W, H <= 16384");
+            throw UsageError("--size: '" + *s + "' is out of range; expected WxH with 1 <= W, H <= 16384");
         return { W, H };
     }
     return { w, h };
@@ -586,10 +821,10 @@ std::pair<int, int> parse_size(const Args& a, int w, int h)
 
 int cmd_scenes(int argc, char** argv)
 {
-    Args a(argc, argv, 2, { { "-o", "DIR", "output folder" }, { "--size", "WxH", "[640x480]" } }, "scenes");
+    Args a(argc, argv, 2, kScenesOwn, "scenes");
     auto dir = a.str("-o");
     if (!dir)
-        throw Error("scenes: -o DIR is required");
+        throw UsageError("scenes: -o DIR is required");
     auto [w, h] = parse_size(a, 640, 480);
     fs::create_directories(*dir);
     for (const auto& s : scene_list()) {
@@ -625,7 +860,7 @@ void paste_tile(OIIO::ImageBuf& sheet, const Image& tile, int x, int y)
 
 int cmd_demo(int argc, char** argv)
 {
-    Args a(argc, argv, 2, { { "--out", "DIR", "[out]" }, { "--size", "WxH", "[320x240]" } }, "demo");
+    Args a(argc, argv, 2, kDemoOwn, "demo");
     const std::string dir = a.str("--out").value_or("out");
     auto [w, h] = parse_size(a, 320, 240);
     fs::create_directories(dir);
@@ -700,7 +935,7 @@ int cmd_make_config(int argc, char** argv)
 {
     Args a(argc, argv, 2, {}, "make-config");
     if (a.positional.size() != 1)
-        throw Error("make-config: expected one output folder");
+        throw UsageError("make-config: expected one output folder");
     write_config(a.positional[0]);
     std::printf("%s: wrote %s/config.ocio\n", config_name().c_str(), a.positional[0].c_str());
     return 0;
@@ -710,11 +945,58 @@ int cmd_make_config(int argc, char** argv)
 
 int main(int argc, char** argv)
 {
+    // Global options, before or after the command
+    std::vector<char*> args;
+    bool version = false, help = false;
+    for (int i = 0; i < argc; ++i) {
+        const std::string w = argv[i];
+        if (i > 0 && (w == "-q" || w == "--quiet"))
+            g_verbosity = 0;
+        else if (i > 0 && (w == "-v" || w == "--verbose"))
+            g_verbosity = 2;
+        else if (i > 0 && w == "--progress")
+            g_progress_forced = true;
+        else if (i > 0 && w == "--version")
+            version = true;
+        else if (i > 1 && (w == "-h" || w == "--help"))
+            help = true;
+        else
+            args.push_back(argv[i]);
+    }
+    for (int i = 0; i < argc; ++i)
+        g_command_line += (i ? " " : "") + std::string(argv[i]);
+    argc = int(args.size());
+    argv = args.data();
+    if (version) {
+        std::fputs(version_text().c_str(), stdout);
+        return 0;
+    }
     if (argc < 2) {
         std::fputs(usage().c_str(), stderr);
         return 2;
     }
     const std::string cmd = argv[1];
+    if (cmd == "help" || cmd == "--help" || cmd == "-h") {
+        if (argc > 2) {
+            const std::string u = command_usage(argv[2]);
+            if (u.empty()) {
+                std::fprintf(stderr, "ocio-tonemap: help: unknown command '%s'; see 'ocio-tonemap help'\n", argv[2]);
+                return 2;
+            }
+            std::fputs(u.c_str(), stdout);
+            return 0;
+        }
+        std::fputs(usage().c_str(), stdout);
+        return 0;
+    }
+    if (help) {
+        const std::string u = command_usage(cmd);
+        if (!u.empty()) {
+            std::fputs(u.c_str(), stdout);
+            return 0;
+        }
+    }
+    g_progress = std::make_unique<Progress>(progress_enabled());
     try {
         if (cmd == "analyze")
             return cmd_analyze(argc, argv);
@@ -730,11 +1012,10 @@ int main(int argc, char** argv)
             return cmd_demo(argc, argv);
         if (cmd == "make-config")
             return cmd_make_config(argc, argv);
-        if (cmd == "help" || cmd == "--help" || cmd == "-h") {
-            std::fputs(usage().c_str(), stdout);
-            return 0;
-        }
         std::fprintf(stderr, "ocio-tonemap: unknown command '%s'; see 'ocio-tonemap help'\n", cmd.c_str());
+        return 2;
+    } catch (const UsageError& e) {
+        std::fprintf(stderr, "ocio-tonemap: %s\n", e.what());
         return 2;
     } catch (const Error& e) {
         std::fprintf(stderr, "ocio-tonemap: %s\n", e.what());

@@ -141,6 +141,7 @@ void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w
             shell.white_luminance = src.white_luminance, shell.source_format = src.source_format;
             shell.luminance_only = src.luminance_only;
             shell.chromaticities_from_file = src.chromaticities_from_file;
+            shell.file = src.file;
             shell.rgba = std::move(dst.rgba);  // reuse the caller's storage where it is large enough
             shell.rgba.resize(src.rgba.size());
             dst = std::move(shell);

@@ -16,6 +16,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -111,14 +113,6 @@ static Image read_exr_rgba(const std::string& path)
     }
 }
 
-static bool needs_exr_rgba(const OIIO::ImageSpec& spec)
-{
-    for (const auto& n : spec.channelnames)
-        if (n == "RY" || n == "BY")
-            return true;
-    return false;
-}
-
 namespace {
 
 // nc-channel (3 or 4) interleaved half rows := the first nc channels of img, rounded to nearest
@@ -138,7 +132,146 @@ std::vector<Imath::half> narrow_to_half_rows(const Image& img, int nc)
 
 }  // namespace
 
-Image read_image(const std::string& path)
+static bool needs_exr_rgba(const OIIO::ImageSpec& spec)
+{
+    for (const auto& n : spec.channelnames)
+        if (n == "RY" || n == "BY")
+            return true;
+    return false;
+}
+
+// One part of a file in its own per-channel sample types, as read (pixels packed per pixel)
+struct RawPart {
+    OIIO::ImageSpec spec;
+    std::vector<unsigned char> pixels;
+};
+
+struct FileLayout {
+    std::string path;
+    OIIO::ImageSpec spec;            // the part read: windows, attributes, tiles, channel names and types
+    int part = 0;
+    std::string view;                // the view read, of a multi-view file
+    std::vector<int> colour;         // file channel indices of R, G, B (all three Y's for luminance)
+    int alpha = -1;                  // file channel index of alpha
+    bool luminance = false;
+    std::string prefix;              // of the colour layer's channel names: "", "right.", "beauty."
+    std::vector<int> passthrough;    // file channel indices, in file order
+    std::vector<unsigned char> passthrough_pixels;  // per pixel, those channels packed in their own types
+    size_t passthrough_bytes = 0;    // per pixel
+    int mip_levels = 1;
+    std::vector<RawPart> parts;      // every part of the file; the one read has no pixels here
+    std::vector<std::string> notes;
+};
+
+namespace {
+
+std::string str_attr(const OIIO::ImageSpec& s, const char* name) { return std::string(s.get_string_attribute(name)); }
+
+std::string part_name(const OIIO::ImageSpec& s)
+{
+    const std::string n = str_attr(s, "oiio:subimagename");
+    return n.empty() ? str_attr(s, "name") : n;
+}
+
+std::string describe_part(const OIIO::ImageSpec& s, int i)
+{
+    const std::string n = part_name(s);
+    return std::to_string(i) + (n.empty() ? "" : " '" + n + "'");
+}
+
+std::vector<std::string> views_of(const OIIO::ImageSpec& s)
+{
+    std::vector<std::string> v;
+    if (const OIIO::ParamValue* p = s.find_attribute("multiView"); p && p->type().basetype == OIIO::TypeDesc::STRING)
+        for (int i = 0; i < int(p->type().numelements()) * p->nvalues(); ++i)
+            v.emplace_back(static_cast<const OIIO::ustring*>(p->data())[i].string());
+    return v;
+}
+
+// Byte offset of each channel within a native pixel
+std::vector<size_t> channel_offsets(const OIIO::ImageSpec& s)
+{
+    std::vector<size_t> off(size_t(s.nchannels) + 1, 0);
+    for (int c = 0; c < s.nchannels; ++c)
+        off[c + 1] = off[c] + s.channelformat(c).size();
+    return off;
+}
+
+struct ColourLayer {
+    int r = -1, g = -1, b = -1, a = -1;
+    bool luminance = false;
+};
+
+// The colour channels named PREFIX + R, G, B[, A], or PREFIX + Y[, A], or one colour channel
+std::optional<ColourLayer> find_colour(const OIIO::ImageSpec& spec, const std::string& prefix)
+{
+    auto find = [&](std::initializer_list<const char*> names) -> int {
+        for (const char* n : names)
+            for (int c = 0; c < spec.nchannels; ++c)
+                if (spec.channelnames[c] == prefix + n)
+                    return c;
+        return -1;
+    };
+    ColourLayer L;
+    L.r = find({ "R", "r", "red" }), L.g = find({ "G", "g", "green" }), L.b = find({ "B", "b", "blue" });
+    L.a = find({ "A", "a", "alpha" });
+    if (L.r >= 0 && L.g >= 0 && L.b >= 0)
+        return L;
+    int y = find({ "Y", "y" });
+    if (y < 0 && (L.r >= 0) + (L.g >= 0) + (L.b >= 0) == 1)
+        y = L.r >= 0 ? L.r : (L.g >= 0 ? L.g : L.b);
+    if (y < 0)
+        return std::nullopt;
+    L.r = L.g = L.b = y;
+    L.luminance = true;
+    return L;
+}
+
+// The layer names of channels "LAYER.X", for the hint of an error
+std::vector<std::string> layer_names(const OIIO::ImageSpec& spec)
+{
+    std::vector<std::string> v;
+    for (const auto& n : spec.channelnames) {
+        const size_t dot = n.rfind('.');
+        if (dot != std::string::npos && dot > 0) {
+            const std::string l = n.substr(0, dot);
+            if (std::find(v.begin(), v.end(), l) == v.end())
+                v.push_back(l);
+        }
+    }
+    return v;
+}
+
+// Every channel of the current subimage in its own sample type. Scanline files go through
+// read_native_scanlines: ImageInput::read_image allocates a buffer of at least 256 scanlines
+// whatever the image's height (8 GB for a fuzzed 2.7M-pixel-wide float file).
+std::unique_ptr<unsigned char[]> read_native(OIIO::ImageInput& in, int subimage, const OIIO::ImageSpec& spec,
+                                             const std::string& path)
+{
+    const size_t bytes = spec.pixel_bytes(true) * size_t(spec.width) * size_t(spec.height);
+    std::unique_ptr<unsigned char[]> buf(new unsigned char[std::max<size_t>(bytes, 1)]);  // every byte read below
+    const bool ok = spec.tile_width == 0
+                        ? in.read_native_scanlines(subimage, 0, spec.y, spec.y + spec.height, spec.z, 0, spec.nchannels,
+                                                   buf.get())
+                        : in.read_image(subimage, 0, 0, spec.nchannels, OIIO::TypeUnknown, buf.get());
+    if (!ok) {
+        std::string err = in.geterror();
+        std::replace(err.begin(), err.end(), '\n', ' ');
+        throw Error(path + ": cannot read pixels (" + err + ")");
+    }
+    return buf;
+}
+
+void check_size(const OIIO::ImageSpec& spec, const std::string& path)
+{
+    if (spec.width <= 0 || spec.height <= 0 || spec.depth != 1)
+        throw Error(path + ": unsupported image size " + std::to_string(spec.width) + "x"
+                    + std::to_string(spec.height) + "x" + std::to_string(spec.depth));
+}
+
+}  // namespace
+
+Image read_image(const std::string& path, const ReadOptions& ro)
 {
     check_readable_file(path);
     auto in = OIIO::ImageInput::open(path);
@@ -150,84 +283,183 @@ Image read_image(const std::string& path)
         std::replace(err.begin(), err.end(), '\n', ' ');
         throw Error(path + ": cannot read image (" + (err.empty() ? "unknown format" : err) + ")");
     }
-    const OIIO::ImageSpec spec = in->spec();
-    if (needs_exr_rgba(spec)) {
+    // Every part's header
+    std::vector<OIIO::ImageSpec> specs;
+    for (int s = 0; s < 4096 && in->seek_subimage(s, 0); ++s)
+        specs.push_back(in->spec());
+    if (specs.empty())
+        specs.push_back(in->spec());
+    if (specs.size() == 1 && needs_exr_rgba(specs[0])) {
         in->close();
         return read_exr_rgba(path);
     }
-    if (spec.width <= 0 || spec.height <= 0 || spec.depth != 1)
-        throw Error(path + ": unsupported image size " + std::to_string(spec.width) + "x"
-                    + std::to_string(spec.height) + "x" + std::to_string(spec.depth));
+    for (size_t i = 0; i < specs.size(); ++i)
+        if (specs[i].deep)
+            throw Error(path + ": " + (specs.size() > 1 ? "part " + describe_part(specs[i], int(i)) + " is " : "")
+                        + "deep OpenEXR, which is not supported; flatten it first (oiiotool " + path
+                        + " --flatten -o FLAT.exr)");
 
-    // Map channels by name: unprefixed R,G,B[,A], or Y[,A], or one channel of any colour
-    auto find = [&](std::initializer_list<const char*> names) -> int {
-        for (const char* n : names)
-            for (int c = 0; c < spec.nchannels; ++c)
-                if (spec.channelnames[c] == n)
-                    return c;
-        return -1;
+    // The colour layer's channel prefix in part i: the view's (multi-view files) and the layer's
+    const std::string layer = ro.layer.empty() ? "" : ro.layer + ".";
+    auto prefix_of = [&](int i) -> std::string {
+        const std::vector<std::string> views = views_of(specs[i]);
+        if (views.size() < 2)
+            return layer;
+        if (ro.view.empty())
+            throw Error(path + ": multi-view file (views " + OIIO::Strutil::join(views, ", ")
+                        + "); choose one with --view NAME (the other views pass through untouched)");
+        if (std::find(views.begin(), views.end(), ro.view) == views.end())
+            throw Error(path + ": --view " + ro.view + ": no such view; expected one of "
+                        + OIIO::Strutil::join(views, ", "));
+        // The first view is the default one, whose channels carry no view prefix
+        return (ro.view == views[0] ? "" : ro.view + ".") + layer;
     };
-    int r = find({ "R", "r", "red" }), g = find({ "G", "g", "green" }), b = find({ "B", "b", "blue" });
-    int y = find({ "Y", "y" }), a = find({ "A", "a", "alpha" });
-    bool lum = false;
-    if (r < 0 || g < 0 || b < 0) {
-        if (y < 0) {
-            int colour = r >= 0 ? r : (g >= 0 ? g : b);
-            const int colour_count = (r >= 0) + (g >= 0) + (b >= 0);
-            if (colour_count == 1)
-                y = colour;
-        }
-        if (y < 0) {
-            throw Error(path + ": cannot interpret channels (" + OIIO::Strutil::join(spec.channelnames, ",")
-                        + "); expected R,G,B[,A] or a single luminance channel Y[,A]");
-        }
-        lum = true;
-        r = g = b = y;
-    }
 
-    // Every channel in the file's own sample type. Scanline files go through
-    // read_native_scanlines: ImageInput::read_image allocates a buffer of at least 256
-    // scanlines whatever the image's height (8 GB for a fuzzed 2.7M-pixel-wide float file).
-    // Tiled files, and files with a type per channel (read as float), take read_image.
-    const bool uniform = spec.channelformats.empty();
-    const OIIO::TypeDesc native = uniform ? spec.format : OIIO::TypeDesc(OIIO::TypeDesc::FLOAT);
+    // Choose the part: by --part, or by --view among parts that carry one, or the only colour part
+    int chosen = 0;
+    if (!ro.part.empty()) {
+        chosen = -1;
+        for (size_t i = 0; i < specs.size(); ++i)
+            if (part_name(specs[i]) == ro.part || std::to_string(i) == ro.part)
+                chosen = int(i);
+        if (chosen < 0) {
+            std::vector<std::string> list;
+            for (size_t i = 0; i < specs.size(); ++i)
+                list.push_back(describe_part(specs[i], int(i)));
+            throw Error(path + ": --part " + ro.part + ": no such part; the parts are " + OIIO::Strutil::join(list, ", "));
+        }
+    } else if (specs.size() > 1) {
+        std::vector<int> candidates;
+        for (size_t i = 0; i < specs.size(); ++i) {
+            const std::string v = str_attr(specs[i], "view");
+            if (!ro.view.empty() && v != ro.view)
+                continue;
+            if (views_of(specs[i]).size() < 2 && find_colour(specs[i], layer))
+                candidates.push_back(int(i));
+            else if (views_of(specs[i]).size() >= 2 && find_colour(specs[i], prefix_of(int(i))))
+                candidates.push_back(int(i));
+        }
+        std::vector<std::string> list;
+        for (int i : candidates)
+            list.push_back(describe_part(specs[i], i));
+        if (candidates.empty())
+            throw Error(path + ": none of its " + std::to_string(specs.size()) + " parts has colour channels "
+                        + layer + "R,G,B or " + layer + "Y" + (ro.view.empty() ? "" : " in view " + ro.view)
+                        + "; choose one with --part NAME and --layer NAME");
+        if (candidates.size() > 1)
+            throw Error(path + ": " + std::to_string(candidates.size()) + " parts have colour channels ("
+                        + OIIO::Strutil::join(list, ", ")
+                        + "); choose one with --part NAME or --view NAME (the other parts pass through untouched)");
+        chosen = candidates[0];
+    }
+    if (!ro.view.empty() && views_of(specs[chosen]).size() < 2 && str_attr(specs[chosen], "view") != ro.view)
+        throw Error(path + ": --view " + ro.view + ": the file has no such view"
+                    + (str_attr(specs[chosen], "view").empty()
+                           ? std::string(" (it is not multi-view)")
+                           : "; part " + describe_part(specs[chosen], chosen) + " is view "
+                                 + str_attr(specs[chosen], "view")));
+    const OIIO::ImageSpec& spec = specs[chosen];
+    check_size(spec, path);
+    const std::string prefix = prefix_of(chosen);
+    const std::optional<ColourLayer> found = find_colour(spec, prefix);
+    if (!found) {
+        const std::vector<std::string> layers = layer_names(spec);
+        throw Error(path + ": cannot interpret channels (" + OIIO::Strutil::join(spec.channelnames, ",")
+                    + "); expected " + prefix + "R," + prefix + "G," + prefix + "B[," + prefix
+                    + "A] or a single luminance channel " + prefix + "Y[," + prefix + "A]"
+                    + (layers.empty() ? "" : "; or choose a layer with --layer NAME (" + OIIO::Strutil::join(layers, ", ") + ")"));
+    }
+    const ColourLayer cl = *found;
+
+    auto layout = std::make_shared<FileLayout>();
+    layout->path = path;
+    layout->spec = spec;
+    layout->part = chosen;
+    layout->prefix = prefix;
+    layout->view = views_of(spec).size() >= 2 ? ro.view : str_attr(spec, "view");
+    layout->colour = { cl.r, cl.g, cl.b };
+    layout->alpha = cl.a;
+    layout->luminance = cl.luminance;
+    while (layout->mip_levels < 64 && in->seek_subimage(chosen, layout->mip_levels))
+        ++layout->mip_levels;
+    if (layout->mip_levels > 1)
+        layout->notes.push_back(path + ": mip-mapped (" + std::to_string(layout->mip_levels)
+                                + " levels): level 0 is processed and written as one level (make a texture of the "
+                                  "output with maketx)");
+    if (!in->seek_subimage(chosen, 0))
+        throw Error(path + ": cannot read part " + describe_part(spec, chosen) + " (" + in->geterror() + ")");
+
+    // Pixels of the chosen part, every channel in its own type
     const int nc = spec.nchannels;
-    const size_t w = size_t(spec.width), h = size_t(spec.height), pixel_bytes = native.size() * size_t(nc);
-    std::unique_ptr<unsigned char[]> buf(new unsigned char[pixel_bytes * w * h]);  // every byte read below
-    const bool ok = uniform && spec.tile_width == 0
-                        ? in->read_native_scanlines(0, 0, spec.y, spec.y + spec.height, spec.z, 0, nc, buf.get())
-                        : in->read_image(0, 0, 0, nc, native, buf.get());
-    if (!ok) {
-        std::string err = in->geterror();
-        std::replace(err.begin(), err.end(), '\n', ' ');
-        throw Error(path + ": cannot read pixels (" + err + ")");
-    }
-    // To RGBA float, by OIIO's conversion on all threads: R, G, B[, A] in order in one pass,
-    // other layouts one channel at a time
+    const size_t w = size_t(spec.width), h = size_t(spec.height), pixel_bytes = spec.pixel_bytes(true);
+    const std::unique_ptr<unsigned char[]> buf = read_native(*in, chosen, spec, path);
+    const std::vector<size_t> off = channel_offsets(spec);
+
+    // Colour to RGBA float, by OIIO's conversion on all threads: R, G, B[, A] in order in one
+    // pass where the file has one type, other layouts one channel at a time
     Image img = Image::make_for_overwrite(spec.width, spec.height);
-    img.has_alpha = a >= 0;
-    img.luminance_only = lum;
+    img.has_alpha = cl.a >= 0;
+    img.luminance_only = cl.luminance;
     auto convert = [&](int src_channel, int count, int dst_channel) {
-        OIIO::parallel_convert_image(count, spec.width, spec.height, 1, buf.get() + size_t(src_channel) * native.size(),
-                                     native, OIIO::stride_t(pixel_bytes), OIIO::stride_t(pixel_bytes * w),
-                                     OIIO::AutoStride, img.rgba.data() + dst_channel, OIIO::TypeDesc::FLOAT,
-                                     4 * sizeof(float), OIIO::stride_t(4 * sizeof(float) * w), OIIO::AutoStride);
+        OIIO::parallel_convert_image(count, spec.width, spec.height, 1, buf.get() + off[src_channel],
+                                     spec.channelformat(src_channel), OIIO::stride_t(pixel_bytes),
+                                     OIIO::stride_t(pixel_bytes * w), OIIO::AutoStride, img.rgba.data() + dst_channel,
+                                     OIIO::TypeDesc::FLOAT, 4 * sizeof(float), OIIO::stride_t(4 * sizeof(float) * w),
+                                     OIIO::AutoStride);
     };
-    if (r == 0 && g == 1 && b == 2 && (a < 0 || a == 3)) {
-        convert(0, a == 3 ? 4 : 3, 0);
+    if (spec.channelformats.empty() && cl.r == 0 && cl.g == 1 && cl.b == 2 && (cl.a < 0 || cl.a == 3)) {
+        convert(0, cl.a == 3 ? 4 : 3, 0);
     } else {
-        convert(r, 1, 0);
-        convert(g, 1, 1);
-        convert(b, 1, 2);
-        if (a >= 0)
-            convert(a, 1, 3);
+        convert(cl.r, 1, 0);
+        convert(cl.g, 1, 1);
+        convert(cl.b, 1, 2);
+        if (cl.a >= 0)
+            convert(cl.a, 1, 3);
     }
-    if (a < 0)
+    if (cl.a < 0)
         OIIO::parallel_for(int64_t(0), int64_t(h), [&](int64_t y) {
             float* p = img.pixel(size_t(y) * w);
             for (size_t x = 0; x < w; ++x)
                 p[4 * x + 3] = 1.0f;
         }, par(0));
+
+    // The other channels, bit for bit in their own types
+    for (int c = 0; c < nc; ++c)
+        if (c != cl.r && c != cl.g && c != cl.b && c != cl.a) {
+            layout->passthrough.push_back(c);
+            layout->passthrough_bytes += spec.channelformat(c).size();
+        }
+    if (!layout->passthrough.empty()) {
+        const size_t pb = layout->passthrough_bytes;
+        layout->passthrough_pixels.resize(pb * w * h);
+        OIIO::parallel_for(int64_t(0), int64_t(h), [&](int64_t y) {
+            for (size_t x = 0; x < w; ++x) {
+                const unsigned char* s = buf.get() + (size_t(y) * w + x) * pixel_bytes;
+                unsigned char* d = layout->passthrough_pixels.data() + (size_t(y) * w + x) * pb;
+                for (int c : layout->passthrough) {
+                    const size_t n = off[c + 1] - off[c];
+                    std::memcpy(d, s + off[c], n);
+                    d += n;
+                }
+            }
+        }, par(0));
+    }
+
+    // The other parts, as they are
+    for (size_t i = 0; i < specs.size(); ++i) {
+        RawPart rp;
+        rp.spec = specs[i];
+        if (int(i) != chosen) {
+            check_size(specs[i], path);
+            if (!in->seek_subimage(int(i), 0))
+                throw Error(path + ": cannot read part " + describe_part(specs[i], int(i)) + " (" + in->geterror() + ")");
+            const size_t bytes = specs[i].pixel_bytes(true) * size_t(specs[i].width) * size_t(specs[i].height);
+            auto pb = read_native(*in, int(i), specs[i], path);
+            rp.pixels.assign(pb.get(), pb.get() + bytes);
+        }
+        layout->parts.push_back(std::move(rp));
+    }
+
     img.source_format = in->format_name();
     if (const OIIO::ParamValue* c = spec.find_attribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8))) {
         const float* v = static_cast<const float*>(c->data());
@@ -237,10 +469,72 @@ Image read_image(const std::string& path)
     }
     if (const OIIO::ParamValue* wl = spec.find_attribute("whiteLuminance", OIIO::TypeDesc::FLOAT))
         img.white_luminance = *static_cast<const float*>(wl->data());
+    img.file = std::move(layout);
     return img;
 }
 
-static OIIO::TypeDesc depth_type(PixelDepth d, const std::string& path)
+std::optional<FileInfo> file_info(const Image& img)
+{
+    if (!img.file)
+        return std::nullopt;
+    const FileLayout& L = *img.file;
+    const OIIO::ImageSpec& s = L.spec;
+    FileInfo f;
+    f.part = L.part;
+    f.parts = int(L.parts.size());
+    f.part_name = part_name(s);
+    f.view = L.view;
+    if (L.luminance)
+        f.colour_channels = { s.channelnames[L.colour[0]] };
+    else
+        for (int c : L.colour)
+            f.colour_channels.push_back(s.channelnames[c]);
+    if (L.alpha >= 0)
+        f.colour_channels.push_back(s.channelnames[L.alpha]);
+    for (int c : L.passthrough)
+        f.passthrough_channels.push_back(s.channelnames[c]);
+    f.data_x = s.x, f.data_y = s.y, f.data_width = s.width, f.data_height = s.height;
+    f.display_x = s.full_x, f.display_y = s.full_y, f.display_width = s.full_width, f.display_height = s.full_height;
+    f.pixel_type = s.channelformat(L.colour[0]).c_str();
+    f.compression = str_attr(s, "compression");
+    f.tile_width = s.tile_width, f.tile_height = s.tile_height;
+    f.mip_levels = L.mip_levels;
+    f.attribute_count = s.extra_attribs.size();
+    f.notes = L.notes;
+    return f;
+}
+
+const std::vector<std::string>& rewritten_attributes()
+{
+    static const std::vector<std::string> v = { "oiio:BitsPerSample", "openexr:chunkCount", "oiio:subimages" };
+    return v;
+}
+
+std::string parse_compression(const std::string& value)
+{
+    static const char* names[] = { "none", "rle", "zips", "zip", "piz", "pxr24", "b44", "b44a", "dwaa", "dwab" };
+    const size_t colon = value.find(':');
+    const std::string name = lower(value.substr(0, colon));
+    const bool known = std::any_of(std::begin(names), std::end(names), [&](const char* n) { return name == n; });
+    const bool levelled = name == "zip" || name == "zips" || name == "dwaa" || name == "dwab";
+    bool level_ok = colon == std::string::npos;
+    if (!level_ok && levelled) {
+        const std::string l = value.substr(colon + 1);
+        char* end = nullptr;
+        const double v = std::strtod(l.c_str(), &end);
+        level_ok = !l.empty() && end == l.c_str() + l.size() && std::isfinite(v) && v >= 0
+                   && (name.rfind("zip", 0) == 0 ? v <= 9 && std::floor(v) == v : v <= 1e6);
+    }
+    if (!known || !level_ok)
+        throw Error("--compression: '" + value
+                    + "' is not an EXR compression; expected none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa or "
+                      "dwab, with :LEVEL for zip and zips (1..9) or dwaa and dwab (e.g. dwaa:45)");
+    return name + (colon == std::string::npos ? "" : value.substr(colon));
+}
+
+namespace {
+
+OIIO::TypeDesc depth_type(PixelDepth d, const std::string& path, const FileLayout* L)
 {
     switch (d) {
     case PixelDepth::UInt8: return OIIO::TypeDesc::UINT8;
@@ -254,11 +548,75 @@ static OIIO::TypeDesc depth_type(PixelDepth d, const std::string& path)
         return OIIO::TypeDesc::UINT16;
     if (is_integer_format(path))
         return OIIO::TypeDesc::UINT8;
+    // EXR follows an EXR input's colour type (half in, half out), as oiiotool does
+    if (e == ".exr" && L && L->spec.channelformat(L->colour[0]) == OIIO::TypeDesc::HALF)
+        return OIIO::TypeDesc::HALF;
     return OIIO::TypeDesc::FLOAT;
 }
 
-void write_image(const std::string& path, const Image& img, const WriteOptions& opt,
-                 const std::string& input_path)
+// A channel of the output: colour channel `colour` (0..3) of the RGBA buffer, or pass-through
+// bytes at `offset` of each pass-through pixel
+struct OutChannel {
+    std::string name;
+    OIIO::TypeDesc type;
+    int colour = -1;
+    size_t offset = 0;
+};
+
+void write_part_pixels(OIIO::ImageOutput& o, const OIIO::ImageSpec& spec, const Image& img,
+                       const std::vector<OutChannel>& chans, const FileLayout* L)
+{
+    const size_t w = size_t(img.width), h = size_t(img.height);
+    bool plain = spec.channelformats.empty();
+    for (size_t k = 0; k < chans.size(); ++k)
+        plain = plain && chans[k].colour == int(k);
+    if (plain && spec.format == OIIO::TypeDesc::HALF) {
+        // Narrow to half on all threads; OIIO then writes without converting
+        const std::vector<Imath::half> hbuf = narrow_to_half_rows(img, int(chans.size()));
+        if (!o.write_image(OIIO::TypeDesc::HALF, hbuf.data()))
+            throw std::runtime_error(o.geterror());
+        return;
+    }
+    if (plain) {
+        // The first channels of the RGBA buffer, by stride (no copy)
+        if (!o.write_image(OIIO::TypeDesc::FLOAT, img.rgba.data(), 4 * sizeof(float)))
+            throw std::runtime_error(o.geterror());
+        return;
+    }
+    // Native per-channel pixels: colour converted by OIIO, pass-through channels copied as read
+    size_t pixel_bytes = 0;
+    std::vector<size_t> off;
+    for (const OutChannel& c : chans) {
+        off.push_back(pixel_bytes);
+        pixel_bytes += c.type.size();
+    }
+    std::vector<unsigned char> native(pixel_bytes * w * h);
+    for (size_t k = 0; k < chans.size(); ++k)
+        if (chans[k].colour >= 0)
+            OIIO::parallel_convert_image(1, img.width, img.height, 1, img.rgba.data() + chans[k].colour,
+                                         OIIO::TypeDesc::FLOAT, 4 * sizeof(float), OIIO::stride_t(4 * sizeof(float) * w),
+                                         OIIO::AutoStride, native.data() + off[k], chans[k].type,
+                                         OIIO::stride_t(pixel_bytes), OIIO::stride_t(pixel_bytes * w), OIIO::AutoStride);
+    if (L && !L->passthrough.empty()) {
+        const size_t pb = L->passthrough_bytes;
+        OIIO::parallel_for(int64_t(0), int64_t(h), [&](int64_t y) {
+            for (size_t x = 0; x < w; ++x) {
+                const unsigned char* s = L->passthrough_pixels.data() + (size_t(y) * w + x) * pb;
+                unsigned char* d = native.data() + (size_t(y) * w + x) * pixel_bytes;
+                for (size_t k = 0; k < chans.size(); ++k)
+                    if (chans[k].colour < 0)
+                        std::memcpy(d + off[k], s + chans[k].offset, chans[k].type.size());
+            }
+        }, par(0));
+    }
+    if (!o.write_image(OIIO::TypeUnknown, native.data()))
+        throw std::runtime_error(o.geterror());
+}
+
+}  // namespace
+
+std::vector<std::string> write_image(const std::string& path, const Image& img, const WriteOptions& opt,
+                                     const std::string& input_path)
 {
     std::error_code ec;
     const fs::path out(path);
@@ -270,16 +628,106 @@ void write_image(const std::string& path, const Image& img, const WriteOptions& 
     if (!input_path.empty() && !opt.force && fs::exists(out, ec) && fs::equivalent(out, input_path, ec))
         throw Error(path + ": output is the same file as the input; pass --force to overwrite it");
 
-    auto probe = OIIO::ImageOutput::create(path);
-    if (!probe)
+    auto o = OIIO::ImageOutput::create(path);
+    if (!o)
         throw Error(path + ": cannot write this format (" + extension(path) + ")");
+    const bool exr = extension(path) == ".exr";
+    const std::string format = o->format_name();
+    std::vector<std::string> notes;
+    // The file the pixels came from, where they still fill its data window
+    const FileLayout* L = img.file && img.file->spec.width == img.width && img.file->spec.height == img.height
+                              ? img.file.get()
+                              : nullptr;
 
-    const int nc = (opt.write_alpha && img.has_alpha) ? 4 : 3;
-    OIIO::ImageSpec spec(img.width, img.height, nc, depth_type(opt.depth, path));
-    if (nc == 4)
-        spec.alpha_channel = 3;
-    if (extension(path) == ".exr") {
-        spec.attribute("compression", "zip");
+    // Channels: the colour layer where the file had it, the others where the format holds them
+    const OIIO::TypeDesc colour_type = depth_type(opt.depth, path, L);
+    const bool alpha = opt.write_alpha && img.has_alpha;
+    std::vector<OutChannel> chans;
+    auto push_colour = [&]() {
+        static const char* rgb[3] = { "R", "G", "B" };
+        for (int c = 0; c < 3; ++c)
+            chans.push_back({ L && !L->luminance ? L->spec.channelnames[L->colour[c]] : (L ? L->prefix : "") + rgb[c],
+                              colour_type, c, 0 });
+    };
+    std::vector<std::string> dropped;
+    if (L) {
+        const OIIO::ImageSpec& s = L->spec;
+        bool colour_done = false;
+        size_t pt_offset = 0;
+        for (int c = 0; c < s.nchannels; ++c) {
+            if (c == L->colour[0] || c == L->colour[1] || c == L->colour[2]) {
+                if (!colour_done)
+                    push_colour();
+                colour_done = true;
+            } else if (c == L->alpha) {
+                if (alpha)
+                    chans.push_back({ s.channelnames[c], colour_type, 3, 0 });
+            } else {
+                if (exr)
+                    chans.push_back({ s.channelnames[c], s.channelformat(c), -1, pt_offset });
+                else
+                    dropped.push_back(s.channelnames[c]);
+                pt_offset += s.channelformat(c).size();
+            }
+        }
+    } else {
+        push_colour();
+        if (alpha)
+            chans.push_back({ "A", colour_type, 3, 0 });
+    }
+    if (!dropped.empty())
+        notes.push_back(path + ": " + format + " holds no extra channels: " + OIIO::Strutil::join(dropped, ",")
+                        + " not written (write .exr to keep them)");
+
+    OIIO::ImageSpec spec(img.width, img.height, int(chans.size()), colour_type);
+    if (L) {
+        // The part's header: windows, attributes, tile size
+        spec = L->spec;
+        spec.nchannels = int(chans.size());
+        spec.format = colour_type;
+        spec.channelnames.clear();
+        spec.channelformats.clear();
+        for (const std::string& a : rewritten_attributes())
+            spec.erase_attribute(a);
+        if (opt.display_referred)
+            spec.erase_attribute("whiteLuminance");
+        if (!opt.color_space.empty())
+            spec.erase_attribute("oiio:Gamma");
+        if (!exr) {
+            spec.erase_attribute("compression");
+            spec.erase_attribute("openexr:.*");
+            if (spec.x || spec.y || spec.full_x != spec.x || spec.full_y != spec.y || spec.full_width != spec.width
+                || spec.full_height != spec.height)
+                notes.push_back(path + ": " + format + " has no data and display windows: the data window ("
+                                + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " at "
+                                + std::to_string(spec.x) + "," + std::to_string(spec.y) + ") is written at 0,0");
+            spec.x = spec.y = 0;
+            spec.full_x = spec.full_y = 0;
+            spec.full_width = spec.width, spec.full_height = spec.height;
+        }
+        if (spec.tile_width && !o->supports("tiles"))
+            spec.tile_width = spec.tile_height = spec.tile_depth = 0;
+    }
+    bool mixed = false;
+    for (const OutChannel& c : chans) {
+        spec.channelnames.push_back(c.name);
+        mixed = mixed || c.type != colour_type;
+    }
+    if (mixed)
+        for (const OutChannel& c : chans)
+            spec.channelformats.push_back(c.type);
+    spec.alpha_channel = spec.z_channel = -1;
+    for (size_t k = 0; k < chans.size(); ++k) {
+        if (chans[k].colour == 3)
+            spec.alpha_channel = int(k);
+        if (chans[k].name == "Z" || chans[k].name == "z")
+            spec.z_channel = int(k);
+    }
+    if (exr) {
+        if (!opt.compression.empty())
+            spec.attribute("compression", opt.compression);
+        else if (!L || spec.get_string_attribute("compression").empty())
+            spec.attribute("compression", "zip");
         if (opt.chromaticities) {
             const auto& c = *opt.chromaticities;
             const float v[8] = { float(c.rx), float(c.ry), float(c.gx), float(c.gy),
@@ -289,31 +737,77 @@ void write_image(const std::string& path, const Image& img, const WriteOptions& 
         if (opt.white_luminance)
             spec.attribute("whiteLuminance", float(*opt.white_luminance));
     }
+    if (!opt.color_space.empty())
+        spec.attribute("oiio:ColorSpace", opt.color_space);
+    for (const auto& [name, value] : opt.attributes) {
+        if (const std::string* s = std::get_if<std::string>(&value))
+            spec.attribute(name, *s);
+        else if (exr)
+            spec.attribute(name, OIIO::TypeDesc::DOUBLE, &std::get<double>(value));
+        else
+            spec.attribute(name, float(std::get<double>(value)));
+    }
+
+    // The file's other parts, where the format holds several
+    std::vector<OIIO::ImageSpec> specs = { spec };
+    int self = 0;
+    if (L && L->parts.size() > 1) {
+        if (exr && o->supports("multiimage")) {
+            specs.clear();
+            for (size_t i = 0; i < L->parts.size(); ++i)
+                specs.push_back(int(i) == L->part ? spec : L->parts[i].spec);
+            self = L->part;
+            // OpenEXR: the parts of a file share one chromaticities attribute
+            for (OIIO::ImageSpec& s : specs)
+                if (const OIIO::ParamValue* c = spec.find_attribute("chromaticities"))
+                    s.attribute("chromaticities", c->type(), c->data());
+            // OpenImageIO writes one layout per multi-part file: mixed tiled and scanline parts go scanline
+            bool tiled = false, scanline = false;
+            for (const OIIO::ImageSpec& s : specs)
+                (s.tile_width ? tiled : scanline) = true;
+            if (tiled && scanline) {
+                notes.push_back(path + ": its parts are written as scanlines (OpenImageIO cannot write tiled and "
+                                       "scanline parts in one file)");
+                for (OIIO::ImageSpec& s : specs)
+                    s.tile_width = s.tile_height = s.tile_depth = 0;
+            }
+        } else {
+            notes.push_back(path + ": " + format + " holds one part: the other " + std::to_string(L->parts.size() - 1)
+                            + " parts of " + L->path + " are not written (write .exr to keep them)");
+        }
+    }
 
     // Write next to the target, then rename into place
     static std::atomic<unsigned> counter{ 0 };
     std::random_device rd;
     const fs::path tmp = dir / (".otm-" + std::to_string(rd()) + "-" + std::to_string(counter++) + "-"
                                 + out.filename().string());
-    auto o = OIIO::ImageOutput::create(path);
-    bool ok = o->open(tmp.string(), spec);
-    if (ok) {
-        if (spec.format == OIIO::TypeDesc::HALF) {
-            // Narrow to half on all threads; OIIO then writes without converting
-            const std::vector<Imath::half> h = narrow_to_half_rows(img, nc);
-            ok = o->write_image(OIIO::TypeDesc::HALF, h.data());
-        } else {
-            // The first nc channels of the RGBA buffer, by stride (no copy)
-            ok = o->write_image(OIIO::TypeDesc::FLOAT, img.rgba.data(), 4 * sizeof(float));
+    std::string err;
+    try {
+        bool ok = specs.size() > 1 ? o->open(tmp.string(), int(specs.size()), specs.data())
+                                   : o->open(tmp.string(), specs[0]);
+        if (!ok)
+            throw std::runtime_error(o->geterror());
+        for (size_t i = 0; i < specs.size(); ++i) {
+            if (i > 0 && !o->open(tmp.string(), specs[i], OIIO::ImageOutput::AppendSubimage))
+                throw std::runtime_error(o->geterror());
+            if (int(i) == self)
+                write_part_pixels(*o, specs[i], img, chans, L);
+            else if (!o->write_image(OIIO::TypeUnknown, L->parts[i].pixels.data()))
+                throw std::runtime_error(o->geterror());
         }
-        ok = o->close() && ok;
+        if (!o->close())
+            throw std::runtime_error(o->geterror());
+    } catch (const std::exception& e) {
+        err = e.what();
+        if (err.empty())
+            err = std::strerror(errno);
     }
-    if (!ok) {
-        std::string err = o->geterror();
+    if (!err.empty()) {
         std::replace(err.begin(), err.end(), '\n', ' ');
         o.reset();
         fs::remove(tmp, ec);
-        throw Error(path + ": cannot write (" + (err.empty() ? std::string(std::strerror(errno)) : err) + ")");
+        throw Error(path + ": cannot write (" + err + ")");
     }
     o.reset();
     fs::rename(tmp, out, ec);
@@ -321,6 +815,7 @@ void write_image(const std::string& path, const Image& img, const WriteOptions& 
         fs::remove(tmp, ec);
         throw Error(path + ": cannot move the finished file into place (" + ec.message() + ")");
     }
+    return notes;
 }
 
 }  // namespace otm

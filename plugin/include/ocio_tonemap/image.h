@@ -79,8 +79,12 @@ struct Error : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+// What read_image kept of the file beyond the colour pixels (ocio_tonemap/image_io.h): the
+// header's attributes, windows and layout, the channels that pass through, the other parts.
+struct FileLayout;
+
 struct Image {
-    int width = 0;
+    int width = 0;  // of the data window (the pixels held); its origin and the display window are in `file`
     int height = 0;
     bool has_alpha = false;
     PixelBuffer rgba;  // width * height * 4
@@ -90,6 +94,9 @@ struct Image {
     std::optional<double> white_luminance;
     std::string source_format;  // "openexr", "hdr", ...
     bool luminance_only = false;
+    // Set by read_image; write_image restores the file's metadata, windows, extra channels and
+    // parts from it. Operations that keep the pixel grid keep it.
+    std::shared_ptr<const FileLayout> file;
 
     size_t pixel_count() const { return size_t(width) * size_t(height); }
     float* pixel(size_t i) { return &rgba[i * 4]; }

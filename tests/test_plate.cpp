@@ -1,0 +1,504 @@
+// Plates come out with everything compositing depends on: pixel type, compression, every
+// attribute, the windows, the channels that are not the colour layer (bit for bit), the other
+// parts and views, the tile layout. Fixtures from tests/plates.h (written by OpenEXR itself);
+// outputs are checked attribute by attribute, window by window and channel by channel.
+#include "helpers.h"
+#include "plates.h"
+
+#include <ImfInputFile.h>
+#include <ImfMultiPartInputFile.h>
+#include <OpenColorIO/OpenColorIO.h>
+#include <OpenImageIO/imageio.h>
+#include <OpenImageIO/strutil.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <set>
+
+namespace fs = std::filesystem;
+using namespace otm;
+using namespace otm::test;
+namespace P = otm::test::plates;
+
+namespace {
+
+// Every subimage's header, by OIIO
+std::vector<OIIO::ImageSpec> specs_of(const std::string& path)
+{
+    std::vector<OIIO::ImageSpec> v;
+    auto in = OIIO::ImageInput::open(path);
+    EXPECT_TRUE(in) << path << ": " << OIIO::geterror();
+    if (!in)
+        return v;
+    for (int s = 0; in->seek_subimage(s, 0); ++s)
+        v.push_back(in->spec());
+    return v;
+}
+
+// One channel of one part, in its own sample type, as bytes
+std::vector<unsigned char> channel_bytes(const std::string& path, int part, const std::string& channel)
+{
+    auto in = OIIO::ImageInput::open(path);
+    if (!in || !in->seek_subimage(part, 0))
+        return {};
+    const OIIO::ImageSpec s = in->spec();
+    const int c = s.channelindex(channel);
+    if (c < 0)
+        return {};
+    const OIIO::TypeDesc t = s.channelformat(c);
+    std::vector<unsigned char> b(size_t(s.width) * s.height * t.size());
+    if (!in->read_image(part, 0, c, c + 1, t, b.data()))
+        return {};
+    return b;
+}
+
+std::vector<float> channel_floats(const std::string& path, int part, const std::string& channel)
+{
+    auto in = OIIO::ImageInput::open(path);
+    if (!in || !in->seek_subimage(part, 0))
+        return {};
+    const OIIO::ImageSpec s = in->spec();
+    const int c = s.channelindex(channel);
+    if (c < 0)
+        return {};
+    std::vector<float> b(size_t(s.width) * s.height);
+    if (!in->read_image(part, 0, c, c + 1, OIIO::TypeDesc::FLOAT, b.data()))
+        return {};
+    return b;
+}
+
+// Attributes of `in` the tool updates or removes by design (README, "What is kept")
+const std::set<std::string> kRewritten = { "Software", "oiio:ColorSpace", "oiio:subimages", "openexr:chunkCount",
+                                           "whiteLuminance", "chromaticities" };
+
+// Every attribute of `in` is in `out`, of the same type and value, except kRewritten
+void expect_attributes_kept(const OIIO::ImageSpec& in, const OIIO::ImageSpec& out, const std::string& what)
+{
+    for (const OIIO::ParamValue& p : in.extra_attribs) {
+        const std::string name = p.name().string();
+        if (kRewritten.count(name))
+            continue;
+        const OIIO::ParamValue* q = out.find_attribute(name);
+        ASSERT_TRUE(q) << what << ": attribute " << name << " dropped";
+        EXPECT_EQ(q->type(), p.type()) << what << ": attribute " << name;
+        EXPECT_EQ(q->get_string(), p.get_string()) << what << ": attribute " << name;
+    }
+}
+
+void expect_windows_kept(const OIIO::ImageSpec& in, const OIIO::ImageSpec& out, const std::string& what)
+{
+    EXPECT_EQ(out.x, in.x) << what;
+    EXPECT_EQ(out.y, in.y) << what;
+    EXPECT_EQ(out.width, in.width) << what;
+    EXPECT_EQ(out.height, in.height) << what;
+    EXPECT_EQ(out.full_x, in.full_x) << what;
+    EXPECT_EQ(out.full_y, in.full_y) << what;
+    EXPECT_EQ(out.full_width, in.full_width) << what;
+    EXPECT_EQ(out.full_height, in.full_height) << what;
+}
+
+// The same colour pixels in a plain RGB(A) float file at the origin: what the tool must give
+// for the colour channels of the plate
+std::string plain_twin(const std::string& dir, const std::string& plate, int part, bool alpha)
+{
+    const std::string path = dir + "/plain_twin.exr";
+    const auto specs = specs_of(plate);
+    const OIIO::ImageSpec& s = specs.at(part);
+    Image img = Image::make(s.width, s.height);
+    const char* names[4] = { "R", "G", "B", "A" };
+    for (int c = 0; c < (alpha ? 4 : 3); ++c) {
+        const std::vector<float> v = channel_floats(plate, part, names[c]);
+        for (size_t i = 0; i < v.size(); ++i)
+            img.pixel(i)[c] = v[i];
+    }
+    img.has_alpha = alpha;
+    WriteOptions wo;
+    wo.depth = PixelDepth::Float;
+    wo.chromaticities = read_image(plate).chromaticities;  // the same luminance weights, to the bit
+    write_image(path, img, wo);
+    return path;
+}
+
+// The file's channels other than R, G, B, A, in the file's order
+std::vector<std::string> non_colour_channels(const std::string& path)
+{
+    std::vector<std::string> v;
+    const std::vector<OIIO::ImageSpec> specs = specs_of(path);
+    for (const std::string& c : specs.at(0).channelnames)
+        if (c != "R" && c != "G" && c != "B" && c != "A")
+            v.push_back(c);
+    return v;
+}
+
+// The command's stdout alone (its stderr goes to the test's log)
+std::string stdout_of(const std::string& args)
+{
+    std::string out;
+    FILE* p = popen((quote(cli()) + " " + args).c_str(), "r");
+    char buf[4096];
+    for (size_t n; p && (n = fread(buf, 1, sizeof buf, p)) > 0;)
+        out.append(buf, n);
+    EXPECT_EQ(p ? pclose(p) : -1, 0) << args;
+    return out;
+}
+
+std::string ok(const std::string& args)
+{
+    const RunResult r = run(quote(cli()) + " " + args);
+    EXPECT_EQ(r.code, 0) << args << "\n" << r.output;
+    return r.output;
+}
+
+}  // namespace
+
+TEST(Plate, AttributesWindowsChannelsTypeAndCompressionSurviveApply)
+{
+    const std::string dir = temp_dir("plate_vfx");
+    const std::string in = dir + "/plate.exr", out = dir + "/out.exr";
+    P::write(in, { P::vfx_plate() });
+    ok("apply " + quote(in) + " -o " + quote(out) + " --key 0.18");
+    const auto si = specs_of(in), so = specs_of(out);
+    ASSERT_EQ(so.size(), 1u);
+    // Pixel type and compression follow the input: half DWAA at level 45
+    EXPECT_EQ(so[0].channelformat(0), OIIO::TypeDesc::HALF);
+    EXPECT_EQ(so[0].get_string_attribute("compression"), "dwaa");
+    EXPECT_EQ(so[0].get_float_attribute("openexr:dwaCompressionLevel"), 45.0f);
+    expect_attributes_kept(si[0], so[0], "apply");
+    expect_windows_kept(si[0], so[0], "apply");
+    // The scene-referred whiteLuminance would be false of display-encoded pixels: removed
+    EXPECT_FALSE(so[0].find_attribute("whiteLuminance"));
+    // Channels: the same names in the same order, each in its own type
+    ASSERT_EQ(so[0].channelnames, si[0].channelnames);
+    for (int c = 0; c < si[0].nchannels; ++c)
+        EXPECT_EQ(so[0].channelformat(c), si[0].channelformat(c)) << si[0].channelnames[c];
+    // Pass-through channels bit for bit (NaN, Inf, denormals and 1e30 among them). DWAA is lossy
+    // for half channels named *.R/G/B (OpenEXR's DWA classification), which it re-encodes: of
+    // those, the next test checks a lossless plate.
+    for (const char* c : { "A", "Z", "id", "mask" })
+        EXPECT_EQ(channel_bytes(out, 0, c), channel_bytes(in, 0, c)) << c;
+    // Provenance: what made it, with the numbers to re-render it
+    EXPECT_EQ(so[0].get_string_attribute("Software").substr(0, 13), "ocio-tonemap ");
+    EXPECT_EQ(so[0].get_string_attribute("ocio-tonemap:operator"), "reinhard");
+    EXPECT_EQ(so[0].get_float_attribute("ocio-tonemap:key"), 0.18f);
+    const double la = so[0].get_float_attribute("ocio-tonemap:log_average");
+    const double scale = so[0].get_float_attribute("ocio-tonemap:scale");
+    EXPECT_NEAR(scale, 0.18 / la, 1e-6 * scale);  // Reinhard 2002, eq. 2: s = a / L_w
+    EXPECT_NEAR(so[0].get_float_attribute("ocio-tonemap:exposure_stops"), std::log2(scale), 1e-6);
+}
+
+TEST(Plate, PassThroughChannelsBitExactAndColourMatchesPlainFile)
+{
+    const std::string dir = temp_dir("plate_lossless");
+    const std::string in = dir + "/plate.exr", out = dir + "/out.exr", twin_out = dir + "/twin_out.exr";
+    P::Part p = P::vfx_plate();
+    p.compression = Imf::PIZ_COMPRESSION;
+    P::write(in, { p });
+    ok("apply " + quote(in) + " -o " + quote(out) + " --depth float");
+    for (const std::string& c : { "Z", "diffuse.R", "diffuse.G", "diffuse.B", "id", "mask" })
+        EXPECT_EQ(channel_bytes(out, 0, c), channel_bytes(in, 0, c)) << c;
+    EXPECT_EQ(channel_floats(out, 0, "A"), channel_floats(in, 0, "A"));  // alpha is colour: float now
+    EXPECT_EQ(specs_of(out)[0].get_string_attribute("compression"), "piz");
+    EXPECT_EQ(specs_of(out)[0].channelformat(0), OIIO::TypeDesc::FLOAT);  // --depth overrides
+    // The colour channels are what the same pixels give in a plain file: the statistics are of the
+    // data window and nothing else
+    ok("apply " + quote(plain_twin(dir, in, 0, true)) + " -o " + quote(twin_out) + " --depth float");
+    for (const char* c : { "R", "G", "B" })
+        EXPECT_EQ(channel_floats(out, 0, c), channel_floats(twin_out, 0, c)) << c;
+    // analyze measures the same pixels and reports the windows
+    const auto plate = nlohmann::json::parse(stdout_of("analyze " + quote(in) + " --json"));
+    const auto twin = nlohmann::json::parse(stdout_of("analyze " + quote(dir + "/plain_twin.exr") + " --json"));
+    EXPECT_EQ(plate["log_average"], twin["log_average"]);
+    EXPECT_EQ(plate["p99"], twin["p99"]);
+    EXPECT_EQ(plate["file"]["data_window"], nlohmann::json({ 10, -5, 64, 48 }));
+    EXPECT_EQ(plate["file"]["display_window"], nlohmann::json({ 0, 0, 100, 80 }));
+    EXPECT_EQ(plate["file"]["passthrough_channels"], nlohmann::json(non_colour_channels(in)));
+}
+
+TEST(Plate, EveryCompressionIsKept)
+{
+    const std::string dir = temp_dir("plate_compression");
+    const std::pair<Imf::Compression, const char*> all[] = {
+        { Imf::NO_COMPRESSION, "none" }, { Imf::RLE_COMPRESSION, "rle" },     { Imf::ZIPS_COMPRESSION, "zips" },
+        { Imf::ZIP_COMPRESSION, "zip" }, { Imf::PIZ_COMPRESSION, "piz" },     { Imf::PXR24_COMPRESSION, "pxr24" },
+        { Imf::B44_COMPRESSION, "b44" }, { Imf::B44A_COMPRESSION, "b44a" },   { Imf::DWAA_COMPRESSION, "dwaa" },
+        { Imf::DWAB_COMPRESSION, "dwab" },
+    };
+    for (const auto& [c, name] : all) {
+        P::Part p;
+        p.compression = c;
+        p.channels = { { "R" }, { "G" }, { "B" }, { "Z", Imf::FLOAT } };
+        const std::string in = dir + "/" + name + ".exr", out = dir + "/" + name + "_out.exr";
+        P::write(in, { p });
+        ok("apply " + quote(in) + " -o " + quote(out));
+        const auto so = specs_of(out);
+        ASSERT_EQ(so.size(), 1u);
+        EXPECT_EQ(so[0].get_string_attribute("compression"), std::string(name));
+        // Z is float: lossless in every codec but pxr24 (24-bit float)
+        if (c != Imf::PXR24_COMPRESSION)
+            EXPECT_EQ(channel_bytes(out, 0, "Z"), channel_bytes(in, 0, "Z")) << name;
+    }
+    // --compression overrides; a bad name is a usage error naming the option and the choices
+    const std::string in = dir + "/zip.exr", out = dir + "/override.exr";
+    ok("apply " + quote(in) + " -o " + quote(out) + " --compression dwab:100");
+    EXPECT_EQ(specs_of(out)[0].get_string_attribute("compression"), "dwab");
+    const RunResult bad = run(quote(cli()) + " apply " + quote(in) + " -o " + quote(dir + "/bad.exr")
+                              + " --compression lzma");
+    EXPECT_EQ(bad.code, 2);
+    EXPECT_NE(bad.output.find("ocio-tonemap: --compression: 'lzma' is not an EXR compression; expected none, rle, zips, "
+                              "zip, piz, pxr24, b44, b44a, dwaa or dwab"),
+              std::string::npos)
+        << bad.output;
+    EXPECT_FALSE(fs::exists(dir + "/bad.exr"));
+}
+
+TEST(Plate, WindowsOffsetOverscanAndOnePixel)
+{
+    const std::string dir = temp_dir("plate_windows");
+    struct Case {
+        const char* name;
+        Imath::Box2i data, display;
+    };
+    const Case cases[] = {
+        { "offset", { { 17, 9 }, { 48, 30 } }, { { 0, 0 }, { 63, 47 } } },
+        { "negative", { { -20, -12 }, { 11, 3 } }, { { -20, -12 }, { 43, 35 } } },
+        { "overscan", { { -8, -8 }, { 71, 55 } }, { { 0, 0 }, { 63, 47 } } },
+        { "one_pixel", { { 5, 7 }, { 5, 7 } }, { { 0, 0 }, { 63, 47 } } },
+    };
+    for (const Case& c : cases) {
+        P::Part p;
+        p.data = c.data, p.display = c.display;
+        const std::string in = dir + "/" + c.name + ".exr";
+        P::write(in, { p });
+        for (const char* cmd : { "apply", "bloom" }) {
+            const std::string out = dir + "/" + c.name + "_" + cmd + ".exr";
+            ok(std::string(cmd) + " " + quote(in) + " -o " + quote(out) + (std::string(cmd) == "bloom" ? " --radius 4" : ""));
+            // Windows by OpenEXR itself, box by box
+            Imf::InputFile fi(in.c_str()), fo(out.c_str());
+            EXPECT_EQ(fo.header().dataWindow(), fi.header().dataWindow()) << c.name << " " << cmd;
+            EXPECT_EQ(fo.header().displayWindow(), fi.header().displayWindow()) << c.name << " " << cmd;
+        }
+        const auto j = nlohmann::json::parse(stdout_of("analyze " + quote(in) + " --json"));
+        EXPECT_EQ(j["pixel_count"], (c.data.max.x - c.data.min.x + 1) * (c.data.max.y - c.data.min.y + 1)) << c.name;
+        EXPECT_EQ(j["file"]["data_window"][0], c.data.min.x);
+        EXPECT_EQ(j["file"]["data_window"][1], c.data.min.y);
+    }
+}
+
+TEST(Plate, BloomKeepsSceneReferredAttributes)
+{
+    const std::string dir = temp_dir("plate_bloom");
+    const std::string in = dir + "/plate.exr", out = dir + "/out.exr";
+    P::Part p = P::vfx_plate();
+    p.compression = Imf::ZIP_COMPRESSION;
+    P::write(in, { p });
+    ok("bloom " + quote(in) + " -o " + quote(out) + " --radius 6");
+    const auto si = specs_of(in), so = specs_of(out);
+    expect_attributes_kept(si[0], so[0], "bloom");
+    expect_windows_kept(si[0], so[0], "bloom");
+    EXPECT_EQ(so[0].get_float_attribute("whiteLuminance"), 100.0f);  // still scene-referred
+    EXPECT_EQ(so[0].channelformat(0), OIIO::TypeDesc::HALF);
+    for (const char* c : { "A", "Z", "diffuse.R", "id", "mask" })
+        EXPECT_EQ(channel_bytes(out, 0, c), channel_bytes(in, 0, c)) << c;
+}
+
+TEST(Plate, MultiPartOneColourPartOthersPassThrough)
+{
+    const std::string dir = temp_dir("plate_multipart");
+    const std::string in = dir + "/mp.exr", out = dir + "/out.exr";
+    P::Part beauty, depth, aov;
+    beauty.name = "beauty";
+    beauty.studio_attributes = true;
+    depth.name = "depth";
+    depth.channels = { { "Z", Imf::FLOAT } };
+    depth.tile = 16;
+    aov.name = "aov";
+    aov.channels = { { "id", Imf::UINT }, { "mask" } };
+    P::write(in, { beauty, depth, aov });
+    const std::string log = ok("apply " + quote(in) + " -o " + quote(out));
+    const auto si = specs_of(in), so = specs_of(out);
+    ASSERT_EQ(so.size(), 3u);
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_EQ(so[i].get_string_attribute("name"), si[i].get_string_attribute("name"));
+        EXPECT_EQ(so[i].channelnames, si[i].channelnames);
+        expect_windows_kept(si[i], so[i], "part " + std::to_string(i));
+    }
+    expect_attributes_kept(si[0], so[0], "beauty");
+    // OpenImageIO writes one layout per multi-part file, and says so
+    EXPECT_NE(log.find(out + ": its parts are written as scanlines"), std::string::npos) << log;
+    EXPECT_EQ(channel_bytes(out, 1, "Z"), channel_bytes(in, 1, "Z"));
+    EXPECT_EQ(channel_bytes(out, 2, "id"), channel_bytes(in, 2, "id"));
+    EXPECT_EQ(channel_bytes(out, 2, "mask"), channel_bytes(in, 2, "mask"));
+    EXPECT_NE(channel_bytes(out, 0, "R"), channel_bytes(in, 0, "R"));  // tone-mapped
+}
+
+TEST(Plate, StereoPartsAndViewsAreChosenNeverDropped)
+{
+    const std::string dir = temp_dir("plate_stereo");
+    // Multi-part stereo: two colour parts with a view each
+    P::Part left, right;
+    left.name = "left", left.view = "left";
+    right.name = "right", right.view = "right";
+    const std::string mp = dir + "/stereo_parts.exr";
+    P::write(mp, { left, right });
+    RunResult r = run(quote(cli()) + " apply " + quote(mp) + " -o " + quote(dir + "/x.exr"));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find(mp + ": 2 parts have colour channels (0 'left', 1 'right'); choose one with --part NAME "
+                                 "or --view NAME (the other parts pass through untouched)"),
+              std::string::npos)
+        << r.output;
+    EXPECT_FALSE(fs::exists(dir + "/x.exr"));
+    const std::string out = dir + "/right.exr";
+    ok("apply " + quote(mp) + " -o " + quote(out) + " --view right");
+    ASSERT_EQ(specs_of(out).size(), 2u);
+    EXPECT_EQ(channel_bytes(out, 0, "R"), channel_bytes(mp, 0, "R"));  // left passes through
+    EXPECT_NE(channel_bytes(out, 1, "R"), channel_bytes(mp, 1, "R"));  // right is tone-mapped
+    ok("apply " + quote(mp) + " -o " + quote(dir + "/part0.exr") + " --part 0");
+    EXPECT_NE(channel_bytes(dir + "/part0.exr", 0, "R"), channel_bytes(mp, 0, "R"));
+    r = run(quote(cli()) + " apply " + quote(mp) + " -o " + quote(dir + "/x.exr") + " --part centre");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find(mp + ": --part centre: no such part; the parts are 0 'left', 1 'right'"), std::string::npos)
+        << r.output;
+
+    // Single-part multi-view: R,G,B is the default view (left), right.R,... the other
+    P::Part mv;
+    mv.channels = { { "R" }, { "G" }, { "B" }, { "right.R" }, { "right.G" }, { "right.B" } };
+    mv.multi_view = { "left", "right" };
+    const std::string sv = dir + "/stereo_views.exr";
+    P::write(sv, { mv });
+    r = run(quote(cli()) + " analyze " + quote(sv));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find(sv + ": multi-view file (views left, right); choose one with --view NAME"), std::string::npos)
+        << r.output;
+    const std::string vo = dir + "/view_right.exr";
+    ok("apply " + quote(sv) + " -o " + quote(vo) + " --view right");
+    EXPECT_EQ(specs_of(vo)[0].channelnames, specs_of(sv)[0].channelnames);
+    for (const char* c : { "R", "G", "B" })
+        EXPECT_EQ(channel_bytes(vo, 0, c), channel_bytes(sv, 0, c)) << c;  // left untouched
+    EXPECT_NE(channel_bytes(vo, 0, "right.R"), channel_bytes(sv, 0, "right.R"));
+    EXPECT_TRUE(specs_of(vo)[0].find_attribute("multiView"));
+}
+
+TEST(Plate, LayerChoosesTheColourChannels)
+{
+    const std::string dir = temp_dir("plate_layer");
+    P::Part p;
+    p.channels = { { "beauty.R" }, { "beauty.G" }, { "beauty.B" }, { "Z", Imf::FLOAT } };
+    const std::string in = dir + "/layered.exr", out = dir + "/out.exr";
+    P::write(in, { p });
+    RunResult r = run(quote(cli()) + " apply " + quote(in) + " -o " + quote(out));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("or choose a layer with --layer NAME (beauty)"), std::string::npos) << r.output;
+    ok("apply " + quote(in) + " -o " + quote(out) + " --layer beauty");
+    EXPECT_EQ(specs_of(out)[0].channelnames, specs_of(in)[0].channelnames);
+    EXPECT_EQ(channel_bytes(out, 0, "Z"), channel_bytes(in, 0, "Z"));
+}
+
+TEST(Plate, TiledAndMipMappedLayout)
+{
+    const std::string dir = temp_dir("plate_tiled");
+    P::Part tiled;
+    tiled.tile = 32;
+    const std::string ti = dir + "/tiled.exr", to = dir + "/tiled_out.exr";
+    P::write(ti, { tiled });
+    ok("apply " + quote(ti) + " -o " + quote(to));
+    EXPECT_EQ(specs_of(to)[0].tile_width, 32);
+    EXPECT_EQ(specs_of(to)[0].tile_height, 32);
+
+    P::Part mip = tiled;
+    mip.levels = Imf::MIPMAP_LEVELS;
+    const std::string mi = dir + "/mip.exr", mo = dir + "/mip_out.exr";
+    P::write(mi, { mip });
+    const std::string log = ok("apply " + quote(mi) + " -o " + quote(mo));
+    EXPECT_NE(log.find(mi + ": mip-mapped (7 levels): level 0 is processed and written as one level"), std::string::npos)
+        << log;
+    EXPECT_EQ(specs_of(mo)[0].tile_width, 32);
+    EXPECT_EQ(specs_of(mo)[0].width, 64);
+    // Level 0's pixels were the ones processed: the same as the one-level file's
+    EXPECT_EQ(channel_floats(mo, 0, "R"), channel_floats(to, 0, "R"));
+}
+
+TEST(Plate, DeepIsRefused)
+{
+    const std::string dir = temp_dir("plate_deep");
+    const std::string deep = dir + "/deep.exr";
+    P::write_deep(deep, 8, 6);
+    const RunResult r = run(quote(cli()) + " apply " + quote(deep) + " -o " + quote(dir + "/x.exr"));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find(deep + ": deep OpenEXR, which is not supported; flatten it first (oiiotool " + deep
+                            + " --flatten -o FLAT.exr)"),
+              std::string::npos)
+        << r.output;
+    EXPECT_FALSE(fs::exists(dir + "/x.exr"));
+}
+
+TEST(Plate, PngOutputSaysWhatItCannotHold)
+{
+    const std::string dir = temp_dir("plate_png");
+    const std::string in = dir + "/plate.exr", out = dir + "/out.png";
+    P::write(in, { P::vfx_plate() });
+    const std::string log = ok("apply " + quote(in) + " -o " + quote(out));
+    EXPECT_NE(log.find("ocio-tonemap: warning: " + out + ": png holds no extra channels: "
+                       + OIIO::Strutil::join(non_colour_channels(in), ",") + " not written (write .exr to keep them)"),
+              std::string::npos)
+        << log;
+    EXPECT_NE(log.find("has no data and display windows: the data window (64x48 at 10,-5) is written at 0,0"),
+              std::string::npos)
+        << log;
+    EXPECT_EQ(specs_of(out)[0].get_string_attribute("studio:shot"), "sh010");
+}
+
+TEST(Cli, VersionHelpVerbosityAndExitCodes)
+{
+    std::string v = ok("--version");
+    EXPECT_NE(v.find("ocio-tonemap 0."), std::string::npos);
+    EXPECT_NE(v.find(std::string("OpenColorIO ") + OCIO_NAMESPACE::GetVersion()), std::string::npos) << v;
+    EXPECT_NE(v.find("OpenImageIO 2."), std::string::npos);
+    EXPECT_NE(v.find("OpenEXR 3."), std::string::npos);
+    // Each command's own options, with -h, --help and help COMMAND alike
+    for (const char* cmd : { "analyze", "apply", "bloom", "scenes", "demo", "make-config", "list" }) {
+        const std::string h1 = ok(std::string(cmd) + " --help"), h2 = ok(std::string(cmd) + " -h"),
+                          h3 = ok(std::string("help ") + cmd);
+        EXPECT_EQ(h1, h2);
+        EXPECT_EQ(h1, h3);
+        EXPECT_EQ(h1.rfind(std::string("usage: ocio-tonemap ") + cmd, 0), 0u) << h1;
+    }
+    const std::string apply_help = ok("apply --help");
+    EXPECT_NE(apply_help.find("--bloom-radius"), std::string::npos);
+    EXPECT_EQ(apply_help.find("--json"), std::string::npos);  // analyze's, not apply's
+    EXPECT_NE(ok("analyze --help").find("--json"), std::string::npos);
+    // Exit codes: 2 for usage, 1 for runtime
+    const std::string dir = temp_dir("cli_codes");
+    EXPECT_EQ(run(quote(cli()) + " apply x.exr -o y.png --no-such-option").code, 2);
+    EXPECT_EQ(run(quote(cli()) + " apply x.exr -o y.png --key -1").code, 2);
+    EXPECT_EQ(run(quote(cli()) + " frobnicate").code, 2);
+    EXPECT_EQ(run(quote(cli()) + " help frobnicate").code, 2);
+    EXPECT_EQ(run(quote(cli()) + " apply " + quote(dir + "/missing.exr") + " -o " + quote(dir + "/y.png")).code, 1);
+    // -q: nothing on success; -v: the layout
+    const std::string in = dir + "/plate.exr";
+    P::write(in, { P::vfx_plate() });
+    EXPECT_EQ(ok("-q apply " + quote(in) + " -o " + quote(dir + "/q.exr")), "");
+    EXPECT_EQ(ok("apply " + quote(in) + " -o " + quote(dir + "/q2.exr") + " --quiet"), "");
+    const std::string verbose = ok("apply " + quote(in) + " -o " + quote(dir + "/v.exr") + " -v");
+    EXPECT_NE(verbose.find(in + ": data window   64x48 at 10,-5"), std::string::npos) << verbose;
+}
+
+TEST(Cli, ProgressOnLongSteps)
+{
+    // Direct bloom of 240x160 at r = 90 px takes about 5 s
+    const std::string dir = temp_dir("cli_progress");
+    P::Part p;
+    p.data = p.display = { { 0, 0 }, { 239, 159 } };
+    const std::string in = dir + "/in.exr";
+    P::write(in, { p });
+    const std::string base = quote(cli()) + " bloom " + quote(in) + " --radius 90 --method direct -o ";
+    const RunResult forced = run(base + quote(dir + "/a.exr") + " --progress");
+    ASSERT_EQ(forced.code, 0) << forced.output;
+    const size_t at = forced.output.find("ocio-tonemap: bloom " + in + ": ");
+    EXPECT_NE(at, std::string::npos) << forced.output;
+    EXPECT_NE(forced.output.find("% ("), std::string::npos) << forced.output;
+    // Not a terminal, no --progress: none; -q wins over --progress
+    EXPECT_EQ(run(base + quote(dir + "/b.exr")).output.find("% ("), std::string::npos);
+    EXPECT_EQ(run(base + quote(dir + "/c.exr") + " --progress -q").output, "");
+}
