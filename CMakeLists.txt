@@ -1,5 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
-project(ocio-tonemap VERSION 0.1.0 LANGUAGES CXX)
+# The one place of the version: the config's name (src/config/naming.cpp), ocio_tonemap/version.h,
+# the library's VERSION and SOVERSION, the CMake package and the pkg-config file come from it.
+project(ocio-tonemap VERSION 0.2.0 LANGUAGES CXX)
 
 # Versions of the project and of the OCIO profile are formed in src/ocio/naming.cpp from these.
 set(OCIO_TONEMAP_OCIO_PROFILE "2.1" CACHE STRING "ocio_profile_version written into the config")
@@ -14,6 +16,14 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
+option(BUILD_SHARED_LIBS "Build the ocio_tonemap library shared (the layers stay static, inside it)" OFF)
+if(BUILD_SHARED_LIBS)
+  # The shared library exports only the public API (OTM_API in ocio_tonemap/version.h)
+  set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+  set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+endif()
+option(OCIO_TONEMAP_PYTHON "Build the Python module ocio_tonemap (pip install . sets it)" ${SKBUILD})
+
 option(OCIO_TONEMAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(OCIO_TONEMAP_FUZZ "Build the libFuzzer target (clang, instruments everything with ASan/UBSan)" OFF)
 if(OCIO_TONEMAP_FUZZ)
@@ -25,28 +35,16 @@ if(OCIO_TONEMAP_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Debian bookworm's OpenColorIOConfig.cmake (under /usr/share/cmake) computes its prefix as "/"
-# and exports the include path "/include", which CMake rejects; pkg-config is correct there.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO>=2.1)
-add_library(OpenColorIO::OpenColorIO ALIAS PkgConfig::OCIO)
+# Debian bookworm's OpenColorIO and OpenImageIO CMake files need workarounds; the installed
+# package config applies the same ones (cmake/ocio_tonemap_deps.cmake)
+include(GNUInstallDirs)
+include(cmake/ocio_tonemap_deps.cmake)
+otm_import_opencolorio()
+if(NOT TARGET OpenColorIO::OpenColorIO)
+  find_package(OpenColorIO 2.1 CONFIG REQUIRED)
+endif()
 find_package(OpenImageIO CONFIG REQUIRED)
-# Debian's OpenImageIO target lists /usr/include/opencv4 (OIIO was built with OpenCV) even when
-# libopencv-dev is absent; we use no OpenCV headers, so keep only include paths that exist.
-foreach(tgt OpenImageIO::OpenImageIO OpenImageIO::OpenImageIO_Util)
-  if(TARGET ${tgt})
-    get_target_property(_incs ${tgt} INTERFACE_INCLUDE_DIRECTORIES)
-    if(_incs)
-      set(_keep "")
-      foreach(d IN LISTS _incs)
-        if(EXISTS "${d}" OR d MATCHES "^\\$<")
-          list(APPEND _keep "${d}")
-        endif()
-      endforeach()
-      set_target_properties(${tgt} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_keep}")
-    endif()
-  endif()
-endforeach()
+otm_fix_openimageio_includes()
 find_package(OpenEXR CONFIG REQUIRED)
 find_package(Imath CONFIG REQUIRED)
 find_package(Threads REQUIRED)
@@ -56,6 +54,10 @@ add_compile_options(-Wall -Wextra)
 
 add_subdirectory(src)
 add_subdirectory(plugin)
+include(cmake/install.cmake)
+if(OCIO_TONEMAP_PYTHON)
+  add_subdirectory(python)
+endif()
 
 include(CTest)
 if(BUILD_TESTING)

@@ -38,6 +38,4 @@ add_executable(ocio-tonemap-bench bench/main.cpp bench/bench.cpp bench/bench_eng
 target_link_libraries(ocio-tonemap-bench PRIVATE otm_image otm_ocio otm_scenes)
 target_compile_definitions(ocio-tonemap-bench PRIVATE OTM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-install(TARGETS otm_ops ARCHIVE DESTINATION lib)
-install(TARGETS ocio-tonemap RUNTIME DESTINATION bin)
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/ocio/ DESTINATION share/ocio-tonemap/ocio)
+# Installation: cmake/install.cmake

@@ -98,6 +98,8 @@ const OptionTable kBloomOwn = {
 };
 const OptionTable kAnalyzeOwn = {
     { "--json", "", "statistics and the recommendation as JSON" },
+    { "--look", "NAME", "also measure for this look of --config: its statistics and exposure_stops" },
+    { "--config", "PATH", "OCIO config of --look [$OCIO, else the bundled ocio/config.ocio]" },
     kWorkingSpaceOption,
 };
 
@@ -327,6 +329,47 @@ nlohmann::ordered_json stats_json(const ImageStats& s, const std::vector<Figure>
     return j;
 }
 
+std::string default_config();
+OCIO::ConstConfigRcPtr load_config(const std::string& config_path);
+
+// The config's looks work in Linear Rec.709
+void to_rec709(Image& img)
+{
+    if (img.chromaticities.approx_equal(rec709_chromaticities(), 1e-5))
+        return;
+    const Mat3 m = rgb_to_rgb(img.chromaticities, rec709_chromaticities());
+    for (size_t i = 0; i < img.pixel_count(); ++i) {
+        float* p = img.pixel(i);
+        const Vec3 v = apply(m, { p[0], p[1], p[2] });
+        p[0] = float(v[0]), p[1] = float(v[1]), p[2] = float(v[2]);
+    }
+    img.chromaticities = rec709_chromaticities();
+}
+
+// analyze --look: what apply --engine ocio --look sets, and the statistics it came from
+nlohmann::ordered_json look_json(const Args& a, const Options& o, Image img)
+{
+    const OCIO::ConstConfigRcPtr config = load_config(a.str("--config").value_or(default_config()));
+    const LookDef look = recognise_look(config, *a.str("--look"));
+    to_rec709(img);
+    nlohmann::ordered_json j;
+    j["name"] = look.name;
+    j["operator"] = look.op().name();
+    j["adaptive"] = look.adaptive();
+    if (!look.adaptive()) {
+        j["exposure_stops"] = 0.0;
+        return j;
+    }
+    const plugin::Adaptation ad = plugin::measure(img, look, o.params.nits_per_unit);
+    j["exposure_stops"] = jnum(ad.exposure);
+    j["scale"] = jnum(ad.setup.scale);
+    j["nits_per_unit"] = jnum(ad.calibration.nits_per_unit);
+    j["calibration"] = ad.calibration.source;
+    j["robust_max"] = jnum(ad.stats.robust_max);
+    j["stats"] = stats_json(ad.stats, {});
+    return j;
+}
+
 int cmd_analyze(int argc, char** argv)
 {
     Args a(argc, argv, 2, analyze_table(), "analyze");
@@ -339,6 +382,8 @@ int cmd_analyze(int argc, char** argv)
     if (a.flag("--json")) {
         nlohmann::ordered_json j = stats_json(s, rec.figures);
         j["recommendation"] = rec.to_json();
+        if (a.has("--look"))
+            j["look"] = look_json(a, o, img);
         std::cout << j.dump(2) << "\n";
         return 0;
     }
@@ -359,14 +404,42 @@ int cmd_analyze(int argc, char** argv)
     std::printf("recommendation (apply --operator auto):\n");
     for (const Decision& d : rec.decisions)
         std::printf("  %-10s %-12s %s\n", d.name.c_str(), d.value.c_str(), d.reason.c_str());
+    if (a.has("--look")) {
+        const nlohmann::ordered_json l = look_json(a, o, img);
+        std::printf("look '%s' (%s): exposure %.17g stops\n", l["name"].get<std::string>().c_str(),
+                    l["operator"].get<std::string>().c_str(), l["exposure_stops"].get<double>());
+    }
     return 0;
 }
 
+// $OCIO; else the installed config beside this executable (PREFIX/bin/ocio-tonemap ->
+// PREFIX/share/ocio-tonemap/ocio, so a moved install keeps working); else the source tree's
 std::string default_config()
 {
     if (const char* env = std::getenv("OCIO"); env && *env)
         return env;
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+        const fs::path installed = exe.parent_path().parent_path() / "share" / "ocio-tonemap" / "ocio" / "config.ocio";
+        if (fs::is_regular_file(installed, ec))
+            return installed.string();
+    }
     return std::string(OTM_SOURCE_DIR) + "/ocio/config.ocio";
+}
+
+OCIO::ConstConfigRcPtr load_config(const std::string& config_path)
+{
+    std::error_code ec;
+    if (!fs::is_regular_file(config_path, ec))
+        throw Error("--config: " + config_path + ": no such config file");
+    try {
+        return OCIO::Config::CreateFromFile(config_path.c_str());
+    } catch (const OCIO::Exception& e) {
+        std::string m = e.what();
+        std::replace(m.begin(), m.end(), '\n', ' ');
+        throw Error("--config: " + config_path + ": cannot load (" + m + ")");
+    }
 }
 
 // The one input file and -o OUT of apply and bloom
@@ -392,18 +465,7 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, const std
                       "or none, or --engine exact");
     if (o.auto_operator)
         throw Error("--operator: auto is not available with --engine ocio; expected --look NAME");
-    const std::string config_path = a.str("--config").value_or(default_config());
-    std::error_code ec;
-    if (!fs::is_regular_file(config_path, ec))
-        throw Error("--config: " + config_path + ": no such config file");
-    OCIO::ConstConfigRcPtr config;
-    try {
-        config = OCIO::Config::CreateFromFile(config_path.c_str());
-    } catch (const OCIO::Exception& e) {
-        std::string m = e.what();
-        std::replace(m.begin(), m.end(), '\n', ' ');
-        throw Error("--config: " + config_path + ": cannot load (" + m + ")");
-    }
+    const OCIO::ConstConfigRcPtr config = load_config(a.str("--config").value_or(default_config()));
     const LookDef look = recognise_look(config, *look_name);
     std::string dst = names::kDisplayLinear;
     if (!look.display_encoded) {
@@ -420,16 +482,7 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, const std
         }
     }
     Image img = load(in, o.ws);
-    // The config's looks work in Linear Rec.709
-    if (!img.chromaticities.approx_equal(rec709_chromaticities(), 1e-5)) {
-        const Mat3 m = rgb_to_rgb(img.chromaticities, rec709_chromaticities());
-        for (size_t i = 0; i < img.pixel_count(); ++i) {
-            float* p = img.pixel(i);
-            const Vec3 v = apply(m, { p[0], p[1], p[2] });
-            p[0] = float(v[0]), p[1] = float(v[1]), p[2] = float(v[2]);
-        }
-        img.chromaticities = rec709_chromaticities();
-    }
+    to_rec709(img);
     plugin::LookProcessor lp(config, look.name, names::kSceneLinear, dst);
     const plugin::Adaptation ad = lp.adapt(img, o.params.nits_per_unit);
     lp.apply(img);

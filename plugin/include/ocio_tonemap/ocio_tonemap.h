@@ -1,0 +1,98 @@
+// ocio_tonemap: image-adaptive tone-mapping looks for OpenColorIO hosts. The one header a host
+// includes; CMake: find_package(ocio_tonemap 0.2 REQUIRED) and
+// target_link_libraries(app PRIVATE ocio_tonemap::ocio_tonemap); pkg-config: ocio_tonemap.
+//
+// OCIO processes one pixel at a time and cannot measure an image. Each adaptive look of the
+// ocio-tonemap config has a GradingPrimary dynamic property (DYNAMIC_PROPERTY_GRADING_PRIMARY,
+// style linear) whose exposure multiplies by 2^stops. look_exposure() measures the statistic the
+// look's operator needs (log-average for the photographic looks, log-average in cd/m^2 for
+// Ward 1994, the robust maximum for Normalize) and returns those stops; set_look_exposure()
+// sets them on a CPU processor or a GPU shader description, without rebuilding it.
+//
+// The look is recognised from the config: each of our looks ends its description with a line
+// "ocio-tonemap-look: {JSON}" naming its operator and parameters, so a config of a later
+// version, a renamed or re-keyed look, or our looks merged into a studio's config work without
+// rebuilding the host.
+//
+// Complete example (tests/consumer/example.cpp builds and runs it against the installed
+// package):
+//
+//     #include <ocio_tonemap/ocio_tonemap.h>
+//     namespace OCIO = OCIO_NAMESPACE;
+//
+//     // rgba: width x height interleaved float RGBA, scene-linear Rec.709
+//     void tonemap(float* rgba, long width, long height, const char* config_path)
+//     {
+//         OCIO::ConstConfigRcPtr config = OCIO::Config::CreateFromFile(config_path);
+//         const std::string look = "Photographic key 0.18";
+//         OCIO::PackedImageDesc image(rgba, width, height, 4);
+//         const double stops = otm::look_exposure(config, look, image);
+//
+//         // One processor per image (or per thread): with OCIO's processor cache on, a second
+//         // getProcessor() for the same transforms returns the same object, dynamic value
+//         // included. Turn the cache off on a copy of the config.
+//         OCIO::ConfigRcPtr own = config->createEditableCopy();
+//         own->setProcessorCacheFlags(OCIO::PROCESSOR_CACHE_OFF);
+//         auto lt = OCIO::LookTransform::Create();
+//         lt->setSrc("Linear Rec.709");
+//         lt->setDst("sRGB Display");
+//         lt->setLooks(look.c_str());
+//         OCIO::ConstCPUProcessorRcPtr cpu = own->getProcessor(lt)->getDefaultCPUProcessor();
+//         otm::set_look_exposure(cpu, stops);
+//         cpu->apply(image);
+//     }
+//
+// Input pixels: the config's scene-linear space (Linear Rec.709), any OCIO::ImageDesc with
+// 32-bit float or half channels: PackedImageDesc (RGB, RGBA, BGR, BGRA, ABGR; any x and y
+// strides) or PlanarImageDesc. The measurement follows the project's input policy: NaN
+// channels count as 0, a pixel with +Inf is the frame's white, -Inf and negative channels
+// count as 0.
+//
+// Errors: std::runtime_error whose what() is one line naming the look, the parameter or the
+// value (a look that is not an ocio-tonemap look, an unsupported bit depth, a processor
+// without the look's dynamic property).
+//
+// Threads: every function is thread-safe for distinct processors (and shader descriptions);
+// look_exposure() only reads the image and the config and runs on OpenImageIO's thread pool
+// (MeasureOptions::threads). Setting a dynamic value on one processor while another thread
+// applies that processor is a data race: give each thread or image its own processor.
+#pragma once
+
+#include "ocio_tonemap/version.h"
+
+#include <OpenColorIO/OpenColorIO.h>
+
+#include <optional>
+#include <string>
+
+namespace otm {
+
+namespace OCIO = OCIO_NAMESPACE;
+
+struct MeasureOptions {
+    // Ward 1994 and the night look work in cd/m^2: scene value 1.0 is this many cd/m^2. Unset:
+    // the look's own value (the config's tag; 100 for our looks). Must be finite and > 0.
+    std::optional<double> nits_per_unit;
+    // Threads of the measurement; 0: all cores (OpenImageIO's pool). Must be >= 0.
+    int threads = 0;
+};
+
+// The stops to set with set_look_exposure() for `look` on `image` (log2 of the look's scale).
+// 0 for a look without a dynamic exposure (the gamma looks). Throws std::runtime_error for a
+// look the config lacks or that is not an ocio-tonemap look, and for images it cannot read.
+OTM_API double look_exposure(const OCIO::ConstConfigRcPtr& config, const std::string& look,
+                             const OCIO::ImageDesc& image, const MeasureOptions& options = {});
+
+// Whether `look` is one of ours with a dynamic exposure (a look_exposure() to set).
+OTM_API bool look_is_adaptive(const OCIO::ConstConfigRcPtr& config, const std::string& look);
+
+// Sets the look's exposure on a processor built with it. Throws std::runtime_error when the
+// processor has no GradingPrimary dynamic property: a gamma look, a look of another config, or
+// optimisation flags such as OPTIMIZATION_DRAFT that removed it.
+OTM_API void set_look_exposure(const OCIO::ConstCPUProcessorRcPtr& processor, double stops);
+OTM_API void set_look_exposure(const OCIO::GpuShaderDescRcPtr& shader, double stops);
+
+// The version of the library linked (OCIO_TONEMAP_VERSION_STRING is that of the header).
+OTM_API const char* version();
+
+}  // namespace otm

@@ -1,0 +1,145 @@
+// The host API (ocio_tonemap/ocio_tonemap.h) over the plugin's measurement and look recognition.
+#include "ocio_tonemap/ocio_tonemap.h"
+
+#include "ocio_tonemap/config.h"
+#include "ocio_tonemap/plugin.h"
+#include "util/format.h"
+
+#include <Imath/half.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+namespace otm {
+
+namespace {
+
+// OCIO's exceptions and ours leave the library as std::runtime_error (one line): their types
+// are not part of the API (the shared library exports only OTM_API)
+[[noreturn]] void rethrow_one_line(const std::string& context)
+{
+    try {
+        throw;
+    } catch (const OCIO::Exception& e) {
+        std::string m = e.what();
+        for (char& c : m)
+            if (c == '\n')
+                c = ' ';
+        throw std::runtime_error(context + m);
+    } catch (const std::exception& e) {
+        throw std::runtime_error(e.what());
+    }
+}
+
+template <class T>
+float channel(const void* base, ptrdiff_t offset)
+{
+    T v;
+    std::memcpy(&v, static_cast<const char*>(base) + offset, sizeof(T));
+    return float(v);
+}
+
+// Copies any float or half ImageDesc (packed in any channel order, or planar; any strides) into
+// RGBA float in the engine's layout (alpha 1: the measurement reads RGB only)
+Image to_image(const OCIO::ImageDesc& d)
+{
+    const long w = d.getWidth(), h = d.getHeight();
+    if (w <= 0 || h <= 0 || w > std::numeric_limits<int>::max() / 4 || h > std::numeric_limits<int>::max())
+        throw Error("image: " + std::to_string(w) + " x " + std::to_string(h)
+                    + " is not a valid size; expected width and height in [1, 536870911]");
+    const OCIO::BitDepth depth = d.getBitDepth();
+    if (depth != OCIO::BIT_DEPTH_F32 && depth != OCIO::BIT_DEPTH_F16)
+        throw Error(std::string("image: bit depth ") + OCIO::BitDepthToString(depth)
+                    + " is not supported; expected 32f or 16f (scene-linear float or half)");
+    const void* ch[3] = { d.getRData(), d.getGData(), d.getBData() };
+    if (!ch[0] || !ch[1] || !ch[2])
+        throw Error("image: missing R, G or B data");
+    const ptrdiff_t xs = d.getXStrideBytes(), ys = d.getYStrideBytes();
+    Image img = Image::make_for_overwrite(int(w), int(h));
+    for (long y = 0; y < h; ++y)
+        for (long x = 0; x < w; ++x) {
+            float* p = img.pixel(size_t(y) * size_t(w) + size_t(x));
+            const ptrdiff_t off = ptrdiff_t(y) * ys + ptrdiff_t(x) * xs;
+            for (int c = 0; c < 3; ++c)
+                p[c] = depth == OCIO::BIT_DEPTH_F32 ? channel<float>(ch[c], off) : channel<Imath::half>(ch[c], off);
+            p[3] = 1.0f;
+        }
+    return img;
+}
+
+}  // namespace
+
+double look_exposure(const OCIO::ConstConfigRcPtr& config, const std::string& look, const OCIO::ImageDesc& image,
+                     const MeasureOptions& options)
+{
+    try {
+        if (!config)
+            throw Error("config: null OCIO config");
+        const LookDef def = recognise_look(config, look);
+        if (options.nits_per_unit && !(std::isfinite(*options.nits_per_unit) && *options.nits_per_unit > 0))
+            throw Error("nits_per_unit: " + fmt_num(*options.nits_per_unit) + " is out of range; expected > 0");
+        if (options.threads < 0)
+            throw Error("threads: " + std::to_string(options.threads) + " is out of range; expected >= 0 (0: all cores)");
+        if (!def.adaptive())
+            return 0.0;
+        return plugin::measure(to_image(image), def, options.nits_per_unit, options.threads).exposure;
+    } catch (...) {
+        rethrow_one_line("look '" + look + "': ");
+    }
+}
+
+bool look_is_adaptive(const OCIO::ConstConfigRcPtr& config, const std::string& look)
+{
+    try {
+        return recognise_look(config, look).adaptive();
+    } catch (...) {
+        rethrow_one_line("look '" + look + "': ");
+    }
+}
+
+namespace {
+const char* const kNoProperty =
+    "the processor has no GradingPrimary dynamic property (a gamma look, a look that is not an ocio-tonemap look, "
+    "or optimisation flags such as OPTIMIZATION_DRAFT removed it); expected a processor built with an adaptive look";
+
+void set_primary(OCIO::DynamicPropertyRcPtr dp, double stops)
+{
+    if (!std::isfinite(stops))
+        throw std::runtime_error("stops: " + fmt_num(stops) + " is out of range; expected a finite number");
+    auto gp = OCIO::DynamicPropertyValue::AsGradingPrimary(dp);
+    OCIO::GradingPrimary v = gp->getValue();
+    v.m_exposure.m_master = stops;
+    gp->setValue(v);
+}
+}  // namespace
+
+void set_look_exposure(const OCIO::ConstCPUProcessorRcPtr& processor, double stops)
+{
+    if (!processor)
+        throw std::runtime_error("set_look_exposure: null CPU processor");
+    OCIO::DynamicPropertyRcPtr dp;
+    try {
+        dp = processor->getDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY);
+    } catch (const OCIO::Exception&) {
+        throw std::runtime_error(std::string("set_look_exposure: ") + kNoProperty);
+    }
+    set_primary(dp, stops);
+}
+
+void set_look_exposure(const OCIO::GpuShaderDescRcPtr& shader, double stops)
+{
+    if (!shader)
+        throw std::runtime_error("set_look_exposure: null GPU shader description");
+    OCIO::DynamicPropertyRcPtr dp;
+    try {
+        dp = shader->getDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY);
+    } catch (const OCIO::Exception&) {
+        throw std::runtime_error(std::string("set_look_exposure (GPU shader): ") + kNoProperty);
+    }
+    set_primary(dp, stops);
+}
+
+const char* version() { return OCIO_TONEMAP_VERSION_STRING; }
+
+}  // namespace otm

@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.16)
+project(ocio_tonemap_example LANGUAGES CXX)
+find_package(ocio_tonemap 0.2 REQUIRED)
+add_executable(example example.cpp)
+target_compile_features(example PRIVATE cxx_std_17)
+target_link_libraries(example PRIVATE ocio_tonemap::ocio_tonemap)

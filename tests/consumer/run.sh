@@ -1,0 +1,97 @@
+#!/usr/bin/env bash
+# The installed package, as a host developer meets it:
+#   1. cmake --install BUILD into a temporary prefix, then move the prefix (relocatable);
+#   2. only the public headers are installed, and they include nothing of ours but themselves;
+#   3. this folder's CMake project (find_package(ocio_tonemap 0.2 REQUIRED), nothing else
+#      named) builds against the moved prefix, and the same example.cpp builds with pkg-config;
+#   4. README's "Use it from C++" blocks are this folder's CMakeLists.txt and example.cpp;
+#   5. the example's pixels equal the installed CLI's (apply --engine ocio --display linear, the
+#      config found by the CLI beside itself, no --config, no $OCIO) within 1e-5, for three
+#      looks (three operators) on a synthetic HDR image and a real photograph;
+#   6. a look that is not ours fails with one line.
+# usage: run.sh SOURCE_DIR BUILD_DIR WORKDIR
+set -euo pipefail
+src=$1 build=$2 work=$3
+here="$src/tests/consumer"
+rm -rf "$work" && mkdir -p "$work"
+cmake --install "$build" --prefix "$work/stage" >/dev/null
+mv "$work/stage" "$work/prefix"
+prefix="$work/prefix"
+
+echo "== installed headers"
+headers=$(cd "$prefix/include" && find . -type f | sort | tr '\n' ' ')
+[[ "$headers" == "./ocio_tonemap/ocio_tonemap.h ./ocio_tonemap/version.h " ]] || { echo "FAIL: installed headers: $headers"; exit 1; }
+if grep -h '#include "' "$prefix"/include/ocio_tonemap/*.h | grep -v '"ocio_tonemap/version.h"'; then
+  echo "FAIL: an installed header includes a path of ours that is not installed"; exit 1
+fi
+[[ -f "$prefix/share/ocio-tonemap/ocio/config.ocio" ]] || { echo "FAIL: no share/ocio-tonemap/ocio/config.ocio"; exit 1; }
+
+echo "== README blocks = tests/consumer"
+python3 - "$src/README.md" "$here" <<'PY'
+import re, sys
+readme, here = sys.argv[1:3]
+text = open(readme).read()
+sec = text.split("## Use it from C++", 1)[1].split("\n## ", 1)[0]
+blocks = dict((lang, body) for lang, body in re.findall(r"```(\w+)\n(.*?)```", sec, re.S)[::-1])
+for lang, name in (("cmake", "CMakeLists.txt"), ("cpp", "example.cpp")):
+    if blocks.get(lang) != open(f"{here}/{name}").read():
+        sys.exit(f"FAIL: README's {lang} block under 'Use it from C++' differs from tests/consumer/{name}")
+PY
+
+echo "== consumer: find_package against the moved prefix"
+gen=(); command -v ninja >/dev/null && gen=(-G Ninja)
+launcher=(); command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+cmake -S "$here" -B "$work/consumer" "${gen[@]}" "${launcher[@]}" -DCMAKE_BUILD_TYPE=Release \
+      -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
+cmake --build "$work/consumer" >/dev/null
+example="$work/consumer/example"
+
+echo "== consumer: pkg-config"
+pc=(env PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config)
+"${pc[@]}" --exists 'ocio_tonemap >= 0.2'
+static=(); [[ -f "$prefix/lib/libocio_tonemap.a" ]] && static=(--static)
+# shellcheck disable=SC2046
+${CXX:-c++} -std=c++17 -O1 $("${pc[@]}" --cflags ocio_tonemap) "$here/example.cpp" -o "$work/example_pc" \
+    $("${pc[@]}" "${static[@]}" --libs ocio_tonemap)
+if [[ -f "$prefix/lib/libocio_tonemap.so" ]]; then
+  export LD_LIBRARY_PATH="$prefix/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+fi
+
+echo "== pixels: example against the installed CLI"
+inputs=("$work/synthetic.pfm")
+python3 "$here/pfm.py" synthetic "$work/synthetic.pfm"
+real="$src/../shared/hdr/openexr-images/ScanLines/MtTamWest.exr"
+if [[ -f "$real" ]] && command -v oiiotool >/dev/null; then
+  # a 320 x 240 crop (sky, hills and shadows), as PFM for the example
+  oiiotool "$real" --ch R,G,B --cut 320x240+600+200 -d float -o "$work/real.exr"
+  python3 "$here/pfm.py" convert "$work/real.exr" "$work/real.pfm"
+  inputs+=("$work/real.pfm")
+else
+  echo "(no ../shared/hdr or oiiotool: the real photograph is skipped)"
+fi
+cfg="$prefix/share/ocio-tonemap/ocio/config.ocio"
+# A studio's rename in the installed copy only: the CLI then finds "Studio normalize" only if it
+# reads the config beside itself (not the source tree's), and the library recognises the
+# renamed look by its tag
+sed -i -e 's/^    name: Normalize$/    name: Studio normalize/' -e 's/looks: Normalize}/looks: Studio normalize}/' "$cfg"
+grep -q "name: Studio normalize" "$cfg"
+for in in "${inputs[@]}"; do
+  for look in "Photographic key 0.18" "Ward 1994" "Studio normalize"; do
+    b=$(basename "$in" .pfm)_${look// /_}
+    "$example" "$cfg" "$look" "$in" "$work/$b.example.pfm"
+    "$work/example_pc" "$cfg" "$look" "$in" "$work/$b.pc.pfm" >/dev/null
+    # (this OpenImageIO writes no PFM: the CLI writes float EXR)
+    env -u OCIO "$prefix/bin/ocio-tonemap" apply "$in" -o "$work/$b.cli.exr" --engine ocio --look "$look" \
+        --display linear --gamut none --depth float 2>/dev/null
+    python3 "$here/pfm.py" compare "$work/$b.example.pfm" "$work/$b.cli.exr" 1e-5
+    python3 "$here/pfm.py" compare "$work/$b.pc.pfm" "$work/$b.example.pfm" 0
+  done
+done
+
+echo "== a look that is not ours"
+if out=$("$example" "$cfg" "Not a look" "$work/synthetic.pfm" "$work/x.pfm" 2>&1); then
+  echo "FAIL: an unknown look was accepted"; exit 1
+fi
+[[ $(printf '%s\n' "$out" | wc -l) -eq 1 && "$out" == *"Not a look"* ]] || { echo "FAIL: error not one line naming the look: $out"; exit 1; }
+echo "$out"
+echo "PASS"
