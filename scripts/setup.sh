@@ -7,7 +7,8 @@ cd "$root"
 
 packages=(build-essential cmake ninja-build pkg-config
           libopencolorio-dev opencolorio-tools libopenimageio-dev openimageio-tools
-          libopenexr-dev libimath-dev libgtest-dev nlohmann-json3-dev fonts-dejavu-core)
+          libopenexr-dev libimath-dev libgtest-dev nlohmann-json3-dev fonts-dejavu-core
+          python3-dev pybind11-dev)
 if [[ " $* " == *" --test "* ]]; then
   packages+=(pfstools pfstmo python3-venv blender libosmesa6-dev xvfb x11-apps imagemagick)
 fi
@@ -31,6 +32,12 @@ if [[ " $* " == *" --venv "* ]]; then
     mkdir -p build
     python3 -m venv build/venv
     build/venv/bin/pip install -q --disable-pip-version-check opencolorio==2.6.0
+  fi
+  # What the Python module's build and test use (tests/py/python_module.sh: pip install
+  # --no-build-isolation, so that a test run needs no download)
+  if ! build/venv/bin/python -c "import scikit_build_core, pybind11, numpy" 2>/dev/null; then
+    echo "== adding scikit-build-core, pybind11 and numpy to build/venv"
+    build/venv/bin/pip install -q --disable-pip-version-check "scikit-build-core>=0.10" "pybind11>=2.10" numpy
   fi
 fi
 

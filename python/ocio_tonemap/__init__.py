@@ -1,0 +1,125 @@
+"""Image-adaptive tone-mapping looks for OpenColorIO.
+
+OCIO processes one pixel at a time and cannot measure an image. Each adaptive look of the
+ocio-tonemap config has a GradingPrimary dynamic property whose exposure multiplies by
+2**stops. :func:`measure` computes the statistic the look's operator needs (log-average for
+the photographic looks, log-average in cd/m^2 for Ward 1994, the robust maximum for
+Normalize) and the stops; :func:`set_exposure` sets them on a PyOpenColorIO processor.
+
+Example::
+
+    import numpy as np, PyOpenColorIO as OCIO, ocio_tonemap
+
+    config_path = ocio_tonemap.bundled_config()
+    look = "Photographic key 0.18"
+    rgb = np.asarray(pixels, dtype=np.float32)       # H x W x 3, scene-linear Rec.709
+    m = ocio_tonemap.measure(rgb, look=look, config=config_path)
+    cpu = ocio_tonemap.look_processor(OCIO.Config.CreateFromFile(config_path), look,
+                                      "Linear Rec.709", "sRGB Display")
+    ocio_tonemap.set_exposure(cpu, m["exposure_stops"])
+    out = rgb.copy(); cpu.applyRGB(out)
+"""
+
+from __future__ import annotations
+
+import os
+
+from . import _core
+
+__version__ = _core.__version__
+Error = _core.Error
+
+__all__ = ["measure", "set_exposure", "look_processor", "tagged_looks", "bundled_config", "Error", "__version__"]
+
+
+def bundled_config() -> str:
+    """Path of the ocio-tonemap config installed with this package (config.ocio + luts/)."""
+    return os.path.join(os.path.dirname(os.path.abspath(__file__)), "ocio", "config.ocio")
+
+
+def measure(rgb, look: str, config: str | os.PathLike | None = None, nits_per_unit: float | None = None,
+            threads: int = 0) -> dict:
+    """Measures an image for one look of an ocio-tonemap config.
+
+    rgb: numpy array, height x width x 3 or 4 (alpha ignored), float32 or float16, any strides,
+        scene-linear in the config's Linear Rec.709.
+    look: the look's name in the config. It is recognised from the tag line its description
+        ends with ("ocio-tonemap-look: {...}"), so renamed or re-keyed looks are measured for
+        their own parameters; a look that is not ours raises ocio_tonemap.Error (ValueError).
+    config: path of the config; default: :func:`bundled_config`.
+    nits_per_unit: cd/m^2 of scene value 1.0 (Ward 1994, night); default: the look's own (100).
+    threads: threads of the measurement, 0 for all cores. The GIL is released meanwhile.
+
+    Input policy (the same as ``ocio-tonemap analyze``): NaN channels count as 0, a pixel with
+    +Inf is the frame's white, -Inf and negative channels count as 0; the log-average takes every
+    finite pixel with Y <= 0 as 0.
+
+    Returns the dict ``ocio-tonemap analyze IN --json --look NAME`` prints as "look": name,
+    operator, adaptive, exposure_stops (the value for :func:`set_exposure`; 0 for the gamma
+    looks, which have nothing to measure) and, for adaptive looks, scale (2**exposure_stops),
+    nits_per_unit, calibration, robust_max and stats (log_average with its delta, min, max,
+    mean, p1, p50, p99, p99_9, ranges and the NaN/Inf/non-positive counts).
+    """
+    path = os.fspath(config) if config is not None else bundled_config()
+    if not os.path.isfile(path):
+        raise Error(f"config: {path}: no such config file")
+    return _core.measure(rgb, look, path, nits_per_unit, int(threads))
+
+
+def set_exposure(processor, stops: float) -> None:
+    """Sets an ocio-tonemap look's exposure (stops) on a PyOpenColorIO processor.
+
+    processor: a PyOpenColorIO CPUProcessor (or GpuShaderDesc) built with the look. Only
+        PyOpenColorIO's own DynamicProperty API is called, so any PyOpenColorIO >= 2.1 works.
+
+    Raises ocio_tonemap.Error (ValueError) when the processor has no GradingPrimary dynamic
+    property: a gamma look, a look that is not ours, or optimisation flags such as
+    OPTIMIZATION_DRAFT that removed it.
+
+    Processor cache: with OCIO's default processor cache a second ``config.getProcessor()`` for
+    the same transforms returns the *same* processor, so setting the exposure for a second
+    image changes the first one's too, and a processor fetched later carries the previous
+    image's value. Build one processor per image or thread from a config whose cache is off
+    (:func:`look_processor` does), or call ``set_exposure`` right before every apply.
+    """
+    import PyOpenColorIO as OCIO
+
+    stops = float(stops)
+    if stops != stops or stops in (float("inf"), float("-inf")):
+        raise Error(f"stops: {stops} is out of range; expected a finite number")
+    kind = OCIO.DynamicPropertyType.DYNAMIC_PROPERTY_GRADING_PRIMARY
+    if not processor.hasDynamicProperty(kind):
+        raise Error("set_exposure: the processor has no GradingPrimary dynamic property (a gamma look, a look "
+                    "that is not an ocio-tonemap look, or optimisation flags such as OPTIMIZATION_DRAFT "
+                    "removed it); expected a processor built with an adaptive look")
+    prop = processor.getDynamicProperty(kind)
+    value = prop.getGradingPrimary()
+    exposure = value.exposure
+    exposure.master = stops
+    value.exposure = exposure
+    prop.setGradingPrimary(value)
+
+
+def look_processor(config, look: str, src: str = "Linear Rec.709", dst: str = "Display Linear",
+                   optimization=None):
+    """A PyOpenColorIO CPUProcessor src -> look -> dst of its own (processor cache off).
+
+    config: a PyOpenColorIO Config. It is copied with the processor cache off, so the processor
+    (and its dynamic exposure) is never shared with another image's (see :func:`set_exposure`).
+    """
+    import copy
+
+    import PyOpenColorIO as OCIO
+
+    own = copy.deepcopy(config)  # PyOpenColorIO's Config.__deepcopy__: createEditableCopy()
+    own.setProcessorCacheFlags(OCIO.ProcessorCacheFlags.PROCESSOR_CACHE_OFF)
+    lt = OCIO.LookTransform(src=src, dst=dst, looks=look)
+    proc = own.getProcessor(lt)
+    if optimization is None:
+        return proc.getDefaultCPUProcessor()
+    return proc.getOptimizedCPUProcessor(optimization)
+
+
+def tagged_looks(config: str | os.PathLike | None = None) -> list:
+    """The names of the config's ocio-tonemap looks (path; default :func:`bundled_config`)."""
+    return _core.tagged_looks(os.fspath(config) if config is not None else bundled_config())

@@ -1,0 +1,13 @@
+from typing import Any, Optional
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+class Error(ValueError): ...
+
+def measure(
+    rgb: npt.NDArray[Any], look: str, config: str, nits_per_unit: Optional[float] = ..., threads: int = ...
+) -> dict[str, Any]: ...
+def tagged_looks(config: str) -> list[str]: ...

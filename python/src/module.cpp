@@ -1,0 +1,146 @@
+// ocio_tonemap._core: the measurement behind ocio_tonemap.measure() (python/ocio_tonemap).
+// Takes numpy arrays and a config path; returns plain Python values. No OCIO object crosses
+// the boundary (the PyPI OpenColorIO wheel links its own OCIO statically).
+#include "ocio_tonemap/config.h"
+#include "ocio_tonemap/naming.h"
+#include "ocio_tonemap/plugin.h"
+#include "util/format.h"
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <Imath/half.h>
+
+#include <cmath>
+#include <cstring>
+#include <optional>
+
+namespace py = pybind11;
+namespace OCIO = OCIO_NAMESPACE;
+
+namespace {
+
+py::object num(double v) { return std::isfinite(v) ? py::object(py::float_(v)) : py::object(py::none()); }
+
+// The keys and values of `ocio-tonemap analyze --json`'s statistics (src/cli/main.cpp stats_json)
+py::dict stats_dict(const otm::ImageStats& s)
+{
+    py::dict d;
+    d["width"] = s.width;
+    d["height"] = s.height;
+    d["pixel_count"] = s.pixel_count;
+    d["log_average"] = num(s.log_average);
+    d["delta"] = num(s.delta);
+    d["min"] = num(s.min);
+    d["max"] = num(s.max);
+    d["mean"] = num(s.mean);
+    d["p1"] = num(s.p1);
+    d["p50"] = num(s.p50);
+    d["p99"] = num(s.p99);
+    d["p99_9"] = num(s.p999);
+    d["dynamic_range_stops"] = num(s.dynamic_range_stops());
+    d["dynamic_range_orders"] = num(s.dynamic_range_orders());
+    d["robust_range_stops"] = num(s.robust_range_stops());
+    d["nan_count"] = s.nan_count;
+    d["inf_count"] = s.inf_count;
+    d["nonpositive_count"] = s.nonpositive_count;
+    d["negative_channel_count"] = s.negative_channel_count;
+    return d;
+}
+
+template <class T>
+void copy_rgb(const char* base, py::ssize_t h, py::ssize_t w, py::ssize_t sy, py::ssize_t sx, py::ssize_t sc,
+              otm::Image& img)
+{
+    for (py::ssize_t y = 0; y < h; ++y)
+        for (py::ssize_t x = 0; x < w; ++x) {
+            const char* p = base + y * sy + x * sx;
+            float* q = img.pixel(size_t(y) * size_t(w) + size_t(x));
+            for (int c = 0; c < 3; ++c) {
+                T v;
+                std::memcpy(&v, p + c * sc, sizeof(T));
+                q[c] = float(v);
+            }
+            q[3] = 1.0f;
+        }
+}
+
+py::dict measure(py::array rgb, const std::string& look, const std::string& config_path,
+                 std::optional<double> nits_per_unit, int threads)
+{
+    if (rgb.ndim() != 3 || (rgb.shape(2) != 3 && rgb.shape(2) != 4))
+        throw py::value_error("rgb: shape " + std::string(py::str(py::tuple(py::cast(std::vector<py::ssize_t>(
+                                                  rgb.shape(), rgb.shape() + rgb.ndim())))))
+                              + " is not an image; expected (height, width, 3) or (height, width, 4)");
+    const py::dtype dt = rgb.dtype();
+    const bool f32 = dt.kind() == 'f' && dt.itemsize() == 4, f16 = dt.kind() == 'f' && dt.itemsize() == 2;
+    if (!f32 && !f16)
+        throw py::type_error("rgb: dtype " + std::string(py::str(dt)) + " is not supported; expected float32 or float16");
+    const py::ssize_t h = rgb.shape(0), w = rgb.shape(1);
+    if (h < 1 || w < 1 || h > (1 << 30) || w > (1 << 30))
+        throw py::value_error("rgb: " + std::to_string(h) + " x " + std::to_string(w)
+                              + " is not a valid size; expected height and width >= 1");
+    if (nits_per_unit && !(std::isfinite(*nits_per_unit) && *nits_per_unit > 0))
+        throw py::value_error("nits_per_unit: " + otm::fmt_num(*nits_per_unit) + " is out of range; expected > 0");
+    if (threads < 0)
+        throw py::value_error("threads: " + std::to_string(threads) + " is out of range; expected >= 0 (0: all cores)");
+    const char* base = static_cast<const char*>(rgb.data());
+    const py::ssize_t sy = rgb.strides(0), sx = rgb.strides(1), sc = rgb.strides(2);
+
+    otm::LookDef def;
+    otm::plugin::Adaptation ad;
+    {
+        // The array stays referenced by `rgb` (and unchanged in size: numpy does not resize an
+        // array whose buffer is exported), so the copy may run without the GIL
+        py::gil_scoped_release nogil;
+        OCIO::ConstConfigRcPtr config;
+        try {
+            config = OCIO::Config::CreateFromFile(config_path.c_str());
+        } catch (const OCIO::Exception& e) {
+            std::string m = e.what();
+            for (char& c : m)
+                if (c == '\n')
+                    c = ' ';
+            throw otm::Error("config: " + config_path + ": cannot load (" + m + ")");
+        }
+        def = otm::recognise_look(config, look);
+        if (def.adaptive()) {
+            otm::Image img = otm::Image::make_for_overwrite(int(w), int(h));
+            if (f32)
+                copy_rgb<float>(base, h, w, sy, sx, sc, img);
+            else
+                copy_rgb<Imath::half>(base, h, w, sy, sx, sc, img);
+            ad = otm::plugin::measure(img, def, nits_per_unit, threads);
+        }
+    }
+    py::dict d;
+    d["name"] = def.name;
+    d["operator"] = def.op().name();
+    d["adaptive"] = def.adaptive();
+    d["exposure_stops"] = def.adaptive() ? num(ad.exposure) : py::object(py::float_(0.0));
+    if (!def.adaptive())
+        return d;
+    d["scale"] = num(ad.setup.scale);
+    d["nits_per_unit"] = num(ad.calibration.nits_per_unit);
+    d["calibration"] = ad.calibration.source;
+    d["robust_max"] = num(ad.stats.robust_max);
+    d["stats"] = stats_dict(ad.stats);
+    return d;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m)
+{
+    m.doc() = "ocio_tonemap's measurement (use the ocio_tonemap package, not this module)";
+    py::register_exception<otm::Error>(m, "Error", PyExc_ValueError);
+    m.def("measure", &measure, py::arg("rgb"), py::arg("look"), py::arg("config"), py::arg("nits_per_unit") = py::none(),
+          py::arg("threads") = 0,
+          "Measures rgb (H x W x 3|4, float32|float16) for the look of the config at path `config`; the GIL is "
+          "released while it runs. Returns the dict of `ocio-tonemap analyze --json --look`'s \"look\" object.");
+    m.def("tagged_looks", [](const std::string& config_path) {
+        return otm::tagged_looks(OCIO::Config::CreateFromFile(config_path.c_str()));
+    }, py::arg("config"), "The names of the config's ocio-tonemap looks, in config order.");
+    m.attr("__version__") = otm::project_version();
+}

@@ -1,0 +1,289 @@
+#!/usr/bin/env python3
+"""The Python module ocio_tonemap, installed in build/venv next to PyOpenColorIO 2.6.
+
+usage (tests/py/python_module.sh): test_python_module.py SOURCE_DIR CLI WORKDIR
+
+- measure() equals `ocio-tonemap analyze IN --json --look L` (the same keys; every number to
+  1e-9 relative) for seven looks, on a real photograph, a synthetic HDR ramp and a frame with
+  NaN, +-Inf, negative and zero pixels (the input policy); float16, Fortran-ordered, RGBA and
+  strided views give the same numbers as the float32 array they hold.
+- its numbers against the formulas, computed here in numpy: the log-average (Reinhard 2002
+  eq. 1), the photographic scale a / Lw (eq. 2), Ward 1994's m (eq. 6), Normalize's 1 / p99.9.
+- set_exposure() on a PyOpenColorIO 2.6 processor of ocio/config.ocio, then applyRGB (clipped
+  to [0, 1] as a display does), equals `ocio-tonemap apply --engine ocio --display linear`
+  (OCIO 2.1) within 1e-5, for every look.
+- the processor cache: two look_processor()s keep their own values; set_exposure raises on a
+  processor without the property (gamma look; OPTIMIZATION_DRAFT where it strips it).
+- errors: one line naming the look / the dtype / the shape; the GIL is released while measuring.
+- README's "Use it from Python" block runs.
+"""
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import PyOpenColorIO as OCIO
+
+import ocio_tonemap
+
+SRC, CLI, WORK = sys.argv[1:4]
+sys.path.insert(0, os.path.join(SRC, "tests", "consumer"))
+import pfm  # noqa: E402  (oiiotool --dumpdata reader: this OpenImageIO writes no PFM)
+CONFIG = os.path.join(SRC, "ocio", "config.ocio")
+LOOKS = ["Photographic key 0.18", "Photographic key 0.5", "Photographic burn-out white 4",
+         "Photographic per-channel", "Ward 1994", "Normalize", "Gamma 2.2"]
+# Rec.709 luminance weights (SMPTE RP 177, as README "Operators")
+W709 = np.array([0.2126390, 0.7151687, 0.0721923])
+failures = []
+
+
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok:
+        failures.append(what)
+
+
+def rel(a, b):
+    return abs(a - b) / max(abs(a), abs(b), 1e-300)
+
+
+def write_pfm(path, rgb):
+    h, w, _ = rgb.shape
+    with open(path, "wb") as f:
+        f.write(f"PF\n{w} {h}\n-1.0\n".encode())
+        f.write(np.ascontiguousarray(rgb[::-1], dtype="<f4").tobytes())
+
+
+def read_pfm(path):
+    with open(path, "rb") as f:
+        assert f.readline().strip() == b"PF"
+        w, h = map(int, f.readline().split())
+        assert float(f.readline()) < 0
+        return np.frombuffer(f.read(w * h * 12), dtype="<f4").reshape(h, w, 3)[::-1].copy()
+
+
+def read_image(path):
+    w, h, v = pfm.read_oiio(path)
+    return np.array(v, dtype=np.float32).reshape(h, w, 3)
+
+
+def same(a, b, path=""):
+    """Equal structure; numbers to 1e-9 relative; returns the first difference or None."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        if set(a) != set(b):
+            return f"{path}: keys {sorted(set(a) ^ set(b))} in only one"
+        for k in a:
+            d = same(a[k], b[k], f"{path}.{k}")
+            if d:
+                return d
+        return None
+    if isinstance(a, bool) or isinstance(b, bool) or isinstance(a, str) or a is None or b is None:
+        return None if a == b else f"{path}: {a!r} != {b!r}"
+    if isinstance(a, int) and isinstance(b, int):
+        return None if a == b else f"{path}: {a} != {b}"
+    return None if rel(float(a), float(b)) <= 1e-9 else f"{path}: {a!r} != {b!r}"
+
+
+def analyze(path, look):
+    r = subprocess.run([CLI, "analyze", path, "--json", "--look", look, "--config", CONFIG],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return json.loads(r.stdout)["look"]
+
+
+def images():
+    out = {}
+    # synthetic: luminance 1e-3 .. 1e3 in x, hue and saturation in y
+    x = np.logspace(-3, 3, 160)
+    hue = np.linspace(0, 2 * np.pi, 48, endpoint=False)[:, None, None]
+    sat = (0.2 * (np.arange(48) % 5))[:, None, None]
+    c = 1 + sat * np.cos(hue + np.arange(3) * 2 * np.pi / 3)
+    c = c / (c @ W709)[..., None]
+    out["synthetic"] = (x[None, :, None] * c).astype(np.float32)
+    # the input policy: NaN, +Inf, -Inf, negative and zero pixels in the same ramp
+    p = out["synthetic"].copy()
+    p[3, 5] = [np.nan, 1, 1]
+    p[7, 9] = [np.inf, 0, 0]
+    p[8, 10] = [-np.inf, 2, 2]
+    p[9, 11] = [-1, -2, -3]
+    p[10, 12] = [0, 0, 0]
+    out["policy"] = p
+    real = os.path.join(SRC, "..", "shared", "hdr", "openexr-images", "ScanLines", "MtTamWest.exr")
+    if os.path.isfile(real):
+        crop = os.path.join(WORK, "real.exr")  # 320 x 240: sky, hills and shadows
+        subprocess.run(["oiiotool", real, "--ch", "R,G,B", "--cut", "320x240+600+200", "-d", "float", "-o", crop],
+                       check=True)
+        out["MtTamWest"] = read_image(crop)
+    else:
+        print("(no ../shared/hdr: the real photograph is skipped)")
+    return out
+
+
+def log_average(rgb, delta):
+    """Reinhard 2002 eq. 1 under the input policy, in double precision: pixels with a NaN or an
+    Inf channel are left out, Y <= 0 counts as 0."""
+    v = rgb.reshape(-1, 3).astype(np.float64)
+    keep = np.isfinite(v).all(axis=1)
+    y = np.maximum(v[keep] @ W709, 0.0)
+    return math.exp(np.mean(np.log(delta + y)))
+
+
+def main():
+    print("PyOpenColorIO", OCIO.__version__, "ocio_tonemap", ocio_tonemap.__version__)
+    check(OCIO.__version__.startswith("2.6"), "PyOpenColorIO is 2.6")
+    imgs = images()
+    config = OCIO.Config.CreateFromFile(CONFIG)
+
+    for name, rgb in imgs.items():
+        path = os.path.join(WORK, name + ".pfm")
+        write_pfm(path, rgb)
+        for look in LOOKS:
+            m = ocio_tonemap.measure(rgb, look=look, config=CONFIG)
+            d = same(m, analyze(path, look))
+            check(d is None, f"{name} / {look}: measure == analyze --json --look ({d or 'equal'})")
+            if not m["adaptive"]:
+                check(m["exposure_stops"] == 0.0, f"{name} / {look}: not adaptive, 0 stops")
+                continue
+            s = m["stats"]
+            la = log_average(rgb, s["delta"])
+            check(rel(la, s["log_average"]) < 2e-6,
+                  f"{name} / {look}: log-average {s['log_average']:.9g} vs numpy {la:.9g} (eq. 1, 2e-6)")
+            if look.startswith("Photographic key"):
+                key = float(look.split()[-1])
+                want = math.log2(key / s["log_average"])   # Reinhard 2002 eq. 2: a / Lw
+                check(rel(m["exposure_stops"], want) < 1e-12 or abs(m["exposure_stops"] - want) < 1e-12,
+                      f"{name} / {look}: exposure log2(a/Lw) = {want:.12g}")
+            if look == "Ward 1994":
+                lwa = s["log_average"] * m["nits_per_unit"]
+                mw = (1 / 100) * ((1.219 + 50 ** 0.4) / (1.219 + lwa ** 0.4)) ** 2.5  # Ward 1994 eq. 6
+                want = math.log2(mw * m["nits_per_unit"])
+                check(abs(m["exposure_stops"] - want) < 1e-9, f"{name} / {look}: exposure log2(m nits) = {want:.12g}")
+            if look == "Normalize":
+                v = rgb.reshape(-1, 3).astype(np.float64)
+                y = v[np.isfinite(v).all(axis=1)] @ W709
+                p999 = np.percentile(y[y > 0], 99.9)
+                check(rel(m["robust_max"], p999) < 2e-6, f"{name} / {look}: p99.9 {m['robust_max']:.9g} vs numpy {p999:.9g}")
+                check(abs(m["exposure_stops"] + math.log2(m["robust_max"])) < 1e-12, f"{name} / {look}: exposure -log2(p99.9)")
+
+        # layouts and half floats give the numbers of the float32 array they hold
+        look = "Photographic key 0.18"
+        base = ocio_tonemap.measure(rgb, look=look, config=CONFIG)
+        rgba = np.concatenate([rgb, np.full(rgb.shape[:2] + (1,), 0.5, np.float32)], axis=2)
+        wide = np.zeros(rgb.shape[:2] + (7,), np.float32)
+        wide[..., 2:5] = rgb
+        for what, arr in (("Fortran order", np.asfortranarray(rgb)), ("RGBA", rgba), ("strided view", wide[..., 2:5])):
+            d = same(ocio_tonemap.measure(arr, look=look, config=CONFIG), base)
+            check(d is None, f"{name}: {what} == contiguous ({d or 'equal'})")
+        h16 = rgb.astype(np.float16)
+        d = same(ocio_tonemap.measure(h16, look=look, config=CONFIG),
+                 ocio_tonemap.measure(h16.astype(np.float32), look=look, config=CONFIG))
+        check(d is None, f"{name}: float16 == its float32 values ({d or 'equal'})")
+
+    # set_exposure + applyRGB in OCIO 2.6 against the CLI (OCIO 2.1), display-linear
+    for name in [n for n in imgs if n != "policy"]:
+        rgb, path = imgs[name], os.path.join(WORK, name + ".pfm")
+        for look in LOOKS:
+            m = ocio_tonemap.measure(rgb, look=look, config=CONFIG)
+            cpu = ocio_tonemap.look_processor(config, look, "Linear Rec.709", "Display Linear")
+            if m["adaptive"]:
+                ocio_tonemap.set_exposure(cpu, m["exposure_stops"])
+            out = np.ascontiguousarray(rgb).copy()
+            cpu.applyRGB(out)
+            cli_out = os.path.join(WORK, f"{name}_cli.exr")
+            subprocess.run([CLI, "apply", path, "-o", cli_out, "--engine", "ocio", "--look", look, "--config", CONFIG,
+                            "--display", "linear", "--depth", "float"], check=True, capture_output=True)
+            # the CLI's --gamut clip (the default) is what every OCIO display does: clip to [0, 1]
+            err = float(np.max(np.abs(np.clip(out, 0, 1) - read_image(cli_out))))
+            check(err <= 1e-5, f"{name} / {look}: applyRGB (OCIO 2.6) vs CLI apply --engine ocio: {err:.3g} (1e-5)")
+
+    # the processor cache: look_processor()s are independent; the cached getProcessor() is not
+    look = "Photographic key 0.18"
+    a = ocio_tonemap.look_processor(config, look)
+    b = ocio_tonemap.look_processor(config, look)
+    ocio_tonemap.set_exposure(a, 1.5)
+    ocio_tonemap.set_exposure(b, -2.0)
+    kind = OCIO.DynamicPropertyType.DYNAMIC_PROPERTY_GRADING_PRIMARY
+    ea = a.getDynamicProperty(kind).getGradingPrimary().exposure.master
+    eb = b.getDynamicProperty(kind).getGradingPrimary().exposure.master
+    check((ea, eb) == (1.5, -2.0), f"look_processor()s keep their own exposure ({ea}, {eb})")
+    lt = OCIO.LookTransform(src="Linear Rec.709", dst="Display Linear", looks=look)
+    p1 = config.getProcessor(lt).getDefaultCPUProcessor()
+    ocio_tonemap.set_exposure(p1, 3.0)
+    p2 = config.getProcessor(lt).getDefaultCPUProcessor()
+    e2 = p2.getDynamicProperty(kind).getGradingPrimary().exposure.master
+    print(f"note: with the default processor cache, a second getProcessor() carries {e2} (set on the first: 3.0)")
+
+    try:
+        ocio_tonemap.set_exposure(ocio_tonemap.look_processor(config, "Gamma 2.2", "Linear Rec.709", "Display Linear"), 1)
+        check(False, "set_exposure on a gamma look raises")
+    except ocio_tonemap.Error as e:
+        check("GradingPrimary" in str(e) and "\n" not in str(e), f"set_exposure on a gamma look: {e}")
+    draft = ocio_tonemap.look_processor(config, look, optimization=OCIO.OPTIMIZATION_DRAFT)
+    if draft.hasDynamicProperty(kind):
+        print("note: OCIO", OCIO.__version__, "keeps the dynamic property under OPTIMIZATION_DRAFT")
+    else:
+        try:
+            ocio_tonemap.set_exposure(draft, 1)
+            check(False, "set_exposure on a DRAFT processor raises")
+        except ocio_tonemap.Error as e:
+            check("OPTIMIZATION_DRAFT" in str(e), "set_exposure on an OPTIMIZATION_DRAFT processor raises")
+
+    # errors: one line naming what is wrong
+    rgb = imgs["synthetic"]
+    for what, call, exc, needle in (
+            ("unknown look", lambda: ocio_tonemap.measure(rgb, look="Not ours", config=CONFIG), ValueError, "Not ours"),
+            ("float64", lambda: ocio_tonemap.measure(rgb.astype(np.float64), look=look, config=CONFIG), TypeError, "float64"),
+            ("2 channels", lambda: ocio_tonemap.measure(rgb[..., :2], look=look, config=CONFIG), ValueError, "2"),
+            ("missing config", lambda: ocio_tonemap.measure(rgb, look=look, config="/nonexistent.ocio"), ValueError, "nonexistent"),
+            ("nits_per_unit", lambda: ocio_tonemap.measure(rgb, look="Ward 1994", config=CONFIG, nits_per_unit=-1), ValueError, "nits_per_unit")):
+        try:
+            call()
+            check(False, f"{what}: raises")
+        except exc as e:
+            check(needle in str(e) and "\n" not in str(e), f"{what}: {type(e).__name__}: {e}")
+    try:
+        ocio_tonemap.measure(rgb, look="Not ours", config=CONFIG)
+    except ocio_tonemap.Error:
+        check(True, "an unknown look raises ocio_tonemap.Error")
+
+    # the GIL: another Python thread runs while measure() works
+    big = np.random.default_rng(1).random((2048, 2048, 3), dtype=np.float32)
+    span, ticks = {}, []
+
+    def work():
+        span["t0"] = time.perf_counter()
+        ocio_tonemap.measure(big, look="Normalize", config=CONFIG, threads=1)
+        span["t1"] = time.perf_counter()
+
+    t = threading.Thread(target=work)
+    t.start()
+    while t.is_alive():
+        ticks.append(time.perf_counter())
+    t.join()
+    t0, t1 = span["t0"], span["t1"]
+    inside = sum(1 for x in ticks if t0 + 0.2 * (t1 - t0) < x < t1 - 0.2 * (t1 - t0))
+    check(inside > 100, f"the GIL is released while measuring ({inside} loop turns of another thread during "
+                        f"{1e3 * (t1 - t0):.0f} ms)")
+
+    # README "Use it from Python" runs as written
+    text = open(os.path.join(SRC, "README.md")).read()
+    sec = text.split("## Use it from Python", 1)[1].split("\n## ", 1)[0]
+    code = re.findall(r"```python\n(.*?)```", sec, re.S)[0]
+    ns = {}
+    exec(compile(code, "README.md (Use it from Python)", "exec"), ns)
+    m, out = ns["m"], ns["out"]
+    check(abs(m["exposure_stops"] - math.log2(0.18 / m["stats"]["log_average"])) < 1e-12
+          and np.all(np.isfinite(out)) and out.min() >= 0 and out.max() <= 1,
+          "README example: exposure log2(0.18/Lw), output finite in [0, 1]")
+
+    print(f"{len(failures)} failure(s)")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
