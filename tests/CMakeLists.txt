@@ -22,6 +22,12 @@ add_test(NAME config.ocio26_parity
           ${PROJECT_SOURCE_DIR}/ocio/config.ocio $<TARGET_FILE:test_config> ${PROJECT_BINARY_DIR}/test-tmp/ocio26)
 set_tests_properties(config.ocio26_parity PROPERTIES LABELS config SKIP_RETURN_CODE 77)
 otm_test(test_plugin plugin)
+# The host API as a host links it: the ocio_tonemap library alone (static, or shared with only
+# OTM_API exported)
+add_executable(test_host test_host.cpp)
+target_link_libraries(test_host PRIVATE ocio_tonemap::ocio_tonemap Imath::Imath GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_host PRIVATE OTM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_host PROPERTIES LABELS plugin DISCOVERY_TIMEOUT 60)
 otm_test(test_bloom bloom)
 otm_test(test_extremes extremes)
 otm_test(test_badinput badinput)

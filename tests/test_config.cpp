@@ -137,7 +137,7 @@ TEST(Config, RegeneratesByteIdentical)
 TEST(Config, NameVersionAndLooksFromOnePlace)
 {
     auto cfg = load_config();
-    EXPECT_EQ(std::string(cfg->getName()), "ocio-tonemap-config-v0.1.0_ocio-v2.1");
+    EXPECT_EQ(std::string(cfg->getName()), "ocio-tonemap-config-v" + project_version() + "_ocio-v2.1");
     EXPECT_EQ(cfg->getMajorVersion(), 2u);
     EXPECT_EQ(cfg->getMinorVersion(), 1u);
     const auto looks = all_looks();

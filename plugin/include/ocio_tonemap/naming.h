@@ -6,14 +6,14 @@
 
 namespace otm {
 
-std::string project_version();          // "0.1.0" (CMake project version)
+std::string project_version();          // "0.2.0" (CMake project version)
 std::string ocio_profile_version();     // "2.1"
-// "ocio-tonemap-config-v0.1.0_ocio-v2.1"
+// "ocio-tonemap-config-v0.2.0_ocio-v2.1"
 std::string config_name();
 // File names inside the config folder, relative to its search path `luts`.
 std::string look_scale_file(const std::string& look_id);   // "<id>_scale.ctf"
 std::string curve_file(const std::string& curve_id);       // "curve_<id>.ctf"
-// Stable CTF ProcessList ids: "urn:ocio-tonemap:v0.1.0:<what>"
+// Stable CTF ProcessList ids: "urn:ocio-tonemap:v0.2.0:<what>"
 std::string transform_id(const std::string& what);
 
 // Colour-space, display and role names used by the config, the plugin and the tests.

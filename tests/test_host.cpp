@@ -1,0 +1,252 @@
+// The host API (<ocio_tonemap/ocio_tonemap.h>), linked as a host links it: the ocio_tonemap
+// library only (no layer target, no internal header). Numbers against the formulas:
+// Reinhard 2002 eq. 1-3, Rec.709 luminance (SMPTE RP 177).
+#include <ocio_tonemap/ocio_tonemap.h>
+
+#include <Imath/half.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace OCIO = OCIO_NAMESPACE;
+
+namespace {
+
+const char* const kPhoto = "Photographic key 0.18";
+constexpr double kW[3] = { 0.2126390, 0.7151687, 0.0721923 };  // Rec.709 luminance (README "Operators")
+constexpr double kDelta = 1e-5;  // the photographic looks' delta (Reinhard 2002 eq. 1; pfstools)
+
+OCIO::ConstConfigRcPtr config() { return OCIO::Config::CreateFromFile(OTM_SOURCE_DIR "/ocio/config.ocio"); }
+
+// 48 x 20 RGB: luminance 1e-3 .. 1e3 in x, colour in y, interleaved float
+std::vector<float> scene(long& w, long& h)
+{
+    w = 48, h = 20;
+    std::vector<float> v(size_t(w * h * 3));
+    for (long y = 0; y < h; ++y)
+        for (long x = 0; x < w; ++x) {
+            const double lum = std::pow(10.0, -3.0 + 6.0 * double(x) / double(w - 1));
+            const double c[3] = { 1.0 + 0.1 * double(y % 4), 1.0, 1.0 + 0.05 * double(y % 3) };
+            const double yc = kW[0] * c[0] + kW[1] * c[1] + kW[2] * c[2];
+            for (int k = 0; k < 3; ++k)
+                v[size_t((y * w + x) * 3 + k)] = float(lum * c[k] / yc);
+        }
+    return v;
+}
+
+double log_average(const std::vector<float>& rgb)
+{
+    double s = 0;
+    const size_t n = rgb.size() / 3;
+    for (size_t i = 0; i < n; ++i)
+        s += std::log(kDelta + std::max(0.0, kW[0] * rgb[3 * i] + kW[1] * rgb[3 * i + 1] + kW[2] * rgb[3 * i + 2]));
+    return std::exp(s / double(n));
+}
+
+OCIO::ConstProcessorRcPtr look_processor(const OCIO::ConstConfigRcPtr& cfg, const std::string& look)
+{
+    auto own = cfg->createEditableCopy();
+    own->setProcessorCacheFlags(OCIO::PROCESSOR_CACHE_OFF);
+    auto lt = OCIO::LookTransform::Create();
+    lt->setSrc("Linear Rec.709");
+    lt->setDst("Display Linear");
+    lt->setLooks(look.c_str());
+    return own->getProcessor(lt);
+}
+
+double exposure_of(const OCIO::ConstCPUProcessorRcPtr& cpu)
+{
+    auto dp = cpu->getDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY);
+    return OCIO::DynamicPropertyValue::AsGradingPrimary(dp)->getValue().m_exposure.m_master;
+}
+
+}  // namespace
+
+TEST(Host, VersionFromOnePlace)
+{
+    EXPECT_STREQ(otm::version(), OCIO_TONEMAP_VERSION_STRING);
+    EXPECT_EQ(OCIO_TONEMAP_VERSION, OCIO_TONEMAP_VERSION_MAJOR * 10000 + OCIO_TONEMAP_VERSION_MINOR * 100
+                                        + OCIO_TONEMAP_VERSION_PATCH);
+    EXPECT_EQ(std::string(config()->getName()), "ocio-tonemap-config-v" OCIO_TONEMAP_VERSION_STRING "_ocio-v2.1");
+}
+
+TEST(Host, ExposureIsLog2KeyOverLogAverage)
+{
+    long w, h;
+    std::vector<float> rgb = scene(w, h);
+    OCIO::PackedImageDesc img(rgb.data(), w, h, 3);
+    const double stops = otm::look_exposure(config(), kPhoto, img);
+    // Reinhard 2002 eq. 2: scale a / L~w, a = 0.18; float statistics: 1e-6 of the log-average
+    EXPECT_NEAR(stops, std::log2(0.18 / log_average(rgb)), 1.5e-6);
+    EXPECT_NEAR(otm::look_exposure(config(), "Photographic key 0.5", img), std::log2(0.5 / log_average(rgb)), 1.5e-6);
+}
+
+TEST(Host, EveryLayoutAndHalfGiveTheSameStops)
+{
+    long w, h;
+    std::vector<float> rgb = scene(w, h);
+    const auto cfg = config();
+    OCIO::PackedImageDesc packed(rgb.data(), w, h, 3);
+    const double ref = otm::look_exposure(cfg, kPhoto, packed);
+
+    // BGRA, with a padded pixel (6 floats) and a padded row
+    const long xs = 6, row = w * xs + 5;
+    std::vector<float> bgra(size_t(row * h), -7.0f);
+    for (long y = 0; y < h; ++y)
+        for (long x = 0; x < w; ++x) {
+            float* p = &bgra[size_t(y * row + x * xs)];
+            const float* q = &rgb[size_t((y * w + x) * 3)];
+            p[0] = q[2], p[1] = q[1], p[2] = q[0], p[3] = 0.25f;
+        }
+    OCIO::PackedImageDesc strided(bgra.data(), w, h, OCIO::CHANNEL_ORDERING_BGRA, OCIO::BIT_DEPTH_F32,
+                                  sizeof(float), xs * sizeof(float), row * sizeof(float));
+    EXPECT_EQ(otm::look_exposure(cfg, kPhoto, strided), ref);
+
+    // planar float
+    std::vector<float> R(size_t(w * h)), G(R.size()), B(R.size());
+    for (size_t i = 0; i < R.size(); ++i)
+        R[i] = rgb[3 * i], G[i] = rgb[3 * i + 1], B[i] = rgb[3 * i + 2];
+    OCIO::PlanarImageDesc planar(R.data(), G.data(), B.data(), nullptr, w, h);
+    EXPECT_EQ(otm::look_exposure(cfg, kPhoto, planar), ref);
+
+    // half, packed RGBA and planar: the stops of the float image of the same (half) values
+    std::vector<Imath::half> hrgba(size_t(w * h * 4)), hR(R.size()), hG(R.size()), hB(R.size());
+    std::vector<float> rounded(rgb.size());
+    for (size_t i = 0; i < R.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            const Imath::half v(rgb[3 * i + c]);
+            hrgba[4 * i + c] = v;
+            (c == 0 ? hR : c == 1 ? hG : hB)[i] = v;
+            rounded[3 * i + c] = float(v);
+        }
+    for (size_t i = 0; i < R.size(); ++i)
+        hrgba[4 * i + 3] = Imath::half(1.0f);
+    OCIO::PackedImageDesc rounded_desc(rounded.data(), w, h, 3);
+    const double ref_half = otm::look_exposure(cfg, kPhoto, rounded_desc);
+    OCIO::PackedImageDesc half_packed(hrgba.data(), w, h, OCIO::CHANNEL_ORDERING_RGBA, OCIO::BIT_DEPTH_F16,
+                                      OCIO::AutoStride, OCIO::AutoStride, OCIO::AutoStride);
+    OCIO::PlanarImageDesc half_planar(hR.data(), hG.data(), hB.data(), nullptr, w, h, OCIO::BIT_DEPTH_F16,
+                                      OCIO::AutoStride, OCIO::AutoStride);
+    EXPECT_EQ(otm::look_exposure(cfg, kPhoto, half_packed), ref_half);
+    EXPECT_EQ(otm::look_exposure(cfg, kPhoto, half_planar), ref_half);
+    EXPECT_NEAR(ref_half, ref, 1e-3);  // half rounding: 2^-11 relative per value
+
+    // 8-bit input: one line naming the bit depth
+    std::vector<uint8_t> u8(size_t(w * h * 3), 100);
+    OCIO::PackedImageDesc bytes(u8.data(), w, h, OCIO::CHANNEL_ORDERING_RGB, OCIO::BIT_DEPTH_UINT8,
+                                OCIO::AutoStride, OCIO::AutoStride, OCIO::AutoStride);
+    try {
+        otm::look_exposure(cfg, kPhoto, bytes);
+        ADD_FAILURE() << "8-bit input accepted";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("bit depth 8ui"), std::string::npos) << e.what();
+        EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+    }
+}
+
+TEST(Host, UnknownLookIsOneLine)
+{
+    long w, h;
+    std::vector<float> rgb = scene(w, h);
+    OCIO::PackedImageDesc img(rgb.data(), w, h, 3);
+    try {
+        otm::look_exposure(config(), "Not ours", img);
+        ADD_FAILURE() << "unknown look accepted";
+    } catch (const std::runtime_error& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("'Not ours'"), std::string::npos) << m;
+        EXPECT_NE(m.find("Photographic key 0.18"), std::string::npos) << m;  // the valid ones
+        EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    }
+}
+
+TEST(Host, RenamedLookIsRecognisedByItsTag)
+{
+    long w, h;
+    std::vector<float> rgb = scene(w, h);
+    OCIO::PackedImageDesc img(rgb.data(), w, h, 3);
+    const auto cfg = config();
+    auto studio = cfg->createEditableCopy();
+    auto renamed = cfg->getLook(kPhoto)->createEditableCopy();
+    renamed->setName("Studio grade A");
+    studio->addLook(renamed);
+    EXPECT_EQ(otm::look_exposure(studio, "Studio grade A", img), otm::look_exposure(cfg, kPhoto, img));
+    EXPECT_TRUE(otm::look_is_adaptive(studio, "Studio grade A"));
+}
+
+TEST(Host, SetOnCpuProcessorAndPixels)
+{
+    const auto cfg = config();
+    auto cpu = look_processor(cfg, kPhoto)->getDefaultCPUProcessor();
+    otm::set_look_exposure(cpu, 1.25);
+    EXPECT_EQ(exposure_of(cpu), 1.25);
+    // Grey 0.18 at exposure e: L = 0.18 2^e, Ld = L / (1 + L) (eq. 3), grey stays grey; within the
+    // config's published 3e-5 display-linear
+    float px[3] = { 0.18f, 0.18f, 0.18f };
+    cpu->applyRGB(px);
+    const double L = 0.18 * std::exp2(1.25);
+    for (float v : px)
+        EXPECT_NEAR(v, L / (1 + L), 3e-5);
+    EXPECT_THROW(otm::set_look_exposure(cpu, std::nan("")), std::runtime_error);
+}
+
+TEST(Host, ProcessorWithoutThePropertyThrows)
+{
+    const auto cfg = config();
+    EXPECT_FALSE(otm::look_is_adaptive(cfg, "Gamma 2.2"));
+    long w, h;
+    std::vector<float> rgb = scene(w, h);
+    OCIO::PackedImageDesc img(rgb.data(), w, h, 3);
+    EXPECT_EQ(otm::look_exposure(cfg, "Gamma 2.2", img), 0.0);
+    for (auto cpu : { look_processor(cfg, "Gamma 2.2")->getDefaultCPUProcessor(),
+                      look_processor(cfg, kPhoto)->getOptimizedCPUProcessor(OCIO::OPTIMIZATION_DRAFT) }) {
+        try {
+            otm::set_look_exposure(cpu, 1.0);
+            ADD_FAILURE() << "no dynamic property, no error";
+        } catch (const std::runtime_error& e) {
+            EXPECT_NE(std::string(e.what()).find("OPTIMIZATION_DRAFT"), std::string::npos) << e.what();
+        }
+    }
+}
+
+TEST(Host, SetOnGpuShaderDesc)
+{
+    auto desc = OCIO::GpuShaderDesc::CreateShaderDesc();
+    look_processor(config(), kPhoto)->getDefaultGPUProcessor()->extractGpuShaderInfo(desc);
+    otm::set_look_exposure(desc, -0.75);
+    auto dp = desc->getDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY);
+    EXPECT_EQ(OCIO::DynamicPropertyValue::AsGradingPrimary(dp)->getValue().m_exposure.m_master, -0.75);
+    auto gamma = OCIO::GpuShaderDesc::CreateShaderDesc();
+    look_processor(config(), "Gamma 2.2")->getDefaultGPUProcessor()->extractGpuShaderInfo(gamma);
+    EXPECT_THROW(otm::set_look_exposure(gamma, 1.0), std::runtime_error);
+}
+
+TEST(Host, DistinctProcessorsOnThreads)
+{
+    const auto cfg = config();
+    long w, h;
+    std::vector<float> rgb = scene(w, h);
+    OCIO::PackedImageDesc img(rgb.data(), w, h, 3);
+    const double ref = otm::look_exposure(cfg, kPhoto, img);
+    std::vector<std::thread> threads;
+    std::vector<double> got(4), set(4);
+    for (int t = 0; t < 4; ++t)
+        threads.emplace_back([&, t] {
+            OCIO::PackedImageDesc mine(rgb.data(), w, h, 3);
+            got[size_t(t)] = otm::look_exposure(cfg, kPhoto, mine, { std::nullopt, 1 });
+            auto cpu = look_processor(cfg, kPhoto)->getDefaultCPUProcessor();
+            for (int k = 0; k < 200; ++k)
+                otm::set_look_exposure(cpu, 0.5 * t + 0.001 * k);
+            set[size_t(t)] = exposure_of(cpu);
+        });
+    for (auto& th : threads)
+        th.join();
+    for (int t = 0; t < 4; ++t) {
+        EXPECT_EQ(got[size_t(t)], ref);
+        EXPECT_DOUBLE_EQ(set[size_t(t)], 0.5 * t + 0.199);
+    }
+}
