@@ -53,17 +53,21 @@ else()
   message(STATUS "OSMesa not found: the GPU harness and the gpu tests are not built")
 endif()
 
-# The installed package: cmake --install into a temporary prefix, moved; a consumer project
-# (tests/consumer) built against it with find_package and with pkg-config; its pixels against
-# the installed CLI's
-add_test(NAME install.consumer
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
-          ${PROJECT_BINARY_DIR}/test-tmp/consumer)
-set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 600)
+# Packaging tests: not in the sanitizer and fuzzing builds (an instrumented static library
+# needs the sanitizer runtime in every consumer; those builds test memory, not packaging)
+if(NOT OCIO_TONEMAP_SANITIZE AND NOT OCIO_TONEMAP_FUZZ)
+  # The installed package: cmake --install into a temporary prefix, moved; a consumer project
+  # (tests/consumer) built against it with find_package and with pkg-config; its pixels against
+  # the installed CLI's
+  add_test(NAME install.consumer
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+            ${PROJECT_BINARY_DIR}/test-tmp/consumer)
+  set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 600)
 
-# The Python module: pip install . into build/venv (scripts/setup.sh --venv), then measure /
-# set_exposure against the CLI and PyOpenColorIO 2.6 (tests/py/test_python_module.py)
-add_test(NAME python.module
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/py/python_module.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
-          $<TARGET_FILE:ocio-tonemap> ${PROJECT_BINARY_DIR}/test-tmp/python)
-set_tests_properties(python.module PROPERTIES LABELS python SKIP_RETURN_CODE 77 TIMEOUT 900)
+  # The Python module: pip install . into build/venv (scripts/setup.sh --venv), then measure /
+  # set_exposure against the CLI and PyOpenColorIO 2.6 (tests/py/test_python_module.py)
+  add_test(NAME python.module
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/py/python_module.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+            $<TARGET_FILE:ocio-tonemap> ${PROJECT_BINARY_DIR}/test-tmp/python)
+  set_tests_properties(python.module PROPERTIES LABELS python SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()

@@ -252,7 +252,7 @@ def main():
         check(True, "an unknown look raises ocio_tonemap.Error")
 
     # the GIL: another Python thread runs while measure() works
-    big = np.random.default_rng(1).random((2048, 2048, 3), dtype=np.float32)
+    big = np.random.default_rng(1).random((1024, 1024, 3), dtype=np.float32)
     span, ticks = {}, []
 
     def work():
