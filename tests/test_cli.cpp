@@ -238,3 +238,30 @@ TEST(Peer, ReinhardMatchesPfstmoReinhard02)
     }
     EXPECT_GE(compared, 2) << "too few clean real images to compare";
 }
+
+// analyze --look: the exposure apply --engine ocio sets, from the look's statistics; Reinhard
+// 2002 eq. 2 (scale a / L~w) and Normalize's 1 / p99.9, computed here from compute_stats
+TEST(Cli, AnalyzeLookGivesTheLooksExposure)
+{
+    const std::string dir = temp_dir("cli_analyze_look");
+    ASSERT_EQ(run(quote(cli()) + " scenes -o " + quote(dir) + " --size 64x48").code, 0);
+    const std::string file = dir + "/sunlit_interior.exr";
+    const Image img = read_image(file);
+    StatsOptions so;
+    so.delta = kDefaultDelta;
+    const ImageStats s = compute_stats(img, luminance_weights(img.chromaticities), so);
+    for (const auto& [look, stops] : { std::pair<std::string, double>{ "Photographic key 0.18", std::log2(0.18 / s.log_average) },
+                                       { "Normalize", -std::log2(s.p999) } }) {
+        const RunResult r = run(quote(cli()) + " analyze --json " + quote(file) + " --look " + quote(look)
+                                + " --config " + quote(config_path()));
+        ASSERT_EQ(r.code, 0) << r.output;
+        const json j = json::parse(r.output)["look"];
+        EXPECT_EQ(j["name"], look);
+        EXPECT_NEAR(j["exposure_stops"].get<double>(), stops, 1e-12) << look;
+        EXPECT_EQ(j["stats"]["log_average"].get<double>(), s.log_average) << look;
+    }
+    const RunResult bad = run(quote(cli()) + " analyze " + quote(file) + " --look 'Not ours'");
+    EXPECT_EQ(bad.code, 1);
+    EXPECT_EQ(bad.output.find("log-average"), std::string::npos) << "printed before the error: " << bad.output;
+    EXPECT_NE(bad.output.find("unknown look 'Not ours'"), std::string::npos) << bad.output;
+}

@@ -51,7 +51,7 @@ std::string operator_names(const char* sep)
 const char* kCommands = R"(usage: ocio-tonemap COMMAND [options]
 
 commands:
-  analyze IN [--json]                 image statistics and the operator they call for
+  analyze IN [--json] [--look NAME]   image statistics, the operator they call for, a look's exposure
   apply IN -o OUT [options]           tone-map one image
   list                                operators, their options and defaults
   bloom IN -o OUT --radius R [options] the lecture's bloom on scene-linear HDR (writes float EXR)
@@ -379,11 +379,15 @@ int cmd_analyze(int argc, char** argv)
     const Image img = load(a.positional[0], o.ws);
     const Recommendation rec = recommend(img, o.params.nits_per_unit, o.params.delta);
     const ImageStats& s = rec.stats;
+    // --look first: a wrong look or config fails before anything is printed
+    if (a.has("--config") && !a.has("--look"))
+        throw Error("--config: only with --look in analyze");
+    const nlohmann::ordered_json look = a.has("--look") ? look_json(a, o, img) : nlohmann::ordered_json();
     if (a.flag("--json")) {
         nlohmann::ordered_json j = stats_json(s, rec.figures);
         j["recommendation"] = rec.to_json();
         if (a.has("--look"))
-            j["look"] = look_json(a, o, img);
+            j["look"] = look;
         std::cout << j.dump(2) << "\n";
         return 0;
     }
@@ -404,11 +408,9 @@ int cmd_analyze(int argc, char** argv)
     std::printf("recommendation (apply --operator auto):\n");
     for (const Decision& d : rec.decisions)
         std::printf("  %-10s %-12s %s\n", d.name.c_str(), d.value.c_str(), d.reason.c_str());
-    if (a.has("--look")) {
-        const nlohmann::ordered_json l = look_json(a, o, img);
-        std::printf("look '%s' (%s): exposure %.17g stops\n", l["name"].get<std::string>().c_str(),
-                    l["operator"].get<std::string>().c_str(), l["exposure_stops"].get<double>());
-    }
+    if (a.has("--look"))
+        std::printf("look '%s' (%s): exposure %.17g stops\n", look["name"].get<std::string>().c_str(),
+                    look["operator"].get<std::string>().c_str(), look["exposure_stops"].get<double>());
     return 0;
 }
 
