@@ -176,6 +176,20 @@ TEST(Host, RenamedLookIsRecognisedByItsTag)
     studio->addLook(renamed);
     EXPECT_EQ(otm::look_exposure(studio, "Studio grade A", img), otm::look_exposure(cfg, kPhoto, img));
     EXPECT_TRUE(otm::look_is_adaptive(studio, "Studio grade A"));
+
+    // A look of the studio's own (no ocio-tonemap tag): one line naming it
+    auto foreign = OCIO::Look::Create();
+    foreign->setName("Studio warm");
+    foreign->setProcessSpace("Linear Rec.709");
+    foreign->setTransform(OCIO::MatrixTransform::Create());
+    studio->addLook(foreign);
+    try {
+        otm::look_exposure(studio, "Studio warm", img);
+        ADD_FAILURE() << "a foreign look was measured";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("'Studio warm'"), std::string::npos) << e.what();
+        EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+    }
 }
 
 TEST(Host, SetOnCpuProcessorAndPixels)
