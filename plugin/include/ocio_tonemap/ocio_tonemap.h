@@ -14,8 +14,8 @@
 // version, a renamed or re-keyed look, or our looks merged into a studio's config work without
 // rebuilding the host.
 //
-// Complete example (tests/consumer/example.cpp builds and runs it against the installed
-// package):
+// Example (a complete program, built and run against the installed package by a test:
+// tests/consumer/example.cpp, README "Use it from C++"):
 //
 //     #include <ocio_tonemap/ocio_tonemap.h>
 //     namespace OCIO = OCIO_NAMESPACE;
