@@ -23,6 +23,12 @@ add_test(NAME config.ocio26_parity
           ${PROJECT_SOURCE_DIR}/ocio/config.ocio $<TARGET_FILE:test_config> ${PROJECT_BINARY_DIR}/test-tmp/ocio26)
 set_tests_properties(config.ocio26_parity PROPERTIES LABELS config SKIP_RETURN_CODE 77)
 otm_test(test_plugin plugin)
+# The host API as a host links it: the ocio_tonemap library alone (static, or shared with only
+# OTM_API exported)
+add_executable(test_host test_host.cpp)
+target_link_libraries(test_host PRIVATE ocio_tonemap::ocio_tonemap Imath::Imath GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_host PRIVATE OTM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_host PROPERTIES LABELS plugin DISCOVERY_TIMEOUT 60)
 otm_test(test_bloom bloom)
 otm_test(test_extremes extremes)
 otm_test(test_badinput badinput)
@@ -46,4 +52,23 @@ if(OSMESA_LIBRARY AND OSMESA_INCLUDE)
   otm_test(test_gpu gpu otm_gpu_harness)
 else()
   message(STATUS "OSMesa not found: the GPU harness and the gpu tests are not built")
+endif()
+
+# Packaging tests: not in the sanitizer and fuzzing builds (an instrumented static library
+# needs the sanitizer runtime in every consumer; those builds test memory, not packaging)
+if(NOT OCIO_TONEMAP_SANITIZE AND NOT OCIO_TONEMAP_FUZZ)
+  # The installed package: cmake --install into a temporary prefix, moved; a consumer project
+  # (tests/consumer) built against it with find_package and with pkg-config; its pixels against
+  # the installed CLI's
+  add_test(NAME install.consumer
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+            ${PROJECT_BINARY_DIR}/test-tmp/consumer)
+  set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 600)
+
+  # The Python module: pip install . into build/venv (scripts/setup.sh --venv), then measure /
+  # set_exposure against the CLI and PyOpenColorIO 2.6 (tests/py/test_python_module.py)
+  add_test(NAME python.module
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/py/python_module.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+            $<TARGET_FILE:ocio-tonemap> ${PROJECT_BINARY_DIR}/test-tmp/python)
+  set_tests_properties(python.module PROPERTIES LABELS python SKIP_RETURN_CODE 77 TIMEOUT 900)
 endif()
