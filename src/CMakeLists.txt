@@ -7,7 +7,7 @@
 #   tools       the CLI, the benchmarks (their own program), the procedural scenes.
 add_library(otm_ops STATIC
   core/color.cpp core/encoding.cpp core/image.cpp core/stats.cpp util/format.cpp
-  operators/registry.cpp operators/gamma/gamma.cpp operators/normalize/normalize.cpp
+  io/output_file.cpp operators/registry.cpp operators/gamma/gamma.cpp operators/normalize/normalize.cpp
   operators/ward94/ward94.cpp operators/reinhard/reinhard.cpp operators/night/night.cpp
   engine/calibration.cpp engine/tonemap.cpp)
 # Public headers: plugin/include/ocio_tonemap/ only (they include nothing else of ours); src/

@@ -4,6 +4,7 @@
 #include "ocio_tonemap/color.h"
 #include "ocio_tonemap/image.h"
 #include "ocio_tonemap/registry.h"
+#include "io/output_file.h"
 #include "util/format.h"
 
 #include <Imath/half.h>
@@ -377,14 +378,6 @@ OCIO::ConfigRcPtr make_config()
     return config;
 }
 
-static void write_text(const fs::path& p, const std::string& s)
-{
-    std::ofstream f(p, std::ios::binary);
-    f << s;
-    if (!f)
-        throw Error(p.string() + ": cannot write");
-}
-
 void write_config(const std::string& dir)
 {
     std::error_code ec;
@@ -398,16 +391,19 @@ void write_config(const std::string& dir)
         for (const PackStep& s : l.package().steps)
             if (file_backed(s) && !files.count(step_file(s)))
                 files[step_file(s)] = step_file_transform(s, l);
+    // The config and its LUTs through the guarded writer, committed together
+    OutputTransaction tx;
     for (const auto& [name, g] : files) {
         std::ostringstream os;
         g->write(raw, "Color Transform Format", os);
-        write_text(fs::path(dir) / "luts" / name, os.str());
+        tx.add((fs::path(dir) / "luts" / name).string()).write(os.str());
     }
     std::ostringstream os;
     config->setWorkingDir(dir.c_str());
     config->validate();
     config->serialize(os);
-    write_text(fs::path(dir) / "config.ocio", os.str());
+    tx.add((fs::path(dir) / "config.ocio").string()).write(os.str());
+    tx.commit();
 }
 
 }  // namespace otm

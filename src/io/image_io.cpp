@@ -1,4 +1,6 @@
 #include "ocio_tonemap/image_io.h"
+#include "io/preflight.h"
+#include "io/write_to.h"
 
 #include "util/format.h"
 #include "util/parallel.h"
@@ -44,21 +46,6 @@ bool is_integer_format(const std::string& path)
     const std::string e = extension(path);
     return e == ".png" || e == ".jpg" || e == ".jpeg" || e == ".bmp" || e == ".tga" || e == ".tif"
            || e == ".tiff" || e == ".ppm";
-}
-
-static void check_readable_file(const std::string& path)
-{
-    std::error_code ec;
-    if (!fs::exists(path, ec))
-        throw Error(path + ": no such file");
-    if (fs::is_directory(path, ec))
-        throw Error(path + ": is a directory, expected an image file");
-    if (fs::file_size(path, ec) == 0)
-        throw Error(path + ": file is empty");
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f)
-        throw Error(path + ": cannot open for reading (" + std::strerror(errno) + ")");
-    std::fclose(f);
 }
 
 // OpenEXR's RGBA interface reconstructs luminance/chroma (Y, RY, BY) files that OIIO 2.4 rejects.
@@ -140,7 +127,7 @@ std::vector<Imath::half> narrow_to_half_rows(const Image& img, int nc)
 
 Image read_image(const std::string& path)
 {
-    check_readable_file(path);
+    preflight_input(path);  // io/preflight.h: not a regular file, PFM header, working memory
     auto in = OIIO::ImageInput::open(path);
     if (!in) {
         std::string err = OIIO::geterror();
@@ -260,21 +247,19 @@ static OIIO::TypeDesc depth_type(PixelDepth d, const std::string& path)
 void write_image(const std::string& path, const Image& img, const WriteOptions& opt,
                  const std::string& input_path)
 {
-    std::error_code ec;
-    const fs::path out(path);
-    const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
-    if (!fs::is_directory(dir, ec))
-        throw Error(path + ": output directory " + dir.string() + " does not exist");
-    if (fs::is_directory(out, ec))
-        throw Error(path + ": output is a directory, expected a file name");
-    if (!input_path.empty() && !opt.force && fs::exists(out, ec) && fs::equivalent(out, input_path, ec))
-        throw Error(path + ": output is the same file as the input; pass --force to overwrite it");
+    OutputFile file(path, { input_path }, opt.force);
+    write_image(file, img, opt);
+    file.commit();
+}
 
+void write_image(OutputFile& file, const Image& img, const WriteOptions& opt)
+{
+    const std::string& path = file.target();
     auto probe = OIIO::ImageOutput::create(path);
     if (!probe)
         throw Error(path + ": cannot write this format (" + extension(path) + ")");
 
-    const int nc = (opt.write_alpha && img.has_alpha) ? 4 : 3;
+    const int nc = (opt.write_alpha && img.has_alpha && format_holds_alpha(path)) ? 4 : 3;
     OIIO::ImageSpec spec(img.width, img.height, nc, depth_type(opt.depth, path));
     if (nc == 4)
         spec.alpha_channel = 3;
@@ -290,13 +275,10 @@ void write_image(const std::string& path, const Image& img, const WriteOptions& 
             spec.attribute("whiteLuminance", float(*opt.white_luminance));
     }
 
-    // Write next to the target, then rename into place
-    static std::atomic<unsigned> counter{ 0 };
-    std::random_device rd;
-    const fs::path tmp = dir / (".otm-" + std::to_string(rd()) + "-" + std::to_string(counter++) + "-"
-                                + out.filename().string());
+    // Into the guarded output's temporary file (beside the target); the caller commits
+    const std::string tmp = file.temp_path();
     auto o = OIIO::ImageOutput::create(path);
-    bool ok = o->open(tmp.string(), spec);
+    bool ok = o->open(tmp, spec);
     if (ok) {
         if (spec.format == OIIO::TypeDesc::HALF) {
             // Narrow to half on all threads; OIIO then writes without converting
@@ -312,14 +294,8 @@ void write_image(const std::string& path, const Image& img, const WriteOptions& 
         std::string err = o->geterror();
         std::replace(err.begin(), err.end(), '\n', ' ');
         o.reset();
-        fs::remove(tmp, ec);
-        throw Error(path + ": cannot write (" + (err.empty() ? std::string(std::strerror(errno)) : err) + ")");
-    }
-    o.reset();
-    fs::rename(tmp, out, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        throw Error(path + ": cannot move the finished file into place (" + ec.message() + ")");
+        file.discard();
+        throw Error(file.name() + ": cannot write (" + (err.empty() ? std::string(std::strerror(errno)) : err) + ")");
     }
 }
 

@@ -1,0 +1,303 @@
+#include "io/preflight.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace otm {
+
+// Peak resident memory per pixel beyond the file's own samples, measured with /usr/bin/time -v on
+// 4096 x 4096 float RGB EXRs (12 B/px in the file): apply 36 B/px in all, apply --operator auto,
+// bloom --radius 32 (fft and fast) and apply --bloom-radius 97 B/px, the worst, rounded up. It holds
+// the RGBA float image (16 B), the output image (16 B), the statistics' luminance and percentile
+// copies, auto's measuring copies and the bloom's double planes.
+const uint64_t kWorkingBytesPerPixel = 96;
+
+namespace {
+
+std::atomic<uint64_t> g_max_memory{ 0 };  // 0: the default
+
+std::string lower(std::string s)
+{
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+    return s;
+}
+
+std::string extension(const std::string& path) { return lower(fs::path(path).extension().string()); }
+
+// The three whitespace-separated header tokens after "PF"/"Pf", and where the samples start
+bool parse_pfm_header(const std::string& h, std::string tok[3], size_t& data_at)
+{
+    size_t i = 2;
+    for (int t = 0; t < 3; ++t) {
+        while (i < h.size() && std::isspace(static_cast<unsigned char>(h[i])))
+            ++i;
+        const size_t s = i;
+        while (i < h.size() && !std::isspace(static_cast<unsigned char>(h[i])))
+            ++i;
+        if (s == i || i >= h.size())
+            return false;
+        tok[t] = h.substr(s, i - s);
+    }
+    data_at = i + 1;  // one whitespace character ends the header
+    return true;
+}
+
+void check_pfm(const std::string& path, const std::string& head, uint64_t file_size)
+{
+    std::string tok[3];
+    size_t data_at = 0;
+    if (!parse_pfm_header(head, tok, data_at))
+        throw Error(path + ": PFM header is incomplete; expected 'PF' or 'Pf', width, height and scale");
+    char* end = nullptr;
+    const long w = std::strtol(tok[0].c_str(), &end, 10);
+    const bool w_ok = *end == 0;
+    const long h = std::strtol(tok[1].c_str(), &end, 10);
+    if (!w_ok || *end != 0 || w < 1 || h < 1 || w > (1L << 30) || h > (1L << 30))
+        throw Error(path + ": PFM size '" + tok[0] + " " + tok[1] + "' is not valid; expected two positive integers");
+    const double scale = std::strtod(tok[2].c_str(), &end);
+    if (*end != 0 || !std::isfinite(scale) || scale == 0.0)
+        throw Error(path + ": PFM scale '" + tok[2]
+                    + "' is not valid; expected a finite non-zero number (negative: little-endian, positive: big-endian)");
+    const uint64_t channels = head[1] == 'F' ? 3 : 1;
+    const uint64_t need = uint64_t(w) * uint64_t(h) * channels * 4;
+    if (file_size < data_at || file_size - data_at < need)
+        throw Error(path + ": PFM file is truncated: its header declares " + std::to_string(w) + " x "
+                    + std::to_string(h) + " x " + std::to_string(channels) + " floats (" + std::to_string(need)
+                    + " bytes), the file holds " + std::to_string(file_size > data_at ? file_size - data_at : 0));
+}
+
+}  // namespace
+
+std::string format_from_magic(const unsigned char* d, size_t n)
+{
+    auto is = [&](const char* m, size_t len, size_t at = 0) { return n >= at + len && std::memcmp(d + at, m, len) == 0; };
+    if (is("\x76\x2f\x31\x01", 4))
+        return "openexr";
+    if (is("\x89PNG", 4))
+        return "png";
+    if (is("\xff\xd8\xff", 3))
+        return "jpeg";
+    if (is("II*\0", 4) || is("MM\0*", 4) || is("II+\0", 4) || is("MM\0+", 4))
+        return "tiff";
+    if (is("#?", 2))
+        return "hdr";
+    if (n >= 3 && d[0] == 'P' && (d[1] == 'F' || d[1] == 'f' || (d[1] >= '1' && d[1] <= '6')) && std::isspace(d[2]))
+        return "pnm";  // OIIO's pnm reader reads PFM too
+    if (is("BM", 2))
+        return "bmp";
+    if (is("SDPX", 4) || is("XPDS", 4))
+        return "dpx";
+    if (is("GIF8", 4))
+        return "gif";
+    if (is("\x80\x2a\x5f\xd7", 4))
+        return "cineon";
+    if (is("RIFF", 4) && is("WEBP", 4, 8))
+        return "webp";
+    if (is("8BPS", 4))
+        return "psd";
+    if (is("\x01\xda", 2))
+        return "sgi";
+    return "";
+}
+
+uint64_t estimate_working_bytes(uint64_t width, uint64_t height, uint64_t file_bytes_per_pixel)
+{
+    const long double px = (long double)width * (long double)height;
+    const long double b = px * (long double)(file_bytes_per_pixel + kWorkingBytesPerPixel);
+    return b > 1.8e19L ? UINT64_MAX : uint64_t(b);
+}
+
+uint64_t physical_memory()
+{
+    const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
+    return pages > 0 && page > 0 ? uint64_t(pages) * uint64_t(page) : (uint64_t(8) << 30);
+}
+
+uint64_t max_memory()
+{
+    const uint64_t m = g_max_memory.load();
+    return m ? m : physical_memory();
+}
+
+void set_max_memory(uint64_t bytes) { g_max_memory.store(bytes); }
+
+std::optional<uint64_t> parse_memory_size(const std::string& s)
+{
+    if (s.empty())
+        return std::nullopt;
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(s.c_str(), &end);
+    if (end == s.c_str() || !std::isfinite(v) || v <= 0 || errno == ERANGE)
+        return std::nullopt;
+    std::string suffix = lower(end);
+    if (!suffix.empty() && suffix.back() == 'b')
+        suffix.pop_back();  // "16GB" as "16G"
+    double mult = 1;
+    if (suffix == "k")
+        mult = 1024.0;
+    else if (suffix == "m")
+        mult = 1024.0 * 1024;
+    else if (suffix == "g")
+        mult = 1024.0 * 1024 * 1024;
+    else if (suffix == "t")
+        mult = 1024.0 * 1024 * 1024 * 1024;
+    else if (!suffix.empty())
+        return std::nullopt;
+    const double b = v * mult;
+    if (b < 1 || b > 1.8e19)
+        return std::nullopt;
+    return uint64_t(b);
+}
+
+std::string format_bytes(uint64_t b)
+{
+    const char* units[] = { "bytes", "KB", "MB", "GB", "TB", "PB", "EB" };
+    double v = double(b);
+    int u = 0;
+    while (v >= 1024 && u < 6)
+        v /= 1024, ++u;
+    char s[32];
+    if (u == 0)
+        std::snprintf(s, sizeof s, "%llu bytes", (unsigned long long)b);
+    else
+        std::snprintf(s, sizeof s, "%.1f %s", v, units[u]);
+    return s;
+}
+
+std::string format_size_option(uint64_t b)
+{
+    const double g = std::ceil(double(b) / (1024.0 * 1024 * 1024));
+    char s[32];
+    std::snprintf(s, sizeof s, "%.0fG", std::max(1.0, g));
+    return s;
+}
+
+InputInfo preflight_input(const std::string& path)
+{
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0) {
+        if (errno == ENOENT || errno == ENOTDIR)
+            throw Error(path + ": no such file");
+        throw Error(path + ": cannot open for reading (" + std::strerror(errno) + ")");
+    }
+    if (S_ISDIR(st.st_mode))
+        throw Error(path + ": is a directory, expected an image file");
+    if (S_ISFIFO(st.st_mode))
+        throw Error(path + ": is a FIFO (named pipe), not a regular file; save the stream to a file and read that");
+    if (S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode))
+        throw Error(path + ": is a device, not a regular file; expected an image file");
+    if (S_ISSOCK(st.st_mode) || !S_ISREG(st.st_mode))
+        throw Error(path + ": is not a regular file; expected an image file");
+    if (st.st_size == 0)
+        throw Error(path + ": file is empty");
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+        throw Error(path + ": cannot open for reading (" + std::strerror(errno) + ")");
+    unsigned char head[512];
+    ssize_t n = ::read(fd, head, sizeof head);
+    ::close(fd);
+    if (n < 0)
+        throw Error(path + ": cannot read (" + std::strerror(errno) + ")");
+    InputInfo info;
+    info.format = format_from_magic(head, size_t(n));
+    if (info.format == "pnm" && (head[1] == 'F' || head[1] == 'f'))
+        check_pfm(path, std::string(reinterpret_cast<char*>(head), size_t(n)), uint64_t(st.st_size));
+
+    // The header, by the decoder the magic number names (the extension's otherwise)
+    std::unique_ptr<OIIO::ImageInput> in = info.format.empty() ? OIIO::ImageInput::create(path)
+                                                               : OIIO::ImageInput::create(info.format);
+    OIIO::ImageSpec spec;
+    if (!in || !in->open(path, spec)) {
+        (void)OIIO::geterror();  // read_image words the decoder's own error
+        if (in)
+            (void)in->geterror();
+        return info;
+    }
+    if (spec.deep)
+        throw Error(path + ": deep image (several samples per pixel) is not supported; flatten it first, e.g. oiiotool "
+                    + path + " --flatten -o flat.exr");
+    info.width = spec.width;
+    info.height = spec.height;
+    info.channels = spec.nchannels;
+    size_t widest = spec.format.size();
+    for (const OIIO::TypeDesc& t : spec.channelformats)
+        widest = std::max(widest, t.size());
+    info.sample_bytes = int(widest);
+    const OIIO::TypeDesc::BASETYPE bt = OIIO::TypeDesc::BASETYPE(spec.format.basetype);
+    info.integer_samples = spec.channelformats.empty()
+                           && (bt == OIIO::TypeDesc::UINT8 || bt == OIIO::TypeDesc::UINT16 || bt == OIIO::TypeDesc::INT8
+                               || bt == OIIO::TypeDesc::INT16);
+    info.bits = info.integer_samples ? spec.get_int_attribute("oiio:BitsPerSample", int(spec.format.size() * 8)) : 0;
+    info.color_space = spec.get_string_attribute("oiio:ColorSpace");
+    in->close();
+    if (spec.width <= 0 || spec.height <= 0)
+        return info;  // read_image refuses the size
+    // Tiled readers convert the whole image to float; scanline readers keep the file's type
+    const uint64_t file_bpp = uint64_t(spec.nchannels) * (spec.tile_width ? 4 : widest);
+    info.working_bytes = estimate_working_bytes(uint64_t(spec.width), uint64_t(spec.height), file_bpp);
+    if (info.working_bytes > max_memory())
+        throw Error(path + ": " + std::to_string(spec.width) + " x " + std::to_string(spec.height) + " pixels need about "
+                    + format_bytes(info.working_bytes) + " of working memory, above the limit of "
+                    + format_bytes(max_memory()) + "; pass --max-memory " + format_size_option(info.working_bytes)
+                    + " to allow it (default: this machine's memory)");
+    return info;
+}
+
+std::string depth_problem(const std::string& path, PixelDepth d)
+{
+    if (d == PixelDepth::Auto)
+        return "";
+    const std::string e = extension(path);
+    struct Row {
+        const char* name;
+        std::vector<const char*> exts;
+        std::vector<PixelDepth> depths;
+        const char* expected;
+    };
+    using P = PixelDepth;
+    static const Row rows[] = {
+        { "PNG", { ".png" }, { P::UInt8, P::UInt16 }, "8 or 16" },
+        { "JPEG", { ".jpg", ".jpeg" }, { P::UInt8 }, "8" },
+        { "BMP", { ".bmp" }, { P::UInt8 }, "8" },
+        { "Targa", { ".tga" }, { P::UInt8 }, "8" },
+        { "PPM", { ".ppm", ".pnm", ".pgm" }, { P::UInt8, P::UInt16 }, "8 or 16" },
+        { "OpenEXR", { ".exr" }, { P::Half, P::Float }, "half or float" },
+        { "Radiance HDR", { ".hdr" }, { P::Float }, "float (RGBE, 8-bit mantissas with a shared exponent)" },
+        { "PFM", { ".pfm" }, { P::Float }, "float" },
+    };
+    const char* dn = d == P::UInt8 ? "8" : d == P::UInt16 ? "16" : d == P::Half ? "half" : "float";
+    for (const Row& r : rows)
+        for (const char* x : r.exts)
+            if (e == x) {
+                if (std::find(r.depths.begin(), r.depths.end(), d) != r.depths.end())
+                    return "";
+                return std::string("--depth: ") + dn + " is not available for " + r.name + " (" + e + "); expected "
+                       + r.expected;
+            }
+    return "";
+}
+
+bool format_holds_alpha(const std::string& path)
+{
+    const std::string e = extension(path);
+    return !(e == ".hdr" || e == ".jpg" || e == ".jpeg" || e == ".pfm" || e == ".ppm" || e == ".pnm" || e == ".pgm");
+}
+
+}  // namespace otm

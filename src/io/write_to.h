@@ -1,0 +1,14 @@
+// Writing an image into a guarded output (io/output_file.h) without committing it, for commands
+// that write several files and commit them together (OutputTransaction).
+#pragma once
+
+#include "io/output_file.h"
+#include "ocio_tonemap/image_io.h"
+
+namespace otm {
+
+// Writes `img` to file.temp_path() in the format of file.target()'s extension. Throws otm::Error;
+// the caller commits (or the file's destructor removes the temporary file).
+void write_image(OutputFile& file, const Image& img, const WriteOptions& options);
+
+}  // namespace otm
