@@ -126,7 +126,7 @@ TEST_F(BadInput, Catalogue)
         { "unknown display", "apply " + in + o + " --display hdr10", "--display: unknown display 'hdr10'", good },
         { "unknown working space", "apply " + in + o + " --working-space p3", "--working-space: unknown space 'p3'", good },
         { "percentile 0", "apply " + in + o + " --operator normalize --max-percentile 0", "--max-percentile: 0 is out of range", good },
-        { "bloom mix > 1", "apply " + in + o + " --bloom-radius 8 --bloom-mix 2", "--mix: 2 is out of range; expected 0 <= mix <= 1", good },
+        { "bloom mix > 1", "apply " + in + o + " --bloom-radius 8 --bloom-mix 2", "--bloom-mix: 2 is out of range; expected 0 <= mix <= 1", good },
         { "bloom threshold < 0", "bloom " + in + " -o " + quote(out_dir + "/b.exr") + " --radius 8 --threshold -1",
           "--threshold: -1 is out of range", good },
         { "bloom to an 8-bit file", "bloom " + in + " -o " + quote(out_dir + "/b.png") + " --radius 8",

@@ -13,6 +13,10 @@
 #include "ocio_tonemap/tonemap.h"
 #include "ocio_tonemap/registry.h"
 #include "ocio_tonemap/pipeline.h"
+#include "ocio_tonemap/encoding.h"
+#include "io/output_file.h"
+#include "io/preflight.h"
+#include "io/write_to.h"
 #include "scenes/scenes.h"
 #include "util/clock.h"
 #include "util/format.h"
@@ -28,6 +32,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <fstream>
@@ -67,6 +72,8 @@ commands:
 const OptionSpec kWorkingSpaceOption = { "--working-space", "rec709|acescg",
                                          "primaries of files without a chromaticities attribute [rec709]" };
 const OptionSpec kForceOption = { "--force", "", "allow OUT to be the same file as IN" };
+const OptionSpec kMaxMemoryOption = { "--max-memory", "SIZE",
+                                      "refuse inputs whose working memory exceeds SIZE (e.g. 16G) [this machine's memory]" };
 
 const OptionTable kApplyOwn = {
     { "-o", "OUT", "output image (PNG, TIFF, EXR, ...)" },
@@ -80,6 +87,7 @@ const OptionTable kApplyOwn = {
     { "--gamut", "clip|scale|desaturate|none", "channels above 1 after the colour step [clip]; --engine ocio: clip, none" },
     { "--depth", "8|16|half|float", "output sample type [8 for PNG/JPEG, 16 for TIFF, float otherwise]" },
     kForceOption,
+    kMaxMemoryOption,
     { "--bloom-radius", "R", "bloom before tone mapping, radius in px [off]" },
     { "--bloom-method", "direct|fft|fast", "[fft]" },
     { "--bloom-mix", "A", "[1]" },
@@ -95,10 +103,12 @@ const OptionTable kBloomOwn = {
     kWorkingSpaceOption,
     { "--depth", "half|float", "output sample type [float]" },
     kForceOption,
+    kMaxMemoryOption,
 };
 const OptionTable kAnalyzeOwn = {
     { "--json", "", "statistics and the recommendation as JSON" },
     kWorkingSpaceOption,
+    kMaxMemoryOption,
 };
 
 OptionTable with_operator_options(OptionTable t)
@@ -247,12 +257,22 @@ Options parse_options(const Args& a)
         p.night_weight = *v;
     if (auto v = a.num("--night-noise"))
         p.night_noise = *v;
-    if (auto v = a.integer("--seed"))
+    if (auto v = a.num("--seed")) {
+        if (!(*v >= 0 && *v <= 4294967295.0) || std::floor(*v) != *v)
+            throw Error("--seed: '" + *a.str("--seed") + "' is out of range; expected an integer 0 <= seed <= 4294967295");
         p.night_seed = unsigned(*v);
+    }
     if (auto v = a.num("--fov"))
         p.fov_degrees = *v;
     p.night_acuity = !a.flag("--no-acuity");
     validate(p);
+    if (auto m = a.str("--max-memory")) {
+        const auto bytes = parse_memory_size(*m);
+        if (!bytes)
+            throw Error("--max-memory: '" + *m + "' is not a size; expected a positive number of bytes with an optional "
+                        "K, M, G or T suffix, e.g. 16G");
+        set_max_memory(*bytes);
+    }
     return o;
 }
 
@@ -285,14 +305,36 @@ BloomOptions parse_bloom(const Args& a, const std::string& prefix)
     if (auto t = a.num(prefix + "threshold"))
         b.threshold = *t;
     b.progress = bloom_progress();
-    validate(b);
+    try {
+        validate(b);
+    } catch (const Error& e) {
+        // validate() names the bloom command's options; apply's are --bloom-*
+        std::string m = e.what();
+        if (prefix != "--" && m.rfind("--", 0) == 0)
+            m = prefix + m.substr(2);
+        throw Error(m);
+    }
     return b;
 }
 
 // The file's primaries win; otherwise the declared working space.
 Image load(const std::string& path, WorkingSpace ws)
 {
+    const InputInfo info = preflight_input(path);
     Image img = read_image(path);
+    // Integer samples (PNG, JPEG, 8/16-bit TIFF) are display-encoded: decoded with the sRGB curve
+    // (IEC 61966-2-1) to linear [0, 1], unless the file says it is linear
+    const std::string cs = OIIO::Strutil::lower(info.color_space);
+    if (info.integer_samples && cs != "linear" && cs.find("lin") != 0 && cs.find("scene_linear") == std::string::npos) {
+        std::fprintf(stderr, "ocio-tonemap: warning: %s: %d-bit integer samples, read as sRGB-encoded and decoded to "
+                             "linear [0, 1]; tone mapping is for scene-linear HDR (EXR, HDR, PFM)\n",
+                     path.c_str(), info.bits);
+        for (size_t i = 0; i < img.pixel_count(); ++i)
+            for (int c = 0; c < 3; ++c) {
+                float& v = img.pixel(i)[c];
+                v = float(srgb_decode(double(v)));
+            }
+    }
     if (!img.chromaticities_from_file)
         img.chromaticities = chromaticities_of(ws);
     return img;
@@ -381,8 +423,9 @@ std::pair<std::string, std::string> input_and_output(const Args& a, const std::s
 }
 
 // --engine ocio: the config's look with the plugin's adaptive value
-int apply_ocio(const Args& a, const Options& o, const std::string& in, const std::string& out)
+int apply_ocio(const Args& a, const Options& o, const std::string& in, OutputFile& out_file)
 {
+    const std::string out = out_file.target();
     const auto look_name = a.str("--look");
     if (!look_name)
         throw Error("--look: required with --engine ocio; see 'ocio-tonemap list' for the looks");
@@ -393,18 +436,34 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, const std
     if (o.auto_operator)
         throw Error("--operator: auto is not available with --engine ocio; expected --look NAME");
     const std::string config_path = a.str("--config").value_or(default_config());
+    // Errors name where the config came from: --config, $OCIO, or the bundled one
+    const char* env = std::getenv("OCIO");
+    const std::string source = a.has("--config") ? "--config" : (env && *env ? "$OCIO" : "bundled config");
     std::error_code ec;
+    if (fs::is_directory(config_path, ec))
+        throw Error(source + ": " + config_path + ": is a directory; expected a config file (e.g. DIR/config.ocio)");
+    if (!fs::exists(config_path, ec))
+        throw Error(source + ": " + config_path + ": no such config file");
     if (!fs::is_regular_file(config_path, ec))
-        throw Error("--config: " + config_path + ": no such config file");
+        throw Error(source + ": " + config_path + ": is not a regular file; expected a config file");
     OCIO::ConstConfigRcPtr config;
     try {
         config = OCIO::Config::CreateFromFile(config_path.c_str());
     } catch (const OCIO::Exception& e) {
         std::string m = e.what();
         std::replace(m.begin(), m.end(), '\n', ' ');
-        throw Error("--config: " + config_path + ": cannot load (" + m + ")");
+        throw Error(source + ": " + config_path + ": cannot load (" + m + ")");
     }
-    const LookDef look = recognise_look(config, *look_name);
+    const LookDef look = [&] {
+        try {
+            return recognise_look(config, *look_name);
+        } catch (const Error& e) {
+            const std::string m = e.what();
+            if (m.rfind("--config: ", 0) == 0)  // about the config: name its file
+                throw Error(source + ": " + config_path + ":" + m.substr(std::min(m.size(), 10 + std::strlen(config->getName()))));
+            throw;
+        }
+    }();
     std::string dst = names::kDisplayLinear;
     if (!look.display_encoded) {
         if (o.display == Display::SRGB)
@@ -443,20 +502,12 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, const std
     w.depth = o.depth;
     w.force = a.flag("--force");
     w.chromaticities = rec709_chromaticities();
-    write_image(out, img, w, in);
+    write_image(out_file, img, w);
+    out_file.commit();
     std::fprintf(stderr, "ocio look '%s' (%s -> %s): %s -> %s\n", look.name.c_str(), names::kSceneLinear, dst.c_str(),
                  in.c_str(), out.c_str());
     std::fprintf(stderr, "  dynamic exposure %g stops; %s\n", lp.exposure(), ad.setup.explain.c_str());
     return 0;
-}
-
-// The --report FILE of apply --operator auto: its folder must exist before any work
-void check_report_dir(const std::string& report)
-{
-    std::error_code ec;
-    const fs::path p(report);
-    if (!fs::is_directory(p.has_parent_path() ? p.parent_path() : fs::path("."), ec))
-        throw Error("--report: " + report + ": directory does not exist");
 }
 
 int cmd_apply(int argc, char** argv)
@@ -464,14 +515,22 @@ int cmd_apply(int argc, char** argv)
     Args a(argc, argv, 2, apply_table());
     const auto [in, out] = input_and_output(a, "apply");
     Options o = parse_options(a);
-    if (a.str("--engine").value_or("exact") == "ocio")
-        return apply_ocio(a, o, in, out);
-    if (a.has("--look") || a.has("--config"))
-        throw Error("--look/--config: only with --engine ocio");
     if (a.has("--report") && !o.auto_operator)
         throw Error("--report: only with --operator auto");
-    if (auto r = a.str("--report"))
-        check_report_dir(*r);
+    if (const std::string d = depth_problem(out, o.depth); !d.empty())
+        throw Error(d);
+    // Every output is checked before the work, and committed together after it
+    OutputTransaction tx;
+    OutputFile& image_file = tx.add(out, { in }, a.flag("--force"));
+    OutputFile* report_file = a.has("--report") ? &tx.add(*a.str("--report"), { in }, false, "--report") : nullptr;
+    if (a.str("--engine").value_or("exact") == "ocio")
+        return apply_ocio(a, o, in, image_file);
+    if (a.has("--look") || a.has("--config"))
+        throw Error(std::string(a.has("--look") ? "--look" : "--config") + ": only with --engine ocio");
+    if (a.has("--bloom-radius") == false)
+        for (const char* b : { "--bloom-method", "--bloom-mix", "--bloom-threshold" })
+            if (a.has(b))
+                throw Error(std::string(b) + ": only with --bloom-radius R");
     Image img = load(in, o.ws);
     // Choose the pipeline: the options given, or what the scene's statistics call for
     Pipeline pl;
@@ -514,13 +573,10 @@ int cmd_apply(int argc, char** argv)
     w.depth = o.depth;
     w.force = a.flag("--force");
     w.chromaticities = rec709_chromaticities();
-    write_image(out, r.tone.image, w, in);
-    if (auto report = a.str("--report")) {
-        std::ofstream f(*report);
-        f << rec->json();
-        if (!f)
-            throw Error("--report: " + *report + ": cannot write");
-    }
+    write_image(image_file, r.tone.image, w);
+    if (report_file)
+        report_file->write(rec->json());
+    tx.commit();
     if (o.auto_operator) {
         std::fprintf(stderr, "auto (%s): %s -> %s\n", operator_info(pl.tone.op).name().c_str(), in.c_str(), out.c_str());
         return 0;
@@ -540,6 +596,9 @@ int cmd_bloom(int argc, char** argv)
     Options o = parse_options(a);
     if (is_integer_format(out))
         throw Error(out + ": bloom writes scene-linear HDR; use .exr or .hdr");
+    if (const std::string d = depth_problem(out, o.depth); !d.empty())
+        throw Error(d);
+    OutputFile out_file(out, { in }, a.flag("--force"));
     const Image img = load(in, o.ws);
     ToneSetup setup;
     if (bo.threshold)
@@ -552,7 +611,8 @@ int cmd_bloom(int argc, char** argv)
     w.force = a.flag("--force");
     w.chromaticities = img.chromaticities;
     w.white_luminance = img.white_luminance;
-    write_image(out, result, w, in);
+    write_image(out_file, result, w);
+    out_file.commit();
     std::fprintf(stderr, "%s: %s -> %s\n", rep.reason.c_str(), in.c_str(), out.c_str());
     return 0;
 }
@@ -584,13 +644,33 @@ std::pair<int, int> parse_size(const Args& a, int w, int h)
     return { w, h };
 }
 
+// --max-memory for scenes and demo, and the frames' working memory against it (the scene, the
+// tone-mapped frame, the bloom's buffers: estimate_working_bytes)
+void check_frame_memory(const Args& a, int w, int h)
+{
+    if (auto m = a.str("--max-memory")) {
+        const auto bytes = parse_memory_size(*m);
+        if (!bytes)
+            throw Error("--max-memory: '" + *m + "' is not a size; expected a positive number of bytes with an optional "
+                        "K, M, G or T suffix, e.g. 16G");
+        set_max_memory(*bytes);
+    }
+    const uint64_t need = estimate_working_bytes(uint64_t(w), uint64_t(h), 16);
+    if (need > max_memory())
+        throw Error("--size: " + std::to_string(w) + "x" + std::to_string(h) + " frames need about " + format_bytes(need)
+                    + " of working memory, above the limit of " + format_bytes(max_memory())
+                    + "; pass a smaller --size, or --max-memory " + format_size_option(need) + " to allow it");
+}
+
 int cmd_scenes(int argc, char** argv)
 {
-    Args a(argc, argv, 2, { { "-o", "DIR", "output folder" }, { "--size", "WxH", "[640x480]" } }, "scenes");
+    Args a(argc, argv, 2, { { "-o", "DIR", "output folder" }, { "--size", "WxH", "[640x480]" }, kMaxMemoryOption },
+           "scenes");
     auto dir = a.str("-o");
     if (!dir)
         throw Error("scenes: -o DIR is required");
     auto [w, h] = parse_size(a, 640, 480);
+    check_frame_memory(a, w, h);
     fs::create_directories(*dir);
     for (const auto& s : scene_list()) {
         const Image img = make_scene(s.name, w, h);
@@ -614,25 +694,38 @@ bool label(OIIO::ImageBuf& buf, int x, int y, const std::string& text)
                                            OIIO::ImageBufAlgo::TextAlignY::Top, 1);
 }
 
-// Pastes the RGB of `tile` into `sheet` with its top-left corner at (x, y)
-void paste_tile(OIIO::ImageBuf& sheet, const Image& tile, int x, int y)
+// Pastes the RGB of `tile`, resized to tw x th, into `sheet` with its top-left corner at (x, y)
+void paste_tile(OIIO::ImageBuf& sheet, const Image& tile, int x, int y, int tw, int th)
 {
     const OIIO::ImageBuf src(OIIO::ImageSpec(tile.width, tile.height, 4, OIIO::TypeDesc::FLOAT),
                              const_cast<float*>(tile.rgba.data()));
-    if (!OIIO::ImageBufAlgo::paste(sheet, x, y, 0, 0, src, OIIO::ROI(0, tile.width, 0, tile.height, 0, 1, 0, 3)))
+    OIIO::ImageBuf small;
+    const bool resize = tw != tile.width || th != tile.height;
+    if (resize && !OIIO::ImageBufAlgo::resize(small, src, "", 0, OIIO::ROI(0, tw, 0, th, 0, 1, 0, 4)))
+        throw Error("contact sheet: cannot resize a tile (" + small.geterror() + ")");
+    if (!OIIO::ImageBufAlgo::paste(sheet, x, y, 0, 0, resize ? small : src, OIIO::ROI(0, tw, 0, th, 0, 1, 0, 3)))
         throw Error("contact sheet: cannot paste a tile (" + sheet.geterror() + ")");
+}
+
+// The contact sheet's tile for a w x h frame: the frame itself up to 640 x 480, else scaled to fit
+std::pair<int, int> sheet_tile(int w, int h)
+{
+    const double s = std::min({ 1.0, 640.0 / w, 480.0 / h });
+    return { std::max(1, int(std::lround(w * s))), std::max(1, int(std::lround(h * s))) };
 }
 
 int cmd_demo(int argc, char** argv)
 {
-    Args a(argc, argv, 2, { { "--out", "DIR", "[out]" }, { "--size", "WxH", "[320x240]" } }, "demo");
+    Args a(argc, argv, 2, { { "--out", "DIR", "[out]" }, { "--size", "WxH", "[320x240]" }, kMaxMemoryOption }, "demo");
     const std::string dir = a.str("--out").value_or("out");
     auto [w, h] = parse_size(a, 320, 240);
+    check_frame_memory(a, w, h);
     fs::create_directories(dir);
+    const auto [tw, th] = sheet_tile(w, h);
     const std::vector<LookDef> looks = all_looks();
     const int pad = 22;
     // One row per scene and look, and a last row with the lecture's bloom on the lights scene
-    OIIO::ImageBuf sheet(OIIO::ImageSpec(int(looks.size()) * w, int(scene_list().size() + 1) * (h + pad), 3,
+    OIIO::ImageBuf sheet(OIIO::ImageSpec(int(looks.size()) * tw, int(scene_list().size() + 1) * (th + pad), 3,
                                          OIIO::TypeDesc::FLOAT));
     OIIO::ImageBufAlgo::zero(sheet);
     bool labelled = true;
@@ -648,8 +741,8 @@ int cmd_demo(int argc, char** argv)
             WriteOptions wo;
             wo.write_alpha = false;
             write_image(path, r.image, wo);
-            paste_tile(sheet, r.image, col * w, row * (h + pad) + pad);
-            labelled = label(sheet, col * w + 4, row * (h + pad) + 3, scene.name + " / " + look.name) && labelled;
+            paste_tile(sheet, r.image, col * tw, row * (th + pad) + pad, tw, th);
+            labelled = label(sheet, col * tw + 4, row * (th + pad) + 3, scene.name + " / " + look.name) && labelled;
             ++col;
         }
         ++row;
@@ -673,8 +766,8 @@ int cmd_demo(int argc, char** argv)
             WriteOptions wo;
             wo.write_alpha = false;
             write_image((fs::path(dir) / ("lights_" + name + ".png")).string(), out, wo);
-            paste_tile(sheet, out, col * w, row * (h + pad) + pad);
-            labelled = label(sheet, col * w + 4, row * (h + pad) + 3,
+            paste_tile(sheet, out, col * tw, row * (th + pad) + pad, tw, th);
+            labelled = label(sheet, col * tw + 4, row * (th + pad) + 3,
                              "lights / " + (r > 0 ? "bloom r = " + fmt_num(r) + " px, mix 0.3" : std::string("no bloom")))
                        && labelled;
             ++col;
@@ -704,6 +797,21 @@ int cmd_make_config(int argc, char** argv)
     write_config(a.positional[0]);
     std::printf("%s: wrote %s/config.ocio\n", config_name().c_str(), a.positional[0].c_str());
     return 0;
+}
+
+// An error as one line: line breaks and the indentation after them become one space
+std::string one_line(const std::string& m)
+{
+    std::string s;
+    for (char c : m) {
+        const bool ws = c == '\n' || c == '\r' || c == '\t' || c == ' ';
+        if (ws && (s.empty() || s.back() == ' '))
+            continue;
+        s += ws ? ' ' : c;
+    }
+    while (!s.empty() && s.back() == ' ')
+        s.pop_back();
+    return s;
 }
 
 }  // namespace
@@ -737,13 +845,17 @@ int main(int argc, char** argv)
         std::fprintf(stderr, "ocio-tonemap: unknown command '%s'; see 'ocio-tonemap help'\n", cmd.c_str());
         return 2;
     } catch (const Error& e) {
-        std::fprintf(stderr, "ocio-tonemap: %s\n", e.what());
+        std::fprintf(stderr, "ocio-tonemap: %s\n", one_line(e.what()).c_str());
         return 1;
     } catch (const OCIO_NAMESPACE::Exception& e) {
-        std::fprintf(stderr, "ocio-tonemap: OpenColorIO: %s\n", e.what());
+        std::fprintf(stderr, "ocio-tonemap: OpenColorIO: %s\n", one_line(e.what()).c_str());
+        return 1;
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "ocio-tonemap: %s: out of memory; try a smaller image or --size, or free memory\n",
+                     cmd.c_str());
         return 1;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "ocio-tonemap: %s\n", e.what());
+        std::fprintf(stderr, "ocio-tonemap: %s\n", one_line(e.what()).c_str());
         return 1;
     }
 }
