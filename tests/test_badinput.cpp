@@ -2,12 +2,25 @@
 // parameter, a non-zero exit code, no output file left behind, and an unchanged input.
 #include "helpers.h"
 
+#include "io/output_file.h"
+#include "io/preflight.h"
+
+#include <ImfChannelList.h>
+#include <ImfDeepFrameBuffer.h>
+#include <ImfDeepScanLineOutputFile.h>
+#include <ImfHeader.h>
+#include <ImfPartType.h>
 #include <OpenColorIO/OpenColorIO.h>
 
 #include <fstream>
 #include <functional>
 #include <sstream>
+#include <csignal>
+#include <cstring>
 #include <sys/mount.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 using namespace otm;
 using namespace otm::test;
@@ -36,6 +49,51 @@ size_t files_in(const std::string& dir)
     for (const auto& e : fs::recursive_directory_iterator(dir))
         n += e.is_regular_file();
     return n;
+}
+
+// A little-endian RGB PFM of w x h samples `v`, with the given scale line; `keep` bytes of the samples
+void write_pfm(const std::string& p, int w, int h, const std::string& scale, float v, size_t keep = size_t(-1))
+{
+    std::string d = "PF\n" + std::to_string(w) + " " + std::to_string(h) + "\n" + scale + "\n";
+    std::string px(size_t(w) * h * 3 * 4, '\0');
+    for (size_t i = 0; i < px.size(); i += 4)
+        std::memcpy(&px[i], &v, 4);
+    spit(p, d + px.substr(0, std::min(keep, px.size())));
+}
+
+// A deep scanline EXR (one sample per pixel)
+void write_deep_exr(const std::string& p)
+{
+    const int w = 4, h = 4;
+    Imf::Header hd(w, h);
+    hd.channels().insert("R", Imf::Channel(Imf::FLOAT));
+    hd.setType(Imf::DEEPSCANLINE);
+    hd.compression() = Imf::ZIPS_COMPRESSION;
+    Imf::DeepScanLineOutputFile f(p.c_str(), hd);
+    std::vector<unsigned> counts(w * h, 1);
+    std::vector<float> vals(w * h, 1.0f);
+    std::vector<float*> ptrs(w * h);
+    for (int i = 0; i < w * h; ++i)
+        ptrs[i] = &vals[i];
+    Imf::DeepFrameBuffer fb;
+    fb.insertSampleCountSlice(Imf::Slice(Imf::UINT, (char*)counts.data(), sizeof(unsigned), sizeof(unsigned) * w));
+    fb.insert("R", Imf::DeepSlice(Imf::FLOAT, (char*)ptrs.data(), sizeof(float*), sizeof(float*) * w, sizeof(float)));
+    f.setFrameBuffer(fb);
+    f.writePixels(h);
+}
+
+// A valid DWAB EXR whose header declares 1048576 x 256 half RGB pixels in one chunk: a few
+// hundred bytes that would take 25 GB to decode (made from a 16 x 256 file, windows patched)
+void write_memory_bomb(const std::string& small, const std::string& p)
+{
+    std::string d = slurp(small);
+    for (const std::string& name : { std::string("dataWindow\0box2i\0", 17), std::string("displayWindow\0box2i\0", 20) }) {
+        const size_t at = d.find(name);
+        ASSERT_NE(at, std::string::npos);
+        const int32_t box[4] = { 0, 0, 1048575, 255 };
+        std::memcpy(&d[at + name.size() + 4], box, 16);
+    }
+    spit(p, d);
 }
 
 struct Case {
@@ -70,6 +128,12 @@ protected:
         std::ostringstream os;
         raw->serialize(os);
         spit(dir + "/foreign.ocio", os.str());
+        // PFM: scale 0, NaN, truncated
+        write_pfm(dir + "/scale0.pfm", 8, 8, "0", 0.5f);
+        write_pfm(dir + "/scalenan.pfm", 8, 8, "nan", 0.5f);
+        write_pfm(dir + "/truncated.pfm", 8, 8, "-1.0", 0.5f, 100);
+        ASSERT_EQ(::mkfifo((dir + "/fifo.exr").c_str(), 0644), 0);
+        write_deep_exr(dir + "/deep.exr");
     }
     std::string dir, out_dir, good;
 };
@@ -78,7 +142,7 @@ void check(const Case& c, const std::string& out_dir)
 {
     const std::string before = c.input.empty() ? "" : slurp(c.input);
     const size_t files_before = files_in(out_dir);
-    const RunResult r = run(quote(cli()) + " " + c.args);
+    const RunResult r = run("timeout 60 " + quote(cli()) + " " + c.args);  // a hang fails, not blocks
     EXPECT_NE(r.code, 0) << c.name << ": exit code 0\n" << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << c.name << ": not one line\n" << r.output;
     EXPECT_NE(r.output.find(c.message), std::string::npos) << c.name << ": message lacks '" << c.message << "'\n"
@@ -136,15 +200,88 @@ TEST_F(BadInput, Catalogue)
           "--gamma: 2 has no display colour space in the config", good },
         { "bad scene size", "scenes -o " + quote(out_dir) + " --size 0x10", "--size: '0x10' is out of range", "" },
         { "uninterpretable channels", "apply " + quote(dir + "/zdepth.exr") + o, "cannot interpret channels (Z)", "" },
+        // The guarded writer: --report never replaces the input or the image
+        { "--report over the input", "apply " + in + o + " --operator auto --report " + in,
+          "ocio-tonemap: --report: " + good + ": is the input file " + good + "; choose another file name", good },
+        { "--report over the image", "apply " + in + o + " --operator auto --report " + quote(out_dir + "/o.png"),
+          "ocio-tonemap: --report: " + out_dir + "/o.png: is also the file of " + out_dir + "/o.png; choose another file name", good },
+        { "--report without auto (ocio engine)", "apply " + in + o + cfg + " --look Normalize --report " + quote(out_dir + "/r.json"),
+          "ocio-tonemap: --report: only with --operator auto", good },
+        { "output name over NAME_MAX", "apply " + in + " -o " + quote(out_dir + "/" + std::string(260, 'n') + ".png"),
+          "file name is 264 bytes long; expected at most 255", good },
+        // Not regular files: refused before any decoder probes them
+        { "/dev/zero", "apply /dev/zero" + o, "ocio-tonemap: /dev/zero: is a device, not a regular file; expected an image file", "" },
+        { "FIFO", "apply " + quote(dir + "/fifo.exr") + o,
+          "ocio-tonemap: " + dir + "/fifo.exr: is a FIFO (named pipe), not a regular file; save the stream to a file and read that", "" },
+        // PFM headers
+        { "PFM scale 0", "apply " + quote(dir + "/scale0.pfm") + o, "ocio-tonemap: " + dir
+          + "/scale0.pfm: PFM scale '0' is not valid; expected a finite non-zero number (negative: little-endian, positive: big-endian)", dir + "/scale0.pfm" },
+        { "PFM scale NaN", "apply " + quote(dir + "/scalenan.pfm") + o, dir + "/scalenan.pfm: PFM scale 'nan' is not valid", dir + "/scalenan.pfm" },
+        { "PFM truncated", "apply " + quote(dir + "/truncated.pfm") + o, "ocio-tonemap: " + dir
+          + "/truncated.pfm: PFM file is truncated: its header declares 8 x 8 x 3 floats (768 bytes), the file holds 100", dir + "/truncated.pfm" },
+        { "deep EXR", "apply " + quote(dir + "/deep.exr") + o, "ocio-tonemap: " + dir
+          + "/deep.exr: deep image (several samples per pixel) is not supported; flatten it first, e.g. oiiotool " + dir
+          + "/deep.exr --flatten -o flat.exr", dir + "/deep.exr" },
+        // Working memory: 1048576 x 256 x (6 B in the file + 96 B working) = 25.5 GiB
+        { "memory bomb", "apply " + quote(dir + "/bomb.exr") + o + " --max-memory 16G", "ocio-tonemap: " + dir
+          + "/bomb.exr: 1048576 x 256 pixels need about 25.5 GB of working memory, above the limit of 16.0 GB; pass "
+            "--max-memory 26G to allow it (default: this machine's memory)", dir + "/bomb.exr" },
+        // 32 x 24 x (12 + 96) B = 82944 B = 81.0 KiB
+        { "--max-memory below the frame", "apply " + in + o + " --max-memory 64K", "ocio-tonemap: " + good
+          + ": 32 x 24 pixels need about 81.0 KB of working memory, above the limit of 64.0 KB; pass --max-memory 1G to allow it", good },
+        { "--max-memory not a size", "apply " + in + o + " --max-memory lots", "ocio-tonemap: --max-memory: 'lots' is not a size; "
+          "expected a positive number of bytes with an optional K, M, G or T suffix, e.g. 16G", good },
+        // 16384 x 16384 x (16 + 96) B = 28 GiB
+        { "demo frames over --max-memory", "demo --out " + quote(out_dir + "/demo") + " --size 16384x16384 --max-memory 8G",
+          "ocio-tonemap: --size: 16384x16384 frames need about 28.0 GB of working memory, above the limit of 8.0 GB; pass a "
+          "smaller --size, or --max-memory 28G to allow it", "" },
+        // Options: never accepted and ignored
+        { "bloom option of another command", "apply " + in + o + " --radius 8", "ocio-tonemap: --radius: unknown option of 'apply'", good },
+        { "--bloom-method without --bloom-radius", "apply " + in + o + " --bloom-method fast",
+          "ocio-tonemap: --bloom-method: only with --bloom-radius R", good },
+        { "--bloom-radius < 0 names --bloom-radius", "apply " + in + o + " --bloom-radius -3",
+          "ocio-tonemap: --bloom-radius: -3 is out of range; expected 0 <= radius <= 4096 pixels", good },
+        { "--seed < 0", "apply " + in + o + " --operator night --seed -1",
+          "ocio-tonemap: --seed: '-1' is out of range; expected an integer 0 <= seed <= 4294967295", good },
+        { "--seed over 32 bits", "apply " + in + o + " --operator night --seed 4294967296",
+          "ocio-tonemap: --seed: '4294967296' is out of range; expected an integer 0 <= seed <= 4294967295", good },
+        { "--depth half to PNG", "apply " + in + o + " --depth half", "ocio-tonemap: --depth: half is not available for PNG (.png); expected 8 or 16", good },
+        { "--depth 8 to EXR", "apply " + in + " -o " + quote(out_dir + "/o.exr") + " --depth 8",
+          "ocio-tonemap: --depth: 8 is not available for OpenEXR (.exr); expected half or float", good },
+        { "--depth 16 to JPEG", "apply " + in + " -o " + quote(out_dir + "/o.jpg") + " --depth 16",
+          "ocio-tonemap: --depth: 16 is not available for JPEG (.jpg); expected 8", good },
+        // Config errors name where the config came from, and its path
+        { "$OCIO missing", "apply " + in + o + " --engine ocio --look Normalize", "ocio-tonemap: $OCIO: " + dir + "/none.ocio: no such config file", good },
+        { "--config a directory", "apply " + in + o + " --engine ocio --config " + quote(dir) + " --look Normalize",
+          "ocio-tonemap: --config: " + dir + ": is a directory; expected a config file (e.g. DIR/config.ocio)", good },
+        { "config of another project", "apply " + in + o + " --engine ocio --config " + quote(dir + "/foreign.ocio") + " --look Normalize",
+          "ocio-tonemap: --config: " + dir + "/foreign.ocio: has no look 'Normalize' (is it an ocio-tonemap config?)", good },
+        { "truncated .ctf in the config", "apply " + in + o + " --engine ocio --config " + quote(dir + "/cfg/config.ocio") + " --look Normalize",
+          "ocio-tonemap: --look 'Normalize': OpenColorIO cannot build it (The specified transform file '" + dir
+          + "/cfg/luts/normalize_scale.ctf' could not be loaded. All formats have been tried.", good },
     };
+    {
+        // $OCIO for the one case that needs it (every other case passes --config or the exact engine)
+        ASSERT_EQ(run("oiiotool --pattern constant:color=1,0.5,0.25 16x256 3 -d half --compression dwab -o "
+                      + quote(dir + "/small_dwab.exr")).code, 0);
+        write_memory_bomb(dir + "/small_dwab.exr", dir + "/bomb.exr");
+        fs::copy(source_dir() + "/ocio", dir + "/cfg", fs::copy_options::recursive);
+        const std::string lut = dir + "/cfg/luts/normalize_scale.ctf";
+        ASSERT_TRUE(fs::exists(lut));
+        spit(lut, slurp(lut).substr(0, 120));
+    }
     // A file whose only channel is a depth: write it with the CLI's own reader in mind
     {
         std::string cmd = "oiiotool --pattern constant:color=1 8x8 1 --chnames Z -o " + quote(dir + "/zdepth.exr");
         ASSERT_EQ(run(cmd).code, 0);
     }
-    EXPECT_GE(cases.size(), 20u);
-    for (const Case& c : cases)
+    EXPECT_GE(cases.size(), 55u);
+    for (const Case& c : cases) {
+        if (c.name == "$OCIO missing")
+            ::setenv("OCIO", (dir + "/none.ocio").c_str(), 1);
         check(c, out_dir);
+        ::unsetenv("OCIO");
+    }
 }
 
 TEST_F(BadInput, DiskFullLeavesNothingBehind)
@@ -164,4 +301,208 @@ TEST_F(BadInput, DiskFullLeavesNothingBehind)
     EXPECT_NE(r.output.find(small + "/o.exr: cannot write"), std::string::npos) << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
     EXPECT_EQ(left, 0u) << "a partial file was left on the full disk";
+}
+
+// A command whose last output fails leaves none of its outputs: the image is not committed when
+// --report cannot be written (/proc refuses new files even to root)
+TEST_F(BadInput, FailingReportLeavesNoImage)
+{
+    const RunResult r = run(quote(cli()) + " apply " + quote(good) + " -o " + quote(out_dir + "/o.png")
+                            + " --operator auto --report /proc/otm-report.json");
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("ocio-tonemap: --report: /proc/otm-report.json: cannot write ("), std::string::npos) << r.output;
+    EXPECT_EQ(files_in(out_dir), 0u) << "the image was committed without its report";
+}
+
+// Where the outputs work, both are there and the report is JSON of the decisions
+TEST_F(BadInput, ImageAndReportAreCommittedTogether)
+{
+    const RunResult r = run(quote(cli()) + " apply " + quote(good) + " -o " + quote(out_dir + "/o.png")
+                            + " --operator auto --report " + quote(out_dir + "/r.json"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_TRUE(fs::is_regular_file(out_dir + "/o.png"));
+    EXPECT_NE(slurp(out_dir + "/r.json").find("\"operator\""), std::string::npos);
+    EXPECT_EQ(files_in(out_dir), 2u);  // no temporary file left
+}
+
+// Overwriting a file keeps its mode (0600 stays 0600), and a symlink stays a link to the new file
+TEST_F(BadInput, OverwriteKeepsModeAndSymlinks)
+{
+    const std::string t = out_dir + "/private.png";
+    spit(t, "old");
+    ASSERT_EQ(::chmod(t.c_str(), 0600), 0);
+    RunResult r = run(quote(cli()) + " apply " + quote(good) + " -o " + quote(t));
+    ASSERT_EQ(r.code, 0) << r.output;
+    struct stat st {};
+    ASSERT_EQ(::stat(t.c_str(), &st), 0);
+    EXPECT_EQ(st.st_mode & 07777, 0600u);
+    EXPECT_NE(slurp(t), "old");
+    const std::string link = out_dir + "/link.png";
+    fs::create_symlink("private.png", link);
+    r = run(quote(cli()) + " apply " + quote(good) + " -o " + quote(link) + " --operator normalize");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_TRUE(fs::is_symlink(link));
+    EXPECT_EQ(slurp(link), slurp(t));
+}
+
+// Output names up to NAME_MAX work: the temporary name is cut to fit, the extension kept
+TEST_F(BadInput, LongOutputNamesWork)
+{
+    const std::string name = std::string(251, 'n') + ".png";  // 255 bytes
+    const RunResult r = run(quote(cli()) + " apply " + quote(good) + " -o " + quote(out_dir + "/" + name));
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_TRUE(fs::is_regular_file(out_dir + "/" + name));
+    EXPECT_EQ(files_in(out_dir), 1u);
+}
+
+// Radiance HDR holds no alpha: an RGBA input is written as RGB, as the bloom's own error suggests .hdr
+TEST_F(BadInput, HdrOutputFromRgbaInput)
+{
+    const std::string rgba = dir + "/rgba.exr";
+    ASSERT_EQ(run("oiiotool --pattern constant:color=2,1,0.5,1 16x16 4 -d float -o " + quote(rgba)).code, 0);
+    RunResult r = run(quote(cli()) + " bloom " + quote(rgba) + " -o " + quote(out_dir + "/b.hdr") + " --radius 4");
+    ASSERT_EQ(r.code, 0) << r.output;
+    // A constant frame blooms to itself (normalised kernel); RGBE holds 2, 1, 0.5 exactly
+    const Image b = read_image(out_dir + "/b.hdr");
+    EXPECT_NEAR(b.pixel(0)[0], 2.0f, 2.0f / 128);
+    EXPECT_NEAR(b.pixel(100)[2], 0.5f, 2.0f / 128);
+    r = run(quote(cli()) + " apply " + quote(rgba) + " -o " + quote(out_dir + "/a.hdr") + " --display linear");
+    EXPECT_EQ(r.code, 0) << r.output;
+}
+
+// A 32-bit seed is a seed, not "not an integer"
+TEST_F(BadInput, SeedTakesThe32BitRange)
+{
+    const RunResult r = run(quote(cli()) + " apply " + quote(good) + " -o " + quote(out_dir + "/o.png")
+                            + " --operator night --night-noise 0.1 --seed 4000000000");
+    EXPECT_EQ(r.code, 0) << r.output;
+}
+
+// 8-bit input is display-encoded: decoded from sRGB (IEC 61966-2-1) with a warning, not tone-mapped as linear
+TEST_F(BadInput, EightBitInputIsDecodedWithAWarning)
+{
+    const std::string png = dir + "/grey.png";
+    ASSERT_EQ(run("oiiotool --pattern constant:color=0.50196,0.50196,0.50196 8x8 3 -d uint8 -o " + quote(png)).code, 0);
+    const RunResult r = run(quote(cli()) + " analyze " + quote(png) + " --json");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("ocio-tonemap: warning: " + png + ": 8-bit integer samples, read as sRGB-encoded and decoded to "
+                            "linear [0, 1]"),
+              std::string::npos)
+        << r.output;
+    // 128/255 decoded: ((128/255 + 0.055) / 1.055)^2.4 = 0.2158605; log-average exp(log(1e-5 + L)) = L + 1e-5
+    const size_t at = r.output.find("\"log_average\": ");
+    ASSERT_NE(at, std::string::npos) << r.output;
+    EXPECT_NEAR(std::stod(r.output.substr(at + 15)), 0.2158605 + 1e-5, 2e-6);
+}
+
+// The contact sheet's tiles are at most 640 x 480: a large --size no longer needs a sheet of
+// (looks x W) x (rows x H) floats (SIGFPE after the allocation failed at 16384x4096)
+TEST_F(BadInput, DemoContactSheetIsBuiltFromThumbnails)
+{
+    const RunResult r = run(quote(cli()) + " demo --out " + quote(out_dir + "/demo") + " --size 1300x100");
+    ASSERT_EQ(r.code, 0) << r.output;
+    const Image sheet = read_image(out_dir + "/demo/contact_sheet.png");
+    // scale min(640/1300, 480/100) = 0.4923: tiles 640 x 49 (lround of 49.23); 22 px label rows
+    const Image tile = read_image(out_dir + "/demo/lights_bloom_none.png");
+    EXPECT_EQ(tile.width, 1300);
+    EXPECT_EQ(sheet.width % 640, 0);
+    EXPECT_GE(sheet.width / 640, 3);
+    EXPECT_EQ(sheet.height % (49 + 22), 0);
+}
+
+// SIGINT and SIGTERM during a write remove the temporary file (a child process that dies of the
+// signal while its OutputFile holds a partly written temporary file)
+TEST_F(BadInput, SignalsRemoveTemporaryFiles)
+{
+    for (int sig : { SIGINT, SIGTERM }) {
+        const std::string target = out_dir + "/sig" + std::to_string(sig) + ".png";
+        const pid_t pid = fork();
+        ASSERT_GE(pid, 0);
+        if (pid == 0) {
+            OutputFile f(target);
+            spit(f.temp_path(), std::string(1 << 20, 'x'));
+            ::raise(sig);
+            _exit(0);  // not reached
+        }
+        int st = 0;
+        ASSERT_EQ(waitpid(pid, &st, 0), pid);
+        EXPECT_TRUE(WIFSIGNALED(st) && WTERMSIG(st) == sig) << "the child did not die of signal " << sig;
+        EXPECT_EQ(files_in(out_dir), 0u) << "signal " << sig << " left the temporary file";
+    }
+}
+
+// After a SIGKILL the temporary file stays; the next run in that folder removes ours once the
+// process is gone and the file is more than a minute old, and keeps the rest
+TEST_F(BadInput, StaleTemporaryFilesOfDeadProcessesAreRemoved)
+{
+    // A pid that is not running: a child that has exited
+    const pid_t dead = fork();
+    if (dead == 0)
+        _exit(0);
+    ASSERT_GT(dead, 0);
+    waitpid(dead, nullptr, 0);
+    const std::string stale = out_dir + "/" + kTempPrefix + std::to_string(dead) + "-0-0000abcd-o.png";
+    const std::string fresh = out_dir + "/" + kTempPrefix + std::to_string(dead) + "-1-0000abcd-o.png";
+    const std::string alive = out_dir + "/" + kTempPrefix + std::to_string(::getpid()) + "-7-0000abcd-o.png";
+    const std::string other = out_dir + "/.otm-tmpx-notours.png";
+    for (const std::string& p : { stale, fresh, alive, other })
+        spit(p, "partial");
+    const auto old = fs::file_time_type::clock::now() - std::chrono::minutes(5);
+    fs::last_write_time(stale, old);
+    fs::last_write_time(alive, old);
+    fs::last_write_time(other, old);
+    const RunResult r = run(quote(cli()) + " apply " + quote(good) + " -o " + quote(out_dir + "/o.png"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_FALSE(fs::exists(stale)) << "a stale temporary file of a dead process stayed";
+    EXPECT_TRUE(fs::exists(fresh)) << "a temporary file less than a minute old was removed";
+    EXPECT_TRUE(fs::exists(alive)) << "a running process's temporary file was removed";
+    EXPECT_TRUE(fs::exists(other));
+}
+
+// The temporary name fits NAME_MAX and keeps the extension, whatever the target's length
+TEST(OutputFile, TemporaryNameFitsNameMax)
+{
+    const std::string d = temp_dir("output_file_names");
+    for (size_t n : { 1u, 20u, 230u, 251u }) {
+        const std::string target = d + "/" + std::string(n, 'a') + ".exr";
+        OutputFile f(target);
+        const std::string name = fs::path(f.temp_path()).filename().string();
+        EXPECT_LE(name.size(), size_t(NAME_MAX)) << n;
+        EXPECT_EQ(name.rfind(kTempPrefix, 0), 0u);
+        EXPECT_EQ(fs::path(name).extension(), ".exr");
+        EXPECT_EQ(fs::path(f.temp_path()).parent_path(), fs::path(d));
+    }
+}
+
+// A transaction commits all or none; a failed rename puts the earlier targets back
+TEST(OutputFile, TransactionCommitsAllOrNone)
+{
+    const std::string d = temp_dir("output_file_tx");
+    spit(d + "/a.txt", "old a");
+    {
+        OutputTransaction tx;
+        tx.add(d + "/a.txt").write("new a");
+        OutputFile& b = tx.add(d + "/b.txt");
+        b.write("new b");
+        fs::create_directories(d + "/b.txt/x");  // b's rename will fail, after a's
+        EXPECT_THROW(tx.commit(), Error);
+    }
+    EXPECT_EQ(slurp(d + "/a.txt"), "old a");
+    EXPECT_FALSE(fs::is_regular_file(d + "/b.txt"));
+    EXPECT_EQ(files_in(d), 1u);
+    fs::remove_all(d + "/b.txt");
+    {
+        OutputTransaction tx;
+        tx.add(d + "/a.txt").write("new a");
+        tx.add(d + "/b.txt").write("new b");
+        tx.commit();
+    }
+    EXPECT_EQ(slurp(d + "/a.txt"), "new a");
+    EXPECT_EQ(slurp(d + "/b.txt"), "new b");
+    EXPECT_EQ(files_in(d), 2u);
+    // Never an input, never twice
+    EXPECT_THROW(OutputFile(d + "/a.txt", { d + "/a.txt" }, false, "--report"), Error);
+    OutputTransaction tx;
+    tx.add(d + "/c.txt");
+    EXPECT_THROW(tx.add(d + "/./c.txt"), Error);
 }

@@ -237,7 +237,7 @@ TEST(Cli, OptionsComeFromOneTablePerCommand)
     const std::pair<const char*, const char*> cases[] = {
         { " --force=1", "ocio-tonemap: --force: takes no value\n" },
         { " --key", "ocio-tonemap: --key: missing value\n" },
-        { " --keyy 0.2", "ocio-tonemap: --keyy: unknown option (did you mean --key?); see 'ocio-tonemap help'\n" },
+        { " --keyy 0.2", "ocio-tonemap: --keyy: unknown option of 'apply' (did you mean --key?); see 'ocio-tonemap help'\n" },
     };
     for (const auto& [opt, msg] : cases) {
         const RunResult r = run(quote(cli()) + " apply " + in + " -o " + quote(dir + "/c.png") + opt);

@@ -512,7 +512,7 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, OutputFil
 
 int cmd_apply(int argc, char** argv)
 {
-    Args a(argc, argv, 2, apply_table());
+    Args a(argc, argv, 2, apply_table(), "apply");
     const auto [in, out] = input_and_output(a, "apply");
     Options o = parse_options(a);
     if (a.has("--report") && !o.auto_operator)
