@@ -24,6 +24,11 @@ constexpr double kFftRelTolerance = 1e-5;  // the issue's bound; double FFT reac
 constexpr double kFastMeanRelError = 2e-5;
 constexpr double kFastP99RelError = 2e-4;
 constexpr double kFastPeakRelError = 2e-6;
+// The error bound of fft and fast against direct at each pixel, relative to the largest input
+// M(x) within the kernel's reach of it (the (2K + 1)^2 square), from 1e-30 to FLT_MAX
+// (BloomBound.LocalErrorAcrossTheDynamicRange prints the measured values)
+constexpr double kFftLocalBound = 1e-9;
+constexpr double kFastLocalBound = 1e-4;  // measured <= 1e-5 (bands of 2^12); fft: <= 1e-11 (bands of 2^24)
 
 // Random HDR frame: log-uniform background 0.01..1 and a few spots up to 1e4
 Image random_hdr(int w, int h, unsigned seed)
@@ -385,5 +390,100 @@ TEST(Bloom, ValidationMessages)
         FAIL();
     } catch (const Error& e) {
         EXPECT_EQ(std::string(e.what()), "--mix: nan is out of range; expected 0 <= mix <= 1");
+    }
+}
+
+namespace {
+
+// The kernel's reach: the largest integer offset d < r
+int kernel_rows_K(double r)
+{
+    int K = int(std::ceil(r)) - 1;
+    while (K > 0 && !(double(K) < r))
+        --K;
+    return std::max(K, 0);
+}
+
+// M(x): the largest |input| within the (2K + 1)^2 square around each pixel
+std::vector<double> local_max(const std::vector<double>& p, int w, int h, int K)
+{
+    std::vector<double> m(p.size(), 0.0);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            for (int yy = std::max(0, y - K); yy <= std::min(h - 1, y + K); ++yy)
+                for (int xx = std::max(0, x - K); xx <= std::min(w - 1, x + K); ++xx)
+                    m[size_t(y) * w + x] = std::max(m[size_t(y) * w + x], std::fabs(p[size_t(yy) * w + xx]));
+    return m;
+}
+
+// Frames across the dynamic range, one plane each (w x h)
+std::vector<std::pair<std::string, std::vector<double>>> range_frames(int w, int h)
+{
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<std::pair<std::string, std::vector<double>>> f;
+    std::vector<double> p(size_t(w) * h);
+    for (double& v : p)
+        v = 0.01 + 1.99 * u(rng);
+    p[size_t(h / 2) * w + w / 2] = 3e38;
+    f.push_back({ "3e38 among 0.01..2", p });
+    std::fill(p.begin(), p.end(), 1e-3);
+    for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+            p[size_t(h / 3 + dy) * w + w / 3 + dx] = 1e8;
+    f.push_back({ "1e8 sun on 1e-3", p });
+    std::fill(p.begin(), p.end(), double(std::numeric_limits<float>::max()));
+    f.push_back({ "all FLT_MAX", p });
+    for (double& v : p)
+        v = std::pow(10.0, -30.0 + 60.0 * u(rng));
+    f.push_back({ "log-uniform 1e-30..1e30", p });
+    for (double& v : p)
+        v = u(rng) < 0.7 ? 0.0 : std::pow(10.0, -38.0 + 76.0 * u(rng));
+    f.push_back({ "sparse 1e-38..1e38 with zeros", p });
+    f.push_back({ "random HDR", rgb_planes(random_hdr(w, h, 5))[0] });
+    return f;
+}
+
+}  // namespace
+
+// fft and fast against direct across the dynamic range (up to FLT_MAX): within the stated
+// bound of each pixel's neighbourhood maximum, never negative for non-negative input, finite
+TEST(BloomBound, LocalErrorAcrossTheDynamicRange)
+{
+    const int w = 61, h = 47;
+    for (double r : { 8.0, 20.0 }) {
+        const int K = kernel_rows_K(r);
+        for (const auto& [name, plane] : range_frames(w, h)) {
+            const std::vector<double> M = local_max(plane, w, h, K);
+            std::vector<std::vector<double>> d = { plane };
+            bloom_planes(d, w, h, r, BloomMethod::Direct);
+            for (BloomMethod m : { BloomMethod::FFT, BloomMethod::Fast }) {
+                std::vector<std::vector<double>> f = { plane };
+                bloom_planes(f, w, h, r, m);
+                double worst = 0;
+                for (size_t i = 0; i < plane.size(); ++i) {
+                    ASSERT_TRUE(std::isfinite(f[0][i])) << name << " " << bloom_method_name(m) << " pixel " << i;
+                    ASSERT_GE(f[0][i], 0.0) << name << " " << bloom_method_name(m) << " pixel " << i;
+                    worst = std::max(worst, std::fabs(f[0][i] - d[0][i]) / M[i]);
+                }
+                std::printf("[ bloom ] %-30s r = %2g %-4s |err| / M(x) <= %.2e\n", name.c_str(), r, bloom_method_name(m), worst);
+                EXPECT_LE(worst, m == BloomMethod::FFT ? kFftLocalBound : kFastLocalBound) << name << " r = " << r;
+            }
+        }
+    }
+}
+
+// Through bloom(): an all-FLT_MAX frame stays FLT_MAX (a weighted mean of FLT_MAX), not Inf
+TEST(BloomBound, FltMaxFrameStaysFinite)
+{
+    Image img = Image::make(24, 16);
+    for (size_t i = 0; i < img.pixel_count(); ++i)
+        for (int c = 0; c < 3; ++c)
+            img.pixel(i)[c] = std::numeric_limits<float>::max();
+    for (BloomMethod m : { BloomMethod::Direct, BloomMethod::FFT, BloomMethod::Fast }) {
+        const Image b = run_bloom(img, 8, m);
+        for (size_t i = 0; i < b.pixel_count(); ++i)
+            for (int c = 0; c < 3; ++c)
+                ASSERT_FLOAT_EQ(b.pixel(i)[c], std::numeric_limits<float>::max()) << bloom_method_name(m) << " " << i;
     }
 }

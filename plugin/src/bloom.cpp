@@ -1,13 +1,16 @@
 #include "ocio_tonemap/bloom.h"
 
 #include "bloom_detail.h"
+#include "util/bits.h"
 #include "util/format.h"
 #include "util/parallel.h"
 
 #include <OpenImageIO/parallel.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -345,15 +348,152 @@ void normalised_blur(std::vector<Plane>& planes, int w, int h, const BlurPlan& p
 
 }  // namespace
 
+namespace {
+
+// The transforms' error is spread over the whole frame and scales with the largest value they
+// carry: eps x peak, where a pixel far from the peak may hold 1e-40 of it (a 3e38 pixel among
+// 0.01 .. 2 made negative pixels in double; a 1e8 sun on 1e-3 was off 66x in float). So each
+// plane is split by magnitude into bands of kBandOctaves[prec] octaves, each band is convolved
+// alone, and its result is kept only where the band has a pixel within the kernel's reach
+// (exactly zero elsewhere) and clamped to >= 0 where the band has no negative value. The error
+// at a pixel is then bounded by its neighbourhood's own largest value M(x) (the maximum over the
+// (2K + 1)^2 square around it): |fft - direct| <= 1e-9 M(x), |fast - direct| <= 1e-4 M(x)
+// (kFftLocalBound and kFastLocalBound in tests/test_bloom.cpp, measured up to FLT_MAX).
+constexpr int kBandOctavesDouble = 24;  // band peak / band floor = 2^24: 2^24 x ~1e-16 x the sums' growth
+constexpr int kBandOctavesFloat = 12;   // 2^12 x ~2e-7 (float rounding grown by the transform length)
+
+int biased_exponent(double v) { return int((double_bits(v) >> 52) & 0x7ff); }
+
+// 1 where `in` (w x h) is non-zero within the (2K + 1)^2 square around a pixel, else 0
+void support(const std::vector<uint8_t>& in, std::vector<uint8_t>& out, int w, int h, int K, int nthreads)
+{
+    std::vector<uint8_t> rows(in.size());
+    OIIO::parallel_for(int64_t(0), int64_t(h), [&](int64_t y) {
+        const uint8_t* a = in.data() + size_t(y) * w;
+        uint8_t* b = rows.data() + size_t(y) * w;
+        int cnt = 0;
+        for (int x = 0; x <= std::min(K, w - 1); ++x)
+            cnt += a[x];
+        for (int x = 0; x < w; ++x) {
+            b[x] = cnt > 0;
+            if (x + K + 1 < w)
+                cnt += a[x + K + 1];
+            if (x - K >= 0)
+                cnt -= a[x - K];
+        }
+    }, par(nthreads));
+    const int strip = 64;
+    OIIO::parallel_for(int64_t(0), int64_t((w + strip - 1) / strip), [&](int64_t s) {
+        const int x0 = int(s) * strip, x1 = std::min(w, x0 + strip);
+        std::vector<int> cnt(size_t(x1 - x0), 0);
+        for (int y = 0; y <= std::min(K, h - 1); ++y)
+            for (int x = x0; x < x1; ++x)
+                cnt[size_t(x - x0)] += rows[size_t(y) * w + x];
+        for (int y = 0; y < h; ++y) {
+            for (int x = x0; x < x1; ++x)
+                out[size_t(y) * w + x] = cnt[size_t(x - x0)] > 0;
+            if (y + K + 1 < h)
+                for (int x = x0; x < x1; ++x)
+                    cnt[size_t(x - x0)] += rows[size_t(y + K + 1) * w + x];
+            if (y - K >= 0)
+                for (int x = x0; x < x1; ++x)
+                    cnt[size_t(x - x0)] -= rows[size_t(y - K) * w + x];
+        }
+    }, par(nthreads));
+}
+
+}  // namespace
+
 void detail::fft_bloom(FftPrecision prec, std::vector<Plane>& planes, int w, int h, double r, int nthreads,
                        const std::function<void(double)>& progress)
 {
     if (r <= 1.0 || w <= 0 || h <= 0)
         return;
     const KernelRows k = kernel_rows(r);
-    Progress prog(progress, pocket::progress_units(prec, k, w, h, int(planes.size())));
+    const int B = prec == FftPrecision::Double ? kBandOctavesDouble : kBandOctavesFloat;
+    const size_t n = size_t(w) * size_t(h);
+    // Per plane: its top exponent and the bands present (a plane with a non-finite value goes
+    // through as one band, as before: Inf and NaN spread as the transform spreads them)
+    struct Bands {
+        int top = 0;
+        bool whole = false;
+        std::vector<int> present;
+    };
+    std::vector<Bands> bands(planes.size());
+    int total = 0;
+    for (size_t c = 0; c < planes.size(); ++c) {
+        Bands& b = bands[c];
+        for (double v : planes[c]) {
+            if (!std::isfinite(v))
+                b.whole = true;
+            else if (v != 0)
+                b.top = std::max(b.top, biased_exponent(v));
+        }
+        if (b.whole) {
+            b.present = { 0 };
+        } else {
+            std::vector<char> seen(size_t(2048 / B + 2), 0);
+            for (double v : planes[c])
+                if (v != 0)
+                    seen[size_t((b.top - biased_exponent(v)) / B)] = 1;
+            for (size_t j = 0; j < seen.size(); ++j)
+                if (seen[j])
+                    b.present.push_back(int(j));
+        }
+        total += int(b.present.size());
+    }
+    Progress prog(progress, pocket::progress_units(prec, k, w, h, std::max(total, 1)));
     const FrameWeights inv_wsum = frame_weights(k, w, h, nthreads);
-    pocket::convolve(prec, planes, w, h, k, inv_wsum, nthreads, prog);
+    Plane acc;
+    std::vector<uint8_t> ind(n), sup(n);
+    size_t c = 0, bi = 0;
+    bool nonneg = true;
+    auto skip_empty = [&] {
+        while (c < planes.size() && bi >= bands[c].present.size()) {
+            ++c;
+            bi = 0;
+        }
+    };
+    pocket::convolve_stream(
+        prec, w, h, k, inv_wsum, nthreads, prog,
+        [&](Plane& p) {
+            skip_empty();
+            if (c == planes.size())
+                return false;
+            const Bands& b = bands[c];
+            p.resize(n);
+            if (b.whole) {
+                p = planes[c];
+                return true;
+            }
+            const int j = b.present[bi];
+            bool neg = false;
+            for (size_t i = 0; i < n; ++i) {
+                const double v = planes[c][i];
+                const bool in = v != 0 && (b.top - biased_exponent(v)) / B == j;
+                p[i] = in ? v : 0.0;
+                ind[i] = in;
+                neg = neg || (in && v < 0);
+            }
+            nonneg = !neg;
+            support(ind, sup, w, h, k.K, nthreads);
+            return true;
+        },
+        [&](Plane& p) {
+            Bands& b = bands[c];
+            if (b.whole) {
+                planes[c].swap(p);
+            } else {
+                if (bi == 0)
+                    acc.assign(n, 0.0);
+                for (size_t i = 0; i < n; ++i)
+                    if (sup[i])
+                        acc[i] += nonneg ? std::max(p[i], 0.0) : p[i];
+                if (bi + 1 == b.present.size())
+                    planes[c].swap(acc);
+            }
+            ++bi;
+        });
 }
 
 void blur_planes_gaussian(std::vector<Plane>& planes, int w, int h, double sigma, int nthreads)
@@ -443,8 +583,12 @@ bool bloom(Image& dst, const Image& src, const BloomOptions& o, const ToneSetup*
         const float* s = src.pixel(i);
         if (!(std::isfinite(s[0]) && std::isfinite(s[1]) && std::isfinite(s[2])))
             continue;
-        for (int ch = 0; ch < 3; ++ch)
-            p[ch] = float(double(s[ch]) + o.mix * (spread[ch][i] - bright[ch][i]));
+        // Within [min(input, 0), FLT_MAX]: the bloom is a weighted mean of values in [0, FLT_MAX],
+        // so out >= (1 - mix) input >= 0 for input >= 0; the clamp removes rounding beyond that
+        for (int ch = 0; ch < 3; ++ch) {
+            const double v = double(s[ch]) + o.mix * (spread[ch][i] - bright[ch][i]);
+            p[ch] = float(std::clamp(v, std::min(0.0, double(s[ch])), double(std::numeric_limits<float>::max())));
+        }
     }
     rep.reason = std::string("bloom ") + bloom_method_name(o.method)
                  + (o.method == BloomMethod::Direct

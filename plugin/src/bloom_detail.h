@@ -78,6 +78,10 @@ int fft_size_complex(int n);
 // For every plane p (w x h), p := (p convolved with the kernel k) * inv_wsum, by 2D FFT
 void convolve(FftPrecision prec, std::vector<Plane>& planes, int w, int h, const KernelRows& k,
               const FrameWeights& inv_wsum, int nthreads, Progress& prog);
+// The same for a stream of planes: next(p) fills p (w x h) and returns true, or returns false at
+// the end; each is convolved and handed to done(p). One kernel spectrum for the stream.
+void convolve_stream(FftPrecision prec, int w, int h, const KernelRows& k, const FrameWeights& inv_wsum, int nthreads,
+                     Progress& prog, const std::function<bool(Plane&)>& next, const std::function<void(Plane&)>& done);
 int64_t progress_units(FftPrecision prec, const KernelRows& k, int w, int h, int nplanes);
 }  // namespace pocket
 

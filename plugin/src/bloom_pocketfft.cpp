@@ -239,6 +239,25 @@ void convolve(FftPrecision prec, std::vector<Plane>& planes, int w, int h, const
     }
 }
 
+void convolve_stream(FftPrecision prec, int w, int h, const KernelRows& k, const FrameWeights& inv_wsum, int nthreads,
+                     Progress& prog, const std::function<bool(Plane&)>& next, const std::function<void(Plane&)>& done)
+{
+    Plane p;
+    auto run = [&](auto& conv) {
+        while (next(p)) {
+            conv.convolve(p, inv_wsum);
+            done(p);
+        }
+    };
+    if (prec == FftPrecision::Double) {
+        Convolver<double> conv(k, w, h, nthreads, prog);
+        run(conv);
+    } else {
+        Convolver<float> conv(k, w, h, nthreads, prog);
+        run(conv);
+    }
+}
+
 int64_t progress_units(FftPrecision prec, const KernelRows& k, int w, int h, int nplanes)
 {
     return prec == FftPrecision::Double ? Convolver<double>::progress_units(k, w, h, nplanes)
