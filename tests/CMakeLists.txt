@@ -33,6 +33,11 @@ if(OCIO_TONEMAP_FUZZ)
   target_compile_options(fuzz_read_tonemap PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(fuzz_read_tonemap PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(fuzz_read_tonemap PRIVATE otm_image otm_ocio)
+  # The option parser and the option values' parsers
+  add_executable(fuzz_args fuzz/fuzz_args.cpp ${PROJECT_SOURCE_DIR}/src/cli/args.cpp)
+  target_compile_options(fuzz_args PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_args PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_args PRIVATE otm_image otm_ocio)
 endif()
 otm_test(test_adaptive adaptive)
 # GPU harness (OSMesa, Mesa's off-screen OpenGL; libosmesa6-dev): tests only

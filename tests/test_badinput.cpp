@@ -209,6 +209,11 @@ TEST_F(BadInput, Catalogue)
           "ocio-tonemap: --report: only with --operator auto", good },
         { "output name over NAME_MAX", "apply " + in + " -o " + quote(out_dir + "/" + std::string(260, 'n') + ".png"),
           "file name is 264 bytes long; expected at most 255", good },
+        { "output to a device", "apply " + in + " -o /dev/null",
+          "ocio-tonemap: /dev/null: is not a regular file (a device, FIFO or socket); expected a file name", good },
+        { "output to a FIFO", "apply " + in + " -o " + quote(dir + "/fifo.exr") + " --display linear",
+          "ocio-tonemap: " + dir + "/fifo.exr: is not a regular file (a device, FIFO or socket); expected a file name", good },
+        { "empty output name", "apply " + in + " -o ''", "ocio-tonemap: output: empty file name", good },
         // Not regular files: refused before any decoder probes them
         { "/dev/zero", "apply /dev/zero" + o, "ocio-tonemap: /dev/zero: is a device, not a regular file; expected an image file", "" },
         { "FIFO", "apply " + quote(dir + "/fifo.exr") + o,

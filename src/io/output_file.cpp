@@ -187,6 +187,10 @@ OutputFile::OutputFile(const std::string& target, const std::vector<std::string>
         throw Error(name() + ": output directory " + dir.string() + " does not exist");
     if (fs::is_directory(out, ec))
         throw Error(name() + ": output is a directory, expected a file name");
+    // A device, FIFO or socket is never replaced by a rename (-o /dev/null as root would
+    // replace the device node)
+    if (fs::exists(out, ec) && !fs::is_regular_file(out, ec))
+        throw Error(name() + ": is not a regular file (a device, FIFO or socket); expected a file name");
     if (out.filename().string().size() > NAME_MAX)
         throw Error(name() + ": file name is " + std::to_string(out.filename().string().size())
                     + " bytes long; expected at most " + std::to_string(NAME_MAX));

@@ -2,6 +2,7 @@
 // The first byte picks the file extension, so every reader is reached; the rest is the file.
 // Any crash, sanitizer report or exception other than otm::Error is a finding.
 #include "ocio_tonemap/image_io.h"
+#include "io/preflight.h"
 #include "ocio_tonemap/image.h"
 #include "ocio_tonemap/calibration.h"
 #include "ocio_tonemap/tonemap.h"
@@ -18,6 +19,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
 {
     if (size < 1)
         return 0;
+    // A crafted header may declare any size: the preflight refuses what would not fit 1 GiB
+    // (under libFuzzer's -rss_limit_mb), as --max-memory 1G would
+    otm::set_max_memory(uint64_t(1) << 30);
     static const char* exts[] = { ".exr", ".hdr", ".pfm", ".tif", ".png" };
     const std::string path = "/tmp/otm-fuzz-" + std::to_string(getpid()) + exts[data[0] % 5];
     {
@@ -34,11 +38,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
             otm::tonemap_image(img, p, otm::Display::SRGB, otm::resolve_calibration(img, std::nullopt), 1);
         }
         if (img.pixel_count() <= 4096) {
-            otm::BloomOptions b;
-            b.radius = 4;
-            b.nthreads = 1;
-            otm::Image out;
-            otm::bloom(out, img, b);
+            for (otm::BloomMethod m : { otm::BloomMethod::FFT, otm::BloomMethod::Fast }) {
+                otm::BloomOptions b;
+                b.radius = 4;
+                b.method = m;
+                b.nthreads = 1;
+                otm::Image out;
+                otm::bloom(out, img, b);
+            }
         }
     } catch (const otm::Error&) {
     }
