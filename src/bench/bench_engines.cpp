@@ -2,6 +2,7 @@
 // statistics' subsampling, the memcpy floor, and the peers, measured side by side in one run.
 #include "ocio_tonemap/image_io.h"
 #include "bench/bench.h"
+#include "io/output_file.h"
 
 #include "ocio_tonemap/config.h"
 #include "ocio_tonemap/naming.h"
@@ -385,14 +386,12 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
 
     const std::string report = "Machine: " + machine_description() + ".\n\n" + md.str();
     std::fputs(report.c_str(), stdout);
-    if (!out_md.empty()) {
-        std::ofstream f(out_md);
-        f << report;
-    }
-    if (!out_csv.empty()) {
-        std::ofstream f(out_csv);
-        f << csv.str();
-    }
+    OutputTransaction tx;  // the table and its CSV together
+    if (!out_md.empty())
+        tx.add(out_md, {}, false, "--out").write(report);
+    if (!out_csv.empty())
+        tx.add(out_csv, {}, false, "--csv").write(csv.str());
+    tx.commit();
     return 0;
 }
 
@@ -514,10 +513,8 @@ int bench_peers(const std::string& self, const std::string& shared_hdr, const st
                                  "pfsinexr | pfsoutexr.\n\n"
                                + md.str();
     std::fputs(report.c_str(), stdout);
-    if (!out_md.empty()) {
-        std::ofstream f(out_md);
-        f << report;
-    }
+    if (!out_md.empty())
+        write_file_guarded(out_md, report, {}, "--out");
     return 0;
 }
 
