@@ -240,6 +240,16 @@ TEST_F(BadInput, Catalogue)
         { "demo frames over --max-memory", "demo --out " + quote(out_dir + "/demo") + " --size 16384x16384 --max-memory 8G",
           "ocio-tonemap: --size: 16384x16384 frames need about 28.0 GB of working memory, above the limit of 8.0 GB; pass a "
           "smaller --size, or --max-memory 28G to allow it", "" },
+        // 100000 x 100000 x (12 B of float RGB + 96 B) = 1.08e12 B = 1005.8 GiB
+        { "Radiance header of 1e10 pixels", "apply " + quote(dir + "/huge.hdr") + o, "ocio-tonemap: " + dir
+          + "/huge.hdr: 100000 x 100000 pixels need about 1005.8 GB of working memory, above the limit of", dir + "/huge.hdr" },
+        // Truncated TIFFs: libtiff reads the missing strips and tiles as zeros, without an error
+        { "truncated TIFF strips", "apply " + quote(dir + "/truncated.tif") + o, "ocio-tonemap: " + dir
+          + "/truncated.tif: TIFF file is truncated: strip ", dir + "/truncated.tif" },
+        { "truncated TIFF tiles", "apply " + quote(dir + "/truncated_tiles.tif") + o, "ocio-tonemap: " + dir
+          + "/truncated_tiles.tif: TIFF file is truncated: tile ", dir + "/truncated_tiles.tif" },
+        { "scenes into a file", "scenes -o /dev/null", "ocio-tonemap: -o: /dev/null: cannot create the folder (Not a directory)", "" },
+        { "demo into /proc", "demo --out /proc/otm-demo", "ocio-tonemap: --out: /proc/otm-demo: cannot create the folder (", "" },
         // Options: never accepted and ignored
         { "bloom option of another command", "apply " + in + o + " --radius 8", "ocio-tonemap: --radius: unknown option of 'apply'", good },
         { "--bloom-method without --bloom-radius", "apply " + in + o + " --bloom-method fast",
@@ -270,6 +280,15 @@ TEST_F(BadInput, Catalogue)
         ASSERT_EQ(run("oiiotool --pattern constant:color=1,0.5,0.25 16x256 3 -d half --compression dwab -o "
                       + quote(dir + "/small_dwab.exr")).code, 0);
         write_memory_bomb(dir + "/small_dwab.exr", dir + "/bomb.exr");
+        spit(dir + "/huge.hdr", "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 100000 +X 100000\n");
+        // Noise, so that the strips do not compress to nothing; cut to half
+        for (const std::string& t : { std::string("truncated.tif"), std::string("truncated_tiles.tif") }) {
+            const std::string full = dir + "/full_" + t;
+            ASSERT_EQ(run("oiiotool --pattern noise:type=uniform 64x64 3 -d uint16 "
+                          + std::string(t == "truncated.tif" ? "" : "--tile 16 16 ") + "-o " + quote(full)).code, 0);
+            const std::string d = slurp(full);
+            spit(dir + "/" + t, d.substr(0, d.size() / 2));
+        }
         fs::copy(source_dir() + "/ocio", dir + "/cfg", fs::copy_options::recursive);
         const std::string lut = dir + "/cfg/luts/normalize_scale.ctf";
         ASSERT_TRUE(fs::exists(lut));

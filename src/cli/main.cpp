@@ -644,6 +644,15 @@ std::pair<int, int> parse_size(const Args& a, int w, int h)
     return { w, h };
 }
 
+// The output folder of scenes and demo, created where missing
+void make_folder(const std::string& option, const std::string& dir)
+{
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir))
+        throw Error(option + ": " + dir + ": cannot create the folder (" + (ec ? ec.message() : "not a directory") + ")");
+}
+
 // --max-memory for scenes and demo, and the frames' working memory against it (the scene, the
 // tone-mapped frame, the bloom's buffers: estimate_working_bytes)
 void check_frame_memory(const Args& a, int w, int h)
@@ -671,7 +680,7 @@ int cmd_scenes(int argc, char** argv)
         throw Error("scenes: -o DIR is required");
     auto [w, h] = parse_size(a, 640, 480);
     check_frame_memory(a, w, h);
-    fs::create_directories(*dir);
+    make_folder("-o", *dir);
     for (const auto& s : scene_list()) {
         const Image img = make_scene(s.name, w, h);
         WriteOptions wo;
@@ -720,7 +729,7 @@ int cmd_demo(int argc, char** argv)
     const std::string dir = a.str("--out").value_or("out");
     auto [w, h] = parse_size(a, 320, 240);
     check_frame_memory(a, w, h);
-    fs::create_directories(dir);
+    make_folder("--out", dir);
     const auto [tw, th] = sheet_tile(w, h);
     const std::vector<LookDef> looks = all_looks();
     const int pad = 22;

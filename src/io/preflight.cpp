@@ -82,6 +82,75 @@ void check_pfm(const std::string& path, const std::string& head, uint64_t file_s
                     + " bytes), the file holds " + std::to_string(file_size > data_at ? file_size - data_at : 0));
 }
 
+// A classic TIFF's first IFD: every strip or tile (offset + byte count) must lie inside the
+// file; libtiff through OIIO reads missing strips of a truncated file as zeros without an error
+void check_tiff(const std::string& path, uint64_t file_size)
+{
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+        return;
+    auto rd = [&](uint64_t at, void* dst, size_t n) { return ::pread(fd, dst, n, off_t(at)) == ssize_t(n); };
+    unsigned char h[8];
+    if (!rd(0, h, 8)) {
+        ::close(fd);
+        return;
+    }
+    const bool le = h[0] == 'I';
+    auto u16 = [&](const unsigned char* b) { return le ? uint32_t(b[0] | b[1] << 8) : uint32_t(b[0] << 8 | b[1]); };
+    auto u32 = [&](const unsigned char* b) {
+        return le ? uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 | uint32_t(b[3]) << 24
+                  : uint32_t(b[3]) | uint32_t(b[2]) << 8 | uint32_t(b[1]) << 16 | uint32_t(b[0]) << 24;
+    };
+    if (u16(h + 2) != 42) {  // BigTIFF (43): not checked
+        ::close(fd);
+        return;
+    }
+    const uint64_t ifd = u32(h + 4);
+    unsigned char nb[2];
+    if (!rd(ifd, nb, 2)) {
+        ::close(fd);
+        return;
+    }
+    const uint32_t n = std::min<uint32_t>(u16(nb), 4096);
+    std::vector<unsigned char> e(size_t(n) * 12);
+    if (!rd(ifd + 2, e.data(), e.size())) {
+        ::close(fd);
+        return;
+    }
+    // The values of tag `tag` (SHORT or LONG), inline or at their offset
+    auto values = [&](uint32_t tag) {
+        std::vector<uint64_t> v;
+        for (uint32_t i = 0; i < n; ++i) {
+            const unsigned char* x = &e[size_t(i) * 12];
+            if (u16(x) != tag)
+                continue;
+            const uint32_t type = u16(x + 2), count = std::min<uint32_t>(u32(x + 4), 1u << 24);
+            const size_t sz = type == 3 ? 2 : type == 4 ? 4 : 0;
+            if (!sz)
+                return v;
+            std::vector<unsigned char> b(sz * count);
+            if (sz * count <= 4)
+                std::memcpy(b.data(), x + 8, b.size());
+            else if (!rd(u32(x + 8), b.data(), b.size()))
+                return v;
+            for (uint32_t k = 0; k < count; ++k)
+                v.push_back(sz == 2 ? u16(&b[k * 2]) : u32(&b[k * 4]));
+        }
+        return v;
+    };
+    for (const auto& [off_tag, len_tag] : { std::pair<uint32_t, uint32_t>{ 273, 279 }, { 324, 325 } }) {
+        const std::vector<uint64_t> off = values(off_tag), len = values(len_tag);
+        for (size_t i = 0; i < std::min(off.size(), len.size()); ++i)
+            if (off[i] + len[i] > file_size) {
+                ::close(fd);
+                throw Error(path + ": TIFF file is truncated: " + std::string(off_tag == 273 ? "strip " : "tile ")
+                            + std::to_string(i) + " of " + std::to_string(off.size()) + " ends at byte "
+                            + std::to_string(off[i] + len[i]) + ", the file has " + std::to_string(file_size));
+            }
+    }
+    ::close(fd);
+}
+
 }  // namespace
 
 std::string format_from_magic(const unsigned char* d, size_t n)
@@ -219,6 +288,8 @@ InputInfo preflight_input(const std::string& path)
     info.format = format_from_magic(head, size_t(n));
     if (info.format == "pnm" && (head[1] == 'F' || head[1] == 'f'))
         check_pfm(path, std::string(reinterpret_cast<char*>(head), size_t(n)), uint64_t(st.st_size));
+    if (info.format == "tiff")
+        check_tiff(path, uint64_t(st.st_size));
 
     // The header, by the decoder the magic number names (the extension's otherwise)
     std::unique_ptr<OIIO::ImageInput> in = info.format.empty() ? OIIO::ImageInput::create(path)
