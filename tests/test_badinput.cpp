@@ -248,6 +248,11 @@ TEST_F(BadInput, Catalogue)
           + "/truncated.tif: TIFF file is truncated: strip ", dir + "/truncated.tif" },
         { "truncated TIFF tiles", "apply " + quote(dir + "/truncated_tiles.tif") + o, "ocio-tonemap: " + dir
           + "/truncated_tiles.tif: TIFF file is truncated: tile ", dir + "/truncated_tiles.tif" },
+        // Truncated PNG (libpng would add its own stderr line) and JPEG (libjpeg fills with grey)
+        { "truncated PNG", "apply " + quote(dir + "/truncated.png") + o, "ocio-tonemap: " + dir
+          + "/truncated.png: PNG file is truncated: it ends in its IDAT chunk, before IEND (the file has ", dir + "/truncated.png" },
+        { "truncated JPEG", "apply " + quote(dir + "/truncated.jpg") + o, "ocio-tonemap: " + dir
+          + "/truncated.jpg: JPEG file is truncated: no end-of-image marker after its scan (the file has ", dir + "/truncated.jpg" },
         { "scenes into a file", "scenes -o /dev/null", "ocio-tonemap: -o: /dev/null: cannot create the folder (Not a directory)", "" },
         { "demo into /proc", "demo --out /proc/otm-demo", "ocio-tonemap: --out: /proc/otm-demo: cannot create the folder (", "" },
         // Options: never accepted and ignored
@@ -282,6 +287,12 @@ TEST_F(BadInput, Catalogue)
         write_memory_bomb(dir + "/small_dwab.exr", dir + "/bomb.exr");
         spit(dir + "/huge.hdr", "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 100000 +X 100000\n");
         // Noise, so that the strips do not compress to nothing; cut to half
+        for (const std::string& t : { std::string("truncated.png"), std::string("truncated.jpg") }) {
+            const std::string full = dir + "/full_" + t;
+            ASSERT_EQ(run("oiiotool --pattern noise:type=uniform 64x64 3 -d uint8 -o " + quote(full)).code, 0);
+            const std::string d = slurp(full);
+            spit(dir + "/" + t, d.substr(0, d.size() / 2));
+        }
         for (const std::string& t : { std::string("truncated.tif"), std::string("truncated_tiles.tif") }) {
             const std::string full = dir + "/full_" + t;
             ASSERT_EQ(run("oiiotool --pattern noise:type=uniform 64x64 3 -d uint16 "

@@ -151,6 +151,67 @@ void check_tiff(const std::string& path, uint64_t file_size)
     ::close(fd);
 }
 
+// PNG: the chunks (length, type, data, CRC) must reach IEND inside the file; libpng reports a
+// cut IDAT on stderr by itself, a second line
+void check_png(const std::string& path, uint64_t file_size)
+{
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+        return;
+    uint64_t at = 8;
+    std::string last = "signature";
+    while (true) {
+        unsigned char c[8];
+        if (::pread(fd, c, 8, off_t(at)) != 8)
+            break;
+        const uint64_t len = uint64_t(c[0]) << 24 | uint64_t(c[1]) << 16 | uint64_t(c[2]) << 8 | c[3];
+        last.assign(reinterpret_cast<char*>(c + 4), 4);
+        if (at + 12 + len > file_size)
+            break;
+        at += 12 + len;
+        if (last == "IEND") {
+            ::close(fd);
+            return;
+        }
+    }
+    ::close(fd);
+    for (char& ch : last)
+        if (!std::isalnum(static_cast<unsigned char>(ch)))
+            ch = '?';
+    throw Error(path + ": PNG file is truncated: it ends in its " + last + " chunk, before IEND (the file has "
+                + std::to_string(file_size) + " bytes)");
+}
+
+// JPEG: an end-of-image marker (FF D9) must follow the first start-of-scan (FF DA); libjpeg
+// fills a cut scan with grey and only warns
+void check_jpeg(const std::string& path, uint64_t file_size)
+{
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+        return;
+    std::vector<unsigned char> buf(1 << 20);
+    bool scan = false, ff = false;
+    for (uint64_t at = 0; at < file_size;) {
+        const ssize_t n = ::pread(fd, buf.data(), buf.size(), off_t(at));
+        if (n <= 0)
+            break;
+        for (ssize_t i = 0; i < n; ++i) {
+            const unsigned char b = buf[size_t(i)];
+            if (ff && b == 0xDA)
+                scan = true;
+            if (ff && b == 0xD9 && scan) {
+                ::close(fd);
+                return;
+            }
+            ff = b == 0xFF;
+        }
+        at += uint64_t(n);
+    }
+    ::close(fd);
+    throw Error(path + ": JPEG file is truncated: no end-of-image marker after its " + (scan ? "scan" : "header")
+                + " (the file has " + std::to_string(file_size) + " bytes)");
+}
+
 }  // namespace
 
 std::string format_from_magic(const unsigned char* d, size_t n)
@@ -290,6 +351,10 @@ InputInfo preflight_input(const std::string& path)
         check_pfm(path, std::string(reinterpret_cast<char*>(head), size_t(n)), uint64_t(st.st_size));
     if (info.format == "tiff")
         check_tiff(path, uint64_t(st.st_size));
+    if (info.format == "png")
+        check_png(path, uint64_t(st.st_size));
+    if (info.format == "jpeg")
+        check_jpeg(path, uint64_t(st.st_size));
 
     // The header, by the decoder the magic number names (the extension's otherwise)
     std::unique_ptr<OIIO::ImageInput> in = info.format.empty() ? OIIO::ImageInput::create(path)
