@@ -14,6 +14,10 @@
 #include "ocio_tonemap/tonemap.h"
 #include "ocio_tonemap/registry.h"
 #include "ocio_tonemap/pipeline.h"
+#include "ocio_tonemap/encoding.h"
+#include "io/output_file.h"
+#include "io/preflight.h"
+#include "io/write_to.h"
 #include "scenes/scenes.h"
 #include "util/clock.h"
 #include "util/format.h"
@@ -30,6 +34,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <fstream>
@@ -101,6 +106,8 @@ const OptionSpec kLayerOption = { "--layer", "NAME", "colour channels NAME.R, NA
 const OptionSpec kCompressionOption = { "--compression", "NAME[:LEVEL]",
                                         "EXR compression: none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab "
                                         "[the EXR input's, else zip]" };
+const OptionSpec kMaxMemoryOption = { "--max-memory", "SIZE",
+                                      "refuse inputs whose working memory exceeds SIZE (e.g. 16G) [this machine's memory]" };
 
 const OptionTable kApplyOwn = {
     { "-o", "OUT", "output image (PNG, TIFF, EXR, ...)" },
@@ -118,6 +125,7 @@ const OptionTable kApplyOwn = {
     kPartOption,
     kViewOption,
     kLayerOption,
+    kMaxMemoryOption,
     { "--bloom-radius", "R", "bloom before tone mapping, radius in px [off]" },
     { "--bloom-method", "direct|fft|fast", "[fft]" },
     { "--bloom-mix", "A", "[1]" },
@@ -137,6 +145,7 @@ const OptionTable kBloomOwn = {
     kPartOption,
     kViewOption,
     kLayerOption,
+    kMaxMemoryOption,
 };
 const OptionTable kAnalyzeOwn = {
     { "--json", "", "statistics and the recommendation as JSON" },
@@ -146,9 +155,10 @@ const OptionTable kAnalyzeOwn = {
     kPartOption,
     kViewOption,
     kLayerOption,
+    kMaxMemoryOption,
 };
-const OptionTable kScenesOwn = { { "-o", "DIR", "output folder" }, { "--size", "WxH", "[640x480]" } };
-const OptionTable kDemoOwn = { { "--out", "DIR", "[out]" }, { "--size", "WxH", "[320x240]" } };
+const OptionTable kScenesOwn = { { "-o", "DIR", "output folder" }, { "--size", "WxH", "[640x480]" }, kMaxMemoryOption };
+const OptionTable kDemoOwn = { { "--out", "DIR", "[out]" }, { "--size", "WxH", "[320x240]" }, kMaxMemoryOption };
 
 OptionTable with_operator_options(OptionTable t)
 {
@@ -347,12 +357,22 @@ Options parse_options_unchecked(const Args& a)
         p.night_weight = *v;
     if (auto v = a.num("--night-noise"))
         p.night_noise = *v;
-    if (auto v = a.integer("--seed"))
+    if (auto v = a.num("--seed")) {
+        if (!(*v >= 0 && *v <= 4294967295.0) || std::floor(*v) != *v)
+            throw Error("--seed: '" + *a.str("--seed") + "' is out of range; expected an integer 0 <= seed <= 4294967295");
         p.night_seed = unsigned(*v);
+    }
     if (auto v = a.num("--fov"))
         p.fov_degrees = *v;
     p.night_acuity = !a.flag("--no-acuity");
     validate(p);
+    if (auto m = a.str("--max-memory")) {
+        const auto bytes = parse_memory_size(*m);
+        if (!bytes)
+            throw Error("--max-memory: '" + *m + "' is not a size; expected a positive number of bytes with an optional "
+                        "K, M, G or T suffix, e.g. 16G");
+        set_max_memory(*bytes);
+    }
     return o;
 }
 
@@ -393,7 +413,15 @@ BloomOptions parse_bloom(const Args& a, const std::string& prefix)
     if (auto t = a.num(prefix + "threshold"))
         b.threshold = *t;
     b.progress = bloom_progress();
-    as_usage([&] { validate(b); });
+    try {
+        validate(b);
+    } catch (const Error& e) {
+        // validate() names the bloom command's options; apply's are --bloom-*
+        std::string m = e.what();
+        if (prefix != "--" && m.rfind("--", 0) == 0)
+            m = prefix + m.substr(2);
+        throw UsageError(m);
+    }
     return b;
 }
 
@@ -439,7 +467,20 @@ std::vector<std::string> layout_lines(const FileInfo& f)
 Image load(const std::string& path, WorkingSpace ws, const ReadOptions& ro = {})
 {
     step("reading " + path);
+    const InputInfo input = preflight_input(path);
     Image img = read_image(path, ro);
+    // Integer samples (PNG, JPEG, 8/16-bit TIFF) are display-encoded: decoded with the sRGB curve
+    // (IEC 61966-2-1) to linear [0, 1], unless the file says it is linear
+    const std::string cs = OIIO::Strutil::lower(input.color_space);
+    if (input.integer_samples && cs != "linear" && cs.find("lin") != 0 && cs.find("scene_linear") == std::string::npos) {
+        warn(path + ": " + std::to_string(input.bits) + "-bit integer samples, read as sRGB-encoded and decoded to "
+             "linear [0, 1]; tone mapping is for scene-linear HDR (EXR, HDR, PFM)");
+        for (size_t i = 0; i < img.pixel_count(); ++i)
+            for (int c = 0; c < 3; ++c) {
+                float& v = img.pixel(i)[c];
+                v = float(srgb_decode(double(v)));
+            }
+    }
     if (!img.chromaticities_from_file)
         img.chromaticities = chromaticities_of(ws);
     if (auto f = file_info(img)) {
@@ -492,11 +533,11 @@ std::string display_color_space(Display d, double gamma)
     return d == Display::SRGB ? "sRGB" : d == Display::Linear ? "Linear" : "Gamma" + fmt_num(gamma);
 }
 
-// Writes OUT and says what of the input it could not hold
-void write_output(const std::string& out, const Image& img, const WriteOptions& w, const std::string& in)
+// Writes OUT (not yet committed) and says what of the input it could not hold
+void write_output(OutputFile& out, const Image& img, const WriteOptions& w)
 {
-    step("writing " + out);
-    for (const std::string& n : write_image(out, img, w, in))
+    step("writing " + out.target());
+    for (const std::string& n : write_image(out, img, w))
         warn(n);
     if (g_progress)
         g_progress->done();
@@ -532,7 +573,12 @@ nlohmann::ordered_json stats_json(const ImageStats& s, const std::vector<Figure>
 }
 
 std::string default_config();
-OCIO::ConstConfigRcPtr load_config(const std::string& config_path);
+struct LoadedConfig {
+    OCIO::ConstConfigRcPtr config;
+    std::string path, source;  // source: --config, $OCIO or bundled config
+};
+LoadedConfig load_config(const Args& a);
+LookDef recognise(const LoadedConfig& c, const std::string& look);
 
 // The config's looks work in Linear Rec.709
 void to_rec709(Image& img)
@@ -551,8 +597,7 @@ void to_rec709(Image& img)
 // analyze --look: what apply --engine ocio --look sets, and the statistics it came from
 nlohmann::ordered_json look_json(const Args& a, const Options& o, Image img)
 {
-    const OCIO::ConstConfigRcPtr config = load_config(a.str("--config").value_or(default_config()));
-    const LookDef look = recognise_look(config, *a.str("--look"));
+    const LookDef look = recognise(load_config(a), *a.str("--look"));
     to_rec709(img);
     nlohmann::ordered_json j;
     j["name"] = look.name;
@@ -654,17 +699,40 @@ std::string default_config()
     return std::string(OTM_SOURCE_DIR) + "/ocio/config.ocio";
 }
 
-OCIO::ConstConfigRcPtr load_config(const std::string& config_path)
+LoadedConfig load_config(const Args& a)
 {
+    LoadedConfig c;
+    c.path = a.str("--config").value_or(default_config());
+    // Errors name where the config came from: --config, $OCIO, or the bundled one
+    const char* env = std::getenv("OCIO");
+    c.source = a.has("--config") ? "--config" : (env && *env ? "$OCIO" : "bundled config");
     std::error_code ec;
-    if (!fs::is_regular_file(config_path, ec))
-        throw Error("--config: " + config_path + ": no such config file");
+    if (fs::is_directory(c.path, ec))
+        throw Error(c.source + ": " + c.path + ": is a directory; expected a config file (e.g. DIR/config.ocio)");
+    if (!fs::exists(c.path, ec))
+        throw Error(c.source + ": " + c.path + ": no such config file");
+    if (!fs::is_regular_file(c.path, ec))
+        throw Error(c.source + ": " + c.path + ": is not a regular file; expected a config file");
     try {
-        return OCIO::Config::CreateFromFile(config_path.c_str());
+        c.config = OCIO::Config::CreateFromFile(c.path.c_str());
     } catch (const OCIO::Exception& e) {
         std::string m = e.what();
         std::replace(m.begin(), m.end(), '\n', ' ');
-        throw Error("--config: " + config_path + ": cannot load (" + m + ")");
+        throw Error(c.source + ": " + c.path + ": cannot load (" + m + ")");
+    }
+    return c;
+}
+
+LookDef recognise(const LoadedConfig& c, const std::string& look)
+{
+    try {
+        return recognise_look(c.config, look);
+    } catch (const Error& e) {
+        const std::string m = e.what();
+        if (m.rfind("--config: ", 0) == 0)  // about the config: name its file
+            throw Error(c.source + ": " + c.path + ":"
+                        + m.substr(std::min(m.size(), 10 + std::strlen(c.config->getName()))));
+        throw;
     }
 }
 
@@ -680,8 +748,9 @@ std::pair<std::string, std::string> input_and_output(const Args& a, const std::s
 }
 
 // --engine ocio: the config's look with the plugin's adaptive value
-int apply_ocio(const Args& a, const Options& o, const std::string& in, const std::string& out)
+int apply_ocio(const Args& a, const Options& o, const std::string& in, OutputFile& out_file)
 {
+    const std::string out = out_file.target();
     const auto look_name = a.str("--look");
     if (!look_name)
         throw UsageError("--look: required with --engine ocio; see 'ocio-tonemap list' for the looks");
@@ -691,8 +760,9 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, const std
                       "or none, or --engine exact");
     if (o.auto_operator)
         throw UsageError("--operator: auto is not available with --engine ocio; expected --look NAME");
-    const OCIO::ConstConfigRcPtr config = load_config(a.str("--config").value_or(default_config()));
-    const LookDef look = recognise_look(config, *look_name);
+    const LoadedConfig cfg = load_config(a);
+    const OCIO::ConstConfigRcPtr config = cfg.config;
+    const LookDef look = recognise(cfg, *look_name);
     std::string dst = names::kDisplayLinear;
     if (!look.display_encoded) {
         if (o.display == Display::SRGB)
@@ -728,35 +798,35 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, const std
     t.stats = ad.stats;
     add_provenance(w, t, look.params);
     w.attributes.push_back({ "ocio-tonemap:look", look.name });
-    write_output(out, img, w, in);
+    write_output(out_file, img, w);
+    out_file.commit();
     info("ocio look '" + look.name + "' (" + names::kSceneLinear + " -> " + dst + "): " + in + " -> " + out);
     info("  dynamic exposure " + fmt_num(lp.exposure()) + " stops; " + ad.setup.explain);
     return 0;
 }
 
-// The --report FILE of apply --operator auto: its folder must exist before any work
-void check_report_dir(const std::string& report)
-{
-    std::error_code ec;
-    const fs::path p(report);
-    if (!fs::is_directory(p.has_parent_path() ? p.parent_path() : fs::path("."), ec))
-        throw Error("--report: " + report + ": directory does not exist");
-}
-
 int cmd_apply(int argc, char** argv)
 {
-    Args a(argc, argv, 2, apply_table());
+    Args a(argc, argv, 2, apply_table(), "apply");
     const auto [in, out] = input_and_output(a, "apply");
     Options o = parse_options(a);
-    if (a.str("--engine").value_or("exact") == "ocio")
-        return apply_ocio(a, o, in, out);
-    if (a.has("--look") || a.has("--config"))
-        throw UsageError("--look/--config: only with --engine ocio");
     if (a.has("--report") && !o.auto_operator)
         throw UsageError("--report: only with --operator auto");
-    if (auto r = a.str("--report"))
-        check_report_dir(*r);
+    if (const std::string d = depth_problem(out, o.depth); !d.empty())
+        throw UsageError(d);
     WriteOptions w = write_options(a, o.depth);
+    // Every output is checked before the work, and committed together after it
+    OutputTransaction tx;
+    OutputFile& image_file = tx.add(out, { in }, a.flag("--force"));
+    OutputFile* report_file = a.has("--report") ? &tx.add(*a.str("--report"), { in }, false, "--report") : nullptr;
+    if (a.str("--engine").value_or("exact") == "ocio")
+        return apply_ocio(a, o, in, image_file);
+    if (a.has("--look") || a.has("--config"))
+        throw UsageError(std::string(a.has("--look") ? "--look" : "--config") + ": only with --engine ocio");
+    if (a.has("--bloom-radius") == false)
+        for (const char* b : { "--bloom-method", "--bloom-mix", "--bloom-threshold" })
+            if (a.has(b))
+                throw UsageError(std::string(b) + ": only with --bloom-radius R");
     Image img = load(in, o.ws, read_options(a));
     // Choose the pipeline: the options given, or what the scene's statistics call for
     Pipeline pl;
@@ -803,13 +873,10 @@ int cmd_apply(int argc, char** argv)
     w.display_referred = true;
     w.color_space = display_color_space(pl.display, pl.tone.gamma);
     add_provenance(w, r.tone, pl.tone);
-    write_output(out, r.tone.image, w, in);
-    if (auto report = a.str("--report")) {
-        std::ofstream f(*report);
-        f << rec->json();
-        if (!f)
-            throw Error("--report: " + *report + ": cannot write");
-    }
+    write_output(image_file, r.tone.image, w);
+    if (report_file)
+        report_file->write(rec->json());
+    tx.commit();
     if (o.auto_operator) {
         info("auto (" + operator_info(pl.tone.op).name() + "): " + in + " -> " + out);
         return 0;
@@ -829,7 +896,10 @@ int cmd_bloom(int argc, char** argv)
     Options o = parse_options(a);
     if (is_integer_format(out))
         throw UsageError(out + ": bloom writes scene-linear HDR; use .exr or .hdr");
+    if (const std::string d = depth_problem(out, o.depth); !d.empty())
+        throw UsageError(d);
     WriteOptions w = write_options(a, o.depth);
+    OutputFile out_file(out, { in }, a.flag("--force"));
     const Image img = load(in, o.ws, read_options(a));
     ToneSetup setup;
     if (bo.threshold)
@@ -842,7 +912,8 @@ int cmd_bloom(int argc, char** argv)
     w.white_luminance = img.white_luminance;
     w.attributes.push_back({ "Software", "ocio-tonemap " + project_version() });
     w.attributes.push_back({ "ocio-tonemap:command", g_command_line });
-    write_output(out, result, w, in);
+    write_output(out_file, result, w);
+    out_file.commit();
     info(rep.reason + ": " + in + " -> " + out);
     return 0;
 }
@@ -874,6 +945,33 @@ std::pair<int, int> parse_size(const Args& a, int w, int h)
     return { w, h };
 }
 
+// The output folder of scenes and demo, created where missing
+void make_folder(const std::string& option, const std::string& dir)
+{
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir))
+        throw Error(option + ": " + dir + ": cannot create the folder (" + (ec ? ec.message() : "not a directory") + ")");
+}
+
+// --max-memory for scenes and demo, and the frames' working memory against it (the scene, the
+// tone-mapped frame, the bloom's buffers: estimate_working_bytes)
+void check_frame_memory(const Args& a, int w, int h)
+{
+    if (auto m = a.str("--max-memory")) {
+        const auto bytes = parse_memory_size(*m);
+        if (!bytes)
+            throw UsageError("--max-memory: '" + *m + "' is not a size; expected a positive number of bytes with an optional "
+                        "K, M, G or T suffix, e.g. 16G");
+        set_max_memory(*bytes);
+    }
+    const uint64_t need = estimate_working_bytes(uint64_t(w), uint64_t(h), 16);
+    if (need > max_memory())
+        throw Error("--size: " + std::to_string(w) + "x" + std::to_string(h) + " frames need about " + format_bytes(need)
+                    + " of working memory, above the limit of " + format_bytes(max_memory())
+                    + "; pass a smaller --size, or --max-memory " + format_size_option(need) + " to allow it");
+}
+
 int cmd_scenes(int argc, char** argv)
 {
     Args a(argc, argv, 2, kScenesOwn, "scenes");
@@ -881,7 +979,8 @@ int cmd_scenes(int argc, char** argv)
     if (!dir)
         throw UsageError("scenes: -o DIR is required");
     auto [w, h] = parse_size(a, 640, 480);
-    fs::create_directories(*dir);
+    check_frame_memory(a, w, h);
+    make_folder("-o", *dir);
     for (const auto& s : scene_list()) {
         const Image img = make_scene(s.name, w, h);
         WriteOptions wo;
@@ -904,13 +1003,24 @@ bool label(OIIO::ImageBuf& buf, int x, int y, const std::string& text)
                                            OIIO::ImageBufAlgo::TextAlignY::Top, 1);
 }
 
-// Pastes the RGB of `tile` into `sheet` with its top-left corner at (x, y)
-void paste_tile(OIIO::ImageBuf& sheet, const Image& tile, int x, int y)
+// Pastes the RGB of `tile`, resized to tw x th, into `sheet` with its top-left corner at (x, y)
+void paste_tile(OIIO::ImageBuf& sheet, const Image& tile, int x, int y, int tw, int th)
 {
     const OIIO::ImageBuf src(OIIO::ImageSpec(tile.width, tile.height, 4, OIIO::TypeDesc::FLOAT),
                              const_cast<float*>(tile.rgba.data()));
-    if (!OIIO::ImageBufAlgo::paste(sheet, x, y, 0, 0, src, OIIO::ROI(0, tile.width, 0, tile.height, 0, 1, 0, 3)))
+    OIIO::ImageBuf small;
+    const bool resize = tw != tile.width || th != tile.height;
+    if (resize && !OIIO::ImageBufAlgo::resize(small, src, "", 0, OIIO::ROI(0, tw, 0, th, 0, 1, 0, 4)))
+        throw Error("contact sheet: cannot resize a tile (" + small.geterror() + ")");
+    if (!OIIO::ImageBufAlgo::paste(sheet, x, y, 0, 0, resize ? small : src, OIIO::ROI(0, tw, 0, th, 0, 1, 0, 3)))
         throw Error("contact sheet: cannot paste a tile (" + sheet.geterror() + ")");
+}
+
+// The contact sheet's tile for a w x h frame: the frame itself up to 640 x 480, else scaled to fit
+std::pair<int, int> sheet_tile(int w, int h)
+{
+    const double s = std::min({ 1.0, 640.0 / w, 480.0 / h });
+    return { std::max(1, int(std::lround(w * s))), std::max(1, int(std::lround(h * s))) };
 }
 
 int cmd_demo(int argc, char** argv)
@@ -918,11 +1028,13 @@ int cmd_demo(int argc, char** argv)
     Args a(argc, argv, 2, kDemoOwn, "demo");
     const std::string dir = a.str("--out").value_or("out");
     auto [w, h] = parse_size(a, 320, 240);
-    fs::create_directories(dir);
+    check_frame_memory(a, w, h);
+    make_folder("--out", dir);
+    const auto [tw, th] = sheet_tile(w, h);
     const std::vector<LookDef> looks = all_looks();
     const int pad = 22;
     // One row per scene and look, and a last row with the lecture's bloom on the lights scene
-    OIIO::ImageBuf sheet(OIIO::ImageSpec(int(looks.size()) * w, int(scene_list().size() + 1) * (h + pad), 3,
+    OIIO::ImageBuf sheet(OIIO::ImageSpec(int(looks.size()) * tw, int(scene_list().size() + 1) * (th + pad), 3,
                                          OIIO::TypeDesc::FLOAT));
     OIIO::ImageBufAlgo::zero(sheet);
     bool labelled = true;
@@ -938,8 +1050,8 @@ int cmd_demo(int argc, char** argv)
             WriteOptions wo;
             wo.write_alpha = false;
             write_image(path, r.image, wo);
-            paste_tile(sheet, r.image, col * w, row * (h + pad) + pad);
-            labelled = label(sheet, col * w + 4, row * (h + pad) + 3, scene.name + " / " + look.name) && labelled;
+            paste_tile(sheet, r.image, col * tw, row * (th + pad) + pad, tw, th);
+            labelled = label(sheet, col * tw + 4, row * (th + pad) + 3, scene.name + " / " + look.name) && labelled;
             ++col;
         }
         ++row;
@@ -963,8 +1075,8 @@ int cmd_demo(int argc, char** argv)
             WriteOptions wo;
             wo.write_alpha = false;
             write_image((fs::path(dir) / ("lights_" + name + ".png")).string(), out, wo);
-            paste_tile(sheet, out, col * w, row * (h + pad) + pad);
-            labelled = label(sheet, col * w + 4, row * (h + pad) + 3,
+            paste_tile(sheet, out, col * tw, row * (th + pad) + pad, tw, th);
+            labelled = label(sheet, col * tw + 4, row * (th + pad) + 3,
                              "lights / " + (r > 0 ? "bloom r = " + fmt_num(r) + " px, mix 0.3" : std::string("no bloom")))
                        && labelled;
             ++col;
@@ -994,6 +1106,21 @@ int cmd_make_config(int argc, char** argv)
     write_config(a.positional[0]);
     std::printf("%s: wrote %s/config.ocio\n", config_name().c_str(), a.positional[0].c_str());
     return 0;
+}
+
+// An error as one line: line breaks and the indentation after them become one space
+std::string one_line(const std::string& m)
+{
+    std::string s;
+    for (char c : m) {
+        const bool ws = c == '\n' || c == '\r' || c == '\t' || c == ' ';
+        if (ws && (s.empty() || s.back() == ' '))
+            continue;
+        s += ws ? ' ' : c;
+    }
+    while (!s.empty() && s.back() == ' ')
+        s.pop_back();
+    return s;
 }
 
 }  // namespace
@@ -1073,13 +1200,17 @@ int main(int argc, char** argv)
         std::fprintf(stderr, "ocio-tonemap: %s\n", e.what());
         return 2;
     } catch (const Error& e) {
-        std::fprintf(stderr, "ocio-tonemap: %s\n", e.what());
+        std::fprintf(stderr, "ocio-tonemap: %s\n", one_line(e.what()).c_str());
         return 1;
     } catch (const OCIO_NAMESPACE::Exception& e) {
-        std::fprintf(stderr, "ocio-tonemap: OpenColorIO: %s\n", e.what());
+        std::fprintf(stderr, "ocio-tonemap: OpenColorIO: %s\n", one_line(e.what()).c_str());
+        return 1;
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "ocio-tonemap: %s: out of memory; try a smaller image or --size, or free memory\n",
+                     cmd.c_str());
         return 1;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "ocio-tonemap: %s\n", e.what());
+        std::fprintf(stderr, "ocio-tonemap: %s\n", one_line(e.what()).c_str());
         return 1;
     }
 }

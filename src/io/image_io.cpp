@@ -1,4 +1,6 @@
 #include "ocio_tonemap/image_io.h"
+#include "io/preflight.h"
+#include "io/write_to.h"
 
 #include "util/format.h"
 #include "util/parallel.h"
@@ -46,21 +48,6 @@ bool is_integer_format(const std::string& path)
     const std::string e = extension(path);
     return e == ".png" || e == ".jpg" || e == ".jpeg" || e == ".bmp" || e == ".tga" || e == ".tif"
            || e == ".tiff" || e == ".ppm";
-}
-
-static void check_readable_file(const std::string& path)
-{
-    std::error_code ec;
-    if (!fs::exists(path, ec))
-        throw Error(path + ": no such file");
-    if (fs::is_directory(path, ec))
-        throw Error(path + ": is a directory, expected an image file");
-    if (fs::file_size(path, ec) == 0)
-        throw Error(path + ": file is empty");
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f)
-        throw Error(path + ": cannot open for reading (" + std::strerror(errno) + ")");
-    std::fclose(f);
 }
 
 // OpenEXR's RGBA interface reconstructs luminance/chroma (Y, RY, BY) files that OIIO 2.4 rejects.
@@ -273,7 +260,7 @@ void check_size(const OIIO::ImageSpec& spec, const std::string& path)
 
 Image read_image(const std::string& path, const ReadOptions& ro)
 {
-    check_readable_file(path);
+    preflight_input(path);  // io/preflight.h: not a regular file, PFM header, working memory
     auto in = OIIO::ImageInput::open(path);
     if (!in) {
         std::string err = OIIO::geterror();
@@ -618,16 +605,15 @@ void write_part_pixels(OIIO::ImageOutput& o, const OIIO::ImageSpec& spec, const 
 std::vector<std::string> write_image(const std::string& path, const Image& img, const WriteOptions& opt,
                                      const std::string& input_path)
 {
-    std::error_code ec;
-    const fs::path out(path);
-    const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
-    if (!fs::is_directory(dir, ec))
-        throw Error(path + ": output directory " + dir.string() + " does not exist");
-    if (fs::is_directory(out, ec))
-        throw Error(path + ": output is a directory, expected a file name");
-    if (!input_path.empty() && !opt.force && fs::exists(out, ec) && fs::equivalent(out, input_path, ec))
-        throw Error(path + ": output is the same file as the input; pass --force to overwrite it");
+    OutputFile file(path, { input_path }, opt.force);
+    std::vector<std::string> notes = write_image(file, img, opt);
+    file.commit();
+    return notes;
+}
 
+std::vector<std::string> write_image(OutputFile& file, const Image& img, const WriteOptions& opt)
+{
+    const std::string& path = file.target();
     auto o = OIIO::ImageOutput::create(path);
     if (!o)
         throw Error(path + ": cannot write this format (" + extension(path) + ")");
@@ -641,7 +627,7 @@ std::vector<std::string> write_image(const std::string& path, const Image& img, 
 
     // Channels: the colour layer where the file had it, the others where the format holds them
     const OIIO::TypeDesc colour_type = depth_type(opt.depth, path, L);
-    const bool alpha = opt.write_alpha && img.has_alpha;
+    const bool alpha = opt.write_alpha && img.has_alpha && format_holds_alpha(path);
     std::vector<OutChannel> chans;
     auto push_colour = [&]() {
         static const char* rgb[3] = { "R", "G", "B" };
@@ -777,19 +763,16 @@ std::vector<std::string> write_image(const std::string& path, const Image& img, 
         }
     }
 
-    // Write next to the target, then rename into place
-    static std::atomic<unsigned> counter{ 0 };
-    std::random_device rd;
-    const fs::path tmp = dir / (".otm-" + std::to_string(rd()) + "-" + std::to_string(counter++) + "-"
-                                + out.filename().string());
+    // Into the guarded output's temporary file (beside the target); the caller commits
+    const std::string tmp = file.temp_path();
     std::string err;
     try {
-        bool ok = specs.size() > 1 ? o->open(tmp.string(), int(specs.size()), specs.data())
-                                   : o->open(tmp.string(), specs[0]);
+        bool ok = specs.size() > 1 ? o->open(tmp, int(specs.size()), specs.data())
+                                   : o->open(tmp, specs[0]);
         if (!ok)
             throw std::runtime_error(o->geterror());
         for (size_t i = 0; i < specs.size(); ++i) {
-            if (i > 0 && !o->open(tmp.string(), specs[i], OIIO::ImageOutput::AppendSubimage))
+            if (i > 0 && !o->open(tmp, specs[i], OIIO::ImageOutput::AppendSubimage))
                 throw std::runtime_error(o->geterror());
             if (int(i) == self)
                 write_part_pixels(*o, specs[i], img, chans, L);
@@ -806,14 +789,8 @@ std::vector<std::string> write_image(const std::string& path, const Image& img, 
     if (!err.empty()) {
         std::replace(err.begin(), err.end(), '\n', ' ');
         o.reset();
-        fs::remove(tmp, ec);
-        throw Error(path + ": cannot write (" + err + ")");
-    }
-    o.reset();
-    fs::rename(tmp, out, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        throw Error(path + ": cannot move the finished file into place (" + ec.message() + ")");
+        file.discard();
+        throw Error(file.name() + ": cannot write (" + err + ")");
     }
     return notes;
 }
