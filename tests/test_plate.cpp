@@ -426,8 +426,8 @@ TEST(Plate, DeepIsRefused)
     P::write_deep(deep, 8, 6);
     const RunResult r = run(quote(cli()) + " apply " + quote(deep) + " -o " + quote(dir + "/x.exr"));
     EXPECT_EQ(r.code, 1);
-    EXPECT_NE(r.output.find(deep + ": deep OpenEXR, which is not supported; flatten it first (oiiotool " + deep
-                            + " --flatten -o FLAT.exr)"),
+    EXPECT_NE(r.output.find(deep + ": deep image (several samples per pixel) is not supported; flatten it first, "
+                                   "e.g. oiiotool " + deep + " --flatten -o flat.exr"),
               std::string::npos)
         << r.output;
     EXPECT_FALSE(fs::exists(dir + "/x.exr"));
