@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # Opens IN with Debian's ociodisplay (OCIO 2.1) under Xvfb, with our config and VIEW as the
 # default view (OCIO_ACTIVE_VIEWS), and writes a screenshot of the screen to OUT.png.
-# usage: scripts/ociodisplay_shot.sh IN.exr OUT.png "Photographic key 0.18"
+# With STEPS (an integer), first presses Ctrl+Up (or Ctrl+Down when negative) |STEPS| times:
+# ociodisplay's exposure control, +1/4 stop per press in scene-linear (tests/py/x11_keys.py).
+# usage: scripts/ociodisplay_shot.sh IN.exr OUT.png "Photographic key 0.18" [STEPS]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-in="$1" out="$2" view="$3"
+in="$1" out="$2" view="$3" steps="${4:-0}"
 for tool in Xvfb ociodisplay xwd /usr/bin/convert; do
   command -v "$tool" >/dev/null || { echo "missing $tool (apt-get install xvfb x11-apps imagemagick opencolorio-tools)"; exit 77; }
 done
@@ -27,6 +29,11 @@ for _ in $(seq 100); do
   /usr/bin/convert "$tmp/shot.xwd" "$tmp/shot.png"
   if [[ "$(/usr/bin/convert "$tmp/shot.png" -format '%[fx:mean]' info:)" != 0 ]]; then
     sleep 1  # let the first frame settle
+    if [[ "$steps" != 0 ]]; then
+      key=Up; [[ "$steps" -lt 0 ]] && key=Down
+      DISPLAY=":$n" python3 "$root/tests/py/x11_keys.py" 100 100 "${steps#-}" "$key" Control_L
+      sleep 2  # each press rebuilds the shader; let the last frame draw
+    fi
     DISPLAY=":$n" xwd -root -silent > "$tmp/shot.xwd"
     /usr/bin/convert "$tmp/shot.xwd" "$out"
     rm -rf "$tmp"

@@ -1,6 +1,7 @@
 #include "ocio_tonemap/plugin.h"
 
 #include "ocio_tonemap/config.h"
+#include "ocio_tonemap/grades.h"
 #include "ocio_tonemap/tonemap.h"
 #include "util/format.h"
 
@@ -45,10 +46,25 @@ LookProcessor::LookProcessor(OCIO::ConstConfigRcPtr config, const std::string& l
         try {
             auto dp = cpu_->getDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY);
             dynamic_ = OCIO::DynamicPropertyValue::AsGradingPrimary(dp);
+            grade_exposure_ = dynamic_->getValue().m_exposure.m_master;
         } catch (const OCIO::Exception&) {
             dynamic_.reset();  // stripped by the optimisation flags
         }
     }
+    // The grade file in effect: the look's FileTransform that names the grades variable,
+    // resolved through the config's current context
+    if (look_adaptive_)
+        try {
+            auto ctx = cfg->getCurrentContext();
+            auto l = cfg->getLook(look.c_str());
+            auto g = l ? OCIO::DynamicPtrCast<const OCIO::GroupTransform>(l->getTransform()) : nullptr;
+            for (int i = 0; g && i < g->getNumTransforms(); ++i)
+                if (auto f = OCIO::DynamicPtrCast<const OCIO::FileTransform>(g->getTransform(i)))
+                    if (std::string(f->getSrc()).find(std::string("$") + kGradesVar) != std::string::npos)
+                        grade_path_ = ctx->resolveFileLocation(f->getSrc());
+        } catch (const OCIO::Exception&) {
+            grade_path_.clear();
+        }
 }
 
 void LookProcessor::set_exposure(double stops)

@@ -2,6 +2,7 @@
 #include "ocio_tonemap/image_io.h"
 #include "cli/args.h"
 #include "ocio_tonemap/config.h"
+#include "ocio_tonemap/grades.h"
 #include "ocio_tonemap/naming.h"
 #include "ocio_tonemap/auto.h"
 #include "ocio_tonemap/bloom.h"
@@ -57,7 +58,7 @@ commands:
   bloom IN -o OUT --radius R [options] the lecture's bloom on scene-linear HDR (writes float EXR)
   scenes -o DIR [--size WxH]          write the built-in HDR scenes as EXR
   demo [--out DIR] [--size WxH]       every operator on every built-in scene, PNGs + contact sheet
-  make-config DIR                     generate the OCIO config (config.ocio + luts/) into DIR
+  make-config DIR                     generate the OCIO config (config.ocio, luts/, grades/) into DIR
   help                                this text
 )";
 
@@ -97,7 +98,9 @@ const OptionTable kBloomOwn = {
     kForceOption,
 };
 const OptionTable kAnalyzeOwn = {
-    { "--json", "", "statistics and the recommendation as JSON" },
+    { "--json", "", "statistics, the recommendation and each adaptive look's scale and viewer exposure as JSON" },
+    { "--write-grades", "DIR", "write each adaptive look's grade for this image into DIR (OTM_GRADES=DIR)" },
+    { "--config", "PATH", "the config whose looks are measured [$OCIO, else the bundled ocio/config.ocio]" },
     kWorkingSpaceOption,
 };
 
@@ -152,6 +155,7 @@ struct Options {
     Display display = Display::SRGB;
     bool display_given = false;
     WorkingSpace ws = WorkingSpace::Rec709;
+    bool ws_given = false;
     PixelDepth depth = PixelDepth::Auto;
 };
 
@@ -188,6 +192,7 @@ Options parse_options(const Args& a)
         if (!w)
             throw Error("--working-space: unknown space '" + *ws + "'; expected rec709 or acescg");
         o.ws = *w;
+        o.ws_given = true;
     }
     if (auto g = a.str("--gamut")) {
         if (*g == "clip")
@@ -290,9 +295,11 @@ BloomOptions parse_bloom(const Args& a, const std::string& prefix)
 }
 
 // The file's primaries win; otherwise the declared working space.
-Image load(const std::string& path, WorkingSpace ws)
+Image load(const std::string& path, WorkingSpace ws, bool ws_given = false)
 {
     Image img = read_image(path);
+    std::fputs(primaries_warning(path, img, ws_given ? std::optional<WorkingSpace>(ws) : std::nullopt, false).c_str(),
+               stderr);
     if (!img.chromaticities_from_file)
         img.chromaticities = chromaticities_of(ws);
     return img;
@@ -327,18 +334,34 @@ nlohmann::ordered_json stats_json(const ImageStats& s, const std::vector<Figure>
     return j;
 }
 
+std::string default_config();
+
 int cmd_analyze(int argc, char** argv)
 {
     Args a(argc, argv, 2, analyze_table(), "analyze");
     if (a.positional.size() != 1)
         throw Error("analyze: expected one input file, got " + std::to_string(a.positional.size()));
     Options o = parse_options(a);
-    const Image img = load(a.positional[0], o.ws);
+    const Image img = load(a.positional[0], o.ws, o.ws_given);
     const Recommendation rec = recommend(img, o.params.nits_per_unit, o.params.delta);
     const ImageStats& s = rec.stats;
+    // Each adaptive look of the config, as the plugin measures it (ocio_tonemap/grades.h)
+    const std::vector<LookGrade> grades =
+        measure_grades(load_config_file(a.str("--config").value_or(default_config())), img, o.params.nits_per_unit);
+    std::fputs(primaries_warning(a.positional[0], img, std::nullopt, true).c_str(), stderr);
+    if (auto dir = a.str("--write-grades"))
+        for (const std::string& f : write_grades(*dir, grades, a.positional[0]))
+            std::fprintf(stderr, "wrote %s\n", f.c_str());
     if (a.flag("--json")) {
         nlohmann::ordered_json j = stats_json(s, rec.figures);
         j["recommendation"] = rec.to_json();
+        nlohmann::ordered_json looks = nlohmann::ordered_json::object();
+        for (const LookGrade& g : grades)
+            looks[g.look.name] = { { "exposure_stops", jnum(g.viewer_exposure()) },
+                                   { "scale", jnum(g.adaptation.setup.scale) },
+                                   { "grade_exposure_stops", jnum(g.adaptation.exposure) },
+                                   { "grade_file", grade_file(g.look) } };
+        j["looks"] = looks;
         std::cout << j.dump(2) << "\n";
         return 0;
     }
@@ -359,6 +382,11 @@ int cmd_analyze(int argc, char** argv)
     std::printf("recommendation (apply --operator auto):\n");
     for (const Decision& d : rec.decisions)
         std::printf("  %-10s %-12s %s\n", d.name.c_str(), d.value.c_str(), d.reason.c_str());
+    std::printf("adaptive looks in OCIO hosts (viewer exposure with the neutral grades, or OTM_GRADES=DIR of "
+                "analyze --write-grades DIR):\n");
+    for (const LookGrade& g : grades)
+        std::printf("  %-30s exposure %+.4f stops  (scale %g)\n", g.look.name.c_str(), g.viewer_exposure(),
+                    g.adaptation.setup.scale);
     return 0;
 }
 
@@ -419,7 +447,7 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, const std
                             + " has no display colour space in the config; expected 2.2 or 1.8 with --engine ocio");
         }
     }
-    Image img = load(in, o.ws);
+    Image img = load(in, o.ws, o.ws_given);
     // The config's looks work in Linear Rec.709
     if (!img.chromaticities.approx_equal(rec709_chromaticities(), 1e-5)) {
         const Mat3 m = rgb_to_rgb(img.chromaticities, rec709_chromaticities());
@@ -447,6 +475,9 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, const std
     std::fprintf(stderr, "ocio look '%s' (%s -> %s): %s -> %s\n", look.name.c_str(), names::kSceneLinear, dst.c_str(),
                  in.c_str(), out.c_str());
     std::fprintf(stderr, "  dynamic exposure %g stops; %s\n", lp.exposure(), ad.setup.explain.c_str());
+    if (const char* g = std::getenv(kGradesVar); g && *g && lp.is_adaptive())
+        std::fprintf(stderr, "  %s is set: the plugin's measurement replaces the grade %s (%g stops)\n", kGradesVar,
+                     lp.grade_path().c_str(), lp.grade_exposure());
     return 0;
 }
 
@@ -472,7 +503,7 @@ int cmd_apply(int argc, char** argv)
         throw Error("--report: only with --operator auto");
     if (auto r = a.str("--report"))
         check_report_dir(*r);
-    Image img = load(in, o.ws);
+    Image img = load(in, o.ws, o.ws_given);
     // Choose the pipeline: the options given, or what the scene's statistics call for
     Pipeline pl;
     pl.tone = o.params;
@@ -540,7 +571,7 @@ int cmd_bloom(int argc, char** argv)
     Options o = parse_options(a);
     if (is_integer_format(out))
         throw Error(out + ": bloom writes scene-linear HDR; use .exr or .hdr");
-    const Image img = load(in, o.ws);
+    const Image img = load(in, o.ws, o.ws_given);
     ToneSetup setup;
     if (bo.threshold)
         setup = measure(img, o.params).setup;

@@ -28,6 +28,7 @@ const char* const kSRGBDisplay = "sRGB Display";
 const char* const kGamma22Display = "Gamma 2.2 Display";
 const char* const kGamma18Display = "Gamma 1.8 Display";
 const char* const kUntonemappedView = "Un-tone-mapped";
+const char* const kLandingView = "Photographic key 0.18";
 }  // namespace names
 
 }  // namespace otm

@@ -4,7 +4,8 @@
 // Each look is its operator's package(): a list of generic steps (ocio_tonemap/package.h) that
 // this file turns into transforms, the same for every operator:
 //   ClampNegative  RangeTransform min 0        Exponent  ExponentTransform, negatives clamp
-//   DynamicScale   FileTransform <id>_scale.ctf: a CTF v2 GradingPrimary (style linear) whose
+//   DynamicScale   FileTransform $OTM_GRADES/<id>_scale.ctf, the look's grade (ocio_tonemap/grades.h;
+//                  default grades/, the neutral grades): a CTF v2 GradingPrimary (style linear) whose
 //                  Exposure master is log2(s), s the look's scale for reference_stats(), and a
 //                  DynamicParameter PRIMARY, so a host's own DYNAMIC_PROPERTY_EXPOSURE does not
 //                  clash (shared/NOTES.md)
@@ -57,7 +58,7 @@ std::vector<std::string> tagged_looks(const OCIO::ConstConfigRcPtr& config);
 // The config in memory; its FileTransforms name files in the `luts` search path.
 OCIO::ConfigRcPtr make_config();
 
-// Writes DIR/config.ocio and DIR/luts/*.ctf. Throws otm::Error on I/O failure.
+// Writes DIR/config.ocio, DIR/luts/*.ctf and the neutral grades DIR/grades/*.ctf. Throws otm::Error on I/O failure.
 void write_config(const std::string& dir);
 
 }  // namespace otm

@@ -10,7 +10,7 @@ std::string project_version();          // "0.1.0" (CMake project version)
 std::string ocio_profile_version();     // "2.1"
 // "ocio-tonemap-config-v0.1.0_ocio-v2.1"
 std::string config_name();
-// File names inside the config folder, relative to its search path `luts`.
+// File names inside the config folder: grades in $OTM_GRADES (default grades/), curves in luts/.
 std::string look_scale_file(const std::string& look_id);   // "<id>_scale.ctf"
 std::string curve_file(const std::string& curve_id);       // "curve_<id>.ctf"
 // Stable CTF ProcessList ids: "urn:ocio-tonemap:v0.1.0:<what>"
@@ -29,6 +29,8 @@ extern const char* const kSRGBDisplay;     // "sRGB Display"
 extern const char* const kGamma22Display;  // "Gamma 2.2 Display"
 extern const char* const kGamma18Display;  // "Gamma 1.8 Display"
 extern const char* const kUntonemappedView;  // "Un-tone-mapped"
+// The first view of every encoded display, where hosts land: "Photographic key 0.18"
+extern const char* const kLandingView;
 }  // namespace names
 
 }  // namespace otm

@@ -19,7 +19,7 @@ struct PackStep {
     enum class Kind {
         ClampNegative,  // RangeTransform min 0: negatives and -Inf to 0
         Exponent,       // ExponentTransform value per RGB, negatives clamp (gamma correction)
-        DynamicScale,   // file <id>_scale.ctf: GradingPrimary (linear) exposure, dynamic, default `value` stops
+        DynamicScale,   // grade file $OTM_GRADES/<id>_scale.ctf (ocio_tonemap/grades.h): GradingPrimary (linear) exposure, dynamic, default `value` stops
         Matrix,         // MatrixTransform: `matrix` (row-major 3x3), then + `offset`
         ToxyY,          // FixedFunction XYZ_TO_xyY
         FromxyY,        // its inverse

@@ -58,6 +58,13 @@ public:
     // Sets the dynamic exposure; throws otm::Error if the processor has no dynamic property.
     void set_exposure(double stops);
     double exposure() const;
+    // The exposure the look's grade file held when the processor was built: the neutral grade's
+    // (the look's default) or, with OTM_GRADES set in the environment or the config's context,
+    // the grade `analyze --write-grades` measured. adapt() and set_exposure() replace it: the
+    // grade and the plugin's measurement never multiply (ocio_tonemap/grades.h).
+    double grade_exposure() const { return grade_exposure_; }
+    // The file the look's grade was read from ("" for a look without one).
+    const std::string& grade_path() const { return grade_path_; }
     // measure() + set_exposure(); a no-op returning the default for non-adaptive looks.
     Adaptation adapt(const Image& img, std::optional<double> nits_per_unit = std::nullopt, int nthreads = 0);
     // Applies the processor to RGBA float pixels in place, in bands of scanlines. With
@@ -77,6 +84,8 @@ private:
     OCIO::ConstProcessorRcPtr processor_;
     OCIO::ConstCPUProcessorRcPtr cpu_;
     OCIO::DynamicPropertyGradingPrimaryRcPtr dynamic_;
+    double grade_exposure_ = 0.0;
+    std::string grade_path_;
 };
 
 }  // namespace otm::plugin

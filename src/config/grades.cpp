@@ -1,0 +1,186 @@
+#include "ocio_tonemap/grades.h"
+
+#include "ocio_tonemap/config.h"
+#include "ocio_tonemap/naming.h"
+#include "util/format.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace otm {
+
+std::string grade_file(const LookDef& look) { return look_scale_file(look.id); }
+
+std::vector<LookGrade> measure_grades(const OCIO::ConstConfigRcPtr& config, const Image& src,
+                                      std::optional<double> nits, int nthreads)
+{
+    // The config's looks work in Linear Rec.709 (as apply --engine ocio converts)
+    const Image* img = &src;
+    Image converted;
+    if (!src.chromaticities.approx_equal(rec709_chromaticities(), 1e-5)) {
+        converted = src;
+        const Mat3 m = rgb_to_rgb(src.chromaticities, rec709_chromaticities());
+        for (size_t i = 0; i < converted.pixel_count(); ++i) {
+            float* p = converted.pixel(i);
+            const Vec3 v = apply(m, { p[0], p[1], p[2] });
+            p[0] = float(v[0]), p[1] = float(v[1]), p[2] = float(v[2]);
+        }
+        converted.chromaticities = rec709_chromaticities();
+        img = &converted;
+    }
+    std::vector<LookGrade> out;
+    for (const std::string& name : tagged_looks(config)) {
+        LookGrade g;
+        g.look = recognise_look(config, name);
+        if (!g.look.adaptive())
+            continue;
+        g.adaptation = plugin::measure(*img, g.look, nits, nthreads);
+        g.default_exposure = look_default_exposure(g.look);
+        out.push_back(std::move(g));
+    }
+    return out;
+}
+
+OCIO::GroupTransformRcPtr grade_transform(const LookDef& look, double exposure, const std::string& description,
+                                          const LookGrade* m, const std::string& source)
+{
+    auto g = OCIO::GroupTransform::Create();
+    OCIO::FormatMetadata& md = g->getFormatMetadata();
+    const std::string base = grade_file(look);
+    md.setID(transform_id(base.substr(0, base.size() - 4)).c_str());
+    md.addChildElement(OCIO::METADATA_DESCRIPTION, description.c_str());
+    if (m) {
+        // The measured statistics, one element each (CTF <Info> is free-form metadata)
+        md.addChildElement(OCIO::METADATA_INFO, "");
+        OCIO::FormatMetadata& info = md.getChildElement(md.getNumChildrenElements() - 1);
+        const ImageStats& s = m->adaptation.stats;
+        const auto add = [&](const char* k, const std::string& v) { info.addChildElement(k, v.c_str()); };
+        add("Source", source);
+        add("Look", look.name);
+        add("Operator", look.op().name());
+        add("Scale", fmt_full(m->adaptation.setup.scale));
+        add("ExposureStops", fmt_full(m->adaptation.exposure));
+        add("ViewerExposureStops", fmt_full(m->viewer_exposure()));
+        add("LogAverage", fmt_full(s.log_average));
+        add("Delta", fmt_full(s.delta));
+        add("Min", fmt_full(s.min));
+        add("Max", fmt_full(s.max));
+        if (look.op().needs_percentiles(look.params))
+            add("P99_9", fmt_full(s.p999));
+        add("NitsPerUnit", fmt_full(m->adaptation.calibration.nits_per_unit) + " (" + m->adaptation.calibration.source + ")");
+        add("Width", std::to_string(s.width));
+        add("Height", std::to_string(s.height));
+        add("Explain", m->adaptation.setup.explain);
+    }
+    auto gp = OCIO::GradingPrimaryTransform::Create(OCIO::GRADING_LIN);
+    OCIO::GradingPrimary v(OCIO::GRADING_LIN);
+    v.m_exposure.m_master = exposure;
+    gp->setValue(v);
+    gp->makeDynamic();
+    g->appendTransform(gp);
+    return g;
+}
+
+std::string grade_ctf_text(const OCIO::GroupTransformRcPtr& g)
+{
+    std::ostringstream os;
+    g->write(OCIO::Config::CreateRaw(), "Color Transform Format", os);
+    return os.str();
+}
+
+std::vector<std::string> write_grades(const std::string& dir, const std::vector<LookGrade>& grades,
+                                      const std::string& source)
+{
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir, ec))
+        throw Error("--write-grades: " + dir + ": cannot create the folder (" + ec.message() + ")");
+    // Build every file in memory first, so a failure leaves nothing half-written
+    std::vector<std::pair<fs::path, std::string>> files;
+    const std::string name = fs::path(source).filename().string();
+    for (const LookGrade& g : grades) {
+        const std::string desc = "Grade of look '" + g.look.name + "' for " + name + ": scale "
+                                 + fmt_num(g.adaptation.setup.scale) + " = 2^" + fmt_num(g.adaptation.exposure)
+                                 + ", measured by ocio-tonemap analyze --write-grades. Read through $"
+                                 + kGradesVar + "; the dynamic property the plugin sets.";
+        files.emplace_back(fs::path(dir) / grade_file(g.look),
+                           grade_ctf_text(grade_transform(g.look, g.adaptation.exposure, desc, &g, name)));
+    }
+    std::vector<std::string> written;
+    for (const auto& [path, text] : files) {
+        const fs::path tmp = path.string() + ".tmp";
+        {
+            std::ofstream f(tmp, std::ios::binary);
+            f << text;
+            f.close();
+            if (!f) {
+                fs::remove(tmp, ec);
+                throw Error("--write-grades: " + tmp.string() + ": cannot write");
+            }
+        }
+        fs::rename(tmp, path, ec);
+        if (ec) {
+            fs::remove(tmp, ec);
+            throw Error("--write-grades: " + path.string() + ": cannot write (" + ec.message() + ")");
+        }
+        written.push_back(path.string());
+    }
+    return written;
+}
+
+static const char* primaries_name(const Chromaticities& c)
+{
+    if (c.approx_equal(acescg_chromaticities(), 1e-3))
+        return "ACES AP1 (ACEScg)";
+    if (c.approx_equal(ap0_chromaticities(), 1e-3))
+        return "ACES AP0 (ACES2065-1)";
+    if (c.approx_equal(rec709_chromaticities(), 1e-3))
+        return "Rec.709";
+    return nullptr;
+}
+
+std::string primaries_warning(const std::string& path, const Image& img, std::optional<WorkingSpace> declared,
+                              bool hosts)
+{
+    if (!img.chromaticities_from_file)
+        return "";
+    const char* file = primaries_name(img.chromaticities);
+    std::string w;
+    if (declared && !img.chromaticities.approx_equal(chromaticities_of(*declared), 1e-3))
+        w = "warning: " + path + ": its chromaticities attribute says " + (file ? file : "custom primaries")
+            + " but --working-space says " + (*declared == WorkingSpace::ACEScg ? "acescg" : "rec709")
+            + "; the attribute wins.\n";
+    if (hosts && !img.chromaticities.approx_equal(rec709_chromaticities(), 1e-3)) {
+        const std::string space = file && std::string(file).find("AP1") != std::string::npos ? names::kACEScg
+                                  : file && std::string(file).find("AP0") != std::string::npos ? names::kACES2065
+                                                                                               : "";
+        w += "warning: " + path + ": its chromaticities attribute says " + (file ? file : "custom primaries")
+             + "; OCIO hosts tag EXRs 'Linear' (Linear Rec.709) and ignore it: "
+             + (space.empty() ? std::string("convert it to Rec.709 primaries first")
+                              : "set the input colour space to '" + space + "' there (oiiotool --iscolorspace "
+                                    + space + "; Blender: the image's Color Space)")
+             + ".\n";
+    }
+    return w;
+}
+
+OCIO::ConstConfigRcPtr load_config_file(const std::string& path)
+{
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec))
+        throw Error("--config: " + path + ": no such config file");
+    try {
+        return OCIO::Config::CreateFromFile(path.c_str());
+    } catch (const OCIO::Exception& e) {
+        std::string m = e.what();
+        std::replace(m.begin(), m.end(), '\n', ' ');
+        throw Error("--config: " + path + ": cannot load (" + m + ")");
+    }
+}
+
+}  // namespace otm
