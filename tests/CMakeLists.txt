@@ -15,6 +15,7 @@ otm_test(test_core core)
 otm_test(test_io core)
 otm_test(test_cli core)
 otm_test(test_config config)
+otm_test(test_hosts config)
 
 # The config in OCIO 2.6 (PyPI wheel in build/venv, made by scripts/setup.sh --venv)
 add_test(NAME config.ocio26_parity

@@ -46,25 +46,26 @@ LookProcessor::LookProcessor(OCIO::ConstConfigRcPtr config, const std::string& l
         try {
             auto dp = cpu_->getDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY);
             dynamic_ = OCIO::DynamicPropertyValue::AsGradingPrimary(dp);
-            grade_exposure_ = dynamic_->getValue().m_exposure.m_master;
         } catch (const OCIO::Exception&) {
             dynamic_.reset();  // stripped by the optimisation flags
         }
     }
-    // The grade file in effect: the look's FileTransform that names the grades variable,
-    // resolved through the config's current context
-    if (look_adaptive_)
-        try {
-            auto ctx = cfg->getCurrentContext();
-            auto l = cfg->getLook(look.c_str());
-            auto g = l ? OCIO::DynamicPtrCast<const OCIO::GroupTransform>(l->getTransform()) : nullptr;
-            for (int i = 0; g && i < g->getNumTransforms(); ++i)
-                if (auto f = OCIO::DynamicPtrCast<const OCIO::FileTransform>(g->getTransform(i)))
-                    if (std::string(f->getSrc()).find(std::string("$") + kGradesVar) != std::string::npos)
-                        grade_path_ = ctx->resolveFileLocation(f->getSrc());
-        } catch (const OCIO::Exception&) {
-            grade_path_.clear();
-        }
+    // The grade in effect: the look's FileTransform that names the grades variable, resolved
+    // through the config's current context (the processor above has read the same file)
+    if (look_adaptive_) {
+        auto l = cfg->getLook(look.c_str());
+        auto g = l ? OCIO::DynamicPtrCast<const OCIO::GroupTransform>(l->getTransform()) : nullptr;
+        for (int i = 0; g && i < g->getNumTransforms(); ++i)
+            if (auto f = OCIO::DynamicPtrCast<const OCIO::FileTransform>(g->getTransform(i)))
+                if (std::string(f->getSrc()).find(std::string("$") + kGradesVar) != std::string::npos) {
+                    try {
+                        grade_path_ = cfg->getCurrentContext()->resolveFileLocation(f->getSrc());
+                    } catch (const OCIO::Exception& e) {
+                        throw Error("--look '" + look + "': " + e.what());
+                    }
+                    grade_exposure_ = read_grade_exposure(grade_path_);
+                }
+    }
 }
 
 void LookProcessor::set_exposure(double stops)
@@ -74,11 +75,13 @@ void LookProcessor::set_exposure(double stops)
                     + "': the processor has no dynamic exposure (a gamma look, or optimisation flags such as "
                       "OPTIMIZATION_DRAFT / OCIO_OPTIMIZATION_FLAGS stripped it)");
     OCIO::GradingPrimary v = dynamic_->getValue();
-    v.m_exposure.m_master = stops;
+    v.m_exposure.m_master = stops - grade_exposure_;  // the grade, then this: `stops` in all
     dynamic_->setValue(v);
 }
 
-double LookProcessor::exposure() const { return dynamic_ ? dynamic_->getValue().m_exposure.m_master : 0.0; }
+double LookProcessor::dynamic_value() const { return dynamic_ ? dynamic_->getValue().m_exposure.m_master : 0.0; }
+
+double LookProcessor::exposure() const { return grade_exposure_ + dynamic_value(); }
 
 Adaptation LookProcessor::adapt(const Image& img, std::optional<double> nits, int nthreads)
 {

@@ -99,7 +99,7 @@ static OCIO::TransformRcPtr grading_primary(double stops)
 
 static std::string step_file(const PackStep& s)
 {
-    return s.kind == PackStep::Kind::DynamicScale ? look_scale_file(s.id) : curve_file(s.id);
+    return s.kind == PackStep::Kind::DynamicScale ? look_dynamic_file(s.id) : curve_file(s.id);
 }
 
 // One step as its OCIO transform, inline (file-backed steps as the file's content)
@@ -140,12 +140,15 @@ static OCIO::GroupTransformRcPtr step_file_transform(const PackStep& s, const Lo
     auto g = OCIO::GroupTransform::Create();
     const std::string base = step_file(s);
     g->getFormatMetadata().setID(transform_id(base.substr(0, base.size() - 4)).c_str());
-    const std::string desc = s.kind == PackStep::Kind::DynamicScale
-                                 ? "Image-adaptive scale of look '" + look.name
-                                       + "': 2^exposure. Dynamic; default for a scene of log-average 0.18."
+    const bool dyn = s.kind == PackStep::Kind::DynamicScale;
+    const std::string desc = dyn ? "The ocio-tonemap plugin's exposure of look '" + look.name
+                                       + "', after the look's grade ($OTM_GRADES): 0 unless the plugin sets it "
+                                         "(to its measurement minus the grade's)."
                                  : s.description;
     g->getFormatMetadata().addChildElement(OCIO::METADATA_DESCRIPTION, desc.c_str());
-    g->appendTransform(step_transform(s, Packaging{}));
+    Packaging zero;
+    zero.exposure = 0.0;
+    g->appendTransform(step_transform(s, dyn ? zero : Packaging{}));
     return g;
 }
 
@@ -161,13 +164,18 @@ OCIO::TransformRcPtr look_transform(const LookDef& look, const Packaging& pk)
         return step_transform(p.steps[0], pk);
     auto g = OCIO::GroupTransform::Create();
     for (const PackStep& s : p.steps) {
-        if (pk.files && file_backed(s)) {
-            // The dynamic scale is the look's grade, read through the context variable
+        if (pk.files && s.kind == PackStep::Kind::DynamicScale) {
+            // The look's grade (a static scale, read through the context variable), then the
+            // plugin's dynamic exposure at 0 (ocio_tonemap/grades.h)
             auto f = OCIO::FileTransform::Create();
-            const std::string src = s.kind == PackStep::Kind::DynamicScale
-                                        ? std::string("$") + kGradesVar + "/" + step_file(s)
-                                        : step_file(s);
-            f->setSrc(src.c_str());
+            f->setSrc((std::string("$") + kGradesVar + "/" + look_scale_file(s.id)).c_str());
+            g->appendTransform(f);
+            auto d = OCIO::FileTransform::Create();  // a CTF: YAML cannot hold a dynamic GradingPrimary
+            d->setSrc(step_file(s).c_str());
+            g->appendTransform(d);
+        } else if (pk.files && file_backed(s)) {
+            auto f = OCIO::FileTransform::Create();
+            f->setSrc(step_file(s).c_str());
             f->setInterpolation(OCIO::INTERP_LINEAR);
             g->appendTransform(f);
         } else {
@@ -259,8 +267,8 @@ OCIO::ConfigRcPtr make_config()
                               "through the context variable OTM_GRADES (a folder; default: the neutral grades in "
                               "grades/, which assume a scene of log-average luminance 0.18): `ocio-tonemap analyze "
                               "IN --write-grades DIR` writes an image's grades, OTM_GRADES=DIR applies them in any "
-                              "host. Each grade is a GradingPrimary dynamic property, which the ocio-tonemap plugin "
-                              "sets from its own measurement instead. The first view of each display is '"
+                              "host. After each grade comes a GradingPrimary dynamic exposure at 0, through which the "
+                              "ocio-tonemap plugin replaces the grade with its own measurement. The first view of each display is '"
                               + std::string(names::kLandingView)
                               + "', a tone-mapped view, because hosts open the first view: Reinhard's curve "
                                 "keeps every highlight below display white whatever the exposure.")
@@ -268,6 +276,9 @@ OCIO::ConfigRcPtr make_config()
     // luts/ for the curves; the config folder for the default $OTM_GRADES (grades/)
     config->setSearchPath("luts:.");
     config->addEnvironmentVar(kGradesVar, kNeutralGradesDir);
+    // Declared so that OTM_GRADES=/shows/x/grades/${SHOT} resolves: with an environment section
+    // OCIO loads only the variables it declares
+    config->addEnvironmentVar(kShotVar, "");
     config->clearColorSpaces();
     config->clearDisplays();
     config->clearLooks();
@@ -383,7 +394,11 @@ OCIO::ConfigRcPtr make_config()
         auto look = OCIO::Look::Create();
         look->setName(l.name.c_str());
         look->setProcessSpace(kSceneLinear);
-        look->setDescription((l.description + "\n" + look_tag(l)).c_str());
+        const std::string grades = l.adaptive() ? std::string(" Hosts without the plugin read the scale from $")
+                                                      + kGradesVar + "/" + look_scale_file(l.id)
+                                                      + " (`ocio-tonemap analyze IN --write-grades DIR` writes it).":
+                                                  std::string();
+        look->setDescription((l.description + grades + "\n" + look_tag(l)).c_str());
         look->setTransform(look_transform(l));
         config->addLook(look);
     }
@@ -436,14 +451,15 @@ void write_config(const std::string& dir)
     std::map<std::string, OCIO::GroupTransformRcPtr> grades;
     for (const LookDef& l : all_looks())
         for (const PackStep& s : l.package().steps) {
-            if (s.kind == PackStep::Kind::DynamicScale)
+            if (s.kind == PackStep::Kind::DynamicScale) {
+                files[step_file(s)] = step_file_transform(s, l);
                 grades[grade_file(l)] = grade_transform(
                     l, s.value,
                     "Neutral grade of look '" + l.name + "': scale 2^" + fmt_num(s.value)
                         + ", the look's scale for a scene of log-average 0.18 (maximum 1) that nobody measured. "
                           "Read through $" + kGradesVar + " (default: this folder); `ocio-tonemap analyze IN "
-                          "--write-grades DIR` writes an image's grades. The dynamic property the plugin sets.");
-            else if (file_backed(s) && !files.count(step_file(s)))
+                          "--write-grades DIR` writes an image's grades.");
+            } else if (file_backed(s) && !files.count(step_file(s)))
                 files[step_file(s)] = step_file_transform(s, l);
         }
     for (const auto& [name, g] : files) {
@@ -455,7 +471,7 @@ void write_config(const std::string& dir)
     if (ec)
         throw Error(dir + ": cannot create the grades folder (" + ec.message() + ")");
     for (const auto& [name, g] : grades)
-        write_text(fs::path(dir) / kNeutralGradesDir / name, grade_ctf_text(g));
+        write_text(fs::path(dir) / kNeutralGradesDir / name, grade_clf_text(g));
     std::ostringstream os;
     config->setWorkingDir(dir.c_str());
     config->validate();

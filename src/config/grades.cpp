@@ -77,20 +77,49 @@ OCIO::GroupTransformRcPtr grade_transform(const LookDef& look, double exposure, 
         add("Height", std::to_string(s.height));
         add("Explain", m->adaptation.setup.explain);
     }
-    auto gp = OCIO::GradingPrimaryTransform::Create(OCIO::GRADING_LIN);
-    OCIO::GradingPrimary v(OCIO::GRADING_LIN);
-    v.m_exposure.m_master = exposure;
-    gp->setValue(v);
-    gp->makeDynamic();
-    g->appendTransform(gp);
+    const double s = std::exp2(exposure);
+    const double m44[16] = { s, 0, 0, 0, 0, s, 0, 0, 0, 0, s, 0, 0, 0, 0, 1 };
+    auto mt = OCIO::MatrixTransform::Create();
+    mt->setMatrix(m44);
+    g->appendTransform(mt);
     return g;
 }
 
-std::string grade_ctf_text(const OCIO::GroupTransformRcPtr& g)
+std::string grade_clf_text(const OCIO::GroupTransformRcPtr& g)
 {
     std::ostringstream os;
-    g->write(OCIO::Config::CreateRaw(), "Color Transform Format", os);
+    g->write(OCIO::Config::CreateRaw(), "Academy/ASC Common LUT Format", os);
     return os.str();
+}
+
+double read_grade_exposure(const std::string& path)
+{
+    OCIO::ConstGroupTransformRcPtr g;
+    try {
+        auto ft = OCIO::FileTransform::Create();
+        ft->setSrc(path.c_str());
+        g = OCIO::Config::CreateRaw()->getProcessor(ft)->createGroupTransform();
+    } catch (const OCIO::Exception& e) {
+        std::string m = e.what();
+        std::replace(m.begin(), m.end(), '\n', ' ');
+        throw Error(std::string(kGradesVar) + ": " + path + ": cannot read the grade (" + m + ")");
+    }
+    // A product of uniform diagonal matrices (OCIO may have dropped an identity one)
+    double s = 1.0;
+    for (int i = 0; i < g->getNumTransforms(); ++i) {
+        auto m = OCIO::DynamicPtrCast<const OCIO::MatrixTransform>(g->getTransform(i));
+        double v[16], off[4];
+        if (m) {
+            m->getMatrix(v);
+            m->getOffset(off);
+        }
+        if (!m || v[1] || v[2] || v[4] || v[6] || v[8] || v[9] || v[0] != v[5] || v[0] != v[10] || off[0] || off[1]
+            || off[2] || !(v[0] > 0))
+            throw Error(std::string(kGradesVar) + ": " + path
+                        + ": not a grade (expected one uniform positive scale, as analyze --write-grades writes)");
+        s *= v[0];
+    }
+    return std::log2(s);
 }
 
 std::vector<std::string> write_grades(const std::string& dir, const std::vector<LookGrade>& grades,
@@ -107,9 +136,9 @@ std::vector<std::string> write_grades(const std::string& dir, const std::vector<
         const std::string desc = "Grade of look '" + g.look.name + "' for " + name + ": scale "
                                  + fmt_num(g.adaptation.setup.scale) + " = 2^" + fmt_num(g.adaptation.exposure)
                                  + ", measured by ocio-tonemap analyze --write-grades. Read through $"
-                                 + kGradesVar + "; the dynamic property the plugin sets.";
+                                 + kGradesVar + ".";
         files.emplace_back(fs::path(dir) / grade_file(g.look),
-                           grade_ctf_text(grade_transform(g.look, g.adaptation.exposure, desc, &g, name)));
+                           grade_clf_text(grade_transform(g.look, g.adaptation.exposure, desc, &g, name)));
     }
     std::vector<std::string> written;
     for (const auto& [path, text] : files) {

@@ -12,7 +12,8 @@ namespace otm {
 std::string project_version() { return OTM_PROJECT_VERSION; }
 std::string ocio_profile_version() { return OTM_OCIO_PROFILE; }
 std::string config_name() { return "ocio-tonemap-config-v" + project_version() + "_ocio-v" + ocio_profile_version(); }
-std::string look_scale_file(const std::string& id) { return id + "_scale.ctf"; }
+std::string look_scale_file(const std::string& id) { return id + "_grade.clf"; }
+std::string look_dynamic_file(const std::string& id) { return id + "_dynamic.ctf"; }
 std::string curve_file(const std::string& id) { return "curve_" + id + ".ctf"; }
 std::string transform_id(const std::string& what) { return "urn:ocio-tonemap:v" + project_version() + ":" + what; }
 

@@ -1,12 +1,14 @@
-"""Run inside Blender: blender -b --factory-startup --python blender_render.py -- IN.exr OUT.png VIEW
+"""Run inside Blender: blender -b --factory-startup --python blender_render.py -- IN.exr OUT.png VIEW [EXPOSURE]
 with OCIO=ocio/config.ocio. Prints the displays, views and looks Blender sees, then saves IN
-through display sRGB / VIEW to OUT (8-bit PNG)."""
+through display sRGB / VIEW, with the view-settings exposure EXPOSURE (stops, default 0), to OUT
+(8-bit PNG)."""
 import sys
 
 import bpy
 
 argv = sys.argv[sys.argv.index("--") + 1:]
 src, dst, view = argv[0], argv[1], argv[2]
+exposure = float(argv[3]) if len(argv) > 3 else 0.0
 scene = bpy.context.scene
 vs = scene.view_settings
 ds = scene.display_settings
@@ -30,7 +32,7 @@ vs.view_transform = view
 print("OTM looks:", "|".join(choices(vs, "look")))
 vs.view_transform = view
 vs.look = "None"
-vs.exposure = 0.0
+vs.exposure = exposure
 vs.gamma = 1.0
 scene.render.dither_intensity = 0.0
 scene.render.image_settings.file_format = "PNG"

@@ -1,17 +1,23 @@
 // Grade files: the adaptive part of a look for hosts without the plugin.
 //
 // Every adaptive look in the generated config reads its scale from one file,
-//     FileTransform {src: $OTM_GRADES/<look id>_scale.ctf}
-// a CTF v2 GradingPrimary (style linear) whose Exposure master is log2(scale) and which is the
-// look's dynamic property (DynamicParameter PRIMARY). The config's `environment:` declares
+//     FileTransform {src: $OTM_GRADES/<look id>_grade.clf}
+// a CLF (Academy/ASC Common LUT Format v3) ProcessList with one diagonal <Matrix> holding the
+// scale s, and the measured statistics in its <Info> metadata; then comes the look's dynamic
+// property, a GradingPrimary (linear) exposure at 0. The config's `environment:` declares
 // OTM_GRADES with the default `grades`, the shipped neutral grades beside config.ocio (each look's
 // scale for reference_stats(): the behaviour of a look nobody measured). `analyze --write-grades
 // DIR` writes the same files for one image; OTM_GRADES=DIR (environment or an OCIO context
 // key/value) then gives oiiotool, Blender, Nuke, RV or ociodisplay that image's adaptive look.
 //
-// The plugin and a grade never both apply, because they are the same operator: the file's
-// exposure is only the dynamic property's starting value. LookProcessor::adapt() replaces it
-// with the plugin's measurement; LookProcessor::grade_exposure() says what the file held.
+// Why the grade is static and the dynamic property separate: OCIO 2.1 shares one processor
+// between looks whose ops differ only in a dynamic value (its processor-cache fallback compares
+// ops without their dynamic values), so in one host session "Photographic key 0.5" would take
+// the value of "Photographic key 0.18". Static grades make each look's ops distinct.
+//
+// The plugin and a grade never both apply: LookProcessor reads the grade in effect (the file the
+// config's current context resolves, OTM_GRADES included) and sets the dynamic exposure to
+// measured - grade, so the result is the plugin's measurement whatever the grade.
 #pragma once
 
 #include "ocio_tonemap/image.h"
@@ -30,6 +36,7 @@ namespace OCIO = OCIO_NAMESPACE;
 
 constexpr const char* kGradesVar = "OTM_GRADES";        // the context variable (a folder)
 constexpr const char* kNeutralGradesDir = "grades";     // its default, relative to the config
+constexpr const char* kShotVar = "SHOT";                // declared too, for OTM_GRADES=.../${SHOT}
 
 // The grade file name of a look: "<id>_scale.ctf"
 std::string grade_file(const LookDef& look);
@@ -49,13 +56,16 @@ struct LookGrade {
 std::vector<LookGrade> measure_grades(const OCIO::ConstConfigRcPtr& config, const Image& img,
                                       std::optional<double> nits_per_unit = std::nullopt, int nthreads = 0);
 
-// The grade as a CTF ProcessList: a dynamic GradingPrimary (linear) of `exposure` stops, with
-// `description` and, when `stats` is given, the measured statistics in an <Info> element.
+// The grade as a CLF ProcessList: a Matrix of scale 2^exposure, with `description` and, when
+// `measured` is given, the measured statistics in an <Info> element.
 OCIO::GroupTransformRcPtr grade_transform(const LookDef& look, double exposure, const std::string& description,
                                           const LookGrade* measured = nullptr, const std::string& source = "");
-std::string grade_ctf_text(const OCIO::GroupTransformRcPtr& g);
+std::string grade_clf_text(const OCIO::GroupTransformRcPtr& g);
+// The exposure (log2 of the scale) of a grade file. Throws otm::Error naming the file if OCIO
+// cannot read it or it is not a uniform scale.
+double read_grade_exposure(const std::string& path);
 
-// Writes DIR/<id>_scale.ctf for each grade (DIR is created if absent; each file is written to a
+// Writes DIR/<id>_grade.clf for each grade (DIR is created if absent; each file is written to a
 // temporary name and renamed, so no partial file is left). Throws otm::Error naming the path.
 // Returns the paths written.
 std::vector<std::string> write_grades(const std::string& dir, const std::vector<LookGrade>& grades,

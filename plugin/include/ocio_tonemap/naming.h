@@ -11,7 +11,8 @@ std::string ocio_profile_version();     // "2.1"
 // "ocio-tonemap-config-v0.1.0_ocio-v2.1"
 std::string config_name();
 // File names inside the config folder: grades in $OTM_GRADES (default grades/), curves in luts/.
-std::string look_scale_file(const std::string& look_id);   // "<id>_scale.ctf"
+std::string look_scale_file(const std::string& look_id);   // "<id>_grade.clf" (grades)
+std::string look_dynamic_file(const std::string& look_id); // "<id>_dynamic.ctf" (luts)
 std::string curve_file(const std::string& curve_id);       // "curve_<id>.ctf"
 // Stable CTF ProcessList ids: "urn:ocio-tonemap:v0.1.0:<what>"
 std::string transform_id(const std::string& what);

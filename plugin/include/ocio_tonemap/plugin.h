@@ -1,7 +1,8 @@
 // ocio-tonemap plugin: the image-adaptive half of our OCIO looks.
 //
 // OCIO processes one pixel at a time and cannot measure an image. Every adaptive look in
-// ocio/config.ocio carries a GradingPrimary dynamic property (DYNAMIC_PROPERTY_GRADING_PRIMARY,
+// ocio/config.ocio has a grade file (a static scale, $OTM_GRADES, ocio_tonemap/grades.h) and
+// then a GradingPrimary dynamic property (DYNAMIC_PROPERTY_GRADING_PRIMARY,
 // style linear) whose exposure multiplies by 2^exposure. This library measures the statistic
 // the look's operator needs (the operator registry says which: log-average for photographic,
 // log-average in cd/m^2 for Ward 1994, robust maximum for normalisation), turns it into the
@@ -55,14 +56,19 @@ public:
     // True when the processor kept the look's dynamic property (false for gamma looks, or
     // when optimisation flags such as OPTIMIZATION_DRAFT stripped it).
     bool is_adaptive() const { return bool(dynamic_); }
-    // Sets the dynamic exposure; throws otm::Error if the processor has no dynamic property.
+    // Sets the look's exposure, log2 of its scale, to `stops` in all: the dynamic property
+    // becomes stops - grade_exposure(), so the grade in effect never adds to it. Throws
+    // otm::Error if the processor has no dynamic property.
     void set_exposure(double stops);
+    // The look's exposure in all: grade_exposure() + dynamic_value().
     double exposure() const;
-    // The exposure the look's grade file held when the processor was built: the neutral grade's
-    // (the look's default) or, with OTM_GRADES set in the environment or the config's context,
-    // the grade `analyze --write-grades` measured. adapt() and set_exposure() replace it: the
-    // grade and the plugin's measurement never multiply (ocio_tonemap/grades.h).
+    // The exposure of the look's grade file (ocio_tonemap/grades.h) in effect when the processor
+    // was built: the neutral grade's (the look's default) or, with OTM_GRADES set in the
+    // environment or the config's context, the grade `analyze --write-grades` measured. 0 for a
+    // look without a grade file (inline packaging). adapt() replaces it, it never multiplies.
     double grade_exposure() const { return grade_exposure_; }
+    // The raw value of the dynamic property (stops after the grade).
+    double dynamic_value() const;
     // The file the look's grade was read from ("" for a look without one).
     const std::string& grade_path() const { return grade_path_; }
     // measure() + set_exposure(); a no-op returning the default for non-adaptive looks.
