@@ -10,6 +10,9 @@ in="$1" out="$2" view="$3" steps="${4:-0}"
 for tool in Xvfb ociodisplay xwd /usr/bin/convert; do
   command -v "$tool" >/dev/null || { echo "missing $tool (apt-get install xvfb x11-apps imagemagick opencolorio-tools)"; exit 77; }
 done
+if [[ "$steps" != 0 ]] && ! python3 -c "import ctypes.util, sys; sys.exit(not ctypes.util.find_library('Xtst'))"; then
+  echo "missing libXtst (apt-get install libxtst6): cannot press ociodisplay's exposure keys"; exit 77
+fi
 # A free display number
 n=90
 while [[ -e /tmp/.X$n-lock ]]; do n=$((n + 1)); done

@@ -9,7 +9,7 @@ packages=(build-essential cmake ninja-build pkg-config
           libopencolorio-dev opencolorio-tools libopenimageio-dev openimageio-tools
           libopenexr-dev libimath-dev libgtest-dev nlohmann-json3-dev fonts-dejavu-core)
 if [[ " $* " == *" --test "* ]]; then
-  packages+=(pfstools pfstmo python3-venv blender libosmesa6-dev xvfb x11-apps imagemagick)
+  packages+=(pfstools pfstmo python3-venv blender libosmesa6-dev xvfb x11-apps imagemagick libxtst6)
 fi
 
 missing=()

@@ -141,7 +141,15 @@ TEST(Cli, AnalyzeJsonHasTheContractKeys)
     EXPECT_EQ(rec["bloom"], false);
     ASSERT_TRUE(rec.contains("night"));
     EXPECT_EQ(rec["night"], false);
-    EXPECT_EQ(j.size(), 21u) << "20 statistics keys and the recommendation";
+    // The looks (ocio_tonemap/grades.h): per adaptive look of the config, the viewer exposure and
+    // the scale; normalisation's is 1 / p99.9 (its viewer exposure adds to a neutral scale of 1)
+    ASSERT_TRUE(j.contains("looks") && j["looks"].is_object()) << r.output;
+    ASSERT_TRUE(j["looks"].contains("Normalize")) << j["looks"].dump();
+    for (const char* k : { "exposure_stops", "scale", "grade_exposure_stops", "grade_file" })
+        EXPECT_TRUE(j["looks"]["Normalize"].contains(k)) << k;
+    EXPECT_NEAR(j["looks"]["Normalize"]["scale"].get<double>(), 1.0 / s.p999, 1e-9 / s.p999);
+    EXPECT_NEAR(j["looks"]["Normalize"]["exposure_stops"].get<double>(), -std::log2(s.p999), 1e-9);
+    EXPECT_EQ(j.size(), 22u) << "20 statistics keys, the recommendation and the looks";
 }
 
 TEST(Cli, ApplyEveryOperatorAndDisplay)

@@ -346,8 +346,16 @@ int cmd_analyze(int argc, char** argv)
     const Recommendation rec = recommend(img, o.params.nits_per_unit, o.params.delta);
     const ImageStats& s = rec.stats;
     // Each adaptive look of the config, as the plugin measures it (ocio_tonemap/grades.h)
-    const std::vector<LookGrade> grades =
-        measure_grades(load_config_file(a.str("--config").value_or(default_config())), img, o.params.nits_per_unit);
+    // (an explicit --config must load; a $OCIO that does not only loses the looks, with a warning)
+    std::vector<LookGrade> grades;
+    try {
+        grades = measure_grades(load_config_file(a.str("--config").value_or(default_config())), img,
+                                o.params.nits_per_unit);
+    } catch (const Error& e) {
+        if (a.has("--config") || a.has("--write-grades"))
+            throw;
+        std::fprintf(stderr, "warning: %s; no looks measured\n", e.what());
+    }
     std::fputs(primaries_warning(a.positional[0], img, std::nullopt, true).c_str(), stderr);
     if (auto dir = a.str("--write-grades"))
         for (const std::string& f : write_grades(*dir, grades, a.positional[0]))

@@ -4,11 +4,14 @@
 // Each look is its operator's package(): a list of generic steps (ocio_tonemap/package.h) that
 // this file turns into transforms, the same for every operator:
 //   ClampNegative  RangeTransform min 0        Exponent  ExponentTransform, negatives clamp
-//   DynamicScale   FileTransform $OTM_GRADES/<id>_scale.ctf, the look's grade (ocio_tonemap/grades.h;
-//                  default grades/, the neutral grades): a CTF v2 GradingPrimary (style linear) whose
-//                  Exposure master is log2(s), s the look's scale for reference_stats(), and a
-//                  DynamicParameter PRIMARY, so a host's own DYNAMIC_PROPERTY_EXPOSURE does not
-//                  clash (shared/NOTES.md)
+//   DynamicScale   FileTransform $OTM_GRADES/<id>_grade.clf, the look's grade (ocio_tonemap/grades.h):
+//                  a CLF Matrix of the scale s (default grades/, the neutral grades: s for
+//                  reference_stats()); then FileTransform <id>_dynamic.ctf: a CTF v2 GradingPrimary
+//                  (style linear) at exposure 0 with a DynamicParameter PRIMARY, which the plugin
+//                  sets to its measurement minus the grade (a GradingPrimary, so a host's own
+//                  DYNAMIC_PROPERTY_EXPOSURE does not clash; a CTF, because the config's YAML
+//                  cannot hold a dynamic GradingPrimary). Inline (Packaging::files false): the
+//                  GradingPrimary alone, at the default or Packaging::exposure
 //   Matrix         MatrixTransform             ToxyY / FromxyY  FixedFunction XYZ_TO_xyY
 //   HalfLut        FileTransform curve_<id>.ctf: a half-domain LUT1D, one entry per half-float
 //                  code: exact at every half value, linear between adjacent codes for float
