@@ -409,7 +409,8 @@ TEST(Hosts, BlenderFileSavedWithBlendersConfigFindsOurNames)
 }
 
 // ociodisplay under Xvfb: its exposure control (Ctrl+Up, +1/4 stop) set to analyze's
-// exposure_stops gives the plugin's result. Its control moves in quarter stops, so the scene
+// exposure_stops gives the plugin's result, and so do the grade files (OTM_GRADES) at exposure 0.
+// Its control moves in quarter stops, so the scene
 // is scaled until its exposure is exactly 2 stops (8 presses).
 TEST(Hosts, OciodisplayExposureMatchesThePlugin)
 {
@@ -440,35 +441,47 @@ TEST(Hosts, OciodisplayExposureMatchesThePlugin)
     ASSERT_EQ(r.code, 0) << r.output;
     const std::string ref_png = dir + "/cli.png";
     cli_apply(in, names::kLandingView, ref_png);
-    const Image s = read_image(shot), ref = read_image(ref_png);
-    // The window: the bounding box of non-black pixels; the image is fitted into it, centred
-    int x0 = s.width, y0 = s.height, x1 = -1, y1 = -1;
-    for (int y = 0; y < s.height; ++y)
-        for (int x = 0; x < s.width; ++x) {
-            const float* p = s.pixel(size_t(y) * s.width + x);
-            if (p[0] + p[1] + p[2] > 0)
-                x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
-        }
-    ASSERT_GT(x1, x0) << "empty screenshot";
-    const double ww = x1 - x0 + 1, wh = y1 - y0 + 1;
-    const double scale = std::min(ww / scene.width, wh / scene.height);
-    const double ox = x0 + (ww - scene.width * scale) / 2, oy = y0 + (wh - scene.height * scale) / 2;
-    std::vector<double> diff;
-    for (int y = 1; y + 1 < scene.height; ++y)
-        for (int x = 1; x + 1 < scene.width; ++x) {
-            const int sx = int(ox + (x + 0.5) * scale), sy = int(oy + (y + 0.5) * scale);
-            const float* p = s.pixel(size_t(sy) * s.width + sx);
-            const float* q = ref.pixel(size_t(y) * scene.width + x);
-            for (int c = 0; c < 3; ++c)
-                diff.push_back(std::fabs(p[c] - q[c]) * 255);
-        }
-    std::sort(diff.begin(), diff.end());
-    const double median = diff[diff.size() / 2], p90 = diff[size_t(0.9 * double(diff.size()))];
-    std::printf("[ ociodisplay ] exposure +2 stops (8 x Ctrl+Up): median %.2f, p90 %.2f 8-bit codes\n", median, p90);
-    // As Hosts.OciodisplayScreenshotMatchesCpu: the magnified, bilinear 8-bit drawing holds the
-    // median and the 90th percentile, not the maximum; 2 stops off would be tens of codes
-    EXPECT_LE(median, 1.0);
-    EXPECT_LE(p90, 1.5);
+    const Image ref = read_image(ref_png);
+    // The screenshot against the CLI's PNG: median and 90th percentile of |difference|
+    const auto compare = [&](const std::string& png, const char* what) {
+        const Image s = read_image(png);
+        // The window: the bounding box of non-black pixels; the image is fitted into it, centred
+        int x0 = s.width, y0 = s.height, x1 = -1, y1 = -1;
+        for (int y = 0; y < s.height; ++y)
+            for (int x = 0; x < s.width; ++x) {
+                const float* p = s.pixel(size_t(y) * s.width + x);
+                if (p[0] + p[1] + p[2] > 0)
+                    x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+            }
+        ASSERT_GT(x1, x0) << "empty screenshot";
+        const double ww = x1 - x0 + 1, wh = y1 - y0 + 1;
+        const double scale = std::min(ww / scene.width, wh / scene.height);
+        const double ox = x0 + (ww - scene.width * scale) / 2, oy = y0 + (wh - scene.height * scale) / 2;
+        std::vector<double> diff;
+        for (int y = 1; y + 1 < scene.height; ++y)
+            for (int x = 1; x + 1 < scene.width; ++x) {
+                const int sx = int(ox + (x + 0.5) * scale), sy = int(oy + (y + 0.5) * scale);
+                const float* p = s.pixel(size_t(sy) * s.width + sx);
+                const float* q = ref.pixel(size_t(y) * scene.width + x);
+                for (int c = 0; c < 3; ++c)
+                    diff.push_back(std::fabs(p[c] - q[c]) * 255);
+            }
+        std::sort(diff.begin(), diff.end());
+        const double median = diff[diff.size() / 2], p90 = diff[size_t(0.9 * double(diff.size()))];
+        std::printf("[ ociodisplay ] %s: median %.2f, p90 %.2f 8-bit codes\n", what, median, p90);
+        // As Hosts.OciodisplayScreenshotMatchesCpu: the magnified, bilinear 8-bit drawing holds the
+        // median and the 90th percentile, not the maximum; 2 stops off would be tens of codes
+        EXPECT_LE(median, 1.0) << what;
+        EXPECT_LE(p90, 1.5) << what;
+    };
+    compare(shot, "exposure +2 stops (8 x Ctrl+Up)");
+    // The grade files in ociodisplay: OTM_GRADES, exposure 0
+    const std::string grades = dir + "/g", shot2 = dir + "/shot_grades.png";
+    ASSERT_EQ(run(clean(quote(cli()) + " analyze " + quote(in) + " --write-grades " + quote(grades))).code, 0);
+    const RunResult r2 = run(clean("OTM_GRADES=" + quote(grades) + " bash " + quote(source_dir() + "/scripts/ociodisplay_shot.sh")
+                                   + " " + quote(in) + " " + quote(shot2) + " " + quote(names::kLandingView)));
+    ASSERT_EQ(r2.code, 0) << r2.output;
+    compare(shot2, "OTM_GRADES, exposure 0");
 }
 
 // An ACEScg EXR: OCIO hosts take it as Rec.709 (OIIO tags it "Linear"); the CLI says so, and
