@@ -278,7 +278,7 @@ TEST(Reference, WriteOcio21Outputs)
             const std::string out = name + "_" + std::to_string(i++) + ".f32";
             std::ofstream(std::string(dir) + "/" + out, std::ios::binary)
                 .write(reinterpret_cast<const char*>(o.rgba.data()), std::streamsize(o.rgba.size() * sizeof(float)));
-            // name.f32 | width | height | look | dynamic value (stops after the grade) | output
+            // name.f32 | width | height | look | dynamic value (stops, besides the grade) | output
             meta << name << ".f32\t" << img.width << "\t" << img.height << "\t" << l.name << "\t"
                  << fmt_full(lp.dynamic_value()) << "\t" << out << "\n";
         }

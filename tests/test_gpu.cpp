@@ -48,7 +48,7 @@ TEST(GpuLook, MatchesCpuForSeveralValues)
             if (lp.is_adaptive()) {
                 const double e = look_default_exposure(l) + extra;
                 lp.set_exposure(e);
-                gpu.set_look_exposure(e - lp.grade_exposure());  // the dynamic value after the grade
+                gpu.set_look_exposure(e - lp.grade_exposure());  // the dynamic value, besides the grade
             }
             lp.apply(cpu, 0, false);
             gpu.render(img, out);

@@ -222,7 +222,7 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
                 OCIO::DynamicPropertyRcPtr prop = cpu->getDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY);
                 auto dp = OCIO::DynamicPropertyValue::AsGradingPrimary(prop);
                 OCIO::GradingPrimary v = dp->getValue();
-                v.m_exposure.m_master = ad.exposure - lp.grade_exposure();  // after the look's grade
+                v.m_exposure.m_master = ad.exposure - lp.grade_exposure();  // with the look's grade
                 dp->setValue(v);
             }
             std::vector<half> hin(img.rgba.size());

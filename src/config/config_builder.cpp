@@ -142,7 +142,7 @@ static OCIO::GroupTransformRcPtr step_file_transform(const PackStep& s, const Lo
     g->getFormatMetadata().setID(transform_id(base.substr(0, base.size() - 4)).c_str());
     const bool dyn = s.kind == PackStep::Kind::DynamicScale;
     const std::string desc = dyn ? "The ocio-tonemap plugin's exposure of look '" + look.name
-                                       + "', after the look's grade ($OTM_GRADES): 0 unless the plugin sets it "
+                                       + "', before the look's grade ($OTM_GRADES): 0 unless the plugin sets it "
                                          "(to its measurement minus the grade's)."
                                  : s.description;
     g->getFormatMetadata().addChildElement(OCIO::METADATA_DESCRIPTION, desc.c_str());
@@ -165,14 +165,16 @@ OCIO::TransformRcPtr look_transform(const LookDef& look, const Packaging& pk)
     auto g = OCIO::GroupTransform::Create();
     for (const PackStep& s : p.steps) {
         if (pk.files && s.kind == PackStep::Kind::DynamicScale) {
-            // The look's grade (a static scale, read through the context variable), then the
-            // plugin's dynamic exposure at 0 (ocio_tonemap/grades.h)
-            auto f = OCIO::FileTransform::Create();
-            f->setSrc((std::string("$") + kGradesVar + "/" + look_scale_file(s.id)).c_str());
-            g->appendTransform(f);
+            // The plugin's dynamic exposure at 0, then the look's grade (a static scale, read
+            // through the context variable; ocio_tonemap/grades.h). In this order a plugin that
+            // darkens a huge value (dynamic = measured - grade < 0) does so before the grade
+            // multiplies it, so float never overflows where the product would not.
             auto d = OCIO::FileTransform::Create();  // a CTF: YAML cannot hold a dynamic GradingPrimary
             d->setSrc(step_file(s).c_str());
             g->appendTransform(d);
+            auto f = OCIO::FileTransform::Create();
+            f->setSrc((std::string("$") + kGradesVar + "/" + look_scale_file(s.id)).c_str());
+            g->appendTransform(f);
         } else if (pk.files && file_backed(s)) {
             auto f = OCIO::FileTransform::Create();
             f->setSrc(step_file(s).c_str());
@@ -267,7 +269,7 @@ OCIO::ConfigRcPtr make_config()
                               "through the context variable OTM_GRADES (a folder; default: the neutral grades in "
                               "grades/, which assume a scene of log-average luminance 0.18): `ocio-tonemap analyze "
                               "IN --write-grades DIR` writes an image's grades, OTM_GRADES=DIR applies them in any "
-                              "host. After each grade comes a GradingPrimary dynamic exposure at 0, through which the "
+                              "host. Before each grade comes a GradingPrimary dynamic exposure at 0, through which the "
                               "ocio-tonemap plugin replaces the grade with its own measurement. The first view of each display is '"
                               + std::string(names::kLandingView)
                               + "', a tone-mapped view, because hosts open the first view: Reinhard's curve "

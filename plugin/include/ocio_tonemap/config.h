@@ -4,9 +4,9 @@
 // Each look is its operator's package(): a list of generic steps (ocio_tonemap/package.h) that
 // this file turns into transforms, the same for every operator:
 //   ClampNegative  RangeTransform min 0        Exponent  ExponentTransform, negatives clamp
-//   DynamicScale   FileTransform $OTM_GRADES/<id>_grade.clf, the look's grade (ocio_tonemap/grades.h):
-//                  a CLF Matrix of the scale s (default grades/, the neutral grades: s for
-//                  reference_stats()); then FileTransform <id>_dynamic.ctf: a CTF v2 GradingPrimary
+//   DynamicScale   FileTransform <id>_dynamic.ctf, then FileTransform $OTM_GRADES/<id>_grade.clf,
+//                  the look's grade (ocio_tonemap/grades.h): a CLF Matrix of the scale s (default
+//                  grades/, the neutral grades: s for reference_stats()). The first is a CTF v2 GradingPrimary
 //                  (style linear) at exposure 0 with a DynamicParameter PRIMARY, which the plugin
 //                  sets to its measurement minus the grade (a GradingPrimary, so a host's own
 //                  DYNAMIC_PROPERTY_EXPOSURE does not clash; a CTF, because the config's YAML

@@ -3,8 +3,8 @@
 // Every adaptive look in the generated config reads its scale from one file,
 //     FileTransform {src: $OTM_GRADES/<look id>_grade.clf}
 // a CLF (Academy/ASC Common LUT Format v3) ProcessList with one diagonal <Matrix> holding the
-// scale s, and the measured statistics in its <Info> metadata; then comes the look's dynamic
-// property, a GradingPrimary (linear) exposure at 0. The config's `environment:` declares
+// scale s, and the measured statistics in its <Info> metadata; just before it comes the look's
+// dynamic property, a GradingPrimary (linear) exposure at 0. The config's `environment:` declares
 // OTM_GRADES with the default `grades`, the shipped neutral grades beside config.ocio (each look's
 // scale for reference_stats(): the behaviour of a look nobody measured). `analyze --write-grades
 // DIR` writes the same files for one image; OTM_GRADES=DIR (environment or an OCIO context

@@ -67,7 +67,7 @@ public:
     // environment or the config's context, the grade `analyze --write-grades` measured. 0 for a
     // look without a grade file (inline packaging). adapt() replaces it, it never multiplies.
     double grade_exposure() const { return grade_exposure_; }
-    // The raw value of the dynamic property (stops after the grade).
+    // The raw value of the dynamic property (stops, with the grade: exposure() in all).
     double dynamic_value() const;
     // The file the look's grade was read from ("" for a look without one).
     const std::string& grade_path() const { return grade_path_; }
