@@ -82,7 +82,10 @@ TEST(Host, ExposureIsLog2KeyOverLogAverage)
     const double stops = otm::look_exposure(config(), kPhoto, img);
     // Reinhard 2002 eq. 2: scale a / L~w, a = 0.18; float statistics: 1e-6 of the log-average
     EXPECT_NEAR(stops, std::log2(0.18 / log_average(rgb)), 1.5e-6);
-    EXPECT_NEAR(otm::look_exposure(config(), "Photographic key 0.5", img), std::log2(0.5 / log_average(rgb)), 1.5e-6);
+    // The dynamic property adds to the look's neutral grade, its scale for a log-average of 0.18
+    // (grades/photographic_key_0p5_grade.clf: 0.5 / 0.18): the stops to set are the rest
+    EXPECT_NEAR(otm::look_exposure(config(), "Photographic key 0.5", img),
+                std::log2(0.5 / log_average(rgb)) - std::log2(0.5 / 0.18), 1.5e-6);
 }
 
 TEST(Host, EveryLayoutAndHalfGiveTheSameStops)

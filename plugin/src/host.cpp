@@ -2,6 +2,7 @@
 #include "ocio_tonemap/ocio_tonemap.h"
 
 #include "ocio_tonemap/config.h"
+#include "ocio_tonemap/grades.h"
 #include "ocio_tonemap/plugin.h"
 #include "util/format.h"
 
@@ -83,7 +84,9 @@ double look_exposure(const OCIO::ConstConfigRcPtr& config, const std::string& lo
             throw Error("threads: " + std::to_string(options.threads) + " is out of range; expected >= 0 (0: all cores)");
         if (!def.adaptive())
             return 0.0;
-        return plugin::measure(to_image(image), def, options.nits_per_unit, options.threads).exposure;
+        // The dynamic property adds to the look's grade in effect (ocio_tonemap/grades.h)
+        const double measured = plugin::measure(to_image(image), def, options.nits_per_unit, options.threads).exposure;
+        return measured - grade_in_effect(config, def.name).exposure;
     } catch (...) {
         rethrow_one_line("look '" + look + "': ");
     }

@@ -1,6 +1,7 @@
 #include "ocio_tonemap/plugin.h"
 
 #include "ocio_tonemap/config.h"
+#include "ocio_tonemap/grades.h"
 #include "ocio_tonemap/tonemap.h"
 #include "util/format.h"
 
@@ -49,6 +50,13 @@ LookProcessor::LookProcessor(OCIO::ConstConfigRcPtr config, const std::string& l
             dynamic_.reset();  // stripped by the optimisation flags
         }
     }
+    // The grade in effect: the look's FileTransform that names the grades variable, resolved
+    // through the config's current context (the processor above has read the same file)
+    if (look_adaptive_) {
+        const GradeInEffect g = grade_in_effect(cfg, look);
+        grade_path_ = g.path;
+        grade_exposure_ = g.exposure;
+    }
 }
 
 void LookProcessor::set_exposure(double stops)
@@ -58,11 +66,13 @@ void LookProcessor::set_exposure(double stops)
                     + "': the processor has no dynamic exposure (a gamma look, or optimisation flags such as "
                       "OPTIMIZATION_DRAFT / OCIO_OPTIMIZATION_FLAGS stripped it)");
     OCIO::GradingPrimary v = dynamic_->getValue();
-    v.m_exposure.m_master = stops;
+    v.m_exposure.m_master = stops - grade_exposure_;  // the grade, then this: `stops` in all
     dynamic_->setValue(v);
 }
 
-double LookProcessor::exposure() const { return dynamic_ ? dynamic_->getValue().m_exposure.m_master : 0.0; }
+double LookProcessor::dynamic_value() const { return dynamic_ ? dynamic_->getValue().m_exposure.m_master : 0.0; }
+
+double LookProcessor::exposure() const { return grade_exposure_ + dynamic_value(); }
 
 Adaptation LookProcessor::adapt(const Image& img, std::optional<double> nits, int nthreads)
 {

@@ -55,8 +55,10 @@ def measure(rgb, look: str, config: str | os.PathLike | None = None, nits_per_un
     finite pixel with Y <= 0 as 0.
 
     Returns the dict ``ocio-tonemap analyze IN --json --look NAME`` prints as "look": name,
-    operator, adaptive, exposure_stops (the value for :func:`set_exposure`; 0 for the gamma
-    looks, which have nothing to measure) and, for adaptive looks, scale (2**exposure_stops),
+    operator, adaptive, exposure_stops (the value for :func:`set_exposure`: the look's exposure
+    minus that of its grade file in effect, the neutral one unless OTM_GRADES is set; 0 for the
+    gamma looks, which have nothing to measure) and, for adaptive looks, look_exposure_stops
+    (log2 of the look's scale for this image), grade_exposure_stops, scale (2**look_exposure_stops),
     nits_per_unit, calibration, robust_max and stats (log_average with its delta, min, max,
     mean, p1, p50, p99, p99_9, ranges and the NaN/Inf/non-positive counts).
     """

@@ -2,6 +2,7 @@
 // Takes numpy arrays and a config path; returns plain Python values. No OCIO object crosses
 // the boundary (the PyPI OpenColorIO wheel links its own OCIO statically).
 #include "ocio_tonemap/config.h"
+#include "ocio_tonemap/grades.h"
 #include "ocio_tonemap/naming.h"
 #include "ocio_tonemap/plugin.h"
 #include "util/format.h"
@@ -90,6 +91,7 @@ py::dict measure(py::array rgb, const std::string& look, const std::string& conf
 
     otm::LookDef def;
     otm::plugin::Adaptation ad;
+    double grade = 0.0;  // the exposure of the look's grade in effect (ocio_tonemap/grades.h)
     {
         // The array stays referenced by `rgb` (and unchanged in size: numpy does not resize an
         // array whose buffer is exported), so the copy may run without the GIL
@@ -112,15 +114,18 @@ py::dict measure(py::array rgb, const std::string& look, const std::string& conf
             else
                 copy_rgb<Imath::half>(base, h, w, sy, sx, sc, img);
             ad = otm::plugin::measure(img, def, nits_per_unit, threads);
+            grade = otm::grade_in_effect(config, def.name).exposure;
         }
     }
     py::dict d;
     d["name"] = def.name;
     d["operator"] = def.op().name();
     d["adaptive"] = def.adaptive();
-    d["exposure_stops"] = def.adaptive() ? num(ad.exposure) : py::object(py::float_(0.0));
+    d["exposure_stops"] = def.adaptive() ? num(ad.exposure - grade) : py::object(py::float_(0.0));
     if (!def.adaptive())
         return d;
+    d["look_exposure_stops"] = num(ad.exposure);
+    d["grade_exposure_stops"] = num(grade);
     d["scale"] = num(ad.setup.scale);
     d["nits_per_unit"] = num(ad.calibration.nits_per_unit);
     d["calibration"] = ad.calibration.source;

@@ -3,6 +3,7 @@
 #include "cli/args.h"
 #include "cli/progress.h"
 #include "ocio_tonemap/config.h"
+#include "ocio_tonemap/grades.h"
 #include "ocio_tonemap/naming.h"
 #include "ocio_tonemap/auto.h"
 #include "ocio_tonemap/bloom.h"
@@ -67,7 +68,7 @@ commands:
   bloom IN -o OUT --radius R [options] the lecture's bloom on scene-linear HDR (writes EXR)
   scenes -o DIR [--size WxH]          write the built-in HDR scenes as EXR
   demo [--out DIR] [--size WxH]       every operator on every built-in scene, PNGs + contact sheet
-  make-config DIR                     generate the OCIO config (config.ocio + luts/) into DIR
+  make-config DIR                     generate the OCIO config (config.ocio, luts/, grades/) into DIR
   help [COMMAND]                      this text, or one command's
 
 global options (before or after the command):
@@ -148,9 +149,10 @@ const OptionTable kBloomOwn = {
     kMaxMemoryOption,
 };
 const OptionTable kAnalyzeOwn = {
-    { "--json", "", "statistics and the recommendation as JSON" },
+    { "--json", "", "statistics, the recommendation and each adaptive look's scale and viewer exposure as JSON" },
+    { "--write-grades", "DIR", "write each adaptive look's grade for this image into DIR (OTM_GRADES=DIR)" },
     { "--look", "NAME", "also measure for this look of --config: its statistics and exposure_stops" },
-    { "--config", "PATH", "OCIO config of --look [$OCIO, else the bundled ocio/config.ocio]" },
+    { "--config", "PATH", "the config whose looks are measured [$OCIO, else the bundled ocio/config.ocio]" },
     kWorkingSpaceOption,
     kPartOption,
     kViewOption,
@@ -262,6 +264,7 @@ struct Options {
     Display display = Display::SRGB;
     bool display_given = false;
     WorkingSpace ws = WorkingSpace::Rec709;
+    bool ws_given = false;
     PixelDepth depth = PixelDepth::Auto;
 };
 
@@ -298,6 +301,7 @@ Options parse_options_unchecked(const Args& a)
         if (!w)
             throw UsageError("--working-space: unknown space '" + *ws + "'; expected rec709 or acescg");
         o.ws = *w;
+        o.ws_given = true;
     }
     if (auto g = a.str("--gamut")) {
         if (*g == "clip")
@@ -464,11 +468,13 @@ std::vector<std::string> layout_lines(const FileInfo& f)
 }
 
 // The file's primaries win; otherwise the declared working space.
-Image load(const std::string& path, WorkingSpace ws, const ReadOptions& ro = {})
+Image load(const std::string& path, WorkingSpace ws, bool ws_given, const ReadOptions& ro = {})
 {
     step("reading " + path);
     const InputInfo input = preflight_input(path);
     Image img = read_image(path, ro);
+    std::fputs(primaries_warning(path, img, ws_given ? std::optional<WorkingSpace>(ws) : std::nullopt, false).c_str(),
+               stderr);
     // Integer samples (PNG, JPEG, 8/16-bit TIFF) are display-encoded: decoded with the sRGB curve
     // (IEC 61966-2-1) to linear [0, 1], unless the file says it is linear
     const std::string cs = OIIO::Strutil::lower(input.color_space);
@@ -597,7 +603,8 @@ void to_rec709(Image& img)
 // analyze --look: what apply --engine ocio --look sets, and the statistics it came from
 nlohmann::ordered_json look_json(const Args& a, const Options& o, Image img)
 {
-    const LookDef look = recognise(load_config(a), *a.str("--look"));
+    const LoadedConfig cfg = load_config(a);
+    const LookDef look = recognise(cfg, *a.str("--look"));
     to_rec709(img);
     nlohmann::ordered_json j;
     j["name"] = look.name;
@@ -608,7 +615,11 @@ nlohmann::ordered_json look_json(const Args& a, const Options& o, Image img)
         return j;
     }
     const plugin::Adaptation ad = plugin::measure(img, look, o.params.nits_per_unit);
-    j["exposure_stops"] = jnum(ad.exposure);
+    // The value to set on the look's dynamic property: the look's exposure minus its grade's
+    const double grade = grade_in_effect(cfg.config, look.name).exposure;
+    j["exposure_stops"] = jnum(ad.exposure - grade);
+    j["look_exposure_stops"] = jnum(ad.exposure);
+    j["grade_exposure_stops"] = jnum(grade);
     j["scale"] = jnum(ad.setup.scale);
     j["nits_per_unit"] = jnum(ad.calibration.nits_per_unit);
     j["calibration"] = ad.calibration.source;
@@ -623,14 +634,26 @@ int cmd_analyze(int argc, char** argv)
     if (a.positional.size() != 1)
         throw UsageError("analyze: expected one input file, got " + std::to_string(a.positional.size()));
     Options o = parse_options(a);
-    const Image img = load(a.positional[0], o.ws, read_options(a));
+    const Image img = load(a.positional[0], o.ws, o.ws_given, read_options(a));
     const Recommendation rec = recommend(img, o.params.nits_per_unit, o.params.delta);
     const ImageStats& s = rec.stats;
     const std::optional<FileInfo> fi = file_info(img);
     // --look first: a wrong look or config fails before anything is printed
-    if (a.has("--config") && !a.has("--look"))
-        throw UsageError("--config: only with --look in analyze");
     const nlohmann::ordered_json look = a.has("--look") ? look_json(a, o, img) : nlohmann::ordered_json();
+    // Each adaptive look of the config, as the plugin measures it (ocio_tonemap/grades.h)
+    // (an explicit --config must load; a $OCIO that does not only loses the looks, with a warning)
+    std::vector<LookGrade> grades;
+    try {
+        grades = measure_grades(load_config(a).config, img, o.params.nits_per_unit);
+    } catch (const Error& e) {
+        if (a.has("--config") || a.has("--write-grades"))
+            throw;
+        warn(std::string(e.what()) + "; no looks measured");
+    }
+    std::fputs(primaries_warning(a.positional[0], img, std::nullopt, true).c_str(), stderr);
+    if (auto dir = a.str("--write-grades"))
+        for (const std::string& f : write_grades(*dir, grades, a.positional[0]))
+            info("wrote " + f);
     if (a.flag("--json")) {
         nlohmann::ordered_json j = stats_json(s, rec.figures);
         if (fi) {
@@ -654,6 +677,13 @@ int cmd_analyze(int argc, char** argv)
         j["recommendation"] = rec.to_json();
         if (a.has("--look"))
             j["look"] = look;
+        nlohmann::ordered_json looks = nlohmann::ordered_json::object();
+        for (const LookGrade& g : grades)
+            looks[g.look.name] = { { "exposure_stops", jnum(g.viewer_exposure()) },
+                                   { "scale", jnum(g.adaptation.setup.scale) },
+                                   { "grade_exposure_stops", jnum(g.adaptation.exposure) },
+                                   { "grade_file", grade_file(g.look) } };
+        j["looks"] = looks;
         std::cout << j.dump(2) << "\n";
         return 0;
     }
@@ -680,6 +710,11 @@ int cmd_analyze(int argc, char** argv)
     if (a.has("--look"))
         std::printf("look '%s' (%s): exposure %.17g stops\n", look["name"].get<std::string>().c_str(),
                     look["operator"].get<std::string>().c_str(), look["exposure_stops"].get<double>());
+    std::printf("adaptive looks in OCIO hosts (viewer exposure with the neutral grades, or OTM_GRADES=DIR of "
+                "analyze --write-grades DIR):\n");
+    for (const LookGrade& g : grades)
+        std::printf("  %-30s exposure %+.4f stops  (scale %g)\n", g.look.name.c_str(), g.viewer_exposure(),
+                    g.adaptation.setup.scale);
     return 0;
 }
 
@@ -777,7 +812,7 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, OutputFil
                             + " has no display colour space in the config; expected 2.2 or 1.8 with --engine ocio");
         }
     }
-    Image img = load(in, o.ws, read_options(a));
+    Image img = load(in, o.ws, o.ws_given, read_options(a));
     to_rec709(img);
     plugin::LookProcessor lp(config, look.name, names::kSceneLinear, dst);
     const plugin::Adaptation ad = lp.adapt(img, o.params.nits_per_unit);
@@ -802,6 +837,9 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, OutputFil
     out_file.commit();
     info("ocio look '" + look.name + "' (" + names::kSceneLinear + " -> " + dst + "): " + in + " -> " + out);
     info("  dynamic exposure " + fmt_num(lp.exposure()) + " stops; " + ad.setup.explain);
+    if (const char* g = std::getenv(kGradesVar); g && *g && lp.is_adaptive())
+        info("  " + std::string(kGradesVar) + " is set: the plugin's measurement replaces the grade " + lp.grade_path()
+             + " (" + fmt_num(lp.grade_exposure()) + " stops)");
     return 0;
 }
 
@@ -827,7 +865,7 @@ int cmd_apply(int argc, char** argv)
         for (const char* b : { "--bloom-method", "--bloom-mix", "--bloom-threshold" })
             if (a.has(b))
                 throw UsageError(std::string(b) + ": only with --bloom-radius R");
-    Image img = load(in, o.ws, read_options(a));
+    Image img = load(in, o.ws, o.ws_given, read_options(a));
     // Choose the pipeline: the options given, or what the scene's statistics call for
     Pipeline pl;
     pl.tone = o.params;
@@ -900,7 +938,7 @@ int cmd_bloom(int argc, char** argv)
         throw UsageError(d);
     WriteOptions w = write_options(a, o.depth);
     OutputFile out_file(out, { in }, a.flag("--force"));
-    const Image img = load(in, o.ws, read_options(a));
+    const Image img = load(in, o.ws, o.ws_given, read_options(a));
     ToneSetup setup;
     if (bo.threshold)
         setup = measure(img, o.params).setup;

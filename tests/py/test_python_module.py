@@ -156,19 +156,22 @@ def main():
             if look.startswith("Photographic key"):
                 key = float(look.split()[-1])
                 want = math.log2(key / s["log_average"])   # Reinhard 2002 eq. 2: a / Lw
-                check(rel(m["exposure_stops"], want) < 1e-12 or abs(m["exposure_stops"] - want) < 1e-12,
+                check(rel(m["look_exposure_stops"], want) < 1e-12 or abs(m["look_exposure_stops"] - want) < 1e-12,
                       f"{name} / {look}: exposure log2(a/Lw) = {want:.12g}")
             if look == "Ward 1994":
                 lwa = s["log_average"] * m["nits_per_unit"]
                 mw = (1 / 100) * ((1.219 + 50 ** 0.4) / (1.219 + lwa ** 0.4)) ** 2.5  # Ward 1994 eq. 6
                 want = math.log2(mw * m["nits_per_unit"])
-                check(abs(m["exposure_stops"] - want) < 1e-9, f"{name} / {look}: exposure log2(m nits) = {want:.12g}")
+                check(abs(m["look_exposure_stops"] - want) < 1e-9, f"{name} / {look}: exposure log2(m nits) = {want:.12g}")
             if look == "Normalize":
                 v = rgb.reshape(-1, 3).astype(np.float64)
                 y = v[np.isfinite(v).all(axis=1)] @ W709
                 p999 = np.percentile(y[y > 0], 99.9)
                 check(rel(m["robust_max"], p999) < 2e-6, f"{name} / {look}: p99.9 {m['robust_max']:.9g} vs numpy {p999:.9g}")
-                check(abs(m["exposure_stops"] + math.log2(m["robust_max"])) < 1e-12, f"{name} / {look}: exposure -log2(p99.9)")
+                check(abs(m["look_exposure_stops"] + math.log2(m["robust_max"])) < 1e-12, f"{name} / {look}: exposure -log2(p99.9)")
+            # What set_exposure takes: the look's exposure minus the grade file's in effect
+            check(abs(m["exposure_stops"] - (m["look_exposure_stops"] - m["grade_exposure_stops"])) < 1e-12,
+                  f"{name} / {look}: exposure_stops = look - grade")
 
         # layouts and half floats give the numbers of the float32 array they hold
         look = "Photographic key 0.18"
@@ -277,7 +280,7 @@ def main():
     ns = {}
     exec(compile(code, "README.md (Use it from Python)", "exec"), ns)
     m, out = ns["m"], ns["out"]
-    check(abs(m["exposure_stops"] - math.log2(0.18 / m["stats"]["log_average"])) < 1e-12
+    check(abs(m["look_exposure_stops"] - math.log2(0.18 / m["stats"]["log_average"])) < 1e-12
           and np.all(np.isfinite(out)) and out.min() >= 0 and out.max() <= 1,
           "README example: exposure log2(0.18/Lw), output finite in [0, 1]")
 

@@ -10,8 +10,9 @@ std::string project_version();          // "0.2.0" (CMake project version)
 std::string ocio_profile_version();     // "2.1"
 // "ocio-tonemap-config-v0.2.0_ocio-v2.1"
 std::string config_name();
-// File names inside the config folder, relative to its search path `luts`.
-std::string look_scale_file(const std::string& look_id);   // "<id>_scale.ctf"
+// File names inside the config folder: grades in $OTM_GRADES (default grades/), curves in luts/.
+std::string look_scale_file(const std::string& look_id);   // "<id>_grade.clf" (grades)
+std::string look_dynamic_file(const std::string& look_id); // "<id>_dynamic.ctf" (luts)
 std::string curve_file(const std::string& curve_id);       // "curve_<id>.ctf"
 // Stable CTF ProcessList ids: "urn:ocio-tonemap:v0.2.0:<what>"
 std::string transform_id(const std::string& what);
@@ -29,6 +30,8 @@ extern const char* const kSRGBDisplay;     // "sRGB Display"
 extern const char* const kGamma22Display;  // "Gamma 2.2 Display"
 extern const char* const kGamma18Display;  // "Gamma 1.8 Display"
 extern const char* const kUntonemappedView;  // "Un-tone-mapped"
+// The first view of every encoded display, where hosts land: "Photographic key 0.18"
+extern const char* const kLandingView;
 }  // namespace names
 
 }  // namespace otm

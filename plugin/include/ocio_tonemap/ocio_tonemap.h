@@ -6,8 +6,10 @@
 // ocio-tonemap config has a GradingPrimary dynamic property (DYNAMIC_PROPERTY_GRADING_PRIMARY,
 // style linear) whose exposure multiplies by 2^stops. look_exposure() measures the statistic the
 // look's operator needs (log-average for the photographic looks, log-average in cd/m^2 for
-// Ward 1994, the robust maximum for Normalize) and returns those stops; set_look_exposure()
-// sets them on a CPU processor or a GPU shader description, without rebuilding it.
+// Ward 1994, the robust maximum for Normalize) and returns the stops the dynamic property must
+// add to the look's grade file in effect (its neutral default, or $OTM_GRADES: the config's
+// current context); set_look_exposure() sets them on a CPU processor or a GPU shader
+// description, without rebuilding it.
 //
 // The look is recognised from the config: each of our looks ends its description with a line
 // "ocio-tonemap-look: {JSON}" naming its operator and parameters, so a config of a later
@@ -77,7 +79,8 @@ struct MeasureOptions {
     int threads = 0;
 };
 
-// The stops to set with set_look_exposure() for `look` on `image` (log2 of the look's scale).
+// The stops to set with set_look_exposure() for `look` on `image`: log2 of the look's scale for
+// the image, minus the exposure of the grade file the config's current context resolves.
 // 0 for a look without a dynamic exposure (the gamma looks). Throws std::runtime_error for a
 // look the config lacks or that is not an ocio-tonemap look, and for images it cannot read.
 OTM_API double look_exposure(const OCIO::ConstConfigRcPtr& config, const std::string& look,
