@@ -10,7 +10,7 @@ target_compile_definitions(otm_ocio PRIVATE OTM_PROJECT_VERSION="${PROJECT_VERSI
 set_target_properties(otm_ocio PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # otm_image: image files, the spatial steps (bloom, night blur), the auto policy, the pipeline.
-add_library(otm_image STATIC src/bloom.cpp src/bloom_pocketfft.cpp src/night.cpp src/auto.cpp
+add_library(otm_image STATIC src/bloom.cpp src/bloom_pocketfft.cpp src/night.cpp src/local.cpp src/auto.cpp
   ../src/io/image_io.cpp ../src/pipeline/pipeline.cpp)
 add_library(ocio_tonemap::image ALIAS otm_image)
 target_include_directories(otm_image PUBLIC

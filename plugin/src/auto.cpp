@@ -1,6 +1,7 @@
 #include "ocio_tonemap/auto.h"
 
 #include "ocio_tonemap/calibration.h"
+#include "ocio_tonemap/local.h"
 #include "util/format.h"
 
 #include <algorithm>
@@ -62,6 +63,15 @@ Recommendation recommend(const Image& img, std::optional<double> nits, double de
                                       + " x display white " + fmt_num(white_scene)
                                       + (r.bloom ? "; radius " + fmt_num(r.bloom_options.radius) + " px (1 % of the diagonal)" : "")
                                 : std::string("the curve never reaches display white: nothing to bloom") });
+    // Local adaptation: where the global curve crushes much of a wide-range frame
+    const LocalAdvice la = advise_local(img, t, s, nthreads);
+    r.figures.push_back({ "local_range_stops", la.range_stops, "p1..p99 range, stops (local adaptation)" });
+    r.figures.push_back({ "local_crushed_fraction", la.crushed, "frame in the outer 5 % of codes, global curve" });
+    r.local = la.recommended && has_local(r.params.op) && !r.params.per_channel;
+    r.params.local = r.local;
+    r.decisions.push_back({ "local", r.local ? "yes" : "no",
+                            has_local(r.params.op) ? la.reason
+                                                   : operator_info(r.params.op).name() + " has no local variant" });
     return r;
 }
 
@@ -92,6 +102,7 @@ nlohmann::ordered_json Recommendation::to_json() const
     j["operator"] = operator_info(params.op).name();
     j["bloom"] = bloom;
     j["night"] = night;
+    j["local"] = local;
     return j;
 }
 

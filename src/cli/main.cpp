@@ -6,6 +6,7 @@
 #include "ocio_tonemap/auto.h"
 #include "ocio_tonemap/bloom.h"
 #include "ocio_tonemap/night.h"
+#include "ocio_tonemap/local.h"
 #include "ocio_tonemap/plugin.h"
 #include "ocio_tonemap/image.h"
 #include "ocio_tonemap/stats.h"
@@ -252,7 +253,17 @@ Options parse_options(const Args& a)
     if (auto v = a.num("--fov"))
         p.fov_degrees = *v;
     p.night_acuity = !a.flag("--no-acuity");
+    p.local = a.flag("--local");
+    if (auto v = a.integer("--scales"))
+        p.local_scales = *v;
+    if (auto v = a.num("--phi"))
+        p.local_phi = *v;
+    if (auto v = a.num("--epsilon"))
+        p.local_epsilon = *v;
+    if (auto r = a.str("--adapt-radius"))
+        parse_adapt_radius(*r, p);
     validate(p);
+    validate_local(p);
     return o;
 }
 

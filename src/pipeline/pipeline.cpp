@@ -2,6 +2,7 @@
 
 #include "ocio_tonemap/calibration.h"
 #include "ocio_tonemap/night.h"
+#include "ocio_tonemap/local.h"
 
 namespace otm {
 
@@ -35,6 +36,9 @@ PipelineResult run_pipeline(const Pipeline& p, Image&& img, const ToneResult* me
         img = std::move(bloomed);
         out.log.push_back(rep.reason);
     }
+    // Local adaptation: the pixels rewritten so that the setup's curve gives the local result
+    if (p.tone.local)
+        out.log.push_back(local_adapt(img, t, p.tone, out.tone.stats, out.tone.calibration, p.nthreads).reason);
     // Tone map, gamut and encode, in place
     out.tone.image = std::move(img);
     apply_setup(out.tone.image, out.tone.image, t, out.tone.weights, p.display, p.tone.gamma, p.nthreads);

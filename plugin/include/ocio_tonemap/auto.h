@@ -7,6 +7,9 @@
 //                kBloomOverWhite (2 stops: a light source, not a clipped highlight); radius 1 %
 //                of the frame diagonal (the lecture's 8 px on an 800 px frame), bright pass at
 //                display white, mix 1 (energy above white is spread, energy is conserved).
+//   local        local adaptation (ocio_tonemap/local.h, advise_local) for an operator that has
+//                one, when the p1..p99 range and the part of the frame that the global curve
+//                crushes into the outer display codes both pass their thresholds.
 // The result is a pipeline (ocio_tonemap/pipeline.h): auto chooses, it never runs a step itself.
 #pragma once
 
@@ -39,6 +42,7 @@ struct Recommendation {
     bool bloom = false;
     BloomOptions bloom_options;
     bool night = false;
+    bool local = false;  // local adaptation (ocio_tonemap/local.h: advise_local), in params.local too
     std::vector<Decision> decisions;
 
     std::string json() const;  // one JSON object: statistics, decisions with reasons, parameters

@@ -66,6 +66,13 @@ struct Params {
     unsigned night_seed = 1;
     double fov_degrees = 60.0;           // horizontal field of view for the acuity blur, (0, 180)
     bool night_acuity = true;            // the acuity blur (spatial)
+    // reinhard, ward94: local adaptation, a spatial step of the pipeline (ocio_tonemap/local.h)
+    bool local = false;                  // --local
+    int local_scales = 8;                // reinhard --scales, [1, 16] (Reinhard 2002 sec. 3.2)
+    double local_phi = 8.0;              // reinhard --phi, [0, 64] (Reinhard 2002 sec. 3.2)
+    double local_epsilon = 0.05;         // reinhard --epsilon, (0, 1] (Reinhard 2002 sec. 3.2)
+    double adapt_radius = 0.5;           // ward94 --adapt-radius, Gaussian sigma (local.h)
+    bool adapt_radius_degrees = true;    // adapt_radius in degrees of the --fov field, else pixels
 };
 
 // The operator resolved against one image's statistics: everything the per-pixel map needs.

@@ -11,6 +11,8 @@
 //   4. night acuity   the acuity blur and noise (ocio_tonemap/night.h), where the setup has a
 //                     night map; La from step 3
 //   5. bloom          (ocio_tonemap/bloom.h), with the bright-pass threshold from step 3's curve
+//   5b. local         local adaptation where Params::local (ocio_tonemap/local.h): rewrites each
+//                     pixel so that step 6's global curve gives the local operator's result
 //   6. tone map       step 3's setup per pixel: night map, curve, colour
 //   7. gamut          the policy of Params::gamut
 //   8. encode         sRGB, gamma or display-linear

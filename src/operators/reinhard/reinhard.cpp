@@ -32,6 +32,10 @@ public:
               "Lwhite of eq. 4 in scaled units; max = max scaled L (pfstools); auto = JGT eq. 2" },
             { "--per-channel", "off", "", "apply the curve to R, G, B instead of luminance" },
             { "--saturation S", "1", "[0, 2]", "colour exponent, Cd = (Cw/Lw)^S Ld" },
+            { "--local", "off", "", "dodging-and-burning, Reinhard 2002 eq. 5-9 (spatial; no Lwhite)" },
+            { "--scales N", "8", "[1, 16]", "--local: scales s = 1.6^i, i < N (Reinhard 2002 sec. 3.2)" },
+            { "--phi P", "8", "[0, 64]", "--local: sharpening phi of eq. 7 (pfstools default: 1)" },
+            { "--epsilon E", "0.05", "(0, 1]", "--local: scale-selection threshold of eq. 8" },
         };
     }
     void validate(const Params& p) const override

@@ -23,6 +23,9 @@ public:
             { "--ld-max N", fmt_num(kDefaultLdMax), "(0, 10000] cd/m^2", "display maximum luminance; Lda = Ld_max/2" },
             { "--nits-per-unit N", "file, else " + fmt_num(kDefaultNitsPerUnit), "(0, 1e9] cd/m^2",
               "absolute calibration of scene value 1.0 (overrides whiteLuminance / Radiance 179)" },
+            { "--local", "off", "", "Lwa per pixel: a Gaussian log-average around it (spatial)" },
+            { "--adapt-radius R[px|deg]", "0.5deg", "(0, 16384] px, (0, 180] deg",
+              "--local: the Gaussian's sigma; deg of the --fov field (1-deg fovea, Ward Larson 1997)" },
         };
     }
     void validate(const Params& p) const override

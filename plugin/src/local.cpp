@@ -1,0 +1,372 @@
+// Local adaptation (ocio_tonemap/local.h): the Gaussian bank by DCT (pocketfft, double),
+// Reinhard 2002 dodging-and-burning, Ward 1994 with a local adaptation luminance, the step that
+// hands the result to the global engine, and the auto policy's advice.
+#include "ocio_tonemap/local.h"
+
+#include "ocio_tonemap/color.h"
+#include "ocio_tonemap/encoding.h"
+#include "ocio_tonemap/registry.h"
+#include "operators/ward94/ward94.h"
+#include "util/format.h"
+#include "util/parallel.h"
+
+#include <OpenImageIO/parallel.h>
+
+// The same configuration as bloom_pocketfft.cpp (one definition of pocketfft's inline code in
+// the library): a shared plan cache, no thread pool of its own (OIIO's parallel_for instead)
+#define POCKETFFT_CACHE_SIZE 16
+#define POCKETFFT_NO_MULTITHREADING
+#include <pocketfft_hdronly.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+
+namespace otm {
+
+namespace {
+
+constexpr int kRowBand = 16;  // rows per transform call (pocketfft runs them in its SIMD lanes)
+constexpr int kColBand = 16;  // columns per transform call
+
+int64_t bands(int n, int band) { return (int64_t(n) + band - 1) / band; }
+
+double sinc(double x) { return x == 0.0 ? 1.0 : std::sin(M_PI * x) / (M_PI * x); }
+
+// 1D DCT (type 2 forward, 3 inverse) along rows (axis 1) of rows [y0, y1) of a w-wide plane
+void dct_rows(double* p, int w, int y0, int y1, int type)
+{
+    const ptrdiff_t s = ptrdiff_t(sizeof(double));
+    pocketfft::dct<double>({ size_t(y1 - y0), size_t(w) }, { ptrdiff_t(w) * s, s }, { ptrdiff_t(w) * s, s }, { 1 },
+                           type, p + size_t(y0) * w, p + size_t(y0) * w, 1.0, false, 1);
+}
+
+// 1D DCT along columns (axis 0) of columns [x0, x1) of a w x h plane
+void dct_cols(double* p, int w, int h, int x0, int x1, int type)
+{
+    const ptrdiff_t s = ptrdiff_t(sizeof(double));
+    pocketfft::dct<double>({ size_t(h), size_t(x1 - x0) }, { ptrdiff_t(w) * s, s }, { ptrdiff_t(w) * s, s }, { 0 },
+                           type, p + x0, p + x0, 1.0, false, 1);
+}
+
+}  // namespace
+
+// ---- Options -------------------------------------------------------------------------------
+
+void parse_adapt_radius(const std::string& text, Params& p)
+{
+    std::string num = text;
+    bool deg = false;
+    if (num.size() > 3 && num.compare(num.size() - 3, 3, "deg") == 0) {
+        deg = true;
+        num.resize(num.size() - 3);
+    } else if (num.size() > 2 && num.compare(num.size() - 2, 2, "px") == 0) {
+        num.resize(num.size() - 2);
+    }
+    char* end = nullptr;
+    const double v = num.empty() ? NAN : std::strtod(num.c_str(), &end);
+    if (num.empty() || !end || *end != '\0' || !(v > 0) || !(v <= (deg ? 180.0 : 16384.0)))
+        throw Error("--adapt-radius: '" + text
+                    + "' is out of range; expected R in pixels (0 < R <= 16384, e.g. 16 or 16px) or degrees of field "
+                      "(0 < R <= 180, e.g. 0.5deg)");
+    p.adapt_radius = v;
+    p.adapt_radius_degrees = deg;
+}
+
+double adapt_radius_px(const Params& p, int width)
+{
+    return p.adapt_radius_degrees ? p.adapt_radius * double(width) / p.fov_degrees : p.adapt_radius;
+}
+
+bool has_local(OperatorId op) { return op == OperatorId::Reinhard || op == OperatorId::Ward94; }
+
+void validate_local(const Params& p)
+{
+    check_range(p.local_scales >= 1 && p.local_scales <= 16, "--scales", p.local_scales, "1 <= scales <= 16");
+    check_range(p.local_phi >= 0 && p.local_phi <= 64, "--phi", p.local_phi, "0 <= phi <= 64");
+    check_range(p.local_epsilon > 0 && p.local_epsilon <= 1, "--epsilon", p.local_epsilon, "0 < epsilon <= 1");
+    if (!p.local)
+        return;
+    if (!has_local(p.op))
+        throw Error("--local: operator '" + operator_info(p.op).name()
+                    + "' has no local variant; expected --operator reinhard or ward94");
+    if (p.per_channel && p.op == OperatorId::Reinhard)
+        throw Error("--local: not with --per-channel (Reinhard 2002 eq. 9 maps luminance)");
+}
+
+// ---- Kernels -------------------------------------------------------------------------------
+
+std::vector<double> local_kernel_1d(double sigma_p, int radius)
+{
+    std::vector<double> k(size_t(2 * radius + 1));
+    for (int n = -radius; n <= radius; ++n)
+        k[size_t(n + radius)] = 0.5 * (std::erf((n + 0.5) / sigma_p) - std::erf((n - 0.5) / sigma_p));
+    return k;
+}
+
+// The DTFT of the pixel-integrated samples of G(t) = exp(-t^2/sigma_p^2)/(sqrt(pi) sigma_p)
+// is, by Poisson summation, sum_m F(nu + m) with F the Fourier transform of (box * G):
+// F(nu) = sinc(nu) exp(-(pi sigma_p nu)^2). The reflected kernel of length 2N has the DFT
+// of the samples wrapped onto 2N, i.e. that DTFT at nu = k / (2N). Terms with
+// (pi sigma_p (|m| - 1/2))^2 > 45 are below 1e-19 and left out.
+std::vector<double> local_transfer(double sigma_p, int n)
+{
+    const int M = 1 + int(std::ceil(std::sqrt(45.0) / (M_PI * sigma_p) + 0.5));
+    std::vector<double> H(size_t(std::max(n, 0)));
+    for (int k = 0; k < n; ++k) {
+        const double nu = double(k) / (2.0 * n);
+        double acc = 0.0;
+        for (int m = -M; m <= M; ++m) {
+            const double f = nu + m, e = M_PI * sigma_p * f;
+            acc += sinc(f) * std::exp(-e * e);
+        }
+        H[size_t(k)] = acc;
+    }
+    return H;
+}
+
+// ---- The bank ------------------------------------------------------------------------------
+
+struct GaussianBank::Impl {
+    int w, h, nthreads;
+    std::vector<double> spec;  // 2D DCT-II of the plane
+};
+
+GaussianBank::GaussianBank(const std::vector<double>& plane, int w, int h, int nthreads)
+    : impl_(new Impl{ w, h, nthreads, plane })
+{
+    if (plane.size() != size_t(w) * size_t(h))
+        throw Error("internal: GaussianBank plane of " + std::to_string(plane.size()) + " values for " + std::to_string(w)
+                    + " x " + std::to_string(h));
+    double* p = impl_->spec.data();
+    OIIO::parallel_for_range(int64_t(0), bands(h, kRowBand), [&](int64_t b0, int64_t b1) {
+        for (int64_t b = b0; b < b1; ++b)
+            dct_rows(p, w, int(b) * kRowBand, std::min(h, int(b + 1) * kRowBand), 2);
+    }, par(nthreads));
+    OIIO::parallel_for_range(int64_t(0), bands(w, kColBand), [&](int64_t b0, int64_t b1) {
+        for (int64_t b = b0; b < b1; ++b)
+            dct_cols(p, w, h, int(b) * kColBand, std::min(w, int(b + 1) * kColBand), 2);
+    }, par(nthreads));
+}
+
+GaussianBank::~GaussianBank() { delete impl_; }
+
+void GaussianBank::convolve(double sigma_p, std::vector<double>& out) const
+{
+    const int w = impl_->w, h = impl_->h;
+    const std::vector<double> hx = local_transfer(sigma_p, w), hy = local_transfer(sigma_p, h);
+    // Unnormalised DCT-III after DCT-II gives 2N times the input along each axis
+    const double norm = 1.0 / (4.0 * double(w) * double(h));
+    out.resize(size_t(w) * size_t(h));
+    const double* s = impl_->spec.data();
+    double* o = out.data();
+    OIIO::parallel_for_range(int64_t(0), bands(w, kColBand), [&](int64_t b0, int64_t b1) {
+        for (int64_t b = b0; b < b1; ++b) {
+            const int x0 = int(b) * kColBand, x1 = std::min(w, int(b + 1) * kColBand);
+            double hxn[kColBand];
+            for (int x = x0; x < x1; ++x)
+                hxn[x - x0] = hx[size_t(x)] * norm;
+            for (int y = 0; y < h; ++y) {
+                const double k = hy[size_t(y)];
+                const double* si = s + size_t(y) * w;
+                double* oi = o + size_t(y) * w;
+                for (int x = x0; x < x1; ++x)
+                    oi[x] = si[x] * (k * hxn[x - x0]);
+            }
+            dct_cols(o, w, h, x0, x1, 3);
+        }
+    }, par(impl_->nthreads));
+    OIIO::parallel_for_range(int64_t(0), bands(h, kRowBand), [&](int64_t b0, int64_t b1) {
+        for (int64_t b = b0; b < b1; ++b)
+            dct_rows(o, w, int(b) * kRowBand, std::min(h, int(b + 1) * kRowBand), 3);
+    }, par(impl_->nthreads));
+}
+
+// ---- Reinhard 2002 dodging-and-burning -------------------------------------------------------
+
+void dodge_and_burn(const std::vector<double>& L, int w, int h, const DodgeBurnOptions& o, std::vector<double>& Ld,
+                    std::vector<uint8_t>* scale_map)
+{
+    const size_t n = size_t(w) * size_t(h);
+    Ld.assign(n, 0.0);
+    if (scale_map)
+        scale_map->assign(n, 0);
+    if (n == 0)
+        return;
+    const GaussianBank bank(L, w, h, o.nthreads);
+    // result: V_1 at the last scale that passed; state: that scale's index, +128 once stopped
+    std::vector<double> prev, cur, result;
+    std::vector<uint8_t> state(n, 0);
+    bank.convolve(kLocalAlpha1, prev);  // V_1 at s_0 = 1
+    result = prev;
+    const double two_phi_a = std::pow(2.0, o.phi) * o.key;
+    for (int i = 0; i < o.scales; ++i) {
+        // V_2(s_i) = V_1(s_{i+1}): alpha_2 s_i = alpha_1 s_{i+1}
+        const double s = std::pow(kLocalScaleRatio, i);
+        bank.convolve(kLocalAlpha1 * std::pow(kLocalScaleRatio, i + 1), cur);
+        const double c = two_phi_a / (s * s);
+        std::atomic<bool> scanning{ false };
+        OIIO::parallel_for_range(int64_t(0), int64_t(h), [&](int64_t y0, int64_t y1) {
+            bool any = false;
+            for (size_t j = size_t(y0) * w; j < size_t(y1) * w; ++j) {
+                if (state[j] & 128)
+                    continue;
+                const double v1 = prev[j], v = (v1 - cur[j]) / (c + v1);  // eq. 7
+                if (std::fabs(v) >= o.epsilon) {
+                    state[j] |= 128;  // s_m stays the scale before (eq. 8)
+                } else {
+                    result[j] = v1;
+                    state[j] = uint8_t(i);
+                    any = true;
+                }
+            }
+            if (any)
+                scanning = true;
+        }, par(o.nthreads));
+        prev.swap(cur);
+        if (!scanning)
+            break;  // every pixel has stopped: the larger scales cannot change s_m
+    }
+    for (size_t j = 0; j < n; ++j) {
+        // eq. 9; V_1 is an average of L >= 0, so it is >= 0 but for the transforms' rounding
+        // (relative to the frame's peak) where a pixel is far darker than the peak
+        Ld[j] = L[j] / (1.0 + std::max(result[j], 0.0));
+        if (scale_map)
+            (*scale_map)[j] = uint8_t(state[j] & 127);
+    }
+}
+
+// ---- Ward 1994 local -----------------------------------------------------------------------
+
+void local_log_average(const std::vector<double>& Y, int w, int h, double sigma_px, double delta,
+                       std::vector<double>& out, int nthreads)
+{
+    std::vector<double> lg(Y.size());
+    for (size_t j = 0; j < Y.size(); ++j)
+        lg[j] = std::log(delta + std::max(Y[j], 0.0));
+    // G_sigma (standard deviation sigma) is the profile exp(-x^2/sigma_p^2) with sigma_p = sqrt(2) sigma
+    const GaussianBank bank(lg, w, h, nthreads);
+    bank.convolve(std::sqrt(2.0) * sigma_px, out);
+    for (double& v : out)
+        v = std::exp(v);
+}
+
+// ---- The pipeline step ---------------------------------------------------------------------
+
+LocalReport local_adapt(Image& img, const ToneSetup& t, const Params& p, const ImageStats& stats,
+                        const Calibration& cal, int nthreads, bool want_scale_map)
+{
+    Params q = p;
+    q.local = true;
+    validate_local(q);
+    LocalReport rep;
+    const int w = img.width, h = img.height;
+    const size_t n = img.pixel_count();
+    const Vec3 wt = luminance_weights(img.chromaticities);
+    // Luminance of the finite pixels (negative channels as 0); non-finite pixels as 0
+    std::vector<double> Y(n, 0.0);
+    std::vector<uint8_t> finite(n, 0);
+    OIIO::parallel_for_range(int64_t(0), int64_t(n), [&](int64_t i0, int64_t i1) {
+        for (int64_t i = i0; i < i1; ++i) {
+            const float* c = img.pixel(size_t(i));
+            if (!(std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2])))
+                continue;
+            finite[size_t(i)] = 1;
+            Y[size_t(i)] = wt[0] * std::max(0.0f, c[0]) + wt[1] * std::max(0.0f, c[1]) + wt[2] * std::max(0.0f, c[2]);
+        }
+    }, par(nthreads));
+    // The local display luminance Ld per pixel
+    std::vector<double> Ld;
+    if (p.op == OperatorId::Reinhard) {
+        DodgeBurnOptions o;
+        o.key = t.scale * stats.log_average;  // eq. 2: s = a / L~w
+        o.scales = p.local_scales;
+        o.phi = p.local_phi;
+        o.epsilon = p.local_epsilon;
+        o.nthreads = nthreads;
+        std::vector<double> L(n);
+        for (size_t j = 0; j < n; ++j)
+            L[j] = t.scale * Y[j];
+        dodge_and_burn(L, w, h, o, Ld, want_scale_map ? &rep.scale_map : nullptr);
+        rep.reason = "local: Reinhard 2002 dodging-and-burning, " + std::to_string(p.local_scales) + " scales 1.6^i, phi "
+                     + fmt_num(p.local_phi) + ", epsilon " + fmt_num(p.local_epsilon) + ", key " + fmt_num(o.key)
+                     + " (DCT, exact Gaussians; eq. 9 has no Lwhite)";
+    } else {
+        const double sigma = adapt_radius_px(p, w);
+        std::vector<double> lwa;
+        local_log_average(Y, w, h, sigma, stats.delta > 0 ? stats.delta : p.delta, lwa, nthreads);
+        Ld.resize(n);
+        for (size_t j = 0; j < n; ++j)
+            Ld[j] = ward94_scale_factor(lwa[j] * cal.nits_per_unit, p.ld_max) * cal.nits_per_unit * Y[j];
+        rep.reason = "local: Ward 1994 with a local adaptation luminance, Gaussian sigma " + fmt_num(sigma) + " px ("
+                     + (p.adapt_radius_degrees ? fmt_num(p.adapt_radius) + " deg of a " + fmt_num(p.fov_degrees)
+                                                      + " deg field"
+                                                : fmt_num(p.adapt_radius) + " px")
+                     + ")";
+    }
+    // Hand Ld to the global setup: Y' = f^-1(Ld) / s, C' = C Y' / Y
+    const double l_white = t.inverse_curve(1.0);
+    const double l_top = std::isfinite(l_white) ? l_white : t.inverse_curve(1.0 - 1e-9);
+    const double s = t.scale > 0 ? t.scale : 1.0;
+    OIIO::parallel_for_range(int64_t(0), int64_t(n), [&](int64_t i0, int64_t i1) {
+        for (int64_t ii = i0; ii < i1; ++ii) {
+            const size_t i = size_t(ii);
+            if (!finite[i] || !(Y[i] > 0))
+                continue;
+            const double lp = Ld[i] >= 1.0 ? l_top : std::min(t.inverse_curve(Ld[i]), l_top);
+            const double g = (lp / s) / Y[i];
+            float* c = img.pixel(i);
+            for (int ch = 0; ch < 3; ++ch)
+                c[ch] = float(std::min(double(c[ch]) * g, 3.0e38));
+        }
+    }, par(nthreads));
+    rep.applied = true;
+    return rep;
+}
+
+// ---- Advice --------------------------------------------------------------------------------
+
+LocalAdvice advise_local(const Image& img, const ToneSetup& t, const ImageStats& stats, int nthreads)
+{
+    LocalAdvice a;
+    a.range_stops = stats.robust_range_stops();
+    const Vec3 wt = luminance_weights(img.chromaticities);
+    const size_t n = img.pixel_count();
+    const int64_t nb = std::max<int64_t>(1, std::min<int64_t>(img.height, 64));
+    std::vector<uint64_t> lo(size_t(nb), 0), hi(size_t(nb), 0), cnt(size_t(nb), 0);
+    // Achromatic: the curve on luminance alone (what the global operator does to grey)
+    OIIO::parallel_for(int64_t(0), nb, [&](int64_t b) {
+        const size_t i0 = n * size_t(b) / size_t(nb), i1 = n * size_t(b + 1) / size_t(nb);
+        for (size_t i = i0; i < i1; ++i) {
+            const float* c = img.pixel(i);
+            if (!(std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2])))
+                continue;
+            const double Y = wt[0] * std::max(0.0f, c[0]) + wt[1] * std::max(0.0f, c[1]) + wt[2] * std::max(0.0f, c[2]);
+            const double code = srgb_encode(t.curve(t.scale * Y));
+            ++cnt[size_t(b)];
+            if (code < kLocalCodeBand)
+                ++lo[size_t(b)];
+            else if (code > 1.0 - kLocalCodeBand)
+                ++hi[size_t(b)];
+        }
+    }, par(nthreads));
+    uint64_t L = 0, H = 0, N = 0;
+    for (int64_t b = 0; b < nb; ++b)
+        L += lo[size_t(b)], H += hi[size_t(b)], N += cnt[size_t(b)];
+    if (N > 0) {
+        a.crushed_low = double(L) / double(N);
+        a.crushed_high = double(H) / double(N);
+        a.crushed = a.crushed_low + a.crushed_high;
+    }
+    a.recommended = a.range_stops >= kLocalRangeStops && a.crushed >= kLocalCrushed;
+    a.reason = "p1..p99 range " + fmt_num(a.range_stops) + " stops" + (a.range_stops >= kLocalRangeStops ? " >= " : " < ")
+               + fmt_num(kLocalRangeStops) + "; the global curve puts " + fmt_num(100 * a.crushed) + " % of the frame ("
+               + fmt_num(100 * a.crushed_low) + " % low, " + fmt_num(100 * a.crushed_high) + " % high) in the outer "
+               + fmt_num(100 * kLocalCodeBand) + " % of display codes" + (a.crushed >= kLocalCrushed ? " >= " : " < ")
+               + fmt_num(100 * kLocalCrushed) + " %";
+    return a;
+}
+
+}  // namespace otm

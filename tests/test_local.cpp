@@ -1,0 +1,356 @@
+// Local adaptation (ocio_tonemap/local.h): the exact Gaussians against a direct double-precision
+// convolution, Reinhard 2002 dodging-and-burning and Ward 1994 with a local adaptation
+// luminance against the paper's formulas by hand, the halo bound, the pipeline and the CLI.
+#include "ocio_tonemap/local.h"
+#include "ocio_tonemap/pipeline.h"
+#include "ocio_tonemap/auto.h"
+#include "operators/reinhard/reinhard.h"
+#include "operators/ward94/ward94.h"
+#include "scenes/scenes.h"
+#include "helpers.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <random>
+
+using namespace otm;
+using namespace otm::test;
+
+namespace {
+
+// Symmetric reflection, the edge pixel repeated (... c b a | a b c ...), for any offset
+int reflect(int i, int n)
+{
+    const int p = 2 * n;
+    i %= p;
+    if (i < 0)
+        i += p;
+    return i < n ? i : p - 1 - i;
+}
+
+// Direct convolution in double: the 2D sum over every offset within `radius`, weights
+// products of erf differences (local_kernel_1d is checked against erf by hand below)
+std::vector<double> direct_2d(const std::vector<double>& p, int w, int h, double sigma_p, int radius)
+{
+    const std::vector<double> k = local_kernel_1d(sigma_p, radius);
+    std::vector<double> out(p.size(), 0.0);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            double acc = 0;
+            for (int dy = -radius; dy <= radius; ++dy)
+                for (int dx = -radius; dx <= radius; ++dx)
+                    acc += k[size_t(dx + radius)] * k[size_t(dy + radius)]
+                           * p[size_t(reflect(y + dy, h)) * w + size_t(reflect(x + dx, w))];
+            out[size_t(y) * w + x] = acc;
+        }
+    return out;
+}
+
+// The same sum done separably (rows, then columns): equal in exact arithmetic, for the wide kernels
+std::vector<double> direct_separable(const std::vector<double>& p, int w, int h, double sigma_p, int radius)
+{
+    const std::vector<double> k = local_kernel_1d(sigma_p, radius);
+    std::vector<double> t(p.size(), 0.0), out(p.size(), 0.0);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            double acc = 0;
+            for (int d = -radius; d <= radius; ++d)
+                acc += k[size_t(d + radius)] * p[size_t(y) * w + size_t(reflect(x + d, w))];
+            t[size_t(y) * w + x] = acc;
+        }
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            double acc = 0;
+            for (int d = -radius; d <= radius; ++d)
+                acc += k[size_t(d + radius)] * t[size_t(reflect(y + d, h)) * w + x];
+            out[size_t(y) * w + x] = acc;
+        }
+    return out;
+}
+
+// Log-uniform HDR values over 7 orders of magnitude
+std::vector<double> hdr_plane(int w, int h, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-3.0, 4.0);
+    std::vector<double> p(size_t(w) * h);
+    for (double& v : p)
+        v = std::pow(10.0, u(rng));
+    return p;
+}
+
+double max_rel(const std::vector<double>& a, const std::vector<double>& b)
+{
+    double m = 0;
+    for (size_t i = 0; i < a.size(); ++i)
+        m = std::max(m, std::fabs(a[i] - b[i]) / std::fabs(b[i]));
+    return m;
+}
+
+Image grey_image(int w, int h, const std::function<double(int, int)>& f)
+{
+    Image img = Image::make(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            float* p = img.pixel(size_t(y) * w + x);
+            p[0] = p[1] = p[2] = float(f(x, y));
+        }
+    return img;
+}
+
+PipelineResult run_local(const Image& img, OperatorId op, bool local, Display d = Display::Linear)
+{
+    Pipeline pl;
+    pl.tone = operator_info(op).defaults();
+    pl.tone.local = local;
+    pl.display = d;
+    return run_pipeline(pl, Image(img));
+}
+
+}  // namespace
+
+// erf(sqrt 2) = 0.95449973610364158 (Abramowitz and Stegun 7.1.26 tables; mpmath): the centre
+// weight of the s = 1 profile (sigma_p = 1/(2 sqrt 2), so (1/2)/sigma_p = sqrt 2)
+TEST(Local, KernelWeightsAreErfIntegralsAndSumToOne)
+{
+    const std::vector<double> k = local_kernel_1d(kLocalAlpha1, 40);
+    EXPECT_NEAR(k[40], 0.95449973610364158, 1e-15);
+    // erf(3 sqrt 2) = 0.99999999802682471 (mpmath): w(1) = (erf(3 sqrt 2) - erf(sqrt 2)) / 2
+    EXPECT_NEAR(k[41], (0.99999999802682471 - 0.95449973610364158) / 2, 1e-15);
+    EXPECT_NEAR(k[39], k[41], 1e-17);
+    double sum = 0;
+    for (double v : k)
+        sum += v;
+    EXPECT_NEAR(sum, 1.0, 1e-15);
+    // The transfer function at frequency 0 is the kernel's sum, for every scale
+    for (int i = 0; i <= 12; ++i)
+        EXPECT_NEAR(local_transfer(kLocalAlpha1 * std::pow(1.6, i), 37)[0], 1.0, 1e-14) << "scale " << i;
+}
+
+TEST(Local, GaussiansMatchDirectDoubleConvolution)
+{
+    const int w = 37, h = 23;  // odd sizes; the widest kernel is wider than the frame
+    const std::vector<double> p = hdr_plane(w, h, 7);
+    const GaussianBank bank(p, w, h, 2);
+    double worst = 0;
+    for (int i = 0; i <= 12; ++i) {
+        const double sp = kLocalAlpha1 * std::pow(1.6, i);
+        const int radius = int(std::ceil(8.0 * sp)) + 2;  // erfc(8) ~ 1e-29: the rest of the tail
+        std::vector<double> fast;
+        bank.convolve(sp, fast);
+        const std::vector<double> ref = i <= 5 ? direct_2d(p, w, h, sp, radius) : direct_separable(p, w, h, sp, radius);
+        const double e = max_rel(fast, ref);
+        worst = std::max(worst, e);
+        EXPECT_LT(e, 1e-4) << "scale 1.6^" << i << " (sigma_p " << sp << " px)";
+    }
+    // Double rounding, for the record (1e-4 is the bar)
+    EXPECT_LT(worst, 1e-9);
+    RecordProperty("max_relative_error", std::to_string(worst));
+}
+
+TEST(Local, ConstantImageGivesTheGlobalResult)
+{
+    const Image img = grey_image(40, 30, [](int, int) { return 2.5; });
+    for (OperatorId op : { OperatorId::Reinhard, OperatorId::Ward94 }) {
+        const PipelineResult g = run_local(img, op, false), l = run_local(img, op, true);
+        ASSERT_EQ(l.log.size(), 1u);
+        for (size_t i = 0; i < img.pixel_count(); ++i)
+            for (int c = 0; c < 3; ++c)
+                ASSERT_NEAR(l.tone.image.pixel(i)[c], g.tone.image.pixel(i)[c], 1e-6) << operator_info(op).name();
+    }
+    // And the global result is eq. 3 at the key: L = 0.18 (constant frame), Ld = 0.18 / 1.18
+    const PipelineResult l = run_local(img, OperatorId::Reinhard, true);
+    EXPECT_NEAR(l.tone.image.pixel(0)[1], 0.18 / 1.18, 2e-6);
+}
+
+// A bright disc on a dark ground: far from the edge every Gaussian sees one level, V_1 = L, and
+// eq. 9 is eq. 3 with the frame's scale a / L~w (L~w by hand from the two levels' pixel counts)
+TEST(Local, DiscFarFromTheEdgeMatchesTheGlobalCurve)
+{
+    const int n = 320;
+    const double r = 100, bright = 100.0, dark = 0.01, delta = kDefaultDelta;
+    auto inside = [&](int x, int y) { return std::hypot(x - 159.5, y - 159.5) < r; };
+    std::vector<double> Y(size_t(n) * n);
+    double logsum = 0;
+    for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+            Y[size_t(y) * n + x] = inside(x, y) ? bright : dark;
+            logsum += std::log(delta + Y[size_t(y) * n + x]);
+        }
+    const double lw = std::exp(logsum / (double(n) * n)), key = 0.18, s = key / lw;
+    std::vector<double> L(Y.size()), Ld;
+    for (size_t i = 0; i < Y.size(); ++i)
+        L[i] = s * Y[i];
+    DodgeBurnOptions o;
+    o.key = key;
+    dodge_and_burn(L, n, n, o, Ld);
+    int checked = 0;
+    for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+            // 80 px from the edge: the widest Gaussian (sigma_p = 15.2 px) weighs the other side
+            // by exp(-(80/15.2)^2) = 1e-12 of it
+            const double d = std::fabs(std::hypot(x - 159.5, y - 159.5) - r);
+            if (d < 80)
+                continue;
+            const double l = L[size_t(y) * n + x];
+            ASSERT_NEAR(Ld[size_t(y) * n + x], l / (1 + l), 1e-9 * l / (1 + l)) << x << ", " << y;
+            ++checked;
+        }
+    EXPECT_GT(checked, 2000);
+
+    // Ward 1994 with the local adaptation luminance: in the disc Lwa is the disc's own delta + Y
+    Image img = grey_image(n, n, [&](int x, int y) { return inside(x, y) ? bright : dark; });
+    Pipeline pl;
+    pl.tone = operator_info(OperatorId::Ward94).defaults();
+    pl.tone.local = true;
+    pl.tone.adapt_radius = 4;  // px
+    pl.tone.adapt_radius_degrees = false;
+    pl.display = Display::Linear;
+    pl.tone.gamut = GamutPolicy::None;
+    const PipelineResult res = run_pipeline(pl, std::move(img));
+    const double nits = kDefaultNitsPerUnit;
+    const double m_disc = (1.0 / 100.0) * std::pow((1.219 + std::pow(50.0, 0.4)) / (1.219 + std::pow((delta + bright) * nits, 0.4)), 2.5);
+    const double m_dark = (1.0 / 100.0) * std::pow((1.219 + std::pow(50.0, 0.4)) / (1.219 + std::pow((delta + dark) * nits, 0.4)), 2.5);
+    // Ward 1994 eq. 6 by hand; the disc maps above display white and clips, the ground does not
+    EXPECT_NEAR(res.tone.image.pixel(size_t(160) * n + 160)[1], std::min(1.0, m_disc * nits * bright), 1e-6);
+    EXPECT_NEAR(res.tone.image.pixel(0)[1], m_dark * nits * dark, 1e-6 * m_dark * nits * dark);
+    EXPECT_LT(m_dark * nits * dark, 1.0);
+}
+
+// A high-contrast step: the pixels on both sides of the edge choose the smallest scale, and the
+// overshoot on the bright side stays within the bound of the smallest kernel
+TEST(Local, StepEdgeChoosesTheSmallestScaleWithinTheHaloBound)
+{
+    const int w = 96, h = 24, edge = 48;
+    const double dark = 0.01, bright = 1000.0;
+    std::vector<double> L(size_t(w) * h), Ld;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            L[size_t(y) * w + x] = x < edge ? dark : bright;
+    DodgeBurnOptions o;
+    std::vector<uint8_t> map;
+    dodge_and_burn(L, w, h, o, Ld, &map);
+    for (int y = 0; y < h; ++y) {
+        EXPECT_EQ(map[size_t(y) * w + edge - 1], 0) << "dark side, row " << y;
+        EXPECT_EQ(map[size_t(y) * w + edge], 0) << "bright side, row " << y;
+    }
+    // Halo bound. At the edge s_m = 1, so V_1 >= w0^2 L with w0 = erf(sqrt 2) the centre weight:
+    // Ld <= L / (1 + w0^2 L), at most 1/w0^2 = 1.098 of eq. 3's plateau. We hold the whole
+    // bright side to 5 % above its plateau (a scale chosen too large would give ~2x), and the
+    // dark side never above its plateau (burning darkens, it does not brighten)
+    const double w0 = 0.95449973610364158;
+    const double plateau_b = bright / (1 + bright), plateau_d = dark / (1 + dark);
+    double over = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const double v = Ld[size_t(y) * w + x];
+            if (x >= edge) {
+                over = std::max(over, v / plateau_b - 1);
+                EXPECT_LE(v, bright / (1 + w0 * w0 * bright) * (1 + 1e-12));
+            } else {
+                EXPECT_LE(v, plateau_d * (1 + 1e-9)) << x;
+            }
+        }
+    EXPECT_LT(over, 0.05);
+    RecordProperty("bright_side_overshoot", std::to_string(over));
+    // Far from the edge on both sides the plateaus hold (eq. 3)
+    EXPECT_NEAR(Ld[size_t(12) * w + 0], plateau_d, 1e-3 * plateau_d);
+    EXPECT_NEAR(Ld[size_t(12) * w + w - 1], plateau_b, 1e-3 * plateau_b);
+}
+
+TEST(Local, ColourKeepsChromaticity)
+{
+    // A red-ish patch in a grey frame: local and global outputs have the same RGB ratios
+    Image img = grey_image(48, 32, [](int x, int) { return x < 24 ? 0.05 : 20.0; });
+    for (size_t i = 0; i < img.pixel_count(); ++i)
+        img.pixel(i)[0] *= 1.5f, img.pixel(i)[2] *= 0.5f;
+    const PipelineResult l = run_local(img, OperatorId::Reinhard, true);
+    for (size_t i = 0; i < img.pixel_count(); ++i) {
+        const float* in = img.pixel(i);
+        const float* out = l.tone.image.pixel(i);
+        if (out[0] >= 1.0f)
+            continue;  // clipped
+        EXPECT_NEAR(out[0] / out[1], in[0] / in[1], 1e-5);
+        EXPECT_NEAR(out[2] / out[1], in[2] / in[1], 1e-5);
+    }
+}
+
+TEST(Local, OptionsAndErrors)
+{
+    Params p;
+    parse_adapt_radius("0.5deg", p);
+    EXPECT_TRUE(p.adapt_radius_degrees);
+    EXPECT_DOUBLE_EQ(adapt_radius_px(p, 3840), 0.5 * 3840 / 60.0);  // --fov 60
+    parse_adapt_radius("16px", p);
+    EXPECT_FALSE(p.adapt_radius_degrees);
+    EXPECT_DOUBLE_EQ(p.adapt_radius, 16);
+    EXPECT_THROW(parse_adapt_radius("0", p), Error);
+    EXPECT_THROW(parse_adapt_radius("2degs", p), Error);
+    p = operator_info(OperatorId::Gamma).defaults();
+    p.local = true;
+    EXPECT_THROW(validate_local(p), Error);
+
+    const std::string dir = temp_dir("local_cli");
+    const std::string in = dir + "/interior.exr";
+    write_exr(in, make_scene("sunlit_interior", 96, 64), PixelDepth::Float);
+    RunResult r = run(quote(cli()) + " apply " + quote(in) + " -o " + quote(dir + "/g.png") + " --operator gamma --local");
+    EXPECT_NE(r.code, 0);
+    EXPECT_NE(r.output.find("--local: operator 'gamma' has no local variant"), std::string::npos) << r.output;
+    r = run(quote(cli()) + " apply " + quote(in) + " -o " + quote(dir + "/r.png") + " --operator reinhard --local --scales 0");
+    EXPECT_NE(r.code, 0);
+    EXPECT_NE(r.output.find("--scales: 0 is out of range"), std::string::npos) << r.output;
+    r = run(quote(cli()) + " apply " + quote(in) + " -o " + quote(dir + "/w.png") + " --operator ward94 --local --adapt-radius -3");
+    EXPECT_NE(r.code, 0);
+    EXPECT_NE(r.output.find("--adapt-radius: '-3' is out of range"), std::string::npos) << r.output;
+    r = run(quote(cli()) + " apply " + quote(in) + " -o " + quote(dir + "/r.png") + " --operator reinhard --local");
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("local: Reinhard 2002 dodging-and-burning"), std::string::npos) << r.output;
+    r = run(quote(cli()) + " apply " + quote(in) + " -o " + quote(dir + "/w.png") + " --operator ward94 --local --adapt-radius 4px");
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("local: Ward 1994"), std::string::npos) << r.output;
+}
+
+// The advice by hand. Half the frame at Y = 1e-4, half at 1e3: p1 = 1e-4, p99 = 1e3, so the
+// range is log2(1e7) = 23.25 stops; L~w = sqrt((1e-4 + 1e-5)(1e3 + 1e-5)) = 0.3317, s = 0.5427,
+// eq. 3 maps the dark half to 5.4e-5 (sRGB code 7e-4 < 0.05) and the bright half to 0.998 (code
+// 0.999 > 0.95): all of the frame is crushed. At 0.1 and 0.4 (2 stops) none is.
+TEST(Local, AdviceByHand)
+{
+    for (const bool wide : { true, false }) {
+        const double lo = wide ? 1e-4 : 0.1, hi = wide ? 1e3 : 0.4;
+        const Image img = grey_image(40, 20, [&](int x, int) { return x < 20 ? lo : hi; });
+        const ImageStats st = compute_stats(img, luminance_weights(img.chromaticities));  // with percentiles
+        const ToneSetup t = operator_info(OperatorId::Reinhard).resolve(operator_info(OperatorId::Reinhard).defaults(), st,
+                                                                        reference_calibration());
+        const LocalAdvice a = advise_local(img, t, st);
+        EXPECT_NEAR(a.range_stops, std::log2(hi / lo), 1e-5);
+        EXPECT_NEAR(a.crushed_low, wide ? 0.5 : 0.0, 1e-12);
+        EXPECT_NEAR(a.crushed_high, wide ? 0.5 : 0.0, 1e-12);
+        EXPECT_EQ(a.recommended, wide);
+        EXPECT_NE(a.reason.find("stops"), std::string::npos);
+    }
+}
+
+// The auto policy: the sunlit interior (> 7 orders, window and room) calls for local adaptation;
+// the overcast scene goes to an operator without a local variant; the decision is in the report
+TEST(Local, AutoRecommendsLocalOnlyWhereTheSceneNeedsIt)
+{
+    const Recommendation hi = recommend(make_scene("sunlit_interior", 320, 240));
+    EXPECT_TRUE(hi.params.local);
+    const nlohmann::ordered_json j = hi.to_json();
+    EXPECT_TRUE(j["local"].get<bool>());
+    EXPECT_GE(j["local_range_stops"].get<double>(), kLocalRangeStops);
+    EXPECT_GE(j["local_crushed_fraction"].get<double>(), kLocalCrushed);
+    const Recommendation r = recommend(make_scene("overcast", 160, 120));
+    EXPECT_FALSE(r.params.local);
+    bool found = false;
+    for (const Decision& d : r.decisions)
+        if (d.name == "local") {
+            found = true;
+            EXPECT_EQ(d.value, "no");
+            EXPECT_NE(d.reason.find("no local variant"), std::string::npos) << d.reason;
+        }
+    EXPECT_TRUE(found);
+}
