@@ -34,7 +34,7 @@ target_link_libraries(ocio-tonemap PRIVATE otm_image otm_ocio otm_scenes)
 target_compile_definitions(ocio-tonemap PRIVATE OTM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The benchmarks: not part of the shipped CLI
-add_executable(ocio-tonemap-bench bench/main.cpp bench/bench.cpp bench/bench_engines.cpp cli/args.cpp)
+add_executable(ocio-tonemap-bench bench/main.cpp bench/bench.cpp bench/bench_engines.cpp bench/bench_local.cpp cli/args.cpp)
 target_link_libraries(ocio-tonemap-bench PRIVATE otm_image otm_ocio otm_scenes)
 target_compile_definitions(ocio-tonemap-bench PRIVATE OTM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -8,6 +8,8 @@
 #include "ocio_tonemap/tonemap.h"
 #include "helpers.h"
 #include "ocio_tonemap/bloom.h"
+#include "ocio_tonemap/local.h"
+#include "ocio_tonemap/pipeline.h"
 #include "ocio_tonemap/plugin.h"
 #include "operators/gamma/gamma.h"
 
@@ -340,6 +342,25 @@ TEST(Extremes, BloomEveryMethod)
             ToneResult r = tonemap_image(out, Params{}, Display::SRGB, reference_calibration());
             expect_display_range(r.image, bloom_method_name(m));
         }
+}
+
+// Local adaptation (Reinhard dodging-and-burning, Ward with a local Lwa) on every extreme frame:
+// display values finite in [0, 1], through sRGB and display-linear
+TEST(Extremes, LocalAdaptation)
+{
+    for (OperatorId op : { OperatorId::Reinhard, OperatorId::Ward94 })
+        for (Display d : { Display::SRGB, Display::Linear })
+            for (const Image& img : extreme_images()) {
+                Pipeline pl;
+                pl.tone = operator_info(op).defaults();
+                pl.tone.local = true;
+                pl.tone.adapt_radius = 3;  // px: the frames are small
+                pl.tone.adapt_radius_degrees = false;
+                pl.display = d;
+                const PipelineResult r = run_pipeline(pl, Image(img));
+                expect_display_range(r.tone.image, operator_info(op).name() + " --local, " + std::to_string(img.width)
+                                                       + "x" + std::to_string(img.height));
+            }
 }
 
 TEST(Extremes, ThroughTheFilePathHalfAndFloat)

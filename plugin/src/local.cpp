@@ -129,13 +129,68 @@ std::vector<double> local_transfer(double sigma_p, int n)
 
 // ---- The bank ------------------------------------------------------------------------------
 
+using Plane = std::vector<double, DefaultInitAllocator<double>>;  // huge pages from 4 MiB
+
+// Transfer values below this (relative to H(0) = 1) are dropped, with the columns of the
+// spectrum they multiply: their terms are below 1e-30 of the frame's mean, under double rounding
+constexpr double kTransferFloor = 1e-30;
+
 struct GaussianBank::Impl {
     int w, h, nthreads;
-    std::vector<double> spec;  // 2D DCT-II of the plane
+    Plane spec;  // 2D DCT-II of the plane
+
+    // out := the plane convolved with the width-sigma_p profile; rows(y0, y1) is called on a
+    // worker once rows [y0, y1) of out are final (while they are in cache)
+    void inverse(double sigma_p, double* o, const std::function<void(int, int)>& rows) const
+    {
+        const std::vector<double> hx = local_transfer(sigma_p, w), hy = local_transfer(sigma_p, h);
+        // Unnormalised DCT-III after DCT-II gives 2N times the input along each axis
+        const double norm = 1.0 / (4.0 * double(w) * double(h));
+        // H falls with frequency: columns from kx on (and rows from ky on) multiply by ~0
+        int kx = w, ky = h;
+        while (kx > 1 && std::fabs(hx[size_t(kx - 1)]) < kTransferFloor)
+            --kx;
+        while (ky > 1 && std::fabs(hy[size_t(ky - 1)]) < kTransferFloor)
+            --ky;
+        const double* s = spec.data();
+        OIIO::parallel_for_range(int64_t(0), bands(w, kColBand), [&](int64_t b0, int64_t b1) {
+            for (int64_t b = b0; b < b1; ++b) {
+                const int x0 = int(b) * kColBand, x1 = std::min(w, int(b + 1) * kColBand);
+                if (x0 >= kx) {  // all of this band's spectrum is dropped: its columns are 0
+                    for (int y = 0; y < h; ++y)
+                        std::fill(o + size_t(y) * w + x0, o + size_t(y) * w + x1, 0.0);
+                    continue;
+                }
+                double hxn[kColBand];
+                for (int x = x0; x < x1; ++x)
+                    hxn[x - x0] = hx[size_t(x)] * norm;
+                for (int y = 0; y < h; ++y) {
+                    double* oi = o + size_t(y) * w;
+                    if (y >= ky) {
+                        std::fill(oi + x0, oi + x1, 0.0);
+                        continue;
+                    }
+                    const double k = hy[size_t(y)];
+                    const double* si = s + size_t(y) * w;
+                    for (int x = x0; x < x1; ++x)
+                        oi[x] = si[x] * (k * hxn[x - x0]);
+                }
+                dct_cols(o, w, h, x0, x1, 3);
+            }
+        }, par(nthreads));
+        OIIO::parallel_for_range(int64_t(0), bands(h, kRowBand), [&](int64_t b0, int64_t b1) {
+            for (int64_t b = b0; b < b1; ++b) {
+                const int y0 = int(b) * kRowBand, y1 = std::min(h, int(b + 1) * kRowBand);
+                dct_rows(o, w, y0, y1, 3);
+                if (rows)
+                    rows(y0, y1);
+            }
+        }, par(nthreads));
+    }
 };
 
 GaussianBank::GaussianBank(const std::vector<double>& plane, int w, int h, int nthreads)
-    : impl_(new Impl{ w, h, nthreads, plane })
+    : impl_(new Impl{ w, h, nthreads, Plane(plane.begin(), plane.end()) })
 {
     if (plane.size() != size_t(w) * size_t(h))
         throw Error("internal: GaussianBank plane of " + std::to_string(plane.size()) + " values for " + std::to_string(w)
@@ -155,33 +210,8 @@ GaussianBank::~GaussianBank() { delete impl_; }
 
 void GaussianBank::convolve(double sigma_p, std::vector<double>& out) const
 {
-    const int w = impl_->w, h = impl_->h;
-    const std::vector<double> hx = local_transfer(sigma_p, w), hy = local_transfer(sigma_p, h);
-    // Unnormalised DCT-III after DCT-II gives 2N times the input along each axis
-    const double norm = 1.0 / (4.0 * double(w) * double(h));
-    out.resize(size_t(w) * size_t(h));
-    const double* s = impl_->spec.data();
-    double* o = out.data();
-    OIIO::parallel_for_range(int64_t(0), bands(w, kColBand), [&](int64_t b0, int64_t b1) {
-        for (int64_t b = b0; b < b1; ++b) {
-            const int x0 = int(b) * kColBand, x1 = std::min(w, int(b + 1) * kColBand);
-            double hxn[kColBand];
-            for (int x = x0; x < x1; ++x)
-                hxn[x - x0] = hx[size_t(x)] * norm;
-            for (int y = 0; y < h; ++y) {
-                const double k = hy[size_t(y)];
-                const double* si = s + size_t(y) * w;
-                double* oi = o + size_t(y) * w;
-                for (int x = x0; x < x1; ++x)
-                    oi[x] = si[x] * (k * hxn[x - x0]);
-            }
-            dct_cols(o, w, h, x0, x1, 3);
-        }
-    }, par(impl_->nthreads));
-    OIIO::parallel_for_range(int64_t(0), bands(h, kRowBand), [&](int64_t b0, int64_t b1) {
-        for (int64_t b = b0; b < b1; ++b)
-            dct_rows(o, w, int(b) * kRowBand, std::min(h, int(b + 1) * kRowBand), 3);
-    }, par(impl_->nthreads));
+    out.resize(size_t(impl_->w) * size_t(impl_->h));
+    impl_->inverse(sigma_p, out.data(), {});
 }
 
 // ---- Reinhard 2002 dodging-and-burning -------------------------------------------------------
@@ -190,25 +220,30 @@ void dodge_and_burn(const std::vector<double>& L, int w, int h, const DodgeBurnO
                     std::vector<uint8_t>* scale_map)
 {
     const size_t n = size_t(w) * size_t(h);
-    Ld.assign(n, 0.0);
+    Ld.resize(n);
     if (scale_map)
-        scale_map->assign(n, 0);
+        scale_map->resize(n);
     if (n == 0)
         return;
     const GaussianBank bank(L, w, h, o.nthreads);
-    // result: V_1 at the last scale that passed; state: that scale's index, +128 once stopped
-    std::vector<double> prev, cur, result;
-    std::vector<uint8_t> state(n, 0);
-    bank.convolve(kLocalAlpha1, prev);  // V_1 at s_0 = 1
-    result = prev;
+    const GaussianBank::Impl& b = bank.impl();
+    // prev: V_1 at s_i; cur: V_1 at s_{i+1}; result: V_1 at the last scale that passed; state:
+    // that scale's index, +128 once the pixel has stopped
+    Plane prev(n), cur(n), result(n);
+    std::vector<uint8_t, DefaultInitAllocator<uint8_t>> state(n);
+    b.inverse(kLocalAlpha1, prev.data(), [&](int y0, int y1) {  // V_1 at s_0 = 1
+        const size_t j0 = size_t(y0) * w, j1 = size_t(y1) * w;
+        std::copy(prev.begin() + j0, prev.begin() + j1, result.begin() + j0);
+        std::fill(state.begin() + j0, state.begin() + j1, uint8_t(0));
+    });
     const double two_phi_a = std::pow(2.0, o.phi) * o.key;
     for (int i = 0; i < o.scales; ++i) {
-        // V_2(s_i) = V_1(s_{i+1}): alpha_2 s_i = alpha_1 s_{i+1}
         const double s = std::pow(kLocalScaleRatio, i);
-        bank.convolve(kLocalAlpha1 * std::pow(kLocalScaleRatio, i + 1), cur);
         const double c = two_phi_a / (s * s);
+        const bool last = i + 1 == o.scales;
         std::atomic<bool> scanning{ false };
-        OIIO::parallel_for_range(int64_t(0), int64_t(h), [&](int64_t y0, int64_t y1) {
+        // V_2(s_i) = V_1(s_{i+1}): alpha_2 s_i = alpha_1 s_{i+1}
+        b.inverse(kLocalAlpha1 * std::pow(kLocalScaleRatio, i + 1), cur.data(), [&](int y0, int y1) {
             bool any = false;
             for (size_t j = size_t(y0) * w; j < size_t(y1) * w; ++j) {
                 if (state[j] & 128)
@@ -222,19 +257,27 @@ void dodge_and_burn(const std::vector<double>& L, int w, int h, const DodgeBurnO
                     any = true;
                 }
             }
+            if (last)  // eq. 9; V_1 is an average of L >= 0, so >= 0 but for the transforms'
+                       // rounding (relative to the frame's peak) far below the peak
+                for (size_t j = size_t(y0) * w; j < size_t(y1) * w; ++j) {
+                    Ld[j] = L[j] / (1.0 + std::max(result[j], 0.0));
+                    if (scale_map)
+                        (*scale_map)[j] = uint8_t(state[j] & 127);
+                }
             if (any)
                 scanning = true;
-        }, par(o.nthreads));
+        });
         prev.swap(cur);
-        if (!scanning)
-            break;  // every pixel has stopped: the larger scales cannot change s_m
-    }
-    for (size_t j = 0; j < n; ++j) {
-        // eq. 9; V_1 is an average of L >= 0, so it is >= 0 but for the transforms' rounding
-        // (relative to the frame's peak) where a pixel is far darker than the peak
-        Ld[j] = L[j] / (1.0 + std::max(result[j], 0.0));
-        if (scale_map)
-            (*scale_map)[j] = uint8_t(state[j] & 127);
+        if (!scanning && !last) {  // every pixel has stopped: the larger scales cannot change s_m
+            OIIO::parallel_for_range(int64_t(0), int64_t(n), [&](int64_t j0, int64_t j1) {
+                for (int64_t j = j0; j < j1; ++j) {
+                    Ld[size_t(j)] = L[size_t(j)] / (1.0 + std::max(result[size_t(j)], 0.0));
+                    if (scale_map)
+                        (*scale_map)[size_t(j)] = uint8_t(state[size_t(j)] & 127);
+                }
+            }, par(o.nthreads));
+            break;
+        }
     }
 }
 
@@ -244,13 +287,17 @@ void local_log_average(const std::vector<double>& Y, int w, int h, double sigma_
                        std::vector<double>& out, int nthreads)
 {
     std::vector<double> lg(Y.size());
-    for (size_t j = 0; j < Y.size(); ++j)
-        lg[j] = std::log(delta + std::max(Y[j], 0.0));
+    OIIO::parallel_for_range(int64_t(0), int64_t(Y.size()), [&](int64_t j0, int64_t j1) {
+        for (int64_t j = j0; j < j1; ++j)
+            lg[size_t(j)] = std::log(delta + std::max(Y[size_t(j)], 0.0));
+    }, par(nthreads));
     // G_sigma (standard deviation sigma) is the profile exp(-x^2/sigma_p^2) with sigma_p = sqrt(2) sigma
     const GaussianBank bank(lg, w, h, nthreads);
     bank.convolve(std::sqrt(2.0) * sigma_px, out);
-    for (double& v : out)
-        v = std::exp(v);
+    OIIO::parallel_for_range(int64_t(0), int64_t(out.size()), [&](int64_t j0, int64_t j1) {
+        for (int64_t j = j0; j < j1; ++j)
+            out[size_t(j)] = std::exp(out[size_t(j)]);
+    }, par(nthreads));
 }
 
 // ---- The pipeline step ---------------------------------------------------------------------
@@ -287,8 +334,10 @@ LocalReport local_adapt(Image& img, const ToneSetup& t, const Params& p, const I
         o.epsilon = p.local_epsilon;
         o.nthreads = nthreads;
         std::vector<double> L(n);
-        for (size_t j = 0; j < n; ++j)
-            L[j] = t.scale * Y[j];
+        OIIO::parallel_for_range(int64_t(0), int64_t(n), [&](int64_t j0, int64_t j1) {
+            for (int64_t j = j0; j < j1; ++j)
+                L[size_t(j)] = t.scale * Y[size_t(j)];
+        }, par(nthreads));
         dodge_and_burn(L, w, h, o, Ld, want_scale_map ? &rep.scale_map : nullptr);
         rep.reason = "local: Reinhard 2002 dodging-and-burning, " + std::to_string(p.local_scales) + " scales 1.6^i, phi "
                      + fmt_num(p.local_phi) + ", epsilon " + fmt_num(p.local_epsilon) + ", key " + fmt_num(o.key)
@@ -298,8 +347,11 @@ LocalReport local_adapt(Image& img, const ToneSetup& t, const Params& p, const I
         std::vector<double> lwa;
         local_log_average(Y, w, h, sigma, stats.delta > 0 ? stats.delta : p.delta, lwa, nthreads);
         Ld.resize(n);
-        for (size_t j = 0; j < n; ++j)
-            Ld[j] = ward94_scale_factor(lwa[j] * cal.nits_per_unit, p.ld_max) * cal.nits_per_unit * Y[j];
+        OIIO::parallel_for_range(int64_t(0), int64_t(n), [&](int64_t j0, int64_t j1) {
+            for (int64_t j = j0; j < j1; ++j)
+                Ld[size_t(j)] = ward94_scale_factor(lwa[size_t(j)] * cal.nits_per_unit, p.ld_max) * cal.nits_per_unit
+                                * Y[size_t(j)];
+        }, par(nthreads));
         rep.reason = "local: Ward 1994 with a local adaptation luminance, Gaussian sigma " + fmt_num(sigma) + " px ("
                      + (p.adapt_radius_degrees ? fmt_num(p.adapt_radius) + " deg of a " + fmt_num(p.fov_degrees)
                                                       + " deg field"

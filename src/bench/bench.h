@@ -17,4 +17,8 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
 int bench_peers(const std::string& cli, const std::string& shared_hdr, const std::string& work,
                 const std::string& out_md, bool quick);
 
+// Local adaptation on a 4K frame: extra time over the global operator, ours and pfstmo_reinhard02
+// side by side, and the Gaussians against a direct convolution (docs/local.md).
+int bench_local(const std::string& out_md, const std::string& work, bool quick);
+
 }  // namespace otm

@@ -20,6 +20,7 @@ commands:
   bloom [--out FILE] [--quick]                 time the bloom methods side by side (docs/bloom.md)
   engines [--out F] [--csv F] [--quick]        every look through every engine and LUT method
   peers [--shared DIR] [--work DIR] [--out F]  pfstmo_reinhard02, oiiotool --ociolook and ours on the same files
+  local [--work DIR] [--out F] [--quick]       local adaptation's extra time at 4K, ours and pfstmo's (docs/local.md)
 )";
 
 int run(int argc, char** argv)
@@ -36,6 +37,8 @@ int run(int argc, char** argv)
         return bench_peers(cli.string(), a.str("--shared").value_or(""), a.str("--work").value_or("build/bench"),
                            a.str("--out").value_or(""), a.flag("--quick"));
     }
+    if (cmd == "local")
+        return bench_local(a.str("--out").value_or(""), a.str("--work").value_or("build/bench"), a.flag("--quick"));
     if (cmd == "bloom")
         return bench_bloom(a.str("--out").value_or(""), a.flag("--quick"));
     if (cmd == "engines")

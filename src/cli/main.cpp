@@ -642,8 +642,9 @@ int cmd_demo(int argc, char** argv)
     fs::create_directories(dir);
     const std::vector<LookDef> looks = all_looks();
     const int pad = 22;
-    // One row per scene and look, and a last row with the lecture's bloom on the lights scene
-    OIIO::ImageBuf sheet(OIIO::ImageSpec(int(looks.size()) * w, int(scene_list().size() + 1) * (h + pad), 3,
+    // One row per scene and look, a row with the lecture's bloom on the lights scene, and a row
+    // of global against local adaptation on the sunlit interior
+    OIIO::ImageBuf sheet(OIIO::ImageSpec(int(looks.size()) * w, int(scene_list().size() + 2) * (h + pad), 3,
                                          OIIO::TypeDesc::FLOAT));
     OIIO::ImageBufAlgo::zero(sheet);
     bool labelled = true;
@@ -691,6 +692,27 @@ int cmd_demo(int argc, char** argv)
             ++col;
         }
     }
+    ++row;
+    {
+        const Image img = make_scene("sunlit_interior", w, h);
+        int col = 0;
+        for (const char* op : { "reinhard", "ward94" })
+            for (bool local : { false, true }) {
+                Pipeline pl;
+                pl.tone = find_operator(op)->defaults();
+                pl.tone.local = local;
+                const PipelineResult r = run_pipeline(pl, Image(img));
+                const std::string name = std::string(op) + (local ? "_local" : "_global");
+                WriteOptions wo;
+                wo.write_alpha = false;
+                write_image((fs::path(dir) / ("sunlit_interior_" + name + ".png")).string(), r.tone.image, wo);
+                paste_tile(sheet, r.tone.image, col * w, row * (h + pad) + pad);
+                labelled = label(sheet, col * w + 4, row * (h + pad) + 3,
+                                 "sunlit_interior / " + std::string(op) + (local ? " --local" : " global"))
+                           && labelled;
+                ++col;
+            }
+    }
     const std::string sheet_path = (fs::path(dir) / "contact_sheet.png").string();
     Image sheet_img = Image::make(sheet.spec().width, sheet.spec().height);
     if (!sheet.get_pixels(OIIO::ROI(0, sheet.spec().width, 0, sheet.spec().height, 0, 1, 0, 3), OIIO::TypeDesc::FLOAT,
@@ -699,8 +721,9 @@ int cmd_demo(int argc, char** argv)
     WriteOptions wo;
     wo.write_alpha = false;
     write_image(sheet_path, sheet_img, wo);
-    std::printf("wrote %zu tone-mapped PNGs (%zu scenes x %zu looks, and 3 bloom radii) and the contact sheet:\n  %s\n",
-                scene_list().size() * looks.size() + 3, scene_list().size(), looks.size(),
+    std::printf("wrote %zu tone-mapped PNGs (%zu scenes x %zu looks, 3 bloom radii, global and local adaptation) and the "
+                "contact sheet:\n  %s\n",
+                scene_list().size() * looks.size() + 7, scene_list().size(), looks.size(),
                 fs::absolute(sheet_path).string().c_str());
     if (!labelled)
         std::printf("  (no labels: install fonts-dejavu-core for them)\n");

@@ -94,8 +94,10 @@ public:
     // Writes the convolution with width sigma_p into `out` (resized to w x h).
     void convolve(double sigma_p, std::vector<double>& out) const;
 
+    struct Impl;  // local.cpp
+    const Impl& impl() const { return *impl_; }
+
 private:
-    struct Impl;
     Impl* impl_;
 };
 
