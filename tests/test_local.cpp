@@ -4,6 +4,8 @@
 #include "ocio_tonemap/local.h"
 #include "ocio_tonemap/pipeline.h"
 #include "ocio_tonemap/auto.h"
+#include "ocio_tonemap/naming.h"
+#include "ocio_tonemap/plugin.h"
 #include "operators/reinhard/reinhard.h"
 #include "operators/ward94/ward94.h"
 #include "scenes/scenes.h"
@@ -353,4 +355,33 @@ TEST(Local, AutoRecommendsLocalOnlyWhereTheSceneNeedsIt)
             EXPECT_NE(d.reason.find("no local variant"), std::string::npos) << d.reason;
         }
     EXPECT_TRUE(found);
+}
+
+// A host with the config: measure the look, the local step with that setup, then the look on the
+// CPU. Equal to the exact engine's local pipeline within the config's accuracy (README: 2.4e-5
+// display-linear, held to 3e-5 there)
+TEST(Local, PluginHostBeforeTheLookMatchesTheEngine)
+{
+    const auto config = OCIO_NAMESPACE::Config::CreateFromFile(config_path().c_str());
+    const Image scene = make_scene("sunlit_interior", 160, 120);
+    for (const char* look : { "Photographic key 0.18", "Ward 1994" }) {
+        plugin::LookProcessor lp(config, look, names::kSceneLinear, names::kDisplayLinear);
+        Image img = scene;
+        const plugin::Adaptation ad = lp.adapt(img);
+        Params p = lp.look().params;
+        p.local = true;
+        const LocalReport rep = local_adapt(img, ad.setup, p, ad.stats, ad.calibration);
+        EXPECT_TRUE(rep.applied);
+        lp.apply(img);
+        Pipeline pl;
+        pl.tone = p;
+        pl.display = Display::Linear;
+        const PipelineResult ref = run_pipeline(pl, Image(scene));
+        double worst = 0;
+        for (size_t i = 0; i < img.pixel_count(); ++i)
+            for (int c = 0; c < 3; ++c)
+                worst = std::max(worst, std::fabs(std::clamp(double(img.pixel(i)[c]), 0.0, 1.0)
+                                                  - double(ref.tone.image.pixel(i)[c])));
+        EXPECT_LT(worst, 3e-5) << look;
+    }
 }

@@ -153,30 +153,27 @@ struct GaussianBank::Impl {
         while (ky > 1 && std::fabs(hy[size_t(ky - 1)]) < kTransferFloor)
             --ky;
         const double* s = spec.data();
-        OIIO::parallel_for_range(int64_t(0), bands(w, kColBand), [&](int64_t b0, int64_t b1) {
-            for (int64_t b = b0; b < b1; ++b) {
-                const int x0 = int(b) * kColBand, x1 = std::min(w, int(b + 1) * kColBand);
-                if (x0 >= kx) {  // all of this band's spectrum is dropped: its columns are 0
-                    for (int y = 0; y < h; ++y)
-                        std::fill(o + size_t(y) * w + x0, o + size_t(y) * w + x1, 0.0);
+        // The spectrum times H, row by row (contiguous; the columns' strided access is left to
+        // the transforms), then the columns that can be non-zero back
+        std::vector<double> hxn(size_t(w), 0.0);
+        for (int x = 0; x < kx; ++x)
+            hxn[size_t(x)] = hx[size_t(x)] * norm;
+        OIIO::parallel_for_range(int64_t(0), int64_t(h), [&](int64_t y0, int64_t y1) {
+            for (int64_t y = y0; y < y1; ++y) {
+                double* oi = o + size_t(y) * w;
+                if (y >= ky) {
+                    std::fill(oi, oi + w, 0.0);
                     continue;
                 }
-                double hxn[kColBand];
-                for (int x = x0; x < x1; ++x)
-                    hxn[x - x0] = hx[size_t(x)] * norm;
-                for (int y = 0; y < h; ++y) {
-                    double* oi = o + size_t(y) * w;
-                    if (y >= ky) {
-                        std::fill(oi + x0, oi + x1, 0.0);
-                        continue;
-                    }
-                    const double k = hy[size_t(y)];
-                    const double* si = s + size_t(y) * w;
-                    for (int x = x0; x < x1; ++x)
-                        oi[x] = si[x] * (k * hxn[x - x0]);
-                }
-                dct_cols(o, w, h, x0, x1, 3);
+                const double k = hy[size_t(y)];
+                const double* si = s + size_t(y) * w;
+                for (int x = 0; x < w; ++x)
+                    oi[x] = si[x] * (k * hxn[size_t(x)]);
             }
+        }, par(nthreads));
+        OIIO::parallel_for_range(int64_t(0), bands(std::min(kx, w), kColBand), [&](int64_t b0, int64_t b1) {
+            for (int64_t b = b0; b < b1; ++b)
+                dct_cols(o, w, h, int(b) * kColBand, std::min(w, int(b + 1) * kColBand), 3);
         }, par(nthreads));
         OIIO::parallel_for_range(int64_t(0), bands(h, kRowBand), [&](int64_t b0, int64_t b1) {
             for (int64_t b = b0; b < b1; ++b) {
@@ -312,33 +309,32 @@ LocalReport local_adapt(Image& img, const ToneSetup& t, const Params& p, const I
     const int w = img.width, h = img.height;
     const size_t n = img.pixel_count();
     const Vec3 wt = luminance_weights(img.chromaticities);
-    // Luminance of the finite pixels (negative channels as 0); non-finite pixels as 0
-    std::vector<double> Y(n, 0.0);
-    std::vector<uint8_t> finite(n, 0);
+    // Luminance of the finite pixels (negative channels as 0), times the setup's scale for
+    // Reinhard (eq. 2: L); non-finite pixels as 0
+    const bool reinhard = p.op == OperatorId::Reinhard;
+    const double ys = reinhard ? t.scale : 1.0;
+    std::vector<double> Y(n);
+    std::vector<uint8_t> finite(n);
     OIIO::parallel_for_range(int64_t(0), int64_t(n), [&](int64_t i0, int64_t i1) {
         for (int64_t i = i0; i < i1; ++i) {
             const float* c = img.pixel(size_t(i));
-            if (!(std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2])))
-                continue;
-            finite[size_t(i)] = 1;
-            Y[size_t(i)] = wt[0] * std::max(0.0f, c[0]) + wt[1] * std::max(0.0f, c[1]) + wt[2] * std::max(0.0f, c[2]);
+            const bool ok = std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2]);
+            finite[size_t(i)] = ok;
+            Y[size_t(i)] = ok ? ys * (wt[0] * std::max(0.0f, c[0]) + wt[1] * std::max(0.0f, c[1])
+                                      + wt[2] * std::max(0.0f, c[2]))
+                              : 0.0;
         }
     }, par(nthreads));
     // The local display luminance Ld per pixel
     std::vector<double> Ld;
-    if (p.op == OperatorId::Reinhard) {
+    if (reinhard) {
         DodgeBurnOptions o;
         o.key = t.scale * stats.log_average;  // eq. 2: s = a / L~w
         o.scales = p.local_scales;
         o.phi = p.local_phi;
         o.epsilon = p.local_epsilon;
         o.nthreads = nthreads;
-        std::vector<double> L(n);
-        OIIO::parallel_for_range(int64_t(0), int64_t(n), [&](int64_t j0, int64_t j1) {
-            for (int64_t j = j0; j < j1; ++j)
-                L[size_t(j)] = t.scale * Y[size_t(j)];
-        }, par(nthreads));
-        dodge_and_burn(L, w, h, o, Ld, want_scale_map ? &rep.scale_map : nullptr);
+        dodge_and_burn(Y, w, h, o, Ld, want_scale_map ? &rep.scale_map : nullptr);
         rep.reason = "local: Reinhard 2002 dodging-and-burning, " + std::to_string(p.local_scales) + " scales 1.6^i, phi "
                      + fmt_num(p.local_phi) + ", epsilon " + fmt_num(p.local_epsilon) + ", key " + fmt_num(o.key)
                      + " (DCT, exact Gaussians; eq. 9 has no Lwhite)";
@@ -368,7 +364,7 @@ LocalReport local_adapt(Image& img, const ToneSetup& t, const Params& p, const I
             if (!finite[i] || !(Y[i] > 0))
                 continue;
             const double lp = Ld[i] >= 1.0 ? l_top : std::min(t.inverse_curve(Ld[i]), l_top);
-            const double g = (lp / s) / Y[i];
+            const double g = (lp / s) / (Y[i] / ys);
             float* c = img.pixel(i);
             for (int ch = 0; ch < 3; ++ch)
                 c[ch] = float(std::min(double(c[ch]) * g, 3.0e38));
