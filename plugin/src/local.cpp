@@ -135,14 +135,77 @@ using Plane = std::vector<double, DefaultInitAllocator<double>>;  // huge pages 
 // spectrum they multiply: their terms are below 1e-30 of the frame's mean, under double rounding
 constexpr double kTransferFloor = 1e-30;
 
+// Widths up to this (s = 1, 1.6, 2.56 for alpha_1) go by the direct separable sum instead of
+// the transforms: their kernels have at most 2 * 9 + 1 taps with a weight above
+// kTransferFloor, and the two passes cost less than one inverse transform (so no scale costs
+// more than one transform; ocio-tonemap-bench local times each)
+constexpr double kDirectMaxWidth = 0.91;
+
+// Half-width of the taps of width sigma_p whose weight can exceed kTransferFloor:
+// w(n) < erfc((n - 1/2)/sigma_p) / 2 < 1e-30 for (n - 1/2)/sigma_p > 8.3
+int direct_radius(double sigma_p) { return int(std::ceil(8.3 * sigma_p + 0.5)); }
+
 struct GaussianBank::Impl {
     int w, h, nthreads;
-    Plane spec;  // 2D DCT-II of the plane
+    Plane spec;          // 2D DCT-II of the plane
+    const double* src;   // the plane itself (the caller's), for the direct sums
+    mutable Plane tmp;   // the direct sums' row pass
+
+    // The direct separable sum with symmetric reflection, in double: rows into tmp, then
+    // columns (vectorised along the rows) into o
+    void direct(double sigma_p, double* o, const std::function<void(int, int)>& rows) const
+    {
+        const int R = direct_radius(sigma_p);
+        const std::vector<double> k = local_kernel_1d(sigma_p, R);
+        tmp.resize(size_t(w) * size_t(h));
+        auto refl = [](int i, int n) {
+            const int p = 2 * n;
+            i %= p;
+            if (i < 0)
+                i += p;
+            return i < n ? i : p - 1 - i;
+        };
+        OIIO::parallel_for_range(int64_t(0), int64_t(h), [&](int64_t y0, int64_t y1) {
+            for (int64_t y = y0; y < y1; ++y) {
+                const double* in = src + size_t(y) * w;
+                double* out = tmp.data() + size_t(y) * w;
+                for (int x = 0; x < w; ++x) {
+                    double acc = 0;
+                    if (x >= R && x + R < w)
+                        for (int d = -R; d <= R; ++d)
+                            acc += k[size_t(d + R)] * in[x + d];
+                    else
+                        for (int d = -R; d <= R; ++d)
+                            acc += k[size_t(d + R)] * in[refl(x + d, w)];
+                    out[x] = acc;
+                }
+            }
+        }, par(nthreads));
+        OIIO::parallel_for_range(int64_t(0), bands(h, kRowBand), [&](int64_t b0, int64_t b1) {
+            for (int64_t b = b0; b < b1; ++b) {
+                const int y0 = int(b) * kRowBand, y1 = std::min(h, int(b + 1) * kRowBand);
+                for (int y = y0; y < y1; ++y) {
+                    double* out = o + size_t(y) * w;
+                    std::fill(out, out + w, 0.0);
+                    for (int d = -R; d <= R; ++d) {
+                        const double kd = k[size_t(d + R)];
+                        const double* in = tmp.data() + size_t(refl(y + d, h)) * w;
+                        for (int x = 0; x < w; ++x)
+                            out[x] += kd * in[x];
+                    }
+                }
+                if (rows)
+                    rows(y0, y1);
+            }
+        }, par(nthreads));
+    }
 
     // out := the plane convolved with the width-sigma_p profile; rows(y0, y1) is called on a
     // worker once rows [y0, y1) of out are final (while they are in cache)
     void inverse(double sigma_p, double* o, const std::function<void(int, int)>& rows) const
     {
+        if (sigma_p <= kDirectMaxWidth)
+            return direct(sigma_p, o, rows);
         const std::vector<double> hx = local_transfer(sigma_p, w), hy = local_transfer(sigma_p, h);
         // Unnormalised DCT-III after DCT-II gives 2N times the input along each axis
         const double norm = 1.0 / (4.0 * double(w) * double(h));
@@ -187,7 +250,7 @@ struct GaussianBank::Impl {
 };
 
 GaussianBank::GaussianBank(const std::vector<double>& plane, int w, int h, int nthreads)
-    : impl_(new Impl{ w, h, nthreads, Plane(plane.begin(), plane.end()) })
+    : impl_(new Impl{ w, h, nthreads, Plane(plane.begin(), plane.end()), plane.data(), {} })
 {
     if (plane.size() != size_t(w) * size_t(h))
         throw Error("internal: GaussianBank plane of " + std::to_string(plane.size()) + " values for " + std::to_string(w)

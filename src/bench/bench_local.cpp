@@ -163,9 +163,12 @@ int bench_local(const std::string& out_md, const std::string& work, bool quick)
     md << "Gaussians (V_1 at s = 1.6^0 .. 1.6^8, the 9 that 8 scales need) against the direct double-precision "
           "2D convolution at "
        << at.size() << " sampled pixels of this frame: max relative error **" << fmt_num(worst)
-       << "** (goal 1e-4). One forward 2D DCT " << fmt_fixed(forward_t, 3) << " s; one inverse per scale "
-       << fmt_fixed(median(inverse_t), 3) << " s (median; smallest scale " << fmt_fixed(inverse_t.front(), 3)
-       << " s, largest " << fmt_fixed(inverse_t.back(), 3) << " s: the cost does not grow with the scale).\n";
+       << "** (goal 1e-4). One forward 2D DCT " << fmt_fixed(forward_t, 3)
+       << " s; then per scale s = 1.6^0 .. 1.6^8 (direct sums up to 1.6^2, one inverse DCT above; the cost does not "
+          "grow with the scale):";
+    for (double t : inverse_t)
+        md << " " << fmt_fixed(t, 3);
+    md << " s.\n";
     const std::string text = md.str();
     std::fputs(text.c_str(), stdout);
     if (!out_md.empty()) {

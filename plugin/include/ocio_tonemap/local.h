@@ -82,9 +82,10 @@ std::vector<double> local_kernel_1d(double sigma_p, int radius);
 std::vector<double> local_transfer(double sigma_p, int n);
 
 // The plane (w x h, row-major, finite) convolved with the 2D profile R of width sigma_p (alpha
-// s, in pixels; the product of local_kernel_1d in x and y) for each sigma_p of `widths`, with
-// symmetric borders: one forward transform, one inverse per width. `each(i, plane)` receives
-// the i-th result (w x h) in order, and may keep it.
+// s, in pixels; the product of local_kernel_1d in x and y), with symmetric borders: the forward
+// transform once (the constructor), then one inverse per width (convolve). Widths up to 0.91 px
+// (s <= 1.6^2 for alpha_1) take the direct separable sum instead, exact as well and cheaper than
+// a transform. `plane` must outlive the bank.
 class GaussianBank {
 public:
     GaussianBank(const std::vector<double>& plane, int w, int h, int nthreads = 0);
