@@ -195,7 +195,7 @@ TEST(Auto, CliRunsOnlyWhatIsNeededAndWritesTheReport)
     // the report, in order, then the summary line. A bloom or night step would add a line, so
     // the absent texts above are absent because nothing else ran, not because a message changed.
     const std::vector<std::string> lines = lines_of(r.output);
-    ASSERT_EQ(ds.size(), 4u) << js.str();  // night, tone_curve, burn_out, bloom (normalisation has no key)
+    ASSERT_EQ(ds.size(), 5u) << js.str();  // night, tone_curve, burn_out, bloom, local (normalisation has no key)
     ASSERT_EQ(lines.size(), ds.size() + 1) << r.output;
     std::vector<std::string> names;
     for (size_t i = 0; i < ds.size(); ++i) {
@@ -209,7 +209,7 @@ TEST(Auto, CliRunsOnlyWhatIsNeededAndWritesTheReport)
         EXPECT_NE(l.find(" " + value + " "), std::string::npos) << l;
         ASSERT_GE(l.size(), reason.size()) << l;
         EXPECT_EQ(l.substr(l.size() - reason.size()), reason) << l;
-        if (name == "bloom" || name == "night") {
+        if (name == "bloom" || name == "night" || name == "local") {
             EXPECT_EQ(value, "no") << l;
         }
         if (name == "tone_curve") {
@@ -217,7 +217,7 @@ TEST(Auto, CliRunsOnlyWhatIsNeededAndWritesTheReport)
             EXPECT_EQ(reason.rfind("robust range p1..p99.9 is ", 0), 0u) << reason;
         }
     }
-    EXPECT_EQ(names, (std::vector<std::string>{ "night", "tone_curve", "burn_out", "bloom" }));
+    EXPECT_EQ(names, (std::vector<std::string>{ "night", "tone_curve", "burn_out", "bloom", "local" }));
     EXPECT_EQ(lines.back(), "auto (normalize): " + dir + "/overcast.exr -> " + dir + "/o.png") << r.output;
     // Lights: bloom runs; night street: the night model runs
     r = run(quote(cli()) + " apply " + quote(dir + "/lights.exr") + " -o " + quote(dir + "/l.png") + " --operator auto");
@@ -226,6 +226,11 @@ TEST(Auto, CliRunsOnlyWhatIsNeededAndWritesTheReport)
     r = run(quote(cli()) + " apply " + quote(dir + "/night_street.exr") + " -o " + quote(dir + "/n.png") + " --operator auto");
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_NE(r.output.find("auto: night acuity"), std::string::npos) << r.output;
+    // Sunlit interior: local adaptation runs (docs/local.md's rule)
+    r = run(quote(cli()) + " apply " + quote(dir + "/sunlit_interior.exr") + " -o " + quote(dir + "/s.png") + " --operator auto");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("auto: local      yes"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("auto: local: Reinhard 2002 dodging-and-burning"), std::string::npos) << r.output;
     // analyze reports the same recommendation
     r = run(quote(cli()) + " analyze " + quote(dir + "/night_street.exr"));
     EXPECT_NE(r.output.find("night      yes"), std::string::npos) << r.output;
