@@ -134,14 +134,21 @@ TEST(Cli, AnalyzeJsonHasTheContractKeys)
     }
     // Overcast goes to normalisation, which has no key: the photographic operator's automatic key
     // is the top-level auto_key figure, not a decision
-    EXPECT_EQ(names, (std::vector<std::string>{ "night", "tone_curve", "burn_out", "bloom" }));
+    EXPECT_EQ(names, (std::vector<std::string>{ "night", "tone_curve", "burn_out", "bloom", "local" }));
+    ASSERT_TRUE(rec.contains("local"));
+    EXPECT_EQ(rec["local"], false);  // normalisation has no local variant
+    // The local-adaptation figures: the p1..p99 range is the statistics' robust range
+    ASSERT_TRUE(j.contains("local_range_stops") && j.contains("local_crushed_fraction"));
+    EXPECT_DOUBLE_EQ(j["local_range_stops"].get<double>(), j["robust_range_stops"].get<double>());
+    EXPECT_GE(j["local_crushed_fraction"].get<double>(), 0.0);
+    EXPECT_LE(j["local_crushed_fraction"].get<double>(), 1.0);
     ASSERT_TRUE(rec.contains("operator"));
     EXPECT_EQ(rec["operator"], "normalize");  // overcast: range within 2 orders
     ASSERT_TRUE(rec.contains("bloom"));
     EXPECT_EQ(rec["bloom"], false);
     ASSERT_TRUE(rec.contains("night"));
     EXPECT_EQ(rec["night"], false);
-    EXPECT_EQ(j.size(), 21u) << "20 statistics keys and the recommendation";
+    EXPECT_EQ(j.size(), 23u) << "20 statistics keys, the two local-adaptation figures and the recommendation";
 }
 
 TEST(Cli, ApplyEveryOperatorAndDisplay)
