@@ -293,6 +293,15 @@ TEST(Local, OptionsAndErrors)
     p = operator_info(OperatorId::Gamma).defaults();
     p.local = true;
     EXPECT_THROW(validate_local(p), Error);
+    p = operator_info(OperatorId::Reinhard).defaults();
+    p.local = true;
+    p.per_channel = true;  // eq. 9 maps luminance
+    EXPECT_THROW(validate_local(p), Error);
+    p.per_channel = false;
+    p.local_epsilon = 0;
+    EXPECT_THROW(validate_local(p), Error);
+    p.local_epsilon = 0.05;
+    EXPECT_NO_THROW(validate_local(p));
 
     const std::string dir = temp_dir("local_cli");
     const std::string in = dir + "/interior.exr";
