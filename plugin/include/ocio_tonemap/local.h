@@ -36,6 +36,8 @@
 //   H(k) = sum_m sinc(nu + m) exp(-(pi sigma_p (nu + m))^2), nu = k / (2N),
 // so the cost per scale is that of one transform whatever the scale, and the result is the
 // direct double-precision convolution up to rounding (tests/test_local.cpp: 1e-4 relative).
+// The three smallest kernels (at most 19 taps above 1e-30) are direct separable sums in
+// double instead, exact too and cheaper than a transform.
 //
 // Colour and the rest of the pipeline. The step rewrites each pixel's RGB by one factor, so
 // that the global setup's own curve f and scale s, applied per pixel by the engine, give the
@@ -85,7 +87,8 @@ std::vector<double> local_transfer(double sigma_p, int n);
 // s, in pixels; the product of local_kernel_1d in x and y), with symmetric borders: the forward
 // transform once (the constructor), then one inverse per width (convolve). Widths up to 0.91 px
 // (s <= 1.6^2 for alpha_1) take the direct separable sum instead, exact as well and cheaper than
-// a transform. `plane` must outlive the bank.
+// a transform. `plane` must outlive the bank; one convolve at a time per bank (it reuses a
+// buffer), each convolve itself runs on nthreads.
 class GaussianBank {
 public:
     GaussianBank(const std::vector<double>& plane, int w, int h, int nthreads = 0);
