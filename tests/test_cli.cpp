@@ -134,7 +134,14 @@ TEST(Cli, AnalyzeJsonHasTheContractKeys)
     }
     // Overcast goes to normalisation, which has no key: the photographic operator's automatic key
     // is the top-level auto_key figure, not a decision
-    EXPECT_EQ(names, (std::vector<std::string>{ "night", "tone_curve", "burn_out", "bloom" }));
+    EXPECT_EQ(names, (std::vector<std::string>{ "night", "tone_curve", "burn_out", "bloom", "local" }));
+    ASSERT_TRUE(rec.contains("local"));
+    EXPECT_EQ(rec["local"], false);  // normalisation has no local variant
+    // The local-adaptation figures: the p1..p99 range is the statistics' robust range
+    ASSERT_TRUE(j.contains("local_range_stops") && j.contains("local_crushed_fraction"));
+    EXPECT_DOUBLE_EQ(j["local_range_stops"].get<double>(), j["robust_range_stops"].get<double>());
+    EXPECT_GE(j["local_crushed_fraction"].get<double>(), 0.0);
+    EXPECT_LE(j["local_crushed_fraction"].get<double>(), 1.0);
     ASSERT_TRUE(rec.contains("operator"));
     EXPECT_EQ(rec["operator"], "normalize");  // overcast: range within 2 orders
     ASSERT_TRUE(rec.contains("bloom"));
@@ -152,7 +159,7 @@ TEST(Cli, AnalyzeJsonHasTheContractKeys)
     
     ASSERT_TRUE(j.contains("file"));  // the file's layout (windows, channels, parts)
     EXPECT_EQ(j["file"]["data_window"], json({ 0, 0, j["width"].get<int>(), j["height"].get<int>() }));
-    EXPECT_EQ(j.size(), 23u) << "20 statistics keys, the file's layout, the recommendation and the looks";
+    EXPECT_EQ(j.size(), 25u) << "20 statistics keys, the two local-adaptation figures, the file's layout, the recommendation and the looks";
 }
 
 TEST(Cli, ApplyEveryOperatorAndDisplay)
