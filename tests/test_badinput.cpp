@@ -278,7 +278,7 @@ TEST_F(BadInput, Catalogue)
           "ocio-tonemap: --config: " + dir + "/foreign.ocio: has no look 'Normalize' (is it an ocio-tonemap config?)", good },
         { "truncated .ctf in the config", "apply " + in + o + " --engine ocio --config " + quote(dir + "/cfg/config.ocio") + " --look Normalize",
           "ocio-tonemap: --look 'Normalize': OpenColorIO cannot build it (The specified transform file '" + dir
-          + "/cfg/luts/normalize_scale.ctf' could not be loaded. All formats have been tried.", good },
+          + "/cfg/luts/normalize_dynamic.ctf' could not be loaded. All formats have been tried.", good },
     };
     {
         // $OCIO for the one case that needs it (every other case passes --config or the exact engine)
@@ -301,7 +301,7 @@ TEST_F(BadInput, Catalogue)
             spit(dir + "/" + t, d.substr(0, d.size() / 2));
         }
         fs::copy(source_dir() + "/ocio", dir + "/cfg", fs::copy_options::recursive);
-        const std::string lut = dir + "/cfg/luts/normalize_scale.ctf";
+        const std::string lut = dir + "/cfg/luts/normalize_dynamic.ctf";
         ASSERT_TRUE(fs::exists(lut));
         spit(lut, slurp(lut).substr(0, 120));
     }

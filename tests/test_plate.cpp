@@ -486,13 +486,13 @@ TEST(Cli, VersionHelpVerbosityAndExitCodes)
 
 TEST(Cli, ProgressOnLongSteps)
 {
-    // Direct bloom of 240x160 at r = 90 px takes about 5 s
+    // Direct bloom of 240x160 at r = 200 px takes about 5 s (O(N r^2))
     const std::string dir = temp_dir("cli_progress");
     P::Part p;
     p.data = p.display = { { 0, 0 }, { 239, 159 } };
     const std::string in = dir + "/in.exr";
     P::write(in, { p });
-    const std::string base = quote(cli()) + " bloom " + quote(in) + " --radius 90 --method direct -o ";
+    const std::string base = quote(cli()) + " bloom " + quote(in) + " --radius 200 --method direct -o ";
     const RunResult forced = run(base + quote(dir + "/a.exr") + " --progress");
     ASSERT_EQ(forced.code, 0) << forced.output;
     const size_t at = forced.output.find("ocio-tonemap: bloom " + in + ": ");
@@ -500,5 +500,7 @@ TEST(Cli, ProgressOnLongSteps)
     EXPECT_NE(forced.output.find("% ("), std::string::npos) << forced.output;
     // Not a terminal, no --progress: none; -q wins over --progress
     EXPECT_EQ(run(base + quote(dir + "/b.exr")).output.find("% ("), std::string::npos);
-    EXPECT_EQ(run(base + quote(dir + "/c.exr") + " --progress -q").output, "");
+    const RunResult quiet = run(base + quote(dir + "/c.exr") + " --progress -q");
+    EXPECT_EQ(quiet.code, 0);
+    EXPECT_EQ(quiet.output, "");
 }
