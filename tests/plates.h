@@ -60,7 +60,7 @@ inline float colour_value(const std::string& c, int x, int y, int level)
 
 inline float passthrough_value(const std::string& c, int x, int y)
 {
-    const unsigned h = unsigned(x * 73856093) ^ unsigned(y * 19349663) ^ unsigned(c.size() * 83492791);
+    const unsigned h = unsigned(x) * 73856093u ^ unsigned(y) * 19349663u ^ unsigned(c.size()) * 83492791u;
     switch (h % 11) {
     case 0: return std::numeric_limits<float>::quiet_NaN();
     case 1: return std::numeric_limits<float>::infinity();
