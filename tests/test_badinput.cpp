@@ -227,13 +227,18 @@ TEST_F(BadInput, Catalogue)
         { "deep EXR", "apply " + quote(dir + "/deep.exr") + o, "ocio-tonemap: " + dir
           + "/deep.exr: deep image (several samples per pixel) is not supported; flatten it first, e.g. oiiotool " + dir
           + "/deep.exr --flatten -o flat.exr", dir + "/deep.exr" },
-        // Working memory: 1048576 x 256 x (6 B in the file + 96 B working) = 25.5 GiB
+        // Working memory: 1048576 x 256 x (6 B in the file + 96 B working) = 25.5 GiB. Read in bands
+        // of 64 rows (64 x 1048576 x (6 + 2 x 16) B = 2.4 GiB), it is found truncated in the first
         { "memory bomb", "apply " + quote(dir + "/bomb.exr") + o + " --max-memory 16G", "ocio-tonemap: " + dir
-          + "/bomb.exr: 1048576 x 256 pixels need about 25.5 GB of working memory, above the limit of 16.0 GB; pass "
-            "--max-memory 26G to allow it (default: this machine's memory)", dir + "/bomb.exr" },
-        // 32 x 24 x (12 + 96) B = 82944 B = 81.0 KiB
-        { "--max-memory below the frame", "apply " + in + o + " --max-memory 64K", "ocio-tonemap: " + good
-          + ": 32 x 24 pixels need about 81.0 KB of working memory, above the limit of 64.0 KB; pass --max-memory 1G to allow it", good },
+          + "/bomb.exr: cannot read pixels (Failed OpenEXR read: ", dir + "/bomb.exr" },
+        { "memory bomb with bloom", "apply " + quote(dir + "/bomb.exr") + o + " --max-memory 16G --bloom-radius 8",
+          "ocio-tonemap: " + dir + "/bomb.exr: 1048576 x 256 pixels need about 25.5 GB of working memory, above the "
+          "limit of 16.0 GB; pass --max-memory 26G to allow it (default: this machine's memory); a frame above the limit "
+          "is tone-mapped in bands, but not with --bloom-radius (bloom spreads light across the frame)", dir + "/bomb.exr" },
+        // Whole: 32 x 24 x (12 + 96) B = 81.0 KiB; in one band of 24 rows: 24 x 32 x (12 + 2 x 16) B = 33.0 KiB
+        { "--max-memory below one band", "apply " + in + o + " --max-memory 16K", "ocio-tonemap: " + good
+          + ": even in bands of 24 rows, 32 x 24 pixels need about 33.0 KB of working memory, above the limit of 16.0 KB; "
+            "pass --max-memory 1G to allow it", good },
         { "--max-memory not a size", "apply " + in + o + " --max-memory lots", "ocio-tonemap: --max-memory: 'lots' is not a size; "
           "expected a positive number of bytes with an optional K, M, G or T suffix, e.g. 16G", good },
         // 16384 x 16384 x (16 + 96) B = 28 GiB
@@ -241,8 +246,12 @@ TEST_F(BadInput, Catalogue)
           "ocio-tonemap: --size: 16384x16384 frames need about 28.0 GB of working memory, above the limit of 8.0 GB; pass a "
           "smaller --size, or --max-memory 28G to allow it", "" },
         // 100000 x 100000 x (12 B of float RGB + 96 B) = 1.08e12 B = 1005.8 GiB
+        // 1005.8 GB whole: read in bands, its first band is missing
         { "Radiance header of 1e10 pixels", "apply " + quote(dir + "/huge.hdr") + o, "ocio-tonemap: " + dir
-          + "/huge.hdr: 100000 x 100000 pixels need about 1005.8 GB of working memory, above the limit of", dir + "/huge.hdr" },
+          + "/huge.hdr: cannot read pixels (Read error reading pixels on scanline 0)", dir + "/huge.hdr" },
+        { "Radiance header of 1e10 pixels, auto", "apply " + quote(dir + "/huge.hdr") + o + " --operator auto",
+          "ocio-tonemap: " + dir + "/huge.hdr: 100000 x 100000 pixels need about 1005.8 GB of working memory, above the "
+          "limit of", dir + "/huge.hdr" },
         // Truncated TIFFs: libtiff reads the missing strips and tiles as zeros, without an error
         { "truncated TIFF strips", "apply " + quote(dir + "/truncated.tif") + o, "ocio-tonemap: " + dir
           + "/truncated.tif: TIFF file is truncated: strip ", dir + "/truncated.tif" },

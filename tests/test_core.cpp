@@ -588,6 +588,50 @@ TEST(Stats, IdenticalForAnyThreadCount)
     EXPECT_EQ(a.mean, b.mean);
 }
 
+// A frame given in bands of rows gives compute_stats' result bit for bit (the same 64-row
+// reduction bands merged in the same order), with NaN, Inf, zeros and negatives in the frame
+TEST(Stats, AccumulatorInBandsEqualsWholeFrame)
+{
+    Image img = make_scene("sunlit_interior", 300, 517);
+    const float specials[] = { kNaN, kInfF, -kInfF, 0.0f, -1.0f, 1e30f, 1e-40f };
+    for (size_t i = 0; i < 7; ++i)
+        img.pixel(size_t(3 * (i * 29 % 170)) * img.width + 3 * (i * 17 % 100))[i % 3] = specials[i];  // sampled by stride 3
+    const Vec3 w = luminance_weights(rec709_chromaticities());
+    StatsOptions o;
+    o.stride = 3;  // rows counted by their row in the frame, not in the band
+    const ImageStats whole = compute_stats(img, w, o);
+    for (int rows : { 64, 128, 448 }) {
+        StatsAccumulator acc(img.width, img.height, w, o);
+        for (int y0 = 0; y0 < img.height; y0 += rows) {
+            const int n = std::min(rows, img.height - y0);
+            Image band = Image::make(img.width, n);
+            std::copy(img.pixel(size_t(y0) * img.width), img.pixel(size_t(y0) * img.width) + size_t(n) * img.width * 4,
+                      band.rgba.begin());
+            acc.add_rows(band, y0);
+        }
+        const ImageStats b = acc.finish();
+        EXPECT_EQ(std::memcmp(&b.log_average, &whole.log_average, sizeof(double)), 0) << rows;
+        EXPECT_EQ(std::memcmp(&b.mean, &whole.mean, sizeof(double)), 0) << rows;
+        EXPECT_EQ(b.min, whole.min) << rows;
+        EXPECT_EQ(b.max, whole.max) << rows;
+        EXPECT_EQ(b.p1, whole.p1) << rows;
+        EXPECT_EQ(b.p50, whole.p50) << rows;
+        EXPECT_EQ(b.p999, whole.p999) << rows;
+        EXPECT_EQ(b.robust_max, whole.robust_max) << rows;
+        EXPECT_EQ(b.nan_count, 1u) << rows;
+        EXPECT_EQ(b.inf_count, 2u) << rows;
+        EXPECT_EQ(b.finite_count, whole.finite_count) << rows;
+        EXPECT_EQ(b.negative_channel_count, whole.negative_channel_count) << rows;
+    }
+    // Rows out of order, or a band that ends inside a reduction band, are refused
+    StatsAccumulator acc(img.width, img.height, w, o);
+    Image band = Image::make(img.width, 64);
+    EXPECT_THROW(acc.add_rows(band, 64), std::logic_error);
+    Image odd = Image::make(img.width, 10);
+    EXPECT_THROW(acc.add_rows(odd, 0), std::logic_error);
+    EXPECT_THROW(acc.finish(), std::logic_error);
+}
+
 TEST(Stats, PercentileMatchesNumpyLinear)
 {
     // numpy.percentile([1, 2, 3, 4], 25) == 1.75

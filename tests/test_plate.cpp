@@ -504,3 +504,89 @@ TEST(Cli, ProgressOnLongSteps)
     EXPECT_EQ(quiet.code, 0);
     EXPECT_EQ(quiet.output, "");
 }
+
+// A frame above --max-memory is read twice in bands (statistics, then tone map) and written
+// band by band: the file is the one the whole frame gives, channel by channel, attribute by
+// attribute, window by window, for scanline and tiled plates with pass-through channels
+TEST(Plate, AboveMaxMemoryToneMappedInBandsBitIdentical)
+{
+    const std::string dir = temp_dir("plate_bands");
+    P::Part scan = P::vfx_plate();
+    scan.compression = Imf::PIZ_COMPRESSION;
+    scan.data = { { 10, -5 }, { 209, 194 } };  // 200 x 200: 4 bands of 64 rows, the last of 8
+    scan.display = { { 0, 0 }, { 219, 199 } };
+    P::Part tiled = scan;
+    tiled.tile = 48;  // bands of lcm(64, 48) = 192 rows
+    struct Case {
+        std::string name;
+        P::Part part;
+        std::string options;
+    };
+    const std::vector<Case> cases = { { "scan", scan, "--key 0.18" },
+                                      { "scan_normalize", scan, "--operator normalize --depth float" },
+                                      { "tiled", tiled, "--operator ward94" },
+                                      { "tiled_white", tiled, "--key 0.5 --white auto -o-png" } };
+    for (const Case& c : cases) {
+        const std::string in = dir + "/" + c.name + ".exr";
+        P::write(in, { c.part });
+        std::string options = c.options;
+        std::string ext = ".exr";
+        if (const size_t k = options.find(" -o-png"); k != std::string::npos) {
+            options.erase(k);
+            ext = ".png";
+        }
+        const std::string whole = dir + "/" + c.name + "_whole" + ext, bands = dir + "/" + c.name + "_bands" + ext;
+        ok("apply " + quote(in) + " -o " + quote(whole) + " " + options);
+        const std::string log = ok("apply " + quote(in) + " -o " + quote(bands) + " " + options + " --max-memory 4M");
+        EXPECT_NE(log.find("whole is above --max-memory 4.0 MB: read twice in bands of " + std::string(c.part.tile ? "192" : "64")
+                           + " rows"),
+                  std::string::npos)
+            << c.name << ": " << log;
+        const auto sw = specs_of(whole), sb = specs_of(bands);
+        ASSERT_EQ(sw.size(), 1u);
+        ASSERT_EQ(sb.size(), 1u);
+        EXPECT_EQ(sb[0].channelnames, sw[0].channelnames) << c.name;
+        for (int ch = 0; ch < sw[0].nchannels; ++ch) {
+            EXPECT_EQ(sb[0].channelformat(ch), sw[0].channelformat(ch)) << c.name << " " << sw[0].channelnames[ch];
+            EXPECT_EQ(channel_bytes(bands, 0, sw[0].channelnames[ch]), channel_bytes(whole, 0, sw[0].channelnames[ch]))
+                << c.name << " " << sw[0].channelnames[ch];
+        }
+        expect_windows_kept(sw[0], sb[0], c.name);
+        EXPECT_EQ(sb[0].tile_width, sw[0].tile_width) << c.name;
+        EXPECT_EQ(sb[0].tile_height, sw[0].tile_height) << c.name;
+        // Every attribute but the command line, which names --max-memory
+        OIIO::ImageSpec a = sw[0], b = sb[0];
+        a.erase_attribute("ocio-tonemap:command");
+        b.erase_attribute("ocio-tonemap:command");
+        expect_attributes_kept(a, b, c.name);
+        expect_attributes_kept(b, a, c.name);
+    }
+}
+
+// Where a step needs the whole frame, the limit is a one-line error naming that option
+TEST(Plate, AboveMaxMemoryWithWholeFrameStepsIsRefused)
+{
+    const std::string dir = temp_dir("plate_bands_refused");
+    P::Part p = P::vfx_plate();
+    p.data = { { 0, 0 }, { 199, 199 } };
+    p.display = p.data;
+    const std::string in = dir + "/p.exr", out = dir + "/o.exr";
+    P::write(in, { p });
+    const struct {
+        std::string options, why;
+    } cases[] = { { "--bloom-radius 4", "--bloom-radius (bloom spreads light across the frame)" },
+                  { "--local", "--local (local adaptation blurs across the frame)" },
+                  { "--operator night", "--operator night (it measures its own mapped image)" },
+                  { "--operator auto", "--operator auto (its policy measures the whole frame)" } };
+    for (const auto& c : cases) {
+        const auto r = run(cli() + " apply " + quote(in) + " -o " + quote(out) + " --max-memory 2M " + c.options);
+        EXPECT_EQ(r.code, 1) << c.options;
+        const std::string expected_end =
+            "; a frame above the limit is tone-mapped in bands, but not with " + c.why + "\n";
+        ASSERT_GE(r.output.size(), expected_end.size()) << r.output;
+        EXPECT_EQ(r.output.substr(r.output.size() - expected_end.size()), expected_end) << r.output;
+        EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+        EXPECT_NE(r.output.find(in + ": 200 x 200 pixels need about "), std::string::npos) << r.output;
+        EXPECT_FALSE(fs::exists(out));
+    }
+}

@@ -17,7 +17,9 @@
 #include "ocio_tonemap/registry.h"
 #include "ocio_tonemap/pipeline.h"
 #include "ocio_tonemap/encoding.h"
+#include "io/bands.h"
 #include "io/output_file.h"
+#include "pipeline/banded.h"
 #include "io/preflight.h"
 #include "io/write_to.h"
 #include "scenes/scenes.h"
@@ -479,27 +481,37 @@ std::vector<std::string> layout_lines(const FileInfo& f)
 }
 
 // The file's primaries win; otherwise the declared working space.
-Image load(const std::string& path, WorkingSpace ws, bool ws_given, const ReadOptions& ro = {})
+// The input policy of an image read from `path` (`header`: the image, or a banded frame's
+// header): warns once about its primaries and its samples, and returns what every band of it
+// (or the whole image) gets before any step
+BandPrepare input_policy(const std::string& path, const InputInfo& input, const Image& header, WorkingSpace ws,
+                         bool ws_given)
 {
-    step("reading " + path);
-    const InputInfo input = preflight_input(path);
-    Image img = read_image(path, ro);
-    std::fputs(primaries_warning(path, img, ws_given ? std::optional<WorkingSpace>(ws) : std::nullopt, false).c_str(),
+    std::fputs(primaries_warning(path, header, ws_given ? std::optional<WorkingSpace>(ws) : std::nullopt, false).c_str(),
                stderr);
     // Integer samples (PNG, JPEG, 8/16-bit TIFF) are display-encoded: decoded with the sRGB curve
     // (IEC 61966-2-1) to linear [0, 1], unless the file says it is linear
     const std::string cs = OIIO::Strutil::lower(input.color_space);
-    if (input.integer_samples && cs != "linear" && cs.find("lin") != 0 && cs.find("scene_linear") == std::string::npos) {
+    const bool decode =
+        input.integer_samples && cs != "linear" && cs.find("lin") != 0 && cs.find("scene_linear") == std::string::npos;
+    if (decode)
         warn(path + ": " + std::to_string(input.bits) + "-bit integer samples, read as sRGB-encoded and decoded to "
              "linear [0, 1]; tone mapping is for scene-linear HDR (EXR, HDR, PFM)");
-        for (size_t i = 0; i < img.pixel_count(); ++i)
-            for (int c = 0; c < 3; ++c) {
-                float& v = img.pixel(i)[c];
-                v = float(srgb_decode(double(v)));
-            }
-    }
-    if (!img.chromaticities_from_file)
-        img.chromaticities = chromaticities_of(ws);
+    const Chromaticities primaries = header.chromaticities_from_file ? header.chromaticities : chromaticities_of(ws);
+    return [decode, primaries](Image& img) {
+        if (decode)
+            for (size_t i = 0; i < img.pixel_count(); ++i)
+                for (int c = 0; c < 3; ++c) {
+                    float& v = img.pixel(i)[c];
+                    v = float(srgb_decode(double(v)));
+                }
+        img.chromaticities = primaries;
+    };
+}
+
+// The layout lines (-v) or notes of what was read
+void report_layout(const std::string& path, const Image& img)
+{
     if (auto f = file_info(img)) {
         if (g_verbosity >= 2)
             for (const std::string& l : layout_lines(*f))
@@ -508,6 +520,15 @@ Image load(const std::string& path, WorkingSpace ws, bool ws_given, const ReadOp
             for (const std::string& n : f->notes)
                 info(n);
     }
+}
+
+Image load(const std::string& path, WorkingSpace ws, bool ws_given, const ReadOptions& ro = {})
+{
+    step("reading " + path);
+    const InputInfo input = preflight_input(path);
+    Image img = read_image(path, ro);
+    input_policy(path, input, img, ws, ws_given)(img);
+    report_layout(path, img);
     step("working on " + path);
     return img;
 }
@@ -854,6 +875,51 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, OutputFil
     return 0;
 }
 
+// `apply` on a frame above --max-memory: run_pipeline's steps in two reads of the file, a band
+// of rows at a time (pipeline/banded.h), into the same file the whole frame would give
+int apply_in_bands(const Pipeline& pl, const std::string& in, const InputInfo& input, const Options& o,
+                   const ReadOptions& ro, WriteOptions w, OutputTransaction& tx, OutputFile& image_file)
+{
+    step("reading " + in + " in bands");
+    BandReader reader(in, ro);
+    const Image& header = reader.header();
+    const BandPrepare prepare = input_policy(in, input, header, o.ws, o.ws_given);
+    report_layout(in, header);
+    // Bands of about an eighth of the limit (at most 256 MiB), and never above it with the
+    // statistics' 4 bytes per pixel for the percentiles
+    const uint64_t width = uint64_t(header.width), bpp = reader.bytes_per_pixel();
+    const uint64_t band_target = std::min<uint64_t>(max_memory() / 8, uint64_t(256) << 20);
+    const int rows = std::min(header.height, reader.band_rows(int(std::min<uint64_t>(uint64_t(header.height),
+                                                                                     band_target / (width * bpp) + 1))));
+    const bool percentiles = stats_options(pl.tone).percentiles;
+    const uint64_t need = uint64_t(rows) * width * bpp
+                          + (percentiles ? uint64_t(4) * width * uint64_t(header.height) : 0);
+    if (need > max_memory())
+        throw Error(in + ": even in bands of " + std::to_string(rows) + " rows, " + std::to_string(header.width) + " x "
+                    + std::to_string(header.height) + " pixels need about " + format_bytes(need)
+                    + " of working memory, above the limit of " + format_bytes(max_memory()) + "; pass --max-memory "
+                    + format_size_option(need) + " to allow it");
+    step("measuring " + in);
+    const ToneResult m = measure_banded(pl, reader, rows, prepare);
+    w.chromaticities = rec709_chromaticities();
+    w.display_referred = true;
+    w.color_space = display_color_space(pl.display, pl.tone.gamma);
+    add_provenance(w, m, pl.tone);
+    step("tone-mapping " + in);
+    BandWriter writer(image_file, header, w);
+    apply_banded(pl, m, reader, rows, prepare, writer);
+    for (const std::string& n : writer.close())
+        warn(n);
+    if (g_progress)
+        g_progress->done();
+    tx.commit();
+    info(operator_info(pl.tone.op).name() + ": " + in + " -> " + image_file.target());
+    info("  " + m.setup.explain);
+    info("  " + format_bytes(input.working_bytes) + " whole is above --max-memory " + format_bytes(max_memory())
+         + ": read twice in bands of " + std::to_string(rows) + " rows (" + format_bytes(need) + ")");
+    return 0;
+}
+
 int cmd_apply(int argc, char** argv)
 {
     Args a(argc, argv, 2, apply_table(), "apply");
@@ -876,13 +942,22 @@ int cmd_apply(int argc, char** argv)
         for (const char* b : { "--bloom-method", "--bloom-mix", "--bloom-threshold" })
             if (a.has(b))
                 throw UsageError(std::string(b) + ": only with --bloom-radius R");
-    Image img = load(in, o.ws, o.ws_given, read_options(a));
     // Choose the pipeline: the options given, or what the scene's statistics call for
     Pipeline pl;
     pl.tone = o.params;
     pl.display = o.display;
     if (a.has("--bloom-radius"))
         pl.bloom = parse_bloom(a, "--bloom-");
+    // A frame above --max-memory is tone-mapped in bands, where no step needs it whole
+    if (const InputInfo input = preflight_input(in, false); input.working_bytes > max_memory()) {
+        const std::string why = o.auto_operator ? "--operator auto (its policy measures the whole frame)"
+                                                : banded_obstacle(pl);
+        if (!why.empty())
+            throw Error(memory_limit_error(in, input) + "; a frame above the limit is tone-mapped in bands, but not with "
+                        + why);
+        return apply_in_bands(pl, in, input, o, read_options(a), w, tx, image_file);
+    }
+    Image img = load(in, o.ws, o.ws_given, read_options(a));
     std::optional<Recommendation> rec;
     std::optional<ToneResult> measured;  // auto has measured the scene already
     const char* prefix = "";

@@ -9,6 +9,8 @@
 #include <cstring>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <stdexcept>
 
 namespace otm {
 
@@ -43,7 +45,7 @@ double percentile(std::vector<float>& v, double q)
 }
 
 namespace {
-constexpr int kBandRows = 64;
+constexpr int kBandRows = kStatsBandRows;
 constexpr int kBlock = 256;  // pixels per vector block (its buffers stay in L1)
 static_assert(kBlock < 1024, "gather_block_float packs its counts in 10 bits");
 static_assert(kBlock <= 8 * 32, "accumulate_log_sum: at most 32 mantissas per lane per block");
@@ -217,48 +219,73 @@ bool gather_block_float(const float* __restrict px, int n, const float wf[3], fl
 }
 }  // namespace
 
-ImageStats compute_stats(const Image& img, const Vec3& w, const StatsOptions& o)
+struct StatsAccumulator::State {
+    int width = 0, height = 0;
+    Vec3 w{};
+    StatsOptions o;
+    std::vector<Partial> partial;               // one per kBandRows rows of the frame
+    std::vector<std::vector<float>> positives;  // finite Y > 0 of each band, for the percentiles
+    int next_row = 0;
+};
+
+StatsAccumulator::StatsAccumulator(int width, int height, const Vec3& w, const StatsOptions& o)
+    : s_(std::make_unique<State>())
 {
-    const double delta = o.delta;
-    int stride = o.stride;
-    ImageStats s;
-    s.robust_max_percentile = o.robust_max_percentile;
-    s.width = img.width;
-    s.height = img.height;
-    s.delta = delta;
-    stride = std::max(1, stride);
-    const int bands = (img.height + kBandRows - 1) / kBandRows;
-    std::vector<Partial> partial(size_t(std::max(bands, 0)));
-    std::vector<std::vector<float>> positives(partial.size());
+    s_->width = width;
+    s_->height = height;
+    s_->w = w;
+    s_->o = o;
+    s_->o.stride = std::max(1, o.stride);
+    const int bands = (height + kBandRows - 1) / kBandRows;
+    s_->partial.resize(size_t(std::max(bands, 0)));
+    s_->positives.resize(s_->partial.size());
+}
+
+StatsAccumulator::~StatsAccumulator() = default;
+StatsAccumulator::StatsAccumulator(StatsAccumulator&&) noexcept = default;
+StatsAccumulator& StatsAccumulator::operator=(StatsAccumulator&&) noexcept = default;
+
+int StatsAccumulator::next_row() const { return s_->next_row; }
+
+void StatsAccumulator::add_rows(const Image& rows, int y0)
+{
+    State& S = *s_;
+    if (rows.width != S.width || y0 != S.next_row || y0 % kStatsBandRows || y0 + rows.height > S.height
+        || (rows.height % kStatsBandRows && y0 + rows.height != S.height))
+        throw std::logic_error("StatsAccumulator::add_rows: rows out of order");
+    const int stride = S.o.stride;
+    const double delta = S.o.delta;
+    const Vec3& w = S.w;
     const float wf[3] = { float(w[0]), float(w[1]), float(w[2]) };
+    const int b0 = y0 / kBandRows, b1 = (y0 + rows.height + kBandRows - 1) / kBandRows;
 
     // Gather per band, in blocks of kBlock pixels (subsampled pixels are packed first)
     auto band = [&](int64_t bi) {
         Partial p;
-        std::vector<float>& pv = positives[bi];
+        std::vector<float>& pv = S.positives[bi];
         std::vector<float> packed;
-        const int y0 = int(bi) * kBandRows, y1 = std::min(img.height, y0 + kBandRows);
-        for (int y = y0; y < y1; ++y) {
+        const int ya = int(bi) * kBandRows, yb = std::min(S.height, ya + kBandRows);
+        for (int y = ya; y < yb; ++y) {
             if (y % stride)
                 continue;
-            const float* row = img.pixel(size_t(y) * img.width);
-            int count = img.width;
+            const float* row = rows.pixel(size_t(y - y0) * rows.width);
+            int count = rows.width;
             if (stride > 1) {
-                count = (img.width + stride - 1) / stride;
+                count = (rows.width + stride - 1) / stride;
                 packed.resize(size_t(count) * 4);
                 for (int i = 0; i < count; ++i)
                     std::memcpy(&packed[size_t(i) * 4], row + size_t(i) * stride * 4, 4 * sizeof(float));
                 row = packed.data();
             }
-            for (int b0 = 0; b0 < count; b0 += kBlock) {
-                const int nb = std::min(kBlock, count - b0);
-                const float* px = row + size_t(b0) * 4;
-                prefetch_rgba(px + size_t(nb) * 4, std::min(kBlock, count - b0 - nb));
-                if (o.precise || !gather_block_float(px, nb, wf, float(delta), p))
+            for (int k0 = 0; k0 < count; k0 += kBlock) {
+                const int nb = std::min(kBlock, count - k0);
+                const float* px = row + size_t(k0) * 4;
+                prefetch_rgba(px + size_t(nb) * 4, std::min(kBlock, count - k0 - nb));
+                if (S.o.precise || !gather_block_float(px, nb, wf, float(delta), p))
                     for (int i = 0; i < nb; ++i)
                         gather_pixel_double(px + size_t(i) * 4, w, delta, p);
             }
-            if (o.percentiles)
+            if (S.o.percentiles)
                 for (int i = 0; i < count; ++i) {
                     const float* c = row + size_t(i) * 4;
                     if (std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2])) {
@@ -269,15 +296,28 @@ ImageStats compute_stats(const Image& img, const Vec3& w, const StatsOptions& o)
                 }
         }
         finish_log_sum(p);
-        partial[bi] = p;
+        S.partial[bi] = p;
     };
-    const OIIO::paropt opt = par(o.nthreads);
-    OIIO::parallel_for(int64_t(0), int64_t(bands), band, opt);
+    OIIO::parallel_for(int64_t(b0), int64_t(b1), band, par(S.o.nthreads));
+    S.next_row = y0 + rows.height;
+}
+
+ImageStats StatsAccumulator::finish()
+{
+    State& S = *s_;
+    if (S.next_row != S.height)
+        throw std::logic_error("StatsAccumulator::finish: rows missing");
+    const double delta = S.o.delta;
+    ImageStats s;
+    s.robust_max_percentile = S.o.robust_max_percentile;
+    s.width = S.width;
+    s.height = S.height;
+    s.delta = delta;
 
     // Merge in band order
     Partial t;
     size_t npos = 0;
-    for (const Partial& p : partial) {
+    for (const Partial& p : S.partial) {
         t.finite += p.finite;
         t.nan += p.nan;
         t.inf += p.inf;
@@ -289,11 +329,11 @@ ImageStats compute_stats(const Image& img, const Vec3& w, const StatsOptions& o)
         t.min = std::min(t.min, p.min);
         t.max = std::max(t.max, p.max);
     }
-    for (const auto& v : positives)
+    for (const auto& v : S.positives)
         npos += v.size();
     std::vector<float> all;
     all.reserve(npos);
-    for (auto& v : positives) {
+    for (auto& v : S.positives) {
         all.insert(all.end(), v.begin(), v.end());
         std::vector<float>().swap(v);
     }
@@ -315,14 +355,21 @@ ImageStats compute_stats(const Image& img, const Vec3& w, const StatsOptions& o)
         s.min = t.min;
         s.max = t.max;
     }
-    if (t.pos > 0 && o.percentiles) {
+    if (t.pos > 0 && S.o.percentiles) {
         s.p1 = percentile(all, 1.0);
         s.p50 = percentile(all, 50.0);
         s.p99 = percentile(all, 99.0);
         s.p999 = percentile(all, 99.9);
-        s.robust_max = o.robust_max_percentile >= 100.0 ? s.max : percentile(all, o.robust_max_percentile);
+        s.robust_max = S.o.robust_max_percentile >= 100.0 ? s.max : percentile(all, S.o.robust_max_percentile);
     }
     return s;
+}
+
+ImageStats compute_stats(const Image& img, const Vec3& w, const StatsOptions& o)
+{
+    StatsAccumulator acc(img.width, img.height, w, o);
+    acc.add_rows(img, 0);
+    return acc.finish();
 }
 
 }  // namespace otm

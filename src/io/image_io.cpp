@@ -1,4 +1,6 @@
 #include "ocio_tonemap/image_io.h"
+#include "io/bands.h"
+#include "ocio_tonemap/stats.h"
 #include "io/preflight.h"
 #include "io/write_to.h"
 
@@ -24,6 +26,7 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <numeric>
 #include <random>
 #include <system_error>
 
@@ -229,24 +232,32 @@ std::vector<std::string> layer_names(const OIIO::ImageSpec& spec)
     return v;
 }
 
-// Every channel of the current subimage in its own sample type. Scanline files go through
-// read_native_scanlines: ImageInput::read_image allocates a buffer of at least 256 scanlines
-// whatever the image's height (8 GB for a fuzzed 2.7M-pixel-wide float file).
-std::unique_ptr<unsigned char[]> read_native(OIIO::ImageInput& in, int subimage, const OIIO::ImageSpec& spec,
-                                             const std::string& path)
+// Rows y0 .. y0 + rows - 1 (of the data window) of the current subimage, every channel in its
+// own sample type. Scanline files go through read_native_scanlines: ImageInput::read_image
+// allocates a buffer of at least 256 scanlines whatever the image's height (8 GB for a fuzzed
+// 2.7M-pixel-wide float file). Tiled files: y0 and rows on tile boundaries (or the last row).
+std::unique_ptr<unsigned char[]> read_native_rows(OIIO::ImageInput& in, int subimage, const OIIO::ImageSpec& spec,
+                                                  int y0, int rows, const std::string& path)
 {
-    const size_t bytes = spec.pixel_bytes(true) * size_t(spec.width) * size_t(spec.height);
+    const size_t bytes = spec.pixel_bytes(true) * size_t(spec.width) * size_t(rows);
     std::unique_ptr<unsigned char[]> buf(new unsigned char[std::max<size_t>(bytes, 1)]);  // every byte read below
-    const bool ok = spec.tile_width == 0
-                        ? in.read_native_scanlines(subimage, 0, spec.y, spec.y + spec.height, spec.z, 0, spec.nchannels,
-                                                   buf.get())
-                        : in.read_image(subimage, 0, 0, spec.nchannels, OIIO::TypeUnknown, buf.get());
+    const int yb = spec.y + y0, ye = yb + rows;
+    const bool ok = spec.tile_width == 0 ? in.read_native_scanlines(subimage, 0, yb, ye, spec.z, 0, spec.nchannels, buf.get())
+                    : rows == spec.height ? in.read_image(subimage, 0, 0, spec.nchannels, OIIO::TypeUnknown, buf.get())
+                                          : in.read_tiles(subimage, 0, spec.x, spec.x + spec.width, yb, ye, spec.z,
+                                                          spec.z + 1, 0, spec.nchannels, OIIO::TypeUnknown, buf.get());
     if (!ok) {
         std::string err = in.geterror();
         std::replace(err.begin(), err.end(), '\n', ' ');
         throw Error(path + ": cannot read pixels (" + err + ")");
     }
     return buf;
+}
+
+std::unique_ptr<unsigned char[]> read_native(OIIO::ImageInput& in, int subimage, const OIIO::ImageSpec& spec,
+                                             const std::string& path)
+{
+    return read_native_rows(in, subimage, spec, 0, spec.height, path);
 }
 
 void check_size(const OIIO::ImageSpec& spec, const std::string& path)
@@ -258,15 +269,27 @@ void check_size(const OIIO::ImageSpec& spec, const std::string& path)
 
 }  // namespace
 
-Image read_image(const std::string& path, const ReadOptions& ro)
+namespace {
+
+// A file opened on the part, view and layer to read: every part's header, the colour layer's
+// channels, and the layout write_image restores (without pixels)
+struct OpenPart {
+    std::unique_ptr<OIIO::ImageInput> in;
+    std::vector<OIIO::ImageSpec> specs;
+    int chosen = 0;
+    ColourLayer cl;
+    std::shared_ptr<FileLayout> layout;
+};
+
+// nullopt: a luminance/chroma (RY, BY) EXR, which only OpenEXR's RGBA interface reads
+std::optional<OpenPart> open_part(const std::string& path, const ReadOptions& ro)
 {
-    preflight_input(path);  // io/preflight.h: not a regular file, PFM header, working memory
     auto in = OIIO::ImageInput::open(path);
     if (!in) {
         std::string err = OIIO::geterror();
         // OIIO 2.4 refuses subsampled luminance/chroma EXRs; OpenEXR itself reads them
         if (extension(path) == ".exr" && err.find("ubsampled") != std::string::npos)
-            return read_exr_rgba(path);
+            return std::nullopt;
         std::replace(err.begin(), err.end(), '\n', ' ');
         throw Error(path + ": cannot read image (" + (err.empty() ? "unknown format" : err) + ")");
     }
@@ -278,7 +301,7 @@ Image read_image(const std::string& path, const ReadOptions& ro)
         specs.push_back(in->spec());
     if (specs.size() == 1 && needs_exr_rgba(specs[0])) {
         in->close();
-        return read_exr_rgba(path);
+        return std::nullopt;
     }
     for (size_t i = 0; i < specs.size(); ++i)
         if (specs[i].deep)
@@ -375,20 +398,31 @@ Image read_image(const std::string& path, const ReadOptions& ro)
                                   "output with maketx)");
     if (!in->seek_subimage(chosen, 0))
         throw Error(path + ": cannot read part " + describe_part(spec, chosen) + " (" + in->geterror() + ")");
+    for (int c = 0; c < spec.nchannels; ++c)
+        if (c != cl.r && c != cl.g && c != cl.b && c != cl.a) {
+            layout->passthrough.push_back(c);
+            layout->passthrough_bytes += spec.channelformat(c).size();
+        }
+    OpenPart op;
+    op.in = std::move(in);
+    op.specs = std::move(specs);
+    op.chosen = chosen;
+    op.cl = cl;
+    op.layout = std::move(layout);
+    return op;
+}
 
-    // Pixels of the chosen part, every channel in its own type
-    const int nc = spec.nchannels;
-    const size_t w = size_t(spec.width), h = size_t(spec.height), pixel_bytes = spec.pixel_bytes(true);
-    const std::unique_ptr<unsigned char[]> buf = read_native(*in, chosen, spec, path);
+// Native rows (read_native_rows) to the colour layer as RGBA float in `img` (width x rows) and
+// the pass-through channels packed per pixel in `pt` (rows x width x passthrough_bytes)
+void unpack_rows(const unsigned char* buf, int rows, const OIIO::ImageSpec& spec, const ColourLayer& cl,
+                 const FileLayout& L, Image& img, unsigned char* pt)
+{
+    const size_t w = size_t(spec.width), h = size_t(rows), pixel_bytes = spec.pixel_bytes(true);
     const std::vector<size_t> off = channel_offsets(spec);
-
     // Colour to RGBA float, by OIIO's conversion on all threads: R, G, B[, A] in order in one
     // pass where the file has one type, other layouts one channel at a time
-    Image img = Image::make_for_overwrite(spec.width, spec.height);
-    img.has_alpha = cl.a >= 0;
-    img.luminance_only = cl.luminance;
     auto convert = [&](int src_channel, int count, int dst_channel) {
-        OIIO::parallel_convert_image(count, spec.width, spec.height, 1, buf.get() + off[src_channel],
+        OIIO::parallel_convert_image(count, spec.width, rows, 1, buf + off[src_channel],
                                      spec.channelformat(src_channel), OIIO::stride_t(pixel_bytes),
                                      OIIO::stride_t(pixel_bytes * w), OIIO::AutoStride, img.rgba.data() + dst_channel,
                                      OIIO::TypeDesc::FLOAT, 4 * sizeof(float), OIIO::stride_t(4 * sizeof(float) * w),
@@ -411,19 +445,13 @@ Image read_image(const std::string& path, const ReadOptions& ro)
         }, par(0));
 
     // The other channels, bit for bit in their own types
-    for (int c = 0; c < nc; ++c)
-        if (c != cl.r && c != cl.g && c != cl.b && c != cl.a) {
-            layout->passthrough.push_back(c);
-            layout->passthrough_bytes += spec.channelformat(c).size();
-        }
-    if (!layout->passthrough.empty()) {
-        const size_t pb = layout->passthrough_bytes;
-        layout->passthrough_pixels.resize(pb * w * h);
+    if (!L.passthrough.empty()) {
+        const size_t pb = L.passthrough_bytes;
         OIIO::parallel_for(int64_t(0), int64_t(h), [&](int64_t y) {
             for (size_t x = 0; x < w; ++x) {
-                const unsigned char* s = buf.get() + (size_t(y) * w + x) * pixel_bytes;
-                unsigned char* d = layout->passthrough_pixels.data() + (size_t(y) * w + x) * pb;
-                for (int c : layout->passthrough) {
+                const unsigned char* s = buf + (size_t(y) * w + x) * pixel_bytes;
+                unsigned char* d = pt + (size_t(y) * w + x) * pb;
+                for (int c : L.passthrough) {
                     const size_t n = off[c + 1] - off[c];
                     std::memcpy(d, s + off[c], n);
                     d += n;
@@ -431,23 +459,15 @@ Image read_image(const std::string& path, const ReadOptions& ro)
             }
         }, par(0));
     }
+}
 
-    // The other parts, as they are
-    for (size_t i = 0; i < specs.size(); ++i) {
-        RawPart rp;
-        rp.spec = specs[i];
-        if (int(i) != chosen) {
-            check_size(specs[i], path);
-            if (!in->seek_subimage(int(i), 0))
-                throw Error(path + ": cannot read part " + describe_part(specs[i], int(i)) + " (" + in->geterror() + ")");
-            const size_t bytes = specs[i].pixel_bytes(true) * size_t(specs[i].width) * size_t(specs[i].height);
-            auto pb = read_native(*in, int(i), specs[i], path);
-            rp.pixels.assign(pb.get(), pb.get() + bytes);
-        }
-        layout->parts.push_back(std::move(rp));
-    }
-
-    img.source_format = in->format_name();
+// The image's description of itself from the part's header: format, primaries, white
+void read_metadata(Image& img, const OpenPart& op, const std::string& path)
+{
+    const OIIO::ImageSpec& spec = op.specs[op.chosen];
+    img.has_alpha = op.cl.a >= 0;
+    img.luminance_only = op.cl.luminance;
+    img.source_format = op.in->format_name();
     if (const OIIO::ParamValue* c = spec.find_attribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8))) {
         const float* v = static_cast<const float*>(c->data());
         img.chromaticities = { v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7] };
@@ -456,7 +476,46 @@ Image read_image(const std::string& path, const ReadOptions& ro)
     }
     if (const OIIO::ParamValue* wl = spec.find_attribute("whiteLuminance", OIIO::TypeDesc::FLOAT))
         img.white_luminance = *static_cast<const float*>(wl->data());
-    img.file = std::move(layout);
+}
+
+}  // namespace
+
+Image read_image(const std::string& path, const ReadOptions& ro)
+{
+    preflight_input(path);  // io/preflight.h: not a regular file, PFM header, working memory
+    std::optional<OpenPart> opened = open_part(path, ro);
+    if (!opened)
+        return read_exr_rgba(path);
+    OpenPart& op = *opened;
+    OIIO::ImageInput* in = op.in.get();
+    const int chosen = op.chosen;
+    const OIIO::ImageSpec& spec = op.specs[chosen];
+    FileLayout& layout = *op.layout;
+
+    // Pixels of the chosen part, every channel in its own type
+    Image img = Image::make_for_overwrite(spec.width, spec.height);
+    {
+        const std::unique_ptr<unsigned char[]> buf = read_native(*in, chosen, spec, path);
+        layout.passthrough_pixels.resize(layout.passthrough_bytes * size_t(spec.width) * size_t(spec.height));
+        unpack_rows(buf.get(), spec.height, spec, op.cl, layout, img, layout.passthrough_pixels.data());
+    }
+
+    // The other parts, as they are
+    for (size_t i = 0; i < op.specs.size(); ++i) {
+        RawPart rp;
+        rp.spec = op.specs[i];
+        if (int(i) != chosen) {
+            check_size(op.specs[i], path);
+            if (!in->seek_subimage(int(i), 0))
+                throw Error(path + ": cannot read part " + describe_part(op.specs[i], int(i)) + " (" + in->geterror() + ")");
+            const size_t bytes = op.specs[i].pixel_bytes(true) * size_t(op.specs[i].width) * size_t(op.specs[i].height);
+            auto pb = read_native(*in, int(i), op.specs[i], path);
+            rp.pixels.assign(pb.get(), pb.get() + bytes);
+        }
+        layout.parts.push_back(std::move(rp));
+    }
+    read_metadata(img, op, path);
+    img.file = std::move(op.layout);
     return img;
 }
 
@@ -550,24 +609,38 @@ struct OutChannel {
     size_t offset = 0;
 };
 
-void write_part_pixels(OIIO::ImageOutput& o, const OIIO::ImageSpec& spec, const Image& img,
-                       const std::vector<OutChannel>& chans, const FileLayout* L)
+// Rows y0 .. y0 + img.height - 1 of the part `spec` from the RGBA buffer `img` and the
+// pass-through bytes `pt` (img's pixels, packed per pixel as read; nullptr when there are none).
+// The whole part at once goes through write_image; bands through write_scanlines or, for tiled
+// parts, write_tiles (y0 and the height on tile boundaries, but the last band's).
+void write_rows(OIIO::ImageOutput& o, const OIIO::ImageSpec& spec, const Image& img,
+                const std::vector<OutChannel>& chans, const unsigned char* pt, size_t pb, int y0)
 {
     const size_t w = size_t(img.width), h = size_t(img.height);
+    auto put = [&](OIIO::TypeDesc type, const void* data, OIIO::stride_t xstride) {
+        bool ok;
+        if (y0 == 0 && img.height == spec.height)
+            ok = o.write_image(type, data, xstride);
+        else if (spec.tile_width)
+            ok = o.write_tiles(spec.x, spec.x + spec.width, spec.y + y0, spec.y + y0 + img.height, spec.z, spec.z + 1,
+                               type, data, xstride);
+        else
+            ok = o.write_scanlines(spec.y + y0, spec.y + y0 + img.height, spec.z, type, data, xstride);
+        if (!ok)
+            throw std::runtime_error(o.geterror());
+    };
     bool plain = spec.channelformats.empty();
     for (size_t k = 0; k < chans.size(); ++k)
         plain = plain && chans[k].colour == int(k);
     if (plain && spec.format == OIIO::TypeDesc::HALF) {
         // Narrow to half on all threads; OIIO then writes without converting
         const std::vector<Imath::half> hbuf = narrow_to_half_rows(img, int(chans.size()));
-        if (!o.write_image(OIIO::TypeDesc::HALF, hbuf.data()))
-            throw std::runtime_error(o.geterror());
+        put(OIIO::TypeDesc::HALF, hbuf.data(), OIIO::AutoStride);
         return;
     }
     if (plain) {
         // The first channels of the RGBA buffer, by stride (no copy)
-        if (!o.write_image(OIIO::TypeDesc::FLOAT, img.rgba.data(), 4 * sizeof(float)))
-            throw std::runtime_error(o.geterror());
+        put(OIIO::TypeDesc::FLOAT, img.rgba.data(), 4 * sizeof(float));
         return;
     }
     // Native per-channel pixels: colour converted by OIIO, pass-through channels copied as read
@@ -584,11 +657,10 @@ void write_part_pixels(OIIO::ImageOutput& o, const OIIO::ImageSpec& spec, const 
                                          OIIO::TypeDesc::FLOAT, 4 * sizeof(float), OIIO::stride_t(4 * sizeof(float) * w),
                                          OIIO::AutoStride, native.data() + off[k], chans[k].type,
                                          OIIO::stride_t(pixel_bytes), OIIO::stride_t(pixel_bytes * w), OIIO::AutoStride);
-    if (L && !L->passthrough.empty()) {
-        const size_t pb = L->passthrough_bytes;
+    if (pt && pb) {
         OIIO::parallel_for(int64_t(0), int64_t(h), [&](int64_t y) {
             for (size_t x = 0; x < w; ++x) {
-                const unsigned char* s = L->passthrough_pixels.data() + (size_t(y) * w + x) * pb;
+                const unsigned char* s = pt + (size_t(y) * w + x) * pb;
                 unsigned char* d = native.data() + (size_t(y) * w + x) * pixel_bytes;
                 for (size_t k = 0; k < chans.size(); ++k)
                     if (chans[k].colour < 0)
@@ -596,8 +668,41 @@ void write_part_pixels(OIIO::ImageOutput& o, const OIIO::ImageSpec& spec, const 
             }
         }, par(0));
     }
-    if (!o.write_image(OIIO::TypeUnknown, native.data()))
+    put(OIIO::TypeUnknown, native.data(), OIIO::AutoStride);
+}
+
+// What write_image writes: the format's writer, every part's header (the colour part's
+// rebuilt from the file it came from and the options), the colour part's channels, and notes
+struct OutputPlan {
+    std::unique_ptr<OIIO::ImageOutput> o;
+    std::vector<OIIO::ImageSpec> specs;
+    int self = 0;  // the colour part
+    std::vector<OutChannel> chans;
+    const FileLayout* L = nullptr;
+    std::vector<std::string> notes;
+};
+
+OutputPlan plan_output(const std::string& path, const Image& img, const WriteOptions& opt);
+
+// Opens `plan` on the guarded output's temporary file
+void open_output(OutputPlan& plan, const std::string& tmp)
+{
+    OIIO::ImageOutput& o = *plan.o;
+    const bool ok = plan.specs.size() > 1 ? o.open(tmp, int(plan.specs.size()), plan.specs.data())
+                                          : o.open(tmp, plan.specs[0]);
+    if (!ok)
         throw std::runtime_error(o.geterror());
+}
+
+// A writer's failure as one line naming the output; the temporary file removed
+[[noreturn]] void fail_output(OutputPlan& plan, OutputFile& file, std::string err)
+{
+    if (err.empty())
+        err = std::strerror(errno);
+    std::replace(err.begin(), err.end(), '\n', ' ');
+    plan.o.reset();
+    file.discard();
+    throw Error(file.name() + ": cannot write (" + err + ")");
 }
 
 }  // namespace
@@ -611,9 +716,10 @@ std::vector<std::string> write_image(const std::string& path, const Image& img, 
     return notes;
 }
 
-std::vector<std::string> write_image(OutputFile& file, const Image& img, const WriteOptions& opt)
+namespace {
+
+OutputPlan plan_output(const std::string& path, const Image& img, const WriteOptions& opt)
 {
-    const std::string& path = file.target();
     auto o = OIIO::ImageOutput::create(path);
     if (!o)
         throw Error(path + ": cannot write this format (" + extension(path) + ")");
@@ -763,36 +869,163 @@ std::vector<std::string> write_image(OutputFile& file, const Image& img, const W
         }
     }
 
+    OutputPlan plan;
+    plan.o = std::move(o);
+    plan.specs = std::move(specs);
+    plan.self = self;
+    plan.chans = std::move(chans);
+    plan.L = L;
+    plan.notes = std::move(notes);
+    return plan;
+}
+
+}  // namespace
+
+std::vector<std::string> write_image(OutputFile& file, const Image& img, const WriteOptions& opt)
+{
+    OutputPlan plan = plan_output(file.target(), img, opt);
+    const FileLayout* L = plan.L;
     // Into the guarded output's temporary file (beside the target); the caller commits
     const std::string tmp = file.temp_path();
-    std::string err;
     try {
-        bool ok = specs.size() > 1 ? o->open(tmp, int(specs.size()), specs.data())
-                                   : o->open(tmp, specs[0]);
-        if (!ok)
-            throw std::runtime_error(o->geterror());
-        for (size_t i = 0; i < specs.size(); ++i) {
-            if (i > 0 && !o->open(tmp, specs[i], OIIO::ImageOutput::AppendSubimage))
-                throw std::runtime_error(o->geterror());
-            if (int(i) == self)
-                write_part_pixels(*o, specs[i], img, chans, L);
-            else if (!o->write_image(OIIO::TypeUnknown, L->parts[i].pixels.data()))
-                throw std::runtime_error(o->geterror());
+        open_output(plan, tmp);
+        OIIO::ImageOutput& o = *plan.o;
+        for (size_t i = 0; i < plan.specs.size(); ++i) {
+            if (i > 0 && !o.open(tmp, plan.specs[i], OIIO::ImageOutput::AppendSubimage))
+                throw std::runtime_error(o.geterror());
+            if (int(i) == plan.self)
+                write_rows(o, plan.specs[i], img, plan.chans, L ? L->passthrough_pixels.data() : nullptr,
+                           L ? L->passthrough_bytes : 0, 0);
+            else if (!o.write_image(OIIO::TypeUnknown, L->parts[i].pixels.data()))
+                throw std::runtime_error(o.geterror());
         }
-        if (!o->close())
-            throw std::runtime_error(o->geterror());
+        if (!o.close())
+            throw std::runtime_error(o.geterror());
     } catch (const std::exception& e) {
-        err = e.what();
-        if (err.empty())
-            err = std::strerror(errno);
+        fail_output(plan, file, e.what());
     }
-    if (!err.empty()) {
-        std::replace(err.begin(), err.end(), '\n', ' ');
-        o.reset();
-        file.discard();
-        throw Error(file.name() + ": cannot write (" + err + ")");
+    return plan.notes;
+}
+
+}  // namespace otm
+
+// --- Frames in bands (io/bands.h) ---
+
+namespace otm {
+
+struct BandReader::State {
+    std::string path;
+    OpenPart op;
+    Image header;
+};
+
+BandReader::BandReader(const std::string& path, const ReadOptions& ro) : s_(std::make_unique<State>())
+{
+    s_->path = path;
+    std::optional<OpenPart> opened = open_part(path, ro);
+    if (!opened)
+        throw Error(path + ": a luminance/chroma (RY, BY) OpenEXR is read whole, and this one is above --max-memory; "
+                           "pass a larger --max-memory");
+    if (opened->specs.size() > 1)
+        throw Error(path + ": a file of " + std::to_string(opened->specs.size())
+                    + " parts is read whole, and this one is above --max-memory; pass a larger --max-memory, or "
+                      "split the colour part out first (oiiotool " + path + " --subimage NAME -o PART.exr)");
+    s_->op = std::move(*opened);
+    const OIIO::ImageSpec& spec = s_->op.specs[0];
+    check_size(spec, path);
+    s_->op.layout->parts.push_back(RawPart{ spec, {} });
+    Image& h = s_->header;
+    h.width = spec.width;
+    h.height = spec.height;
+    read_metadata(h, s_->op, path);
+    h.file = s_->op.layout;
+}
+
+BandReader::~BandReader() = default;
+
+const Image& BandReader::header() const { return s_->header; }
+
+int BandReader::band_rows(int target) const
+{
+    const OIIO::ImageSpec& spec = s_->op.specs[0];
+    int unit = kStatsBandRows;
+    if (spec.tile_height > 0)
+        unit = std::lcm(unit, spec.tile_height);
+    return std::max(1, target / unit) * unit;
+}
+
+size_t BandReader::bytes_per_pixel() const
+{
+    const OIIO::ImageSpec& spec = s_->op.specs[0];
+    // The file's samples, RGBA float, pass-through; the writer's native copy (at most as much again)
+    return spec.pixel_bytes(true) + 2 * (4 * sizeof(float) + s_->op.layout->passthrough_bytes);
+}
+
+void BandReader::read(int y0, int rows, Image& band, std::vector<unsigned char>& passthrough)
+{
+    const OIIO::ImageSpec& spec = s_->op.specs[0];
+    rows = std::min(rows, spec.height - y0);
+    band.width = spec.width;
+    band.height = rows;
+    band.rgba.resize(size_t(spec.width) * size_t(rows) * 4);
+    const Image& h = s_->header;
+    band.has_alpha = h.has_alpha;
+    band.luminance_only = h.luminance_only;
+    band.chromaticities = h.chromaticities;
+    band.chromaticities_from_file = h.chromaticities_from_file;
+    band.white_luminance = h.white_luminance;
+    band.source_format = h.source_format;
+    passthrough.resize(s_->op.layout->passthrough_bytes * size_t(spec.width) * size_t(rows));
+    const std::unique_ptr<unsigned char[]> buf = read_native_rows(*s_->op.in, 0, spec, y0, rows, s_->path);
+    unpack_rows(buf.get(), rows, spec, s_->op.cl, *s_->op.layout, band, passthrough.data());
+}
+
+struct BandWriter::State {
+    OutputFile* file = nullptr;
+    OutputPlan plan;
+    bool open = false;
+};
+
+BandWriter::BandWriter(OutputFile& file, const Image& header, const WriteOptions& opt) : s_(std::make_unique<State>())
+{
+    s_->file = &file;
+    s_->plan = plan_output(file.target(), header, opt);
+    if (s_->plan.specs.size() != 1)
+        throw Error(file.name() + ": cannot write a file of several parts in bands");
+    try {
+        open_output(s_->plan, file.temp_path());
+    } catch (const std::exception& e) {
+        fail_output(s_->plan, file, e.what());
     }
-    return notes;
+    s_->open = true;
+}
+
+BandWriter::~BandWriter()
+{
+    if (s_ && s_->open) {
+        s_->plan.o.reset();
+        s_->file->discard();
+    }
+}
+
+void BandWriter::write(int y0, const Image& band, const std::vector<unsigned char>& passthrough)
+{
+    const FileLayout* L = s_->plan.L;
+    try {
+        write_rows(*s_->plan.o, s_->plan.specs[0], band, s_->plan.chans, passthrough.data(),
+                   L ? L->passthrough_bytes : 0, y0);
+    } catch (const std::exception& e) {
+        s_->open = false;
+        fail_output(s_->plan, *s_->file, e.what());
+    }
+}
+
+std::vector<std::string> BandWriter::close()
+{
+    s_->open = false;
+    if (!s_->plan.o->close())
+        fail_output(s_->plan, *s_->file, s_->plan.o->geterror());
+    return s_->plan.notes;
 }
 
 }  // namespace otm

@@ -319,7 +319,7 @@ std::string format_size_option(uint64_t b)
     return s;
 }
 
-InputInfo preflight_input(const std::string& path)
+InputInfo preflight_input(const std::string& path, bool check_memory)
 {
     struct stat st {};
     if (::stat(path.c_str(), &st) != 0) {
@@ -388,12 +388,17 @@ InputInfo preflight_input(const std::string& path)
     // Tiled readers convert the whole image to float; scanline readers keep the file's type
     const uint64_t file_bpp = uint64_t(spec.nchannels) * (spec.tile_width ? 4 : widest);
     info.working_bytes = estimate_working_bytes(uint64_t(spec.width), uint64_t(spec.height), file_bpp);
-    if (info.working_bytes > max_memory())
-        throw Error(path + ": " + std::to_string(spec.width) + " x " + std::to_string(spec.height) + " pixels need about "
-                    + format_bytes(info.working_bytes) + " of working memory, above the limit of "
-                    + format_bytes(max_memory()) + "; pass --max-memory " + format_size_option(info.working_bytes)
-                    + " to allow it (default: this machine's memory)");
+    if (check_memory && info.working_bytes > max_memory())
+        throw Error(memory_limit_error(path, info));
     return info;
+}
+
+std::string memory_limit_error(const std::string& path, const InputInfo& info)
+{
+    return path + ": " + std::to_string(info.width) + " x " + std::to_string(info.height) + " pixels need about "
+           + format_bytes(info.working_bytes) + " of working memory, above the limit of " + format_bytes(max_memory())
+           + "; pass --max-memory " + format_size_option(info.working_bytes)
+           + " to allow it (default: this machine's memory)";
 }
 
 std::string depth_problem(const std::string& path, PixelDepth d)

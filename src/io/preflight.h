@@ -23,9 +23,13 @@ struct InputInfo {
 // Refuses, with a one-line otm::Error naming `path`: a missing, empty or unreadable file; a
 // directory, FIFO, device or socket (before any decoder probes it: /dev/zero never ends); a PFM
 // whose scale is 0 or not a number, or that is shorter than its header declares; a deep EXR; an
-// image whose working memory (estimate_working_bytes) exceeds max_memory(). Returns what the
-// header says (format from the magic number, not the extension).
-InputInfo preflight_input(const std::string& path);
+// image whose working memory (estimate_working_bytes) exceeds max_memory(), unless
+// !check_memory (callers that then read it in bands, io/bands.h). Returns what the header says
+// (format from the magic number, not the extension).
+InputInfo preflight_input(const std::string& path, bool check_memory = true);
+// "PATH: W x H pixels need about N of working memory, above the limit of M; pass --max-memory
+// SIZE to allow it (default: this machine's memory)"
+std::string memory_limit_error(const std::string& path, const InputInfo& info);
 
 // OIIO's format name for the first bytes of a file, or "" (Targa and others have no magic).
 std::string format_from_magic(const unsigned char* data, size_t size);

@@ -177,6 +177,9 @@ public:
     // mapped image (night) override; the default is resolve(p, stats, cal).
     virtual ToneSetup resolve_image(const Params& p, const Image& img, const ImageStats& stats,
                                     const Calibration& cal, int nthreads) const;
+    // Whether resolve_image is resolve (the statistics of the scene as given suffice), so that a
+    // frame can be measured and tone-mapped in bands without ever being whole in memory.
+    virtual bool resolves_from_statistics() const { return true; }
 
     // The curve f in double precision (the reference) and its inverse: the scaled L with
     // f(L) = Ld, or +Inf when f never reaches Ld. Default: the identity (values above 1 clip).

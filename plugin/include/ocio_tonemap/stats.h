@@ -21,6 +21,7 @@
 #include "ocio_tonemap/image.h"
 
 #include <cstdint>
+#include <memory>
 
 namespace otm {
 
@@ -65,6 +66,31 @@ struct StatsOptions {
 constexpr double kStatsFloatRel = 1e-6;
 
 ImageStats compute_stats(const Image& img, const Vec3& weights, const StatsOptions& options = {});
+
+// The rows of one reduction band (see "Reduction order" above).
+constexpr int kStatsBandRows = 64;
+
+// compute_stats of a frame given in bands of rows, top to bottom, for frames that do not fit in
+// memory at once: add_rows(rows, y0) takes rows y0 .. y0 + rows.height - 1 of a width x height
+// frame, y0 and rows.height multiples of kStatsBandRows (but the last call's height) and each
+// call starting where the last ended; finish()
+// after the last row gives the result compute_stats gives for the whole frame, bit for bit
+// (the same bands, merged in the same order). Holds one partial sum per band, and with
+// options.percentiles every finite Y > 0 (4 bytes each). Out-of-order rows: std::logic_error.
+class StatsAccumulator {
+public:
+    StatsAccumulator(int width, int height, const Vec3& weights, const StatsOptions& options = {});
+    ~StatsAccumulator();
+    StatsAccumulator(StatsAccumulator&&) noexcept;
+    StatsAccumulator& operator=(StatsAccumulator&&) noexcept;
+    void add_rows(const Image& rows, int y0);
+    int next_row() const;
+    ImageStats finish();
+
+private:
+    struct State;
+    std::unique_ptr<State> s_;
+};
 
 // Linear-interpolation percentile (numpy's default, "type 7") of q in [0,100]; sorts `v` partly.
 double percentile(std::vector<float>& v, double q);

@@ -105,6 +105,7 @@ public:
                     + "), mesopic weight w = " + fmt_num(na.weight) + "; curve on the night-mapped image: " + t.explain;
         return t;
     }
+    bool resolves_from_statistics() const override { return false; }
     double curve(const ToneSetup& t, double L) const override { return curve_op().curve(t, L); }
     double inverse_curve(const ToneSetup& t, double Ld) const override { return curve_op().inverse_curve(t, Ld); }
     void premap(const ToneSetup& t, double rgb[3]) const override
