@@ -435,6 +435,34 @@ TEST(Stats, CountsNaNInfAndZerosWithoutSummingThem)
     EXPECT_TRUE(std::isfinite(s.log_average));
 }
 
+// Negative channels count as 0 in the statistics, as the engine takes them: [5, -1, 5] has
+// Y = 5 (w_R + w_B) (Rec.709 weights from its primaries and D65 at x 0.3127, y 0.3290:
+// 0.2126390 + 0.0721923), not
+// 5 (w_R + w_B) - w_G
+TEST(Stats, NegativeChannelsCountAsZero)
+{
+    const Vec3 w = luminance_weights(rec709_chromaticities());
+    const double expected = 5.0 * (w[0] + w[2]);
+    EXPECT_NEAR(expected, 5.0 * (0.2126390 + 0.0721923), 1e-6);
+    for (bool precise : { false, true }) {
+        Image img = Image::make(300, 1);  // more than one vector block
+        for (size_t i = 0; i < img.pixel_count(); ++i) {
+            img.pixel(i)[0] = 5.0f;
+            img.pixel(i)[1] = -1.0f;
+            img.pixel(i)[2] = 5.0f;
+        }
+        StatsOptions o;
+        o.precise = precise;
+        const ImageStats s = compute_stats(img, w, o);
+        EXPECT_NEAR(s.max, expected, expected * kStatsFloatRel) << precise;
+        EXPECT_NEAR(s.min, expected, expected * kStatsFloatRel) << precise;
+        EXPECT_NEAR(s.p50, expected, expected * 1e-6) << precise;
+        EXPECT_NEAR(s.log_average, expected + o.delta, expected * kStatsFloatRel) << precise;
+        EXPECT_EQ(s.negative_channel_count, 300u) << precise;
+        EXPECT_EQ(s.positive_count, 300u) << precise;
+    }
+}
+
 TEST(Stats, AllBlackImageIsFinite)
 {
     Image img = constant_image(16, 16, 0, 0, 0);
@@ -504,7 +532,9 @@ TEST(Stats, FloatPathMatchesDoubleAcrossTheFloatRange)
         if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])))
             continue;
         ++finite;
-        const long double Y = (long double)w[0] * p[0] + (long double)w[1] * p[1] + (long double)w[2] * p[2];
+        // Negative channels as 0 (stats.h)
+        const long double Y = (long double)w[0] * std::max(p[0], 0.0f) + (long double)w[1] * std::max(p[1], 0.0f)
+                              + (long double)w[2] * std::max(p[2], 0.0f);
         ls += std::log((long double)kDefaultDelta + (Y > 0 ? Y : 0));
     }
     EXPECT_EQ(b.finite_count, finite);

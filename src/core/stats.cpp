@@ -72,7 +72,8 @@ void gather_pixel_double(const float* c, const Vec3& w, double delta, Partial& p
     ++p.finite;
     if (c[0] < 0 || c[1] < 0 || c[2] < 0)
         ++p.negch;
-    const double Y = w[0] * c[0] + w[1] * c[1] + w[2] * c[2];
+    // Negative channels as 0, as the engine takes them (ocio_tonemap/tonemap.h)
+    const double Y = w[0] * std::max(c[0], 0.0f) + w[1] * std::max(c[1], 0.0f) + w[2] * std::max(c[2], 0.0f);
     if (Y > 0) {
         ++p.pos;
         p.min = std::min(p.min, Y);
@@ -180,7 +181,7 @@ bool gather_block_float(const float* __restrict px, int n, const float wf[3], fl
     for (int i = 0; i < n; ++i) {
         const float r = px[4 * i], g = px[4 * i + 1], b = px[4 * i + 2];
         const bool fin = (std::fabs(r) <= kMax) & (std::fabs(g) <= kMax) & (std::fabs(b) <= kMax);
-        const float Y = w0 * r + w1 * g + w2 * b;
+        const float Y = w0 * std::max(r, 0.0f) + w1 * std::max(g, 0.0f) + w2 * std::max(b, 0.0f);  // negatives as 0
         const bool pos = fin & (Y > 0.0f);
         const bool neg = fin & ((r < 0.0f) | (g < 0.0f) | (b < 0.0f));
         const float Yp = pos ? Y : 0.0f;
@@ -289,7 +290,8 @@ void StatsAccumulator::add_rows(const Image& rows, int y0)
                 for (int i = 0; i < count; ++i) {
                     const float* c = row + size_t(i) * 4;
                     if (std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2])) {
-                        const double Y = w[0] * c[0] + w[1] * c[1] + w[2] * c[2];
+                        const double Y = w[0] * std::max(c[0], 0.0f) + w[1] * std::max(c[1], 0.0f)
+                                         + w[2] * std::max(c[2], 0.0f);
                         if (Y > 0)
                             pv.push_back(float(Y));
                     }

@@ -1,6 +1,7 @@
 // Image statistics that drive the adaptive operators, gathered in one pass.
 //
-// Luminance Y = w . RGB with w from the image's primaries (ocio_tonemap/color.h).
+// Luminance Y = w . max(RGB, 0) with w from the image's primaries (ocio_tonemap/color.h):
+// negative channels count as 0, as the engine and the looks' clamp take them.
 // NaN/Inf policy (also used by the engine, see ocio_tonemap/tonemap.h):
 //   - a pixel with a NaN channel, or an infinite channel, is counted (nan_count, inf_count) and
 //     left out of every sum, minimum, maximum and percentile;
