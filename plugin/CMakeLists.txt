@@ -1,7 +1,7 @@
 # otm_ocio: the OCIO adapter (the plugin): config generation from the operator registry, look
 # recognition from the config's tags, measuring for a look, dynamic properties. OCIO only.
 add_library(otm_ocio STATIC src/plugin.cpp ../src/config/naming.cpp ../src/config/config_builder.cpp
-  ../src/config/grades.cpp)
+  ../src/config/grades.cpp ../src/config/merge.cpp)
 add_library(ocio_tonemap::ocio ALIAS otm_ocio)
 target_include_directories(otm_ocio PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -31,6 +31,9 @@ LookProcessor::LookProcessor(OCIO::ConstConfigRcPtr config, const std::string& l
 {
     // Own processor per instance: no cache, so dynamic values are never shared
     auto cfg = config->createEditableCopy();
+    // OCIO 2.1.2's copy drops default_view_transform: without it a scene -> display conversion
+    // takes the first view transform (in the ACES configs a tone scale, so a second one)
+    cfg->setDefaultViewTransformName(config->getDefaultViewTransformName());
     cfg->setProcessorCacheFlags(OCIO::PROCESSOR_CACHE_OFF);
     auto lt = OCIO::LookTransform::Create();
     lt->setSrc(src.c_str());

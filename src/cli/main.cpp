@@ -17,6 +17,7 @@
 #include "ocio_tonemap/registry.h"
 #include "ocio_tonemap/pipeline.h"
 #include "ocio_tonemap/encoding.h"
+#include "config/merge.h"
 #include "io/output_file.h"
 #include "io/preflight.h"
 #include "io/write_to.h"
@@ -70,6 +71,7 @@ commands:
   scenes -o DIR [--size WxH]          write the built-in HDR scenes as EXR
   demo [--out DIR] [--size WxH]       every operator on every built-in scene, PNGs + contact sheet
   make-config DIR                     generate the OCIO config (config.ocio, luts/, grades/) into DIR
+  make-config DIR --base CONFIG       CONFIG (a studio's config) plus our looks and views, into DIR
   help [COMMAND]                      this text, or one command's
 
 global options (before or after the command):
@@ -110,6 +112,11 @@ const OptionSpec kCompressionOption = { "--compression", "NAME[:LEVEL]",
                                         "[the EXR input's, else zip]" };
 const OptionSpec kMaxMemoryOption = { "--max-memory", "SIZE",
                                       "refuse inputs whose working memory exceeds SIZE (e.g. 16G) [this machine's memory]" };
+
+const OptionTable kMakeConfigOwn = {
+    { "--base", "CONFIG", "a studio's config (a file; ocio:// names need OCIO 2.2+) to add our looks and views to" },
+    { "--rename", "", "with --base: add ours as 'NAME 2' where the base has a name of ours [a clash is an error]" },
+};
 
 const OptionTable kApplyOwn = {
     { "-o", "OUT", "output image (PNG, TIFF, EXR, ...)" },
@@ -233,7 +240,9 @@ std::string command_usage(const std::string& cmd)
           &kBloomOwn, true },
         { "scenes", "scenes -o DIR [options]", "write the built-in HDR scenes as EXR", &kScenesOwn, false },
         { "demo", "demo [options]", "every operator on every built-in scene: PNGs and a contact sheet", &kDemoOwn, false },
-        { "make-config", "make-config DIR", "generate the OCIO config (config.ocio + luts/) into DIR", &none, false },
+        { "make-config", "make-config DIR [--base CONFIG [--rename]]",
+          "generate the OCIO config (config.ocio + luts/) into DIR; with --base, CONFIG plus our looks and views",
+          &kMakeConfigOwn, false },
         { "help", "help [COMMAND]", "the usage of every command, or of one", &none, false },
     };
     for (const Doc& d : docs)
@@ -1170,11 +1179,25 @@ int cmd_demo(int argc, char** argv)
     return 0;
 }
 
+int make_merged_config(const std::string& dir, const std::string& base, bool rename)
+{
+    MergeOptions o;
+    o.rename = rename;
+    const MergedConfig m = write_merged_config(dir, base, o);
+    std::printf("%s: wrote %s/config.ocio\n", m.config->getName(), dir.c_str());
+    info(merge_summary(m));
+    return 0;
+}
+
 int cmd_make_config(int argc, char** argv)
 {
-    Args a(argc, argv, 2, {}, "make-config");
+    Args a(argc, argv, 2, kMakeConfigOwn, "make-config");
     if (a.positional.size() != 1)
         throw UsageError("make-config: expected one output folder");
+    if (a.flag("--rename") && !a.has("--base"))
+        throw UsageError("--rename: only with --base");
+    if (auto base = a.str("--base"))
+        return make_merged_config(a.positional[0], *base, a.flag("--rename"));
     write_config(a.positional[0]);
     std::printf("%s: wrote %s/config.ocio\n", config_name().c_str(), a.positional[0].c_str());
     return 0;

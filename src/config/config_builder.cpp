@@ -434,13 +434,8 @@ OCIO::ConfigRcPtr make_config()
     return config;
 }
 
-void write_config(const std::string& dir)
+std::map<std::string, std::string> config_files()
 {
-    std::error_code ec;
-    fs::create_directories(fs::path(dir) / "luts", ec);
-    if (ec)
-        throw Error(dir + ": cannot create the config folder (" + ec.message() + ")");
-    auto config = make_config();
     auto raw = OCIO::Config::CreateRaw();
     std::map<std::string, OCIO::GroupTransformRcPtr> files;
     std::map<std::string, OCIO::GroupTransformRcPtr> grades;
@@ -457,18 +452,31 @@ void write_config(const std::string& dir)
             } else if (file_backed(s) && !files.count(step_file(s)))
                 files[step_file(s)] = step_file_transform(s, l);
         }
-    // The config and its LUTs through the guarded writer, committed together
-    OutputTransaction tx;
+    std::map<std::string, std::string> out;
     for (const auto& [name, g] : files) {
         std::ostringstream os;
         g->write(raw, "Color Transform Format", os);
-        tx.add((fs::path(dir) / "luts" / name).string()).write(os.str());
+        out["luts/" + name] = os.str();
     }
+    for (const auto& [name, g] : grades)
+        out[std::string(kNeutralGradesDir) + "/" + name] = grade_clf_text(g);
+    return out;
+}
+
+void write_config(const std::string& dir)
+{
+    std::error_code ec;
+    fs::create_directories(fs::path(dir) / "luts", ec);
+    if (ec)
+        throw Error(dir + ": cannot create the config folder (" + ec.message() + ")");
+    auto config = make_config();
+    // The config and its LUTs through the guarded writer, committed together
+    OutputTransaction tx;
     fs::create_directories(fs::path(dir) / kNeutralGradesDir, ec);
     if (ec)
         throw Error(dir + ": cannot create the grades folder (" + ec.message() + ")");
-    for (const auto& [name, g] : grades)
-        tx.add((fs::path(dir) / kNeutralGradesDir / name).string()).write(grade_clf_text(g));
+    for (const auto& [rel, text] : config_files())
+        tx.add((fs::path(dir) / rel).string()).write(text);
     std::ostringstream os;
     config->setWorkingDir(dir.c_str());
     config->validate();

@@ -15,6 +15,10 @@ std::string config_name() { return "ocio-tonemap-config-v" + project_version() +
 std::string look_scale_file(const std::string& id) { return id + "_grade.clf"; }
 std::string look_dynamic_file(const std::string& id) { return id + "_dynamic.ctf"; }
 std::string curve_file(const std::string& id) { return "curve_" + id + ".ctf"; }
+std::string merged_name(const std::string& ours) { return "ocio-tonemap " + ours; }
+std::string merged_family() { return "ocio-tonemap"; }
+std::string merged_folder() { return "ocio-tonemap"; }
+std::string merged_config_name(const std::string& base) { return base + "_ocio-tonemap-v" + project_version(); }
 std::string transform_id(const std::string& what) { return "urn:ocio-tonemap:v" + project_version() + ":" + what; }
 
 namespace names {

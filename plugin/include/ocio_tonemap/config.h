@@ -24,6 +24,7 @@
 
 #include <OpenColorIO/OpenColorIO.h>
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -60,6 +61,10 @@ std::vector<std::string> tagged_looks(const OCIO::ConstConfigRcPtr& config);
 
 // The config in memory; its FileTransforms name files in the `luts` search path.
 OCIO::ConfigRcPtr make_config();
+
+// The files the config reads, by path relative to its folder ("luts/curve_reinhard_Y.ctf",
+// "grades/normalize_grade.clf") with their content.
+std::map<std::string, std::string> config_files();
 
 // Writes DIR/config.ocio, DIR/luts/*.ctf and the neutral grades DIR/grades/*.ctf. Throws otm::Error on I/O failure.
 void write_config(const std::string& dir);

@@ -14,6 +14,14 @@ std::string config_name();
 std::string look_scale_file(const std::string& look_id);   // "<id>_grade.clf" (grades)
 std::string look_dynamic_file(const std::string& look_id); // "<id>_dynamic.ctf" (luts)
 std::string curve_file(const std::string& curve_id);       // "curve_<id>.ctf"
+// Our additions to a studio's config (`make-config DIR --base CONFIG`): looks, views and colour
+// spaces "ocio-tonemap <name>" (no " - ": Blender would list "A - B" looks only under a view A),
+// colour-space family "ocio-tonemap", files in DIR/ocio-tonemap/, and the merged config's name
+// "<base name>_ocio-tonemap-v0.2.0".
+std::string merged_name(const std::string& ours);
+std::string merged_family();
+std::string merged_folder();
+std::string merged_config_name(const std::string& base_name);
 // Stable CTF ProcessList ids: "urn:ocio-tonemap:v0.2.0:<what>"
 std::string transform_id(const std::string& what);
 
