@@ -24,6 +24,11 @@ add_test(NAME config.ocio26_parity
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/py/ocio26_parity.py ${PROJECT_BINARY_DIR}/venv
           ${PROJECT_SOURCE_DIR}/ocio/config.ocio $<TARGET_FILE:test_config> ${PROJECT_BINARY_DIR}/test-tmp/ocio26)
 set_tests_properties(config.ocio26_parity PROPERTIES LABELS config SKIP_RETURN_CODE 77)
+# scripts/release.sh: dist/ names, SHA256SUMS, each .ocioz against its folder in OCIO 2.6
+add_test(NAME config.release_dist
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/py/release_dist.py ${PROJECT_BINARY_DIR}/venv ${PROJECT_SOURCE_DIR}
+          ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/test-tmp/release ${PROJECT_VERSION} ${OCIO_TONEMAP_OCIO_PROFILE})
+set_tests_properties(config.release_dist PROPERTIES LABELS config SKIP_RETURN_CODE 77 TIMEOUT 300)
 otm_test(test_plugin plugin)
 # The host API as a host links it: the ocio_tonemap library alone (static, or shared with only
 # OTM_API exported)
