@@ -6,8 +6,11 @@
 #   <ACES config>_ocio-tonemap-vX/            our looks merged into the ACES 1.3 studio and CG
 #                                             configs v1.0.0 (their OCIO 2.1 forms), OCIO 2.1+
 #   <ACES config>_ocio-tonemap-vX.ocioz       the same archived, OCIO 2.2+
-#   ocio-tonemap-vX.ociom + its input config  for `ociomergeconfigs` into the newest ACES
-#                                             configs, OCIO 2.5+ (scripts/ociom.sh)
+#   ocio-tonemap-config-vX_ocio-vY_ociom/     the merge kit for `ociomergeconfigs`, OCIO 2.5+
+#                                             (scripts/ociom.sh)
+#   <newest ACES config>_ocio-tonemap-vX/     the kit merged into ocio://studio-config-latest and
+#                                             ocio://cg-config-latest, OCIO 2.6 (their profile)
+#   <newest ACES config>_ocio-tonemap-vX.ocioz
 #   *.tar.gz                                  each folder, reproducible (sorted, mtime 0)
 #   SHA256SUMS                                of every file above (sha256sum -c SHA256SUMS)
 # Needs build/bin/ocio-tonemap (scripts/setup.sh) and build/venv with the PyPI OpenColorIO wheel
@@ -32,7 +35,7 @@ if [[ -e "$out" ]]; then
 fi
 
 # The ACES configs' own inactive-display warnings, printed at every load, are not ours to fix
-export OCIO_LOGGING_LEVEL="${OCIO_LOGGING_LEVEL:-error}"
+export OCIO_LOGGING_LEVEL="${OCIO_LOGGING_LEVEL:-none}"
 
 stage="$(mktemp -d "${TMPDIR:-/tmp}/otm-release.XXXXXX")"
 trap 'rm -rf "$stage"' EXIT
@@ -61,11 +64,30 @@ for base in studio-config-v1.0.0_aces-v1.3_ocio-v2.1 cg-config-v1.0.0_aces-v1.3_
   names+=("$(place "$stage/merged")")
 done
 
-# The OCIO 2.5+ merge file and its input config (scripts/ociom.sh)
-if [[ -x "$root/scripts/ociom.sh" ]]; then
-  OTM_BUILD="$build" "$root/scripts/ociom.sh" "$stage/ociom" >/dev/null
-  cp -r "$stage/ociom/." "$dist/"
-fi
+# The OCIO 2.5+ merge kit (scripts/ociom.sh), and with it the newest built-in ACES configs
+OTM_BUILD="$build" OTM_VENV="$venv" "$root/scripts/ociom.sh" "$stage/ociom" >/dev/null
+kit="$(basename "${names[0]}")_ociom"
+cp -r "$stage/ociom" "$dist/$kit"
+names+=("$kit")
+version="${names[0]#ocio-tonemap-config-v}"
+version="${version%%_*}"
+for base in studio-config-latest cg-config-latest; do
+  d="$stage/newest"
+  rm -rf "$d"
+  cp -r "$stage/ociom" "$d"
+  kitfile="$(cd "$d" && ls -- *.ociom)"
+  sed -i "s|base: ocio://studio-config-latest|base: ocio://$base|" "$d/$kitfile"
+  (cd "$d" && "$venv/bin/ociomergeconfigs" "$kitfile" --out config.ocio --validate >/dev/null 2>&1) \
+    || die "ociomergeconfigs failed on ocio://$base"
+  rm "$d/$kitfile" "$d"/*_merge-input.ocio
+  "$py" - "$d/config.ocio" "$version" <<'PY'
+import sys, PyOpenColorIO as O
+c = O.Config.CreateFromFile(sys.argv[1])
+c.setName(c.getName() + "_ocio-tonemap-v" + sys.argv[2])  # as make-config --base names it
+open(sys.argv[1], "w").write(c.serialize())
+PY
+  names+=("$(place "$d")")
+done
 
 for n in "${names[@]}"; do
   tar --sort=name --mtime=@0 --owner=0 --group=0 --numeric-owner -C "$dist" -cf - "$n" | gzip -n > "$dist/$n.tar.gz"

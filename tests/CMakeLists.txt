@@ -29,6 +29,11 @@ add_test(NAME config.release_dist
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/py/release_dist.py ${PROJECT_BINARY_DIR}/venv ${PROJECT_SOURCE_DIR}
           ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/test-tmp/release ${PROJECT_VERSION} ${OCIO_TONEMAP_OCIO_PROFILE})
 set_tests_properties(config.release_dist PROPERTIES LABELS config SKIP_RETURN_CODE 77 TIMEOUT 300)
+# scripts/ociom.sh: ociomergeconfigs (OCIO 2.6) with our .ociom into the newest ACES configs
+add_test(NAME config.ociom_merge
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/py/ociom_merge.py ${PROJECT_BINARY_DIR}/venv ${PROJECT_SOURCE_DIR}
+          ${PROJECT_BINARY_DIR} $<TARGET_FILE:ocio-tonemap> ${PROJECT_BINARY_DIR}/test-tmp/ociom)
+set_tests_properties(config.ociom_merge PROPERTIES LABELS config SKIP_RETURN_CODE 77 TIMEOUT 300)
 otm_test(test_plugin plugin)
 # The host API as a host links it: the ocio_tonemap library alone (static, or shared with only
 # OTM_API exported)

@@ -34,6 +34,7 @@ def main():
 
     import PyOpenColorIO as OCIO
 
+    failures = 0
     dist = os.path.join(work, "dist")
     os.makedirs(work, exist_ok=True)
     env = dict(os.environ, OTM_BUILD=build, OTM_VENV=venv)
@@ -45,7 +46,13 @@ def main():
         return 1
     ours = "ocio-tonemap-config-v%s_ocio-v%s" % (version, profile)
     merged = ["%s-config-v1.0.0_aces-v1.3_ocio-v2.1_ocio-tonemap-v%s" % (k, version) for k in ("studio", "cg")]
-    failures = 0
+    # The newest built-in ACES configs through the ociomergeconfigs kit
+    merged += ["%s_ocio-tonemap-v%s" % (OCIO.Config.CreateFromFile("ocio://%s-config-latest" % k).getName(), version)
+               for k in ("studio", "cg")]
+    kit = os.path.join(dist, ours + "_ociom", ours + ".ociom")
+    if not os.path.exists(kit):
+        print("FAIL: dist/%s_ociom/%s.ociom is missing" % (ours, ours))
+        failures += 1
     for name in [ours] + merged:
         for f in (name, name + ".ocioz", name + ".tar.gz"):
             if not os.path.exists(os.path.join(dist, f)):
@@ -75,9 +82,10 @@ def main():
                     out = []
                     for c in (folder, archive):
                         t = OCIO.DisplayViewTransform(src=OCIO.ROLE_SCENE_LINEAR, display=d, view=v)
-                        px = list(pixels)
-                        c.getProcessor(t).getDefaultCPUProcessor().applyRGB(px)
-                        out.append(px)
+                        out.append(list(c.getProcessor(t).getDefaultCPUProcessor().applyRGB(list(pixels))))
+                    if out[0] == pixels and "Raw" not in v:
+                        print("FAIL: %s / %s left the pixels unchanged" % (d, v))
+                        failures += 1
                     worst = max(worst, max(abs(a - b) for a, b in zip(*out)))
                     n += 1
         print("%s: .ocioz vs folder, %d views, worst difference %g" % (name, n, worst))
