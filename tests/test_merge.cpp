@@ -35,6 +35,9 @@ constexpr const char* kBaseLinear709 = "Linear Rec.709 (sRGB)";
 // differ by float rounding (about 1e-6), which can move a value across a rounding boundary
 // (issue: "within 1 8-bit code")
 constexpr int kCode8Tolerance = 1;
+// Blender rounds OCIO's float result to 8 bits (0.5 code); both sides are OCIO 2.1's CPU path in
+// float (measured: 0.500)
+constexpr double kBlenderCode8Tolerance = 0.5 + 1e-3;
 // Display-encoded value of a grey pixel through our view (float output): the LUT's error
 // (3e-5 display-linear, test_config) through the sRGB curve's slope at 0.15 (about 1.3)
 constexpr double kGreyTolerance = 5e-5;
@@ -360,4 +363,33 @@ TEST(Merge, BuiltinNameOnOcio21IsOneLineError)
                              "OpenColorIO 2.2 or later", 0), 0u) << r.output;
     EXPECT_NE(r.output.find("O.Config.CreateFromFile(\"ocio://studio-config-latest\").serialize()"), std::string::npos);
     EXPECT_FALSE(fs::exists(dir + "/out"));
+}
+
+// Blender 3.4 (Debian, OCIO 2.1) loads the merged studio config, lists our views on its sRGB
+// display and renders an ACEScg EXR through one as OCIO's CPU processor does
+TEST(Merge, BlenderRendersOurViewInTheStudioConfig)
+{
+    OTM_REQUIRE_VENV();
+    if (run("command -v blender >/dev/null").code != 0)
+        GTEST_SKIP() << "blender is not installed (apt-get install blender)";
+    const std::string dir = temp_dir("merge_blender");
+    const Image acescg = acescg_scene();
+    write_exr(dir + "/in.exr", acescg, PixelDepth::Float);
+    const std::string view = merged_name(names::kLandingView);
+    const RunResult r = run("OCIO=" + quote(merged_studio21()) + " blender -b --factory-startup --python "
+                            + quote(source_dir() + "/tests/py/blender_merged.py") + " -- " + quote(dir + "/in.exr")
+                            + " " + quote(dir + "/out.png") + " " + quote(kSRGB) + " " + quote(view) + " ACEScg");
+    ASSERT_EQ(r.code, 0) << r.output;
+    ASSERT_NE(r.output.find("OTM saved"), std::string::npos) << r.output;
+    for (const std::string& l : tagged_looks(load(merged_studio21())))
+        EXPECT_NE(r.output.find("|" + l), std::string::npos) << l << " not listed\n" << r.output;
+    const Image got = read_image(dir + "/out.png");
+    const auto want = through(load(merged_studio21()), "ACEScg", kSRGB, view.c_str(), acescg);
+    ASSERT_EQ(got.pixel_count(), acescg.pixel_count());
+    double worst = 0;
+    for (size_t i = 0; i < got.pixel_count(); ++i)
+        for (int c = 0; c < 3; ++c)
+            worst = std::max(worst, std::fabs(double(got.pixel(i)[c]) - std::clamp(double(want[i * 4 + c]), 0.0, 1.0)) * 255);
+    EXPECT_LE(worst, kBlenderCode8Tolerance) << "8-bit codes";
+    std::printf("[ blender ] merged studio config: worst difference %.3f 8-bit codes\n", worst);
 }
