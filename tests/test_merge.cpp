@@ -166,6 +166,13 @@ TEST(Merge, StudioConfigGetsOnlyAdditions)
     EXPECT_EQ(std::string(m->getActiveViews()).rfind(base->getActiveViews(), 0), 0u);
     EXPECT_STREQ(m->getDefaultDisplay(), base->getDefaultDisplay());
     EXPECT_STREQ(m->getInactiveColorSpaces(), base->getInactiveColorSpaces());
+    ASSERT_EQ(m->getFileRules()->getNumEntries(), base->getFileRules()->getNumEntries());
+    for (size_t i = 0; i < base->getFileRules()->getNumEntries(); ++i) {
+        EXPECT_STREQ(m->getFileRules()->getName(i), base->getFileRules()->getName(i));
+        EXPECT_STREQ(m->getFileRules()->getColorSpace(i), base->getFileRules()->getColorSpace(i));
+        EXPECT_STREQ(m->getFileRules()->getPattern(i), base->getFileRules()->getPattern(i));
+        EXPECT_STREQ(m->getFileRules()->getExtension(i), base->getFileRules()->getExtension(i));
+    }
     ASSERT_EQ(m->getNumDisplaysAll(), base->getNumDisplaysAll());
     for (int i = 0; i < base->getNumDisplaysAll(); ++i) {
         const char* d = base->getDisplayAll(i);
