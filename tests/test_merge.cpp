@@ -35,6 +35,9 @@ constexpr const char* kBaseLinear709 = "Linear Rec.709 (sRGB)";
 // differ by float rounding (about 1e-6), which can move a value across a rounding boundary
 // (issue: "within 1 8-bit code")
 constexpr int kCode8Tolerance = 1;
+// The same look through our colour space or the base's: both are ACES2065-1 -> Rec.709 matrices
+// from the same 15-digit Bradford numbers, applied in float (about 1e-7 relative)
+constexpr double kSameMatrixTolerance = 1e-5;
 // Blender rounds OCIO's float result to 8 bits (0.5 code); both sides are OCIO 2.1's CPU path in
 // float (measured: 0.500)
 constexpr double kBlenderCode8Tolerance = 0.5 + 1e-3;
@@ -399,4 +402,66 @@ TEST(Merge, BlenderRendersOurViewInTheStudioConfig)
             worst = std::max(worst, std::fabs(double(got.pixel(i)[c]) - std::clamp(double(want[i * 4 + c]), 0.0, 1.0)) * 255);
     EXPECT_LE(worst, kBlenderCode8Tolerance) << "8-bit codes";
     std::printf("[ blender ] merged studio config: worst difference %.3f 8-bit codes\n", worst);
+}
+
+// A base without a Rec.709 scene-linear space gets ours, placed through its aces_interchange
+// role: the same pixels through our view as with the base's own
+TEST(Merge, BaseWithoutRec709GetsOurLinearSpace)
+{
+    OTM_REQUIRE_VENV();
+    const std::string dir = temp_dir("merge_no709");
+    auto studio = load(studio21());
+    auto base = studio->createEditableCopy();
+    base->setDefaultViewTransformName(studio->getDefaultViewTransformName());  // OCIO 2.1.2's copy drops it
+    base->removeColorSpace(kBaseLinear709);
+    {
+        std::ofstream f(dir + "/base.ocio");
+        base->serialize(f);
+    }
+    const RunResult r = run(cli() + " make-config " + quote(dir + "/out") + " --base " + quote(dir + "/base.ocio"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    auto m = load(dir + "/out/config.ocio");
+    const std::string ours = merged_name(names::kSceneLinear);
+    ASSERT_TRUE(m->getColorSpace(ours.c_str()));
+    EXPECT_STREQ(m->getColorSpace(ours.c_str())->getFamily(), "ocio-tonemap");
+    EXPECT_EQ(m->getNumColorSpaces(OCIO::SEARCH_REFERENCE_SPACE_ALL, OCIO::COLORSPACE_ALL),
+              base->getNumColorSpaces(OCIO::SEARCH_REFERENCE_SPACE_ALL, OCIO::COLORSPACE_ALL) + 1);
+    const std::string look = merged_name(names::kLandingView);
+    EXPECT_EQ(m->getLook(look.c_str())->getProcessSpace(), ours);
+    const Image img = acescg_scene();
+    const auto a = through(m, "ACEScg", kSRGB, look.c_str(), img);
+    const auto b = through(load(merged_studio21()), "ACEScg", kSRGB, look.c_str(), img);
+    double worst = 0;
+    for (size_t i = 0; i < a.size(); ++i)
+        worst = std::max(worst, double(std::fabs(a[i] - b[i])));
+    EXPECT_LE(worst, kSameMatrixTolerance);
+    std::printf("[ merge ] our Linear Rec.709 vs the base's: worst %.3g\n", worst);
+}
+
+// A base that reads an undeclared context variable: declaring ours would break it
+TEST(Merge, UndeclaredContextVariableInBaseIsOneLineError)
+{
+    OTM_REQUIRE_VENV();
+    const std::string dir = temp_dir("merge_vars");
+    auto studio = load(studio21());
+    auto base = studio->createEditableCopy();
+    base->setDefaultViewTransformName(studio->getDefaultViewTransformName());
+    auto look = OCIO::Look::Create();
+    look->setName("Show LUT");
+    look->setProcessSpace("ACEScg");
+    auto f = OCIO::FileTransform::Create();
+    f->setSrc("$SEQ/show.cube");
+    look->setTransform(f);
+    base->addLook(look);
+    {
+        std::ofstream o(dir + "/base.ocio");
+        base->serialize(o);
+    }
+    const RunResult r = run(cli() + " make-config " + quote(dir + "/out") + " --base " + quote(dir + "/base.ocio"));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(r.output, "ocio-tonemap: --base: " + std::string(base->getName())
+                            + " uses the context variable $SEQ without an environment section; declare its "
+                              "variables there first (adding ours would stop OCIO reading undeclared ones from the "
+                              "environment)\n");
+    EXPECT_FALSE(fs::exists(dir + "/out/config.ocio"));
 }

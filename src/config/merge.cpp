@@ -122,6 +122,54 @@ std::set<std::string> variables_used(const std::string& text)
     return v;
 }
 
+// The file paths a config reads: its search path and every FileTransform's src
+void collect_paths(const OCIO::ConstTransformRcPtr& t, std::vector<std::string>& out)
+{
+    if (!t)
+        return;
+    if (auto f = OCIO::DynamicPtrCast<const OCIO::FileTransform>(t))
+        out.push_back(f->getSrc());
+    else if (auto g = OCIO::DynamicPtrCast<const OCIO::GroupTransform>(t))
+        for (int i = 0; i < g->getNumTransforms(); ++i)
+            collect_paths(g->getTransform(i), out);
+}
+
+std::set<std::string> variables_in_paths(const OCIO::ConstConfigRcPtr& c)
+{
+    std::vector<std::string> paths;
+    for (int i = 0; i < c->getNumSearchPaths(); ++i)
+        paths.push_back(c->getSearchPath(i));
+    for (const std::string& n : colour_space_names(c, OCIO::SEARCH_REFERENCE_SPACE_ALL))
+        for (auto dir : { OCIO::COLORSPACE_DIR_TO_REFERENCE, OCIO::COLORSPACE_DIR_FROM_REFERENCE })
+            collect_paths(c->getColorSpace(n.c_str())->getTransform(dir), paths);
+    for (int i = 0; i < c->getNumLooks(); ++i) {
+        auto l = c->getLook(c->getLookNameByIndex(i));
+        collect_paths(l->getTransform(), paths);
+        collect_paths(l->getInverseTransform(), paths);
+    }
+    for (int i = 0; i < c->getNumViewTransforms(); ++i)
+        for (auto dir : { OCIO::VIEWTRANSFORM_DIR_TO_REFERENCE, OCIO::VIEWTRANSFORM_DIR_FROM_REFERENCE })
+            collect_paths(c->getViewTransform(c->getViewTransformNameByIndex(i))->getTransform(dir), paths);
+    for (int i = 0; i < c->getNumNamedTransforms(OCIO::NAMEDTRANSFORM_ALL); ++i) {
+        auto nt = c->getNamedTransform(c->getNamedTransformNameByIndex(OCIO::NAMEDTRANSFORM_ALL, i));
+        for (auto dir : { OCIO::TRANSFORM_DIR_FORWARD, OCIO::TRANSFORM_DIR_INVERSE })
+            collect_paths(nt->getTransform(dir), paths);
+    }
+    std::set<std::string> v;
+    for (const std::string& p : paths)
+        for (const std::string& x : variables_used(p))
+            v.insert(x);
+    return v;
+}
+
+bool declares(const OCIO::ConstConfigRcPtr& c, const std::string& var)
+{
+    for (int i = 0; i < c->getNumEnvironmentVars(); ++i)
+        if (var == c->getEnvironmentVarNameByIndex(i))
+            return true;
+    return false;
+}
+
 std::string description_with(const std::string& desc, const std::string& note)
 {
     // The tag line stays last (recognise_look reads it there)
@@ -227,21 +275,20 @@ MergedConfig merge_into_base(const OCIO::ConstConfigRcPtr& base, const std::stri
     }
 
     // The base's undeclared context variables would stop resolving once it declares ours
-    std::ostringstream base_text;
-    base->serialize(base_text);
+    const std::set<std::string> base_vars = variables_in_paths(base);
     if (base->getNumEnvironmentVars() == 0) {
-        const std::set<std::string> used = variables_used(base_text.str());
+        const std::set<std::string>& used = base_vars;
         if (!used.empty())
             throw Error("--base: " + base_name + " uses the context variable $" + *used.begin()
                         + " without an environment section; declare its variables there first (adding ours "
                           "would stop OCIO reading undeclared ones from the environment)");
     }
     for (const char* v : { kGradesVar })
-        if (base->getEnvironmentVarDefault(v)[0] || variables_used(base_text.str()).count(v))
+        if (declares(base, v) || base_vars.count(v))
             throw Error("--base: " + base_name + " already uses the context variable " + v
                         + ", which the ocio-tonemap looks read their grades through");
     cfg->addEnvironmentVar(kGradesVar, kNeutralGradesDir);
-    if (!variables_used(base_text.str()).count(kShotVar))
+    if (!declares(base, kShotVar))
         cfg->addEnvironmentVar(kShotVar, "");
 
     // Files: DIR/ocio-tonemap/{luts,grades}, after the base's search path. A file name of ours
