@@ -56,11 +56,14 @@ bool have_venv() { return fs::exists(venv_python()); }
                             "studio config cannot be written";                                                  \
     } while (0)
 
-// The ACES studio config v1.0.0 in its OCIO 2.1 form, written once per test run
+// This test's name: each test process writes its own folders (ctest -j runs them side by side)
+std::string test_name() { return ::testing::UnitTest::GetInstance()->current_test_info()->name(); }
+
+// The ACES studio config v1.0.0 in its OCIO 2.1 form, written once per test
 std::string studio21()
 {
     static const std::string path = [] {
-        const std::string dir = temp_dir("merge_base");
+        const std::string dir = temp_dir("merge_base_" + test_name());
         const std::string p = dir + "/studio21.ocio";
         const RunResult r = run(quote(venv_python()) + " -c 'import PyOpenColorIO as O; print(O.Config.CreateFromFile(\""
                                 + kStudio21 + "\").serialize())' > " + quote(p));
@@ -80,7 +83,7 @@ std::string merged(const std::string& base, const std::string& name)
 
 std::string merged_studio21()
 {
-    static const std::string p = merged(studio21(), "merge_studio21");
+    static const std::string p = merged(studio21(), "merge_studio21_" + test_name());
     return p;
 }
 
