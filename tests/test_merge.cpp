@@ -350,6 +350,15 @@ TEST(Merge, NameClashIsOneLineErrorUnlessRename)
     EXPECT_EQ(r.output, "ocio-tonemap: --base: " + std::string(base->getName()) + " already has a look '" + clash
                             + "'; use --rename to add ours as '" + clash + " 2'\n");
     EXPECT_FALSE(fs::exists(dir + "/out/config.ocio"));
+    // Never over the base itself
+    r = run(cli() + " make-config " + quote(dir) + " --base " + quote(dir + "/config.ocio"));
+    EXPECT_EQ(r.code, 1);
+    fs::copy_file(dir + "/base.ocio", dir + "/config.ocio");
+    r = run(cli() + " make-config " + quote(dir) + " --base " + quote(dir + "/config.ocio"));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(r.output, "ocio-tonemap: " + dir + "/config.ocio: is the base config (--base); the merged config never "
+                                                 "replaces it: give another folder\n");
+    EXPECT_FALSE(fs::exists(dir + "/ocio-tonemap"));
     r = run(cli() + " make-config " + quote(dir + "/out") + " --base " + quote(dir + "/base.ocio") + " --rename");
     ASSERT_EQ(r.code, 0) << r.output;
     auto m = load(dir + "/out/config.ocio");

@@ -454,6 +454,10 @@ MergedConfig write_merged_config(const std::string& dir, const std::string& base
 {
     const OCIO::ConstConfigRcPtr base = load_base_config(base_spec);
     const bool builtin = base_spec.rfind("ocio://", 0) == 0;
+    std::error_code same_ec;
+    if (!builtin && fs::equivalent(fs::path(dir) / "config.ocio", base_spec, same_ec))
+        throw Error((fs::path(dir) / "config.ocio").string() + ": is the base config (--base); the merged config "
+                    "never replaces it: give another folder");
     const std::string base_dir = builtin ? dir : fs::absolute(base_spec).parent_path().string();
     MergedConfig m = merge_into_base(base, base_dir, options);
     std::error_code ec;
