@@ -117,30 +117,34 @@ void set_primary(OCIO::DynamicPropertyRcPtr dp, double stops)
 }
 }  // namespace
 
-void set_look_exposure(const OCIO::ConstCPUProcessorRcPtr& processor, double stops)
+namespace {
+
+// The GRADING_PRIMARY property of a CPU processor or a GPU shader description, set to `stops`
+template <class Holder>
+void set_exposure_on(const Holder& holder, double stops, const char* null_error, const char* prefix)
 {
-    if (!processor)
-        throw std::runtime_error("set_look_exposure: null CPU processor");
+    if (!holder)
+        throw std::runtime_error(null_error);
     OCIO::DynamicPropertyRcPtr dp;
     try {
-        dp = processor->getDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY);
+        dp = holder->getDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY);
     } catch (const OCIO::Exception&) {
-        throw std::runtime_error(std::string("set_look_exposure: ") + kNoProperty);
+        throw std::runtime_error(std::string(prefix) + kNoProperty);
     }
     set_primary(dp, stops);
 }
 
+}  // namespace
+
+void set_look_exposure(const OCIO::ConstCPUProcessorRcPtr& processor, double stops)
+{
+    set_exposure_on(processor, stops, "set_look_exposure: null CPU processor", "set_look_exposure: ");
+}
+
 void set_look_exposure(const OCIO::GpuShaderDescRcPtr& shader, double stops)
 {
-    if (!shader)
-        throw std::runtime_error("set_look_exposure: null GPU shader description");
-    OCIO::DynamicPropertyRcPtr dp;
-    try {
-        dp = shader->getDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY);
-    } catch (const OCIO::Exception&) {
-        throw std::runtime_error(std::string("set_look_exposure (GPU shader): ") + kNoProperty);
-    }
-    set_primary(dp, stops);
+    set_exposure_on(shader, stops, "set_look_exposure: null GPU shader description",
+                    "set_look_exposure (GPU shader): ");
 }
 
 const char* version() { return OCIO_TONEMAP_VERSION_STRING; }
