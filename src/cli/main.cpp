@@ -628,18 +628,7 @@ LoadedConfig load_config(const Args& a);
 LookDef recognise(const LoadedConfig& c, const std::string& look);
 
 // The config's looks work in Linear Rec.709
-void to_rec709(Image& img)
-{
-    if (img.chromaticities.approx_equal(rec709_chromaticities(), 1e-5))
-        return;
-    const Mat3 m = rgb_to_rgb(img.chromaticities, rec709_chromaticities());
-    for (size_t i = 0; i < img.pixel_count(); ++i) {
-        float* p = img.pixel(i);
-        const Vec3 v = apply(m, { p[0], p[1], p[2] });
-        p[0] = float(v[0]), p[1] = float(v[1]), p[2] = float(v[2]);
-    }
-    img.chromaticities = rec709_chromaticities();
-}
+void to_rec709(Image& img) { convert_primaries(img, rec709_chromaticities()); }
 
 // analyze --look: what apply --engine ocio --look sets, and the statistics it came from
 nlohmann::ordered_json look_json(const Args& a, const Options& o, Image img)

@@ -24,13 +24,7 @@ std::vector<LookGrade> measure_grades(const OCIO::ConstConfigRcPtr& config, cons
     Image converted;
     if (!src.chromaticities.approx_equal(rec709_chromaticities(), 1e-5)) {
         converted = src;
-        const Mat3 m = rgb_to_rgb(src.chromaticities, rec709_chromaticities());
-        for (size_t i = 0; i < converted.pixel_count(); ++i) {
-            float* p = converted.pixel(i);
-            const Vec3 v = apply(m, { p[0], p[1], p[2] });
-            p[0] = float(v[0]), p[1] = float(v[1]), p[2] = float(v[2]);
-        }
-        converted.chromaticities = rec709_chromaticities();
+        convert_primaries(converted, rec709_chromaticities());
         img = &converted;
     }
     std::vector<LookGrade> out;

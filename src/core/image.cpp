@@ -35,4 +35,17 @@ Image Image::make(int w, int h)
     return img;
 }
 
+void convert_primaries(Image& img, const Chromaticities& dst)
+{
+    if (img.chromaticities.approx_equal(dst, 1e-5))
+        return;
+    const Mat3 m = rgb_to_rgb(img.chromaticities, dst);
+    for (size_t i = 0; i < img.pixel_count(); ++i) {
+        float* p = img.pixel(i);
+        const Vec3 v = apply(m, { p[0], p[1], p[2] });
+        p[0] = float(v[0]), p[1] = float(v[1]), p[2] = float(v[2]);
+    }
+    img.chromaticities = dst;
+}
+
 }  // namespace otm

@@ -106,4 +106,8 @@ struct Image {
     static Image make_for_overwrite(int w, int h);
 };
 
+// The pixels re-expressed in the primaries `dst` (rgb_to_rgb, ocio_tonemap/color.h, applied in
+// double and rounded to float); nothing when they are already in them (within 1e-5 in xy)
+void convert_primaries(Image& img, const Chromaticities& dst);
+
 }  // namespace otm
