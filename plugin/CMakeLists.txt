@@ -12,7 +12,7 @@ set_target_properties(otm_ocio PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # otm_image: image files, the spatial steps (bloom, night blur), the auto policy, the pipeline.
 add_library(otm_image STATIC src/bloom.cpp src/bloom_pocketfft.cpp src/night.cpp src/local.cpp src/auto.cpp
-  ../src/io/image_io.cpp ../src/io/preflight.cpp ../src/pipeline/pipeline.cpp)
+  ../src/io/image_io.cpp ../src/io/preflight.cpp ../src/io/sequence.cpp ../src/pipeline/pipeline.cpp)
 add_library(ocio_tonemap::image ALIAS otm_image)
 target_include_directories(otm_image PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

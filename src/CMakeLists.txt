@@ -9,7 +9,7 @@ add_library(otm_ops STATIC
   core/color.cpp core/encoding.cpp core/image.cpp core/stats.cpp util/format.cpp
   io/output_file.cpp operators/registry.cpp operators/gamma/gamma.cpp operators/normalize/normalize.cpp
   operators/ward94/ward94.cpp operators/reinhard/reinhard.cpp operators/night/night.cpp
-  engine/calibration.cpp engine/tonemap.cpp)
+  engine/calibration.cpp engine/tonemap.cpp ${PROJECT_SOURCE_DIR}/plugin/src/temporal.cpp)
 # Public headers: plugin/include/ocio_tonemap/ only (they include nothing else of ours); src/
 # holds the internal headers, for this tree's targets only
 target_include_directories(otm_ops PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/plugin/include>

@@ -4,6 +4,7 @@
 #include "ocio_tonemap/config.h"
 #include "ocio_tonemap/grades.h"
 #include "ocio_tonemap/plugin.h"
+#include "ocio_tonemap/temporal.h"
 #include "util/format.h"
 
 #include <Imath/half.h>
@@ -144,5 +145,43 @@ void set_look_exposure(const OCIO::GpuShaderDescRcPtr& shader, double stops)
 }
 
 const char* version() { return OCIO_TONEMAP_VERSION_STRING; }
+
+struct ExposureAdapter::Impl {
+    temporal::Adapter adapter;
+};
+
+ExposureAdapter::ExposureAdapter(const TemporalOptions& o)
+{
+    temporal::Options t;
+    t.mode = temporal::Mode::Causal;
+    t.adapt_up = o.adapt_up;
+    t.adapt_down = o.adapt_down;
+    t.cut_threshold = o.cut_threshold;
+    try {
+        temporal::validate(t);
+    } catch (...) {
+        rethrow_one_line("");
+    }
+    impl_ = new Impl{ temporal::Adapter(t) };
+}
+
+ExposureAdapter::~ExposureAdapter() { delete impl_; }
+ExposureAdapter::ExposureAdapter(const ExposureAdapter& o) : impl_(new Impl(*o.impl_)) {}
+ExposureAdapter& ExposureAdapter::operator=(const ExposureAdapter& o)
+{
+    if (this != &o)
+        *impl_ = *o.impl_;
+    return *this;
+}
+
+double ExposureAdapter::update(double stops, double dt, bool cut)
+{
+    temporal::Target t;
+    t.exposure = stops;
+    return impl_->adapter.update(t, dt, cut).exposure;
+}
+
+bool ExposureAdapter::last_was_cut() const { return impl_->adapter.last_was_cut(); }
+void ExposureAdapter::reset() { impl_->adapter.reset(); }
 
 }  // namespace otm

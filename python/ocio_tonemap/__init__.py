@@ -29,7 +29,10 @@ from . import _core
 __version__ = _core.__version__
 Error = _core.Error
 
-__all__ = ["measure", "set_exposure", "look_processor", "tagged_looks", "bundled_config", "Error", "__version__"]
+ExposureAdapter = _core.ExposureAdapter  # a live host's temporal adaptation: update(stops, dt, cut)
+
+__all__ = ["measure", "set_exposure", "look_processor", "tagged_looks", "bundled_config", "ExposureAdapter", "Error",
+           "__version__"]
 
 
 def bundled_config() -> str:

@@ -8,6 +8,8 @@ __version__: str
 
 class Error(ValueError): ...
 
+from ._core import ExposureAdapter as ExposureAdapter
+
 def bundled_config() -> str: ...
 def measure(
     rgb: Union[npt.NDArray[np.float32], npt.NDArray[np.float16]],

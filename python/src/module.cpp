@@ -5,6 +5,7 @@
 #include "ocio_tonemap/grades.h"
 #include "ocio_tonemap/naming.h"
 #include "ocio_tonemap/plugin.h"
+#include "ocio_tonemap/temporal.h"
 #include "util/format.h"
 
 #include <pybind11/numpy.h>
@@ -147,5 +148,27 @@ PYBIND11_MODULE(_core, m)
     m.def("tagged_looks", [](const std::string& config_path) {
         return otm::tagged_looks(OCIO::Config::CreateFromFile(config_path.c_str()));
     }, py::arg("config"), "The names of the config's ocio-tonemap looks, in config order.");
+    // The temporal adapter for hosts that play a shot live (ocio_tonemap/temporal.h)
+    py::class_<otm::temporal::Adapter>(m, "ExposureAdapter",
+                                       "Smooths per-frame exposures (stops) in real time; restarts on a cut.")
+        .def(py::init([](double adapt_up, double adapt_down, double cut_threshold, double fps) {
+                 otm::temporal::Options o;
+                 o.mode = otm::temporal::Mode::Causal;
+                 o.adapt_up = adapt_up, o.adapt_down = adapt_down, o.cut_threshold = cut_threshold, o.fps = fps;
+                 otm::temporal::validate(o);
+                 return otm::temporal::Adapter(o);
+             }),
+             py::arg("adapt_up") = otm::temporal::kDefaultAdaptUp, py::arg("adapt_down") = otm::temporal::kDefaultAdaptDown,
+             py::arg("cut_threshold") = otm::temporal::kDefaultCutThreshold, py::arg("fps") = otm::temporal::kDefaultFps)
+        .def("update", [](otm::temporal::Adapter& a, double stops, std::optional<double> dt, bool cut) {
+                 otm::temporal::Target t;
+                 t.exposure = stops;
+                 return a.update(t, dt ? *dt : 1.0 / a.options().fps, cut).exposure;
+             },
+             py::arg("stops"), py::arg("dt") = py::none(), py::arg("cut") = false,
+             "The stops to set for this frame from its own (measure()[\"exposure_stops\"]); dt: seconds since the "
+             "previous frame [1 / fps]")
+        .def_property_readonly("last_was_cut", &otm::temporal::Adapter::last_was_cut)
+        .def("reset", &otm::temporal::Adapter::reset);
     m.attr("__version__") = otm::project_version();
 }

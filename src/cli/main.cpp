@@ -19,6 +19,8 @@
 #include "ocio_tonemap/encoding.h"
 #include "io/output_file.h"
 #include "io/preflight.h"
+#include "io/sequence.h"
+#include "ocio_tonemap/temporal.h"
 #include "io/write_to.h"
 #include "scenes/scenes.h"
 #include "util/clock.h"
@@ -64,7 +66,8 @@ const char* kCommands = R"(usage: ocio-tonemap [-v|-q] [--progress] COMMAND [opt
 
 commands:
   analyze IN [--json] [--look NAME]   image statistics, the operator they call for, a look's exposure
-  apply IN -o OUT [options]           tone-map one image
+  apply IN -o OUT [options]           tone-map one image, or a sequence (shot.%04d.exr --frames 1001-1100)
+  plan DIR -o PLAN [options]          a shot's temporal adaptation from 'analyze SEQ --stats-dir DIR'
   list                                operators, their options and defaults
   bloom IN -o OUT --radius R [options] the lecture's bloom on scene-linear HDR (writes EXR)
   scenes -o DIR [--size WxH]          write the built-in HDR scenes as EXR
@@ -160,6 +163,40 @@ const OptionTable kAnalyzeOwn = {
     kLayerOption,
     kMaxMemoryOption,
 };
+// Frame sequences (apply, analyze): IN is a pattern, shot.%04d.exr or shot.####.exr
+const OptionTable kShotOptions = {
+    { "--frames", "LIST", "frames of a pattern IN (shot.%04d.exr, shot.####.exr): 1001-1100, 1001-1100x2, 1001,1005,1010-1020 [the files present]" },
+    { "--skip-missing", "", "skip missing frames of --frames, with a warning [a missing frame is an error]" },
+    { "--fps", "FPS", "frames per second, (0, 1000] [the first frame's framesPerSecond, else 24]" },
+};
+// The temporal model (apply SEQ, plan)
+const OptionTable kTemporalOptions = {
+    { "--temporal", "none|causal|centered", "adaptation over time: per frame, causal (previews), centered (zero-phase, final renders) [centered]" },
+    { "--adapt-up", "S", "time constant, seconds, when the exposure rises (the scene got darker), [0, 3600] [1, Unity HDRP]" },
+    { "--adapt-down", "S", "time constant, seconds, when the exposure falls (the scene got brighter), [0, 3600] [0.333, Unity HDRP]" },
+    { "--cut-threshold", "STOPS", "a jump of a frame's exposure target above STOPS is a cut: adaptation restarts, > 0 or inf [1.5]" },
+    { "--cuts", "FILE", "frame numbers that start a new shot (cuts), separated by spaces, commas or lines" },
+};
+const OptionTable kPlanOwn = [] {
+    OptionTable t = { { "-o", "PLAN", "the plan: per-frame exposures (JSON) for 'apply SEQ --plan PLAN'" } };
+    t.insert(t.end(), kTemporalOptions.begin(), kTemporalOptions.end());
+    t.push_back({ "--fps", "FPS", "frames per second, (0, 1000] [the frames' framesPerSecond, else 24]" });
+    t.push_back({ "--write-grades", "DIR", "one grade folder per frame, DIR/FRAME (OTM_GRADES=DIR/FRAME in stock OCIO hosts)" });
+    t.push_back({ "--config", "PATH", "the config whose looks --write-grades names [$OCIO, else the bundled ocio/config.ocio]" });
+    return t;
+}();
+OptionTable concat(OptionTable a, const OptionTable& b)
+{
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+}
+// apply's own options, sequences included
+const OptionTable& apply_own()
+{
+    static const OptionTable t = concat(concat(concat(kApplyOwn, kShotOptions), kTemporalOptions),
+                                        { { "--plan", "PLAN", "a sequence's exposures from 'plan': render any --frames of the shot alone" } });
+    return t;
+}
 const OptionTable kScenesOwn = { { "-o", "DIR", "output folder" }, { "--size", "WxH", "[640x480]" }, kMaxMemoryOption };
 const OptionTable kDemoOwn = { { "--out", "DIR", "[out]" }, { "--size", "WxH", "[320x240]" }, kMaxMemoryOption };
 
@@ -173,7 +210,7 @@ OptionTable with_operator_options(OptionTable t)
 
 const OptionTable& apply_table()
 {
-    static const OptionTable t = with_operator_options(kApplyOwn);
+    static const OptionTable t = with_operator_options(apply_own());
     return t;
 }
 
@@ -191,7 +228,11 @@ const OptionTable& analyze_table()
         for (const OptionSpec& o : operator_options())
             if (o.flag == "--nits-per-unit" || o.flag == "--delta")
                 v.push_back(o);
-        return v;
+        // A sequence's --stats-dir records the targets of the operator 'apply' will use
+        v = concat(v, kShotOptions);
+        v.push_back({ "--stats-dir", "DIR", "with a frame pattern IN: one statistics file per frame into DIR, for 'plan'" });
+        v.push_back({ "--operator", "NAME", "with --stats-dir: the operator (and its options below) apply will use [the default operator]" });
+        return with_operator_options(v);
     }();
     return t;
 }
@@ -208,7 +249,7 @@ const char* kEnvironment = "\nenvironment:\n  OCIO                              
 
 std::string usage()
 {
-    return with_default_operator(std::string(kCommands) + "\napply options:\n" + usage_lines(kApplyOwn)
+    return with_default_operator(std::string(kCommands) + "\napply options:\n" + usage_lines(apply_own())
                                  + "\nbloom options:\n" + usage_lines(kBloomOwn) + "\nanalyze options:\n"
                                  + usage_lines(analyze_table()) + "\noperator options (apply; bloom, for --threshold):\n"
                                  + usage_lines(operator_options()) + kEnvironment);
@@ -227,7 +268,8 @@ std::string command_usage(const std::string& cmd)
     static const OptionTable none;
     const Doc docs[] = {
         { "analyze", "analyze IN [options]", "image statistics and the operator they call for", &analyze_table(), false },
-        { "apply", "apply IN -o OUT [options]", "tone-map one image", &kApplyOwn, true },
+        { "apply", "apply IN -o OUT [options]", "tone-map one image, or a sequence (IN and OUT frame patterns)", &apply_own(), true },
+        { "plan", "plan DIR -o PLAN [options]", "the temporal model over a shot's per-frame statistics (analyze SEQ --stats-dir DIR)", &kPlanOwn, false },
         { "list", "list", "operators, their options and defaults, and the config's looks", &none, false },
         { "bloom", "bloom IN -o OUT --radius R [options]", "the lecture's bloom on scene-linear HDR (EXR or HDR out)",
           &kBloomOwn, true },
@@ -639,9 +681,15 @@ nlohmann::ordered_json look_json(const Args& a, const Options& o, Image img)
     return j;
 }
 
+std::optional<FramePattern> sequence_input(const Args& a, const std::string& cmd);
+int analyze_shot(const Args& a, const FramePattern& pattern);
+int apply_shot(const Args& a, const FramePattern& pattern);
+
 int cmd_analyze(int argc, char** argv)
 {
     Args a(argc, argv, 2, analyze_table(), "analyze");
+    if (const auto seq = sequence_input(a, "analyze"))
+        return analyze_shot(a, *seq);
     if (a.positional.size() != 1)
         throw UsageError("analyze: expected one input file, got " + std::to_string(a.positional.size()));
     Options o = parse_options(a);
@@ -857,6 +905,8 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, OutputFil
 int cmd_apply(int argc, char** argv)
 {
     Args a(argc, argv, 2, apply_table(), "apply");
+    if (const auto seq = sequence_input(a, "apply"))
+        return apply_shot(a, *seq);
     const auto [in, out] = input_and_output(a, "apply");
     Options o = parse_options(a);
     if (a.has("--report") && !o.auto_operator)
@@ -1195,6 +1245,454 @@ std::string one_line(const std::string& m)
     return s;
 }
 
+// ---- Shots: frame sequences, temporal adaptation, the two-pass farm workflow (docs/shots.md) ----
+
+// The stats-dir file of one frame
+std::string frame_stats_file(const std::string& dir, int frame)
+{
+    return (fs::path(dir) / ("frame_" + std::to_string(frame) + ".json")).string();
+}
+
+// A frame pattern IN, when the command was given one; the shot-only options are refused for a
+// single image. A file that exists as named is a single image even with '#' or '%' in its name.
+std::optional<FramePattern> sequence_input(const Args& a, const std::string& cmd)
+{
+    std::optional<FramePattern> p;
+    std::error_code ec;
+    if (a.positional.size() == 1 && !fs::is_regular_file(a.positional[0], ec))
+        p = as_usage([&] { return parse_frame_pattern(a.positional[0], "IN"); });
+    if (!p) {
+        OptionTable only = concat(kShotOptions, { { "--stats-dir", "", "" }, { "--plan", "", "" } });
+        if (cmd == "apply")
+            only = concat(only, kTemporalOptions);
+        for (const OptionSpec& s : only)
+            if (a.has(s.flag) || a.flag(s.flag))
+                throw UsageError(s.flag + ": only with a frame pattern IN (e.g. shot.%04d.exr or shot.####.exr)");
+        if (cmd == "analyze")
+            for (const OptionSpec& s : with_operator_options({ { "--operator", "", "" } }))
+                if (s.flag != "--nits-per-unit" && s.flag != "--delta" && (a.has(s.flag) || a.flag(s.flag)))
+                    throw UsageError(s.flag + ": only with a frame pattern IN and --stats-dir");
+    }
+    return p;
+}
+
+// The frames of a shot: --frames, else the files present; missing frames are an error before
+// any work unless --skip-missing
+struct Shot {
+    FramePattern pattern;
+    std::vector<int> frames;
+    std::vector<std::string> files;
+};
+
+Shot resolve_shot(const Args& a, const FramePattern& p)
+{
+    Shot s{ p, {}, {} };
+    if (auto spec = a.str("--frames"))
+        s.frames = as_usage([&] { return parse_frame_list(*spec); });
+    else {
+        s.frames = scan_frames(p);
+        if (s.frames.empty())
+            throw Error(p.text + ": no files match the pattern; expected files such as " + frame_path(p, 1001)
+                        + " (or give --frames)");
+    }
+    std::sort(s.frames.begin(), s.frames.end());
+    std::vector<int> present, missing;
+    std::error_code ec;
+    for (int f : s.frames)
+        (fs::is_regular_file(frame_path(p, f), ec) ? present : missing).push_back(f);
+    if (!missing.empty()) {
+        const std::string what = p.text + ": frame" + (missing.size() > 1 ? "s " : " ") + frames_text(missing)
+                                 + " of " + frames_text(s.frames) + (missing.size() > 1 ? " are" : " is") + " missing";
+        if (!a.flag("--skip-missing") || present.empty())
+            throw Error(what + (present.empty() ? "" : "; use --skip-missing to skip them"));
+        warn(what + ": skipped (--skip-missing)");
+    }
+    s.frames = present;
+    for (int f : s.frames)
+        s.files.push_back(frame_path(p, f));
+    return s;
+}
+
+// --fps, else the first frame's framesPerSecond attribute, else 24
+double shot_fps(const Args& a, const std::string& first_file, std::optional<double> recorded = std::nullopt)
+{
+    if (auto v = a.num("--fps"))
+        return *v;
+    if (!first_file.empty())
+        recorded = file_fps(first_file);
+    return recorded && *recorded > 0 && *recorded <= temporal::kMaxFps ? *recorded : temporal::kDefaultFps;
+}
+
+temporal::Options parse_temporal(const Args& a, double fps)
+{
+    temporal::Options t;
+    if (auto m = a.str("--temporal"); m && !temporal::parse_mode(*m, t.mode))
+        throw UsageError("--temporal: unknown mode '" + *m + "'; expected none, causal or centered");
+    if (auto v = a.num("--adapt-up"))
+        t.adapt_up = *v;
+    if (auto v = a.num("--adapt-down"))
+        t.adapt_down = *v;
+    if (auto v = a.num("--cut-threshold"))
+        t.cut_threshold = *v;
+    t.fps = fps;
+    as_usage([&] { temporal::validate(t); });
+    return t;
+}
+
+// Indices into `frames` of the --cuts list's frames (frames not in the shot are ignored)
+std::vector<size_t> cut_indices(const Args& a, const std::vector<int>& frames)
+{
+    std::vector<size_t> out;
+    if (auto f = a.str("--cuts"))
+        for (int c : read_cut_list(*f)) {
+            const auto it = std::find(frames.begin(), frames.end(), c);
+            if (it != frames.end())
+                out.push_back(size_t(it - frames.begin()));
+        }
+    return out;
+}
+
+// The operator and its parameters, as a plan and a stats file record them
+nlohmann::ordered_json operator_json(const Params& p)
+{
+    nlohmann::json j = nlohmann::json::object();
+    operator_info(p.op).params_to_json(p, j);
+    return { { "operator", operator_info(p.op).name() }, { "params", j } };
+}
+
+nlohmann::ordered_json temporal_json(const temporal::Options& t)
+{
+    return { { "mode", temporal::mode_name(t.mode) }, { "adapt_up_s", t.adapt_up }, { "adapt_down_s", t.adapt_down },
+             { "cut_threshold_stops", jnum(t.cut_threshold) }, { "fps", t.fps } };
+}
+
+// A frame's statistics and targets: what apply measures, before the temporal model
+ToneResult measure_frame(const Image& img, const Params& p)
+{
+    return measure(img, p);
+}
+
+void refuse_for_sequence(const Args& a, std::initializer_list<const char*> flags, const std::string& why)
+{
+    for (const char* f : flags)
+        if (a.has(f) || a.flag(f))
+            throw UsageError(std::string(f) + ": " + why);
+}
+
+nlohmann::json read_json_file(const std::string& path, const std::string& label, const std::string& format)
+{
+    std::ifstream f(path);
+    if (!f)
+        throw Error(label + ": " + path + ": cannot read");
+    nlohmann::json j;
+    try {
+        f >> j;
+    } catch (const std::exception& e) {
+        throw Error(label + ": " + path + ": not JSON (" + one_line(e.what()) + ")");
+    }
+    if (!j.is_object() || j.value("format", "") != format)
+        throw Error(label + ": " + path + ": not an " + format + " file");
+    return j;
+}
+
+int analyze_shot(const Args& a, const FramePattern& pattern)
+{
+    refuse_for_sequence(a, { "--look", "--write-grades" },
+                        "not for a sequence; use 'plan DIR --write-grades DIR' for per-frame grades");
+    Options o = parse_options(a);
+    if (o.auto_operator)
+        throw UsageError("--operator: auto is not available for a sequence (the operator must stay the same from "
+                         "frame to frame); expected an operator name");
+    const Shot shot = resolve_shot(a, pattern);
+    const auto dir = a.str("--stats-dir");
+    if (dir)
+        make_folder("--stats-dir", *dir);
+    OCIO::ConstConfigRcPtr config;
+    try {
+        config = load_config(a).config;
+    } catch (const Error& e) {
+        if (a.has("--config"))
+            throw;
+        warn(std::string(e.what()) + "; no looks measured");
+    }
+    nlohmann::ordered_json all = nlohmann::ordered_json::array();
+    if (!dir && !a.flag("--json"))
+        std::printf("%-8s %-14s %-14s %s\n", "frame", "log-average", "exposure", "(stops: log2 of the scale)");
+    for (size_t i = 0; i < shot.frames.size(); ++i) {
+        const int f = shot.frames[i];
+        const std::string& file = shot.files[i];
+        const Image img = load(file, o.ws, o.ws_given, read_options(a));
+        const ToneResult m = measure_frame(img, o.params);
+        const temporal::Target t = temporal::target_of(m.setup, o.params);
+        nlohmann::ordered_json j;
+        j["format"] = "ocio-tonemap-frame-stats";
+        j["version"] = 1;
+        j["frame"] = f;
+        j["file"] = file;
+        const auto fps = file_fps(file);
+        j["fps"] = fps ? nlohmann::ordered_json(*fps) : nlohmann::ordered_json();
+        const nlohmann::ordered_json op = operator_json(o.params);
+        j["operator"] = op["operator"];
+        j["params"] = op["params"];
+        j["target"] = target_json(t);
+        nlohmann::ordered_json looks = nlohmann::ordered_json::object();
+        if (config)
+            for (const LookGrade& g : measure_grades(config, img, o.params.nits_per_unit))
+                looks[g.look.name] = { { "exposure_stops", jnum(g.adaptation.exposure) },
+                                       { "viewer_exposure_stops", jnum(g.viewer_exposure()) } };
+        j["looks"] = looks;
+        j["stats"] = stats_json(m.stats, {});
+        if (dir) {
+            const std::string path = frame_stats_file(*dir, f);
+            write_file_guarded(path, j.dump(2) + "\n", shot.files, "--stats-dir");
+            info("frame " + std::to_string(f) + " (" + std::to_string(i + 1) + "/" + std::to_string(shot.frames.size())
+                 + "): " + file + " -> " + path);
+        } else if (a.flag("--json"))
+            all.push_back(j);
+        else
+            std::printf("%-8d %-14.6g %+-14.6f\n", f, m.stats.log_average, t.exposure);
+    }
+    if (!dir && a.flag("--json"))
+        std::cout << all.dump(2) << "\n";
+    return 0;
+}
+
+// plan DIR -o PLAN: the temporal model over a stats folder
+int cmd_plan(int argc, char** argv)
+{
+    Args a(argc, argv, 2, kPlanOwn, "ocio-tonemap-plan");
+    if (a.positional.size() != 1)
+        throw UsageError("plan: expected one statistics folder (of 'analyze SEQ --stats-dir DIR'), got "
+                         + std::to_string(a.positional.size()));
+    const auto out = a.str("-o");
+    if (!out)
+        throw UsageError("plan: -o PLAN.json is required");
+    const std::string dir = a.positional[0];
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec))
+        throw Error(dir + ": not a folder; expected the --stats-dir of 'analyze SEQ'");
+    // Every frame_N.json, in frame order
+    std::vector<std::pair<int, std::string>> files;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+        const std::string n = e.path().filename().string();
+        int f = 0;
+        char tail[8] = {};
+        if (std::sscanf(n.c_str(), "frame_%d.%7s", &f, tail) == 2 && std::string(tail) == "json"
+            && n == "frame_" + std::to_string(f) + ".json")
+            files.emplace_back(f, e.path().string());
+    }
+    if (files.empty())
+        throw Error(dir + ": no frame_N.json files; expected the --stats-dir of 'analyze SEQ --stats-dir DIR'");
+    std::sort(files.begin(), files.end());
+    OutputTransaction tx;
+    std::vector<std::string> inputs;
+    for (const auto& f : files)
+        inputs.push_back(f.second);
+    OutputFile& plan_file = tx.add(*out, inputs, false, "-o");
+    std::vector<int> frames;
+    std::vector<temporal::Target> targets;
+    std::vector<nlohmann::json> stats;
+    nlohmann::json op;
+    std::optional<double> recorded_fps;
+    for (const auto& [f, path] : files) {
+        nlohmann::json j = read_json_file(path, dir, "ocio-tonemap-frame-stats");
+        if (!j.contains("frame") || j["frame"] != f)
+            throw Error(path + ": its frame is not " + std::to_string(f));
+        const nlohmann::json this_op = { { "operator", j.value("operator", "") }, { "params", j.value("params", nlohmann::json()) } };
+        if (op.is_null())
+            op = this_op;
+        else if (this_op != op)
+            throw Error(path + ": measured for " + this_op.dump() + ", frame " + std::to_string(frames.front())
+                        + " for " + op.dump() + "; expected one operator and options for the shot (re-run analyze)");
+        if (!recorded_fps && j.contains("fps") && j["fps"].is_number())
+            recorded_fps = j["fps"].get<double>();
+        frames.push_back(f);
+        targets.push_back(target_from_json(j["target"], path));
+        stats.push_back(std::move(j));
+    }
+    const temporal::Options t = parse_temporal(a, shot_fps(a, "", recorded_fps));
+    const std::vector<temporal::Planned> planned = temporal::plan(targets, t, cut_indices(a, frames), frames);
+    // Each adaptive look's exposure, with the same model and the shot's cuts
+    std::map<std::string, std::vector<temporal::Target>> looks;
+    for (size_t i = 0; i < stats.size(); ++i)
+        if (stats[i].contains("looks") && stats[i]["looks"].is_object())
+            for (auto it = stats[i]["looks"].begin(); it != stats[i]["looks"].end(); ++it) {
+                auto& v = looks[it.key()];
+                v.resize(stats.size());
+                if (it.value().contains("exposure_stops") && it.value()["exposure_stops"].is_number())
+                    v[i].exposure = it.value()["exposure_stops"].get<double>();
+            }
+    std::vector<size_t> cuts;
+    for (size_t i = 0; i < planned.size(); ++i)
+        if (planned[i].cut)
+            cuts.push_back(i);
+    temporal::Options lt = t;
+    lt.cut_threshold = kInf;  // the shot's cuts, not each look's own
+    std::map<std::string, std::vector<temporal::Planned>> look_plans;
+    for (const auto& [name, v] : looks)
+        look_plans[name] = temporal::plan(v, lt, cuts, frames);
+    nlohmann::ordered_json j;
+    j["format"] = "ocio-tonemap-plan";
+    j["version"] = 1;
+    j["operator"] = op["operator"];
+    j["params"] = op["params"];
+    j["temporal"] = temporal_json(t);
+    nlohmann::ordered_json fr = nlohmann::ordered_json::array();
+    for (size_t i = 0; i < frames.size(); ++i) {
+        nlohmann::ordered_json e;
+        e["frame"] = frames[i];
+        e["cut"] = planned[i].cut;
+        e["planned"] = target_json(planned[i].value);
+        e["target"] = target_json(targets[i]);
+        nlohmann::ordered_json lj = nlohmann::ordered_json::object();
+        for (const auto& [name, p] : look_plans)
+            lj[name] = jnum(p[i].value.exposure);
+        e["looks"] = lj;
+        fr.push_back(e);
+    }
+    j["frames"] = fr;
+    // --write-grades DIR: DIR/<frame>/<look>_grade.clf, for OTM_GRADES=DIR/<frame> in stock hosts
+    if (auto gdir = a.str("--write-grades")) {
+        const LoadedConfig cfg = load_config(a);
+        make_folder("--write-grades", *gdir);
+        for (size_t i = 0; i < frames.size(); ++i) {
+            const std::string fdir = (fs::path(*gdir) / std::to_string(frames[i])).string();
+            make_folder("--write-grades", fdir);
+            for (const auto& [name, p] : look_plans) {
+                const double e = p[i].value.exposure;
+                if (!std::isfinite(e))
+                    continue;
+                const LookDef look = recognise(cfg, name);
+                const std::string desc = "Grade of look '" + name + "' for frame " + std::to_string(frames[i])
+                                         + ": scale 2^" + fmt_num(e) + ", " + temporal::mode_name(t.mode)
+                                         + " temporal adaptation by ocio-tonemap plan. Read through $" + kGradesVar + ".";
+                tx.add((fs::path(fdir) / grade_file(look)).string(), inputs, false, "--write-grades")
+                    .write(grade_clf_text(grade_transform(look, e, desc)));
+            }
+        }
+    }
+    plan_file.write(j.dump(2) + "\n");
+    tx.commit();
+    size_t ncuts = cuts.size();
+    info("plan: " + std::to_string(frames.size()) + " frames (" + frames_text(frames) + "), "
+         + temporal::mode_name(t.mode) + ", " + fmt_num(t.fps) + " fps, " + std::to_string(ncuts) + " cut"
+         + (ncuts == 1 ? "" : "s") + " -> " + *out);
+    return 0;
+}
+
+// apply SEQ -o OUTSEQ: per frame, or with the temporal model (two passes: measure every frame,
+// plan, render), or from a plan (any chunk of a shot, as the whole-shot run renders it)
+int apply_shot(const Args& a, const FramePattern& pattern)
+{
+    const auto out = a.str("-o");
+    if (!out)
+        throw UsageError("apply: -o OUT is required (a pattern, e.g. out.%04d.png or out.####.png)");
+    const auto out_pattern = as_usage([&] { return parse_frame_pattern(*out, "-o"); });
+    if (!out_pattern)
+        throw UsageError("-o: " + *out + ": a sequence needs an output pattern, e.g. out.%04d.png or out.####.png");
+    refuse_for_sequence(a, { "--report", "--look", "--config", "--engine" }, "not available for a sequence");
+    Options o = parse_options(a);
+    if (o.auto_operator)
+        throw UsageError("--operator: auto is not available for a sequence (the operator must stay the same from "
+                         "frame to frame); expected an operator name");
+    if (!a.has("--bloom-radius"))
+        refuse_for_sequence(a, { "--bloom-method", "--bloom-mix", "--bloom-threshold" }, "only with --bloom-radius R");
+    if (a.has("--plan"))
+        refuse_for_sequence(a, { "--temporal", "--adapt-up", "--adapt-down", "--cut-threshold", "--cuts", "--fps" },
+                            "not with --plan (the plan holds the temporal model's result)");
+    const Shot shot = resolve_shot(a, pattern);
+    if (const std::string d = depth_problem(frame_path(*out_pattern, shot.frames.front()), o.depth); !d.empty())
+        throw UsageError(d);
+    Pipeline pl;
+    pl.tone = o.params;
+    pl.display = o.display;
+    if (a.has("--bloom-radius"))
+        pl.bloom = parse_bloom(a, "--bloom-");
+    // Every output is checked before the work, and all are committed together after it
+    OutputTransaction tx;
+    std::vector<OutputFile*> outs;
+    for (int f : shot.frames)
+        outs.push_back(&tx.add(frame_path(*out_pattern, f), shot.files, a.flag("--force")));
+    const size_t n = shot.frames.size();
+    std::vector<temporal::Target> planned;
+    std::optional<temporal::Adapter> causal;
+    std::map<size_t, bool> listed_cuts;
+    std::string how = "per frame";
+    if (auto plan_path = a.str("--plan")) {
+        const nlohmann::json j = read_json_file(*plan_path, "--plan", "ocio-tonemap-plan");
+        const nlohmann::ordered_json mine = operator_json(o.params);
+        const nlohmann::json theirs = { { "operator", j.value("operator", "") },
+                                        { "params", j.value("params", nlohmann::json()) } };
+        if (nlohmann::json(mine) != theirs)
+            throw Error("--plan: " + *plan_path + ": planned for " + theirs.dump() + ", this command's operator is "
+                        + nlohmann::json(mine).dump() + "; expected the options given to 'analyze --stats-dir'");
+        std::map<int, temporal::Target> by_frame;
+        if (j.contains("frames") && j["frames"].is_array())
+            for (const auto& e : j["frames"])
+                if (e.contains("frame") && e["frame"].is_number_integer())
+                    by_frame[e["frame"].get<int>()] = target_from_json(e.value("planned", nlohmann::json()), *plan_path);
+        std::vector<int> absent;
+        for (int f : shot.frames) {
+            const auto it = by_frame.find(f);
+            if (it == by_frame.end())
+                absent.push_back(f);
+            else
+                planned.push_back(it->second);
+        }
+        if (!absent.empty())
+            throw Error("--plan: " + *plan_path + ": no frame " + frames_text(absent) + "; it plans "
+                        + frames_text([&] { std::vector<int> v; for (auto& kv : by_frame) v.push_back(kv.first); return v; }()));
+        how = "plan " + *plan_path;
+    } else {
+        const temporal::Options t = parse_temporal(a, shot_fps(a, shot.files.front()));
+        if (t.mode == temporal::Mode::Causal) {
+            // One pass: the streaming adapter, as plan()'s forward pass runs it
+            causal.emplace(t);
+            for (size_t c : cut_indices(a, shot.frames))
+                listed_cuts[c] = true;
+            how = "causal temporal adaptation, " + fmt_num(t.fps) + " fps";
+        } else if (t.mode == temporal::Mode::Centered) {
+            std::vector<temporal::Target> targets;
+            for (size_t i = 0; i < n; ++i) {
+                step("measuring frame " + std::to_string(shot.frames[i]));
+                const Image img = load(shot.files[i], o.ws, o.ws_given, read_options(a));
+                targets.push_back(temporal::target_of(measure_frame(img, pl.tone).setup, pl.tone));
+                info("measured frame " + std::to_string(shot.frames[i]) + " (" + std::to_string(i + 1) + "/"
+                     + std::to_string(n) + "): exposure target " + fmt_num(targets.back().exposure) + " stops");
+            }
+            for (const temporal::Planned& p : temporal::plan(targets, t, cut_indices(a, shot.frames), shot.frames))
+                planned.push_back(p.value);
+            how = temporal::mode_name(t.mode) + " temporal adaptation, " + fmt_num(t.fps) + " fps";
+        }
+    }
+    for (size_t i = 0; i < n; ++i) {
+        Image img = load(shot.files[i], o.ws, o.ws_given, read_options(a));
+        ToneResult m = measure_frame(img, pl.tone);
+        if (causal) {
+            const double dt = i ? (double(shot.frames[i]) - double(shot.frames[i - 1])) / causal->options().fps : 0.0;
+            temporal::apply_target(m.setup, causal->update(temporal::target_of(m.setup, pl.tone), dt, listed_cuts.count(i)));
+        } else if (!planned.empty())
+            temporal::apply_target(m.setup, planned[i]);
+        step("tone-mapping " + shot.files[i]);
+        const PipelineResult r = run_pipeline(pl, std::move(img), &m);
+        for (const std::string& line : r.log)
+            info(line);
+        WriteOptions w = write_options(a, o.depth);
+        w.chromaticities = rec709_chromaticities();
+        w.display_referred = true;
+        w.color_space = display_color_space(pl.display, pl.tone.gamma);
+        add_provenance(w, r.tone, pl.tone);
+        write_output(*outs[i], r.tone.image, w);
+        info("frame " + std::to_string(shot.frames[i]) + " (" + std::to_string(i + 1) + "/" + std::to_string(n)
+             + "): " + shot.files[i] + " -> " + outs[i]->target() + ", exposure " + fmt_num(std::log2(r.tone.setup.scale))
+             + " stops");
+    }
+    tx.commit();
+    info(operator_info(pl.tone.op).name() + ": " + std::to_string(n) + " frames, " + how + ": " + pattern.text + " -> "
+         + *out);
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv)
@@ -1258,6 +1756,8 @@ int main(int argc, char** argv)
             return cmd_apply(argc, argv);
         if (cmd == "bloom")
             return cmd_bloom(argc, argv);
+        if (cmd == "plan")
+            return cmd_plan(argc, argv);
         if (cmd == "list")
             return cmd_list(argc, argv);
         if (cmd == "scenes")

@@ -273,6 +273,22 @@ def main():
     check(inside > 100, f"the GIL is released while measuring ({inside} loop turns of another thread during "
                         f"{1e3 * (t1 - t0):.0f} ms)")
 
+    # The temporal adapter (a live host's shot): the stops to set, frame by frame. Defaults: up
+    # 1 s, down 1/3 s (Unity HDRP), 24 fps; Pattanaik's step A += (G - A)(1 - exp(-dt / t0))
+    ad = ocio_tonemap.ExposureAdapter()
+    e1, e2 = ad.update(1.0), ad.update(2.0)
+    e3 = ad.update(0.0, dt=0.5)
+    e4 = ad.update(-3.0)
+    k = 1 - math.exp(-1 / 24)
+    check(e1 == 1.0 and abs(e2 - (1 + k)) < 1e-12
+          and abs(e3 - (e2 - e2 * (1 - math.exp(-1.5)))) < 1e-12 and e4 == -3.0 and ad.last_was_cut,
+          f"ExposureAdapter: {e1}, {e2} = 1 + {k}, {e3}, cut to {e4}")
+    try:
+        ocio_tonemap.ExposureAdapter(fps=0)
+        check(False, "ExposureAdapter(fps=0) raises")
+    except ocio_tonemap.Error as e:
+        check(str(e) == "--fps: 0 is out of range; expected 0 < fps <= 1000", f"ExposureAdapter(fps=0): {e}")
+
     # README "Use it from Python" runs as written
     text = open(os.path.join(SRC, "README.md")).read()
     sec = text.split("## Use it from Python", 1)[1].split("\n## ", 1)[0]

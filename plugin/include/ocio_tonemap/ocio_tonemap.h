@@ -95,6 +95,43 @@ OTM_API bool look_is_adaptive(const OCIO::ConstConfigRcPtr& config, const std::s
 OTM_API void set_look_exposure(const OCIO::ConstCPUProcessorRcPtr& processor, double stops);
 OTM_API void set_look_exposure(const OCIO::GpuShaderDescRcPtr& shader, double stops);
 
+// Playing a shot live: an exposure measured per frame flickers (the log-average moves with every
+// spark and every noisy frame). ExposureAdapter smooths the stops look_exposure() gives, frame by
+// frame, in real time: exponentially, with one time constant when the exposure rises (the scene
+// got darker) and another when it falls (Pattanaik et al. 2000; defaults: Unity HDRP's automatic
+// exposure, 1 s and 1/3 s), and restarts at a frame's own value on a cut (a jump above
+// cut_threshold stops, or cut = true). The same adapter as `ocio-tonemap apply SEQ --temporal
+// causal` (ocio_tonemap/temporal.h in the source tree).
+//
+//     otm::ExposureAdapter adapt;                       // per playback session
+//     for each frame:
+//         double stops = otm::look_exposure(config, look, image);
+//         otm::set_look_exposure(cpu, adapt.update(stops, 1.0 / 24));
+struct TemporalOptions {
+    double adapt_up = 1.0;           // s, [0, 3600]: exposure rising (0: instant)
+    double adapt_down = 1.0 / 3.0;   // s, [0, 3600]: exposure falling
+    double cut_threshold = 1.5;      // stops, > 0 (infinity: only explicit cuts)
+};
+
+class OTM_API ExposureAdapter {
+public:
+    // Throws std::runtime_error naming the option out of range.
+    explicit ExposureAdapter(const TemporalOptions& options = {});
+    ~ExposureAdapter();
+    ExposureAdapter(const ExposureAdapter&);
+    ExposureAdapter& operator=(const ExposureAdapter&);
+    // The stops to set for this frame: `stops` is the frame's own (look_exposure()), `dt` the
+    // seconds since the previous frame (negative or non-finite as 0), `cut` a new shot. A
+    // non-finite `stops` holds the adapted value (or is returned as given before any finite one).
+    double update(double stops, double dt, bool cut = false);
+    bool last_was_cut() const;  // whether the last update restarted
+    void reset();               // the next update starts afresh
+
+private:
+    struct Impl;
+    Impl* impl_;
+};
+
 // The version of the library linked (OCIO_TONEMAP_VERSION_STRING is that of the header).
 OTM_API const char* version();
 

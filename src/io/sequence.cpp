@@ -1,0 +1,224 @@
+#include "io/sequence.h"
+
+#include "ocio_tonemap/image.h"
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cctype>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace otm {
+
+namespace {
+
+// One frame field at `i` of `s`: its length and padding, or 0 when none starts there
+size_t field_at(const std::string& s, size_t i, int& padding)
+{
+    if (s[i] == '#' || s[i] == '@') {
+        const char c = s[i];
+        size_t j = i;
+        while (j < s.size() && s[j] == c)
+            ++j;
+        const int n = int(j - i);
+        padding = c == '#' ? (n == 1 ? 4 : n) : n;
+        return j - i;
+    }
+    if (s[i] == '%') {
+        size_t j = i + 1;
+        int pad = 0;
+        bool zero = false;
+        if (j < s.size() && s[j] == '0')
+            zero = true, ++j;
+        while (j < s.size() && std::isdigit((unsigned char)s[j]))
+            pad = pad * 10 + (s[j++] - '0');
+        if (j < s.size() && s[j] == 'd' && (zero || pad == 0) && pad <= 16) {
+            padding = pad;
+            return j + 1 - i;
+        }
+    }
+    return 0;
+}
+
+}  // namespace
+
+std::optional<FramePattern> parse_frame_pattern(const std::string& path, const std::string& label)
+{
+    // Only the file name holds the field (a folder named "take#2" is not a pattern)
+    const size_t name_at = path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1;
+    std::optional<FramePattern> out;
+    for (size_t i = name_at; i < path.size(); ++i) {
+        int pad = 0;
+        const size_t n = field_at(path, i, pad);
+        if (!n)
+            continue;
+        if (out)
+            throw Error((label.empty() ? "" : label + ": ") + path
+                        + ": two frame fields in one name; expected one (%04d, #### or @@@@)");
+        out = FramePattern{ path.substr(0, i), path.substr(i + n), pad, path };
+        i += n - 1;
+    }
+    return out;
+}
+
+std::string frame_path(const FramePattern& p, int frame)
+{
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%0*d", p.padding, frame);
+    return p.prefix + buf + p.suffix;
+}
+
+std::vector<int> parse_frame_list(const std::string& spec, const std::string& option)
+{
+    const std::string expected = "; expected frames such as 1001-1100, 1001-1100x2 or 1001,1005,1010-1020";
+    // OIIO accepts a few forms its docs do not promise (trailing garbage); check the characters first
+    const bool chars_ok = !spec.empty() && std::all_of(spec.begin(), spec.end(), [](char c) {
+        return std::isdigit((unsigned char)c) || c == '-' || c == ',' || c == 'x' || c == 'y';
+    });
+    std::vector<int> frames;
+    if (!chars_ok || !OIIO::Filesystem::enumerate_sequence(spec, frames) || frames.empty())
+        throw Error(option + ": '" + spec + "' is not a frame list" + expected);
+    if (frames.size() > kMaxFrames)
+        throw Error(option + ": '" + spec + "' has " + std::to_string(frames.size()) + " frames; expected at most "
+                    + std::to_string(kMaxFrames));
+    std::set<int> seen;
+    for (int f : frames)
+        if (!seen.insert(f).second)
+            throw Error(option + ": '" + spec + "' lists frame " + std::to_string(f) + " twice" + expected);
+    return frames;
+}
+
+std::vector<int> scan_frames(const FramePattern& p)
+{
+    const fs::path full(p.prefix + "#" + p.suffix);
+    const fs::path dir = full.parent_path().empty() ? fs::path(".") : full.parent_path();
+    const std::string name_prefix = fs::path(p.prefix + "#").filename().string();
+    const std::string head = name_prefix.substr(0, name_prefix.size() - 1);
+    std::vector<int> frames;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+        const std::string n = e.path().filename().string();
+        if (n.size() <= head.size() + p.suffix.size() || n.compare(0, head.size(), head) != 0
+            || n.compare(n.size() - p.suffix.size(), p.suffix.size(), p.suffix) != 0)
+            continue;
+        const std::string digits = n.substr(head.size(), n.size() - head.size() - p.suffix.size());
+        const size_t first = digits[0] == '-' ? 1 : 0;
+        if (digits.size() <= first || digits.size() > 10
+            || !std::all_of(digits.begin() + first, digits.end(), [](char c) { return std::isdigit((unsigned char)c); }))
+            continue;
+        const long long f = std::stoll(digits);
+        if (f < -2147483647LL || f > 2147483647LL)
+            continue;
+        if (fs::path(frame_path(p, int(f))).filename() == n)  // the padding matches
+            frames.push_back(int(f));
+    }
+    std::sort(frames.begin(), frames.end());
+    return frames;
+}
+
+std::string frames_text(std::vector<int> frames)
+{
+    std::sort(frames.begin(), frames.end());
+    std::string out;
+    for (size_t i = 0; i < frames.size();) {
+        size_t j = i;
+        while (j + 1 < frames.size() && frames[j + 1] == frames[j] + 1)
+            ++j;
+        if (!out.empty())
+            out += ", ";
+        out += std::to_string(frames[i]);
+        if (j > i)
+            out += "-" + std::to_string(frames[j]);
+        i = j + 1;
+    }
+    return out;
+}
+
+std::optional<double> file_fps(const std::string& path)
+{
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) {
+        (void)OIIO::geterror();
+        return std::nullopt;
+    }
+    const OIIO::ParamValue* p = in->spec().find_attribute("FramesPerSecond");
+    std::optional<double> fps;
+    if (p && p->type() == OIIO::TypeRational) {
+        const int* r = static_cast<const int*>(p->data());
+        if (r[1] != 0 && r[0] > 0)
+            fps = double(r[0]) / double(r[1]);
+    } else if (p && p->type() == OIIO::TypeFloat) {
+        fps = double(p->get_float());
+    }
+    in->close();
+    return fps;
+}
+
+std::vector<int> read_cut_list(const std::string& path)
+{
+    std::ifstream f(path);
+    if (!f)
+        throw Error("--cuts: " + path + ": cannot read the cut list");
+    std::vector<int> cuts;
+    std::string line;
+    while (std::getline(f, line)) {
+        line = line.substr(0, line.find('#'));
+        std::replace(line.begin(), line.end(), ',', ' ');
+        std::istringstream ss(line);
+        std::string tok;
+        while (ss >> tok) {
+            size_t used = 0;
+            long long v = 0;
+            try {
+                v = std::stoll(tok, &used);
+            } catch (...) {
+                used = 0;
+            }
+            if (used != tok.size() || v < -2147483647LL || v > 2147483647LL)
+                throw Error("--cuts: " + path + ": '" + tok + "' is not a frame number; expected integers separated "
+                            "by spaces, commas or new lines ('#' starts a comment)");
+            cuts.push_back(int(v));
+        }
+    }
+    return cuts;
+}
+
+}  // namespace otm
+
+namespace otm {
+
+nlohmann::ordered_json target_json(const temporal::Target& t)
+{
+    auto num = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); };
+    return { { "exposure_stops", num(t.exposure) }, { "white_stops", num(t.white) },
+             { "la_stops", num(t.la) }, { "night_weight", num(t.night_weight) } };
+}
+
+temporal::Target target_from_json(const nlohmann::json& j, const std::string& what)
+{
+    temporal::Target t;
+    if (!j.is_object())
+        throw Error(what + ": expected an object of exposure_stops, white_stops, la_stops, night_weight");
+    auto get = [&](const char* k, double& v) {
+        if (!j.contains(k) || j[k].is_null())
+            return;
+        if (!j[k].is_number())
+            throw Error(what + ": " + k + " is not a number or null");
+        v = j[k].get<double>();
+    };
+    get("exposure_stops", t.exposure);
+    get("white_stops", t.white);
+    get("la_stops", t.la);
+    get("night_weight", t.night_weight);
+    return t;
+}
+
+}  // namespace otm

@@ -1,0 +1,253 @@
+// Frame sequences and the two-pass workflow: patterns, frame lists, apply/analyze/plan on a
+// small generated shot; the chunked farm run against the single run, bit for bit.
+#include "helpers.h"
+#include "io/sequence.h"
+#include "ocio_tonemap/temporal.h"
+
+#include "ocio_tonemap/grades.h"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+
+using namespace otm;
+using namespace otm::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Stops of a file's exposure against the formula: the attribute is a float (2^-24 relative of a
+// few stops) and the log-average's float path is within kStatsFloatRel = 1e-6 (log2: 1.44e-6)
+constexpr double kTol = 2e-6;
+constexpr double kAttrTol = 1e-6;  // a float attribute against the plan's double
+constexpr double kDelta = 1e-5;      // the log-average's default delta
+
+// A constant grey frame of luminance y (Rec.709: R = G = B = y)
+Image grey(double y, int w = 16, int h = 9)
+{
+    Image img = Image::make(w, h);
+    for (size_t i = 0; i < img.pixel_count(); ++i) {
+        float* p = img.pixel(i);
+        p[0] = p[1] = p[2] = float(y);
+        p[3] = 1;
+    }
+    return img;
+}
+
+// The exposure target of a constant frame for Reinhard's key 0.18: log2(0.18 / (delta + y))
+double target(double y) { return std::log2(0.18 / (kDelta + double(float(y)))); }
+
+void write_frame(const std::string& path, double y) { write_exr(path, grey(y), PixelDepth::Float); }
+
+nlohmann::json read_json(const std::string& path)
+{
+    std::ifstream f(path);
+    nlohmann::json j;
+    f >> j;
+    return j;
+}
+
+std::vector<float> pixels(const std::string& path)
+{
+    OIIO::ImageBuf b(path);
+    b.read(0, 0, true, OIIO::TypeFloat);
+    std::vector<float> v(size_t(b.spec().image_pixels()) * size_t(b.nchannels()));
+    b.get_pixels(b.roi(), OIIO::TypeFloat, v.data());
+    return v;
+}
+
+double attr(const std::string& path, const char* name)
+{
+    OIIO::ImageBuf b(path);
+    b.init_spec(path, 0, 0);
+    return b.spec().get_float_attribute(name, NAN);
+}
+
+}  // namespace
+
+TEST(Shots, Patterns)
+{
+    const auto p = parse_frame_pattern("dir/shot.####.exr");
+    ASSERT_TRUE(p);
+    EXPECT_EQ(frame_path(*p, 1001), "dir/shot.1001.exr");
+    EXPECT_EQ(frame_path(*p, 7), "dir/shot.0007.exr");
+    EXPECT_EQ(frame_path(*parse_frame_pattern("shot.%04d.exr"), 42), "shot.0042.exr");
+    EXPECT_EQ(frame_path(*parse_frame_pattern("shot.#.exr"), 42), "shot.0042.exr");  // oiiotool: # is 4 digits
+    EXPECT_EQ(frame_path(*parse_frame_pattern("shot.@@@.exr"), 42), "shot.042.exr");
+    EXPECT_EQ(frame_path(*parse_frame_pattern("shot.%d.exr"), -3), "shot.-3.exr");
+    EXPECT_FALSE(parse_frame_pattern("take#2/shot.exr"));  // only the file name holds a field
+    EXPECT_FALSE(parse_frame_pattern("plain.exr"));
+    EXPECT_THROW(parse_frame_pattern("s.##.%04d.exr"), Error);
+}
+
+TEST(Shots, FrameLists)
+{
+    EXPECT_EQ(parse_frame_list("1001-1005x2"), (std::vector<int>{ 1001, 1003, 1005 }));
+    EXPECT_EQ(parse_frame_list("1001,1005,1010-1012"), (std::vector<int>{ 1001, 1005, 1010, 1011, 1012 }));
+    EXPECT_EQ(parse_frame_list("3-1"), (std::vector<int>{ 3, 2, 1 }));
+    try {
+        parse_frame_list("1001-");
+        FAIL();
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()), "--frames: '1001-' is not a frame list; expected frames such as 1001-1100, "
+                                         "1001-1100x2 or 1001,1005,1010-1020");
+    }
+    EXPECT_THROW(parse_frame_list("1-3,2"), Error);  // a frame twice
+    EXPECT_THROW(parse_frame_list("a"), Error);
+    EXPECT_EQ(frames_text({ 1005, 1001, 1002, 1003, 1007, 1008 }), "1001-1003, 1005, 1007-1008");
+    const std::string d = temp_dir("shots_cuts");
+    std::ofstream(d + "/cuts.txt") << "# cuts\n1010, 1020\n1030 # the last\n";
+    EXPECT_EQ(read_cut_list(d + "/cuts.txt"), (std::vector<int>{ 1010, 1020, 1030 }));
+    std::ofstream(d + "/bad.txt") << "1010 x12\n";
+    EXPECT_THROW(read_cut_list(d + "/bad.txt"), Error);
+}
+
+TEST(Shots, MissingFramesFailBeforeAnyWork)
+{
+    const std::string d = temp_dir("shots_missing");
+    for (int f : { 1, 2, 4 })
+        write_frame(d + "/in." + std::to_string(f) + ".exr", 0.18);
+    const RunResult r = run(cli() + " apply " + quote(d + "/in.%d.exr") + " --frames 1-4 -o " + quote(d + "/out.%d.png"));
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("frame 3 of 1-4 is missing; use --skip-missing to skip them"), std::string::npos) << r.output;
+    for (int f : { 1, 2, 3, 4 })
+        EXPECT_FALSE(fs::exists(d + "/out." + std::to_string(f) + ".png")) << f;
+    const RunResult s = run(cli() + " apply " + quote(d + "/in.%d.exr") + " --frames 1-4 --skip-missing --temporal none -o "
+                            + quote(d + "/out.%d.png"));
+    EXPECT_EQ(s.code, 0) << s.output;
+    EXPECT_TRUE(fs::exists(d + "/out.4.png"));
+    EXPECT_FALSE(fs::exists(d + "/out.3.png"));
+    // Sequence options need a pattern; a sequence needs an output pattern
+    EXPECT_EQ(run(cli() + " apply " + quote(d + "/in.1.exr") + " --frames 1-4 -o " + quote(d + "/x.png")).code, 2);
+    const RunResult o = run(cli() + " apply " + quote(d + "/in.%d.exr") + " --frames 1-2 -o " + quote(d + "/x.png"));
+    EXPECT_EQ(o.code, 2);
+    EXPECT_NE(o.output.find("-o: " + d + "/x.png: a sequence needs an output pattern"), std::string::npos) << o.output;
+}
+
+TEST(Shots, PerFrameIsTheSingleImageRun)
+{
+    const std::string d = temp_dir("shots_perframe");
+    write_frame(d + "/in.0001.exr", 0.1);
+    write_frame(d + "/in.0002.exr", 0.4);
+    ASSERT_EQ(run(cli() + " apply " + quote(d + "/in.####.exr") + " --temporal none -o " + quote(d + "/seq.####.exr")).code, 0);
+    for (const char* f : { "0001", "0002" }) {
+        ASSERT_EQ(run(cli() + " apply " + quote(d + "/in." + f + ".exr") + " -o " + quote(d + "/one." + f + ".exr")).code, 0);
+        EXPECT_EQ(pixels(d + "/seq." + f + ".exr"), pixels(d + "/one." + f + ".exr")) << f;
+    }
+}
+
+TEST(Shots, CausalFollowsTheFormulaAndCutsRestart)
+{
+    // Frames 1-3 at y = 0.18, 4 at 0.09 (one stop darker: the exposure rises), 5 at 1.44
+    // (a 4-stop jump: a cut). --fps 12, --adapt-up 0.5: k = 1 - exp(-1 / 6)
+    const std::string d = temp_dir("shots_causal");
+    const double ys[] = { 0.18, 0.18, 0.18, 0.09, 1.44 };
+    for (int i = 0; i < 5; ++i)
+        write_frame(d + "/in." + std::to_string(i + 1) + ".exr", ys[i]);
+    const RunResult r = run(cli() + " apply " + quote(d + "/in.%d.exr") + " --frames 1-5 --temporal causal --fps 12 "
+                            "--adapt-up 0.5 --adapt-down 0.25 -o " + quote(d + "/out.%d.exr"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    const double k = 1 - std::exp(-1.0 / 6);
+    EXPECT_NEAR(attr(d + "/out.3.exr", "ocio-tonemap:exposure_stops"), target(0.18), kTol);
+    EXPECT_NEAR(attr(d + "/out.4.exr", "ocio-tonemap:exposure_stops"), target(0.18) + (target(0.09) - target(0.18)) * k,
+                kTol);
+    EXPECT_NEAR(attr(d + "/out.5.exr", "ocio-tonemap:exposure_stops"), target(1.44), kTol);  // the cut: no fade
+}
+
+TEST(Shots, FpsFromTheFile)
+{
+    // framesPerSecond 48 on the first frame: one frame is 1/48 s
+    const std::string d = temp_dir("shots_fps");
+    for (int i = 1; i <= 2; ++i) {
+        OIIO::ImageSpec spec(4, 4, 3, OIIO::TypeFloat);
+        const int fps[2] = { 48, 1 };
+        spec.attribute("FramesPerSecond", OIIO::TypeRational, fps);
+        OIIO::ImageBuf b(spec);
+        const float v = i == 1 ? 0.18f : 0.09f;
+        const float c[3] = { v, v, v };
+        OIIO::ImageBufAlgo::fill(b, c);
+        ASSERT_TRUE(b.write(d + "/in." + std::to_string(i) + ".exr"));
+    }
+    EXPECT_EQ(file_fps(d + "/in.1.exr"), 48.0);
+    ASSERT_EQ(run(cli() + " apply " + quote(d + "/in.%d.exr") + " --temporal causal --adapt-up 1 -o "
+                  + quote(d + "/out.%d.exr")).code, 0);
+    const double k = 1 - std::exp(-1.0 / 48);
+    EXPECT_NEAR(attr(d + "/out.2.exr", "ocio-tonemap:exposure_stops"), target(0.18) + (target(0.09) - target(0.18)) * k,
+                kTol);
+}
+
+TEST(Shots, ChunkedFarmRunIsBitIdenticalToTheSingleRun)
+{
+    // 12 frames with a noisy brightness, a ramp and a cut at frame 1009
+    const std::string d = temp_dir("shots_farm");
+    for (int f = 1001; f <= 1012; ++f) {
+        Image img = grey(0.18);
+        for (size_t i = 0; i < img.pixel_count(); ++i) {
+            const float v = float((f < 1009 ? 0.1 : 1.6) * (1 + 0.05 * (f % 3)) * (1 + 0.3 * double((i * 7 + size_t(f)) % 11) / 11));
+            img.pixel(i)[0] = v, img.pixel(i)[1] = 0.9f * v, img.pixel(i)[2] = 1.1f * v;
+        }
+        write_exr(d + "/shot." + std::to_string(f) + ".exr", img, PixelDepth::Half);
+    }
+    const std::string seq = quote(d + "/shot.####.exr");
+    const std::string opts = " --temporal centered --adapt-up 0.2 --adapt-down 0.1 --key 0.25";
+    // The single run
+    RunResult r = run(cli() + " apply " + seq + " --frames 1001-1012" + opts + " -o " + quote(d + "/one.####.exr"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    // Analyze in two chunks, the second first (any order, any machine), and one re-run
+    for (const char* chunk : { "1007-1012", "1001-1006", "1004-1006" }) {
+        r = run(cli() + " analyze " + seq + " --frames " + chunk + " --key 0.25 --stats-dir " + quote(d + "/stats"));
+        ASSERT_EQ(r.code, 0) << r.output;
+    }
+    r = run(cli() + " plan " + quote(d + "/stats") + " -o " + quote(d + "/plan.json") + " --temporal centered "
+            "--adapt-up 0.2 --adapt-down 0.1 --write-grades " + quote(d + "/grades"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    for (const char* chunk : { "1009-1012", "1001-1008" }) {
+        r = run(cli() + " apply " + seq + " --frames " + chunk + " --key 0.25 --plan " + quote(d + "/plan.json") + " -o "
+                + quote(d + "/farm.####.exr"));
+        ASSERT_EQ(r.code, 0) << r.output;
+    }
+    const nlohmann::json plan = read_json(d + "/plan.json");
+    ASSERT_EQ(plan["frames"].size(), 12u);
+    for (int f = 1001; f <= 1012; ++f) {
+        const std::string n = std::to_string(f);
+        EXPECT_EQ(pixels(d + "/farm." + n + ".exr"), pixels(d + "/one." + n + ".exr")) << f;
+        const auto& e = plan["frames"][size_t(f - 1001)];
+        EXPECT_EQ(e["cut"].get<bool>(), f == 1001 || f == 1009) << f;
+        EXPECT_NEAR(attr(d + "/farm." + n + ".exr", "ocio-tonemap:exposure_stops"),
+                    e["planned"]["exposure_stops"].get<double>(), kAttrTol);
+    }
+    // One grade folder per frame: each grade is a look's planned exposure
+    for (int i : { 0, 8, 11 }) {
+        const auto& looks = plan["frames"][size_t(i)]["looks"];
+        ASSERT_FALSE(looks.empty());
+        int n = 0;
+        for (const auto& e : fs::directory_iterator(d + "/grades/" + std::to_string(1001 + i))) {
+            const double x = read_grade_exposure(e.path().string());
+            bool found = false;
+            for (const auto& v : looks)
+                found = found || (v.is_number() && std::fabs(v.get<double>() - x) < kTol);
+            EXPECT_TRUE(found) << e.path();
+            ++n;
+        }
+        EXPECT_EQ(size_t(n), looks.size());
+    }
+    // No fade across the cut: frames 1009-1012 planned alone get the same values, to the bit
+    r = run(cli() + " analyze " + seq + " --frames 1009-1012 --key 0.25 --stats-dir " + quote(d + "/stats2"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    r = run(cli() + " plan " + quote(d + "/stats2") + " -o " + quote(d + "/plan2.json") + " --temporal centered "
+            "--adapt-up 0.2 --adapt-down 0.1");
+    ASSERT_EQ(r.code, 0) << r.output;
+    const nlohmann::json plan2 = read_json(d + "/plan2.json");
+    for (size_t i = 0; i < 4; ++i)
+        EXPECT_EQ(plan2["frames"][i]["planned"]["exposure_stops"], plan["frames"][8 + i]["planned"]["exposure_stops"]);
+    // A plan made for other options is refused, naming both
+    r = run(cli() + " apply " + seq + " --frames 1001-1002 --key 0.18 --plan " + quote(d + "/plan.json") + " -o "
+            + quote(d + "/bad.####.exr"));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("--plan: " + d + "/plan.json: planned for"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(d + "/bad.1001.exr"));
+}
