@@ -39,8 +39,8 @@ stops plan-none.json target > target.txt
 
 echo "== the rendered frames carry the planned exposure (centered, from the output's grey patch)" >&2
 "$cli" -q apply shot.####.pfm --temporal centered --display linear -o out.####.exr
-mkdir -p pfm && for f in out.*.exr; do oiiotool "$f" -o "pfm/${f%.exr}.pfm"; done
-"$py" "$here/temporal_shot.py" patch shot.csv pfm/out.%04d.pfm > centered-rendered.txt
+mkdir -p pfm && pfsin out.%04d.exr --frames 1:150 2> /dev/null | pfsout pfm/out.%04d.pfm  # (pfsinexr warns of our attributes)
+"$py" "$here/temporal_shot.py" patch shot.csv pfm/out.%04d.pfm 0 > centered-rendered.txt
 "$py" - <<'EOF'
 import numpy as np
 a, b = np.loadtxt("centered.txt"), np.loadtxt("centered-rendered.txt")

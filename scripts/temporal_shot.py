@@ -98,13 +98,13 @@ def patch_exposure(pfm, patch_luminance):
     return math.log2(ld / (1.0 - ld) / patch_luminance)
 
 
-def settle(e, cut, tol=0.1, hold=10):
-    """Frames from the cut (1 = the cut frame itself) until the exposure stays within tol stops of
-    its final value (the median of the shot's last 10 frames) for `hold` frames."""
-    final = float(np.median(e[-10:]))
-    for k in range(cut - 1, len(e) - hold + 1):
-        if np.all(np.abs(e[k:k + hold] - final) < tol):
-            return k - (cut - 1) + 1
+def settle(e, ref, cut, tol=0.1):
+    """Frames from the cut (1: the cut frame itself) until the exposure is within tol stops of
+    the new shot's level `ref` and stays there to the end of the shot; None if it never does."""
+    inside = np.abs(e[cut - 1:] - ref) < tol
+    for k in range(len(inside)):
+        if np.all(inside[k:]):
+            return k + 1
     return None
 
 
@@ -118,15 +118,18 @@ def figures(args):
     ramp_slope = -2.0 / (RAMP[1] - RAMP[0] + 1)  # stops per frame of the per-frame exposure
     base = None
     print("| method | flicker (std. dev. of the frame-to-frame change, stops) | vs per-frame | ramp lag (frames) "
-          "| frames to settle after the cut |")
+          "| frames to settle after the cut (within 0.1 stops of the new level, to the end) |")
     print("|---|---|---|---|---|")
     for name, e in methods:
         flicker = float(np.std(np.diff(e[s0 - 1:s1])))
         base = base or flicker
         # Lag: how far behind the per-frame exposure the method runs in the ramp
         lo, hi = RAMP[0] + 20, RAMP[1] - 15  # the steady part of the ramp (frames 81-105)
-        lag = float(np.mean(e[lo - 1:hi] - per_frame[lo - 1:hi])) / -ramp_slope
-        st = settle(e, CUT)
+        # (less the method's own offset from the per-frame exposure on the static frames)
+        offset = float(np.mean(e[s0 - 1:s1] - per_frame[s0 - 1:s1]))
+        lag = (float(np.mean(e[lo - 1:hi] - per_frame[lo - 1:hi])) - offset) / -ramp_slope
+        # The new shot's level: the mean per-frame exposure after the cut, with the method's offset
+        st = settle(e, float(np.mean(per_frame[CUT - 1:])) + offset, CUT)
         print("| %s | %.4f | %.3f | %+.1f (%.2f s) | %s |" % (name, flicker, flicker / base, lag, lag / FPS,
                                                               "%d" % st if st else "> %d" % (FRAMES - CUT + 1)))
 

@@ -123,11 +123,12 @@ TEST(Temporal, NoneIsPerFrame)
 
 TEST(Temporal, CenteredIsForwardThenBackward)
 {
-    // Equal constants, k = 1 - exp(-dt/tau): forward f0 = 0, f1 = k, f2 = k(1 - k);
-    // backward b2 = f2, b1 = b2 + (f1 - b2) k, b0 = b1 + (f0 - b1) k
+    // Equal constants, k = 1 - exp(-dt/tau), targets 0, 1, 0. Pre-pass (backward over the
+    // targets): p2 = 0, p1 = k, p0 = k(1 - k). Forward from p0: f0 = p0, f1 = f0 + (1 - f0) k,
+    // f2 = f1 (1 - k). Backward: b2 = f2, b1 = b2 + (f1 - b2) k, b0 = b1 + (f0 - b1) k
     const double k = 1 - std::exp(-1.0 / 24 / 0.5);
-    const double f1 = k, f2 = k * (1 - k);
-    const double b2 = f2, b1 = b2 + (f1 - b2) * k, b0 = b1 * (1 - k);
+    const double f0 = k * (1 - k), f1 = f0 + (1 - f0) * k, f2 = f1 * (1 - k);
+    const double b2 = f2, b1 = b2 + (f1 - b2) * k, b0 = b1 + (f0 - b1) * k;
     const auto p = plan(exposures({ 0, 1, 0 }), opts(Mode::Centered, 0.5, 0.5));
     EXPECT_NEAR(p[0].value.exposure, b0, kTol);
     EXPECT_NEAR(p[1].value.exposure, b1, kTol);

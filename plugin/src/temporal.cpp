@@ -150,18 +150,30 @@ std::vector<Planned> plan(const std::vector<Target>& targets, const Options& o, 
             out[i].value = targets[i];
     if (o.mode != Mode::Centered)
         return out;
-    // Backward pass over the forward output, segment by segment (a segment ends before a cut)
+    // Segment by segment (a segment ends before a cut): a backward pre-pass over the targets
+    // gives the forward pass its start (so the first frame's own noise does not linger), the
+    // forward pass runs from there, and the backward pass over the forward output makes it
+    // zero-phase. Each pass uses the time constant of the forward-time direction of its step.
+    auto backward = [&](size_t begin, size_t end, const std::vector<Target>& in, std::vector<Target>& res) {
+        Target b = in[end - 1];
+        for (size_t i = end; i-- > begin;) {
+            const Target& f = in[i];
+            b = smooth_all(b, f, i + 1 < end ? dt(i + 1) : 0.0, time_constant(f.exposure, b.exposure, o));
+            res[i] = b;
+        }
+    };
+    std::vector<Target> pre(n), fwd(n), res(n);
     for (size_t end = n; end > 0;) {
         size_t begin = end - 1;
         while (!out[begin].cut)
             --begin;  // frame 0 is always a cut
-        Target b = out[end - 1].value;
-        for (size_t i = end; i-- > begin;) {
-            const Target& f = out[i].value;
-            // The forward-time direction of the change from frame i to the later state b
-            b = smooth_all(b, f, i + 1 < end ? dt(i + 1) : 0.0, time_constant(f.exposure, b.exposure, o));
-            out[i].value = b;
-        }
+        backward(begin, end, targets, pre);
+        fwd[begin] = pre[begin];
+        for (size_t i = begin + 1; i < end; ++i)
+            fwd[i] = smooth_all(fwd[i - 1], targets[i], dt(i), time_constant(fwd[i - 1].exposure, targets[i].exposure, o));
+        backward(begin, end, fwd, res);
+        for (size_t i = begin; i < end; ++i)
+            out[i].value = res[i];
         end = begin;
     }
     return out;

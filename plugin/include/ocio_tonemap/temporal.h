@@ -21,7 +21,9 @@
 // Modes: none (per frame), causal (a forward pass: previews, live hosts), centered (zero-phase:
 // the forward pass, then a backward pass over its output, as filtfilt; a change of light starts
 // to adapt before it arrives as much as after; the backward pass uses the time constant of the
-// forward-time direction, so the response is symmetric in time).
+// forward-time direction, so the response is symmetric in time). Centered starts each segment's
+// forward pass from a backward pre-pass over its targets (filtfilt's initial-condition problem:
+// started at the first frame's own target, the forward pass would carry that frame's noise).
 //
 // Cuts: a frame whose exposure target jumps by more than cut_threshold stops from the previous
 // frame's target, or a frame in an explicit cut list, restarts adaptation at its own target:
