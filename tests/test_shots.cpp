@@ -251,3 +251,42 @@ TEST(Shots, ChunkedFarmRunIsBitIdenticalToTheSingleRun)
     EXPECT_NE(r.output.find("--plan: " + d + "/plan.json: planned for"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(d + "/bad.1001.exr"));
 }
+
+TEST(Shots, BadInputIsOneLineNamingTheProblem)
+{
+    const std::string d = temp_dir("shots_bad");
+    for (int f = 1; f <= 3; ++f)
+        write_frame(d + "/in." + std::to_string(f) + ".exr", 0.18 * f);
+    const std::string seq = quote(d + "/in.%d.exr");
+    auto expect = [](const RunResult& r, int code, const std::string& text) {
+        EXPECT_EQ(r.code, code) << r.output;
+        EXPECT_NE(r.output.find(text), std::string::npos) << r.output;
+    };
+    expect(run(cli() + " apply " + seq + " --temporal forward -o " + quote(d + "/o.%d.exr")), 2,
+           "--temporal: unknown mode 'forward'; expected none, causal or centered");
+    expect(run(cli() + " apply " + seq + " --adapt-up -2 -o " + quote(d + "/o.%d.exr")), 2,
+           "--adapt-up: -2 is out of range; expected 0 <= seconds <= 3600");
+    expect(run(cli() + " apply " + seq + " --operator auto -o " + quote(d + "/o.%d.exr")), 2,
+           "--operator: auto is not available for a sequence");
+    expect(run(cli() + " analyze " + quote(d + "/in.1.exr") + " --key 0.3"), 2,
+           "--key: only with a frame pattern IN and --stats-dir");
+    expect(run(cli() + " plan " + quote(d) + " -o " + quote(d + "/plan.json")), 1, "no frame_N.json files");
+    // Frames measured with different options do not make one plan
+    ASSERT_EQ(run(cli() + " analyze " + seq + " --frames 1-2 --stats-dir " + quote(d + "/stats")).code, 0);
+    ASSERT_EQ(run(cli() + " analyze " + seq + " --frames 3 --key 0.3 --stats-dir " + quote(d + "/stats")).code, 0);
+    expect(run(cli() + " plan " + quote(d + "/stats") + " -o " + quote(d + "/plan.json")), 1,
+           "expected one operator and options for the shot");
+    EXPECT_FALSE(fs::exists(d + "/plan.json"));
+    // A chunk outside the plan
+    ASSERT_EQ(run(cli() + " analyze " + seq + " --frames 3 --stats-dir " + quote(d + "/stats")).code, 0);
+    ASSERT_EQ(run(cli() + " plan " + quote(d + "/stats") + " -o " + quote(d + "/plan.json") + " --frames 1-2").code, 2);
+    ASSERT_EQ(run(cli() + " plan " + quote(d + "/stats") + " -o " + quote(d + "/plan.json")).code, 0);
+    write_frame(d + "/in.4.exr", 0.5);
+    expect(run(cli() + " apply " + seq + " --frames 3-4 --plan " + quote(d + "/plan.json") + " -o " + quote(d + "/o.%d.exr")),
+           1, "plan.json: no frame 4; it plans 1-3");
+    EXPECT_FALSE(fs::exists(d + "/o.3.exr"));
+    // A cut list with a bad token
+    std::ofstream(d + "/cuts.txt") << "2 two\n";
+    expect(run(cli() + " apply " + seq + " --frames 1-3 --cuts " + quote(d + "/cuts.txt") + " -o " + quote(d + "/o.%d.exr")), 1,
+           "--cuts: " + d + "/cuts.txt: 'two' is not a frame number");
+}

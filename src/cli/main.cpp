@@ -249,7 +249,7 @@ const char* kEnvironment = "\nenvironment:\n  OCIO                              
 
 std::string usage()
 {
-    return with_default_operator(std::string(kCommands) + "\napply options:\n" + usage_lines(apply_own())
+    return with_default_operator(std::string(kCommands) + "\napply options:\n" + usage_lines(apply_own()) + "\nplan options:\n" + usage_lines(kPlanOwn)
                                  + "\nbloom options:\n" + usage_lines(kBloomOwn) + "\nanalyze options:\n"
                                  + usage_lines(analyze_table()) + "\noperator options (apply; bloom, for --threshold):\n"
                                  + usage_lines(operator_options()) + kEnvironment);
@@ -1460,7 +1460,7 @@ int analyze_shot(const Args& a, const FramePattern& pattern)
 // plan DIR -o PLAN: the temporal model over a stats folder
 int cmd_plan(int argc, char** argv)
 {
-    Args a(argc, argv, 2, kPlanOwn, "ocio-tonemap-plan");
+    Args a(argc, argv, 2, kPlanOwn, "plan");
     if (a.positional.size() != 1)
         throw UsageError("plan: expected one statistics folder (of 'analyze SEQ --stats-dir DIR'), got "
                          + std::to_string(a.positional.size()));
@@ -1590,7 +1590,9 @@ int apply_shot(const Args& a, const FramePattern& pattern)
     const auto out_pattern = as_usage([&] { return parse_frame_pattern(*out, "-o"); });
     if (!out_pattern)
         throw UsageError("-o: " + *out + ": a sequence needs an output pattern, e.g. out.%04d.png or out.####.png");
-    refuse_for_sequence(a, { "--report", "--look", "--config", "--engine" }, "not available for a sequence");
+    refuse_for_sequence(a, { "--report", "--look", "--config" }, "not available for a sequence");
+    if (a.str("--engine").value_or("exact") != "exact")
+        throw UsageError("--engine: " + *a.str("--engine") + " is not available for a sequence; expected exact");
     Options o = parse_options(a);
     if (o.auto_operator)
         throw UsageError("--operator: auto is not available for a sequence (the operator must stay the same from "
@@ -1614,6 +1616,7 @@ int apply_shot(const Args& a, const FramePattern& pattern)
     for (int f : shot.frames)
         outs.push_back(&tx.add(frame_path(*out_pattern, f), shot.files, a.flag("--force")));
     const size_t n = shot.frames.size();
+    const std::vector<size_t> cuts = a.has("--plan") ? std::vector<size_t>{} : cut_indices(a, shot.frames);
     std::vector<temporal::Target> planned;
     std::optional<temporal::Adapter> causal;
     std::map<size_t, bool> listed_cuts;
@@ -1648,7 +1651,7 @@ int apply_shot(const Args& a, const FramePattern& pattern)
         if (t.mode == temporal::Mode::Causal) {
             // One pass: the streaming adapter, as plan()'s forward pass runs it
             causal.emplace(t);
-            for (size_t c : cut_indices(a, shot.frames))
+            for (size_t c : cuts)
                 listed_cuts[c] = true;
             how = "causal temporal adaptation, " + fmt_num(t.fps) + " fps";
         } else if (t.mode == temporal::Mode::Centered) {
@@ -1660,7 +1663,7 @@ int apply_shot(const Args& a, const FramePattern& pattern)
                 info("measured frame " + std::to_string(shot.frames[i]) + " (" + std::to_string(i + 1) + "/"
                      + std::to_string(n) + "): exposure target " + fmt_num(targets.back().exposure) + " stops");
             }
-            for (const temporal::Planned& p : temporal::plan(targets, t, cut_indices(a, shot.frames), shot.frames))
+            for (const temporal::Planned& p : temporal::plan(targets, t, cuts, shot.frames))
                 planned.push_back(p.value);
             how = temporal::mode_name(t.mode) + " temporal adaptation, " + fmt_num(t.fps) + " fps";
         }
