@@ -277,11 +277,11 @@ def main():
     # 1 s, down 1/3 s (Unity HDRP), 24 fps; Pattanaik's step A += (G - A)(1 - exp(-dt / t0))
     ad = ocio_tonemap.ExposureAdapter()
     e1, e2 = ad.update(1.0), ad.update(2.0)
-    e3 = ad.update(0.0, dt=0.5)
-    e4 = ad.update(-3.0)
+    e3 = ad.update(1.0, dt=0.5)   # falls: 1/3 s
+    e4 = ad.update(-3.0)          # 4 stops below the last target: a cut
     k = 1 - math.exp(-1 / 24)
     check(e1 == 1.0 and abs(e2 - (1 + k)) < 1e-12
-          and abs(e3 - (e2 - e2 * (1 - math.exp(-1.5)))) < 1e-12 and e4 == -3.0 and ad.last_was_cut,
+          and abs(e3 - (e2 + (1.0 - e2) * (1 - math.exp(-1.5)))) < 1e-12 and e4 == -3.0 and ad.last_was_cut,
           f"ExposureAdapter: {e1}, {e2} = 1 + {k}, {e3}, cut to {e4}")
     try:
         ocio_tonemap.ExposureAdapter(fps=0)
