@@ -74,14 +74,18 @@ if ((throughput > 0)); then
     src=$(printf 'shot.%04d.pfm' $(( (f - 1) % 150 + 1 )))
     oiiotool "$src" --resize 1920x1080 -d half -o "$(printf 'hd/shot.%04d.exr' "$f")"
   done
-  t() { local s e; s=$(date +%s.%N); "$@" > /dev/null; e=$(date +%s.%N); echo "$e - $s" | bc; }
-  copy=$(t oiiotool --frames "1-$throughput" hd/shot.#.exr -o hd/copy.#.exr)
-  centered=$(t "$cli" -q apply hd/shot.####.exr --temporal centered -o hd/centered.####.exr)
-  causal=$(t "$cli" -q apply hd/shot.####.exr --temporal causal -o hd/causal.####.exr)
-  copy2=$(t oiiotool --frames "1-$throughput" hd/shot.#.exr -o hd/copy.#.exr)
-  printf '\n| %d frames 1920x1080 half EXR, %d cores | seconds | vs oiiotool copy |\n|---|---|---|\n' "$throughput" "$(nproc)"
-  best=$(echo "if ($copy < $copy2) $copy else $copy2" | bc)
-  printf '| oiiotool copy (best of 2) | %.2f | 1.00 |\n' "$best"
-  printf '| apply --temporal causal (one pass) | %.2f | %.2f |\n' "$causal" "$(echo "$causal / $best" | bc -l)"
-  printf '| apply --temporal centered (two passes) | %.2f | %.2f |\n' "$centered" "$(echo "$centered / $best" | bc -l)"
+  # wall and CPU (user + sys) seconds of a command
+  t() { /usr/bin/time -f "%e %U %S" -o "$work/time.txt" "$@" > /dev/null; awk '{ printf "%.2f %.2f\n", $1, $2 + $3 }' "$work/time.txt"; }
+  read -r copy_w copy_c < <(t oiiotool --frames "1-$throughput" hd/shot.#.exr -o hd/copy.#.exr)
+  read -r cen_w cen_c < <(t "$cli" -q apply hd/shot.####.exr --temporal centered -o hd/centered.####.exr)
+  read -r cau_w cau_c < <(t "$cli" -q apply hd/shot.####.exr --temporal causal -o hd/causal.####.exr)
+  read -r copy2_w copy2_c < <(t oiiotool --frames "1-$throughput" hd/shot.#.exr -o hd/copy.#.exr)
+  # the better oiiotool run of the two (the machine may be shared)
+  if (( $(echo "$copy2_w < $copy_w" | bc) )); then copy_w=$copy2_w copy_c=$copy2_c; fi
+  r() { printf "%.2f" "$(echo "scale=4; $1 / $2" | bc)"; }
+  printf '\n| %d frames 1920x1080 half EXR, %d cores | wall s | vs oiiotool | CPU s | vs oiiotool |\n|---|---|---|---|---|\n' \
+    "$throughput" "$(nproc)"
+  printf '| oiiotool copy (best of 2) | %s | 1.00 | %s | 1.00 |\n' "$copy_w" "$copy_c"
+  printf '| apply --temporal causal (one pass) | %s | %s | %s | %s |\n' "$cau_w" "$(r "$cau_w" "$copy_w")" "$cau_c" "$(r "$cau_c" "$copy_c")"
+  printf '| apply --temporal centered (two passes) | %s | %s | %s | %s |\n' "$cen_w" "$(r "$cen_w" "$copy_w")" "$cen_c" "$(r "$cen_c" "$copy_c")"
 fi
