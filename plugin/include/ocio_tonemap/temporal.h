@@ -56,9 +56,9 @@ enum class Mode { None, Causal, Centered };
 // A scene that gets darker raises the exposure: light-to-dark, 1 s; brighter lowers it: 1/3 s.
 constexpr double kDefaultAdaptUp = 1.0;          // s, exposure rising (scene darker)
 constexpr double kDefaultAdaptDown = 1.0 / 3.0;  // s, exposure falling (scene brighter)
-// Default cut threshold, stops of the exposure target between two frames: the measured
-// temporal_bench shot (docs/shots.md) has per-frame jumps up to 0.6 stops without a cut and a
-// 4-stop cut; 1.5 stops sits between them with a margin of 0.9 and 2.5 stops.
+// Default cut threshold, stops of the exposure target between two frames: on the shot of
+// scripts/temporal_bench.sh (docs/shots.md) the largest jump without a cut was 0.32 stops (a
+// blinking light) and the cut 4.55 stops; 1.5 is over four times the first, a third of the second.
 constexpr double kDefaultCutThreshold = 1.5;
 constexpr double kDefaultFps = 24.0;             // film; when the file has no framesPerSecond
 constexpr double kMaxTimeConstant = 3600.0;      // s: ranges below
