@@ -2,12 +2,12 @@
 
 #include "ocio_tonemap/config.h"
 #include "ocio_tonemap/naming.h"
+#include "io/output_file.h"
 #include "util/format.h"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -134,25 +134,17 @@ std::vector<std::string> write_grades(const std::string& dir, const std::vector<
         files.emplace_back(fs::path(dir) / grade_file(g.look),
                            grade_clf_text(grade_transform(g.look, g.adaptation.exposure, desc, &g, name)));
     }
+    // Every file through the guarded writer, committed together: all of them, or none
+    OutputTransaction tx;
+    std::vector<std::pair<OutputFile*, const std::string*>> outputs;
+    for (const auto& [path, text] : files)
+        outputs.emplace_back(&tx.add(path.string(), { source }, false, "--write-grades"), &text);
+    for (const auto& [file, text] : outputs)
+        file->write(*text);
+    tx.commit();
     std::vector<std::string> written;
-    for (const auto& [path, text] : files) {
-        const fs::path tmp = path.string() + ".tmp";
-        {
-            std::ofstream f(tmp, std::ios::binary);
-            f << text;
-            f.close();
-            if (!f) {
-                fs::remove(tmp, ec);
-                throw Error("--write-grades: " + tmp.string() + ": cannot write");
-            }
-        }
-        fs::rename(tmp, path, ec);
-        if (ec) {
-            fs::remove(tmp, ec);
-            throw Error("--write-grades: " + path.string() + ": cannot write (" + ec.message() + ")");
-        }
+    for (const auto& [path, text] : files)
         written.push_back(path.string());
-    }
     return written;
 }
 
