@@ -623,6 +623,16 @@ std::string display_color_space(Display d, double gamma)
 }
 
 // Writes OUT (not yet committed) and says what of the input it could not hold
+// The pipeline's output is display-referred: Rec.709 primaries, the display's colour space tag,
+// and the provenance of `t`
+void display_output(WriteOptions& w, const Pipeline& pl, const ToneResult& t)
+{
+    w.chromaticities = rec709_chromaticities();
+    w.display_referred = true;
+    w.color_space = display_color_space(pl.display, pl.tone.gamma);
+    add_provenance(w, t, pl.tone);
+}
+
 void write_output(OutputFile& out, const Image& img, const WriteOptions& w)
 {
     step("writing " + out.target());
@@ -947,10 +957,7 @@ int apply_in_bands(const Pipeline& pl, const std::string& in, const InputInfo& i
                     + format_size_option(need) + " to allow it");
     step("measuring " + in);
     const ToneResult m = measure_banded(pl, reader, rows, prepare);
-    w.chromaticities = rec709_chromaticities();
-    w.display_referred = true;
-    w.color_space = display_color_space(pl.display, pl.tone.gamma);
-    add_provenance(w, m, pl.tone);
+    display_output(w, pl, m);
     step("tone-mapping " + in);
     BandWriter writer(image_file, header, w);
     apply_banded(pl, m, reader, rows, prepare, writer);
@@ -1041,10 +1048,7 @@ int cmd_apply(int argc, char** argv)
     const PipelineResult r = run_pipeline(pl, std::move(img), measured ? &*measured : nullptr);
     for (const std::string& line : r.log)
         info(prefix + line);
-    w.chromaticities = rec709_chromaticities();
-    w.display_referred = true;
-    w.color_space = display_color_space(pl.display, pl.tone.gamma);
-    add_provenance(w, r.tone, pl.tone);
+    display_output(w, pl, r.tone);
     write_output(image_file, r.tone.image, w);
     if (report_file)
         report_file->write(rec->json());
@@ -1768,10 +1772,7 @@ int apply_shot(const Args& a, const FramePattern& pattern)
         for (const std::string& line : r.log)
             info(line);
         WriteOptions w = write_options(a, o.depth);
-        w.chromaticities = rec709_chromaticities();
-        w.display_referred = true;
-        w.color_space = display_color_space(pl.display, pl.tone.gamma);
-        add_provenance(w, r.tone, pl.tone);
+        display_output(w, pl, r.tone);
         write_output(*outs[i], r.tone.image, w);
         info("frame " + std::to_string(shot.frames[i]) + " (" + std::to_string(i + 1) + "/" + std::to_string(n)
              + "): " + shot.files[i] + " -> " + outs[i]->target() + ", exposure " + fmt_num(std::log2(r.tone.setup.scale))
