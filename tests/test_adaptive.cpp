@@ -146,7 +146,7 @@ TEST(Auto, BuiltInScenesGetDifferentDecisionsForTheExpectedReasons)
     const Recommendation sunlit = recommend(make_scene("sunlit_interior", 320, 240));
     EXPECT_EQ(decision(sunlit, "tone_curve").value, "photographic");
     EXPECT_EQ(decision(sunlit, "burn_out").value, "yes");
-    EXPECT_EQ(sunlit.params.white_mode, WhiteMode::Auto);
+    EXPECT_EQ(sunlit.params.own<ReinhardOptions>().white_mode, WhiteMode::Auto);
     EXPECT_FALSE(sunlit.night);
 
     const Recommendation lights = recommend(make_scene("lights", 320, 240));

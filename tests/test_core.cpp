@@ -157,7 +157,7 @@ TEST(Normalize, RobustMaxIgnoresOneHotPixel)
     ToneResult r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
     EXPECT_NEAR(r.setup.scale, 1.0 / 0.5, 1e-6);
     EXPECT_NEAR(r.image.pixel(0)[1], 1.0, 1e-6);
-    p.max_percentile = 100;
+    p.own<NormalizeOptions>().max_percentile = 100;
     r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
     EXPECT_NEAR(r.setup.scale, 1e-6, 1e-12);
     EXPECT_NEAR(r.image.pixel(0)[1], 0.5e-6, 1e-9);
@@ -246,7 +246,7 @@ TEST(Reinhard, ConstantImageMapsToTheKey)
                            Case{ 0.5, 0.999980000399992, 0.33332888894814736 } }) {
         Image img = constant_image(8, 8, 0.5f, 0.5f, 0.5f);
         Params p;
-        p.key = k.key;
+        p.own<ReinhardOptions>().key = k.key;
         ToneResult r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
         EXPECT_NEAR(r.stats.log_average, 0.50001, 0.50001 * kStatsFloatRel);
         EXPECT_NEAR(r.setup.scale, k.scale, k.scale * kStatsFloatRel);
@@ -280,7 +280,7 @@ TEST(Reinhard, WhiteMaxIsMaxScaledLuminance)
     Image img = constant_image(2, 1, 0.1f, 0.1f, 0.1f);
     img.pixel(1)[0] = img.pixel(1)[1] = img.pixel(1)[2] = 10.0f;
     Params p;
-    p.white_mode = WhiteMode::Max;
+    p.own<ReinhardOptions>().white_mode = WhiteMode::Max;
     ToneResult r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
     // L~w = exp((log(0.1+d) + log(10+d))/2) = sqrt(0.10001000149 * 10.00001), s = 0.18 / L~w,
     // Lwhite = s * 10 (the pixels are floats: 0.1f = 0.10000000149). By hand (mpmath, 40 digits):
@@ -311,7 +311,7 @@ TEST(Reinhard, LuminanceRatioKeepsChromaticity)
     EXPECT_NEAR(r.image.pixel(0)[0] / r.image.pixel(0)[2], 4.0, 4.0 * 2 * kFloatRel);
     EXPECT_NEAR(r.image.pixel(0)[1] / r.image.pixel(0)[2], 2.0, 2.0 * 2 * kFloatRel);
     // Saturation exponent 0 gives grey Ld
-    p.saturation = 0.0;
+    p.own<ReinhardOptions>().saturation = 0.0;
     r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
     for (int c = 0; c < 3; ++c)
         EXPECT_NEAR(r.image.pixel(0)[c], kLd, kEngineAbs);
@@ -321,7 +321,7 @@ TEST(Reinhard, PerChannelVariant)
 {
     Image img = constant_image(1, 1, 0.4f, 0.2f, 0.1f);
     Params p;
-    p.per_channel = true;
+    p.own<ReinhardOptions>().per_channel = true;
     ToneResult r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
     // The scale from the luminance, the curve per channel. By hand (mpmath, 40 digits):
     //   s = 0.18 / (Y + 1e-5), Y = 0.23530857314459963 (kW709, float inputs);
@@ -373,14 +373,14 @@ TEST(Validate, ExactMessages)
         return std::string("no error");
     };
     Params p;
-    p.key = 0;
+    p.own<ReinhardOptions>().key = 0;
     EXPECT_EQ(message(p), "--key: 0 is out of range; expected 0 < key <= 1, or auto");
     p = {};
-    p.key = std::nan("");
+    p.own<ReinhardOptions>().key = std::nan("");
     EXPECT_EQ(message(p), "--key: nan is out of range; expected 0 < key <= 1, or auto");
     p = {};
-    p.white_mode = WhiteMode::Value;
-    p.white = -1;
+    p.own<ReinhardOptions>().white_mode = WhiteMode::Value;
+    p.own<ReinhardOptions>().white = -1;
     EXPECT_EQ(message(p), "--white: -1 is out of range; expected white > 0, or max, auto, none");
     p = {};
     p.gamma = 0;
@@ -389,10 +389,12 @@ TEST(Validate, ExactMessages)
     p.delta = INFINITY;
     EXPECT_EQ(message(p), "--delta: inf is out of range; expected 0 < delta <= 1");
     p = {};
-    p.ld_max = -3;
+    p.op = OperatorId::Ward94;
+    p.own<Ward94Options>().ld_max = -3;
     EXPECT_EQ(message(p), "--ld-max: -3 is out of range; expected 0 < ld-max <= 10000 cd/m^2");
     p = {};
-    p.max_percentile = 0;
+    p.op = OperatorId::Normalize;
+    p.own<NormalizeOptions>().max_percentile = 0;
     EXPECT_EQ(message(p), "--max-percentile: 0 is out of range; expected 0 < percentile <= 100");
     p = {};
     EXPECT_EQ(message(p), "no error");
@@ -594,7 +596,8 @@ TEST(Engine, InPlaceEqualsNewImageBitForBit)
         for (OperatorId op : { OperatorId::Reinhard, OperatorId::Normalize, OperatorId::Gamma }) {
             Params p;
             p.op = op;
-            p.white_mode = WhiteMode::Max;
+            if (op == OperatorId::Reinhard)
+                p.own<ReinhardOptions>().white_mode = WhiteMode::Max;
             const ToneResult a = tonemap_image(img, p, d, reference_calibration(), 2);
             Image copy = img;
             const ToneResult b = tonemap_image(std::move(copy), p, d, reference_calibration(), 2);
@@ -740,7 +743,7 @@ TEST(Engine, OtherPrimariesUseTheirOwnLuminance)
     img.chromaticities = acescg_chromaticities();
     Params p;
     p.op = OperatorId::Normalize;
-    p.max_percentile = 100;
+    p.own<NormalizeOptions>().max_percentile = 100;
     ToneResult r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
     EXPECT_NEAR(r.stats.max, 0.6740817658, 1e-6);
 }

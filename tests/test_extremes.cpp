@@ -12,6 +12,8 @@
 #include "ocio_tonemap/pipeline.h"
 #include "ocio_tonemap/plugin.h"
 #include "operators/gamma/gamma.h"
+#include "operators/reinhard/reinhard.h"
+#include "operators/ward94/ward94.h"
 
 #include <Imath/half.h>
 #include <nlohmann/json.hpp>
@@ -195,11 +197,11 @@ TEST(Extremes, ExactEngineEveryOperatorAndLook)
         all.push_back(p);
     }
     Params burn;
-    burn.white_mode = WhiteMode::Max;
+    burn.own<ReinhardOptions>().white_mode = WhiteMode::Max;
     all.push_back(burn);
     Params autok;
-    autok.key_auto = true;
-    autok.white_mode = WhiteMode::Auto;
+    autok.own<ReinhardOptions>().key_auto = true;
+    autok.own<ReinhardOptions>().white_mode = WhiteMode::Auto;
     all.push_back(autok);
     for (GamutPolicy g : { GamutPolicy::Scale, GamutPolicy::Desaturate }) {
         Params p;
@@ -254,7 +256,7 @@ TEST(Extremes, ExactEngineDefaultReinhardOnExtremeFramesByHand)
     //     sRGB 0.86364407482492107, gamma 2.2: 0.85986587002444327
     const Params p;
     ASSERT_EQ(p.op, OperatorId::Reinhard);
-    ASSERT_EQ(p.key, 0.18);
+    ASSERT_EQ(p.own<ReinhardOptions>().key, 0.18);
     Image c = Image::make(9, 4);
     for (size_t i = 0; i < c.pixel_count(); ++i)
         c.pixel(i)[0] = c.pixel(i)[1] = c.pixel(i)[2] = 3.0f;
@@ -354,8 +356,9 @@ TEST(Extremes, LocalAdaptation)
                 Pipeline pl;
                 pl.tone = operator_info(op).defaults();
                 pl.tone.local = true;
-                pl.tone.adapt_radius = 3;  // px: the frames are small
-                pl.tone.adapt_radius_degrees = false;
+                if (op == OperatorId::Ward94)
+                    parse_adapt_radius("3px", pl.tone.own<Ward94Options>());  // the frames are small
+
                 pl.display = d;
                 const PipelineResult r = run_pipeline(pl, Image(img));
                 expect_display_range(r.tone.image, operator_info(op).name() + " --local, " + std::to_string(img.width)

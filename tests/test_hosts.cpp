@@ -165,7 +165,9 @@ TEST(Grades, WriteGradesHoldTheMeasuredScale)
         EXPECT_NEAR(e["exposure_stops"].get<double>() + look_default_exposure(l), grade, 1e-9) << name;
         if (l.params.op == OperatorId::Reinhard) {
             // s = a / L~w (Reinhard 2002 eq. 2), viewer exposure log2(0.18 / L~w) for every key
-            EXPECT_NEAR(grade, std::log2(l.params.key / lavg), 2e-6) << name;
+            nlohmann::json tags;  // the look's own options, as its tag in the config carries them
+            l.op().params_to_json(l.params, tags);
+            EXPECT_NEAR(grade, std::log2(tags["key"].get<double>() / lavg), 2e-6) << name;
             EXPECT_NEAR(e["exposure_stops"].get<double>(), std::log2(0.18 / lavg), 2e-6) << name;
         }
         // The file, through OCIO: 1.0 comes out as 2^grade

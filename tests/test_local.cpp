@@ -207,8 +207,8 @@ TEST(Local, DiscFarFromTheEdgeMatchesTheGlobalCurve)
     Pipeline pl;
     pl.tone = operator_info(OperatorId::Ward94).defaults();
     pl.tone.local = true;
-    pl.tone.adapt_radius = 4;  // px
-    pl.tone.adapt_radius_degrees = false;
+    pl.tone.own<Ward94Options>().adapt_radius = 4;  // px
+    pl.tone.own<Ward94Options>().adapt_radius_degrees = false;
     pl.display = Display::Linear;
     pl.tone.gamut = GamutPolicy::None;
     const PipelineResult res = run_pipeline(pl, std::move(img));
@@ -281,27 +281,28 @@ TEST(Local, ColourKeepsChromaticity)
 
 TEST(Local, OptionsAndErrors)
 {
-    Params p;
-    parse_adapt_radius("0.5deg", p);
-    EXPECT_TRUE(p.adapt_radius_degrees);
+    Params p = operator_info(OperatorId::Ward94).defaults();
+    Ward94Options& w = p.own<Ward94Options>();
+    parse_adapt_radius("0.5deg", w);
+    EXPECT_TRUE(w.adapt_radius_degrees);
     EXPECT_DOUBLE_EQ(adapt_radius_px(p, 3840), 0.5 * 3840 / 60.0);  // --fov 60
-    parse_adapt_radius("16px", p);
-    EXPECT_FALSE(p.adapt_radius_degrees);
-    EXPECT_DOUBLE_EQ(p.adapt_radius, 16);
-    EXPECT_THROW(parse_adapt_radius("0", p), Error);
-    EXPECT_THROW(parse_adapt_radius("2degs", p), Error);
+    parse_adapt_radius("16px", w);
+    EXPECT_FALSE(w.adapt_radius_degrees);
+    EXPECT_DOUBLE_EQ(w.adapt_radius, 16);
+    EXPECT_THROW(parse_adapt_radius("0", w), Error);
+    EXPECT_THROW(parse_adapt_radius("2degs", w), Error);
     p = operator_info(OperatorId::Gamma).defaults();
     p.local = true;
-    EXPECT_THROW(validate_local(p), Error);
+    EXPECT_THROW(validate(p), Error);
     p = operator_info(OperatorId::Reinhard).defaults();
     p.local = true;
-    p.per_channel = true;  // eq. 9 maps luminance
-    EXPECT_THROW(validate_local(p), Error);
-    p.per_channel = false;
-    p.local_epsilon = 0;
-    EXPECT_THROW(validate_local(p), Error);
-    p.local_epsilon = 0.05;
-    EXPECT_NO_THROW(validate_local(p));
+    p.own<ReinhardOptions>().per_channel = true;  // eq. 9 maps luminance
+    EXPECT_THROW(validate(p), Error);
+    p.own<ReinhardOptions>().per_channel = false;
+    p.own<ReinhardOptions>().local_epsilon = 0;
+    EXPECT_THROW(validate(p), Error);
+    p.own<ReinhardOptions>().local_epsilon = 0.05;
+    EXPECT_NO_THROW(validate(p));
 
     const std::string dir = temp_dir("local_cli");
     const std::string in = dir + "/interior.exr";

@@ -71,8 +71,12 @@ TEST(Engine, FastPathMatchesTheReferenceForEveryOperator)
     for (const Operator* op : operators())
         for (WhiteMode wm : { WhiteMode::None, WhiteMode::Max }) {
             Params p = op->defaults();
-            p.white_mode = wm;
-            p.night_weight = 1.0;  // photopic night: the identity map, so the fast path serves it
+            if (p.op == OperatorId::Reinhard)
+                p.own<ReinhardOptions>().white_mode = wm;
+            if (p.op == OperatorId::Night) {
+                p.own<NightOptions>().curve.white_mode = wm;
+                p.own<NightOptions>().weight = 1.0;  // photopic night: the identity map, so the fast path serves it
+            }
             const ToneResult r = measure(img, p);
             const bool fast = r.setup.op->has_fast_path(r.setup);
             fast_setups += fast;
@@ -98,11 +102,12 @@ TEST(Config, LooksAreRecognisedFromTheConfigTags)
         const LookDef r = recognise_look(config, l.name);
         EXPECT_EQ(r.params.op, l.params.op) << l.name;
         EXPECT_EQ(r.id, l.id);
-        EXPECT_EQ(r.params.key, l.params.key) << l.name;
-        EXPECT_EQ(r.params.white_mode, l.params.white_mode) << l.name;
-        EXPECT_EQ(r.params.per_channel, l.params.per_channel) << l.name;
+        // Every option the look's operator owns (key, white, per-channel, night weight...)
+        nlohmann::json got, want;
+        r.op().params_to_json(r.params, got);
+        l.op().params_to_json(l.params, want);
+        EXPECT_EQ(got, want) << l.name;
         EXPECT_EQ(r.params.gamma, l.params.gamma) << l.name;
-        EXPECT_EQ(r.params.night_weight, l.params.night_weight) << l.name;
         EXPECT_EQ(r.display_encoded, l.display_encoded) << l.name;
     }
     // A look renamed and re-keyed in a studio's copy of the config: recognised by its tag alone
@@ -117,7 +122,7 @@ TEST(Config, LooksAreRecognisedFromTheConfigTags)
     edited->addLook(look);
     const LookDef r = recognise_look(edited, "Show bright");
     EXPECT_EQ(r.params.op, OperatorId::Reinhard);
-    EXPECT_EQ(r.params.key, 0.25);
+    EXPECT_EQ(r.params.own<ReinhardOptions>().key, 0.25);
     // Measured for the tag's key: a 0.18 grey frame gets exposure log2(0.25/0.18)
     Image grey = Image::make(8, 8);
     for (size_t i = 0; i < grey.pixel_count(); ++i)

@@ -7,6 +7,7 @@
 #include "ocio_tonemap/plugin.h"
 #include "scenes/scenes.h"
 #include "util/format.h"
+#include "operators/night/night.h"
 
 #include <cmath>
 #include <thread>
@@ -24,13 +25,16 @@ std::string exact_args(const LookDef& l)
     std::string a = " --operator " + operator_info(p.op).name();
     if (p.op == OperatorId::Gamma)
         return a + " --gamma " + fmt_full(p.gamma) + " --display gamma";
-    if (p.op == OperatorId::Night)
-        a += " --night-weight " + fmt_full(p.night_weight.value_or(1.0)) + (p.night_acuity ? "" : " --no-acuity");
+    if (p.op == OperatorId::Night) {
+        const NightOptions& n = p.own<NightOptions>();
+        a += " --night-weight " + fmt_full(n.weight.value_or(1.0)) + (n.acuity ? "" : " --no-acuity");
+    }
     if (p.op == OperatorId::Reinhard || p.op == OperatorId::Night) {
-        a += " --key " + fmt_full(p.key);
-        if (p.white_mode == WhiteMode::Value)
-            a += " --white " + fmt_full(p.white);
-        if (p.per_channel)
+        const ReinhardOptions& c = p.op == OperatorId::Night ? p.own<NightOptions>().curve : p.own<ReinhardOptions>();
+        a += " --key " + fmt_full(c.key);
+        if (c.white_mode == WhiteMode::Value)
+            a += " --white " + fmt_full(c.white);
+        if (c.per_channel)
             a += " --per-channel";
     }
     return a + " --display linear";

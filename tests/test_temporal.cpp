@@ -1,6 +1,7 @@
 // The temporal adapter (ocio_tonemap/temporal.h): values computed by hand from its formulas.
 #include "ocio_tonemap/temporal.h"
 #include "ocio_tonemap/registry.h"
+#include "operators/reinhard/reinhard.h"
 
 #include <gtest/gtest.h>
 
@@ -198,12 +199,12 @@ TEST(Temporal, EveryFieldUsesTheExposuresDirection)
 TEST(Temporal, TargetsOfASetupAndBack)
 {
     Params p = operator_info(OperatorId::Reinhard).defaults();
-    p.white_mode = WhiteMode::Max;
+    p.own<ReinhardOptions>().white_mode = WhiteMode::Max;
     ImageStats s = reference_stats();
     s.log_average = 0.045;  // key 0.18: s = 4, log2 = 2
     s.max = 8;
     ToneSetup t = operator_info(OperatorId::Reinhard).resolve(p, s, reference_calibration());
-    const Target g = target_of(t, p);
+    const Target g = target_of(t);
     EXPECT_NEAR(g.exposure, 2.0, kTol);
     EXPECT_NEAR(g.white, 5.0, kTol);  // white = s max = 32
     EXPECT_TRUE(std::isnan(g.la));
@@ -213,8 +214,8 @@ TEST(Temporal, TargetsOfASetupAndBack)
     EXPECT_NEAR(t.scale, std::exp2(1.5), kTol);
     EXPECT_NEAR(t.white, 32.0, 1e-12 * 32);
     // Without --white max the white is not adaptive
-    p.white_mode = WhiteMode::None;
-    EXPECT_TRUE(std::isnan(target_of(operator_info(OperatorId::Reinhard).resolve(p, s, reference_calibration()), p).white));
+    p.own<ReinhardOptions>().white_mode = WhiteMode::None;
+    EXPECT_TRUE(std::isnan(target_of(operator_info(OperatorId::Reinhard).resolve(p, s, reference_calibration())).white));
 }
 
 TEST(Temporal, OptionRanges)

@@ -67,11 +67,11 @@ Recommendation recommend(const Image& img, std::optional<double> nits, double de
     const LocalAdvice la = advise_local(img, t, s, nthreads);
     r.figures.push_back({ "local_range_stops", la.range_stops, "p1..p99 range, stops (local adaptation)" });
     r.figures.push_back({ "local_crushed_fraction", la.crushed, "frame in the outer 5 % of codes, global curve" });
-    r.local = la.recommended && has_local(r.params.op) && !r.params.per_channel;
+    const Operator& picked = operator_info(r.params.op);
+    r.local = la.recommended && picked.has_local() && !t.per_channel;
     r.params.local = r.local;
     r.decisions.push_back({ "local", r.local ? "yes" : "no",
-                            has_local(r.params.op) ? la.reason
-                                                   : operator_info(r.params.op).name() + " has no local variant" });
+                            picked.has_local() ? la.reason : picked.name() + " has no local variant" });
     return r;
 }
 

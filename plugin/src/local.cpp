@@ -6,6 +6,7 @@
 #include "ocio_tonemap/color.h"
 #include "ocio_tonemap/encoding.h"
 #include "ocio_tonemap/registry.h"
+#include "operators/reinhard/reinhard.h"
 #include "operators/ward94/ward94.h"
 #include "util/format.h"
 #include "util/parallel.h"
@@ -52,49 +53,6 @@ void dct_cols(double* p, int w, int h, int x0, int x1, int type)
 }
 
 }  // namespace
-
-// ---- Options -------------------------------------------------------------------------------
-
-void parse_adapt_radius(const std::string& text, Params& p)
-{
-    std::string num = text;
-    bool deg = false;
-    if (num.size() > 3 && num.compare(num.size() - 3, 3, "deg") == 0) {
-        deg = true;
-        num.resize(num.size() - 3);
-    } else if (num.size() > 2 && num.compare(num.size() - 2, 2, "px") == 0) {
-        num.resize(num.size() - 2);
-    }
-    char* end = nullptr;
-    const double v = num.empty() ? NAN : std::strtod(num.c_str(), &end);
-    if (num.empty() || !end || *end != '\0' || !(v > 0) || !(v <= (deg ? 180.0 : 16384.0)))
-        throw Error("--adapt-radius: '" + text
-                    + "' is out of range; expected R in pixels (0 < R <= 16384, e.g. 16 or 16px) or degrees of field "
-                      "(0 < R <= 180, e.g. 0.5deg)");
-    p.adapt_radius = v;
-    p.adapt_radius_degrees = deg;
-}
-
-double adapt_radius_px(const Params& p, int width)
-{
-    return p.adapt_radius_degrees ? p.adapt_radius * double(width) / p.fov_degrees : p.adapt_radius;
-}
-
-bool has_local(OperatorId op) { return op == OperatorId::Reinhard || op == OperatorId::Ward94; }
-
-void validate_local(const Params& p)
-{
-    check_range(p.local_scales >= 1 && p.local_scales <= 16, "--scales", p.local_scales, "1 <= scales <= 16");
-    check_range(p.local_phi >= 0 && p.local_phi <= 64, "--phi", p.local_phi, "0 <= phi <= 64");
-    check_range(p.local_epsilon > 0 && p.local_epsilon <= 1, "--epsilon", p.local_epsilon, "0 < epsilon <= 1");
-    if (!p.local)
-        return;
-    if (!has_local(p.op))
-        throw Error("--local: operator '" + operator_info(p.op).name()
-                    + "' has no local variant; expected --operator reinhard or ward94");
-    if (p.per_channel && p.op == OperatorId::Reinhard)
-        throw Error("--local: not with --per-channel (Reinhard 2002 eq. 9 maps luminance)");
-}
 
 // ---- Kernels -------------------------------------------------------------------------------
 
@@ -367,7 +325,7 @@ LocalReport local_adapt(Image& img, const ToneSetup& t, const Params& p, const I
 {
     Params q = p;
     q.local = true;
-    validate_local(q);
+    validate(q);
     LocalReport rep;
     const int w = img.width, h = img.height;
     const size_t n = img.pixel_count();
@@ -393,28 +351,30 @@ LocalReport local_adapt(Image& img, const ToneSetup& t, const Params& p, const I
     if (reinhard) {
         DodgeBurnOptions o;
         o.key = t.scale * stats.log_average;  // eq. 2: s = a / L~w
-        o.scales = p.local_scales;
-        o.phi = p.local_phi;
-        o.epsilon = p.local_epsilon;
+        const ReinhardOptions& ro = p.own<ReinhardOptions>();
+        o.scales = ro.local_scales;
+        o.phi = ro.local_phi;
+        o.epsilon = ro.local_epsilon;
         o.nthreads = nthreads;
         dodge_and_burn(Y, w, h, o, Ld, want_scale_map ? &rep.scale_map : nullptr);
-        rep.reason = "local: Reinhard 2002 dodging-and-burning, " + std::to_string(p.local_scales) + " scales 1.6^i, phi "
-                     + fmt_num(p.local_phi) + ", epsilon " + fmt_num(p.local_epsilon) + ", key " + fmt_num(o.key)
+        rep.reason = "local: Reinhard 2002 dodging-and-burning, " + std::to_string(o.scales) + " scales 1.6^i, phi "
+                     + fmt_num(o.phi) + ", epsilon " + fmt_num(o.epsilon) + ", key " + fmt_num(o.key)
                      + " (DCT, exact Gaussians; eq. 9 has no Lwhite)";
     } else {
+        const Ward94Options& wo = p.own<Ward94Options>();
         const double sigma = adapt_radius_px(p, w);
         std::vector<double> lwa;
         local_log_average(Y, w, h, sigma, stats.delta > 0 ? stats.delta : p.delta, lwa, nthreads);
         Ld.resize(n);
         OIIO::parallel_for_range(int64_t(0), int64_t(n), [&](int64_t j0, int64_t j1) {
             for (int64_t j = j0; j < j1; ++j)
-                Ld[size_t(j)] = ward94_scale_factor(lwa[size_t(j)] * cal.nits_per_unit, p.ld_max) * cal.nits_per_unit
+                Ld[size_t(j)] = ward94_scale_factor(lwa[size_t(j)] * cal.nits_per_unit, wo.ld_max) * cal.nits_per_unit
                                 * Y[size_t(j)];
         }, par(nthreads));
         rep.reason = "local: Ward 1994 with a local adaptation luminance, Gaussian sigma " + fmt_num(sigma) + " px ("
-                     + (p.adapt_radius_degrees ? fmt_num(p.adapt_radius) + " deg of a " + fmt_num(p.fov_degrees)
-                                                      + " deg field"
-                                                : fmt_num(p.adapt_radius) + " px")
+                     + (wo.adapt_radius_degrees ? fmt_num(wo.adapt_radius) + " deg of a " + fmt_num(p.fov_degrees)
+                                                       + " deg field"
+                                                 : fmt_num(wo.adapt_radius) + " px")
                      + ")";
     }
     // Hand Ld to the global setup: Y' = f^-1(Ld) / s, C' = C Y' / Y

@@ -179,16 +179,16 @@ std::vector<Planned> plan(const std::vector<Target>& targets, const Options& o, 
     return out;
 }
 
-Target target_of(const ToneSetup& t, const Params& p)
+Target target_of(const ToneSetup& t)
 {
     Target r;
     r.exposure = std::log2(t.scale);
-    if ((p.white_mode == WhiteMode::Max || p.white_mode == WhiteMode::Auto) && std::isfinite(t.white) && t.white > 0)
+    if (t.white_from_frame && std::isfinite(t.white) && t.white > 0)
         r.white = std::log2(t.white);
     if (t.night) {
         if (t.adaptation_nits > 0)
             r.la = std::log2(t.adaptation_nits);
-        if (!p.night_weight)
+        if (t.night_weight_from_frame)
             r.night_weight = t.night_weight;
     }
     return r;

@@ -457,10 +457,8 @@ int bench_peers(const std::string& self, const std::string& shared_hdr, const st
         const double pfs_t = time_command("pfsinexr " + q(in) + " | pfstmo_reinhard02 --key 0.18 | pfsoutexr " + q(work + "/pfs.exr"), reps);
         // Our processing measured inside one process as well: statistics + apply on the decoded frame
         // (the end-to-end difference below is noise-limited once it is a few per cent of the floor)
-        Params pp = find_operator("reinhard")->defaults();  // the peer's operator
-        pp.key = 0.18;
-        pp.white_mode = WhiteMode::Max;
-        pp.delta = 1e-5;
+        // The peer's operator and options, as on our command line above
+        Params pp = make_params("reinhard", OptionMap({ { "--key", "0.18" }, { "--white", "max" }, { "--delta", "1e-5" } }));
         pp.gamut = GamutPolicy::None;
         // (in place, again on its own output each run, as the in-memory engine row: the cost does
         // not depend on the values, and no copy has to be timed and subtracted)

@@ -1,5 +1,7 @@
 #include "cli/args.h"
 
+#include "util/format.h"
+
 #include "ocio_tonemap/image.h"
 #include "ocio_tonemap/registry.h"
 
@@ -107,12 +109,7 @@ std::optional<double> Args::num(const std::string& opt) const
     auto s = str(opt);
     if (!s)
         return std::nullopt;
-    errno = 0;
-    char* end = nullptr;
-    const double v = std::strtod(s->c_str(), &end);
-    if (s->empty() || end != s->c_str() + s->size())
-        throw UsageError(opt + ": '" + *s + "' is not a number");
-    return v;
+    return as_usage([&] { return parse_number(opt, *s); });
 }
 
 std::optional<int> Args::integer(const std::string& opt) const

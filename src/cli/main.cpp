@@ -312,9 +312,18 @@ std::string version_text()
            + std::to_string(OIIO::openimageio_version() % 100) + "], OpenEXR " + OPENEXR_VERSION_STRING + ")\n";
 }
 
+// The command line as an option source for the operators (Operator::set_options)
+struct ArgValues final : OptionValues {
+    explicit ArgValues(const Args& a) : a(a) {}
+    std::optional<std::string> text(const std::string& flag) const override { return a.str(flag); }
+    bool given(const std::string& flag) const override { return a.flag(flag); }
+    const Args& a;
+};
+
 struct Options {
     bool auto_operator = false;
     Params params;
+    std::vector<Params> auto_given;  // under auto: each operator's defaults with the options given
     Display display = Display::SRGB;
     bool display_given = false;
     WorkingSpace ws = WorkingSpace::Rec709;
@@ -381,59 +390,32 @@ Options parse_options_unchecked(const Args& a)
         else
             throw UsageError("--depth: unknown depth '" + *d + "'; expected 8, 16, half or float");
     }
-    if (auto v = a.num("--gamma"))
-        p.gamma = *v;
-    if (auto v = a.num("--max-percentile"))
-        p.max_percentile = *v;
-    if (auto v = a.num("--ld-max"))
-        p.ld_max = *v;
-    if (auto v = a.num("--nits-per-unit"))
-        p.nits_per_unit = *v;
-    if (auto k = a.str("--key")) {
-        p.key_auto = *k == "auto";
-        if (!p.key_auto)
-            p.key = *a.num("--key");
-    }
-    if (auto v = a.num("--delta"))
-        p.delta = *v;
-    if (auto w = a.str("--white")) {
-        if (*w == "none")
-            p.white_mode = WhiteMode::None;
-        else if (*w == "max")
-            p.white_mode = WhiteMode::Max;
-        else if (*w == "auto")
-            p.white_mode = WhiteMode::Auto;
-        else {
-            p.white_mode = WhiteMode::Value;
-            p.white = *a.num("--white");
-        }
-    }
-    p.per_channel = a.flag("--per-channel");
-    if (auto v = a.num("--saturation"))
-        p.saturation = *v;
-    if (auto v = a.num("--night-weight"))
-        p.night_weight = *v;
-    if (auto v = a.num("--night-noise"))
-        p.night_noise = *v;
-    if (auto v = a.num("--seed")) {
-        if (!(*v >= 0 && *v <= 4294967295.0) || std::floor(*v) != *v)
-            throw Error("--seed: '" + *a.str("--seed") + "' is out of range; expected an integer 0 <= seed <= 4294967295");
-        p.night_seed = unsigned(*v);
-    }
-    if (auto v = a.num("--fov"))
-        p.fov_degrees = *v;
-    p.night_acuity = !a.flag("--no-acuity");
-    p.local = a.flag("--local");
-    if (auto v = a.integer("--scales"))
-        p.local_scales = *v;
-    if (auto v = a.num("--phi"))
-        p.local_phi = *v;
-    if (auto v = a.num("--epsilon"))
-        p.local_epsilon = *v;
-    if (auto r = a.str("--adapt-radius"))
-        parse_adapt_radius(*r, p);
+    // The shared options and the operator's own, each read by the code that uses it; under
+    // auto, every operator reads the command line (for its validation and keep_under_auto)
+    const ArgValues values(a);
+    set_options(values, p);
     validate(p);
-    validate_local(p);
+    std::vector<std::string> read = values.read();
+    if (o.auto_operator)
+        for (const Operator* op : operators()) {
+            Params q = op->defaults();
+            const ArgValues mine(a);
+            op->set_options(mine, q);
+            op->validate(q);
+            read.insert(read.end(), mine.read().begin(), mine.read().end());
+            o.auto_given.push_back(std::move(q));
+        }
+    // An operator option that no one read belongs to another operator
+    for (const OptionSpec& s : operator_options())
+        if ((a.has(s.flag) || a.flag(s.flag)) && std::find(read.begin(), read.end(), s.flag) == read.end()) {
+            std::vector<std::string> owners;
+            for (const Operator* op : operators())
+                for (const OptionDoc& d : op->options())
+                    if (d.flag.substr(0, d.flag.find(' ')) == s.flag)
+                        owners.push_back(op->name());
+            throw UsageError(s.flag + ": not an option of operator '" + operator_info(p.op).name() + "'; it is "
+                             + OIIO::Strutil::join(owners, " and ") + "'s; see 'ocio-tonemap help'");
+        }
     if (auto m = a.str("--max-memory")) {
         const auto bytes = parse_memory_size(*m);
         if (!bytes)
@@ -1028,10 +1010,10 @@ int cmd_apply(int argc, char** argv)
         t.gamma = o.params.gamma;
         t.gamut = o.params.gamut;
         t.nits_per_unit = o.params.nits_per_unit;
-        t.night_acuity = o.params.night_acuity;
-        t.night_noise = o.params.night_noise;
-        t.night_seed = o.params.night_seed;
         t.fov_degrees = o.params.fov_degrees;
+        for (const Params& given : o.auto_given)
+            if (given.op == t.op)
+                operator_info(t.op).keep_under_auto(given, t);
         pl.tone = t;
         if (rec->bloom && !pl.bloom) {
             BloomOptions bo = rec->bloom_options;
@@ -1514,7 +1496,7 @@ int analyze_shot(const Args& a, const FramePattern& pattern)
         const std::string& file = shot.files[i];
         const Image img = load(file, o.ws, o.ws_given, read_options(a));
         const ToneResult m = measure_frame(img, o.params);
-        const temporal::Target t = temporal::target_of(m.setup, o.params);
+        const temporal::Target t = temporal::target_of(m.setup);
         nlohmann::ordered_json j;
         j["format"] = "ocio-tonemap-frame-stats";
         j["version"] = 1;
@@ -1750,7 +1732,7 @@ int apply_shot(const Args& a, const FramePattern& pattern)
             for (size_t i = 0; i < n; ++i) {
                 step("measuring frame " + std::to_string(shot.frames[i]));
                 const Image img = load(shot.files[i], o.ws, o.ws_given, read_options(a));
-                targets.push_back(temporal::target_of(measure_frame(img, pl.tone).setup, pl.tone));
+                targets.push_back(temporal::target_of(measure_frame(img, pl.tone).setup));
                 info("measured frame " + std::to_string(shot.frames[i]) + " (" + std::to_string(i + 1) + "/"
                      + std::to_string(n) + "): exposure target " + fmt_num(targets.back().exposure) + " stops");
             }
@@ -1764,7 +1746,7 @@ int apply_shot(const Args& a, const FramePattern& pattern)
         ToneResult m = measure_frame(img, pl.tone);
         if (causal) {
             const double dt = i ? (double(shot.frames[i]) - double(shot.frames[i - 1])) / causal->options().fps : 0.0;
-            temporal::apply_target(m.setup, causal->update(temporal::target_of(m.setup, pl.tone), dt, listed_cuts.count(i)));
+            temporal::apply_target(m.setup, causal->update(temporal::target_of(m.setup), dt, listed_cuts.count(i)));
         } else if (!planned.empty())
             temporal::apply_target(m.setup, planned[i]);
         step("tone-mapping " + shot.files[i]);

@@ -2,6 +2,7 @@
 
 #include "ocio_tonemap/config.h"
 #include "ocio_tonemap/naming.h"
+#include "ocio_tonemap/registry.h"
 #include "io/output_file.h"
 #include "util/format.h"
 
@@ -64,7 +65,7 @@ OCIO::GroupTransformRcPtr grade_transform(const LookDef& look, double exposure, 
         add("Delta", fmt_full(s.delta));
         add("Min", fmt_full(s.min));
         add("Max", fmt_full(s.max));
-        if (look.op().needs_percentiles(look.params))
+        if (stats_options(look.params).percentiles)
             add("P99_9", fmt_full(s.p999));
         add("NitsPerUnit", fmt_full(m->adaptation.calibration.nits_per_unit) + " (" + m->adaptation.calibration.source + ")");
         add("Width", std::to_string(s.width));

@@ -1,10 +1,14 @@
 #include "ocio_tonemap/registry.h"
 
+#include "ocio_tonemap/encoding.h"
 #include "ocio_tonemap/image.h"
 #include "ocio_tonemap/units.h"
 #include "operators/kernel.h"
 #include "util/format.h"
 
+#include <OpenImageIO/strutil.h>
+
+#include <algorithm>
 #include <cmath>
 
 namespace otm {
@@ -64,20 +68,113 @@ const LookDef& find_look(const std::string& name)
     throw Error("--look: unknown look '" + name + "'; expected one of " + quoted_list(names));
 }
 
+void set_options(const OptionValues& v, Params& p)
+{
+    if (auto x = v.num("--gamma"))
+        p.gamma = *x;
+    if (auto x = v.num("--delta"))
+        p.delta = *x;
+    if (auto x = v.num("--nits-per-unit"))
+        p.nits_per_unit = *x;
+    if (auto x = v.num("--fov"))
+        p.fov_degrees = *x;
+    if (v.flag("--local"))
+        p.local = true;
+    operator_info(p.op).set_options(v, p);
+}
+
 void validate(const Params& p)
 {
-    for (const Operator* op : operators())
-        op->validate(p);
+    // The shared options
+    check_range(p.gamma >= kMinGamma && p.gamma <= kMaxGamma, "--gamma", p.gamma, "1 <= gamma <= 3");
+    check_range(p.delta > 0 && p.delta <= 1, "--delta", p.delta, "0 < delta <= 1");
+    if (p.nits_per_unit)
+        check_range(*p.nits_per_unit > 0 && *p.nits_per_unit <= 1e9, "--nits-per-unit", *p.nits_per_unit,
+                    "0 < nits-per-unit <= 1e9 cd/m^2");
+    check_range(p.fov_degrees > 0 && p.fov_degrees < 180, "--fov", p.fov_degrees, "0 < fov < 180 degrees");
+    // The operator's own, then whether it has the local step
+    const Operator& op = operator_info(p.op);
+    op.validate(p);
+    if (p.local && !op.has_local()) {
+        std::vector<std::string> local;
+        for (const Operator* o : operators())
+            if (o->has_local())
+                local.push_back("--operator " + o->name());
+        throw Error("--local: operator '" + op.name() + "' has no local variant; expected "
+                    + OIIO::Strutil::join(local, " or "));
+    }
+}
+
+Params make_params(const std::string& name, const OptionMap& v)
+{
+    const Operator* op = find_operator(name);
+    if (!op)
+        throw Error("operator: unknown operator '" + name + "'");
+    Params p = op->defaults();
+    set_options(v, p);
+    validate(p);
+    // Every option given must have been read
+    for (const Operator* o : operators())
+        for (const OptionDoc& d : o->options()) {
+            const std::string flag = d.flag.substr(0, d.flag.find(' '));
+            if ((v.text(flag) || v.given(flag))
+                && std::find(v.read().begin(), v.read().end(), flag) == v.read().end())
+                throw Error(flag + ": not an option of operator '" + name + "'");
+        }
+    return p;
 }
 
 StatsOptions stats_options(const Params& p, int nthreads)
 {
     StatsOptions so;
     so.delta = p.delta;
-    so.robust_max_percentile = p.max_percentile;
-    so.percentiles = operator_info(p.op).needs_percentiles(p);
+    operator_info(p.op).request_statistics(p, so);
     so.nthreads = nthreads;
     return so;
+}
+
+// --- Params and OptionValues (operator.h) ---
+
+void Params::wrong_own(const char* held, const char* wanted)
+{
+    throw Error(std::string("internal: the parameters hold the options of type ") + held + ", not " + wanted
+                + " (Params::op was changed after its options were set)");
+}
+
+void OptionValues::mark(const std::string& flag) const
+{
+    if (std::find(read_.begin(), read_.end(), flag) == read_.end())
+        read_.push_back(flag);
+}
+
+std::optional<std::string> OptionValues::str(const std::string& flag) const
+{
+    mark(flag);
+    return text(flag);
+}
+
+bool OptionValues::flag(const std::string& flag) const
+{
+    mark(flag);
+    return given(flag);
+}
+
+std::optional<double> OptionValues::num(const std::string& flag) const
+{
+    const auto s = str(flag);
+    if (!s)
+        return std::nullopt;
+    return parse_number(flag, *s);
+}
+
+std::optional<int> OptionValues::integer(const std::string& flag) const
+{
+    const auto v = num(flag);
+    if (!v)
+        return std::nullopt;
+    if (!(std::fabs(*v) < 1e9) || std::floor(*v) != *v)
+        throw Error(flag + ": '" + *text(flag) + "' is not an integer");
+    return int(*v);
 }
 
 ToneSetup resolve_setup(const Params& p, const Image& img, const ImageStats& stats, const Calibration& cal, int nthreads)

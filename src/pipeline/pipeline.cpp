@@ -3,6 +3,7 @@
 #include "ocio_tonemap/calibration.h"
 #include "ocio_tonemap/night.h"
 #include "ocio_tonemap/local.h"
+#include "operators/night/night.h"
 
 namespace otm {
 
@@ -21,10 +22,11 @@ PipelineResult run_pipeline(const Pipeline& p, Image&& img, const ToneResult* me
     if (t.night) {
         NightSpatialOptions no;
         no.la_nits = t.adaptation_nits;
+        const NightOptions& n = p.tone.own<NightOptions>();
         no.fov_degrees = p.tone.fov_degrees;
-        no.acuity = p.tone.night_acuity;
-        no.noise = p.tone.night_noise;
-        no.seed = p.tone.night_seed;
+        no.acuity = n.acuity;
+        no.noise = n.noise;
+        no.seed = n.seed;
         no.nthreads = p.nthreads;
         out.log.push_back("night " + night_spatial(img, no).reason);
     }

@@ -1,6 +1,9 @@
 #include "util/format.h"
 
+#include "ocio_tonemap/image.h"
+
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 
 namespace otm {
@@ -46,6 +49,15 @@ std::string quoted_list(const std::vector<std::string>& names)
     for (const std::string& n : names)
         s += (s.empty() ? "'" : ", '") + n + "'";
     return s;
+}
+
+double parse_number(const std::string& flag, const std::string& text)
+{
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || end != text.c_str() + text.size())
+        throw Error(flag + ": '" + text + "' is not a number");
+    return v;
 }
 
 }  // namespace otm

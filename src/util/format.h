@@ -14,5 +14,8 @@ std::string fmt_full(double v);
 std::string quoted_list(const std::vector<std::string>& names);
 // A value as an identifier fragment: 0.18 -> "0p18", 2.2 -> "2p2".
 std::string fmt_id(double v);
+// The text of option `flag` as a number, parsed completely (strtod); throws otm::Error
+// "FLAG: 'TEXT' is not a number" otherwise.
+double parse_number(const std::string& flag, const std::string& text);
 
 }  // namespace otm

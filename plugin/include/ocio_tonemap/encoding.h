@@ -14,6 +14,12 @@
 
 namespace otm {
 
+// The display exponent g of `--display gamma` and of the gamma operator: 2.2 a typical display
+// (the lecture; sRGB's effective exponent), [1, 3] (the lecture gives 1.7 to 2.2)
+constexpr double kDefaultGamma = 2.2;
+constexpr double kMinGamma = 1.0;
+constexpr double kMaxGamma = 3.0;
+
 inline double gamma_encode(double linear, double g)
 {
     if (!(linear > 0))  // also NaN

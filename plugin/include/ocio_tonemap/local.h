@@ -67,15 +67,9 @@ constexpr double kLocalPhi = 8.0;                     // Reinhard 2002 sec. 3.2 
 constexpr double kLocalEpsilon = 0.05;                // Reinhard 2002 sec. 3.2
 constexpr double kAdaptRadiusDegrees = 0.5;           // Ward Larson et al. 1997: 1-degree fovea
 
-// Parses --adapt-radius: "R" or "Rpx" (pixels) or "Rdeg" (degrees of field), R > 0; throws
-// otm::Error in the one-line form otherwise.
-void parse_adapt_radius(const std::string& text, Params& p);
-// The Ward Gaussian's sigma in pixels for an image `width` px wide.
-double adapt_radius_px(const Params& p, int width);
-// Throws otm::Error when p.local is set for an operator or option that has no local variant.
-void validate_local(const Params& p);
-// Whether the operator `op` has a local variant.
-bool has_local(OperatorId op);
+// Options: Params::local switches the step on, for an operator with Operator::has_local();
+// the operator's own options carry its parameters (Reinhard: --scales, --phi, --epsilon;
+// Ward 1994: --adapt-radius), and validate (ocio_tonemap/registry.h) checks them.
 
 // Pixel-integrated 1D weights of the profile exp(-x^2 / sigma_p^2) / (sqrt(pi) sigma_p):
 // w(n) = (erf((n + 1/2)/sigma_p) - erf((n - 1/2)/sigma_p)) / 2, for n = -radius .. radius.
@@ -129,7 +123,7 @@ struct LocalReport {
 
 // The spatial step: rewrites the RGB of scene-linear `img` so that the global setup `t`
 // (resolved for p.op from `stats` and `cal` of the same image) gives the local operator's
-// result (see above). p.op must be reinhard or ward94 (validate_local).
+// result (see above). p.op must have a local variant (Operator::has_local).
 LocalReport local_adapt(Image& img, const ToneSetup& t, const Params& p, const ImageStats& stats,
                         const Calibration& cal, int nthreads = 0, bool want_scale_map = false);
 

@@ -21,7 +21,11 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include <algorithm>
+#include <any>
+#include <map>
 #include <cstdint>
+#include <typeinfo>
 #include <limits>
 #include <optional>
 #include <string>
@@ -33,7 +37,6 @@ class Operator;
 
 // The registry's keys (operators/registry.cpp lists one entry per operator).
 enum class OperatorId { Gamma, Normalize, Ward94, Reinhard, Night };
-enum class WhiteMode { None, Value, Max, Auto };  // Reinhard 2002 eq. 4 L_white
 // What happens to a display-linear channel above 1 (or below 0) after the colour step.
 //   clip:        clamp each channel to [0, 1] (what every OCIO display does; the default)
 //   scale:       divide RGB by its largest channel when above 1 (keeps hue and RGB ratios, dims)
@@ -44,35 +47,107 @@ enum class GamutPolicy { Clip, Scale, Desaturate, None };
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// The options of every operator, with their defaults. Each operator documents and validates
-// its own (Operator::options, Operator::validate); the CLI fills this from the command line.
+// The options an operator owns are its own type, defined in its folder beside its maths (e.g.
+// ReinhardOptions in operators/reinhard/reinhard.h). Params holds the operator's id, the options
+// every operator and the pipeline's steps share, and one value of the operator's own type.
+// Hosts and the CLI set options by flag (set_options, ocio_tonemap/registry.h) or by the look
+// tags' JSON (Operator::params_from_json); code that knows the operator uses own<T>().
 struct Params {
     OperatorId op = OperatorId::Reinhard;
-    double gamma = 2.2;                 // gamma: g in [1, 3]; also the `--display gamma` exponent
-    double max_percentile = 99.9;       // normalize: Lmax percentile in (0, 100]; 100 = true maximum
-    double ld_max = 100.0;              // ward94: display maximum luminance, cd/m^2, (0, 1e4]
-    std::optional<double> nits_per_unit;  // ward94, night: cd/m^2 per scene unit, overrides the file
-    double key = 0.18;                  // reinhard: key a in (0, 1]
-    bool key_auto = false;              // reinhard: Reinhard 2002 JGT automatic key
-    double delta = kDefaultDelta;       // log-average delta in (0, 1] (every log-average statistic)
-    WhiteMode white_mode = WhiteMode::None;
-    double white = kInf;                // reinhard: L_white for WhiteMode::Value, > 0
-    bool per_channel = false;           // reinhard: curve per RGB channel instead of luminance
-    double saturation = 1.0;            // reinhard: colour exponent s in [0, 2]
+    // Shared by every operator and by the pipeline's steps
+    double gamma = 2.2;                   // the `--display gamma` exponent, and the gamma operator's g, [1, 3]
+    double delta = kDefaultDelta;         // log-average delta in (0, 1] (every log-average statistic)
+    std::optional<double> nits_per_unit;  // cd/m^2 per scene unit, (0, 1e9]; overrides the file
+    double fov_degrees = 60.0;            // horizontal field of view, (0, 180) degrees: the viewing geometry
+                                          // of night's acuity blur and of angular radii (ward94 --local)
+    bool local = false;                   // the local-adaptation step (ocio_tonemap/local.h), where
+                                          // the operator has one (Operator::has_local)
     GamutPolicy gamut = GamutPolicy::Clip;
-    // night: photographic curve (key, delta, white above) after the night map
-    std::optional<double> night_weight;  // photopic weight w in [0, 1]; default from La (night.h)
-    double night_noise = 0.0;            // std. dev. of seeded luminance noise, [0, 1]; 0 = off
-    unsigned night_seed = 1;
-    double fov_degrees = 60.0;           // horizontal field of view for the acuity blur, (0, 180)
-    bool night_acuity = true;            // the acuity blur (spatial)
-    // reinhard, ward94: local adaptation, a spatial step of the pipeline (ocio_tonemap/local.h)
-    bool local = false;                  // --local
-    int local_scales = 8;                // reinhard --scales, [1, 16] (Reinhard 2002 sec. 3.2)
-    double local_phi = 8.0;              // reinhard --phi, [0, 64] (Reinhard 2002 sec. 3.2)
-    double local_epsilon = 0.05;         // reinhard --epsilon, (0, 1] (Reinhard 2002 sec. 3.2)
-    double adapt_radius = 0.5;           // ward94 --adapt-radius, Gaussian sigma (local.h)
-    bool adapt_radius_degrees = true;    // adapt_radius in degrees of the --fov field, else pixels
+
+    // The operator's own options: those held, else (first use) its type's defaults. Throws
+    // otm::Error when another operator's type is held (a Params whose `op` was changed by hand
+    // after its options were set).
+    template <class T>
+    T& own();
+    template <class T>
+    const T& own() const;
+    // Replaces the options held by `v` (an operator composing another's, e.g. night's curve)
+    template <class T>
+    void set_own(T v)
+    {
+        own_ = std::move(v);
+    }
+    bool holds_own() const { return own_.has_value(); }
+
+private:
+    std::any own_;
+    [[noreturn]] static void wrong_own(const char* held, const char* wanted);
+};
+
+template <class T>
+T& Params::own()
+{
+    if (!own_.has_value())
+        own_.emplace<T>();
+    if (T* t = std::any_cast<T>(&own_))
+        return *t;
+    wrong_own(own_.type().name(), typeid(T).name());
+}
+
+template <class T>
+const T& Params::own() const
+{
+    static const T defaults{};
+    if (!own_.has_value())
+        return defaults;
+    if (const T* t = std::any_cast<T>(&own_))
+        return *t;
+    wrong_own(own_.type().name(), typeid(T).name());
+}
+
+// What a command line (or a host) gives for options: the value of a flag, where given. Numbers
+// must parse completely; errors name the flag ("--key: 'x' is not a number"). Each read marks
+// the flag as used, so that a caller can refuse options that no one read (unused()).
+class OptionValues {
+public:
+    virtual ~OptionValues() = default;
+    // The text of a valued option, where given
+    virtual std::optional<std::string> text(const std::string& flag) const = 0;
+    // Whether a flag without a value is given
+    virtual bool given(const std::string& flag) const = 0;
+    std::optional<std::string> str(const std::string& flag) const;
+    bool flag(const std::string& flag) const;
+    std::optional<double> num(const std::string& flag) const;
+    std::optional<int> integer(const std::string& flag) const;
+    // The flags read so far, through any of the above
+    const std::vector<std::string>& read() const { return read_; }
+
+private:
+    void mark(const std::string& flag) const;
+    mutable std::vector<std::string> read_;
+};
+
+// Options as text by flag, as on the command line: {{"--key", "0.5"}, {"--white", "max"}} and
+// flags without a value {"--per-channel"} (hosts, tests, the bench; registry.h make_params).
+class OptionMap final : public OptionValues {
+public:
+    OptionMap(std::map<std::string, std::string> values = {}, std::vector<std::string> flags = {})
+        : values_(std::move(values)), flags_(std::move(flags))
+    {
+    }
+    std::optional<std::string> text(const std::string& flag) const override
+    {
+        const auto it = values_.find(flag);
+        return it == values_.end() ? std::nullopt : std::optional<std::string>(it->second);
+    }
+    bool given(const std::string& flag) const override
+    {
+        return std::find(flags_.begin(), flags_.end(), flag) != flags_.end();
+    }
+
+private:
+    std::map<std::string, std::string> values_;
+    std::vector<std::string> flags_;
 };
 
 // The operator resolved against one image's statistics: everything the per-pixel map needs.
@@ -83,6 +158,10 @@ struct ToneSetup {
     bool per_channel = false;
     double saturation = 1.0;
     GamutPolicy gamut = GamutPolicy::Clip;
+    // Which of the values above the frame's statistics gave (not the user): temporal adaptation
+    // smooths those across a shot (ocio_tonemap/temporal.h)
+    bool white_from_frame = false;         // white (e.g. Reinhard's `max` and `auto` modes)
+    bool night_weight_from_frame = false;  // night_weight (from La, not a given --night-weight)
     // Night map before the curve (operators/night/night.h); data for op->premap()
     bool night = false;
     double night_weight = 1.0;      // w of the mesopic blend
@@ -165,12 +244,18 @@ public:
     // True for an operator that is itself a display encoding (gamma correction): `apply` then
     // defaults to `--display gamma`, and its looks sit under the Raw display.
     virtual bool is_display_encoding() const { return false; }
+    // Reads its own options (those of options()) from `v` into p.own<its type>(); the shared
+    // ones (Params' fields) are read by set_options (registry.h). Throws otm::Error naming the
+    // option for a value that does not parse.
+    virtual void set_options(const OptionValues& /*v*/, Params& /*p*/) const {}
     // Throws otm::Error naming the first of this operator's parameters out of range, e.g.
     //   "--key: 0 is out of range; expected 0 < key <= 1, or auto"
     virtual void validate(const Params&) const {}
-    // Whether it needs the percentiles (p1, p99, robust max) or only the log-average, minimum
-    // and maximum: percentiles cost a partial sort of every pixel.
-    virtual bool needs_percentiles(const Params&) const { return false; }
+    // The statistics it needs: percentiles (p1, p99, robust max) cost a partial sort of every
+    // pixel, so they are off unless asked for; and the robust maximum's percentile.
+    virtual void request_statistics(const Params&, StatsOptions&) const {}
+    // Whether it has a local-adaptation variant (Params::local; ocio_tonemap/local.h)
+    virtual bool has_local() const { return false; }
     // Resolves s and f for these statistics (pure). Sets setup.op.
     virtual ToneSetup resolve(const Params&, const ImageStats&, const Calibration&) const = 0;
     // Resolves for the image itself, given its statistics: operators whose statistic is of a
@@ -214,6 +299,9 @@ public:
     }
     // Figures of the scene this operator's policy reports whatever is chosen.
     virtual void scene_figures(const SceneFacts&, std::vector<Figure>& /*out*/) const {}
+    // The options the user gave that the auto policy keeps when it picks this operator (those
+    // it does not choose itself, e.g. night's noise and seed): from `given` into `picked`.
+    virtual void keep_under_auto(const Params& /*given*/, Params& /*picked*/) const {}
 };
 
 // The scene a look assumes when no plugin measured the image: log-average 0.18, maximum and

@@ -23,6 +23,15 @@ const std::vector<LookDef>& all_looks();
 const LookDef& find_look(const std::string& name);
 
 // Every operator's validation, in registry order: throws on the first parameter out of range.
+// Reads the shared options (--gamma, --delta, --nits-per-unit, --fov, --local) into p's fields,
+// then p.op's own (Operator::set_options). Throws otm::Error naming an option that does not parse.
+void set_options(const OptionValues& v, Params& p);
+// The operator `name`'s defaults with the options `v`, validated: what `apply --operator NAME`
+// plus those options runs. Throws otm::Error for an unknown operator, a bad value or an
+// option that `name` does not read.
+Params make_params(const std::string& name, const OptionMap& v = {});
+// Throws otm::Error naming the first option out of range: the shared ones, the operator's own,
+// and --local for an operator without a local variant.
 void validate(const Params& p);
 
 // The statistics the operator of `p` needs: its delta, robust percentile, percentiles or not.

@@ -132,10 +132,10 @@ std::vector<Planned> plan(const std::vector<Target>& targets, const Options& o,
 std::vector<size_t> find_cuts(const std::vector<Target>& targets, double cut_threshold,
                               const std::vector<size_t>& cuts = {});
 
-// The targets of a resolved setup for the parameters it was resolved with: exposure always
-// (log2 scale), white where p.white_mode is max or auto and the white is finite, la and
-// night_weight for a night setup (night_weight only where p.night_weight is not given).
-Target target_of(const ToneSetup& t, const Params& p);
+// The targets of a resolved setup: exposure always (log2 scale), white where the frame gave it
+// (ToneSetup::white_from_frame) and it is finite, la and night_weight for a night setup
+// (night_weight only where the frame gave it, not a given --night-weight).
+Target target_of(const ToneSetup& t);
 // Sets the setup's values from planned ones (in stops); a non-finite field leaves its value.
 // The operator's curve and kernel read only these fields, so the result is the operator's own
 // map at the planned values (no second copy of the operator's logic). Appends to t.explain.

@@ -22,10 +22,7 @@ public:
         return { { "--gamma G", fmt_num(kDefaultGamma), "[1, 3]", "display exponent g" } };
     }
     bool is_display_encoding() const override { return true; }
-    void validate(const Params& p) const override
-    {
-        check_range(p.gamma >= kMinGamma && p.gamma <= kMaxGamma, "--gamma", p.gamma, "1 <= gamma <= 3");
-    }
+    // g is Params::gamma, shared with `--display gamma` (read and validated with the shared options)
     ToneSetup resolve(const Params& p, const ImageStats&, const Calibration&) const override
     {
         ToneSetup t;

@@ -14,8 +14,7 @@
 
 namespace otm {
 
-constexpr double kDefaultGamma = 2.2;  // typical display (lecture; sRGB's effective exponent)
-constexpr double kMinGamma = 1.0;
-constexpr double kMaxGamma = 3.0;
+// g, its default and range: the display exponent, shared with `--display gamma`
+// (Params::gamma; kDefaultGamma, kMinGamma, kMaxGamma in ocio_tonemap/encoding.h)
 
 }  // namespace otm

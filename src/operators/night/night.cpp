@@ -16,7 +16,8 @@ NightAdaptation night_adaptation(const Params& p, const ImageStats& photopic, co
 {
     NightAdaptation n;
     n.la_nits = photopic.log_average * cal.nits_per_unit;
-    n.weight = p.night_weight ? *p.night_weight : mesopic_weight(n.la_nits);
+    const std::optional<double> given = p.own<NightOptions>().weight;
+    n.weight = given ? *given : mesopic_weight(n.la_nits);
     return n;
 }
 
@@ -41,6 +42,15 @@ Image night_map_image(const Image& in, double weight, int nthreads)
 namespace {
 
 const Operator& curve_op() { return reinhard_operator(); }
+
+// The curve's parameters: night's shared ones, with its curve options as Reinhard's own
+Params curve_params(const Params& p)
+{
+    Params q = p;
+    q.op = curve_op().id();
+    q.set_own(p.own<NightOptions>().curve);
+    return q;
+}
 
 class NightOperator final : public Operator {
 public:
@@ -67,25 +77,45 @@ public:
     {
         Params p;
         p.op = id();
-        p.key_auto = true;
+        p.own<NightOptions>().curve.key_auto = true;
         return p;
+    }
+    void set_options(const OptionValues& v, Params& p) const override
+    {
+        NightOptions& o = p.own<NightOptions>();
+        reinhard_set_curve_options(v, o.curve);
+        if (auto w = v.num("--night-weight"))
+            o.weight = *w;
+        if (auto n = v.num("--night-noise"))
+            o.noise = *n;
+        if (auto s = v.num("--seed")) {
+            if (!(*s >= 0 && *s <= 4294967295.0) || std::floor(*s) != *s)
+                throw Error("--seed: '" + *v.str("--seed") + "' is out of range; expected an integer 0 <= seed <= 4294967295");
+            o.seed = unsigned(*s);
+        }
+        if (v.flag("--no-acuity"))
+            o.acuity = false;
     }
     void validate(const Params& p) const override
     {
-        if (p.night_weight)
-            check_range(*p.night_weight >= 0 && *p.night_weight <= 1, "--night-weight", *p.night_weight,
-                        "0 <= weight <= 1");
-        check_range(p.night_noise >= 0 && p.night_noise <= 1, "--night-noise", p.night_noise, "0 <= noise <= 1");
-        check_range(p.fov_degrees > 0 && p.fov_degrees < 180, "--fov", p.fov_degrees, "0 < fov < 180 degrees");
+        const NightOptions& o = p.own<NightOptions>();
+        reinhard_validate_curve(o.curve);
+        if (o.weight)
+            check_range(*o.weight >= 0 && *o.weight <= 1, "--night-weight", *o.weight, "0 <= weight <= 1");
+        check_range(o.noise >= 0 && o.noise <= 1, "--night-noise", o.noise, "0 <= noise <= 1");
     }
-    bool needs_percentiles(const Params& p) const override { return curve_op().needs_percentiles(p); }
+    void request_statistics(const Params& p, StatsOptions& so) const override
+    {
+        curve_op().request_statistics(curve_params(p), so);
+    }
     // The photographic curve on these statistics; La and w from the same statistics (alone,
     // they are the scene's; resolve_image measures the night-mapped image for the curve)
     ToneSetup resolve(const Params& p, const ImageStats& s, const Calibration& cal) const override
     {
-        ToneSetup t = curve_op().resolve(p, s, cal);
+        ToneSetup t = curve_op().resolve(curve_params(p), s, cal);
         t.op = this;
         t.night = true;
+        t.night_weight_from_frame = !p.own<NightOptions>().weight;
         const NightAdaptation na = night_adaptation(p, s, cal);
         t.adaptation_nits = na.la_nits;
         t.night_weight = na.weight;
@@ -136,8 +166,8 @@ public:
                         "a dynamic property (GradingPrimary exposure) set by the plugin; without it the look "
                         "assumes a log-average of 0.18.";
         l.params.op = OperatorId::Night;
-        l.params.night_weight = 0.0;
-        l.params.night_acuity = false;
+        l.params.own<NightOptions>().weight = 0.0;
+        l.params.own<NightOptions>().acuity = false;
         return { l };
     }
     // Fully scotopic in xyY: V = Y (1.33/x - 1.68), since (X + Y + Z)/X = 1/x. Products become
@@ -185,23 +215,25 @@ public:
     }
     void params_to_json(const Params& p, nlohmann::json& j) const override
     {
-        reinhard_params_to_json(p, j);
-        if (p.night_weight)
-            j["night_weight"] = *p.night_weight;
-        j["night_noise"] = p.night_noise;
-        j["seed"] = p.night_seed;
+        const NightOptions& o = p.own<NightOptions>();
+        reinhard_params_to_json(o.curve, p.delta, j);
+        if (o.weight)
+            j["night_weight"] = *o.weight;
+        j["night_noise"] = o.noise;
+        j["seed"] = o.seed;
         j["fov"] = p.fov_degrees;
-        j["acuity"] = p.night_acuity;
+        j["acuity"] = o.acuity;
     }
     void params_from_json(const nlohmann::json& j, Params& p) const override
     {
-        reinhard_params_from_json(j, p);
+        NightOptions& o = p.own<NightOptions>();
+        reinhard_params_from_json(j, o.curve, p.delta);
         if (j.contains("night_weight"))
-            p.night_weight = j["night_weight"].get<double>();
-        p.night_noise = j.value("night_noise", p.night_noise);
-        p.night_seed = j.value("seed", p.night_seed);
+            o.weight = j["night_weight"].get<double>();
+        o.noise = j.value("night_noise", o.noise);
+        o.seed = j.value("seed", o.seed);
         p.fov_degrees = j.value("fov", p.fov_degrees);
-        p.night_acuity = j.value("acuity", p.night_acuity);
+        o.acuity = j.value("acuity", o.acuity);
     }
     // Auto: the night model when La is below the CIE 191:2010 photopic limit (mesopic or scotopic)
     int auto_rank() const override { return 0; }
@@ -218,8 +250,18 @@ public:
         Params p;
         p.op = id();
         log.push_back({ "tone_curve", "night", "the night model, then the photographic curve with the automatic key" });
-        reinhard_auto_params(f, p, log);
+        p.delta = f.delta;
+        p.own<NightOptions>().curve = reinhard_auto_options(f, log);
         return p;
+    }
+    // The user's noise, seed and acuity blur: the policy chooses only the curve
+    void keep_under_auto(const Params& given, Params& picked) const override
+    {
+        const NightOptions& g = given.own<NightOptions>();
+        NightOptions& o = picked.own<NightOptions>();
+        o.noise = g.noise;
+        o.seed = g.seed;
+        o.acuity = g.acuity;
     }
 };
 

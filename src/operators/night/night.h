@@ -23,9 +23,11 @@
 #include "ocio_tonemap/vision.h"
 #include "ocio_tonemap/image.h"
 #include "ocio_tonemap/operator.h"
+#include "operators/reinhard/reinhard.h"
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace otm {
 
@@ -70,6 +72,15 @@ inline void night_pixel(const Mat3& m, const Mat3& inv, double w, double rgb[3])
 
 // Night: La (log-average photopic luminance, cd/m^2) and the mesopic weight w (or the
 // --night-weight override).
+// The operator's own options (Params::own<NightOptions>()); delta and fov are Params' (shared).
+struct NightOptions {
+    ReinhardOptions curve;            // the photographic curve after the night map (--key, --white, ...)
+    std::optional<double> weight;     // --night-weight: photopic weight w in [0, 1]; default from La
+    double noise = 0.0;               // --night-noise: std. dev. of seeded luminance noise, [0, 1]; 0 = off
+    unsigned seed = 1;                // --seed
+    bool acuity = true;               // the acuity blur (spatial); --no-acuity
+};
+
 struct NightAdaptation {
     double la_nits = 0, weight = 1;
 };

@@ -24,17 +24,27 @@ public:
         return { { "--max-percentile P", fmt_num(kDefaultMaxPercentile), "(0, 100]",
                    "Lmax is this percentile of positive luminance; 100 = true maximum" } };
     }
+    void set_options(const OptionValues& v, Params& p) const override
+    {
+        if (auto x = v.num("--max-percentile"))
+            p.own<NormalizeOptions>().max_percentile = *x;
+    }
     void validate(const Params& p) const override
     {
-        check_range(p.max_percentile > 0 && p.max_percentile <= 100, "--max-percentile", p.max_percentile,
-                    "0 < percentile <= 100");
+        const double pc = p.own<NormalizeOptions>().max_percentile;
+        check_range(pc > 0 && pc <= 100, "--max-percentile", pc, "0 < percentile <= 100");
     }
-    bool needs_percentiles(const Params& p) const override { return p.max_percentile < 100.0; }
+    // A percentile below 100 is a partial sort of every pixel
+    void request_statistics(const Params& p, StatsOptions& so) const override
+    {
+        so.robust_max_percentile = p.own<NormalizeOptions>().max_percentile;
+        so.percentiles = so.robust_max_percentile < 100.0;
+    }
     ToneSetup resolve(const Params& p, const ImageStats& s, const Calibration&) const override
     {
         ToneSetup t;
         t.op = this;
-        const bool true_max = p.max_percentile >= 100.0;
+        const bool true_max = p.own<NormalizeOptions>().max_percentile >= 100.0;
         const double lmax = true_max ? s.max : s.robust_max;
         t.scale = normalize_scale(lmax);
         t.explain = "Lmax = " + fmt_num(lmax)
@@ -59,10 +69,14 @@ public:
     {
         return { { pack_step(PackStep::Kind::ClampNegative), pack_dynamic_scale(look) } };
     }
-    void params_to_json(const Params& p, nlohmann::json& j) const override { j["max_percentile"] = p.max_percentile; }
+    void params_to_json(const Params& p, nlohmann::json& j) const override
+    {
+        j["max_percentile"] = p.own<NormalizeOptions>().max_percentile;
+    }
     void params_from_json(const nlohmann::json& j, Params& p) const override
     {
-        p.max_percentile = j.value("max_percentile", p.max_percentile);
+        double& pc = p.own<NormalizeOptions>().max_percentile;
+        pc = j.value("max_percentile", pc);
     }
     // Auto: normalisation alone when the robust range spans at most kLdrOrders orders
     int auto_rank() const override { return 1; }

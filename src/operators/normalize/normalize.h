@@ -14,6 +14,11 @@ constexpr double kDefaultMaxPercentile = 99.9;
 // orders of magnitude (an 8-bit display shows about 2.4, so normalisation keeps every level).
 constexpr double kLdrOrders = 2.0;
 
+// The operator's own options (Params::own<NormalizeOptions>())
+struct NormalizeOptions {
+    double max_percentile = kDefaultMaxPercentile;  // --max-percentile: Lmax percentile in (0, 100]; 100 = true maximum
+};
+
 inline double normalize_scale(double lmax) { return (lmax > 0 && lmax < 1e300) ? 1.0 / lmax : 1.0; }
 
 }  // namespace otm

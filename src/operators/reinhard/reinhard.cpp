@@ -38,36 +38,52 @@ public:
             { "--epsilon E", "0.05", "(0, 1]", "--local: scale-selection threshold of eq. 8" },
         };
     }
+    void set_options(const OptionValues& v, Params& p) const override
+    {
+        ReinhardOptions& o = p.own<ReinhardOptions>();
+        reinhard_set_curve_options(v, o);
+        if (auto n = v.integer("--scales"))
+            o.local_scales = *n;
+        if (auto x = v.num("--phi"))
+            o.local_phi = *x;
+        if (auto x = v.num("--epsilon"))
+            o.local_epsilon = *x;
+    }
     void validate(const Params& p) const override
     {
-        if (!p.key_auto)
-            check_range(p.key > 0 && p.key <= 1, "--key", p.key, "0 < key <= 1, or auto");
-        check_range(p.delta > 0 && p.delta <= 1, "--delta", p.delta, "0 < delta <= 1");
-        if (p.white_mode == WhiteMode::Value)
-            check_range(p.white > 0 && !std::isnan(p.white), "--white", p.white, "white > 0, or max, auto, none");
-        check_range(p.saturation >= 0 && p.saturation <= 2, "--saturation", p.saturation, "0 <= saturation <= 2");
+        const ReinhardOptions& o = p.own<ReinhardOptions>();
+        reinhard_validate_curve(o);
+        check_range(o.local_scales >= 1 && o.local_scales <= 16, "--scales", o.local_scales, "1 <= scales <= 16");
+        check_range(o.local_phi >= 0 && o.local_phi <= 64, "--phi", o.local_phi, "0 <= phi <= 64");
+        check_range(o.local_epsilon > 0 && o.local_epsilon <= 1, "--epsilon", o.local_epsilon, "0 < epsilon <= 1");
+        if (p.local && o.per_channel)
+            throw Error("--local: not with --per-channel (Reinhard 2002 eq. 9 maps luminance)");
     }
     // The JGT estimates read the 1st and 99th percentiles
-    bool needs_percentiles(const Params& p) const override
+    void request_statistics(const Params& p, StatsOptions& so) const override
     {
-        return p.key_auto || p.white_mode == WhiteMode::Auto;
+        const ReinhardOptions& o = p.own<ReinhardOptions>();
+        so.percentiles = o.key_auto || o.white_mode == WhiteMode::Auto;
     }
+    bool has_local() const override { return true; }
     ToneSetup resolve(const Params& p, const ImageStats& s, const Calibration&) const override
     {
+        const ReinhardOptions& o = p.own<ReinhardOptions>();
         ToneSetup t;
         t.op = this;
-        const double key = p.key_auto ? reinhard_auto_key(s.log_average, s.p1, s.p99) : p.key;
+        const double key = o.key_auto ? reinhard_auto_key(s.log_average, s.p1, s.p99) : o.key;
         t.scale = reinhard_scale(key, s.log_average);
-        t.per_channel = p.per_channel;
-        t.saturation = p.saturation;
-        switch (p.white_mode) {
+        t.per_channel = o.per_channel;
+        t.saturation = o.saturation;
+        switch (o.white_mode) {
         case WhiteMode::None: t.white = kInf; break;
-        case WhiteMode::Value: t.white = p.white; break;
+        case WhiteMode::Value: t.white = o.white; break;
         case WhiteMode::Max: t.white = s.max > 0 ? t.scale * s.max : kInf; break;
         case WhiteMode::Auto: t.white = reinhard_auto_white(s.p1, s.p99); break;
         }
+        t.white_from_frame = o.white_mode == WhiteMode::Max || o.white_mode == WhiteMode::Auto;
         t.explain = "log-average " + fmt_num(s.log_average) + " (delta " + fmt_num(s.delta) + "), key "
-                    + fmt_num(key) + (p.key_auto ? " (JGT auto)" : "") + ", s = key/log-average = "
+                    + fmt_num(key) + (o.key_auto ? " (JGT auto)" : "") + ", s = key/log-average = "
                     + fmt_num(t.scale) + ", Lwhite = " + fmt_num(t.white);
         return t;
     }
@@ -94,10 +110,11 @@ public:
             l.id = std::move(id);
             l.description = std::move(desc) + assume;
             l.params.op = OperatorId::Reinhard;
-            l.params.key = key;
-            l.params.white_mode = std::isinf(white) ? WhiteMode::None : WhiteMode::Value;
-            l.params.white = white;
-            l.params.per_channel = per_channel;
+            ReinhardOptions& o = l.params.own<ReinhardOptions>();
+            o.key = key;
+            o.white_mode = std::isinf(white) ? WhiteMode::None : WhiteMode::Value;
+            o.white = white;
+            o.per_channel = per_channel;
             looks.push_back(l);
         };
         make("Photographic key 0.18", "photographic_key_0p18",
@@ -130,7 +147,7 @@ public:
     {
         const ToneSetup t = resolve(look.params, reference_stats(), reference_calibration());
         LookPackage pk{ { pack_step(PackStep::Kind::ClampNegative), pack_dynamic_scale(look) } };
-        const bool rgb = look.params.per_channel;
+        const bool rgb = look.params.own<ReinhardOptions>().per_channel;
         PackStep lut = pack_step(PackStep::Kind::HalfLut);
         lut.id = std::string("reinhard") + (std::isfinite(t.white) ? "_white_" + fmt_id(t.white) : "")
                  + (rgb ? "_rgb" : "_Y");
@@ -156,8 +173,14 @@ public:
                 pk.steps.push_back(s);
         return pk;
     }
-    void params_to_json(const Params& p, nlohmann::json& j) const override { reinhard_params_to_json(p, j); }
-    void params_from_json(const nlohmann::json& j, Params& p) const override { reinhard_params_from_json(j, p); }
+    void params_to_json(const Params& p, nlohmann::json& j) const override
+    {
+        reinhard_params_to_json(p.own<ReinhardOptions>(), p.delta, j);
+    }
+    void params_from_json(const nlohmann::json& j, Params& p) const override
+    {
+        reinhard_params_from_json(j, p.own<ReinhardOptions>(), p.delta);
+    }
     // Auto: the photographic operator for every scene the operators ranked before it decline
     int auto_rank() const override { return 2; }
     std::optional<Params> auto_pick(const SceneFacts& f, std::vector<Decision>& log) const override
@@ -165,8 +188,9 @@ public:
         const double orders = f.stats.robust_range_orders();
         Params p;
         p.op = id();
+        p.delta = f.delta;
         log.push_back({ "tone_curve", "photographic", "robust range p1..p99.9 is " + fmt_num(orders) + " orders" });
-        reinhard_auto_params(f, p, log);
+        p.set_own(reinhard_auto_options(f, log));
         return p;
     }
     void scene_figures(const SceneFacts& f, std::vector<Figure>& out) const override
@@ -195,12 +219,46 @@ double reinhard_inverse_curve(double Ld, double white)
     return (-b + std::sqrt(b * b - 4 * a * c)) / (2 * a);
 }
 
-void reinhard_auto_params(const SceneFacts& f, Params& p, std::vector<Decision>& log)
+void reinhard_set_curve_options(const OptionValues& v, ReinhardOptions& o)
+{
+    if (auto k = v.str("--key")) {
+        o.key_auto = *k == "auto";
+        if (!o.key_auto)
+            o.key = *v.num("--key");
+    }
+    if (auto w = v.str("--white")) {
+        if (*w == "none")
+            o.white_mode = WhiteMode::None;
+        else if (*w == "max")
+            o.white_mode = WhiteMode::Max;
+        else if (*w == "auto")
+            o.white_mode = WhiteMode::Auto;
+        else {
+            o.white_mode = WhiteMode::Value;
+            o.white = *v.num("--white");
+        }
+    }
+    if (v.flag("--per-channel"))
+        o.per_channel = true;
+    if (auto s = v.num("--saturation"))
+        o.saturation = *s;
+}
+
+void reinhard_validate_curve(const ReinhardOptions& o)
+{
+    if (!o.key_auto)
+        check_range(o.key > 0 && o.key <= 1, "--key", o.key, "0 < key <= 1, or auto");
+    if (o.white_mode == WhiteMode::Value)
+        check_range(o.white > 0 && !std::isnan(o.white), "--white", o.white, "white > 0, or max, auto, none");
+    check_range(o.saturation >= 0 && o.saturation <= 2, "--saturation", o.saturation, "0 <= saturation <= 2");
+}
+
+ReinhardOptions reinhard_auto_options(const SceneFacts& f, std::vector<Decision>& log)
 {
     const ImageStats& s = f.stats;
+    ReinhardOptions o;
     const double key = reinhard_auto_key(s.log_average, s.p1, s.p99);
-    p.key_auto = true;
-    p.delta = f.delta;
+    o.key_auto = true;
     log.push_back({ "key", fmt_num(key),
                     "Reinhard 2002 JGT eq. 1 from log-average " + fmt_num(s.log_average) + ", p1 " + fmt_num(s.p1)
                         + ", p99 " + fmt_num(s.p99) });
@@ -208,42 +266,43 @@ void reinhard_auto_params(const SceneFacts& f, Params& p, std::vector<Decision>&
     const double white = reinhard_auto_white(s.p1, s.p99);
     const bool burn = scale * s.max > white;
     if (burn)
-        p.white_mode = WhiteMode::Auto;
+        o.white_mode = WhiteMode::Auto;
     log.push_back({ "burn_out", burn ? "yes" : "no",
                     "scaled Lmax " + fmt_num(scale * s.max) + (burn ? " > " : " <= ") + "Lwhite " + fmt_num(white)
                         + " (JGT eq. 2)" });
+    return o;
 }
 
-void reinhard_params_to_json(const Params& p, nlohmann::json& j)
+void reinhard_params_to_json(const ReinhardOptions& o, double delta, nlohmann::json& j)
 {
-    if (p.key_auto)
+    if (o.key_auto)
         j["key"] = "auto";
     else
-        j["key"] = p.key;
-    j["delta"] = p.delta;
-    j["white_mode"] = white_mode_name(p.white_mode);
-    if (p.white_mode == WhiteMode::Value)
-        j["white"] = p.white;
-    j["per_channel"] = p.per_channel;
-    j["saturation"] = p.saturation;
+        j["key"] = o.key;
+    j["delta"] = delta;
+    j["white_mode"] = white_mode_name(o.white_mode);
+    if (o.white_mode == WhiteMode::Value)
+        j["white"] = o.white;
+    j["per_channel"] = o.per_channel;
+    j["saturation"] = o.saturation;
 }
 
-void reinhard_params_from_json(const nlohmann::json& j, Params& p)
+void reinhard_params_from_json(const nlohmann::json& j, ReinhardOptions& o, double& delta)
 {
     if (j.contains("key")) {
         if (j["key"].is_string())
-            p.key_auto = j["key"] == "auto";
+            o.key_auto = j["key"] == "auto";
         else
-            p.key = j["key"].get<double>();
+            o.key = j["key"].get<double>();
     }
-    p.delta = j.value("delta", p.delta);
-    const std::string wm = j.value("white_mode", std::string(white_mode_name(p.white_mode)));
+    delta = j.value("delta", delta);
+    const std::string wm = j.value("white_mode", std::string(white_mode_name(o.white_mode)));
     for (WhiteMode m : { WhiteMode::None, WhiteMode::Value, WhiteMode::Max, WhiteMode::Auto })
         if (wm == white_mode_name(m))
-            p.white_mode = m;
-    p.white = j.value("white", p.white);
-    p.per_channel = j.value("per_channel", p.per_channel);
-    p.saturation = j.value("saturation", p.saturation);
+            o.white_mode = m;
+    o.white = j.value("white", o.white);
+    o.per_channel = j.value("per_channel", o.per_channel);
+    o.saturation = j.value("saturation", o.saturation);
 }
 
 }  // namespace otm

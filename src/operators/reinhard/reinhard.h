@@ -21,6 +21,7 @@
 // for eq. 3 and [0, 1] for L <= Lwhite with eq. 4.
 #pragma once
 
+#include "ocio_tonemap/local.h"
 #include "ocio_tonemap/operator.h"
 
 #include <nlohmann/json_fwd.hpp>
@@ -34,6 +35,22 @@ namespace otm {
 constexpr double kDefaultKey = 0.18;       // Reinhard 2002 sec. 2, middle grey
 constexpr double kHighKey = 0.5;           // lecture, "Key = 0.5"
 constexpr double kBurnOutWhitePreset = 4.0;  // see reinhard.cpp: look "Photographic burn-out"
+
+enum class WhiteMode { None, Value, Max, Auto };  // eq. 4 L_white: none (eq. 3), given, max, JGT eq. 2
+
+// The operator's own options (Params::own<ReinhardOptions>()); delta is Params' (shared).
+struct ReinhardOptions {
+    double key = kDefaultKey;        // --key: a in (0, 1]
+    bool key_auto = false;           // --key auto: JGT eq. 1
+    WhiteMode white_mode = WhiteMode::None;
+    double white = kInf;             // --white: L_white for WhiteMode::Value, > 0
+    bool per_channel = false;        // --per-channel: the curve per RGB channel instead of luminance
+    double saturation = 1.0;         // --saturation: colour exponent s in [0, 2]
+    // --local: dodging-and-burning (Reinhard 2002 sec. 3.2; ocio_tonemap/local.h)
+    int local_scales = kLocalScales;        // --scales, [1, 16]
+    double local_phi = kLocalPhi;           // --phi, [0, 64]
+    double local_epsilon = kLocalEpsilon;   // --epsilon, (0, 1]
+};
 
 // eq. 3 / eq. 4. white = +Inf gives eq. 3.
 inline double reinhard_curve(double L, double white)
@@ -73,12 +90,16 @@ inline double reinhard_auto_white(double lmin, double lmax)
 // +Inf when eq. 3 never reaches Ld (Ld >= 1 with W = +Inf).
 double reinhard_inverse_curve(double Ld, double white);
 
-// The operator (registry), and the pieces the night operator reuses for its curve.
+// The operator (registry), and the pieces the night operator reuses for its curve (the global
+// curve's options: key, white, colour; not the local ones).
 const Operator& reinhard_operator();
+void reinhard_set_curve_options(const OptionValues& v, ReinhardOptions& o);
+void reinhard_validate_curve(const ReinhardOptions& o);
 // The auto policy's photographic parameters: JGT key, burn-out (white = auto) when the scaled
 // maximum exceeds the JGT eq. 2 white. Logs the "key" and "burn_out" decisions.
-void reinhard_auto_params(const SceneFacts& f, Params& p, std::vector<Decision>& log);
-void reinhard_params_to_json(const Params& p, nlohmann::json& j);
-void reinhard_params_from_json(const nlohmann::json& j, Params& p);
+ReinhardOptions reinhard_auto_options(const SceneFacts& f, std::vector<Decision>& log);
+// The look tags' JSON: the curve's options and delta
+void reinhard_params_to_json(const ReinhardOptions& o, double delta, nlohmann::json& j);
+void reinhard_params_from_json(const nlohmann::json& j, ReinhardOptions& o, double& delta);
 
 }  // namespace otm

@@ -28,21 +28,29 @@ public:
               "--local: the Gaussian's sigma; deg of the --fov field (1-deg fovea, Ward Larson 1997)" },
         };
     }
+    void set_options(const OptionValues& v, Params& p) const override
+    {
+        Ward94Options& o = p.own<Ward94Options>();
+        if (auto x = v.num("--ld-max"))
+            o.ld_max = *x;
+        if (auto r = v.str("--adapt-radius"))
+            parse_adapt_radius(*r, o);
+    }
     void validate(const Params& p) const override
     {
-        check_range(p.ld_max > 0 && p.ld_max <= 1e4, "--ld-max", p.ld_max, "0 < ld-max <= 10000 cd/m^2");
-        if (p.nits_per_unit)
-            check_range(*p.nits_per_unit > 0 && *p.nits_per_unit <= 1e9, "--nits-per-unit", *p.nits_per_unit,
-                        "0 < nits-per-unit <= 1e9 cd/m^2");
+        const double ld = p.own<Ward94Options>().ld_max;
+        check_range(ld > 0 && ld <= 1e4, "--ld-max", ld, "0 < ld-max <= 10000 cd/m^2");
     }
+    bool has_local() const override { return true; }
     ToneSetup resolve(const Params& p, const ImageStats& s, const Calibration& cal) const override
     {
         ToneSetup t;
         t.op = this;
         const double lwa = s.log_average * cal.nits_per_unit;  // cd/m^2
-        const double m = ward94_scale_factor(lwa, p.ld_max);
+        const double ld_max = p.own<Ward94Options>().ld_max;
+        const double m = ward94_scale_factor(lwa, ld_max);
         t.scale = m * cal.nits_per_unit;
-        t.explain = "Lwa = " + fmt_num(lwa) + " cd/m^2 (" + cal.source + "), Ld_max = " + fmt_num(p.ld_max)
+        t.explain = "Lwa = " + fmt_num(lwa) + " cd/m^2 (" + cal.source + "), Ld_max = " + fmt_num(ld_max)
                     + " cd/m^2, m = " + fmt_num(m) + ", s = m*nits = " + fmt_num(t.scale);
         return t;
     }
@@ -68,19 +76,46 @@ public:
     }
     void params_to_json(const Params& p, nlohmann::json& j) const override
     {
-        j["ld_max"] = p.ld_max;
+        j["ld_max"] = p.own<Ward94Options>().ld_max;
         if (p.nits_per_unit)
             j["nits_per_unit"] = *p.nits_per_unit;
     }
     void params_from_json(const nlohmann::json& j, Params& p) const override
     {
-        p.ld_max = j.value("ld_max", p.ld_max);
+        double& ld = p.own<Ward94Options>().ld_max;
+        ld = j.value("ld_max", ld);
         if (j.contains("nits_per_unit"))
             p.nits_per_unit = j["nits_per_unit"].get<double>();
     }
 };
 
 }  // namespace
+
+void parse_adapt_radius(const std::string& text, Ward94Options& o)
+{
+    std::string num = text;
+    bool deg = false;
+    if (num.size() > 3 && num.compare(num.size() - 3, 3, "deg") == 0) {
+        deg = true;
+        num.resize(num.size() - 3);
+    } else if (num.size() > 2 && num.compare(num.size() - 2, 2, "px") == 0) {
+        num.resize(num.size() - 2);
+    }
+    char* end = nullptr;
+    const double v = num.empty() ? NAN : std::strtod(num.c_str(), &end);
+    if (num.empty() || !end || *end != '\0' || !(v > 0) || !(v <= (deg ? 180.0 : 16384.0)))
+        throw Error("--adapt-radius: '" + text
+                    + "' is out of range; expected R in pixels (0 < R <= 16384, e.g. 16 or 16px) or degrees of field "
+                      "(0 < R <= 180, e.g. 0.5deg)");
+    o.adapt_radius = v;
+    o.adapt_radius_degrees = deg;
+}
+
+double adapt_radius_px(const Params& p, int width)
+{
+    const Ward94Options& o = p.own<Ward94Options>();
+    return o.adapt_radius_degrees ? o.adapt_radius * double(width) / p.fov_degrees : o.adapt_radius;
+}
 
 const Operator& ward94_operator()
 {

@@ -20,16 +20,32 @@
 //   Valid input: Lwa > 0 (clamped to 1e-10 cd/m^2), Ld_max in (0, 1e4].
 #pragma once
 
+#include "ocio_tonemap/local.h"
 #include "ocio_tonemap/units.h"
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace otm {
 
 constexpr double kDefaultLdMax = 100.0;          // cd/m^2
 
 // Blackwell 1981 threshold as used by Ward 1994, eq. 2. La in cd/m^2, result in cd/m^2.
+// The operator's own options (Params::own<Ward94Options>()); nits_per_unit and fov are Params' (shared).
+struct Ward94Options {
+    double ld_max = kDefaultLdMax;            // --ld-max: display maximum luminance, cd/m^2, (0, 1e4]
+    // --local: Ward's adaptation luminance per pixel (ocio_tonemap/local.h)
+    double adapt_radius = kAdaptRadiusDegrees;  // --adapt-radius: the Gaussian's sigma
+    bool adapt_radius_degrees = true;           // in degrees of the Params::fov_degrees field, else pixels
+};
+
+// Parses --adapt-radius: "R" or "Rpx" (pixels) or "Rdeg" (degrees of field), R > 0; throws
+// otm::Error in the one-line form otherwise.
+void parse_adapt_radius(const std::string& text, Ward94Options& o);
+// The local Gaussian's sigma in pixels for an image `width` px wide (degrees of p.fov_degrees).
+double adapt_radius_px(const Params& p, int width);
+
 inline double blackwell_threshold(double la) { return 0.0594 * std::pow(1.219 + std::pow(la, 0.4), 2.5); }
 
 // Ward 1994 eq. 6 with the lecture's 1/Ld_max. lwa_nits, ld_max in cd/m^2. Returns m in 1/(cd/m^2).
