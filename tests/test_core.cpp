@@ -7,6 +7,7 @@
 #include "ocio_tonemap/calibration.h"
 #include "ocio_tonemap/tonemap.h"
 #include "operators/gamma/gamma.h"
+#include "operators/night/night.h"
 #include "operators/normalize/normalize.h"
 #include "ocio_tonemap/operator.h"
 #include "operators/reinhard/reinhard.h"
@@ -398,6 +399,72 @@ TEST(Validate, ExactMessages)
     EXPECT_EQ(message(p), "--max-percentile: 0 is out of range; expected 0 < percentile <= 100");
     p = {};
     EXPECT_EQ(message(p), "no error");
+}
+
+// Each operator reads its own options by flag; the shared ones are Params' fields
+
+TEST(Params, EachOperatorReadsItsOwnOptions)
+{
+    auto message = [](const std::string& op, const OptionMap& v) {
+        try {
+            make_params(op, v);
+        } catch (const Error& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    ImageStats s = reference_stats();
+    s.log_average = 0.25;
+    s.max = 8;
+    // Reinhard: eq. 2 s = a / L~w = 0.5 / 0.25 = 2; white max = s Lmax = 16
+    Params p = make_params("reinhard", OptionMap({ { "--key", "0.5" }, { "--white", "max" } }));
+    EXPECT_EQ(p.own<ReinhardOptions>().key, 0.5);
+    ToneSetup t = resolve_setup(p, s, reference_calibration());
+    EXPECT_DOUBLE_EQ(t.scale, 2.0);
+    EXPECT_DOUBLE_EQ(t.white, 16.0);
+    EXPECT_TRUE(t.white_from_frame);
+    // Night composes Reinhard's curve options with its own: s = 0.3 / 0.25 = 1.2
+    p = make_params("night", OptionMap({ { "--key", "0.3" }, { "--night-weight", "0.5" }, { "--seed", "7" } },
+                                       { "--no-acuity" }));
+    const NightOptions& n = p.own<NightOptions>();
+    EXPECT_EQ(n.curve.key, 0.3);
+    EXPECT_FALSE(n.curve.key_auto);  // --key replaces night's default auto key
+    EXPECT_EQ(n.weight, 0.5);
+    EXPECT_EQ(n.seed, 7u);
+    EXPECT_FALSE(n.acuity);
+    t = resolve_setup(p, s, reference_calibration());
+    EXPECT_DOUBLE_EQ(t.scale, 0.3 / 0.25);
+    EXPECT_EQ(t.viewer.photopic_weight, 0.5);
+    EXPECT_FALSE(t.viewer.weight_from_frame);
+    // The shared options, and the statistics each operator asks for
+    p = make_params("normalize", OptionMap({ { "--delta", "0.01" }, { "--max-percentile", "99" } }));
+    EXPECT_EQ(p.delta, 0.01);
+    StatsOptions so = stats_options(p);
+    EXPECT_EQ(so.delta, 0.01);
+    EXPECT_TRUE(so.percentiles);
+    EXPECT_EQ(so.robust_max_percentile, 99.0);
+    so = stats_options(make_params("normalize", OptionMap({ { "--max-percentile", "100" } })));
+    EXPECT_FALSE(so.percentiles);  // the true maximum needs no sort
+    EXPECT_FALSE(stats_options(make_params("reinhard")).percentiles);
+    EXPECT_TRUE(stats_options(make_params("reinhard", OptionMap({ { "--key", "auto" } }))).percentiles);
+    // Ward 1994: Lwa = 0.25 * 100 = 25 cd/m^2, Ld_max 200
+    p = make_params("ward94", OptionMap({ { "--ld-max", "200" }, { "--nits-per-unit", "100" } }));
+    t = resolve_setup(p, s, reference_calibration());
+    EXPECT_DOUBLE_EQ(t.scale, ward94_scale_factor(25.0, 200.0) * 100.0);
+    // Errors name the option, and options of another operator are refused
+    EXPECT_EQ(message("ward94", OptionMap({ { "--key", "0.5" } })), "--key: not an option of operator 'ward94'");
+    EXPECT_EQ(message("night", OptionMap({}, { "--local" })),
+              "--local: operator 'night' has no local variant; expected --operator ward94 or --operator reinhard");
+    EXPECT_EQ(message("reinhard", OptionMap({ { "--key", "x" } })), "--key: 'x' is not a number");
+    EXPECT_EQ(message("reinhard", OptionMap({ { "--key", "0" } })), "--key: 0 is out of range; expected 0 < key <= 1, or auto");
+    EXPECT_EQ(message("reinhard", OptionMap({ { "--scales", "2.5" } })), "--scales: '2.5' is not an integer");
+    EXPECT_EQ(message("night", OptionMap({ { "--seed", "-1" } })),
+              "--seed: '-1' is out of range; expected an integer 0 <= seed <= 4294967295");
+    EXPECT_EQ(message("drago", OptionMap()), "operator: unknown operator 'drago'");
+    // A Params whose op was changed by hand after its options were set is an internal error
+    p = make_params("ward94", OptionMap({ { "--ld-max", "200" } }));
+    p.op = OperatorId::Reinhard;
+    EXPECT_THROW(validate(p), Error);
 }
 
 // Statistics

@@ -164,7 +164,7 @@ TEST(Pipeline, NightWithAZeroEffectBloomEqualsNightAlone)
     const PipelineResult ra = run_pipeline(a, Image(img)), rb = run_pipeline(b, Image(img));
     EXPECT_EQ(ra.tone.image.rgba, rb.tone.image.rgba);
     EXPECT_EQ(ra.tone.setup.scale, rb.tone.setup.scale);
-    EXPECT_TRUE(ra.tone.setup.night);
+    EXPECT_TRUE(ra.tone.setup.viewer.modelled);
     ASSERT_FALSE(ra.log.empty());
     EXPECT_EQ(ra.log[0].rfind("night acuity ", 0), 0u) << ra.log[0];
 }
@@ -181,7 +181,7 @@ TEST(Pipeline, DeltaReachesTheAdaptationLuminance)
         const ToneResult r = measure(img, p);
         // La = 100 sqrt(delta (delta + 1e-3)) cd/m^2 (Y of grey = its value: the weights sum to 1)
         const double la = 100.0 * std::sqrt(delta * (delta + double(1e-3f)));
-        EXPECT_NEAR(r.setup.adaptation_nits, la, kStatsFloatRel * la) << delta;
+        EXPECT_NEAR(r.setup.viewer.la_nits, la, kStatsFloatRel * la) << delta;
         EXPECT_EQ(r.stats.delta, delta);
     }
 }

@@ -50,7 +50,7 @@ Recommendation recommend(const Image& img, std::optional<double> nits, double de
     // Bloom: what does the chosen curve map to display white?
     r.setup = resolve_setup(r.params, img, s, r.calibration, nthreads);
     const ToneSetup& t = r.setup;
-    r.night = t.night;
+    r.night = t.viewer.modelled;
     const double white_scene = t.inverse_curve(1.0) / t.scale;
     r.bloom = std::isfinite(white_scene) && s.max > kBloomOverWhite * white_scene;
     const double diag = std::hypot(double(img.width), double(img.height));

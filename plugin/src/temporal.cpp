@@ -185,11 +185,11 @@ Target target_of(const ToneSetup& t)
     r.exposure = std::log2(t.scale);
     if (t.white_from_frame && std::isfinite(t.white) && t.white > 0)
         r.white = std::log2(t.white);
-    if (t.night) {
-        if (t.adaptation_nits > 0)
-            r.la = std::log2(t.adaptation_nits);
-        if (t.night_weight_from_frame)
-            r.night_weight = t.night_weight;
+    if (t.viewer.modelled) {
+        if (t.viewer.la_nits > 0)
+            r.la = std::log2(t.viewer.la_nits);
+        if (t.viewer.weight_from_frame)
+            r.night_weight = t.viewer.photopic_weight;
     }
     return r;
 }
@@ -205,13 +205,13 @@ void apply_target(ToneSetup& t, const Target& v)
         t.white = std::exp2(v.white);
         what += ", Lwhite " + fmt_num(t.white);
     }
-    if (t.night && std::isfinite(v.la)) {
-        t.adaptation_nits = std::exp2(v.la);
-        what += ", La " + fmt_num(t.adaptation_nits) + " cd/m^2";
+    if (t.viewer.modelled && std::isfinite(v.la)) {
+        t.viewer.la_nits = std::exp2(v.la);
+        what += ", La " + fmt_num(t.viewer.la_nits) + " cd/m^2";
     }
-    if (t.night && std::isfinite(v.night_weight)) {
-        t.night_weight = std::clamp(v.night_weight, 0.0, 1.0);
-        what += ", w " + fmt_num(t.night_weight);
+    if (t.viewer.modelled && std::isfinite(v.night_weight)) {
+        t.viewer.photopic_weight = std::clamp(v.night_weight, 0.0, 1.0);
+        what += ", w " + fmt_num(t.viewer.photopic_weight);
     }
     if (!what.empty())
         t.explain += "; temporal: " + what;

@@ -19,9 +19,9 @@ PipelineResult run_pipeline(const Pipeline& p, Image&& img, const ToneResult* me
     out.tone = measured ? *measured : measure(img, p.tone, p.nthreads);
     const ToneSetup& t = out.tone.setup;
     // Night acuity and noise
-    if (t.night) {
+    if (t.viewer.modelled) {
         NightSpatialOptions no;
-        no.la_nits = t.adaptation_nits;
+        no.la_nits = t.viewer.la_nits;
         const NightOptions& n = p.tone.own<NightOptions>();
         no.fov_degrees = p.tone.fov_degrees;
         no.acuity = n.acuity;

@@ -25,6 +25,7 @@
 #include <any>
 #include <map>
 #include <cstdint>
+#include <initializer_list>
 #include <typeinfo>
 #include <limits>
 #include <optional>
@@ -131,7 +132,12 @@ private:
 // flags without a value {"--per-channel"} (hosts, tests, the bench; registry.h make_params).
 class OptionMap final : public OptionValues {
 public:
-    OptionMap(std::map<std::string, std::string> values = {}, std::vector<std::string> flags = {})
+    explicit OptionMap(std::initializer_list<std::pair<const std::string, std::string>> values = {},
+                       std::initializer_list<std::string> flags = {})
+        : values_(values), flags_(flags)
+    {
+    }
+    OptionMap(std::map<std::string, std::string> values, std::vector<std::string> flags)
         : values_(std::move(values)), flags_(std::move(flags))
     {
     }
@@ -150,6 +156,15 @@ private:
     std::vector<std::string> flags_;
 };
 
+// The state of the viewer's eye that an operator resolved (CIE 191:2010 photopic, mesopic and
+// scotopic vision; ocio_tonemap/vision.h)
+struct ViewerAdaptation {
+    bool modelled = false;          // the operator models it (its premap blends rod and cone vision)
+    double la_nits = 0.0;           // the adaptation luminance La, cd/m^2
+    double photopic_weight = 1.0;   // w of the mesopic blend: 1 photopic (the identity), 0 scotopic
+    bool weight_from_frame = false;  // w from La (temporal adaptation smooths it), not given by the user
+};
+
 // The operator resolved against one image's statistics: everything the per-pixel map needs.
 struct ToneSetup {
     const Operator* op = nullptr;  // who resolved it: its curve, pre-map and kernel (nullptr: identity)
@@ -158,15 +173,13 @@ struct ToneSetup {
     bool per_channel = false;
     double saturation = 1.0;
     GamutPolicy gamut = GamutPolicy::Clip;
-    // Which of the values above the frame's statistics gave (not the user): temporal adaptation
-    // smooths those across a shot (ocio_tonemap/temporal.h)
-    bool white_from_frame = false;         // white (e.g. Reinhard's `max` and `auto` modes)
-    bool night_weight_from_frame = false;  // night_weight (from La, not a given --night-weight)
-    // Night map before the curve (operators/night/night.h); data for op->premap()
-    bool night = false;
-    double night_weight = 1.0;      // w of the mesopic blend
-    double adaptation_nits = 0.0;   // La, cd/m^2
-    Mat3 to_xyz = identity3(), from_xyz = identity3();  // working space <-> XYZ, set by the engine
+    // Whether the frame's statistics gave the white (e.g. Reinhard's `max` and `auto` modes), not
+    // the user: temporal adaptation smooths it across a shot (ocio_tonemap/temporal.h)
+    bool white_from_frame = false;
+    // The viewer's adaptation, for an operator that models it (night): the pipeline's acuity
+    // step reads it, temporal adaptation smooths it, the operator's premap() uses it.
+    ViewerAdaptation viewer;
+    Mat3 to_xyz = identity3(), from_xyz = identity3();  // working space <-> XYZ for premap(), set by the engine
     std::string explain;   // one line: how s and white were derived, with the numbers
 
     // The curve f (display-linear) and its inverse, as the resolving operator defines them.

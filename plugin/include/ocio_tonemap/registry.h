@@ -29,7 +29,7 @@ void set_options(const OptionValues& v, Params& p);
 // The operator `name`'s defaults with the options `v`, validated: what `apply --operator NAME`
 // plus those options runs. Throws otm::Error for an unknown operator, a bad value or an
 // option that `name` does not read.
-Params make_params(const std::string& name, const OptionMap& v = {});
+Params make_params(const std::string& name, const OptionMap& v = OptionMap());
 // Throws otm::Error naming the first option out of range: the shared ones, the operator's own,
 // and --local for an operator without a local variant.
 void validate(const Params& p);

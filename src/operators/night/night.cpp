@@ -114,11 +114,11 @@ public:
     {
         ToneSetup t = curve_op().resolve(curve_params(p), s, cal);
         t.op = this;
-        t.night = true;
-        t.night_weight_from_frame = !p.own<NightOptions>().weight;
+        t.viewer.modelled = true;
+        t.viewer.weight_from_frame = !p.own<NightOptions>().weight;
         const NightAdaptation na = night_adaptation(p, s, cal);
-        t.adaptation_nits = na.la_nits;
-        t.night_weight = na.weight;
+        t.viewer.la_nits = na.la_nits;
+        t.viewer.photopic_weight = na.weight;
         return t;
     }
     // La and w from the photopic image, then the curve on the night-mapped image's statistics
@@ -129,8 +129,8 @@ public:
         const Image mapped = night_map_image(img, na.weight, nthreads);
         ToneSetup t = resolve(p, compute_stats(mapped, luminance_weights(img.chromaticities), stats_options(p, nthreads)),
                               cal);
-        t.night_weight = na.weight;
-        t.adaptation_nits = na.la_nits;
+        t.viewer.photopic_weight = na.weight;
+        t.viewer.la_nits = na.la_nits;
         t.explain = "La = " + fmt_num(na.la_nits) + " cd/m^2 (" + vision_class_name(vision_class(na.la_nits))
                     + "), mesopic weight w = " + fmt_num(na.weight) + "; curve on the night-mapped image: " + t.explain;
         return t;
@@ -140,12 +140,12 @@ public:
     double inverse_curve(const ToneSetup& t, double Ld) const override { return curve_op().inverse_curve(t, Ld); }
     void premap(const ToneSetup& t, double rgb[3]) const override
     {
-        night_pixel(t.to_xyz, t.from_xyz, t.night_weight, rgb);
+        night_pixel(t.to_xyz, t.from_xyz, t.viewer.photopic_weight, rgb);
     }
     // Photopic (w = 1): the night map is the identity, the photographic kernel serves
     bool has_fast_path(const ToneSetup& t) const override
     {
-        return t.night_weight >= 1.0 && curve_op().has_fast_path(t);
+        return t.viewer.photopic_weight >= 1.0 && curve_op().has_fast_path(t);
     }
     bool fast_block(const ToneSetup& t, const KernelArgs& a, const float* in, float* out, int n,
                     uint32_t* big) const override
