@@ -11,7 +11,7 @@ target_compile_definitions(otm_ocio PRIVATE OTM_PROJECT_VERSION="${PROJECT_VERSI
 set_target_properties(otm_ocio PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # otm_image: image files, the spatial steps (bloom, night blur), the auto policy, the pipeline.
-add_library(otm_image STATIC src/bloom.cpp src/bloom_pocketfft.cpp src/night.cpp src/local.cpp src/auto.cpp
+add_library(otm_image STATIC src/bloom.cpp src/bloom_pocketfft.cpp src/night.cpp src/auto.cpp
   ../src/io/image_io.cpp ../src/io/preflight.cpp ../src/io/sequence.cpp ../src/pipeline/pipeline.cpp
   ../src/pipeline/banded.cpp)
 add_library(ocio_tonemap::image ALIAS otm_image)

@@ -185,8 +185,9 @@ TEST(Grades, WriteGradesHoldTheMeasuredScale)
         EXPECT_NEAR(read_grade_exposure(file.string()), grade, 1e-9) << name;
         const size_t at = text.find("<LogAverage>");
         ASSERT_NE(at, std::string::npos) << text;
-        if (l.params.op == OperatorId::Reinhard)
+        if (l.params.op == OperatorId::Reinhard) {
             EXPECT_NEAR(std::stod(text.substr(at + 12)), lavg, 1e-6 * lavg);
+        }
     }
     // No temporary left beside the grades
     for (const auto& e : fs::directory_iterator(grades))

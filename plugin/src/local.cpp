@@ -1,13 +1,12 @@
 // Local adaptation (ocio_tonemap/local.h): the Gaussian bank by DCT (pocketfft, double),
-// Reinhard 2002 dodging-and-burning, Ward 1994 with a local adaptation luminance, the step that
-// hands the result to the global engine, and the auto policy's advice.
+// Reinhard 2002 dodging-and-burning and Ward 1994's local adaptation luminance (each operator's
+// local_luminance calls its own), the step that hands the operator's local result to the
+// global engine, and the auto policy's advice.
 #include "ocio_tonemap/local.h"
 
 #include "ocio_tonemap/color.h"
 #include "ocio_tonemap/encoding.h"
 #include "ocio_tonemap/registry.h"
-#include "operators/reinhard/reinhard.h"
-#include "operators/ward94/ward94.h"
 #include "util/format.h"
 #include "util/parallel.h"
 
@@ -330,10 +329,10 @@ LocalReport local_adapt(Image& img, const ToneSetup& t, const Params& p, const I
     const int w = img.width, h = img.height;
     const size_t n = img.pixel_count();
     const Vec3 wt = luminance_weights(img.chromaticities);
-    // Luminance of the finite pixels (negative channels as 0), times the setup's scale for
-    // Reinhard (eq. 2: L); non-finite pixels as 0
-    const bool reinhard = p.op == OperatorId::Reinhard;
-    const double ys = reinhard ? t.scale : 1.0;
+    // Luminance of the finite pixels (negative channels as 0), scaled as the operator's local
+    // variant takes it; non-finite pixels as 0
+    const Operator& op = operator_info(p.op);
+    const double ys = op.local_luminance_scale(t);
     std::vector<double> Y(n);
     std::vector<uint8_t> finite(n);
     OIIO::parallel_for_range(int64_t(0), int64_t(n), [&](int64_t i0, int64_t i1) {
@@ -348,35 +347,8 @@ LocalReport local_adapt(Image& img, const ToneSetup& t, const Params& p, const I
     }, par(nthreads));
     // The local display luminance Ld per pixel
     std::vector<double> Ld;
-    if (reinhard) {
-        DodgeBurnOptions o;
-        o.key = t.scale * stats.log_average;  // eq. 2: s = a / L~w
-        const ReinhardOptions& ro = p.own<ReinhardOptions>();
-        o.scales = ro.local_scales;
-        o.phi = ro.local_phi;
-        o.epsilon = ro.local_epsilon;
-        o.nthreads = nthreads;
-        dodge_and_burn(Y, w, h, o, Ld, want_scale_map ? &rep.scale_map : nullptr);
-        rep.reason = "local: Reinhard 2002 dodging-and-burning, " + std::to_string(o.scales) + " scales 1.6^i, phi "
-                     + fmt_num(o.phi) + ", epsilon " + fmt_num(o.epsilon) + ", key " + fmt_num(o.key)
-                     + " (DCT, exact Gaussians; eq. 9 has no Lwhite)";
-    } else {
-        const Ward94Options& wo = p.own<Ward94Options>();
-        const double sigma = adapt_radius_px(p, w);
-        std::vector<double> lwa;
-        local_log_average(Y, w, h, sigma, stats.delta > 0 ? stats.delta : p.delta, lwa, nthreads);
-        Ld.resize(n);
-        OIIO::parallel_for_range(int64_t(0), int64_t(n), [&](int64_t j0, int64_t j1) {
-            for (int64_t j = j0; j < j1; ++j)
-                Ld[size_t(j)] = ward94_scale_factor(lwa[size_t(j)] * cal.nits_per_unit, wo.ld_max) * cal.nits_per_unit
-                                * Y[size_t(j)];
-        }, par(nthreads));
-        rep.reason = "local: Ward 1994 with a local adaptation luminance, Gaussian sigma " + fmt_num(sigma) + " px ("
-                     + (wo.adapt_radius_degrees ? fmt_num(wo.adapt_radius) + " deg of a " + fmt_num(p.fov_degrees)
-                                                       + " deg field"
-                                                 : fmt_num(wo.adapt_radius) + " px")
-                     + ")";
-    }
+    rep.reason = "local: " + op.local_luminance(p, t, stats, cal, Y, w, h, Ld, want_scale_map ? &rep.scale_map : nullptr,
+                                                nthreads);
     // Hand Ld to the global setup: Y' = f^-1(Ld) / s, C' = C Y' / Y
     const double l_white = t.inverse_curve(1.0);
     const double l_top = std::isfinite(l_white) ? l_white : t.inverse_curve(1.0 - 1e-9);

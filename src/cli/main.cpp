@@ -1245,19 +1245,22 @@ int cmd_demo(int argc, char** argv)
     {
         const Image img = make_scene("sunlit_interior", w, h);
         int col = 0;
-        for (const char* op : { "reinhard", "ward94" })
+        // Every operator with a local variant, global and local
+        for (const Operator* op : operators())
             for (bool local : { false, true }) {
+                if (!op->has_local())
+                    continue;
                 Pipeline pl;
-                pl.tone = find_operator(op)->defaults();
+                pl.tone = op->defaults();
                 pl.tone.local = local;
                 const PipelineResult r = run_pipeline(pl, Image(img));
-                const std::string name = std::string(op) + (local ? "_local" : "_global");
+                const std::string name = op->name() + (local ? "_local" : "_global");
                 WriteOptions wo;
                 wo.write_alpha = false;
                 write_image((fs::path(dir) / ("sunlit_interior_" + name + ".png")).string(), r.tone.image, wo);
                 paste_tile(sheet, r.tone.image, col * tw, row * (th + pad) + pad, tw, th);
                 labelled = label(sheet, col * tw + 4, row * (th + pad) + 3,
-                                 "sunlit_interior / " + std::string(op) + (local ? " --local" : " global"))
+                                 "sunlit_interior / " + op->name() + (local ? " --local" : " global"))
                            && labelled;
                 ++col;
             }
@@ -1272,7 +1275,10 @@ int cmd_demo(int argc, char** argv)
     write_image(sheet_path, sheet_img, wo);
     std::printf("wrote %zu tone-mapped PNGs (%zu scenes x %zu looks, 3 bloom radii, global and local adaptation) and the "
                 "contact sheet:\n  %s\n",
-                scene_list().size() * looks.size() + 7, scene_list().size(), looks.size(),
+                scene_list().size() * looks.size() + 3
+                    + 2 * size_t(std::count_if(operators().begin(), operators().end(),
+                                               [](const Operator* op) { return op->has_local(); })),
+                scene_list().size(), looks.size(),
                 fs::absolute(sheet_path).string().c_str());
     if (!labelled)
         std::printf("  (no labels: install fonts-dejavu-core for them)\n");

@@ -199,6 +199,13 @@ ToneSetup Operator::resolve_image(const Params& p, const Image&, const ImageStat
     return resolve(p, stats, cal);
 }
 
+std::string Operator::local_luminance(const Params&, const ToneSetup&, const ImageStats&, const Calibration&,
+                                     const std::vector<double>&, int, int, std::vector<double>&,
+                                     std::vector<uint8_t>*, int) const
+{
+    throw Error("--local: operator '" + name() + "' has no local variant");
+}
+
 double Operator::curve(const ToneSetup&, double L) const { return L > 0 ? L : 0.0; }
 
 double Operator::inverse_curve(const ToneSetup&, double Ld) const { return Ld > 0 ? Ld : 0.0; }

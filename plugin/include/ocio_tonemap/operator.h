@@ -269,6 +269,15 @@ public:
     virtual void request_statistics(const Params&, StatsOptions&) const {}
     // Whether it has a local-adaptation variant (Params::local; ocio_tonemap/local.h)
     virtual bool has_local() const { return false; }
+    // The local variant, for local_adapt (ocio_tonemap/local.h). Its input is the frame's
+    // luminance times local_luminance_scale(t) (w x h, row-major, finite, >= 0): Reinhard's
+    // dodging-and-burning works on the scaled L of eq. 2, Ward's on relative Y (scale 1). It
+    // writes the display luminance Ld per pixel, and scale_map (when given and the variant has
+    // one: Reinhard's s_m index per pixel), and returns one line saying what ran, with numbers.
+    virtual double local_luminance_scale(const ToneSetup&) const { return 1.0; }
+    virtual std::string local_luminance(const Params&, const ToneSetup&, const ImageStats&, const Calibration&,
+                                        const std::vector<double>& Y, int w, int h, std::vector<double>& Ld,
+                                        std::vector<uint8_t>* scale_map, int nthreads) const;
     // Resolves s and f for these statistics (pure). Sets setup.op.
     virtual ToneSetup resolve(const Params&, const ImageStats&, const Calibration&) const = 0;
     // Resolves for the image itself, given its statistics: operators whose statistic is of a

@@ -66,6 +66,24 @@ public:
         so.percentiles = o.key_auto || o.white_mode == WhiteMode::Auto;
     }
     bool has_local() const override { return true; }
+    // Dodging-and-burning on the scaled luminance L = s Y of eq. 2, with the key a = s L~w
+    double local_luminance_scale(const ToneSetup& t) const override { return t.scale; }
+    std::string local_luminance(const Params& p, const ToneSetup& t, const ImageStats& stats, const Calibration&,
+                                const std::vector<double>& L, int w, int h, std::vector<double>& Ld,
+                                std::vector<uint8_t>* scale_map, int nthreads) const override
+    {
+        const ReinhardOptions& ro = p.own<ReinhardOptions>();
+        DodgeBurnOptions o;
+        o.key = t.scale * stats.log_average;  // eq. 2: s = a / L~w
+        o.scales = ro.local_scales;
+        o.phi = ro.local_phi;
+        o.epsilon = ro.local_epsilon;
+        o.nthreads = nthreads;
+        dodge_and_burn(L, w, h, o, Ld, scale_map);
+        return "Reinhard 2002 dodging-and-burning, " + std::to_string(o.scales) + " scales 1.6^i, phi " + fmt_num(o.phi)
+               + ", epsilon " + fmt_num(o.epsilon) + ", key " + fmt_num(o.key)
+               + " (DCT, exact Gaussians; eq. 9 has no Lwhite)";
+    }
     ToneSetup resolve(const Params& p, const ImageStats& s, const Calibration&) const override
     {
         const ReinhardOptions& o = p.own<ReinhardOptions>();

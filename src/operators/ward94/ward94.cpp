@@ -2,6 +2,9 @@
 
 #include "ocio_tonemap/operator.h"
 #include "util/format.h"
+#include "util/parallel.h"
+
+#include <OpenImageIO/parallel.h>
 
 #include <nlohmann/json.hpp>
 
@@ -42,6 +45,26 @@ public:
         check_range(ld > 0 && ld <= 1e4, "--ld-max", ld, "0 < ld-max <= 10000 cd/m^2");
     }
     bool has_local() const override { return true; }
+    // Eq. 6 per pixel with Lwa the Gaussian log-average around it (relative Y in, cd/m^2 via cal)
+    std::string local_luminance(const Params& p, const ToneSetup&, const ImageStats& stats, const Calibration& cal,
+                                const std::vector<double>& Y, int w, int h, std::vector<double>& Ld,
+                                std::vector<uint8_t>*, int nthreads) const override
+    {
+        const Ward94Options& wo = p.own<Ward94Options>();
+        const double sigma = adapt_radius_px(p, w);
+        std::vector<double> lwa;
+        local_log_average(Y, w, h, sigma, stats.delta > 0 ? stats.delta : p.delta, lwa, nthreads);
+        Ld.resize(Y.size());
+        OIIO::parallel_for_range(int64_t(0), int64_t(Y.size()), [&](int64_t j0, int64_t j1) {
+            for (int64_t j = j0; j < j1; ++j)
+                Ld[size_t(j)] = ward94_scale_factor(lwa[size_t(j)] * cal.nits_per_unit, wo.ld_max) * cal.nits_per_unit
+                                * Y[size_t(j)];
+        }, par(nthreads));
+        return "Ward 1994 with a local adaptation luminance, Gaussian sigma " + fmt_num(sigma) + " px ("
+               + (wo.adapt_radius_degrees ? fmt_num(wo.adapt_radius) + " deg of a " + fmt_num(p.fov_degrees) + " deg field"
+                                          : fmt_num(wo.adapt_radius) + " px")
+               + ")";
+    }
     ToneSetup resolve(const Params& p, const ImageStats& s, const Calibration& cal) const override
     {
         ToneSetup t;
