@@ -70,14 +70,10 @@ const LookDef& find_look(const std::string& name)
 
 void set_options(const OptionValues& v, Params& p)
 {
-    if (auto x = v.num("--gamma"))
-        p.gamma = *x;
-    if (auto x = v.num("--delta"))
-        p.delta = *x;
-    if (auto x = v.num("--nits-per-unit"))
-        p.nits_per_unit = *x;
-    if (auto x = v.num("--fov"))
-        p.fov_degrees = *x;
+    v.set("--gamma", p.gamma);
+    v.set("--delta", p.delta);
+    v.set("--nits-per-unit", p.nits_per_unit);
+    v.set("--fov", p.fov_degrees);
     if (v.flag("--local"))
         p.local = true;
     operator_info(p.op).set_options(v, p);
@@ -165,6 +161,24 @@ std::optional<double> OptionValues::num(const std::string& flag) const
     if (!s)
         return std::nullopt;
     return parse_number(flag, *s);
+}
+
+void OptionValues::set(const std::string& flag, double& field) const
+{
+    if (const auto v = num(flag))
+        field = *v;
+}
+
+void OptionValues::set(const std::string& flag, std::optional<double>& field) const
+{
+    if (const auto v = num(flag))
+        field = *v;
+}
+
+void OptionValues::set(const std::string& flag, int& field) const
+{
+    if (const auto v = integer(flag))
+        field = *v;
 }
 
 std::optional<int> OptionValues::integer(const std::string& flag) const

@@ -120,6 +120,10 @@ public:
     bool flag(const std::string& flag) const;
     std::optional<double> num(const std::string& flag) const;
     std::optional<int> integer(const std::string& flag) const;
+    // Sets `field` to the option's value where given (an int field takes an integer)
+    void set(const std::string& flag, double& field) const;
+    void set(const std::string& flag, std::optional<double>& field) const;
+    void set(const std::string& flag, int& field) const;
     // The flags read so far, through any of the above
     const std::vector<std::string>& read() const { return read_; }
 

@@ -84,10 +84,8 @@ public:
     {
         NightOptions& o = p.own<NightOptions>();
         reinhard_set_curve_options(v, o.curve);
-        if (auto w = v.num("--night-weight"))
-            o.weight = *w;
-        if (auto n = v.num("--night-noise"))
-            o.noise = *n;
+        v.set("--night-weight", o.weight);
+        v.set("--night-noise", o.noise);
         if (auto s = v.num("--seed")) {
             if (!(*s >= 0 && *s <= 4294967295.0) || std::floor(*s) != *s)
                 throw Error("--seed: '" + *v.str("--seed") + "' is out of range; expected an integer 0 <= seed <= 4294967295");

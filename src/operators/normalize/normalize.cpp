@@ -26,8 +26,7 @@ public:
     }
     void set_options(const OptionValues& v, Params& p) const override
     {
-        if (auto x = v.num("--max-percentile"))
-            p.own<NormalizeOptions>().max_percentile = *x;
+        v.set("--max-percentile", p.own<NormalizeOptions>().max_percentile);
     }
     void validate(const Params& p) const override
     {

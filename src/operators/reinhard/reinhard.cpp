@@ -42,12 +42,9 @@ public:
     {
         ReinhardOptions& o = p.own<ReinhardOptions>();
         reinhard_set_curve_options(v, o);
-        if (auto n = v.integer("--scales"))
-            o.local_scales = *n;
-        if (auto x = v.num("--phi"))
-            o.local_phi = *x;
-        if (auto x = v.num("--epsilon"))
-            o.local_epsilon = *x;
+        v.set("--scales", o.local_scales);
+        v.set("--phi", o.local_phi);
+        v.set("--epsilon", o.local_epsilon);
     }
     void validate(const Params& p) const override
     {
@@ -258,8 +255,7 @@ void reinhard_set_curve_options(const OptionValues& v, ReinhardOptions& o)
     }
     if (v.flag("--per-channel"))
         o.per_channel = true;
-    if (auto s = v.num("--saturation"))
-        o.saturation = *s;
+    v.set("--saturation", o.saturation);
 }
 
 void reinhard_validate_curve(const ReinhardOptions& o)

@@ -34,8 +34,7 @@ public:
     void set_options(const OptionValues& v, Params& p) const override
     {
         Ward94Options& o = p.own<Ward94Options>();
-        if (auto x = v.num("--ld-max"))
-            o.ld_max = *x;
+        v.set("--ld-max", o.ld_max);
         if (auto r = v.str("--adapt-radius"))
             parse_adapt_radius(*r, o);
     }
