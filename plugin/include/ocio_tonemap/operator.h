@@ -23,13 +23,13 @@
 
 #include <algorithm>
 #include <any>
-#include <map>
 #include <cstdint>
 #include <initializer_list>
-#include <typeinfo>
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
+#include <typeinfo>
 #include <vector>
 
 namespace otm {
@@ -78,7 +78,6 @@ struct Params {
     {
         own_ = std::move(v);
     }
-    bool holds_own() const { return own_.has_value(); }
 
 private:
     std::any own_;
@@ -108,7 +107,7 @@ const T& Params::own() const
 
 // What a command line (or a host) gives for options: the value of a flag, where given. Numbers
 // must parse completely; errors name the flag ("--key: 'x' is not a number"). Each read marks
-// the flag as used, so that a caller can refuse options that no one read (unused()).
+// the flag as used, so that a caller can refuse options that no one read (read()).
 class OptionValues {
 public:
     virtual ~OptionValues() = default;
