@@ -811,20 +811,7 @@ LoadedConfig load_config(const Args& a)
     // Errors name where the config came from: --config, $OCIO, or the bundled one
     const char* env = std::getenv("OCIO");
     c.source = a.has("--config") ? "--config" : (env && *env ? "$OCIO" : "bundled config");
-    std::error_code ec;
-    if (fs::is_directory(c.path, ec))
-        throw Error(c.source + ": " + c.path + ": is a directory; expected a config file (e.g. DIR/config.ocio)");
-    if (!fs::exists(c.path, ec))
-        throw Error(c.source + ": " + c.path + ": no such config file");
-    if (!fs::is_regular_file(c.path, ec))
-        throw Error(c.source + ": " + c.path + ": is not a regular file; expected a config file");
-    try {
-        c.config = OCIO::Config::CreateFromFile(c.path.c_str());
-    } catch (const OCIO::Exception& e) {
-        std::string m = e.what();
-        std::replace(m.begin(), m.end(), '\n', ' ');
-        throw Error(c.source + ": " + c.path + ": cannot load (" + m + ")");
-    }
+    c.config = load_config_file(c.path, c.source);
     return c;
 }
 

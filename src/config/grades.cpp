@@ -203,18 +203,30 @@ GradeInEffect grade_in_effect(const OCIO::ConstConfigRcPtr& cfg, const std::stri
     return g;
 }
 
-OCIO::ConstConfigRcPtr load_config_file(const std::string& path)
+OCIO::ConstConfigRcPtr load_config_file(const std::string& path, const std::string& source)
 {
     std::error_code ec;
+    if (fs::is_directory(path, ec))
+        throw Error(source + ": " + path + ": is a directory; expected a config file (e.g. DIR/config.ocio)");
+    if (!fs::exists(path, ec))
+        throw Error(source + ": " + path + ": no such config file");
     if (!fs::is_regular_file(path, ec))
-        throw Error("--config: " + path + ": no such config file");
+        throw Error(source + ": " + path + ": is not a regular file; expected a config file");
     try {
         return OCIO::Config::CreateFromFile(path.c_str());
     } catch (const OCIO::Exception& e) {
         std::string m = e.what();
         std::replace(m.begin(), m.end(), '\n', ' ');
-        throw Error("--config: " + path + ": cannot load (" + m + ")");
+        throw Error(source + ": " + path + ": cannot load (" + m + ")");
     }
+}
+
+OCIO::ConstConfigRcPtr load_config_file(const std::string& path)
+{
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec))  // a directory or a FIFO too: "no such config file"
+        throw Error("--config: " + path + ": no such config file");
+    return load_config_file(path, "--config");
 }
 
 }  // namespace otm

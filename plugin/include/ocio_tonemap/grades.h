@@ -88,7 +88,12 @@ struct GradeInEffect {
 };
 GradeInEffect grade_in_effect(const OCIO::ConstConfigRcPtr& config, const std::string& look);
 
-// Loads an OCIO config, throwing otm::Error "--config: PATH: ..." in one line on failure.
+// Loads the OCIO config at `path`, throwing a one-line otm::Error "SOURCE: PATH: ..." that names
+// where the path came from (`source`: "--config", "$OCIO", "bundled config"...): "is a directory;
+// expected a config file (e.g. DIR/config.ocio)", "no such config file", "is not a regular file;
+// expected a config file", or "cannot load (OCIO's message, its newlines as spaces)".
+OCIO::ConstConfigRcPtr load_config_file(const std::string& path, const std::string& source);
+// The same with source "--config", and "no such config file" for anything not a regular file.
 OCIO::ConstConfigRcPtr load_config_file(const std::string& path);
 
 }  // namespace otm
