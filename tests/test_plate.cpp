@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <set>
 
@@ -37,8 +38,9 @@ std::vector<OIIO::ImageSpec> specs_of(const std::string& path)
     return v;
 }
 
-// One channel of one part, in its own sample type, as bytes
-std::vector<unsigned char> channel_bytes(const std::string& path, int part, const std::string& channel)
+// One channel of one part as bytes: in its own sample type, or in `as` where given
+std::vector<unsigned char> channel_bytes(const std::string& path, int part, const std::string& channel,
+                                         OIIO::TypeDesc as = OIIO::TypeUnknown)
 {
     auto in = OIIO::ImageInput::open(path);
     if (!in || !in->seek_subimage(part, 0))
@@ -47,26 +49,21 @@ std::vector<unsigned char> channel_bytes(const std::string& path, int part, cons
     const int c = s.channelindex(channel);
     if (c < 0)
         return {};
-    const OIIO::TypeDesc t = s.channelformat(c);
+    const OIIO::TypeDesc t = as == OIIO::TypeUnknown ? s.channelformat(c) : as;
     std::vector<unsigned char> b(size_t(s.width) * s.height * t.size());
     if (!in->read_image(part, 0, c, c + 1, t, b.data()))
         return {};
     return b;
 }
 
+// One channel of one part as float
 std::vector<float> channel_floats(const std::string& path, int part, const std::string& channel)
 {
-    auto in = OIIO::ImageInput::open(path);
-    if (!in || !in->seek_subimage(part, 0))
-        return {};
-    const OIIO::ImageSpec s = in->spec();
-    const int c = s.channelindex(channel);
-    if (c < 0)
-        return {};
-    std::vector<float> b(size_t(s.width) * s.height);
-    if (!in->read_image(part, 0, c, c + 1, OIIO::TypeDesc::FLOAT, b.data()))
-        return {};
-    return b;
+    const std::vector<unsigned char> b = channel_bytes(path, part, channel, OIIO::TypeDesc::FLOAT);
+    std::vector<float> f(b.size() / sizeof(float));
+    if (!f.empty())
+        std::memcpy(f.data(), b.data(), f.size() * sizeof(float));
+    return f;
 }
 
 // Attributes of `in` the tool updates or removes by design (README, "What is kept")
