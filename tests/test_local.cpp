@@ -8,6 +8,7 @@
 #include "ocio_tonemap/plugin.h"
 #include "operators/reinhard/reinhard.h"
 #include "operators/ward94/ward94.h"
+#include "engine/local_reference.h"
 #include "scenes/scenes.h"
 #include "helpers.h"
 
@@ -22,31 +23,17 @@ using namespace otm::test;
 
 namespace {
 
-// Symmetric reflection, the edge pixel repeated (... c b a | a b c ...), for any offset
-int reflect(int i, int n)
-{
-    const int p = 2 * n;
-    i %= p;
-    if (i < 0)
-        i += p;
-    return i < n ? i : p - 1 - i;
-}
+using reference::reflect;
 
-// Direct convolution in double: the 2D sum over every offset within `radius`, weights
-// products of erf differences (local_kernel_1d is checked against erf by hand below)
+// Direct convolution in double at every pixel (engine/local_reference.h; local_kernel_1d is
+// checked against erf by hand below)
 std::vector<double> direct_2d(const std::vector<double>& p, int w, int h, double sigma_p, int radius)
 {
     const std::vector<double> k = local_kernel_1d(sigma_p, radius);
     std::vector<double> out(p.size(), 0.0);
     for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            double acc = 0;
-            for (int dy = -radius; dy <= radius; ++dy)
-                for (int dx = -radius; dx <= radius; ++dx)
-                    acc += k[size_t(dx + radius)] * k[size_t(dy + radius)]
-                           * p[size_t(reflect(y + dy, h)) * w + size_t(reflect(x + dx, w))];
-            out[size_t(y) * w + x] = acc;
-        }
+        for (int x = 0; x < w; ++x)
+            out[size_t(y) * w + x] = reference::direct_2d_at(p, w, h, k, radius, x, y);
     return out;
 }
 

@@ -2,6 +2,7 @@
 // 4K frame, ours and pfstmo_reinhard02's side by side in one run, and the Gaussians' accuracy
 // against a direct double-precision convolution on sampled pixels of that frame.
 #include "bench/bench.h"
+#include "engine/local_reference.h"
 
 #include "ocio_tonemap/image_io.h"
 #include "ocio_tonemap/local.h"
@@ -50,15 +51,6 @@ std::string fmt_fixed(double v, int digits)
     char b[64];
     std::snprintf(b, sizeof b, "%.*f", digits, v);
     return b;
-}
-
-int reflect(int i, int n)
-{
-    const int p = 2 * n;
-    i %= p;
-    if (i < 0)
-        i += p;
-    return i < n ? i : p - 1 - i;
 }
 
 }  // namespace
@@ -153,10 +145,7 @@ int bench_local(const std::string& out_md, const std::string& work, bool quick)
         const int R = int(std::ceil(8 * sp)) + 2;
         const std::vector<double> k = local_kernel_1d(sp, R);
         for (auto [x, y] : at) {
-            double acc = 0;
-            for (int dy = -R; dy <= R; ++dy)
-                for (int dx = -R; dx <= R; ++dx)
-                    acc += k[size_t(dx + R)] * k[size_t(dy + R)] * L[size_t(reflect(y + dy, H)) * W + size_t(reflect(x + dx, W))];
+            const double acc = reference::direct_2d_at(L, W, H, k, R, x, y);
             worst = std::max(worst, std::fabs(v[size_t(y) * W + x] - acc) / acc);
         }
     }
