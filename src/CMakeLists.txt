@@ -6,7 +6,7 @@
 #   otm_image   images (plugin/CMakeLists.txt): file I/O, bloom, night blur, auto, the pipeline.
 #   tools       the CLI, the benchmarks (their own program), the procedural scenes.
 add_library(otm_ops STATIC
-  core/color.cpp core/encoding.cpp core/image.cpp core/stats.cpp util/format.cpp
+  core/color.cpp core/encoding.cpp core/image.cpp core/stats.cpp core/stats_json.cpp util/format.cpp
   io/output_file.cpp operators/registry.cpp operators/gamma/gamma.cpp operators/normalize/normalize.cpp
   operators/ward94/ward94.cpp operators/reinhard/reinhard.cpp operators/night/night.cpp
   engine/calibration.cpp engine/tonemap.cpp ${PROJECT_SOURCE_DIR}/plugin/src/temporal.cpp)

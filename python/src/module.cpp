@@ -5,6 +5,7 @@
 #include "ocio_tonemap/grades.h"
 #include "ocio_tonemap/naming.h"
 #include "ocio_tonemap/plugin.h"
+#include "ocio_tonemap/stats_json.h"
 #include "ocio_tonemap/temporal.h"
 #include "util/format.h"
 
@@ -15,6 +16,7 @@
 #include <Imath/half.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <optional>
 
@@ -25,30 +27,31 @@ namespace {
 
 py::object num(double v) { return std::isfinite(v) ? py::object(py::float_(v)) : py::object(py::none()); }
 
-// The keys and values of `ocio-tonemap analyze --json`'s statistics (src/cli/main.cpp stats_json)
-py::dict stats_dict(const otm::ImageStats& s)
+// JSON as plain Python values: null None, numbers int or float, arrays lists, objects dicts (in order)
+py::object to_python(const nlohmann::ordered_json& j)
 {
-    py::dict d;
-    d["width"] = s.width;
-    d["height"] = s.height;
-    d["pixel_count"] = s.pixel_count;
-    d["log_average"] = num(s.log_average);
-    d["delta"] = num(s.delta);
-    d["min"] = num(s.min);
-    d["max"] = num(s.max);
-    d["mean"] = num(s.mean);
-    d["p1"] = num(s.p1);
-    d["p50"] = num(s.p50);
-    d["p99"] = num(s.p99);
-    d["p99_9"] = num(s.p999);
-    d["dynamic_range_stops"] = num(s.dynamic_range_stops());
-    d["dynamic_range_orders"] = num(s.dynamic_range_orders());
-    d["robust_range_stops"] = num(s.robust_range_stops());
-    d["nan_count"] = s.nan_count;
-    d["inf_count"] = s.inf_count;
-    d["nonpositive_count"] = s.nonpositive_count;
-    d["negative_channel_count"] = s.negative_channel_count;
-    return d;
+    using T = nlohmann::ordered_json::value_t;
+    switch (j.type()) {
+    case T::null: return py::none();
+    case T::boolean: return py::bool_(j.get<bool>());
+    case T::number_integer: return py::int_(j.get<std::int64_t>());
+    case T::number_unsigned: return py::int_(j.get<std::uint64_t>());
+    case T::number_float: return py::float_(j.get<double>());
+    case T::string: return py::str(j.get_ref<const std::string&>());
+    case T::array: {
+        py::list l;
+        for (const auto& e : j)
+            l.append(to_python(e));
+        return std::move(l);
+    }
+    case T::object: {
+        py::dict d;
+        for (const auto& [k, v] : j.items())
+            d[py::str(k)] = to_python(v);
+        return std::move(d);
+    }
+    default: throw otm::Error("to_python: a JSON value of type " + std::string(j.type_name()) + " has no Python value");
+    }
 }
 
 template <class T>
@@ -131,7 +134,7 @@ py::dict measure(py::array rgb, const std::string& look, const std::string& conf
     d["nits_per_unit"] = num(ad.calibration.nits_per_unit);
     d["calibration"] = ad.calibration.source;
     d["robust_max"] = num(ad.stats.robust_max);
-    d["stats"] = stats_dict(ad.stats);
+    d["stats"] = to_python(otm::stats_json(ad.stats));  // analyze --json's "stats"
     return d;
 }
 

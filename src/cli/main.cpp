@@ -12,6 +12,7 @@
 #include "ocio_tonemap/plugin.h"
 #include "ocio_tonemap/image.h"
 #include "ocio_tonemap/stats.h"
+#include "ocio_tonemap/stats_json.h"
 #include "ocio_tonemap/calibration.h"
 #include "ocio_tonemap/tonemap.h"
 #include "ocio_tonemap/registry.h"
@@ -624,35 +625,6 @@ void write_output(OutputFile& out, const Image& img, const WriteOptions& w)
         g_progress->done();
 }
 
-nlohmann::ordered_json jnum(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); }
-
-nlohmann::ordered_json stats_json(const ImageStats& s, const std::vector<Figure>& figures)
-{
-    nlohmann::ordered_json j;
-    j["width"] = s.width;
-    j["height"] = s.height;
-    j["pixel_count"] = s.pixel_count;
-    j["log_average"] = jnum(s.log_average);
-    j["delta"] = jnum(s.delta);
-    j["min"] = jnum(s.min);
-    j["max"] = jnum(s.max);
-    j["mean"] = jnum(s.mean);
-    j["p1"] = jnum(s.p1);
-    j["p50"] = jnum(s.p50);
-    j["p99"] = jnum(s.p99);
-    j["p99_9"] = jnum(s.p999);
-    j["dynamic_range_stops"] = jnum(s.dynamic_range_stops());
-    j["dynamic_range_orders"] = jnum(s.dynamic_range_orders());
-    j["robust_range_stops"] = jnum(s.robust_range_stops());
-    j["nan_count"] = s.nan_count;
-    j["inf_count"] = s.inf_count;
-    j["nonpositive_count"] = s.nonpositive_count;
-    j["negative_channel_count"] = s.negative_channel_count;
-    for (const Figure& f : figures)
-        j[f.key] = jnum(f.value);
-    return j;
-}
-
 std::string default_config();
 struct LoadedConfig {
     OCIO::ConstConfigRcPtr config;
@@ -681,13 +653,13 @@ nlohmann::ordered_json look_json(const Args& a, const Options& o, Image img)
     const plugin::Adaptation ad = plugin::measure(img, look, o.params.nits_per_unit);
     // The value to set on the look's dynamic property: the look's exposure minus its grade's
     const double grade = grade_in_effect(cfg.config, look.name).exposure;
-    j["exposure_stops"] = jnum(ad.exposure - grade);
-    j["look_exposure_stops"] = jnum(ad.exposure);
-    j["grade_exposure_stops"] = jnum(grade);
-    j["scale"] = jnum(ad.setup.scale);
-    j["nits_per_unit"] = jnum(ad.calibration.nits_per_unit);
+    j["exposure_stops"] = json_number(ad.exposure - grade);
+    j["look_exposure_stops"] = json_number(ad.exposure);
+    j["grade_exposure_stops"] = json_number(grade);
+    j["scale"] = json_number(ad.setup.scale);
+    j["nits_per_unit"] = json_number(ad.calibration.nits_per_unit);
     j["calibration"] = ad.calibration.source;
-    j["robust_max"] = jnum(ad.stats.robust_max);
+    j["robust_max"] = json_number(ad.stats.robust_max);
     j["stats"] = stats_json(ad.stats, {});
     return j;
 }
@@ -749,9 +721,9 @@ int cmd_analyze(int argc, char** argv)
             j["look"] = look;
         nlohmann::ordered_json looks = nlohmann::ordered_json::object();
         for (const LookGrade& g : grades)
-            looks[g.look.name] = { { "exposure_stops", jnum(g.viewer_exposure()) },
-                                   { "scale", jnum(g.adaptation.setup.scale) },
-                                   { "grade_exposure_stops", jnum(g.adaptation.exposure) },
+            looks[g.look.name] = { { "exposure_stops", json_number(g.viewer_exposure()) },
+                                   { "scale", json_number(g.adaptation.setup.scale) },
+                                   { "grade_exposure_stops", json_number(g.adaptation.exposure) },
                                    { "grade_file", grade_file(g.look) } };
         j["looks"] = looks;
         std::cout << j.dump(2) << "\n";
@@ -1423,7 +1395,7 @@ nlohmann::ordered_json operator_json(const Params& p)
 nlohmann::ordered_json temporal_json(const temporal::Options& t)
 {
     return { { "mode", temporal::mode_name(t.mode) }, { "adapt_up_s", t.adapt_up }, { "adapt_down_s", t.adapt_down },
-             { "cut_threshold_stops", jnum(t.cut_threshold) }, { "fps", t.fps } };
+             { "cut_threshold_stops", json_number(t.cut_threshold) }, { "fps", t.fps } };
 }
 
 // A frame's statistics and targets: what apply measures, before the temporal model
@@ -1498,8 +1470,8 @@ int analyze_shot(const Args& a, const FramePattern& pattern)
         nlohmann::ordered_json looks = nlohmann::ordered_json::object();
         if (config)
             for (const LookGrade& g : measure_grades(config, img, o.params.nits_per_unit))
-                looks[g.look.name] = { { "exposure_stops", jnum(g.adaptation.exposure) },
-                                       { "viewer_exposure_stops", jnum(g.viewer_exposure()) } };
+                looks[g.look.name] = { { "exposure_stops", json_number(g.adaptation.exposure) },
+                                       { "viewer_exposure_stops", json_number(g.viewer_exposure()) } };
         j["looks"] = looks;
         j["stats"] = stats_json(m.stats, {});
         if (dir) {
@@ -1606,7 +1578,7 @@ int cmd_plan(int argc, char** argv)
         e["target"] = target_json(targets[i]);
         nlohmann::ordered_json lj = nlohmann::ordered_json::object();
         for (const auto& [name, p] : look_plans)
-            lj[name] = jnum(p[i].value.exposure);
+            lj[name] = json_number(p[i].value.exposure);
         e["looks"] = lj;
         fr.push_back(e);
     }
