@@ -560,7 +560,7 @@ Image load(const std::string& path, WorkingSpace ws, bool ws_given, const ReadOp
 {
     step("reading " + path);
     const InputInfo input = preflight_input(path);
-    Image img = read_image(path, ro);
+    Image img = read_preflighted_image(path, ro);  // io/preflight.h: the header is probed once
     input_policy(path, input, img, ws, ws_given)(img);
     report_layout(path, img);
     step("working on " + path);

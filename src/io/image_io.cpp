@@ -483,6 +483,11 @@ void read_metadata(Image& img, const OpenPart& op, const std::string& path)
 Image read_image(const std::string& path, const ReadOptions& ro)
 {
     preflight_input(path);  // io/preflight.h: not a regular file, PFM header, working memory
+    return read_preflighted_image(path, ro);
+}
+
+Image read_preflighted_image(const std::string& path, const ReadOptions& ro)
+{
     std::optional<OpenPart> opened = open_part(path, ro);
     if (!opened)
         return read_exr_rgba(path);
