@@ -193,7 +193,7 @@ TEST(Plate, PassThroughChannelsBitExactAndColourMatchesPlainFile)
     p.compression = Imf::PIZ_COMPRESSION;
     P::write(in, { p });
     ok("apply " + quote(in) + " -o " + quote(out) + " --depth float");
-    for (const std::string& c : { "Z", "diffuse.R", "diffuse.G", "diffuse.B", "id", "mask" })
+    for (const char* c : { "Z", "diffuse.R", "diffuse.G", "diffuse.B", "id", "mask" })
         EXPECT_EQ(channel_bytes(out, 0, c), channel_bytes(in, 0, c)) << c;
     EXPECT_EQ(channel_floats(out, 0, "A"), channel_floats(in, 0, "A"));  // alpha is colour: float now
     EXPECT_EQ(specs_of(out)[0].get_string_attribute("compression"), "piz");
@@ -233,8 +233,9 @@ TEST(Plate, EveryCompressionIsKept)
         ASSERT_EQ(so.size(), 1u);
         EXPECT_EQ(so[0].get_string_attribute("compression"), std::string(name));
         // Z is float: lossless in every codec but pxr24 (24-bit float)
-        if (c != Imf::PXR24_COMPRESSION)
+        if (c != Imf::PXR24_COMPRESSION) {
             EXPECT_EQ(channel_bytes(out, 0, "Z"), channel_bytes(in, 0, "Z")) << name;
+        }
     }
     // --compression overrides; a bad name is a usage error naming the option and the choices
     const std::string in = dir + "/zip.exr", out = dir + "/override.exr";
