@@ -484,10 +484,11 @@ TEST(Cli, VersionHelpVerbosityAndExitCodes)
 
 TEST(Cli, ProgressOnLongSteps)
 {
-    // Direct bloom of 240x160 at r = 200 px takes about 5 s (O(N r^2))
+    // Direct bloom of 300x200 at r = 200 px (O(N r^2)) takes 5 to 12 s on the machines this
+    // runs on: more than twice the first report's 2 s on the fastest (240x160 took 2.1 s there)
     const std::string dir = temp_dir("cli_progress");
     P::Part p;
-    p.data = p.display = { { 0, 0 }, { 239, 159 } };
+    p.data = p.display = { { 0, 0 }, { 299, 199 } };
     const std::string in = dir + "/in.exr";
     P::write(in, { p });
     const std::string base = quote(cli()) + " bloom " + quote(in) + " --radius 200 --method direct -o ";

@@ -25,8 +25,6 @@ namespace OCIO = OCIO_NAMESPACE;
 
 namespace {
 
-py::object num(double v) { return std::isfinite(v) ? py::object(py::float_(v)) : py::object(py::none()); }
-
 // JSON as plain Python values: null None, numbers int or float, arrays lists, objects dicts (in order)
 py::object to_python(const nlohmann::ordered_json& j)
 {
@@ -100,16 +98,7 @@ py::dict measure(py::array rgb, const std::string& look, const std::string& conf
         // The array stays referenced by `rgb` (and unchanged in size: numpy does not resize an
         // array whose buffer is exported), so the copy may run without the GIL
         py::gil_scoped_release nogil;
-        OCIO::ConstConfigRcPtr config;
-        try {
-            config = OCIO::Config::CreateFromFile(config_path.c_str());
-        } catch (const OCIO::Exception& e) {
-            std::string m = e.what();
-            for (char& c : m)
-                if (c == '\n')
-                    c = ' ';
-            throw otm::Error("config: " + config_path + ": cannot load (" + m + ")");
-        }
+        const OCIO::ConstConfigRcPtr config = otm::load_config_file(config_path, "config");
         def = otm::recognise_look(config, look);
         if (def.adaptive()) {
             otm::Image img = otm::Image::make_for_overwrite(int(w), int(h));
@@ -121,21 +110,8 @@ py::dict measure(py::array rgb, const std::string& look, const std::string& conf
             grade = otm::grade_in_effect(config, def.name).exposure;
         }
     }
-    py::dict d;
-    d["name"] = def.name;
-    d["operator"] = def.op().name();
-    d["adaptive"] = def.adaptive();
-    d["exposure_stops"] = def.adaptive() ? num(ad.exposure - grade) : py::object(py::float_(0.0));
-    if (!def.adaptive())
-        return d;
-    d["look_exposure_stops"] = num(ad.exposure);
-    d["grade_exposure_stops"] = num(grade);
-    d["scale"] = num(ad.setup.scale);
-    d["nits_per_unit"] = num(ad.calibration.nits_per_unit);
-    d["calibration"] = ad.calibration.source;
-    d["robust_max"] = num(ad.stats.robust_max);
-    d["stats"] = to_python(otm::stats_json(ad.stats));  // analyze --json's "stats"
-    return d;
+    // analyze --json --look's "look" object, from the same function
+    return to_python(otm::look_measurement_json(def, ad, grade)).cast<py::dict>();
 }
 
 }  // namespace

@@ -642,26 +642,11 @@ nlohmann::ordered_json look_json(const Args& a, const Options& o, Image img)
     const LoadedConfig cfg = load_config(a);
     const LookDef look = recognise(cfg, *a.str("--look"));
     to_rec709(img);
-    nlohmann::ordered_json j;
-    j["name"] = look.name;
-    j["operator"] = look.op().name();
-    j["adaptive"] = look.adaptive();
-    if (!look.adaptive()) {
-        j["exposure_stops"] = 0.0;
-        return j;
-    }
-    const plugin::Adaptation ad = plugin::measure(img, look, o.params.nits_per_unit);
+    if (!look.adaptive())
+        return look_measurement_json(look, {}, 0.0);
     // The value to set on the look's dynamic property: the look's exposure minus its grade's
-    const double grade = grade_in_effect(cfg.config, look.name).exposure;
-    j["exposure_stops"] = json_number(ad.exposure - grade);
-    j["look_exposure_stops"] = json_number(ad.exposure);
-    j["grade_exposure_stops"] = json_number(grade);
-    j["scale"] = json_number(ad.setup.scale);
-    j["nits_per_unit"] = json_number(ad.calibration.nits_per_unit);
-    j["calibration"] = ad.calibration.source;
-    j["robust_max"] = json_number(ad.stats.robust_max);
-    j["stats"] = stats_json(ad.stats, {});
-    return j;
+    return look_measurement_json(look, plugin::measure(img, look, o.params.nits_per_unit),
+                                 grade_in_effect(cfg.config, look.name).exposure);
 }
 
 std::optional<FramePattern> sequence_input(const Args& a, const std::string& cmd);

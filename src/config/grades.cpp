@@ -3,6 +3,7 @@
 #include "ocio_tonemap/config.h"
 #include "ocio_tonemap/naming.h"
 #include "ocio_tonemap/registry.h"
+#include "ocio_tonemap/stats_json.h"
 #include "io/output_file.h"
 #include "util/format.h"
 
@@ -227,6 +228,27 @@ OCIO::ConstConfigRcPtr load_config_file(const std::string& path)
     if (!fs::is_regular_file(path, ec))  // a directory or a FIFO too: "no such config file"
         throw Error("--config: " + path + ": no such config file");
     return load_config_file(path, "--config");
+}
+
+nlohmann::ordered_json look_measurement_json(const LookDef& look, const plugin::Adaptation& ad, double grade_exposure)
+{
+    nlohmann::ordered_json j;
+    j["name"] = look.name;
+    j["operator"] = look.op().name();
+    j["adaptive"] = look.adaptive();
+    if (!look.adaptive()) {
+        j["exposure_stops"] = 0.0;
+        return j;
+    }
+    j["exposure_stops"] = json_number(ad.exposure - grade_exposure);
+    j["look_exposure_stops"] = json_number(ad.exposure);
+    j["grade_exposure_stops"] = json_number(grade_exposure);
+    j["scale"] = json_number(ad.setup.scale);
+    j["nits_per_unit"] = json_number(ad.calibration.nits_per_unit);
+    j["calibration"] = ad.calibration.source;
+    j["robust_max"] = json_number(ad.stats.robust_max);
+    j["stats"] = stats_json(ad.stats);
+    return j;
 }
 
 }  // namespace otm

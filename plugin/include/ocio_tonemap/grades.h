@@ -26,6 +26,8 @@
 
 #include <OpenColorIO/OpenColorIO.h>
 
+#include <nlohmann/json.hpp>
+
 #include <optional>
 #include <string>
 #include <vector>
@@ -87,6 +89,13 @@ struct GradeInEffect {
     double exposure = 0.0;
 };
 GradeInEffect grade_in_effect(const OCIO::ConstConfigRcPtr& config, const std::string& look);
+
+// A look's measurement, as `analyze --json --look` prints it and Python's measure() returns it:
+// name, operator, adaptive and exposure_stops (the value to set on the look's dynamic property:
+// the look's exposure minus its grade's, grade_exposure); for an adaptive look also
+// look_exposure_stops, grade_exposure_stops, scale, nits_per_unit, calibration, robust_max and
+// stats (ocio_tonemap/stats_json.h). `ad` is not read for a look that is not adaptive.
+nlohmann::ordered_json look_measurement_json(const LookDef& look, const plugin::Adaptation& ad, double grade_exposure);
 
 // Loads the OCIO config at `path`, throwing a one-line otm::Error "SOURCE: PATH: ..." that names
 // where the path came from (`source`: "--config", "$OCIO", "bundled config"...): "is a directory;
