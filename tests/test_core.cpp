@@ -452,7 +452,8 @@ TEST(Params, EachOperatorReadsItsOwnOptions)
     t = resolve_setup(p, s, reference_calibration());
     EXPECT_DOUBLE_EQ(t.scale, ward94_scale_factor(25.0, 200.0) * 100.0);
     // Errors name the option, and options of another operator are refused
-    EXPECT_EQ(message("ward94", OptionMap({ { "--key", "0.5" } })), "--key: not an option of operator 'ward94'");
+    EXPECT_EQ(message("ward94", OptionMap({ { "--key", "0.5" } })),
+              "--key: not an option of operator 'ward94'; it is reinhard's");
     EXPECT_EQ(message("night", OptionMap({}, { "--local" })),
               "--local: operator 'night' has no local variant; expected --operator ward94 or --operator reinhard");
     EXPECT_EQ(message("reinhard", OptionMap({ { "--key", "x" } })), "--key: 'x' is not a number");

@@ -253,7 +253,7 @@ TEST(Cli, OptionsComeFromOneTablePerCommand)
     const RunResult help = run(quote(cli()) + " help");
     for (const Operator* op : operators())
         for (const OptionDoc& d : op->options()) {
-            const std::string flag = d.flag.substr(0, d.flag.find(' '));
+            const std::string flag = d.name();
             if (flag.find(',') != std::string::npos)
                 continue;  // a row that documents other operators' options
             EXPECT_NE(help.output.find("  " + d.flag), std::string::npos) << d.flag;

@@ -21,7 +21,7 @@ OptionTable operator_options()
     for (const Operator* op : operators())
         for (const OptionDoc& d : op->options()) {
             // "--key A|auto" -> flag and metavar; rows that only document others ("--key, --delta") are skipped
-            const std::string flag = d.flag.substr(0, d.flag.find(' '));
+            const std::string flag = d.name();
             if (flag.find(',') != std::string::npos)
                 continue;
             const std::string meta = flag.size() < d.flag.size() ? d.flag.substr(flag.size() + 1) : "";

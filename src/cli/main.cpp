@@ -407,16 +407,11 @@ Options parse_options_unchecked(const Args& a)
             o.auto_given.push_back(std::move(q));
         }
     // An operator option that no one read belongs to another operator
-    for (const OptionSpec& s : operator_options())
-        if ((a.has(s.flag) || a.flag(s.flag)) && std::find(read.begin(), read.end(), s.flag) == read.end()) {
-            std::vector<std::string> owners;
-            for (const Operator* op : operators())
-                for (const OptionDoc& d : op->options())
-                    if (d.flag.substr(0, d.flag.find(' ')) == s.flag)
-                        owners.push_back(op->name());
-            throw UsageError(s.flag + ": not an option of operator '" + operator_info(p.op).name() + "'; it is "
-                             + OIIO::Strutil::join(owners, " and ") + "'s; see 'ocio-tonemap help'");
-        }
+    try {
+        refuse_unread_options(values, read, operator_info(p.op).name());
+    } catch (const Error& e) {
+        throw UsageError(std::string(e.what()) + "; see 'ocio-tonemap help'");
+    }
     if (auto m = a.str("--max-memory")) {
         const auto bytes = parse_memory_size(*m);
         if (!bytes)

@@ -109,15 +109,25 @@ Params make_params(const std::string& name, const OptionMap& v)
     Params p = op->defaults();
     set_options(v, p);
     validate(p);
-    // Every option given must have been read
+    refuse_unread_options(v, v.read(), name);
+    return p;
+}
+
+void refuse_unread_options(const OptionValues& v, const std::vector<std::string>& read, const std::string& op)
+{
     for (const Operator* o : operators())
         for (const OptionDoc& d : o->options()) {
-            const std::string flag = d.flag.substr(0, d.flag.find(' '));
-            if ((v.text(flag) || v.given(flag))
-                && std::find(v.read().begin(), v.read().end(), flag) == v.read().end())
-                throw Error(flag + ": not an option of operator '" + name + "'");
+            const std::string flag = d.name();
+            if (!(v.text(flag) || v.given(flag)) || std::find(read.begin(), read.end(), flag) != read.end())
+                continue;
+            std::vector<std::string> owners;
+            for (const Operator* other : operators())
+                for (const OptionDoc& od : other->options())
+                    if (od.name() == flag)
+                        owners.push_back(other->name());
+            throw Error(flag + ": not an option of operator '" + op + "'; it is " + OIIO::Strutil::join(owners, " and ")
+                        + "'s");
         }
-    return p;
 }
 
 StatsOptions stats_options(const Params& p, int nthreads)

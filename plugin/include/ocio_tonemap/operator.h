@@ -211,7 +211,9 @@ struct LookDef {
 };
 
 struct OptionDoc {
-    std::string flag, default_value, range, help;
+    std::string flag, default_value, range, help;  // flag: "--key A|auto", or "--key, --delta" (a note)
+    // The flag alone: "--key A|auto" -> "--key" ("--key," for a note row, which no one gives)
+    std::string name() const { return flag.substr(0, flag.find(' ')); }
 };
 
 // One decision of the auto policy: what was chosen and why, with the numbers.

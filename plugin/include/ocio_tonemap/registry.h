@@ -30,6 +30,9 @@ void set_options(const OptionValues& v, Params& p);
 // plus those options runs. Throws otm::Error for an unknown operator, a bad value or an
 // option that `name` does not read.
 Params make_params(const std::string& name, const OptionMap& v = OptionMap());
+// Throws otm::Error "FLAG: not an option of operator 'OP'; it is OWNER's" for the first option
+// of any operator that `v` gives but that no one read (`read`: the flags read, e.g. v.read()).
+void refuse_unread_options(const OptionValues& v, const std::vector<std::string>& read, const std::string& op);
 // Throws otm::Error naming the first option out of range: the shared ones, the operator's own,
 // and --local for an operator without a local variant.
 void validate(const Params& p);
