@@ -48,4 +48,15 @@ void convert_primaries(Image& img, const Chromaticities& dst)
     img.chromaticities = dst;
 }
 
+void copy_description(const Image& src, Image& dst)
+{
+    dst.has_alpha = src.has_alpha;
+    dst.chromaticities = src.chromaticities;
+    dst.chromaticities_from_file = src.chromaticities_from_file;
+    dst.white_luminance = src.white_luminance;
+    dst.source_format = src.source_format;
+    dst.luminance_only = src.luminance_only;
+    dst.file = src.file;
+}
+
 }  // namespace otm

@@ -137,11 +137,8 @@ void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w
         const float top = t.gamut == GamutPolicy::Clip ? 1.0f : INFINITY;
         if (&dst != &src) {
             Image shell;  // everything but the pixels, which the loop writes
-            shell.width = src.width, shell.height = src.height, shell.has_alpha = src.has_alpha;
-            shell.white_luminance = src.white_luminance, shell.source_format = src.source_format;
-            shell.luminance_only = src.luminance_only;
-            shell.chromaticities_from_file = src.chromaticities_from_file;
-            shell.file = src.file;
+            copy_description(src, shell);
+            shell.width = src.width, shell.height = src.height;
             shell.rgba = std::move(dst.rgba);  // reuse the caller's storage where it is large enough
             shell.rgba.resize(src.rgba.size());
             dst = std::move(shell);

@@ -973,13 +973,7 @@ void BandReader::read(int y0, int rows, Image& band, std::vector<unsigned char>&
     band.width = spec.width;
     band.height = rows;
     band.rgba.resize(size_t(spec.width) * size_t(rows) * 4);
-    const Image& h = s_->header;
-    band.has_alpha = h.has_alpha;
-    band.luminance_only = h.luminance_only;
-    band.chromaticities = h.chromaticities;
-    band.chromaticities_from_file = h.chromaticities_from_file;
-    band.white_luminance = h.white_luminance;
-    band.source_format = h.source_format;
+    copy_description(s_->header, band);
     passthrough.resize(s_->op.layout->passthrough_bytes * size_t(spec.width) * size_t(rows));
     const std::unique_ptr<unsigned char[]> buf = read_native_rows(*s_->op.in, 0, spec, y0, rows, s_->path);
     unpack_rows(buf.get(), rows, spec, s_->op.cl, *s_->op.layout, band, passthrough.data());

@@ -106,6 +106,10 @@ struct Image {
     static Image make_for_overwrite(int w, int h);
 };
 
+// Sets everything of `dst` but its size and pixels from `src`: alpha, primaries, white
+// luminance, source format, luminance-only, the file's layout
+void copy_description(const Image& src, Image& dst);
+
 // The pixels re-expressed in the primaries `dst` (rgb_to_rgb, ocio_tonemap/color.h, applied in
 // double and rounded to float); nothing when they are already in them (within 1e-5 in xy)
 void convert_primaries(Image& img, const Chromaticities& dst);
