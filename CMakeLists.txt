@@ -1,9 +1,9 @@
 cmake_minimum_required(VERSION 3.25)
-# The one place of the version: the config's name (src/config/naming.cpp), ocio_tonemap/version.h,
+# The one place of the version: the config's name (plugin/src/naming.cpp), ocio_tonemap/version.h,
 # the library's VERSION and SOVERSION, the CMake package and the pkg-config file come from it.
 project(ocio-tonemap VERSION 0.2.0 LANGUAGES CXX)
 
-# Versions of the project and of the OCIO profile are formed in src/ocio/naming.cpp from these.
+# Versions of the project and of the OCIO profile are formed in plugin/src/naming.cpp from these.
 set(OCIO_TONEMAP_OCIO_PROFILE "2.1" CACHE STRING "ocio_profile_version written into the config")
 
 set(CMAKE_CXX_STANDARD 17)

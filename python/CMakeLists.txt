@@ -8,7 +8,7 @@ execute_process(COMMAND ${Python_EXECUTABLE} -m pybind11 --cmakedir OUTPUT_VARIA
                 OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 find_package(pybind11 2.10 CONFIG REQUIRED HINTS "${_pybind11_dir}")
 pybind11_add_module(_core MODULE src/module.cpp)
-target_link_libraries(_core PRIVATE otm_ocio otm_ops)
+target_link_libraries(_core PRIVATE otm_ocio)
 # Our static layers stay private to the module
 target_link_options(_core PRIVATE "LINKER:--exclude-libs,ALL")
 install(TARGETS _core LIBRARY DESTINATION ocio_tonemap COMPONENT python)

@@ -26,7 +26,7 @@ import sys
 
 import PyOpenColorIO as OCIO
 
-PREFIX = "ocio-tonemap "  # src/config/naming.cpp merged_name()
+PREFIX = "ocio-tonemap "  # plugin/src/naming.cpp merged_name()
 FOLDER = "ocio-tonemap"   # merged_folder()
 
 

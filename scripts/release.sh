@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds the release artefacts into dist/ (or the folder given), each named by the config's own
-# name (src/config/naming.cpp: project and OCIO versions):
+# name (plugin/src/naming.cpp: project and OCIO versions):
 #   ocio-tonemap-config-vX_ocio-vY/           the folder config (make-config), OCIO 2.1+
 #   ocio-tonemap-config-vX_ocio-vY.ocioz      the same as an OCIO config archive, OCIO 2.2+
 #   <ACES config>_ocio-tonemap-vX/            our looks merged into the ACES 1.3 studio and CG

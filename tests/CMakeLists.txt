@@ -3,7 +3,7 @@ include(GoogleTest)
 
 function(otm_test name label)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE otm_image otm_ocio otm_scenes GTest::gtest GTest::gtest_main ${ARGN})
+  target_link_libraries(${name} PRIVATE otm_io otm_ocio otm_scenes otm_options GTest::gtest GTest::gtest_main ${ARGN})
   target_compile_definitions(${name} PRIVATE
     OTM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" OTM_BINARY_DIR="${PROJECT_BINARY_DIR}"
     OTM_CLI="$<TARGET_FILE:ocio-tonemap>")
@@ -57,12 +57,12 @@ if(OCIO_TONEMAP_FUZZ)
   add_executable(fuzz_read_tonemap fuzz/fuzz_read_tonemap.cpp)
   target_compile_options(fuzz_read_tonemap PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(fuzz_read_tonemap PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(fuzz_read_tonemap PRIVATE otm_image otm_ocio)
+  target_link_libraries(fuzz_read_tonemap PRIVATE otm_io otm_ocio)
   # The option parser and the option values' parsers
-  add_executable(fuzz_args fuzz/fuzz_args.cpp ${PROJECT_SOURCE_DIR}/src/cli/args.cpp)
+  add_executable(fuzz_args fuzz/fuzz_args.cpp)
   target_compile_options(fuzz_args PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(fuzz_args PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(fuzz_args PRIVATE otm_image otm_ocio)
+  target_link_libraries(fuzz_args PRIVATE otm_io otm_ocio otm_options)
 endif()
 otm_test(test_adaptive adaptive)
 # GPU harness (OSMesa, Mesa's off-screen OpenGL; libosmesa6-dev): tests only

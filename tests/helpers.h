@@ -1,8 +1,8 @@
 // Shared test helpers: paths, the CLI runner, and the real-image set in ../shared/hdr.
 #pragma once
 
-#include "ocio_tonemap/image_io.h"
-#include "ocio_tonemap/image.h"
+#include "io/image_io.h"
+#include "core/image.h"
 
 #include <gtest/gtest.h>
 

@@ -46,10 +46,10 @@ struct Part {
     std::vector<std::string> multi_view;  // single-part stereo: the multiView attribute
 };
 
-// The value of channel `c` (by name) at pixel (x, y) of mip level `level`: colour channels a
+// The value of channel `c` (by name) at pixel (x, y) of mip level `level`: color channels a
 // smooth positive HDR ramp 2^-6 .. 2^6 with a few specials; pass-through channels carry NaN,
 // Inf, denormals and 1e30 so that a bit-exact copy is tested on them too.
-inline float colour_value(const std::string& c, int x, int y, int level)
+inline float color_value(const std::string& c, int x, int y, int level)
 {
     const int k = c.empty() ? 0 : (c.back() == 'R' ? 0 : c.back() == 'G' ? 1 : c.back() == 'B' ? 2 : 3);
     if (c.back() == 'A')
@@ -71,8 +71,8 @@ inline float passthrough_value(const std::string& c, int x, int y)
     }
 }
 
-// Colour layers (R, G, B, A, and LAYER.R ... of AOVs and views) get the colour ramp
-inline bool is_colour(const std::string& c)
+// Colour layers (R, G, B, A, and LAYER.R ... of AOVs and views) get the color ramp
+inline bool is_color(const std::string& c)
 {
     const std::string last = c.substr(c.rfind('.') == std::string::npos ? 0 : c.rfind('.') + 1);
     return last == "R" || last == "G" || last == "B" || last == "A";
@@ -96,12 +96,12 @@ inline void fill(Buffers& b, const Part& p, const Imath::Box2i& dw, int level)
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x) {
                 char* d = base + (size_t(y) * w + x) * sz;
-                const bool colour = is_colour(ch.name);
+                const bool color = is_color(ch.name);
                 if (ch.type == Imf::UINT) {
                     const uint32_t v = uint32_t(x + dw.min.x) * 2654435761u ^ uint32_t(y + dw.min.y);
                     std::memcpy(d, &v, 4);
                 } else {
-                    const float v = colour ? colour_value(ch.name, x, y, level) : passthrough_value(ch.name, x, y);
+                    const float v = color ? color_value(ch.name, x, y, level) : passthrough_value(ch.name, x, y);
                     if (ch.type == Imf::HALF) {
                         const Imath::half hv(v);
                         std::memcpy(d, &hv, 2);

@@ -1,9 +1,9 @@
 // Night rendering and "model only what the scene requires".
-#include "ocio_tonemap/calibration.h"
-#include "ocio_tonemap/tonemap.h"
+#include "engine/calibration.h"
+#include "engine/tonemap.h"
 #include "helpers.h"
-#include "ocio_tonemap/auto.h"
-#include "ocio_tonemap/night.h"
+#include "engine/auto.h"
+#include "operators/night/acuity.h"
 #include "operators/night/night.h"
 #include "scenes/scenes.h"
 

@@ -2,7 +2,7 @@
 // parameter, a non-zero exit code, no output file left behind, and an unchanged input.
 #include "helpers.h"
 
-#include "io/output_file.h"
+#include "fs/output_file.h"
 #include "io/preflight.h"
 
 #include <ImfChannelList.h>

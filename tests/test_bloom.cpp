@@ -1,8 +1,9 @@
 // Bloom: the lecture's kernel, exact fft against direct, energy, borders, threshold, NaN policy.
 #include "operators/reinhard/reinhard.h"
-#include "ocio_tonemap/registry.h"
+#include "operators/registry.h"
 #include "helpers.h"
-#include "ocio_tonemap/bloom.h"
+#include "engine/tonemap.h"
+#include "filters/bloom.h"
 #include "scenes/scenes.h"
 #include "util/format.h"
 
@@ -253,7 +254,7 @@ TEST(Bloom, EnergyIsConservedAwayFromBorders)
     }
 }
 
-TEST(Bloom, BorderNormalisationByHand)
+TEST(Bloom, BorderNormalizationByHand)
 {
     // 3x1 image (a, b, c), r = 2: offsets with d < 2 along the row are -1, 0, 1 with
     // f(1) = (1 - 1/2)^4 = 1/16 and f(0) = 1. Pixel 0 has neighbours {0, 1} only:
@@ -296,17 +297,17 @@ TEST(Bloom, ThresholdSkipsFramesWithNothingAboveWhite)
     o.threshold = 1.0;
     BloomReport rep;
     Image out;
-    EXPECT_FALSE(bloom(out, img, o, &t, &rep));
+    EXPECT_FALSE(bloom(out, img, o, display_to_scene(t), &rep));
     EXPECT_TRUE(rep.skipped);
     EXPECT_EQ(rep.reason, "bloom skipped: no pixel above 1 x display white (scene luminance 1)");
     EXPECT_EQ(out.rgba, img.rgba);
     // Reinhard eq. 3 never reaches white: always skipped at threshold 1
     t.op = &reinhard_operator();
-    EXPECT_FALSE(bloom(out, make_scene("lights", 64, 48), o, &t, &rep));
+    EXPECT_FALSE(bloom(out, make_scene("lights", 64, 48), o, display_to_scene(t), &rep));
     // Lights scene through a linear scale: bulbs are above white, so only they bloom
     t.op = nullptr;  // the identity curve
     const Image lights = make_scene("lights", 320, 240);
-    EXPECT_TRUE(bloom(out, lights, o, &t, &rep));
+    EXPECT_TRUE(bloom(out, lights, o, display_to_scene(t), &rep));
     EXPECT_GT(rep.bright_pixels, 0u);
     EXPECT_LT(rep.bright_pixels, lights.pixel_count() / 50);
     EXPECT_NEAR(rep.scene_threshold, 1.0, 1e-12);

@@ -1,7 +1,7 @@
 // The command-line contract: analyze --json keys, apply on real files, and parity with
 // pfstools' pfstmo_reinhard02 (a peer, Debian pfstools 2.2).
-#include "ocio_tonemap/image.h"
-#include "ocio_tonemap/stats.h"
+#include "core/image.h"
+#include "core/stats.h"
 #include "helpers.h"
 #include "operators/reinhard/reinhard.h"
 
@@ -97,7 +97,7 @@ TEST(Cli, AnalyzeJsonHasTheContractKeys)
     EXPECT_LE(s.p50, s.p99);
     EXPECT_LE(s.p99, s.max);
 
-    // The recommendation (plugin/src/auto.cpp Recommendation::json): its own statistics
+    // The recommendation (src/engine/auto.cpp Recommendation::json): its own statistics
     // object repeats the top-level values
     ASSERT_TRUE(j.contains("recommendation")) << r.output;
     const json& rec = j["recommendation"];
@@ -148,7 +148,7 @@ TEST(Cli, AnalyzeJsonHasTheContractKeys)
     EXPECT_EQ(rec["bloom"], false);
     ASSERT_TRUE(rec.contains("night"));
     EXPECT_EQ(rec["night"], false);
-    // The looks (ocio_tonemap/grades.h): per adaptive look of the config, the viewer exposure and
+    // The looks (grades.h): per adaptive look of the config, the viewer exposure and
     // the scale; normalisation's is 1 / p99.9 (its viewer exposure adds to a neutral scale of 1)
     ASSERT_TRUE(j.contains("looks") && j["looks"].is_object()) << r.output;
     ASSERT_TRUE(j["looks"].contains("Normalize")) << j["looks"].dump();

@@ -1,12 +1,12 @@
 // The generated OCIO config: byte-identical regeneration, ociocheck, and OCIO CPU against the
 // exact engine for every look, on a dense luminance grid and on the real images.
-#include "ocio_tonemap/registry.h"
-#include "ocio_tonemap/config.h"
-#include "ocio_tonemap/naming.h"
-#include "ocio_tonemap/stats.h"
-#include "ocio_tonemap/tonemap.h"
+#include "operators/registry.h"
+#include "config_builder.h"
+#include "naming.h"
+#include "core/stats.h"
+#include "engine/tonemap.h"
 #include "helpers.h"
-#include "ocio_tonemap/plugin.h"
+#include "plugin.h"
 #include "operators/gamma/gamma.h"
 #include "scenes/scenes.h"
 #include "util/format.h"
@@ -50,16 +50,16 @@ OCIO::ConstConfigRcPtr load_config() { return OCIO::Config::CreateFromFile(confi
 // Grid: luminance 1e-6 .. 65504 log-spaced, times grey and five chromaticities (Y kept)
 Image dense_grid(int per_decade)
 {
-    const double colours[6][3] = { { 1, 1, 1 }, { 1, 0.5, 0.25 }, { 0.2, 0.3, 1 }, { 0.1, 1, 0.1 }, { 1, 0.05, 0.05 }, { 0.6, 0.6, 0.2 } };
+    const double colors[6][3] = { { 1, 1, 1 }, { 1, 0.5, 0.25 }, { 0.2, 0.3, 1 }, { 0.1, 1, 0.1 }, { 1, 0.05, 0.05 }, { 0.6, 0.6, 0.2 } };
     const int n = int(std::ceil((std::log10(65504.0) + 6) * per_decade)) + 1;
     Image img = Image::make(n, 6);
     for (int c = 0; c < 6; ++c) {
-        const double y = kW709[0] * colours[c][0] + kW709[1] * colours[c][1] + kW709[2] * colours[c][2];
+        const double y = kW709[0] * colors[c][0] + kW709[1] * colors[c][1] + kW709[2] * colors[c][2];
         for (int i = 0; i < n; ++i) {
             const double L = std::min(65504.0, std::pow(10.0, -6.0 + double(i) / per_decade));
             float* p = img.pixel(size_t(c) * n + i);
             for (int k = 0; k < 3; ++k)
-                p[k] = float(colours[c][k] / y * L);
+                p[k] = float(colors[c][k] / y * L);
         }
     }
     return img;

@@ -2,15 +2,15 @@
 // engine (every look's parameters and every operator), OCIO CPU through the plugin, and bloom.
 // Required everywhere: finite output inside the display range, monotone in input luminance,
 // finite statistics and adaptive values, and black for an all-black frame.
-#include "ocio_tonemap/registry.h"
-#include "ocio_tonemap/config.h"
-#include "ocio_tonemap/naming.h"
-#include "ocio_tonemap/tonemap.h"
+#include "operators/registry.h"
+#include "config_builder.h"
+#include "naming.h"
+#include "engine/tonemap.h"
 #include "helpers.h"
-#include "ocio_tonemap/bloom.h"
-#include "ocio_tonemap/local.h"
-#include "ocio_tonemap/pipeline.h"
-#include "ocio_tonemap/plugin.h"
+#include "filters/bloom.h"
+#include "engine/local.h"
+#include "engine/pipeline.h"
+#include "plugin.h"
 #include "operators/gamma/gamma.h"
 #include "operators/reinhard/reinhard.h"
 #include "operators/ward94/ward94.h"
@@ -224,7 +224,7 @@ TEST(Extremes, ExactEngineEveryOperatorAndLook)
             const Image black = Image::make(5, 5);
             expect_every_pixel(tonemap_image(black, p, d, reference_calibration()).image, 0.0f, 0.0f, 0.0f, 1.0f,
                                what + " black frame");
-            // Input policy (ocio_tonemap/tonemap.h), one pixel per rule:
+            // Input policy (engine/tonemap.h), one pixel per rule:
             //   +Inf in one channel: display white (1, 1, 1);  NaN in every channel: 0;
             //   negatives and -Inf: 0 (so the pixel has Y = 0 and is black)
             Image pol = Image::make(3, 1);

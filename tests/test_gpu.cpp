@@ -1,12 +1,12 @@
 // The GPU path: the OCIO-generated GLSL of our looks on Mesa's OSMesa, against the CPU
 // processor, for several dynamic values without recompiling, and alongside a host's own
 // dynamic exposure.
-#include "ocio_tonemap/registry.h"
-#include "ocio_tonemap/config.h"
-#include "ocio_tonemap/naming.h"
+#include "operators/registry.h"
+#include "config_builder.h"
+#include "naming.h"
 #include "helpers.h"
 #include "gpu/gpu.h"
-#include "ocio_tonemap/plugin.h"
+#include "plugin.h"
 #include "scenes/scenes.h"
 
 #include <cmath>

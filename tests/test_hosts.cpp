@@ -1,11 +1,11 @@
 // The adaptive looks in stock OCIO hosts, without the plugin: grade files through the context
 // variable OTM_GRADES (oiiotool, Blender), the viewer exposure (Blender, ociodisplay), Blender's
 // own names, the landing view, and the warning for ACEScg files that hosts take as Rec.709.
-#include "ocio_tonemap/config.h"
-#include "ocio_tonemap/grades.h"
-#include "ocio_tonemap/naming.h"
-#include "ocio_tonemap/plugin.h"
-#include "ocio_tonemap/registry.h"
+#include "config_builder.h"
+#include "grades.h"
+#include "naming.h"
+#include "plugin.h"
+#include "operators/registry.h"
 #include "helpers.h"
 #include "scenes/scenes.h"
 
@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Rec.709 luminance weights from its primaries and D65 (SMPTE RP 177, ocio_tonemap/color.h)
+// Rec.709 luminance weights from its primaries and D65 (SMPTE RP 177, core/color.h)
 constexpr double kWr = 0.2126390, kWg = 0.7151687, kWb = 0.0721923;
 constexpr double kDelta = 1e-5;  // Reinhard 2002 eq. 1 delta, the project's default
 // One 8-bit code value, and the float rounding of reading k/255 back from a PNG

@@ -1,6 +1,6 @@
 // Reading every file layout the CLI promises, on the real images and on files written here.
-#include "ocio_tonemap/image.h"
-#include "ocio_tonemap/stats.h"
+#include "core/image.h"
+#include "core/stats.h"
 #include "helpers.h"
 #include "scenes/scenes.h"
 
@@ -47,7 +47,7 @@ TEST(RealFiles, ScanlineTiledMultiResolutionAndMultiView)
     EXPECT_EQ(fog.pixel(1234)[0], fog.pixel(1234)[2]);
     const Image fog_right = read_image(d + "/MultiView/Fog.exr", right);
     ASSERT_TRUE(file_info(fog_right));
-    EXPECT_EQ(file_info(fog_right)->colour_channels, std::vector<std::string>{ "right.Y" });
+    EXPECT_EQ(file_info(fog_right)->color_channels, std::vector<std::string>{ "right.Y" });
     EXPECT_EQ(file_info(fog_right)->passthrough_channels, std::vector<std::string>{ "Y" });
 }
 

@@ -1,14 +1,14 @@
-// Local adaptation (ocio_tonemap/local.h): the exact Gaussians against a direct double-precision
+// Local adaptation (engine/local.h): the exact Gaussians against a direct double-precision
 // convolution, Reinhard 2002 dodging-and-burning and Ward 1994 with a local adaptation
 // luminance against the paper's formulas by hand, the halo bound, the pipeline and the CLI.
-#include "ocio_tonemap/local.h"
-#include "ocio_tonemap/pipeline.h"
-#include "ocio_tonemap/auto.h"
-#include "ocio_tonemap/naming.h"
-#include "ocio_tonemap/plugin.h"
+#include "engine/local.h"
+#include "engine/pipeline.h"
+#include "engine/auto.h"
+#include "naming.h"
+#include "plugin.h"
 #include "operators/reinhard/reinhard.h"
 #include "operators/ward94/ward94.h"
-#include "engine/local_reference.h"
+#include "filters/gaussian_reference.h"
 #include "scenes/scenes.h"
 #include "helpers.h"
 
@@ -25,7 +25,7 @@ namespace {
 
 using reference::reflect;
 
-// Direct convolution in double at every pixel (engine/local_reference.h; local_kernel_1d is
+// Direct convolution in double at every pixel (filters/gaussian_reference.h; local_kernel_1d is
 // checked against erf by hand below)
 std::vector<double> direct_2d(const std::vector<double>& p, int w, int h, double sigma_p, int radius)
 {
@@ -249,7 +249,7 @@ TEST(Local, StepEdgeChoosesTheSmallestScaleWithinTheHaloBound)
     EXPECT_NEAR(Ld[size_t(12) * w + w - 1], plateau_b, 1e-3 * plateau_b);
 }
 
-TEST(Local, ColourKeepsChromaticity)
+TEST(Local, ColorKeepsChromaticity)
 {
     // A red-ish patch in a grey frame: local and global outputs have the same RGB ratios
     Image img = grey_image(48, 32, [](int x, int) { return x < 24 ? 0.05 : 20.0; });

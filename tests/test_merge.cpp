@@ -2,13 +2,13 @@
 // 2.1 form, written by the PyPI OCIO wheel in build/venv from its built-in registry). Nothing of
 // the base changes; oiiotool through our view on the base's sRGB display matches our own config;
 // ociocheck 2.1 and 2.6 pass; the adaptive looks' dynamic property is still settable.
-#include "config/merge.h"
-#include "ocio_tonemap/color.h"
-#include "ocio_tonemap/config.h"
-#include "ocio_tonemap/encoding.h"
-#include "ocio_tonemap/naming.h"
-#include "ocio_tonemap/plugin.h"
-#include "ocio_tonemap/registry.h"
+#include "merge.h"
+#include "core/color.h"
+#include "config_builder.h"
+#include "core/encoding.h"
+#include "naming.h"
+#include "plugin.h"
+#include "operators/registry.h"
 #include "helpers.h"
 #include "scenes/scenes.h"
 

@@ -3,15 +3,15 @@
 // running the same steps in the same order.
 #include "helpers.h"
 
-#include "ocio_tonemap/config.h"
-#include "ocio_tonemap/naming.h"
-#include "ocio_tonemap/calibration.h"
-#include "ocio_tonemap/tonemap.h"
-#include "ocio_tonemap/image_io.h"
-#include "ocio_tonemap/plugin.h"
+#include "config_builder.h"
+#include "naming.h"
+#include "engine/calibration.h"
+#include "engine/tonemap.h"
+#include "io/image_io.h"
+#include "plugin.h"
 #include "operators/night/night.h"
-#include "ocio_tonemap/registry.h"
-#include "ocio_tonemap/pipeline.h"
+#include "operators/registry.h"
+#include "engine/pipeline.h"
 #include "scenes/scenes.h"
 
 #include <gtest/gtest.h>
@@ -130,7 +130,7 @@ TEST(Config, LooksAreRecognisedFromTheConfigTags)
     plugin::LookProcessor lp(edited, "Show bright", names::kSceneLinear, names::kSRGBDisplay);
     lp.adapt(grey);
     // log-average of 0.18 with delta 1e-5: exp(log(0.18 + 1e-5)) = 0.18001, within the float
-    // statistics' relative bound (ocio_tonemap/stats.h), i.e. kStatsFloatRel / ln 2 in stops
+    // statistics' relative bound (core/stats.h), i.e. kStatsFloatRel / ln 2 in stops
     EXPECT_NEAR(lp.exposure(), std::log2(0.25 / 0.18001), kStatsFloatRel / std::log(2.0));
     // A look without a tag is refused with the config's own looks listed
     auto plain = edited->createEditableCopy();

@@ -119,7 +119,7 @@ std::string plain_twin(const std::string& dir, const std::string& plate, int par
 }
 
 // The file's channels other than R, G, B, A, in the file's order
-std::vector<std::string> non_colour_channels(const std::string& path)
+std::vector<std::string> non_color_channels(const std::string& path)
 {
     std::vector<std::string> v;
     const std::vector<OIIO::ImageSpec> specs = specs_of(path);
@@ -185,7 +185,7 @@ TEST(Plate, AttributesWindowsChannelsTypeAndCompressionSurviveApply)
     EXPECT_NEAR(so[0].get_float_attribute("ocio-tonemap:exposure_stops"), std::log2(scale), 1e-6);
 }
 
-TEST(Plate, PassThroughChannelsBitExactAndColourMatchesPlainFile)
+TEST(Plate, PassThroughChannelsBitExactAndColorMatchesPlainFile)
 {
     const std::string dir = temp_dir("plate_lossless");
     const std::string in = dir + "/plate.exr", out = dir + "/out.exr", twin_out = dir + "/twin_out.exr";
@@ -210,7 +210,7 @@ TEST(Plate, PassThroughChannelsBitExactAndColourMatchesPlainFile)
     EXPECT_EQ(plate["p99"], twin["p99"]);
     EXPECT_EQ(plate["file"]["data_window"], nlohmann::json({ 10, -5, 64, 48 }));
     EXPECT_EQ(plate["file"]["display_window"], nlohmann::json({ 0, 0, 100, 80 }));
-    EXPECT_EQ(plate["file"]["passthrough_channels"], nlohmann::json(non_colour_channels(in)));
+    EXPECT_EQ(plate["file"]["passthrough_channels"], nlohmann::json(non_color_channels(in)));
 }
 
 TEST(Plate, EveryCompressionIsKept)
@@ -301,7 +301,7 @@ TEST(Plate, BloomKeepsSceneReferredAttributes)
         EXPECT_EQ(channel_bytes(out, 0, c), channel_bytes(in, 0, c)) << c;
 }
 
-TEST(Plate, MultiPartOneColourPartOthersPassThrough)
+TEST(Plate, MultiPartOneColorPartOthersPassThrough)
 {
     const std::string dir = temp_dir("plate_multipart");
     const std::string in = dir + "/mp.exr", out = dir + "/out.exr";
@@ -378,7 +378,7 @@ TEST(Plate, StereoPartsAndViewsAreChosenNeverDropped)
     EXPECT_TRUE(specs_of(vo)[0].find_attribute("multiView"));
 }
 
-TEST(Plate, LayerChoosesTheColourChannels)
+TEST(Plate, LayerChoosesTheColorChannels)
 {
     const std::string dir = temp_dir("plate_layer");
     P::Part p;
@@ -438,7 +438,7 @@ TEST(Plate, PngOutputSaysWhatItCannotHold)
     P::write(in, { P::vfx_plate() });
     const std::string log = ok("apply " + quote(in) + " -o " + quote(out));
     EXPECT_NE(log.find("ocio-tonemap: warning: " + out + ": png holds no extra channels: "
-                       + OIIO::Strutil::join(non_colour_channels(in), ",") + " not written (write .exr to keep them)"),
+                       + OIIO::Strutil::join(non_color_channels(in), ",") + " not written (write .exr to keep them)"),
               std::string::npos)
         << log;
     EXPECT_NE(log.find("has no data and display windows: the data window (64x48 at 10,-5) is written at 0,0"),

@@ -2,9 +2,9 @@
 // small generated shot; the chunked farm run against the single run, bit for bit.
 #include "helpers.h"
 #include "io/sequence.h"
-#include "ocio_tonemap/temporal.h"
+#include "engine/temporal.h"
 
-#include "ocio_tonemap/grades.h"
+#include "grades.h"
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>

@@ -1,6 +1,6 @@
-// The temporal adapter (ocio_tonemap/temporal.h): values computed by hand from its formulas.
-#include "ocio_tonemap/temporal.h"
-#include "ocio_tonemap/registry.h"
+// The temporal adapter (engine/temporal.h): values computed by hand from its formulas.
+#include "engine/temporal.h"
+#include "operators/registry.h"
 #include "operators/reinhard/reinhard.h"
 
 #include <gtest/gtest.h>

@@ -1,10 +1,10 @@
 // The host API (ocio_tonemap/ocio_tonemap.h) over the plugin's measurement and look recognition.
 #include "ocio_tonemap/ocio_tonemap.h"
 
-#include "ocio_tonemap/config.h"
-#include "ocio_tonemap/grades.h"
-#include "ocio_tonemap/plugin.h"
-#include "ocio_tonemap/temporal.h"
+#include "config_builder.h"
+#include "grades.h"
+#include "plugin.h"
+#include "engine/temporal.h"
 #include "util/format.h"
 
 #include <Imath/half.h>
@@ -85,7 +85,7 @@ double look_exposure(const OCIO::ConstConfigRcPtr& config, const std::string& lo
             throw Error("threads: " + std::to_string(options.threads) + " is out of range; expected >= 0 (0: all cores)");
         if (!def.adaptive())
             return 0.0;
-        // The dynamic property adds to the look's grade in effect (ocio_tonemap/grades.h)
+        // The dynamic property adds to the look's grade in effect (grades.h)
         const double measured = plugin::measure(to_image(image), def, options.nits_per_unit, options.threads).exposure;
         return measured - grade_in_effect(config, def.name).exposure;
     } catch (...) {

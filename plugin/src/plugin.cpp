@@ -1,8 +1,8 @@
-#include "ocio_tonemap/plugin.h"
+#include "plugin.h"
 
-#include "ocio_tonemap/config.h"
-#include "ocio_tonemap/grades.h"
-#include "ocio_tonemap/tonemap.h"
+#include "config_builder.h"
+#include "grades.h"
+#include "engine/tonemap.h"
 #include "util/format.h"
 
 #include "util/parallel.h"

@@ -1,12 +1,12 @@
 // ocio_tonemap._core: the measurement behind ocio_tonemap.measure() (python/ocio_tonemap).
 // Takes numpy arrays and a config path; returns plain Python values. No OCIO object crosses
 // the boundary (the PyPI OpenColorIO wheel links its own OCIO statically).
-#include "ocio_tonemap/config.h"
-#include "ocio_tonemap/grades.h"
-#include "ocio_tonemap/naming.h"
-#include "ocio_tonemap/plugin.h"
-#include "ocio_tonemap/stats_json.h"
-#include "ocio_tonemap/temporal.h"
+#include "config_builder.h"
+#include "grades.h"
+#include "naming.h"
+#include "plugin.h"
+#include "engine/stats_json.h"
+#include "engine/temporal.h"
 #include "util/format.h"
 
 #include <pybind11/numpy.h>
@@ -93,7 +93,7 @@ py::dict measure(py::array rgb, const std::string& look, const std::string& conf
 
     otm::LookDef def;
     otm::plugin::Adaptation ad;
-    double grade = 0.0;  // the exposure of the look's grade in effect (ocio_tonemap/grades.h)
+    double grade = 0.0;  // the exposure of the look's grade in effect (grades.h)
     {
         // The array stays referenced by `rgb` (and unchanged in size: numpy does not resize an
         // array whose buffer is exported), so the copy may run without the GIL
@@ -127,7 +127,7 @@ PYBIND11_MODULE(_core, m)
     m.def("tagged_looks", [](const std::string& config_path) {
         return otm::tagged_looks(OCIO::Config::CreateFromFile(config_path.c_str()));
     }, py::arg("config"), "The names of the config's ocio-tonemap looks, in config order.");
-    // The temporal adapter for hosts that play a shot live (ocio_tonemap/temporal.h)
+    // The temporal adapter for hosts that play a shot live (engine/temporal.h)
     py::class_<otm::temporal::Adapter>(m, "ExposureAdapter",
                                        "Smooths per-frame exposures (stops) in real time; restarts on a cut.")
         .def(py::init([](double adapt_up, double adapt_down, double cut_threshold, double fps) {

@@ -1,10 +1,10 @@
 // ocio-tonemap-bench: speed measured side by side in one run (see docs/benchmarks.md).
 #include "bench/bench.h"
-#include "io/output_file.h"
+#include "fs/output_file.h"
 
-#include "cli/args.h"
-#include "ocio_tonemap/image.h"
-#include "ocio_tonemap/bloom.h"
+#include "options/args.h"
+#include "core/image.h"
+#include "filters/bloom.h"
 #include "scenes/scenes.h"
 #include "util/format.h"
 

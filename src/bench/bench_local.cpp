@@ -2,12 +2,13 @@
 // 4K frame, ours and pfstmo_reinhard02's side by side in one run, and the Gaussians' accuracy
 // against a direct double-precision convolution on sampled pixels of that frame.
 #include "bench/bench.h"
-#include "engine/local_reference.h"
+#include "filters/gaussian_reference.h"
 
-#include "ocio_tonemap/image_io.h"
-#include "ocio_tonemap/local.h"
-#include "ocio_tonemap/pipeline.h"
-#include "ocio_tonemap/registry.h"
+#include "io/image_io.h"
+#include "engine/local.h"
+#include "operators/reinhard/dodge_burn.h"
+#include "engine/pipeline.h"
+#include "operators/registry.h"
 #include "scenes/scenes.h"
 #include "util/format.h"
 

@@ -1,8 +1,8 @@
 // ocio-tonemap-bench: the speed/accuracy benchmarks (docs/benchmarks.md, docs/bloom.md), a
 // program of its own beside the CLI (which ships without them); scripts/bench.sh runs it.
 #include "bench/bench.h"
-#include "cli/args.h"
-#include "ocio_tonemap/image.h"
+#include "options/args.h"
+#include "core/image.h"
 
 #include <OpenColorIO/OpenColorIO.h>
 

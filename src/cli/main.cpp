@@ -1,30 +1,30 @@
 // ocio-tonemap: one function per command (after pbrt-v4's cmd/ tools).
-#include "ocio_tonemap/image_io.h"
-#include "cli/args.h"
+#include "io/image_io.h"
+#include "options/args.h"
 #include "cli/progress.h"
-#include "ocio_tonemap/config.h"
-#include "ocio_tonemap/grades.h"
-#include "ocio_tonemap/naming.h"
-#include "ocio_tonemap/auto.h"
-#include "ocio_tonemap/bloom.h"
-#include "ocio_tonemap/night.h"
-#include "ocio_tonemap/local.h"
-#include "ocio_tonemap/plugin.h"
-#include "ocio_tonemap/image.h"
-#include "ocio_tonemap/stats.h"
-#include "ocio_tonemap/stats_json.h"
-#include "ocio_tonemap/calibration.h"
-#include "ocio_tonemap/tonemap.h"
-#include "ocio_tonemap/registry.h"
-#include "ocio_tonemap/pipeline.h"
-#include "ocio_tonemap/encoding.h"
-#include "config/merge.h"
+#include "config_builder.h"
+#include "grades.h"
+#include "naming.h"
+#include "engine/auto.h"
+#include "filters/bloom.h"
+#include "operators/night/acuity.h"
+#include "engine/local.h"
+#include "plugin.h"
+#include "core/image.h"
+#include "core/stats.h"
+#include "engine/stats_json.h"
+#include "engine/calibration.h"
+#include "engine/tonemap.h"
+#include "operators/registry.h"
+#include "engine/pipeline.h"
+#include "core/encoding.h"
+#include "merge.h"
 #include "io/bands.h"
-#include "io/output_file.h"
-#include "pipeline/banded.h"
+#include "fs/output_file.h"
+#include "io/banded.h"
 #include "io/preflight.h"
 #include "io/sequence.h"
-#include "ocio_tonemap/temporal.h"
+#include "engine/temporal.h"
 #include "io/write_to.h"
 #include "scenes/scenes.h"
 #include "util/clock.h"
@@ -490,7 +490,7 @@ std::vector<std::string> layout_lines(const FileInfo& f)
     v.push_back("data window   " + window(f.data_x, f.data_y, f.data_width, f.data_height)
                 + " (the statistics are of these pixels)");
     v.push_back("display window " + window(f.display_x, f.display_y, f.display_width, f.display_height));
-    v.push_back("colour        " + OIIO::Strutil::join(f.colour_channels, ",") + " " + f.pixel_type
+    v.push_back("colour        " + OIIO::Strutil::join(f.color_channels, ",") + " " + f.pixel_type
                 + (f.compression.empty() ? "" : ", " + f.compression)
                 + (f.tile_width ? ", tiles " + std::to_string(f.tile_width) + "x" + std::to_string(f.tile_height) : "")
                 + (f.mip_levels > 1 ? ", " + std::to_string(f.mip_levels) + " mip levels" : ""));
@@ -662,7 +662,7 @@ int cmd_analyze(int argc, char** argv)
     const std::optional<FileInfo> fi = file_info(img);
     // --look first: a wrong look or config fails before anything is printed
     const nlohmann::ordered_json look = a.has("--look") ? look_json(a, o, img) : nlohmann::ordered_json();
-    // Each adaptive look of the config, as the plugin measures it (ocio_tonemap/grades.h)
+    // Each adaptive look of the config, as the plugin measures it (grades.h)
     // (an explicit --config must load; a $OCIO that does not only loses the looks, with a warning)
     std::vector<LookGrade> grades;
     try {
@@ -686,7 +686,7 @@ int cmd_analyze(int argc, char** argv)
             f["view"] = fi->view;
             f["data_window"] = { fi->data_x, fi->data_y, fi->data_width, fi->data_height };
             f["display_window"] = { fi->display_x, fi->display_y, fi->display_width, fi->display_height };
-            f["colour_channels"] = fi->colour_channels;
+            f["colour_channels"] = fi->color_channels;
             f["passthrough_channels"] = fi->passthrough_channels;
             f["pixel_type"] = fi->pixel_type;
             f["compression"] = fi->compression;
@@ -853,7 +853,7 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, OutputFil
 }
 
 // `apply` on a frame above --max-memory: run_pipeline's steps in two reads of the file, a band
-// of rows at a time (pipeline/banded.h), into the same file the whole frame would give
+// of rows at a time (io/banded.h), into the same file the whole frame would give
 int apply_in_bands(const Pipeline& pl, const std::string& in, const InputInfo& input, const Options& o,
                    const ReadOptions& ro, WriteOptions w, OutputTransaction& tx, OutputFile& image_file)
 {
@@ -1004,7 +1004,7 @@ int cmd_bloom(int argc, char** argv)
     Image result;
     BloomReport rep;
     step("bloom " + in);
-    bloom(result, img, bo, &setup, &rep);
+    bloom(result, img, bo, display_to_scene(setup), &rep);
     w.chromaticities = img.chromaticities;
     w.white_luminance = img.white_luminance;
     w.attributes.push_back({ "Software", "ocio-tonemap " + project_version() });
@@ -1166,7 +1166,7 @@ int cmd_demo(int argc, char** argv)
                 BloomOptions bo;
                 bo.radius = r;
                 bo.mix = 0.3;  // the practical form: 30 % bloom over the image
-                bloom(bloomed, img, bo, &setup);
+                bloom(bloomed, img, bo, display_to_scene(setup));
             }
             apply_setup(out, bloomed, setup, wts, Display::SRGB, look.params.gamma);
             const std::string name = r > 0 ? "bloom_r" + fmt_num(r) : "bloom_none";

@@ -1,4 +1,4 @@
-#include "ocio_tonemap/color.h"
+#include "core/color.h"
 
 #include <Imath/ImathMatrix.h>
 

@@ -1,4 +1,4 @@
-#include "ocio_tonemap/encoding.h"
+#include "core/encoding.h"
 
 namespace otm {
 

@@ -1,4 +1,4 @@
-#include "ocio_tonemap/image.h"
+#include "core/image.h"
 
 #if defined(__linux__)
 #include <sys/mman.h>

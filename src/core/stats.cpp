@@ -1,4 +1,4 @@
-#include "ocio_tonemap/stats.h"
+#include "core/stats.h"
 
 #include "util/bits.h"
 #include "util/parallel.h"
@@ -72,7 +72,7 @@ void gather_pixel_double(const float* c, const Vec3& w, double delta, Partial& p
     ++p.finite;
     if (c[0] < 0 || c[1] < 0 || c[2] < 0)
         ++p.negch;
-    // Negative channels as 0, as the engine takes them (ocio_tonemap/tonemap.h)
+    // Negative channels as 0, as the engine takes them (engine/tonemap.h)
     const double Y = w[0] * std::max(c[0], 0.0f) + w[1] * std::max(c[1], 0.0f) + w[2] * std::max(c[2], 0.0f);
     if (Y > 0) {
         ++p.pos;

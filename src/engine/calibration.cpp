@@ -1,6 +1,6 @@
-#include "ocio_tonemap/calibration.h"
+#include "engine/calibration.h"
 
-#include "ocio_tonemap/units.h"
+#include "core/units.h"
 
 #include <cmath>
 #include "util/format.h"

@@ -1,6 +1,6 @@
-#include "ocio_tonemap/tonemap.h"
+#include "engine/tonemap.h"
 
-#include "ocio_tonemap/encoding.h"
+#include "core/encoding.h"
 #include "util/bits.h"
 #include "util/format.h"
 #include "util/parallel.h"
@@ -240,6 +240,11 @@ ToneResult tonemap_image(Image&& in, const Params& p, Display display, const Cal
     r.image = std::move(in);
     apply_setup(r.image, r.image, r.setup, r.weights, display, p.gamma, nthreads);
     return r;
+}
+
+std::function<double(double)> display_to_scene(const ToneSetup& t)
+{
+    return [t](double ld) { return t.inverse_curve(ld) / t.scale; };
 }
 
 }  // namespace otm

@@ -6,8 +6,8 @@
 // BandWriter is the file write_image would write from read_image's whole frame.
 #pragma once
 
-#include "ocio_tonemap/image_io.h"
-#include "io/output_file.h"
+#include "io/image_io.h"
+#include "fs/output_file.h"
 
 #include <memory>
 #include <string>

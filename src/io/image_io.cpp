@@ -1,6 +1,6 @@
-#include "ocio_tonemap/image_io.h"
+#include "io/image_io.h"
 #include "io/bands.h"
-#include "ocio_tonemap/stats.h"
+#include "core/stats.h"
 #include "io/preflight.h"
 #include "io/write_to.h"
 
@@ -136,15 +136,15 @@ struct RawPart {
     std::vector<unsigned char> pixels;
 };
 
-struct FileLayout {
+struct FileLayout final : FileAttachment {
     std::string path;
     OIIO::ImageSpec spec;            // the part read: windows, attributes, tiles, channel names and types
     int part = 0;
     std::string view;                // the view read, of a multi-view file
-    std::vector<int> colour;         // file channel indices of R, G, B (all three Y's for luminance)
+    std::vector<int> color;         // file channel indices of R, G, B (all three Y's for luminance)
     int alpha = -1;                  // file channel index of alpha
     bool luminance = false;
-    std::string prefix;              // of the colour layer's channel names: "", "right.", "beauty."
+    std::string prefix;              // of the color layer's channel names: "", "right.", "beauty."
     std::vector<int> passthrough;    // file channel indices, in file order
     std::vector<unsigned char> passthrough_pixels;  // per pixel, those channels packed in their own types
     size_t passthrough_bytes = 0;    // per pixel
@@ -152,6 +152,9 @@ struct FileLayout {
     std::vector<RawPart> parts;      // every part of the file; the one read has no pixels here
     std::vector<std::string> notes;
 };
+
+// The layout read_image attached to an image (nullptr for an image made in memory)
+const FileLayout* layout_of(const Image& img) { return dynamic_cast<const FileLayout*>(img.file.get()); }
 
 namespace {
 
@@ -187,13 +190,13 @@ std::vector<size_t> channel_offsets(const OIIO::ImageSpec& s)
     return off;
 }
 
-struct ColourLayer {
+struct ColorLayer {
     int r = -1, g = -1, b = -1, a = -1;
     bool luminance = false;
 };
 
-// The colour channels named PREFIX + R, G, B[, A], or PREFIX + Y[, A], or one colour channel
-std::optional<ColourLayer> find_colour(const OIIO::ImageSpec& spec, const std::string& prefix)
+// The color channels named PREFIX + R, G, B[, A], or PREFIX + Y[, A], or one color channel
+std::optional<ColorLayer> find_color(const OIIO::ImageSpec& spec, const std::string& prefix)
 {
     auto find = [&](std::initializer_list<const char*> names) -> int {
         for (const char* n : names)
@@ -202,7 +205,7 @@ std::optional<ColourLayer> find_colour(const OIIO::ImageSpec& spec, const std::s
                     return c;
         return -1;
     };
-    ColourLayer L;
+    ColorLayer L;
     L.r = find({ "R", "r", "red" }), L.g = find({ "G", "g", "green" }), L.b = find({ "B", "b", "blue" });
     L.a = find({ "A", "a", "alpha" });
     if (L.r >= 0 && L.g >= 0 && L.b >= 0)
@@ -271,13 +274,13 @@ void check_size(const OIIO::ImageSpec& spec, const std::string& path)
 
 namespace {
 
-// A file opened on the part, view and layer to read: every part's header, the colour layer's
+// A file opened on the part, view and layer to read: every part's header, the color layer's
 // channels, and the layout write_image restores (without pixels)
 struct OpenPart {
     std::unique_ptr<OIIO::ImageInput> in;
     std::vector<OIIO::ImageSpec> specs;
     int chosen = 0;
-    ColourLayer cl;
+    ColorLayer cl;
     std::shared_ptr<FileLayout> layout;
 };
 
@@ -309,7 +312,7 @@ std::optional<OpenPart> open_part(const std::string& path, const ReadOptions& ro
                         + "deep OpenEXR, which is not supported; flatten it first (oiiotool " + path
                         + " --flatten -o FLAT.exr)");
 
-    // The colour layer's channel prefix in part i: the view's (multi-view files) and the layer's
+    // The color layer's channel prefix in part i: the view's (multi-view files) and the layer's
     const std::string layer = ro.layer.empty() ? "" : ro.layer + ".";
     auto prefix_of = [&](int i) -> std::string {
         const std::vector<std::string> views = views_of(specs[i]);
@@ -325,7 +328,7 @@ std::optional<OpenPart> open_part(const std::string& path, const ReadOptions& ro
         return (ro.view == views[0] ? "" : ro.view + ".") + layer;
     };
 
-    // Choose the part: by --part, or by --view among parts that carry one, or the only colour part
+    // Choose the part: by --part, or by --view among parts that carry one, or the only color part
     int chosen = 0;
     if (!ro.part.empty()) {
         chosen = -1;
@@ -344,9 +347,9 @@ std::optional<OpenPart> open_part(const std::string& path, const ReadOptions& ro
             const std::string v = str_attr(specs[i], "view");
             if (!ro.view.empty() && v != ro.view)
                 continue;
-            if (views_of(specs[i]).size() < 2 && find_colour(specs[i], layer))
+            if (views_of(specs[i]).size() < 2 && find_color(specs[i], layer))
                 candidates.push_back(int(i));
-            else if (views_of(specs[i]).size() >= 2 && find_colour(specs[i], prefix_of(int(i))))
+            else if (views_of(specs[i]).size() >= 2 && find_color(specs[i], prefix_of(int(i))))
                 candidates.push_back(int(i));
         }
         std::vector<std::string> list;
@@ -371,7 +374,7 @@ std::optional<OpenPart> open_part(const std::string& path, const ReadOptions& ro
     const OIIO::ImageSpec& spec = specs[chosen];
     check_size(spec, path);
     const std::string prefix = prefix_of(chosen);
-    const std::optional<ColourLayer> found = find_colour(spec, prefix);
+    const std::optional<ColorLayer> found = find_color(spec, prefix);
     if (!found) {
         const std::vector<std::string> layers = layer_names(spec);
         throw Error(path + ": cannot interpret channels (" + OIIO::Strutil::join(spec.channelnames, ",")
@@ -379,7 +382,7 @@ std::optional<OpenPart> open_part(const std::string& path, const ReadOptions& ro
                     + "A] or a single luminance channel " + prefix + "Y[," + prefix + "A]"
                     + (layers.empty() ? "" : "; or choose a layer with --layer NAME (" + OIIO::Strutil::join(layers, ", ") + ")"));
     }
-    const ColourLayer cl = *found;
+    const ColorLayer cl = *found;
 
     auto layout = std::make_shared<FileLayout>();
     layout->path = path;
@@ -387,7 +390,7 @@ std::optional<OpenPart> open_part(const std::string& path, const ReadOptions& ro
     layout->part = chosen;
     layout->prefix = prefix;
     layout->view = views_of(spec).size() >= 2 ? ro.view : str_attr(spec, "view");
-    layout->colour = { cl.r, cl.g, cl.b };
+    layout->color = { cl.r, cl.g, cl.b };
     layout->alpha = cl.a;
     layout->luminance = cl.luminance;
     while (layout->mip_levels < 64 && in->seek_subimage(chosen, layout->mip_levels))
@@ -412,9 +415,9 @@ std::optional<OpenPart> open_part(const std::string& path, const ReadOptions& ro
     return op;
 }
 
-// Native rows (read_native_rows) to the colour layer as RGBA float in `img` (width x rows) and
+// Native rows (read_native_rows) to the color layer as RGBA float in `img` (width x rows) and
 // the pass-through channels packed per pixel in `pt` (rows x width x passthrough_bytes)
-void unpack_rows(const unsigned char* buf, int rows, const OIIO::ImageSpec& spec, const ColourLayer& cl,
+void unpack_rows(const unsigned char* buf, int rows, const OIIO::ImageSpec& spec, const ColorLayer& cl,
                  const FileLayout& L, Image& img, unsigned char* pt)
 {
     const size_t w = size_t(spec.width), h = size_t(rows), pixel_bytes = spec.pixel_bytes(true);
@@ -526,9 +529,10 @@ Image read_preflighted_image(const std::string& path, const ReadOptions& ro)
 
 std::optional<FileInfo> file_info(const Image& img)
 {
-    if (!img.file)
+    const FileLayout* layout = layout_of(img);
+    if (!layout)
         return std::nullopt;
-    const FileLayout& L = *img.file;
+    const FileLayout& L = *layout;
     const OIIO::ImageSpec& s = L.spec;
     FileInfo f;
     f.part = L.part;
@@ -536,17 +540,17 @@ std::optional<FileInfo> file_info(const Image& img)
     f.part_name = part_name(s);
     f.view = L.view;
     if (L.luminance)
-        f.colour_channels = { s.channelnames[L.colour[0]] };
+        f.color_channels = { s.channelnames[L.color[0]] };
     else
-        for (int c : L.colour)
-            f.colour_channels.push_back(s.channelnames[c]);
+        for (int c : L.color)
+            f.color_channels.push_back(s.channelnames[c]);
     if (L.alpha >= 0)
-        f.colour_channels.push_back(s.channelnames[L.alpha]);
+        f.color_channels.push_back(s.channelnames[L.alpha]);
     for (int c : L.passthrough)
         f.passthrough_channels.push_back(s.channelnames[c]);
     f.data_x = s.x, f.data_y = s.y, f.data_width = s.width, f.data_height = s.height;
     f.display_x = s.full_x, f.display_y = s.full_y, f.display_width = s.full_width, f.display_height = s.full_height;
-    f.pixel_type = s.channelformat(L.colour[0]).c_str();
+    f.pixel_type = s.channelformat(L.color[0]).c_str();
     f.compression = str_attr(s, "compression");
     f.tile_width = s.tile_width, f.tile_height = s.tile_height;
     f.mip_levels = L.mip_levels;
@@ -599,18 +603,18 @@ OIIO::TypeDesc depth_type(PixelDepth d, const std::string& path, const FileLayou
         return OIIO::TypeDesc::UINT16;
     if (is_integer_format(path))
         return OIIO::TypeDesc::UINT8;
-    // EXR follows an EXR input's colour type (half in, half out), as oiiotool does
-    if (e == ".exr" && L && L->spec.channelformat(L->colour[0]) == OIIO::TypeDesc::HALF)
+    // EXR follows an EXR input's color type (half in, half out), as oiiotool does
+    if (e == ".exr" && L && L->spec.channelformat(L->color[0]) == OIIO::TypeDesc::HALF)
         return OIIO::TypeDesc::HALF;
     return OIIO::TypeDesc::FLOAT;
 }
 
-// A channel of the output: colour channel `colour` (0..3) of the RGBA buffer, or pass-through
+// A channel of the output: color channel `color` (0..3) of the RGBA buffer, or pass-through
 // bytes at `offset` of each pass-through pixel
 struct OutChannel {
     std::string name;
     OIIO::TypeDesc type;
-    int colour = -1;
+    int color = -1;
     size_t offset = 0;
 };
 
@@ -636,7 +640,7 @@ void write_rows(OIIO::ImageOutput& o, const OIIO::ImageSpec& spec, const Image& 
     };
     bool plain = spec.channelformats.empty();
     for (size_t k = 0; k < chans.size(); ++k)
-        plain = plain && chans[k].colour == int(k);
+        plain = plain && chans[k].color == int(k);
     if (plain && spec.format == OIIO::TypeDesc::HALF) {
         // Narrow to half on all threads; OIIO then writes without converting
         const std::vector<Imath::half> hbuf = narrow_to_half_rows(img, int(chans.size()));
@@ -648,7 +652,7 @@ void write_rows(OIIO::ImageOutput& o, const OIIO::ImageSpec& spec, const Image& 
         put(OIIO::TypeDesc::FLOAT, img.rgba.data(), 4 * sizeof(float));
         return;
     }
-    // Native per-channel pixels: colour converted by OIIO, pass-through channels copied as read
+    // Native per-channel pixels: color converted by OIIO, pass-through channels copied as read
     size_t pixel_bytes = 0;
     std::vector<size_t> off;
     for (const OutChannel& c : chans) {
@@ -657,8 +661,8 @@ void write_rows(OIIO::ImageOutput& o, const OIIO::ImageSpec& spec, const Image& 
     }
     std::vector<unsigned char> native(pixel_bytes * w * h);
     for (size_t k = 0; k < chans.size(); ++k)
-        if (chans[k].colour >= 0)
-            OIIO::parallel_convert_image(1, img.width, img.height, 1, img.rgba.data() + chans[k].colour,
+        if (chans[k].color >= 0)
+            OIIO::parallel_convert_image(1, img.width, img.height, 1, img.rgba.data() + chans[k].color,
                                          OIIO::TypeDesc::FLOAT, 4 * sizeof(float), OIIO::stride_t(4 * sizeof(float) * w),
                                          OIIO::AutoStride, native.data() + off[k], chans[k].type,
                                          OIIO::stride_t(pixel_bytes), OIIO::stride_t(pixel_bytes * w), OIIO::AutoStride);
@@ -668,7 +672,7 @@ void write_rows(OIIO::ImageOutput& o, const OIIO::ImageSpec& spec, const Image& 
                 const unsigned char* s = pt + (size_t(y) * w + x) * pb;
                 unsigned char* d = native.data() + (size_t(y) * w + x) * pixel_bytes;
                 for (size_t k = 0; k < chans.size(); ++k)
-                    if (chans[k].colour < 0)
+                    if (chans[k].color < 0)
                         std::memcpy(d + off[k], s + chans[k].offset, chans[k].type.size());
             }
         }, par(0));
@@ -676,12 +680,12 @@ void write_rows(OIIO::ImageOutput& o, const OIIO::ImageSpec& spec, const Image& 
     put(OIIO::TypeUnknown, native.data(), OIIO::AutoStride);
 }
 
-// What write_image writes: the format's writer, every part's header (the colour part's
-// rebuilt from the file it came from and the options), the colour part's channels, and notes
+// What write_image writes: the format's writer, every part's header (the color part's
+// rebuilt from the file it came from and the options), the color part's channels, and notes
 struct OutputPlan {
     std::unique_ptr<OIIO::ImageOutput> o;
     std::vector<OIIO::ImageSpec> specs;
-    int self = 0;  // the colour part
+    int self = 0;  // the color part
     std::vector<OutChannel> chans;
     const FileLayout* L = nullptr;
     std::vector<std::string> notes;
@@ -732,33 +736,33 @@ OutputPlan plan_output(const std::string& path, const Image& img, const WriteOpt
     const std::string format = o->format_name();
     std::vector<std::string> notes;
     // The file the pixels came from, where they still fill its data window
-    const FileLayout* L = img.file && img.file->spec.width == img.width && img.file->spec.height == img.height
-                              ? img.file.get()
-                              : nullptr;
+    const FileLayout* L = layout_of(img);
+    if (L && (L->spec.width != img.width || L->spec.height != img.height))
+        L = nullptr;
 
-    // Channels: the colour layer where the file had it, the others where the format holds them
-    const OIIO::TypeDesc colour_type = depth_type(opt.depth, path, L);
+    // Channels: the color layer where the file had it, the others where the format holds them
+    const OIIO::TypeDesc color_type = depth_type(opt.depth, path, L);
     const bool alpha = opt.write_alpha && img.has_alpha && format_holds_alpha(path);
     std::vector<OutChannel> chans;
-    auto push_colour = [&]() {
+    auto push_color = [&]() {
         static const char* rgb[3] = { "R", "G", "B" };
         for (int c = 0; c < 3; ++c)
-            chans.push_back({ L && !L->luminance ? L->spec.channelnames[L->colour[c]] : (L ? L->prefix : "") + rgb[c],
-                              colour_type, c, 0 });
+            chans.push_back({ L && !L->luminance ? L->spec.channelnames[L->color[c]] : (L ? L->prefix : "") + rgb[c],
+                              color_type, c, 0 });
     };
     std::vector<std::string> dropped;
     if (L) {
         const OIIO::ImageSpec& s = L->spec;
-        bool colour_done = false;
+        bool color_done = false;
         size_t pt_offset = 0;
         for (int c = 0; c < s.nchannels; ++c) {
-            if (c == L->colour[0] || c == L->colour[1] || c == L->colour[2]) {
-                if (!colour_done)
-                    push_colour();
-                colour_done = true;
+            if (c == L->color[0] || c == L->color[1] || c == L->color[2]) {
+                if (!color_done)
+                    push_color();
+                color_done = true;
             } else if (c == L->alpha) {
                 if (alpha)
-                    chans.push_back({ s.channelnames[c], colour_type, 3, 0 });
+                    chans.push_back({ s.channelnames[c], color_type, 3, 0 });
             } else {
                 if (exr)
                     chans.push_back({ s.channelnames[c], s.channelformat(c), -1, pt_offset });
@@ -768,20 +772,20 @@ OutputPlan plan_output(const std::string& path, const Image& img, const WriteOpt
             }
         }
     } else {
-        push_colour();
+        push_color();
         if (alpha)
-            chans.push_back({ "A", colour_type, 3, 0 });
+            chans.push_back({ "A", color_type, 3, 0 });
     }
     if (!dropped.empty())
         notes.push_back(path + ": " + format + " holds no extra channels: " + OIIO::Strutil::join(dropped, ",")
                         + " not written (write .exr to keep them)");
 
-    OIIO::ImageSpec spec(img.width, img.height, int(chans.size()), colour_type);
+    OIIO::ImageSpec spec(img.width, img.height, int(chans.size()), color_type);
     if (L) {
         // The part's header: windows, attributes, tile size
         spec = L->spec;
         spec.nchannels = int(chans.size());
-        spec.format = colour_type;
+        spec.format = color_type;
         spec.channelnames.clear();
         spec.channelformats.clear();
         for (const std::string& a : rewritten_attributes())
@@ -808,14 +812,14 @@ OutputPlan plan_output(const std::string& path, const Image& img, const WriteOpt
     bool mixed = false;
     for (const OutChannel& c : chans) {
         spec.channelnames.push_back(c.name);
-        mixed = mixed || c.type != colour_type;
+        mixed = mixed || c.type != color_type;
     }
     if (mixed)
         for (const OutChannel& c : chans)
             spec.channelformats.push_back(c.type);
     spec.alpha_channel = spec.z_channel = -1;
     for (size_t k = 0; k < chans.size(); ++k) {
-        if (chans[k].colour == 3)
+        if (chans[k].color == 3)
             spec.alpha_channel = int(k);
         if (chans[k].name == "Z" || chans[k].name == "z")
             spec.z_channel = int(k);

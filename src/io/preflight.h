@@ -2,7 +2,7 @@
 // output format table. Internal (namespace otm).
 #pragma once
 
-#include "ocio_tonemap/image_io.h"
+#include "io/image_io.h"
 
 #include <cstdint>
 #include <optional>
@@ -27,7 +27,7 @@ struct InputInfo {
 // !check_memory (callers that then read it in bands, io/bands.h). Returns what the header says
 // (format from the magic number, not the extension).
 InputInfo preflight_input(const std::string& path, bool check_memory = true);
-// read_image (ocio_tonemap/image_io.h) less its preflight_input(path), for a caller that has just
+// read_image (io/image_io.h) less its preflight_input(path), for a caller that has just
 // run it (with check_memory) and uses what it returned: the file's header is probed once.
 Image read_preflighted_image(const std::string& path, const ReadOptions& options = {});
 // "PATH: W x H pixels need about N of working memory, above the limit of M; pass --max-memory

@@ -1,6 +1,6 @@
 #include "io/sequence.h"
 
-#include "ocio_tonemap/image.h"
+#include "core/image.h"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>

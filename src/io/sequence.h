@@ -8,7 +8,7 @@
 // --frames takes): "1001-1100", "1001-1100x2" (every 2nd), "1001,1005,1010-1020", "5-1" (descending).
 #pragma once
 
-#include "ocio_tonemap/temporal.h"
+#include "engine/temporal.h"
 
 #include <optional>
 #include <string>

@@ -1,9 +1,9 @@
-// Writing an image into a guarded output (io/output_file.h) without committing it, for commands
+// Writing an image into a guarded output (fs/output_file.h) without committing it, for commands
 // that write several files and commit them together (OutputTransaction).
 #pragma once
 
-#include "io/output_file.h"
-#include "ocio_tonemap/image_io.h"
+#include "fs/output_file.h"
+#include "io/image_io.h"
 
 namespace otm {
 

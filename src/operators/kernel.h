@@ -6,7 +6,7 @@
 // overflow, a huge scale): the engine redoes those pixels in double.
 #pragma once
 
-#include "ocio_tonemap/operator.h"
+#include "operators/operator.h"
 
 #include <cstdint>
 

@@ -1,8 +1,8 @@
-#include "ocio_tonemap/registry.h"
+#include "operators/registry.h"
 
-#include "ocio_tonemap/encoding.h"
-#include "ocio_tonemap/image.h"
-#include "ocio_tonemap/units.h"
+#include "core/encoding.h"
+#include "core/image.h"
+#include "core/units.h"
 #include "operators/kernel.h"
 #include "util/format.h"
 

@@ -9,7 +9,7 @@
 //   lights           small very bright lights in a lit room, for bloom
 #pragma once
 
-#include "ocio_tonemap/image.h"
+#include "core/image.h"
 
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
 // Small helpers of the vectorised block passes (core/stats.cpp, engine/tonemap.cpp, the bloom
-// FFT in plugin/src/bloom_fft_impl.h).
+// FFT in filters/bloom_pocketfft.cpp).
 #pragma once
 
 #include <cstddef>

@@ -1,6 +1,6 @@
 #include "util/format.h"
 
-#include "ocio_tonemap/image.h"
+#include "util/error.h"
 
 #include <cmath>
 #include <cstdlib>

@@ -1,11 +1,11 @@
-// libFuzzer target: the option parser (cli/args.cpp, over OIIO ArgParse) and the option values'
+// libFuzzer target: the option parser (options/args.cpp, over OIIO ArgParse) and the option values'
 // parsers. The input is argv, words separated by NUL bytes, parsed against a table with every
 // operator option, valued and flag rows, and --flag=value; then every value is read as a number,
 // an integer and a memory size, and every word as an output name for --depth. Any crash,
 // sanitizer report or exception other than otm::Error is a finding.
-#include "cli/args.h"
+#include "options/args.h"
 #include "io/preflight.h"
-#include "ocio_tonemap/image.h"
+#include "core/image.h"
 
 #include <cstdint>
 #include <string>

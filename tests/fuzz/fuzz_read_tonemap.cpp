@@ -1,13 +1,13 @@
 // libFuzzer target: read an image file and tone-map it (every operator), then bloom a small one.
 // The first byte picks the file extension, so every reader is reached; the rest is the file.
 // Any crash, sanitizer report or exception other than otm::Error is a finding.
-#include "ocio_tonemap/image_io.h"
+#include "io/image_io.h"
 #include "io/preflight.h"
-#include "ocio_tonemap/image.h"
-#include "ocio_tonemap/calibration.h"
-#include "ocio_tonemap/tonemap.h"
-#include "ocio_tonemap/bloom.h"
-#include "ocio_tonemap/registry.h"
+#include "core/image.h"
+#include "engine/calibration.h"
+#include "engine/tonemap.h"
+#include "filters/bloom.h"
+#include "operators/registry.h"
 
 #include <cstdint>
 #include <cstdio>

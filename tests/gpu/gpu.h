@@ -6,7 +6,7 @@
 // Built when OSMesa is found (libosmesa6-dev): OTM_HAVE_OSMESA.
 #pragma once
 
-#include "ocio_tonemap/image.h"
+#include "core/image.h"
 
 #include <OpenColorIO/OpenColorIO.h>
 

@@ -1,7 +1,7 @@
 #include "operators/night/night.h"
 
-#include "ocio_tonemap/operator.h"
-#include "ocio_tonemap/registry.h"
+#include "operators/operator.h"
+#include "operators/registry.h"
 #include "operators/reinhard/reinhard.h"
 #include "util/format.h"
 #include "util/parallel.h"

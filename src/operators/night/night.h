@@ -13,16 +13,16 @@
 //   log10 La across it is our choice: continuous, w = 1 (the identity) for photopic La >= 5,
 //   w = 0 (fully scotopic) below 0.005 cd/m^2.
 // La is the adaptation luminance: the log-average photopic luminance in cd/m^2.
-// Spatial part (plugin, ocio_tonemap/night.h): loss of acuity, a Gaussian blur of sigma
+// Spatial part (plugin, operators/night/acuity.h): loss of acuity, a Gaussian blur of sigma
 //   ppd / (2 pi acuity(La)) pixels, with the acuity of Larson et al. 1997 (after Shaler 1937),
 //   acuity(La) = 17.25 atan(1.4 log10 La + 0.35) + 25.72 cycles/degree; and optional
 //   seeded noise (off by default).
 #pragma once
 
-#include "ocio_tonemap/color.h"
-#include "ocio_tonemap/vision.h"
-#include "ocio_tonemap/image.h"
-#include "ocio_tonemap/operator.h"
+#include "core/color.h"
+#include "core/vision.h"
+#include "core/image.h"
+#include "operators/operator.h"
 #include "operators/reinhard/reinhard.h"
 
 #include <algorithm>

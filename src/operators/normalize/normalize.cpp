@@ -1,6 +1,6 @@
 #include "operators/normalize/normalize.h"
 
-#include "ocio_tonemap/operator.h"
+#include "operators/operator.h"
 #include "util/format.h"
 
 #include <nlohmann/json.hpp>

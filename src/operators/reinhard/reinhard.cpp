@@ -1,7 +1,7 @@
 #include "operators/reinhard/reinhard.h"
 
 #include "operators/kernel.h"
-#include "ocio_tonemap/operator.h"
+#include "operators/operator.h"
 #include "util/format.h"
 
 #include <nlohmann/json.hpp>

@@ -21,8 +21,8 @@
 // for eq. 3 and [0, 1] for L <= Lwhite with eq. 4.
 #pragma once
 
-#include "ocio_tonemap/local.h"
-#include "ocio_tonemap/operator.h"
+#include "operators/reinhard/dodge_burn.h"
+#include "operators/operator.h"
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -46,7 +46,7 @@ struct ReinhardOptions {
     double white = kInf;             // --white: L_white for WhiteMode::Value, > 0
     bool per_channel = false;        // --per-channel: the curve per RGB channel instead of luminance
     double saturation = 1.0;         // --saturation: colour exponent s in [0, 2]
-    // --local: dodging-and-burning (Reinhard 2002 sec. 3.2; ocio_tonemap/local.h)
+    // --local: dodging-and-burning (Reinhard 2002 sec. 3.2; operators/reinhard/dodge_burn.h)
     int local_scales = kLocalScales;        // --scales, [1, 16]
     double local_phi = kLocalPhi;           // --phi, [0, 64]
     double local_epsilon = kLocalEpsilon;   // --epsilon, (0, 1]

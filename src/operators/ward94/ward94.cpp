@@ -1,12 +1,15 @@
 #include "operators/ward94/ward94.h"
 
-#include "ocio_tonemap/operator.h"
+#include "filters/gaussian.h"
+#include "operators/operator.h"
 #include "util/format.h"
 #include "util/parallel.h"
 
 #include <OpenImageIO/parallel.h>
 
 #include <nlohmann/json.hpp>
+
+#include <cmath>
 
 namespace otm {
 
@@ -143,6 +146,23 @@ const Operator& ward94_operator()
 {
     static const Ward94Operator op;
     return op;
+}
+
+void local_log_average(const std::vector<double>& Y, int w, int h, double sigma_px, double delta,
+                       std::vector<double>& out, int nthreads)
+{
+    std::vector<double> lg(Y.size());
+    OIIO::parallel_for_range(int64_t(0), int64_t(Y.size()), [&](int64_t j0, int64_t j1) {
+        for (int64_t j = j0; j < j1; ++j)
+            lg[size_t(j)] = std::log(delta + std::max(Y[size_t(j)], 0.0));
+    }, par(nthreads));
+    // G_sigma (standard deviation sigma) is the profile exp(-x^2/sigma_p^2) with sigma_p = sqrt(2) sigma
+    const GaussianBank bank(lg, w, h, nthreads);
+    bank.convolve(std::sqrt(2.0) * sigma_px, out);
+    OIIO::parallel_for_range(int64_t(0), int64_t(out.size()), [&](int64_t j0, int64_t j1) {
+        for (int64_t j = j0; j < j1; ++j)
+            out[size_t(j)] = std::exp(out[size_t(j)]);
+    }, par(nthreads));
 }
 
 }  // namespace otm

@@ -20,14 +20,31 @@
 //   Valid input: Lwa > 0 (clamped to 1e-10 cd/m^2), Ld_max in (0, 1e4].
 #pragma once
 
-#include "ocio_tonemap/local.h"
-#include "ocio_tonemap/units.h"
+#include "core/units.h"
+#include "operators/operator.h"
 
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 namespace otm {
+
+// Ward 1994 local: the contrast-based scale factor m (Ward 1994, eq. 6) with the world
+// adaptation luminance Lwa replaced at each pixel by a local one,
+//   Lwa(x, y) = exp( G_sigma conv log(delta + Lw) ) - no delta subtracted, as the global
+//   log-average of core/stats.h; Ld = m(Lwa(x, y)) Lw,
+// a Gaussian-weighted log-average (the lecture: "can be made local by computing a local
+// adaptation radiance"). sigma = --adapt-radius, in pixels ("16", "16px") or degrees of the
+// horizontal field of view ("0.5deg", with --fov, default 60). Default 0.5 degree: the 1-degree
+// foveal field over which Ward Larson, Rushmeier and Piatko 1997 ("A visibility matching tone
+// reproduction operator", sec. 4) compute adaptation luminances, as +-1 sigma.
+//
+constexpr double kAdaptRadiusDegrees = 0.5;           // Ward Larson et al. 1997: 1-degree fovea
+
+// Ward's local adaptation luminance (relative units): exp(G_sigma conv log(delta + Y)).
+void local_log_average(const std::vector<double>& Y, int w, int h, double sigma_px, double delta,
+                       std::vector<double>& out, int nthreads = 0);
 
 constexpr double kDefaultLdMax = 100.0;          // cd/m^2
 
@@ -35,7 +52,7 @@ constexpr double kDefaultLdMax = 100.0;          // cd/m^2
 // The operator's own options (Params::own<Ward94Options>()); nits_per_unit and fov are Params' (shared).
 struct Ward94Options {
     double ld_max = kDefaultLdMax;            // --ld-max: display maximum luminance, cd/m^2, (0, 1e4]
-    // --local: Ward's adaptation luminance per pixel (ocio_tonemap/local.h)
+    // --local: Ward's adaptation luminance per pixel (engine/local.h; local_log_average above)
     double adapt_radius = kAdaptRadiusDegrees;  // --adapt-radius: the Gaussian's sigma
     bool adapt_radius_degrees = true;           // in degrees of the Params::fov_degrees field, else pixels
 };

@@ -1,0 +1,254 @@
+#include "grades.h"
+
+#include "config_builder.h"
+#include "naming.h"
+#include "operators/registry.h"
+#include "engine/stats_json.h"
+#include "fs/output_file.h"
+#include "util/format.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace otm {
+
+std::string grade_file(const LookDef& look) { return look_scale_file(look.id); }
+
+std::vector<LookGrade> measure_grades(const OCIO::ConstConfigRcPtr& config, const Image& src,
+                                      std::optional<double> nits, int nthreads)
+{
+    // The config's looks work in Linear Rec.709 (as apply --engine ocio converts)
+    const Image* img = &src;
+    Image converted;
+    if (!src.chromaticities.approx_equal(rec709_chromaticities(), 1e-5)) {
+        converted = src;
+        convert_primaries(converted, rec709_chromaticities());
+        img = &converted;
+    }
+    std::vector<LookGrade> out;
+    for (const std::string& name : tagged_looks(config)) {
+        LookGrade g;
+        g.look = recognise_look(config, name);
+        if (!g.look.adaptive())
+            continue;
+        g.adaptation = plugin::measure(*img, g.look, nits, nthreads);
+        g.default_exposure = look_default_exposure(g.look);
+        out.push_back(std::move(g));
+    }
+    return out;
+}
+
+OCIO::GroupTransformRcPtr grade_transform(const LookDef& look, double exposure, const std::string& description,
+                                          const LookGrade* m, const std::string& source)
+{
+    auto g = OCIO::GroupTransform::Create();
+    OCIO::FormatMetadata& md = g->getFormatMetadata();
+    const std::string base = grade_file(look);
+    md.setID(transform_id(base.substr(0, base.size() - 4)).c_str());
+    md.addChildElement(OCIO::METADATA_DESCRIPTION, description.c_str());
+    if (m) {
+        // The measured statistics, one element each (CTF <Info> is free-form metadata)
+        md.addChildElement(OCIO::METADATA_INFO, "");
+        OCIO::FormatMetadata& info = md.getChildElement(md.getNumChildrenElements() - 1);
+        const ImageStats& s = m->adaptation.stats;
+        const auto add = [&](const char* k, const std::string& v) { info.addChildElement(k, v.c_str()); };
+        add("Source", source);
+        add("Look", look.name);
+        add("Operator", look.op().name());
+        add("Scale", fmt_full(m->adaptation.setup.scale));
+        add("ExposureStops", fmt_full(m->adaptation.exposure));
+        add("ViewerExposureStops", fmt_full(m->viewer_exposure()));
+        add("LogAverage", fmt_full(s.log_average));
+        add("Delta", fmt_full(s.delta));
+        add("Min", fmt_full(s.min));
+        add("Max", fmt_full(s.max));
+        if (stats_options(look.params).percentiles)
+            add("P99_9", fmt_full(s.p999));
+        add("NitsPerUnit", fmt_full(m->adaptation.calibration.nits_per_unit) + " (" + m->adaptation.calibration.source + ")");
+        add("Width", std::to_string(s.width));
+        add("Height", std::to_string(s.height));
+        add("Explain", m->adaptation.setup.explain);
+    }
+    const double s = std::exp2(exposure);
+    const double m44[16] = { s, 0, 0, 0, 0, s, 0, 0, 0, 0, s, 0, 0, 0, 0, 1 };
+    auto mt = OCIO::MatrixTransform::Create();
+    mt->setMatrix(m44);
+    g->appendTransform(mt);
+    return g;
+}
+
+std::string grade_clf_text(const OCIO::GroupTransformRcPtr& g)
+{
+    std::ostringstream os;
+    g->write(OCIO::Config::CreateRaw(), "Academy/ASC Common LUT Format", os);
+    return os.str();
+}
+
+double read_grade_exposure(const std::string& path)
+{
+    OCIO::ConstGroupTransformRcPtr g;
+    try {
+        auto ft = OCIO::FileTransform::Create();
+        ft->setSrc(path.c_str());
+        g = OCIO::Config::CreateRaw()->getProcessor(ft)->createGroupTransform();
+    } catch (const OCIO::Exception& e) {
+        std::string m = e.what();
+        std::replace(m.begin(), m.end(), '\n', ' ');
+        throw Error(std::string(kGradesVar) + ": " + path + ": cannot read the grade (" + m + ")");
+    }
+    // A product of uniform diagonal matrices (OCIO may have dropped an identity one)
+    double s = 1.0;
+    for (int i = 0; i < g->getNumTransforms(); ++i) {
+        auto m = OCIO::DynamicPtrCast<const OCIO::MatrixTransform>(g->getTransform(i));
+        double v[16], off[4];
+        if (m) {
+            m->getMatrix(v);
+            m->getOffset(off);
+        }
+        if (!m || v[1] || v[2] || v[4] || v[6] || v[8] || v[9] || v[0] != v[5] || v[0] != v[10] || off[0] || off[1]
+            || off[2] || !(v[0] > 0))
+            throw Error(std::string(kGradesVar) + ": " + path
+                        + ": not a grade (expected one uniform positive scale, as analyze --write-grades writes)");
+        s *= v[0];
+    }
+    return std::log2(s);
+}
+
+std::vector<std::string> write_grades(const std::string& dir, const std::vector<LookGrade>& grades,
+                                      const std::string& source)
+{
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir, ec))
+        throw Error("--write-grades: " + dir + ": cannot create the folder (" + ec.message() + ")");
+    // Build every file in memory first, so a failure leaves nothing half-written
+    std::vector<std::pair<fs::path, std::string>> files;
+    const std::string name = fs::path(source).filename().string();
+    for (const LookGrade& g : grades) {
+        const std::string desc = "Grade of look '" + g.look.name + "' for " + name + ": scale "
+                                 + fmt_num(g.adaptation.setup.scale) + " = 2^" + fmt_num(g.adaptation.exposure)
+                                 + ", measured by ocio-tonemap analyze --write-grades. Read through $"
+                                 + kGradesVar + ".";
+        files.emplace_back(fs::path(dir) / grade_file(g.look),
+                           grade_clf_text(grade_transform(g.look, g.adaptation.exposure, desc, &g, name)));
+    }
+    // Every file through the guarded writer, committed together: all of them, or none
+    OutputTransaction tx;
+    std::vector<std::pair<OutputFile*, const std::string*>> outputs;
+    for (const auto& [path, text] : files)
+        outputs.emplace_back(&tx.add(path.string(), { source }, false, "--write-grades"), &text);
+    for (const auto& [file, text] : outputs)
+        file->write(*text);
+    tx.commit();
+    std::vector<std::string> written;
+    for (const auto& [path, text] : files)
+        written.push_back(path.string());
+    return written;
+}
+
+static const char* primaries_name(const Chromaticities& c)
+{
+    if (c.approx_equal(acescg_chromaticities(), 1e-3))
+        return "ACES AP1 (ACEScg)";
+    if (c.approx_equal(ap0_chromaticities(), 1e-3))
+        return "ACES AP0 (ACES2065-1)";
+    if (c.approx_equal(rec709_chromaticities(), 1e-3))
+        return "Rec.709";
+    return nullptr;
+}
+
+std::string primaries_warning(const std::string& path, const Image& img, std::optional<WorkingSpace> declared,
+                              bool hosts)
+{
+    if (!img.chromaticities_from_file)
+        return "";
+    const char* file = primaries_name(img.chromaticities);
+    std::string w;
+    if (declared && !img.chromaticities.approx_equal(chromaticities_of(*declared), 1e-3))
+        w = "warning: " + path + ": its chromaticities attribute says " + (file ? file : "custom primaries")
+            + " but --working-space says " + (*declared == WorkingSpace::ACEScg ? "acescg" : "rec709")
+            + "; the attribute wins.\n";
+    if (hosts && !img.chromaticities.approx_equal(rec709_chromaticities(), 1e-3)) {
+        const std::string space = file && std::string(file).find("AP1") != std::string::npos ? names::kACEScg
+                                  : file && std::string(file).find("AP0") != std::string::npos ? names::kACES2065
+                                                                                               : "";
+        w += "warning: " + path + ": its chromaticities attribute says " + (file ? file : "custom primaries")
+             + "; OCIO hosts tag EXRs 'Linear' (Linear Rec.709) and ignore it: "
+             + (space.empty() ? std::string("convert it to Rec.709 primaries first")
+                              : "set the input colour space to '" + space + "' there (oiiotool --iscolorspace "
+                                    + space + "; Blender: the image's Color Space)")
+             + ".\n";
+    }
+    return w;
+}
+
+GradeInEffect grade_in_effect(const OCIO::ConstConfigRcPtr& cfg, const std::string& look)
+{
+    GradeInEffect g;
+    auto l = cfg ? cfg->getLook(look.c_str()) : nullptr;
+    auto group = l ? OCIO::DynamicPtrCast<const OCIO::GroupTransform>(l->getTransform()) : nullptr;
+    for (int i = 0; group && i < group->getNumTransforms(); ++i)
+        if (auto f = OCIO::DynamicPtrCast<const OCIO::FileTransform>(group->getTransform(i)))
+            if (std::string(f->getSrc()).find(std::string("$") + kGradesVar) != std::string::npos) {
+                try {
+                    g.path = cfg->getCurrentContext()->resolveFileLocation(f->getSrc());
+                } catch (const OCIO::Exception& e) {
+                    throw Error("--look '" + look + "': " + e.what());
+                }
+                g.exposure = read_grade_exposure(g.path);
+            }
+    return g;
+}
+
+OCIO::ConstConfigRcPtr load_config_file(const std::string& path, const std::string& source)
+{
+    std::error_code ec;
+    if (fs::is_directory(path, ec))
+        throw Error(source + ": " + path + ": is a directory; expected a config file (e.g. DIR/config.ocio)");
+    if (!fs::exists(path, ec))
+        throw Error(source + ": " + path + ": no such config file");
+    if (!fs::is_regular_file(path, ec))
+        throw Error(source + ": " + path + ": is not a regular file; expected a config file");
+    try {
+        return OCIO::Config::CreateFromFile(path.c_str());
+    } catch (const OCIO::Exception& e) {
+        std::string m = e.what();
+        std::replace(m.begin(), m.end(), '\n', ' ');
+        throw Error(source + ": " + path + ": cannot load (" + m + ")");
+    }
+}
+
+OCIO::ConstConfigRcPtr load_config_file(const std::string& path)
+{
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec))  // a directory or a FIFO too: "no such config file"
+        throw Error("--config: " + path + ": no such config file");
+    return load_config_file(path, "--config");
+}
+
+nlohmann::ordered_json look_measurement_json(const LookDef& look, const plugin::Adaptation& ad, double grade_exposure)
+{
+    nlohmann::ordered_json j;
+    j["name"] = look.name;
+    j["operator"] = look.op().name();
+    j["adaptive"] = look.adaptive();
+    if (!look.adaptive()) {
+        j["exposure_stops"] = 0.0;
+        return j;
+    }
+    j["exposure_stops"] = json_number(ad.exposure - grade_exposure);
+    j["look_exposure_stops"] = json_number(ad.exposure);
+    j["grade_exposure_stops"] = json_number(grade_exposure);
+    j["scale"] = json_number(ad.setup.scale);
+    j["nits_per_unit"] = json_number(ad.calibration.nits_per_unit);
+    j["calibration"] = ad.calibration.source;
+    j["robust_max"] = json_number(ad.stats.robust_max);
+    j["stats"] = stats_json(ad.stats);
+    return j;
+}
+
+}  // namespace otm

@@ -1,0 +1,39 @@
+#include "naming.h"
+
+#ifndef OTM_PROJECT_VERSION
+#error "OTM_PROJECT_VERSION must come from CMake"
+#endif
+#ifndef OTM_OCIO_PROFILE
+#error "OTM_OCIO_PROFILE must come from CMake"
+#endif
+
+namespace otm {
+
+std::string project_version() { return OTM_PROJECT_VERSION; }
+std::string ocio_profile_version() { return OTM_OCIO_PROFILE; }
+std::string config_name() { return "ocio-tonemap-config-v" + project_version() + "_ocio-v" + ocio_profile_version(); }
+std::string look_scale_file(const std::string& id) { return id + "_grade.clf"; }
+std::string look_dynamic_file(const std::string& id) { return id + "_dynamic.ctf"; }
+std::string curve_file(const std::string& id) { return "curve_" + id + ".ctf"; }
+std::string merged_name(const std::string& ours) { return "ocio-tonemap " + ours; }
+std::string merged_family() { return "ocio-tonemap"; }
+std::string merged_folder() { return "ocio-tonemap"; }
+std::string merged_config_name(const std::string& base) { return base + "_ocio-tonemap-v" + project_version(); }
+std::string transform_id(const std::string& what) { return "urn:ocio-tonemap:v" + project_version() + ":" + what; }
+
+namespace names {
+const char* const kSceneLinear = "Linear Rec.709";
+const char* const kACEScg = "ACEScg";
+const char* const kACES2065 = "ACES2065-1";
+const char* const kXYZ = "CIE XYZ D65";
+const char* const kLog = "Log2 Rec.709";
+const char* const kRaw = "Raw";
+const char* const kDisplayLinear = "Display Linear";
+const char* const kSRGBDisplay = "sRGB Display";
+const char* const kGamma22Display = "Gamma 2.2 Display";
+const char* const kGamma18Display = "Gamma 1.8 Display";
+const char* const kUntonemappedView = "Un-tone-mapped";
+const char* const kLandingView = "Photographic key 0.18";
+}  // namespace names
+
+}  // namespace otm

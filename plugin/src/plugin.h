@@ -1,0 +1,97 @@
+// ocio-tonemap plugin: the image-adaptive half of our OCIO looks.
+//
+// OCIO processes one pixel at a time and cannot measure an image. Every adaptive look in
+// ocio/config.ocio has a grade file (a static scale, $OTM_GRADES, grades.h) and
+// then a GradingPrimary dynamic property (DYNAMIC_PROPERTY_GRADING_PRIMARY,
+// style linear) whose exposure multiplies by 2^exposure. This library measures the statistic
+// the look's operator needs (the operator registry says which: log-average for photographic,
+// log-average in cd/m^2 for Ward 1994, robust maximum for normalisation), turns it into the
+// exposure log2(s), and sets it on a CPU processor, without rebuilding the processor.
+// Looks are recognised from the config itself: each of ours ends its description with a tag
+// line naming its operator and parameters (config_builder.h), so a regenerated, renamed
+// or merged config works without a rebuild of the host.
+//
+// Host use, in a few lines:
+//     auto config = OCIO::Config::CreateFromFile("ocio/config.ocio");
+//     otm::plugin::LookProcessor lp(config, "Photographic key 0.18", "Linear Rec.709", "sRGB Display");
+//     lp.adapt(image);      // measure and set the dynamic exposure
+//     lp.apply(image);      // multi-threaded over scanlines
+//
+// Thread and image safety: each LookProcessor owns its processor, built with the config's
+// processor cache off, so two images (or two threads with two LookProcessors) never share a
+// dynamic value (OCIO 2.1's processor cache hands equal processors one shared dynamic property).
+#pragma once
+
+#include "core/image.h"
+#include "engine/calibration.h"
+#include "operators/operator.h"
+
+#include <OpenColorIO/OpenColorIO.h>
+
+#include <string>
+
+namespace otm::plugin {
+
+namespace OCIO = OCIO_NAMESPACE;
+
+struct Adaptation {
+    double exposure = 0.0;  // stops: the dynamic value, log2(scale)
+    ToneSetup setup;        // scale and white, as the exact engine resolves them
+    ImageStats stats;
+    Calibration calibration;
+};
+
+// Measures `img` for `look` (delta, percentile and calibration as the look's params say).
+Adaptation measure(const Image& img, const LookDef& look, std::optional<double> nits_per_unit = std::nullopt,
+                   int nthreads = 0);
+
+class LookProcessor {
+public:
+    // Builds src -> (look) -> dst. Throws otm::Error if the config lacks the look or spaces, or
+    // the look is not an ocio-tonemap look.
+    LookProcessor(OCIO::ConstConfigRcPtr config, const std::string& look, const std::string& src,
+                  const std::string& dst, OCIO::OptimizationFlags flags = OCIO::OPTIMIZATION_DEFAULT);
+
+    const LookDef& look() const { return look_; }
+    // True when the processor kept the look's dynamic property (false for gamma looks, or
+    // when optimisation flags such as OPTIMIZATION_DRAFT stripped it).
+    bool is_adaptive() const { return bool(dynamic_); }
+    // Sets the look's exposure, log2 of its scale, to `stops` in all: the dynamic property
+    // becomes stops - grade_exposure(), so the grade in effect never adds to it. Throws
+    // otm::Error if the processor has no dynamic property.
+    void set_exposure(double stops);
+    // The look's exposure in all: grade_exposure() + dynamic_value().
+    double exposure() const;
+    // The exposure of the look's grade file (grades.h) in effect when the processor
+    // was built: the neutral grade's (the look's default) or, with OTM_GRADES set in the
+    // environment or the config's context, the grade `analyze --write-grades` measured. 0 for a
+    // look without a grade file (inline packaging). adapt() replaces it, it never multiplies.
+    double grade_exposure() const { return grade_exposure_; }
+    // The raw value of the dynamic property (stops, with the grade: exposure() in all).
+    double dynamic_value() const;
+    // The file the look's grade was read from ("" for a look without one).
+    const std::string& grade_path() const { return grade_path_; }
+    // measure() + set_exposure(); a no-op returning the default for non-adaptive looks.
+    Adaptation adapt(const Image& img, std::optional<double> nits_per_unit = std::nullopt, int nthreads = 0);
+    // Applies the processor to RGBA float pixels in place, in bands of scanlines. With
+    // `sanitize` (the default) the project's input policy comes first, because OCIO's ops
+    // propagate NaN and turn +Inf into NaN in the xyY step: NaN, -Inf and negative channels
+    // become 0, and a pixel with +Inf becomes grey 65504 / scale, which every look maps to
+    // display white. After OCIO it clamps at 0 the -1e-7 that the float xyY round trip leaves
+    // on saturated primaries. Without the plugin, hosts get OCIO's own NaN/Inf behaviour.
+    void apply(Image& img, int nthreads = 0, bool sanitize = true) const;
+
+    OCIO::ConstProcessorRcPtr processor() const { return processor_; }
+    OCIO::ConstCPUProcessorRcPtr cpu() const { return cpu_; }
+
+private:
+    LookDef look_;
+    bool look_adaptive_;  // look_.adaptive(): its package has a dynamic scale
+    OCIO::ConstProcessorRcPtr processor_;
+    OCIO::ConstCPUProcessorRcPtr cpu_;
+    OCIO::DynamicPropertyGradingPrimaryRcPtr dynamic_;
+    double grade_exposure_ = 0.0;
+    std::string grade_path_;
+};
+
+}  // namespace otm::plugin

@@ -1,0 +1,111 @@
+#include "engine/auto.h"
+
+#include "engine/calibration.h"
+#include "engine/local.h"
+#include "util/format.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace otm {
+
+namespace {
+// JSON number, null where not finite
+nlohmann::ordered_json jnum(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); }
+}  // namespace
+
+Recommendation recommend(const Image& img, std::optional<double> nits, double delta, int nthreads)
+{
+    Recommendation r;
+    const Vec3 w = luminance_weights(img.chromaticities);
+    StatsOptions so;
+    so.delta = delta;
+    so.nthreads = nthreads;
+    r.stats = compute_stats(img, w, so);
+    r.calibration = resolve_calibration(img, nits);
+    r.la_nits = r.stats.log_average * r.calibration.nits_per_unit;
+    r.vision = vision_class(r.la_nits);
+    const ImageStats& s = r.stats;
+    const SceneFacts facts{ s, r.calibration, r.la_nits, delta };
+
+    // Offer the scene to the operators in rank order; the first that takes it is chosen
+    std::vector<const Operator*> ranked;
+    for (const Operator* op : operators()) {
+        if (op->auto_rank() >= 0)
+            ranked.push_back(op);
+        op->scene_figures(facts, r.figures);
+    }
+    std::stable_sort(ranked.begin(), ranked.end(),
+                     [](const Operator* a, const Operator* b) { return a->auto_rank() < b->auto_rank(); });
+    bool chosen = false;
+    for (const Operator* op : ranked)
+        if (auto p = op->auto_pick(facts, r.decisions)) {
+            r.params = *p;
+            r.params.delta = delta;
+            chosen = true;
+            break;
+        }
+    if (!chosen)
+        throw Error("internal: no operator took the scene in the auto policy");
+    // Bloom: what does the chosen curve map to display white?
+    r.setup = resolve_setup(r.params, img, s, r.calibration, nthreads);
+    const ToneSetup& t = r.setup;
+    r.night = t.viewer.modelled;
+    const double white_scene = t.inverse_curve(1.0) / t.scale;
+    r.bloom = std::isfinite(white_scene) && s.max > kBloomOverWhite * white_scene;
+    const double diag = std::hypot(double(img.width), double(img.height));
+    r.bloom_options.radius = std::max(2.0, std::round(kBloomRadiusFraction * diag));
+    r.bloom_options.threshold = 1.0;
+    r.bloom_options.mix = 1.0;
+    r.decisions.push_back({ "bloom", r.bloom ? "yes" : "no",
+                            std::isfinite(white_scene)
+                                ? "Lmax " + fmt_num(s.max) + (r.bloom ? " > " : " <= ") + fmt_num(kBloomOverWhite)
+                                      + " x display white " + fmt_num(white_scene)
+                                      + (r.bloom ? "; radius " + fmt_num(r.bloom_options.radius) + " px (1 % of the diagonal)" : "")
+                                : std::string("the curve never reaches display white: nothing to bloom") });
+    // Local adaptation: where the global curve crushes much of a wide-range frame
+    const LocalAdvice la = advise_local(img, t, s, nthreads);
+    r.figures.push_back({ "local_range_stops", la.range_stops, "p1..p99 range, stops (local adaptation)" });
+    r.figures.push_back({ "local_crushed_fraction", la.crushed, "frame in the outer 5 % of codes, global curve" });
+    const Operator& picked = operator_info(r.params.op);
+    r.local = la.recommended && picked.has_local() && !t.per_channel;
+    r.params.local = r.local;
+    r.decisions.push_back({ "local", r.local ? "yes" : "no",
+                            picked.has_local() ? la.reason : picked.name() + " has no local variant" });
+    return r;
+}
+
+nlohmann::ordered_json Recommendation::to_json() const
+{
+    nlohmann::ordered_json j;
+    j["statistics"] = { { "width", stats.width },
+                        { "height", stats.height },
+                        { "log_average", jnum(stats.log_average) },
+                        { "min", jnum(stats.min) },
+                        { "max", jnum(stats.max) },
+                        { "p1", jnum(stats.p1) },
+                        { "p50", jnum(stats.p50) },
+                        { "p99", jnum(stats.p99) },
+                        { "p99_9", jnum(stats.p999) },
+                        { "dynamic_range_stops", jnum(stats.dynamic_range_stops()) },
+                        { "nan_count", stats.nan_count },
+                        { "inf_count", stats.inf_count },
+                        { "nonpositive_count", stats.nonpositive_count } };
+    j["calibration"] = { { "nits_per_unit", jnum(calibration.nits_per_unit) }, { "source", calibration.source } };
+    j["adaptation_nits"] = jnum(la_nits);
+    j["vision"] = vision_class_name(vision);
+    for (const Figure& f : figures)
+        j[f.key] = jnum(f.value);
+    j["decisions"] = nlohmann::ordered_json::array();
+    for (const Decision& d : decisions)
+        j["decisions"].push_back({ { "name", d.name }, { "value", d.value }, { "reason", d.reason } });
+    j["operator"] = operator_info(params.op).name();
+    j["bloom"] = bloom;
+    j["night"] = night;
+    j["local"] = local;
+    return j;
+}
+
+std::string Recommendation::json() const { return to_json().dump(2) + "\n"; }
+
+}  // namespace otm

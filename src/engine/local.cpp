@@ -1,0 +1,112 @@
+// Local adaptation's pipeline step and the auto policy's advice (engine/local.h)
+#include "engine/local.h"
+
+#include "core/color.h"
+#include "core/encoding.h"
+#include "operators/registry.h"
+#include "util/format.h"
+#include "util/parallel.h"
+
+#include <OpenImageIO/parallel.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace otm {
+
+// ---- The pipeline step ---------------------------------------------------------------------
+
+LocalReport local_adapt(Image& img, const ToneSetup& t, const Params& p, const ImageStats& stats,
+                        const Calibration& cal, int nthreads, bool want_scale_map)
+{
+    Params q = p;
+    q.local = true;
+    validate(q);
+    LocalReport rep;
+    const int w = img.width, h = img.height;
+    const size_t n = img.pixel_count();
+    const Vec3 wt = luminance_weights(img.chromaticities);
+    // Luminance of the finite pixels (negative channels as 0), scaled as the operator's local
+    // variant takes it; non-finite pixels as 0
+    const Operator& op = operator_info(p.op);
+    const double ys = op.local_luminance_scale(t);
+    std::vector<double> Y(n);
+    std::vector<uint8_t> finite(n);
+    OIIO::parallel_for_range(int64_t(0), int64_t(n), [&](int64_t i0, int64_t i1) {
+        for (int64_t i = i0; i < i1; ++i) {
+            const float* c = img.pixel(size_t(i));
+            const bool ok = std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2]);
+            finite[size_t(i)] = ok;
+            Y[size_t(i)] = ok ? ys * (wt[0] * std::max(0.0f, c[0]) + wt[1] * std::max(0.0f, c[1])
+                                      + wt[2] * std::max(0.0f, c[2]))
+                              : 0.0;
+        }
+    }, par(nthreads));
+    // The local display luminance Ld per pixel
+    std::vector<double> Ld;
+    rep.reason = "local: " + op.local_luminance(p, t, stats, cal, Y, w, h, Ld, want_scale_map ? &rep.scale_map : nullptr,
+                                                nthreads);
+    // Hand Ld to the global setup: Y' = f^-1(Ld) / s, C' = C Y' / Y
+    const double l_white = t.inverse_curve(1.0);
+    const double l_top = std::isfinite(l_white) ? l_white : t.inverse_curve(1.0 - 1e-9);
+    const double s = t.scale > 0 ? t.scale : 1.0;
+    OIIO::parallel_for_range(int64_t(0), int64_t(n), [&](int64_t i0, int64_t i1) {
+        for (int64_t ii = i0; ii < i1; ++ii) {
+            const size_t i = size_t(ii);
+            if (!finite[i] || !(Y[i] > 0))
+                continue;
+            const double lp = Ld[i] >= 1.0 ? l_top : std::min(t.inverse_curve(Ld[i]), l_top);
+            const double g = (lp / s) / (Y[i] / ys);
+            float* c = img.pixel(i);
+            for (int ch = 0; ch < 3; ++ch)
+                c[ch] = float(std::min(double(c[ch]) * g, 3.0e38));
+        }
+    }, par(nthreads));
+    rep.applied = true;
+    return rep;
+}
+
+// ---- Advice --------------------------------------------------------------------------------
+
+LocalAdvice advise_local(const Image& img, const ToneSetup& t, const ImageStats& stats, int nthreads)
+{
+    LocalAdvice a;
+    a.range_stops = stats.robust_range_stops();
+    const Vec3 wt = luminance_weights(img.chromaticities);
+    const size_t n = img.pixel_count();
+    const int64_t nb = std::max<int64_t>(1, std::min<int64_t>(img.height, 64));
+    std::vector<uint64_t> lo(size_t(nb), 0), hi(size_t(nb), 0), cnt(size_t(nb), 0);
+    // Achromatic: the curve on luminance alone (what the global operator does to grey)
+    OIIO::parallel_for(int64_t(0), nb, [&](int64_t b) {
+        const size_t i0 = n * size_t(b) / size_t(nb), i1 = n * size_t(b + 1) / size_t(nb);
+        for (size_t i = i0; i < i1; ++i) {
+            const float* c = img.pixel(i);
+            if (!(std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2])))
+                continue;
+            const double Y = wt[0] * std::max(0.0f, c[0]) + wt[1] * std::max(0.0f, c[1]) + wt[2] * std::max(0.0f, c[2]);
+            const double code = srgb_encode(t.curve(t.scale * Y));
+            ++cnt[size_t(b)];
+            if (code < kLocalCodeBand)
+                ++lo[size_t(b)];
+            else if (code > 1.0 - kLocalCodeBand)
+                ++hi[size_t(b)];
+        }
+    }, par(nthreads));
+    uint64_t L = 0, H = 0, N = 0;
+    for (int64_t b = 0; b < nb; ++b)
+        L += lo[size_t(b)], H += hi[size_t(b)], N += cnt[size_t(b)];
+    if (N > 0) {
+        a.crushed_low = double(L) / double(N);
+        a.crushed_high = double(H) / double(N);
+        a.crushed = a.crushed_low + a.crushed_high;
+    }
+    a.recommended = a.range_stops >= kLocalRangeStops && a.crushed >= kLocalCrushed;
+    a.reason = "p1..p99 range " + fmt_num(a.range_stops) + " stops" + (a.range_stops >= kLocalRangeStops ? " >= " : " < ")
+               + fmt_num(kLocalRangeStops) + "; the global curve puts " + fmt_num(100 * a.crushed) + " % of the frame ("
+               + fmt_num(100 * a.crushed_low) + " % low, " + fmt_num(100 * a.crushed_high) + " % high) in the outer "
+               + fmt_num(100 * kLocalCodeBand) + " % of display codes" + (a.crushed >= kLocalCrushed ? " >= " : " < ")
+               + fmt_num(100 * kLocalCrushed) + " %";
+    return a;
+}
+
+}  // namespace otm

@@ -1,0 +1,39 @@
+#include "engine/stats_json.h"
+
+#include <cmath>
+
+namespace otm {
+
+nlohmann::ordered_json json_number(double v)
+{
+    return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json();
+}
+
+nlohmann::ordered_json stats_json(const ImageStats& s, const std::vector<Figure>& figures)
+{
+    nlohmann::ordered_json j;
+    j["width"] = s.width;
+    j["height"] = s.height;
+    j["pixel_count"] = s.pixel_count;
+    j["log_average"] = json_number(s.log_average);
+    j["delta"] = json_number(s.delta);
+    j["min"] = json_number(s.min);
+    j["max"] = json_number(s.max);
+    j["mean"] = json_number(s.mean);
+    j["p1"] = json_number(s.p1);
+    j["p50"] = json_number(s.p50);
+    j["p99"] = json_number(s.p99);
+    j["p99_9"] = json_number(s.p999);
+    j["dynamic_range_stops"] = json_number(s.dynamic_range_stops());
+    j["dynamic_range_orders"] = json_number(s.dynamic_range_orders());
+    j["robust_range_stops"] = json_number(s.robust_range_stops());
+    j["nan_count"] = s.nan_count;
+    j["inf_count"] = s.inf_count;
+    j["nonpositive_count"] = s.nonpositive_count;
+    j["negative_channel_count"] = s.negative_channel_count;
+    for (const Figure& f : figures)
+        j[f.key] = json_number(f.value);
+    return j;
+}
+
+}  // namespace otm

@@ -1,0 +1,23 @@
+// Image statistics as JSON: the "stats" of `ocio-tonemap analyze --json` and of the Python
+// module's measure(), key for key, in one place.
+#pragma once
+
+#include "operators/operator.h"
+#include "core/stats.h"
+
+#include <nlohmann/json.hpp>
+
+#include <vector>
+
+namespace otm {
+
+// A finite number, else null (JSON has no NaN or infinity)
+nlohmann::ordered_json json_number(double v);
+
+// width, height, pixel_count, log_average, delta, min, max, mean, p1, p50, p99, p99_9,
+// dynamic_range_stops, dynamic_range_orders, robust_range_stops, nan_count, inf_count,
+// nonpositive_count, negative_channel_count (non-finite numbers as null); then each of
+// `figures` under its key (e.g. auto_key)
+nlohmann::ordered_json stats_json(const ImageStats& s, const std::vector<Figure>& figures = {});
+
+}  // namespace otm

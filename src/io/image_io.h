@@ -1,0 +1,93 @@
+// Image file I/O (OpenImageIO, OpenEXR): the image layer. Nothing below it reads files.
+//
+// What a file carries beyond the colour pixels survives a read and a write (an `Image`'s
+// `file`): every attribute of the part (timecode, framesPerSecond, owner, comments, studio
+// strings, ...), the data and display windows (offset, negative and overscan origins included),
+// the channels that are not the colour layer (Z, AOVs, masks: bit for bit, in their own type),
+// the other parts of a multi-part file, the tile size, and the pixel type and compression of the
+// colour channels. Attributes the process makes false are updated or removed: see WriteOptions.
+#pragma once
+
+#include "core/image.h"
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+namespace otm {
+
+// Which pixels of a file are the image to process. A file whose choice is ambiguous (several
+// parts with colour channels, several views) is refused with an error that names the parts or
+// views and the option that picks one; the rest of the file then passes through untouched.
+struct ReadOptions {
+    std::string part;   // a part (subimage) by name or index; "" = the only part with colour channels
+    std::string view;   // a view of a multi-view (stereo) file, e.g. "left"; "" = the only view
+    std::string layer;  // colour layer: channels LAYER.R, LAYER.G, LAYER.B[, LAYER.A]; "" = R, G, B[, A]
+};
+
+// Reads one part of EXR (scanline, tiled, multi-part, multi-view, luminance/chroma), Radiance
+// .hdr, PFM, TIFF and anything else OpenImageIO reads. Of a mip-mapped file, level 0. Deep
+// files are refused. Throws otm::Error whose message names the file.
+Image read_image(const std::string& path, const ReadOptions& options = {});
+
+// What `analyze` reports of a file's layout (from an Image that read_image returned).
+struct FileInfo {
+    int part = 0, parts = 1;
+    std::string part_name, view;              // "" where the file has none
+    std::vector<std::string> color_channels;  // as named in the file, e.g. {"R","G","B","A"}
+    std::vector<std::string> passthrough_channels;
+    int data_x = 0, data_y = 0, data_width = 0, data_height = 0;
+    int display_x = 0, display_y = 0, display_width = 0, display_height = 0;
+    std::string pixel_type;     // of the colour channels: "half", "float", "uint8", ...
+    std::string compression;    // as OpenImageIO names it, e.g. "dwaa:45"; "" where none applies
+    int tile_width = 0, tile_height = 0;  // 0: scanline
+    int mip_levels = 1;
+    size_t attribute_count = 0;
+    std::vector<std::string> notes;  // one line each: what the read left out (mip levels), what passes through
+};
+std::optional<FileInfo> file_info(const Image& img);
+
+enum class PixelDepth { Auto, UInt8, UInt16, Half, Float };
+
+using AttributeValue = std::variant<std::string, double>;
+
+struct WriteOptions {
+    // Auto: for EXR the input's colour pixel type (half in, half out; float for other inputs),
+    // 8 bit for PNG/JPEG/BMP/TGA, 16 for TIFF, float otherwise
+    PixelDepth depth = PixelDepth::Auto;
+    // EXR compression, as OpenImageIO names it ("zip", "piz", "dwaa:45", "none", ...):
+    // "" follows the EXR input, else zip
+    std::string compression;
+    bool write_alpha = true;
+    bool force = false;                   // allow OUT == IN
+    // The input's attributes are carried over (see rewritten_attributes); these replace theirs
+    std::optional<Chromaticities> chromaticities;  // EXR only
+    std::optional<double> white_luminance;          // EXR only
+    std::string color_space;  // OpenImageIO's oiio:ColorSpace, e.g. "sRGB", "Linear"; "" keeps the input's
+    // The pixels are display-referred: the input's whiteLuminance (cd/m^2 of scene RGB 1) is removed
+    bool display_referred = false;
+    // Added: provenance (e.g. Software, ocio-tonemap:operator), replacing any of the same name
+    std::vector<std::pair<std::string, AttributeValue>> attributes;
+};
+
+// The attributes of the input that write_image never carries over, because they describe the
+// old file rather than the pixels: oiio:BitsPerSample, openexr:chunkCount, oiio:subimages (the
+// writer sets its own), and oiio:Gamma when color_space is set.
+const std::vector<std::string>& rewritten_attributes();
+
+// Writes to a temporary file in the target directory and renames it into place, so a failed
+// write leaves nothing behind. Refuses OUT == `input_path` unless options.force. Returns one
+// line per thing of img.file the output format cannot hold (extra channels in a PNG, say).
+std::vector<std::string> write_image(const std::string& path, const Image& img, const WriteOptions& options,
+                                     const std::string& input_path = "");
+
+// True when the extension names a format that stores display-encoded integers (PNG, JPEG...).
+bool is_integer_format(const std::string& path);
+
+// EXR compressions OpenImageIO writes, for --compression (name[:level] for zip, zips, dwaa, dwab).
+// Throws otm::Error naming the option and the valid names.
+std::string parse_compression(const std::string& value);
+
+}  // namespace otm

@@ -1,0 +1,55 @@
+// A look's OCIO packaging as a list of generic steps, without OpenColorIO (the operator maths
+// layer does not link it). Each operator's package() says which steps realise its look; the
+// OCIO adapter (config_builder.h) turns every step kind into the same transform for any
+// operator, writes the file-backed steps into the config's `luts` folder, and can swap the
+// half-domain LUT for a log2 shaper + N-entry LUT (the benchmark's LUT methods).
+#pragma once
+
+#include "core/color.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace otm {
+
+struct LookDef;
+
+struct PackStep {
+    enum class Kind {
+        ClampNegative,  // RangeTransform min 0: negatives and -Inf to 0
+        Exponent,       // ExponentTransform value per RGB, negatives clamp (gamma correction)
+        DynamicScale,   // grade file $OTM_GRADES/<id>_grade.clf (plugin/src/grades.h look_scale_file): GradingPrimary (linear) exposure, dynamic, default `value` stops
+        Matrix,         // MatrixTransform: `matrix` (row-major 3x3), then + `offset`
+        ToxyY,          // FixedFunction XYZ_TO_xyY
+        FromxyY,        // its inverse
+        HalfLut,        // file curve_<id>.ctf: half-domain LUT1D, channel c of code value v -> lut(v)[c]
+    };
+    Kind kind = Kind::ClampNegative;
+    double value = 0;          // Exponent: the exponent; DynamicScale: the default exposure, stops
+    std::string id;            // DynamicScale: the look id; HalfLut: the curve id (shared by looks)
+    std::string description;   // HalfLut: the file's description
+    Mat3 matrix = identity3();
+    Vec3 offset{ 0, 0, 0 };
+    // HalfLut: the three channel outputs at input value v (every half code, NaN and Inf included)
+    std::function<void(float v, float out[3])> lut;
+    // HalfLut: true when the input is a non-negative linear value, so a log2 shaper over
+    // [2^-24, 2^16] may replace the half domain (false for LUTs on logarithms).
+    bool linear_domain = true;
+};
+
+struct LookPackage {
+    std::vector<PackStep> steps;
+};
+
+// Building blocks shared by the operators' packages.
+PackStep pack_step(PackStep::Kind k);
+PackStep pack_matrix(const Mat3& m, const Vec3& offset = { 0, 0, 0 });
+// The look's dynamic scale, defaulting to the scale its operator resolves for reference_stats()
+PackStep pack_dynamic_scale(const LookDef& look);
+// Rec.709 -> xyY and back around a luminance-only step (chromaticity kept exactly; black stays
+// black: OCIO's xyY guards its divisions). The config's reference space is Linear Rec.709.
+std::vector<PackStep> pack_to_xyY();
+std::vector<PackStep> pack_from_xyY();
+
+}  // namespace otm

@@ -1,0 +1,3 @@
+add_library(otm_options STATIC args.cpp)
+target_link_libraries(otm_options PUBLIC otm_operators)
+set_target_properties(otm_options PROPERTIES POSITION_INDEPENDENT_CODE ON)
