@@ -35,12 +35,14 @@ LAYERS = {
     "python": ["plugin"],
 }
 # The layers that do no I/O: they may not include these headers
-NO_IO = {"util", "core", "filters", "operators", "engine"}
+NO_IO = {"util", "core", "filters", "operators", "engine", "scenes"}
 IO_HEADERS = re.compile(r"^(fstream|filesystem|fcntl\.h|unistd\.h|dirent\.h|signal\.h|sys/stat\.h|"
-                        r"OpenImageIO/(imageio|imagebuf|imagebufalgo|filesystem)\.h|OpenEXR/.*|OpenColorIO/.*)$")
+                        r"OpenImageIO/(imageio|imagebuf|imagebufalgo|filesystem)\.h|OpenEXR/.*|Imf\w*\.h|OpenColorIO/.*)$")
 TARGETS = {"otm_util": "util", "otm_core": "core", "otm_filters": "filters", "otm_operators": "operators",
            "otm_engine": "engine", "otm_fs": "fs", "otm_io": "io", "otm_ocio": "plugin",
            "otm_scenes": "scenes", "otm_options": "options"}
+# Every target whose links are checked: the layers' archives and the programs and module above them
+LINKERS = dict(TARGETS, **{"ocio-tonemap": "cli", "ocio-tonemap-bench": "bench", "_core": "python"})
 
 
 def closure(layer):
@@ -59,8 +61,8 @@ ALLOWED = {layer: closure(layer) | {layer} for layer in LAYERS}
 def layer_of_path(rel):
     """The layer of a file of the tree (relative path), or None (tests, third_party, ...)."""
     parts = rel.split("/")
-    if parts[0] == "src" and len(parts) > 2 and parts[1] in LAYERS:
-        return parts[1]
+    if parts[0] == "src" and len(parts) > 2:
+        return parts[1] if parts[1] in LAYERS else "?"
     if parts[0] == "plugin":
         return "plugin"
     if parts[0] == "python" and rel.endswith((".cpp", ".h")):
@@ -81,15 +83,18 @@ def layer_of_include(inc, including):
 
 
 def sources():
-    out = subprocess.run(["git", "ls-files", "src", "plugin", "python"], cwd=ROOT, capture_output=True,
-                         text=True, check=True).stdout.split()
-    return [f for f in out if f.endswith((".cpp", ".h", ".h.in"))]
+    out = subprocess.run(["git", "ls-files", "--cached", "--others", "--exclude-standard", "src", "plugin", "python"],
+                         cwd=ROOT, capture_output=True, text=True, check=True).stdout.split()
+    return sorted({f for f in out if f.endswith((".cpp", ".h", ".h.in")) and os.path.isfile(os.path.join(ROOT, f))})
 
 
 def check_includes(problems):
     for rel in sources():
         layer = layer_of_path(rel)
         if layer is None:
+            continue
+        if layer == "?":
+            problems.append(f"{rel}: src/{rel.split('/')[1]} is not a layer of scripts/check_layers.py LAYERS")
             continue
         with open(os.path.join(ROOT, rel), encoding="utf-8") as f:
             for n, line in enumerate(f, 1):
@@ -104,26 +109,46 @@ def check_includes(problems):
                 m = re.match(r"\s*#\s*include\s+<([^>]+)>", line)
                 if m and layer in NO_IO and IO_HEADERS.match(m.group(1)):
                     problems.append(f"{rel}:{n}: {layer} does no I/O but includes <{m.group(1)}>")
+                # <engine/x.h> resolves through the same -I as "engine/x.h": held to the same rule
+                if m and (m.group(1).startswith("ocio_tonemap/") or os.path.isfile(os.path.join(ROOT, "src", m.group(1)))
+                          or os.path.isfile(os.path.join(ROOT, "plugin", "src", m.group(1)))):
+                    dep = layer_of_include(m.group(1), rel)
+                    if dep not in ALLOWED[layer]:
+                        problems.append(f"{rel}:{n}: {layer} includes {dep} (<{m.group(1)}>); "
+                                        f"{layer} may use only {', '.join(sorted(ALLOWED[layer] - {layer})) or 'nothing'}")
 
 
 def check_cmake(problems):
-    for dirpath, _, files in os.walk(ROOT):
+    for dirpath, dirs, files in os.walk(ROOT):
         rel_dir = os.path.relpath(dirpath, ROOT)
-        if rel_dir.startswith(("build", "third_party", ".git", "tests")) or "CMakeLists.txt" not in files:
+        if rel_dir.startswith(("build", "third_party", ".git", "tests", "out", "dist", ".venv", "shared")):
+            dirs[:] = []
+            continue
+        if "CMakeLists.txt" not in files:
             continue
         text = open(os.path.join(dirpath, "CMakeLists.txt"), encoding="utf-8").read()
         text = re.sub(r"#[^\n]*", "", text)
-        for m in re.finditer(r"add_(?:library|executable)\(\s*(\S+)([^)]*)\)", text):
-            if "../" in m.group(2):
-                problems.append(f"{rel_dir}/CMakeLists.txt: {m.group(1)} takes sources outside its folder")
+        for m in re.finditer(r"(?:add_library|add_executable|target_sources|pybind11_add_module)\(\s*(\S+)([^)]*)\)", text):
+            for src in re.findall(r"[^\s\"]+\.(?:cpp|h)\b", m.group(2)):
+                path = src.replace("${CMAKE_CURRENT_SOURCE_DIR}", dirpath).replace("${PROJECT_SOURCE_DIR}", ROOT)
+                path = os.path.normpath(os.path.join(dirpath, path))
+                if not path.startswith(dirpath + os.sep):
+                    problems.append(f"{rel_dir}/CMakeLists.txt: {m.group(1)} takes {src}, outside its folder")
+            if m.group(0).startswith("target_sources"):
+                problems.append(f"{rel_dir}/CMakeLists.txt: target_sources({m.group(1)} ...): list a target's sources in its add_library")
         for m in re.finditer(r"target_link_libraries\(\s*(\S+)([^)]*)\)", text):
             target, deps = m.group(1), re.findall(r"\b(otm_\w+)", m.group(2))
-            layer = TARGETS.get(target)
+            layer = LINKERS.get(target)
             if layer is None:
                 continue
             for d in deps:
                 if d in TARGETS and TARGETS[d] not in ALLOWED[layer]:
                     problems.append(f"{rel_dir}/CMakeLists.txt: {target} ({layer}) links {d} ({TARGETS[d]})")
+        # The host library's objects: the layers up to otm_ocio only (no image files, no command line)
+        for m in re.finditer(r"set\(\s*OTM_HOST_LAYERS([^)]*)\)", text):
+            for d in re.findall(r"\b(otm_\w+)", m.group(1)):
+                if TARGETS.get(d) not in ALLOWED["plugin"]:
+                    problems.append(f"{rel_dir}/CMakeLists.txt: ocio_tonemap takes the objects of {d} ({TARGETS.get(d)})")
     # Every layer folder has its own CMakeLists.txt, naming its own target
     for layer in LAYERS:
         if layer in ("plugin", "python"):

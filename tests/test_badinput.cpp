@@ -29,14 +29,6 @@ namespace OCIO = OCIO_NAMESPACE;
 
 namespace {
 
-std::string slurp(const std::string& p)
-{
-    std::ifstream f(p, std::ios::binary);
-    std::ostringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
-
 void spit(const std::string& p, const std::string& data)
 {
     std::ofstream f(p, std::ios::binary);

@@ -37,14 +37,6 @@ constexpr double kCode8Tolerance = 0.005;         // sRGB-encoded 8-bit code val
 constexpr double kViewCode10Tolerance = 0.025;
 const Vec3 kW709 = luminance_weights(rec709_chromaticities());
 
-std::string slurp(const fs::path& p)
-{
-    std::ifstream f(p, std::ios::binary);
-    std::ostringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
-
 OCIO::ConstConfigRcPtr load_config() { return OCIO::Config::CreateFromFile(config_path().c_str()); }
 
 // Grid: luminance 1e-6 .. 65504 log-spaced, times grey and five chromaticities (Y kept)

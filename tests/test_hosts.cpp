@@ -41,14 +41,6 @@ double log_average(const Image& img)
     return std::exp(sum / double(img.pixel_count()));
 }
 
-std::string slurp(const fs::path& p)
-{
-    std::ifstream f(p, std::ios::binary);
-    std::ostringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
-
 // Every command runs without an OTM_GRADES the user may have set
 std::string clean(const std::string& cmd) { return "env -u OTM_GRADES -u OCIO " + cmd; }
 

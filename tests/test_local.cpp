@@ -1,4 +1,5 @@
-// Local adaptation (engine/local.h): the exact Gaussians against a direct double-precision
+// Local adaptation (engine/local.h; filters/gaussian.h, operators/reinhard/dodge_burn.h,
+// operators/ward94/ward94.h): the exact Gaussians against a direct double-precision
 // convolution, Reinhard 2002 dodging-and-burning and Ward 1994 with a local adaptation
 // luminance against the paper's formulas by hand, the halo bound, the pipeline and the CLI.
 #include "engine/local.h"

@@ -96,9 +96,7 @@ double read_grade_exposure(const std::string& path)
         ft->setSrc(path.c_str());
         g = OCIO::Config::CreateRaw()->getProcessor(ft)->createGroupTransform();
     } catch (const OCIO::Exception& e) {
-        std::string m = e.what();
-        std::replace(m.begin(), m.end(), '\n', ' ');
-        throw Error(std::string(kGradesVar) + ": " + path + ": cannot read the grade (" + m + ")");
+        throw Error(std::string(kGradesVar) + ": " + path + ": cannot read the grade (" + one_line(e.what()) + ")");
     }
     // A product of uniform diagonal matrices (OCIO may have dropped an identity one)
     double s = 1.0;
@@ -216,9 +214,7 @@ OCIO::ConstConfigRcPtr load_config_file(const std::string& path, const std::stri
     try {
         return OCIO::Config::CreateFromFile(path.c_str());
     } catch (const OCIO::Exception& e) {
-        std::string m = e.what();
-        std::replace(m.begin(), m.end(), '\n', ' ');
-        throw Error(source + ": " + path + ": cannot load (" + m + ")");
+        throw Error(source + ": " + path + ": cannot load (" + one_line(e.what()) + ")");
     }
 }
 

@@ -30,13 +30,6 @@ namespace {
 // matrices: about 1e-7) and refuses any other primaries or white (differences of 1e-3 and more).
 constexpr double kSameSpaceTolerance = 1e-5;
 
-std::string one_line_ocio(const OCIO::Exception& e)
-{
-    std::string m = e.what();
-    std::replace(m.begin(), m.end(), '\n', ' ');
-    return m;
-}
-
 OCIO::MatrixTransformRcPtr matrix_transform(const Mat3& m)
 {
     const double m44[16] = { m[0], m[1], m[2], 0, m[3], m[4], m[5], 0, m[6], m[7], m[8], 0, 0, 0, 0, 1 };
@@ -200,7 +193,7 @@ OCIO::ConstConfigRcPtr load_base_config(const std::string& spec)
     try {
         return OCIO::Config::CreateFromFile(spec.c_str());
     } catch (const OCIO::Exception& e) {
-        throw Error("--base: " + spec + ": cannot load (" + one_line_ocio(e) + ")");
+        throw Error("--base: " + spec + ": cannot load (" + one_line(e.what()) + ")");
     }
 }
 
@@ -486,7 +479,7 @@ MergedConfig write_merged_config(const std::string& dir, const std::string& base
     try {
         m.config->validate();
     } catch (const OCIO::Exception& e) {
-        throw Error("--base: " + base_spec + ": the merged config does not validate (" + one_line_ocio(e) + ")");
+        throw Error("--base: " + base_spec + ": the merged config does not validate (" + one_line(e.what()) + ")");
     }
     std::ostringstream os;
     m.config->serialize(os);

@@ -75,7 +75,7 @@ struct DefaultInitAllocator : std::allocator<T> {
 using PixelBuffer = std::vector<float, DefaultInitAllocator<float>>;
 
 // What a reader kept of an image's file beyond the colour pixels, opaque to the layers below
-// the image layer: io/image_io.h defines it (FileLayout: the header's attributes, windows and
+// the io layer: io/image_io.cpp defines it (FileLayout: the header's attributes, windows and
 // layout, the channels that pass through, the other parts); core only carries and copies it.
 struct FileAttachment {
     virtual ~FileAttachment() = default;
@@ -88,7 +88,7 @@ struct Image {
     PixelBuffer rgba;  // width * height * 4
     Chromaticities chromaticities = rec709_chromaticities();
     bool chromaticities_from_file = false;
-    // OpenEXR `whiteLuminance`: cd/m^2 of RGB (1,1,1). Radiance files get 179 (see calibration.h).
+    // OpenEXR `whiteLuminance`: cd/m^2 of RGB (1,1,1). Radiance files get 179 (see engine/calibration.h).
     std::optional<double> white_luminance;
     std::string source_format;  // "openexr", "hdr", ...
     bool luminance_only = false;

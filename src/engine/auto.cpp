@@ -2,17 +2,13 @@
 
 #include "engine/calibration.h"
 #include "engine/local.h"
+#include "engine/stats_json.h"
 #include "util/format.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace otm {
-
-namespace {
-// JSON number, null where not finite
-nlohmann::ordered_json jnum(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); }
-}  // namespace
 
 Recommendation recommend(const Image& img, std::optional<double> nits, double delta, int nthreads)
 {
@@ -80,22 +76,22 @@ nlohmann::ordered_json Recommendation::to_json() const
     nlohmann::ordered_json j;
     j["statistics"] = { { "width", stats.width },
                         { "height", stats.height },
-                        { "log_average", jnum(stats.log_average) },
-                        { "min", jnum(stats.min) },
-                        { "max", jnum(stats.max) },
-                        { "p1", jnum(stats.p1) },
-                        { "p50", jnum(stats.p50) },
-                        { "p99", jnum(stats.p99) },
-                        { "p99_9", jnum(stats.p999) },
-                        { "dynamic_range_stops", jnum(stats.dynamic_range_stops()) },
+                        { "log_average", json_number(stats.log_average) },
+                        { "min", json_number(stats.min) },
+                        { "max", json_number(stats.max) },
+                        { "p1", json_number(stats.p1) },
+                        { "p50", json_number(stats.p50) },
+                        { "p99", json_number(stats.p99) },
+                        { "p99_9", json_number(stats.p999) },
+                        { "dynamic_range_stops", json_number(stats.dynamic_range_stops()) },
                         { "nan_count", stats.nan_count },
                         { "inf_count", stats.inf_count },
                         { "nonpositive_count", stats.nonpositive_count } };
-    j["calibration"] = { { "nits_per_unit", jnum(calibration.nits_per_unit) }, { "source", calibration.source } };
-    j["adaptation_nits"] = jnum(la_nits);
+    j["calibration"] = { { "nits_per_unit", json_number(calibration.nits_per_unit) }, { "source", calibration.source } };
+    j["adaptation_nits"] = json_number(la_nits);
     j["vision"] = vision_class_name(vision);
     for (const Figure& f : figures)
-        j[f.key] = jnum(f.value);
+        j[f.key] = json_number(f.value);
     j["decisions"] = nlohmann::ordered_json::array();
     for (const Decision& d : decisions)
         j["decisions"].push_back({ { "name", d.name }, { "value", d.value }, { "reason", d.reason } });

@@ -1,9 +1,8 @@
 #include "engine/pipeline.h"
 
 #include "engine/calibration.h"
-#include "operators/night/acuity.h"
 #include "engine/local.h"
-#include "operators/night/night.h"
+#include "operators/registry.h"
 
 namespace otm {
 
@@ -18,18 +17,9 @@ PipelineResult run_pipeline(const Pipeline& p, Image&& img, const ToneResult* me
     // Statistics and setup of the scene as given
     out.tone = measured ? *measured : measure(img, p.tone, p.nthreads);
     const ToneSetup& t = out.tone.setup;
-    // Night acuity and noise
-    if (t.viewer.modelled) {
-        NightSpatialOptions no;
-        no.la_nits = t.viewer.la_nits;
-        const NightOptions& n = p.tone.own<NightOptions>();
-        no.fov_degrees = p.tone.fov_degrees;
-        no.acuity = n.acuity;
-        no.noise = n.noise;
-        no.seed = n.seed;
-        no.nthreads = p.nthreads;
-        out.log.push_back("night " + night_spatial(img, no).reason);
-    }
+    // The operator's own spatial step (night: acuity and noise)
+    if (std::optional<std::string> line = operator_info(p.tone.op).spatial_step(p.tone, t, img, p.nthreads))
+        out.log.push_back(*line);
     // Bloom, with the threshold from the setup's curve
     if (p.bloom) {
         BloomReport rep;

@@ -60,8 +60,8 @@ ToneResult tonemap_image(const Image& in, const Params& p, Display display, cons
 // The same, in place: `in` becomes the result's image (no second frame in memory).
 ToneResult tonemap_image(Image&& in, const Params& p, Display display, const Calibration& cal, int nthreads = 0);
 
-// Applies a resolved setup to every pixel (no statistics); the spatial plugin steps and the
-// benchmarks use it directly. `dst` may alias `src`.
+// Applies a resolved setup to every pixel (no statistics); the pipeline (engine/pipeline.cpp), banded
+// runs (io/banded.cpp) and the benchmarks use it directly. `dst` may alias `src`.
 enum class EnginePath { Fast, Reference };
 void apply_setup(Image& dst, const Image& src, const ToneSetup& t, const Vec3& w, Display display,
                  double gamma, int nthreads = 0, EnginePath path = EnginePath::Fast);

@@ -38,17 +38,10 @@ namespace fs = std::filesystem;
 
 namespace otm {
 
-static std::string lower(std::string s)
-{
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-    return s;
-}
-
-static std::string extension(const std::string& path) { return lower(fs::path(path).extension().string()); }
 
 bool is_integer_format(const std::string& path)
 {
-    const std::string e = extension(path);
+    const std::string e = file_extension(path);
     return e == ".png" || e == ".jpg" || e == ".jpeg" || e == ".bmp" || e == ".tga" || e == ".tif"
            || e == ".tiff" || e == ".ppm";
 }
@@ -291,7 +284,7 @@ std::optional<OpenPart> open_part(const std::string& path, const ReadOptions& ro
     if (!in) {
         std::string err = OIIO::geterror();
         // OIIO 2.4 refuses subsampled luminance/chroma EXRs; OpenEXR itself reads them
-        if (extension(path) == ".exr" && err.find("ubsampled") != std::string::npos)
+        if (file_extension(path) == ".exr" && err.find("ubsampled") != std::string::npos)
             return std::nullopt;
         std::replace(err.begin(), err.end(), '\n', ' ');
         throw Error(path + ": cannot read image (" + (err.empty() ? "unknown format" : err) + ")");
@@ -569,7 +562,7 @@ std::string parse_compression(const std::string& value)
 {
     static const char* names[] = { "none", "rle", "zips", "zip", "piz", "pxr24", "b44", "b44a", "dwaa", "dwab" };
     const size_t colon = value.find(':');
-    const std::string name = lower(value.substr(0, colon));
+    const std::string name = OIIO::Strutil::lower(value.substr(0, colon));
     const bool known = std::any_of(std::begin(names), std::end(names), [&](const char* n) { return name == n; });
     const bool levelled = name == "zip" || name == "zips" || name == "dwaa" || name == "dwab";
     bool level_ok = colon == std::string::npos;
@@ -598,7 +591,7 @@ OIIO::TypeDesc depth_type(PixelDepth d, const std::string& path, const FileLayou
     case PixelDepth::Float: return OIIO::TypeDesc::FLOAT;
     case PixelDepth::Auto: break;
     }
-    const std::string e = extension(path);
+    const std::string e = file_extension(path);
     if (e == ".tif" || e == ".tiff")
         return OIIO::TypeDesc::UINT16;
     if (is_integer_format(path))
@@ -731,8 +724,8 @@ OutputPlan plan_output(const std::string& path, const Image& img, const WriteOpt
 {
     auto o = OIIO::ImageOutput::create(path);
     if (!o)
-        throw Error(path + ": cannot write this format (" + extension(path) + ")");
-    const bool exr = extension(path) == ".exr";
+        throw Error(path + ": cannot write this format (" + file_extension(path) + ")");
+    const bool exr = file_extension(path) == ".exr";
     const std::string format = o->format_name();
     std::vector<std::string> notes;
     // The file the pixels came from, where they still fill its data window

@@ -1,4 +1,4 @@
-// Image file I/O (OpenImageIO, OpenEXR): the image layer. Nothing below it reads files.
+// Image file I/O (OpenImageIO, OpenEXR): the io layer (otm_io). Nothing below it reads files.
 //
 // What a file carries beyond the colour pixels survives a read and a write (an `Image`'s
 // `file`): every attribute of the part (timecode, framesPerSecond, owner, comments, studio

@@ -1,5 +1,7 @@
 #include "io/preflight.h"
 
+#include <OpenImageIO/strutil.h>
+
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -28,17 +30,11 @@ namespace otm {
 // copies, auto's measuring copies and the bloom's double planes.
 const uint64_t kWorkingBytesPerPixel = 96;
 
+std::string file_extension(const std::string& path) { return OIIO::Strutil::lower(fs::path(path).extension().string()); }
+
 namespace {
 
 std::atomic<uint64_t> g_max_memory{ 0 };  // 0: the default
-
-std::string lower(std::string s)
-{
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-    return s;
-}
-
-std::string extension(const std::string& path) { return lower(fs::path(path).extension().string()); }
 
 // The three whitespace-separated header tokens after "PF"/"Pf", and where the samples start
 bool parse_pfm_header(const std::string& h, std::string tok[3], size_t& data_at)
@@ -276,7 +272,7 @@ std::optional<uint64_t> parse_memory_size(const std::string& s)
     const double v = std::strtod(s.c_str(), &end);
     if (end == s.c_str() || !std::isfinite(v) || v <= 0 || errno == ERANGE)
         return std::nullopt;
-    std::string suffix = lower(end);
+    std::string suffix = OIIO::Strutil::lower(end);
     if (!suffix.empty() && suffix.back() == 'b')
         suffix.pop_back();  // "16GB" as "16G"
     double mult = 1;
@@ -405,7 +401,7 @@ std::string depth_problem(const std::string& path, PixelDepth d)
 {
     if (d == PixelDepth::Auto)
         return "";
-    const std::string e = extension(path);
+    const std::string e = file_extension(path);
     struct Row {
         const char* name;
         std::vector<const char*> exts;
@@ -437,7 +433,7 @@ std::string depth_problem(const std::string& path, PixelDepth d)
 
 bool format_holds_alpha(const std::string& path)
 {
-    const std::string e = extension(path);
+    const std::string e = file_extension(path);
     return !(e == ".hdr" || e == ".jpg" || e == ".jpeg" || e == ".pfm" || e == ".ppm" || e == ".pnm" || e == ".pgm");
 }
 

@@ -59,4 +59,8 @@ std::string depth_problem(const std::string& path, PixelDepth depth);
 // Whether an output format stores an alpha channel (Radiance HDR, JPEG, PFM, PPM do not)
 bool format_holds_alpha(const std::string& path);
 
+// A file name's extension in lower case, with its dot (".exr"; "" for none): what the format
+// tables of the image layer key on
+std::string file_extension(const std::string& path);
+
 }  // namespace otm

@@ -1,6 +1,7 @@
 #include "io/sequence.h"
 
 #include "core/image.h"
+#include "engine/stats_json.h"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -197,9 +198,8 @@ namespace otm {
 
 nlohmann::ordered_json target_json(const temporal::Target& t)
 {
-    auto num = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); };
-    return { { "exposure_stops", num(t.exposure) }, { "white_stops", num(t.white) },
-             { "la_stops", num(t.la) }, { "night_weight", num(t.night_weight) } };
+    return { { "exposure_stops", json_number(t.exposure) }, { "white_stops", json_number(t.white) },
+             { "la_stops", json_number(t.la) }, { "night_weight", json_number(t.night_weight) } };
 }
 
 temporal::Target target_from_json(const nlohmann::json& j, const std::string& what)

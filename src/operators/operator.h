@@ -283,6 +283,14 @@ public:
     virtual std::string local_luminance(const Params&, const ToneSetup&, const ImageStats&, const Calibration&,
                                         const std::vector<double>& Y, int w, int h, std::vector<double>& Ld,
                                         std::vector<uint8_t>* scale_map, int nthreads) const;
+    // Its own spatial step on the scene-linear image, after the statistics and before bloom
+    // (night: the acuity blur and the noise, operators/night/acuity.h), for the setup it
+    // resolved; returns one line for the log, or nothing when it has no step or it did not run.
+    virtual std::optional<std::string> spatial_step(const Params&, const ToneSetup&, Image& /*img*/,
+                                                    int /*nthreads*/) const
+    {
+        return std::nullopt;
+    }
     // Resolves s and f for these statistics (pure). Sets setup.op.
     virtual ToneSetup resolve(const Params&, const ImageStats&, const Calibration&) const = 0;
     // Resolves for the image itself, given its statistics: operators whose statistic is of a

@@ -1,6 +1,6 @@
-// A look's OCIO packaging as a list of generic steps, without OpenColorIO (the operator maths
-// layer does not link it). Each operator's package() says which steps realise its look; the
-// OCIO adapter (config_builder.h) turns every step kind into the same transform for any
+// A look's OCIO packaging as a list of generic steps, without OpenColorIO (otm_operators does
+// not link it). Each operator's package() says which steps realise its look; the
+// OCIO adapter (plugin/src/config_builder.h) turns every step kind into the same transform for any
 // operator, writes the file-backed steps into the config's `luts` folder, and can swap the
 // half-domain LUT for a log2 shaper + N-entry LUT (the benchmark's LUT methods).
 #pragma once

@@ -193,12 +193,10 @@ void OptionValues::set(const std::string& flag, int& field) const
 
 std::optional<int> OptionValues::integer(const std::string& flag) const
 {
-    const auto v = num(flag);
-    if (!v)
+    const auto s = str(flag);
+    if (!s)
         return std::nullopt;
-    if (!(std::fabs(*v) < 1e9) || std::floor(*v) != *v)
-        throw Error(flag + ": '" + *text(flag) + "' is not an integer");
-    return int(*v);
+    return parse_integer(flag, *s);
 }
 
 ToneSetup resolve_setup(const Params& p, const Image& img, const ImageStats& stats, const Calibration& cal, int nthreads)

@@ -114,12 +114,10 @@ std::optional<double> Args::num(const std::string& opt) const
 
 std::optional<int> Args::integer(const std::string& opt) const
 {
-    auto v = num(opt);
-    if (!v)
+    auto s = str(opt);
+    if (!s)
         return std::nullopt;
-    if (!(std::fabs(*v) < 1e9) || std::floor(*v) != *v)
-        throw UsageError(opt + ": '" + *str(opt) + "' is not an integer");
-    return int(*v);
+    return as_usage([&] { return parse_integer(opt, *s); });
 }
 
 }  // namespace otm

@@ -60,4 +60,26 @@ double parse_number(const std::string& flag, const std::string& text)
     return v;
 }
 
+int parse_integer(const std::string& flag, const std::string& text)
+{
+    const double v = parse_number(flag, text);
+    if (!(std::fabs(v) < 1e9) || std::floor(v) != v)
+        throw Error(flag + ": '" + text + "' is not an integer");
+    return int(v);
+}
+
+std::string one_line(const std::string& message)
+{
+    std::string s;
+    for (char c : message) {
+        const bool ws = c == '\n' || c == '\r' || c == '\t' || c == ' ';
+        if (ws && (s.empty() || s.back() == ' '))
+            continue;
+        s += ws ? ' ' : c;
+    }
+    while (!s.empty() && s.back() == ' ')
+        s.pop_back();
+    return s;
+}
+
 }  // namespace otm

@@ -1,4 +1,4 @@
-// Number formatting shared by the CLI, the config generator and the error messages.
+// Number formatting and parsing, and the one-line error text, shared by every layer.
 #pragma once
 
 #include <string>
@@ -17,5 +17,9 @@ std::string fmt_id(double v);
 // The text of option `flag` as a number, parsed completely (strtod); throws otm::Error
 // "FLAG: 'TEXT' is not a number" otherwise.
 double parse_number(const std::string& flag, const std::string& text);
+// The same as an integer of magnitude below 1e9; throws otm::Error "FLAG: 'TEXT' is not an integer".
+int parse_integer(const std::string& flag, const std::string& text);
+// An error message as one line: line breaks and the indentation after them become one space.
+std::string one_line(const std::string& message);
 
 }  // namespace otm

@@ -101,7 +101,7 @@ OTM_API void set_look_exposure(const OCIO::GpuShaderDescRcPtr& shader, double st
 // got darker) and another when it falls (Pattanaik et al. 2000; defaults: Unity HDRP's automatic
 // exposure, 1 s and 1/3 s), and restarts at a frame's own value on a cut (a jump above
 // cut_threshold stops, or cut = true). The same adapter as `ocio-tonemap apply SEQ --temporal
-// causal` (engine/temporal.h in the source tree).
+// causal` (src/engine/temporal.h in the source tree).
 //
 //     otm::ExposureAdapter adapt;                       // per playback session
 //     for each frame:

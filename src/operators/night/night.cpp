@@ -1,4 +1,5 @@
 #include "operators/night/night.h"
+#include "operators/night/acuity.h"
 
 #include "operators/operator.h"
 #include "operators/registry.h"
@@ -71,6 +72,21 @@ public:
             { "--no-acuity", "", "", "skip the acuity blur" },
             { "--key, --delta, --white", "as reinhard", "", "the curve after the night map" },
         };
+    }
+    // The acuity blur and the noise (operators/night/acuity.h) at the adaptation it resolved
+    std::optional<std::string> spatial_step(const Params& p, const ToneSetup& t, Image& img, int nthreads) const override
+    {
+        if (!t.viewer.modelled)
+            return std::nullopt;
+        const NightOptions& n = p.own<NightOptions>();
+        NightSpatialOptions no;
+        no.la_nits = t.viewer.la_nits;
+        no.fov_degrees = p.fov_degrees;
+        no.acuity = n.acuity;
+        no.noise = n.noise;
+        no.seed = n.seed;
+        no.nthreads = nthreads;
+        return "night " + night_spatial(img, no).reason;
     }
     // The curve after the night map uses the automatic key unless --key says otherwise
     Params defaults() const override

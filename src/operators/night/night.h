@@ -13,7 +13,7 @@
 //   log10 La across it is our choice: continuous, w = 1 (the identity) for photopic La >= 5,
 //   w = 0 (fully scotopic) below 0.005 cd/m^2.
 // La is the adaptation luminance: the log-average photopic luminance in cd/m^2.
-// Spatial part (plugin, operators/night/acuity.h): loss of acuity, a Gaussian blur of sigma
+// Spatial part (operators/night/acuity.h, the operator's spatial_step): loss of acuity, a Gaussian blur of sigma
 //   ppd / (2 pi acuity(La)) pixels, with the acuity of Larson et al. 1997 (after Shaler 1937),
 //   acuity(La) = 17.25 atan(1.4 log10 La + 0.35) + 25.72 cycles/degree; and optional
 //   seeded noise (off by default).

@@ -1,0 +1,100 @@
+// ocio-tonemap: Command analyze.
+#include "cli/cli.h"
+
+namespace otm::cli {
+
+int cmd_analyze(int argc, char** argv)
+{
+    Args a(argc, argv, 2, analyze_table(), "analyze");
+    if (const auto seq = sequence_input(a, "analyze"))
+        return analyze_shot(a, *seq);
+    if (a.positional.size() != 1)
+        throw UsageError("analyze: expected one input file, got " + std::to_string(a.positional.size()));
+    Options o = parse_options(a);
+    const Image img = load(a.positional[0], o.ws, o.ws_given, read_options(a));
+    const Recommendation rec = recommend(img, o.params.nits_per_unit, o.params.delta);
+    const ImageStats& s = rec.stats;
+    const std::optional<FileInfo> fi = file_info(img);
+    // --look first: a wrong look or config fails before anything is printed
+    const nlohmann::ordered_json look = a.has("--look") ? look_json(a, o, img) : nlohmann::ordered_json();
+    // Each adaptive look of the config, as the plugin measures it (grades.h)
+    // (an explicit --config must load; a $OCIO that does not only loses the looks, with a warning)
+    std::vector<LookGrade> grades;
+    try {
+        grades = measure_grades(load_config(a).config, img, o.params.nits_per_unit);
+    } catch (const Error& e) {
+        if (a.has("--config") || a.has("--write-grades"))
+            throw;
+        warn(std::string(e.what()) + "; no looks measured");
+    }
+    std::fputs(primaries_warning(a.positional[0], img, std::nullopt, true).c_str(), stderr);
+    if (auto dir = a.str("--write-grades"))
+        for (const std::string& f : write_grades(*dir, grades, a.positional[0]))
+            info("wrote " + f);
+    if (a.flag("--json")) {
+        nlohmann::ordered_json j = stats_json(s, rec.figures);
+        if (fi) {
+            nlohmann::ordered_json f;
+            f["part"] = fi->part;
+            f["parts"] = fi->parts;
+            f["part_name"] = fi->part_name;
+            f["view"] = fi->view;
+            f["data_window"] = { fi->data_x, fi->data_y, fi->data_width, fi->data_height };
+            f["display_window"] = { fi->display_x, fi->display_y, fi->display_width, fi->display_height };
+            f["colour_channels"] = fi->color_channels;
+            f["passthrough_channels"] = fi->passthrough_channels;
+            f["pixel_type"] = fi->pixel_type;
+            f["compression"] = fi->compression;
+            f["tile_size"] = { fi->tile_width, fi->tile_height };
+            f["mip_levels"] = fi->mip_levels;
+            f["attribute_count"] = fi->attribute_count;
+            f["notes"] = fi->notes;
+            j["file"] = f;
+        }
+        j["recommendation"] = rec.to_json();
+        if (a.has("--look"))
+            j["look"] = look;
+        nlohmann::ordered_json looks = nlohmann::ordered_json::object();
+        for (const LookGrade& g : grades)
+            looks[g.look.name] = { { "exposure_stops", json_number(g.viewer_exposure()) },
+                                   { "scale", json_number(g.adaptation.setup.scale) },
+                                   { "grade_exposure_stops", json_number(g.adaptation.exposure) },
+                                   { "grade_file", grade_file(g.look) } };
+        j["looks"] = looks;
+        std::cout << j.dump(2) << "\n";
+        return 0;
+    }
+    const Calibration& cal = rec.calibration;
+    std::printf("%s: %d x %d, %s\n", a.positional[0].c_str(), s.width, s.height, img.source_format.c_str());
+    if (fi)
+        for (const std::string& l : layout_lines(*fi))
+            std::printf("  %s\n", l.c_str());
+    std::printf("  log-average   %g (delta %g), %g cd/m^2 (%s)\n", s.log_average, s.delta,
+                s.log_average * cal.nits_per_unit, cal.source.c_str());
+    std::printf("  min / max     %g / %g (positive finite luminance)\n", s.min, s.max);
+    std::printf("  p1 p50 p99    %g %g %g; p99.9 %g\n", s.p1, s.p50, s.p99, s.p999);
+    std::printf("  range         %.2f stops, %.2f orders (robust p1..p99: %.2f stops)\n", s.dynamic_range_stops(),
+                s.dynamic_range_orders(), s.robust_range_stops());
+    std::printf("  NaN %llu, Inf %llu, Y<=0 %llu, negative channel %llu (of %llu pixels)\n",
+                (unsigned long long)s.nan_count, (unsigned long long)s.inf_count,
+                (unsigned long long)s.nonpositive_count, (unsigned long long)s.negative_channel_count,
+                (unsigned long long)s.pixel_count);
+    for (const Figure& f : rec.figures)
+        std::printf("  %-13s %g (%s)\n", f.key.c_str(), f.value, f.label.c_str());
+    std::printf("recommendation (apply --operator auto):\n");
+    for (const Decision& d : rec.decisions)
+        std::printf("  %-10s %-12s %s\n", d.name.c_str(), d.value.c_str(), d.reason.c_str());
+    if (a.has("--look"))
+        std::printf("look '%s' (%s): exposure %.17g stops\n", look["name"].get<std::string>().c_str(),
+                    look["operator"].get<std::string>().c_str(), look["exposure_stops"].get<double>());
+    std::printf("adaptive looks in OCIO hosts (viewer exposure with the neutral grades, or OTM_GRADES=DIR of "
+                "analyze --write-grades DIR):\n");
+    for (const LookGrade& g : grades)
+        std::printf("  %-30s exposure %+.4f stops  (scale %g)\n", g.look.name.c_str(), g.viewer_exposure(),
+                    g.adaptation.setup.scale);
+    return 0;
+}
+
+// $OCIO; else the installed config beside this executable (PREFIX/bin/ocio-tonemap ->
+
+}  // namespace otm::cli

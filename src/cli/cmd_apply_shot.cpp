@@ -1,0 +1,119 @@
+// ocio-tonemap: apply SEQ: per frame, with the temporal model, or from a plan.
+#include "cli/cli.h"
+
+namespace otm::cli {
+
+// apply SEQ -o OUTSEQ: per frame, or with the temporal model (two passes: measure every frame,
+// plan, render), or from a plan (any chunk of a shot, as the whole-shot run renders it)
+int apply_shot(const Args& a, const FramePattern& pattern)
+{
+    const auto out = a.str("-o");
+    if (!out)
+        throw UsageError("apply: -o OUT is required (a pattern, e.g. out.%04d.png or out.####.png)");
+    const auto out_pattern = as_usage([&] { return parse_frame_pattern(*out, "-o"); });
+    if (!out_pattern)
+        throw UsageError("-o: " + *out + ": a sequence needs an output pattern, e.g. out.%04d.png or out.####.png");
+    refuse_for_sequence(a, { "--report", "--look", "--config" }, "not available for a sequence");
+    if (a.str("--engine").value_or("exact") != "exact")
+        throw UsageError("--engine: " + *a.str("--engine") + " is not available for a sequence; expected exact");
+    Options o = parse_options(a);
+    if (o.auto_operator)
+        throw UsageError("--operator: auto is not available for a sequence (the operator must stay the same from "
+                         "frame to frame); expected an operator name");
+    if (!a.has("--bloom-radius"))
+        refuse_for_sequence(a, { "--bloom-method", "--bloom-mix", "--bloom-threshold" }, "only with --bloom-radius R");
+    if (a.has("--plan"))
+        refuse_for_sequence(a, { "--temporal", "--adapt-up", "--adapt-down", "--cut-threshold", "--cuts", "--fps" },
+                            "not with --plan (the plan holds the temporal model's result)");
+    const Shot shot = resolve_shot(a, pattern);
+    if (const std::string d = depth_problem(frame_path(*out_pattern, shot.frames.front()), o.depth); !d.empty())
+        throw UsageError(d);
+    Pipeline pl;
+    pl.tone = o.params;
+    pl.display = o.display;
+    if (a.has("--bloom-radius"))
+        pl.bloom = parse_bloom(a, "--bloom-");
+    // Every output is checked before the work, and all are committed together after it
+    OutputTransaction tx;
+    std::vector<OutputFile*> outs;
+    for (int f : shot.frames)
+        outs.push_back(&tx.add(frame_path(*out_pattern, f), shot.files, a.flag("--force")));
+    const size_t n = shot.frames.size();
+    const std::vector<size_t> cuts = a.has("--plan") ? std::vector<size_t>{} : cut_indices(a, shot.frames);
+    std::vector<temporal::Target> planned;
+    std::optional<temporal::Adapter> causal;
+    std::map<size_t, bool> listed_cuts;
+    std::string how = "per frame";
+    if (auto plan_path = a.str("--plan")) {
+        const nlohmann::json j = read_json_file(*plan_path, "--plan", "ocio-tonemap-plan");
+        const nlohmann::ordered_json mine = operator_json(o.params);
+        const nlohmann::json theirs = { { "operator", j.value("operator", "") },
+                                        { "params", j.value("params", nlohmann::json()) } };
+        if (nlohmann::json(mine) != theirs)
+            throw Error("--plan: " + *plan_path + ": planned for " + theirs.dump() + ", this command's operator is "
+                        + nlohmann::json(mine).dump() + "; expected the options given to 'analyze --stats-dir'");
+        std::map<int, temporal::Target> by_frame;
+        if (j.contains("frames") && j["frames"].is_array())
+            for (const auto& e : j["frames"])
+                if (e.contains("frame") && e["frame"].is_number_integer())
+                    by_frame[e["frame"].get<int>()] = target_from_json(e.value("planned", nlohmann::json()), *plan_path);
+        std::vector<int> absent;
+        for (int f : shot.frames) {
+            const auto it = by_frame.find(f);
+            if (it == by_frame.end())
+                absent.push_back(f);
+            else
+                planned.push_back(it->second);
+        }
+        if (!absent.empty())
+            throw Error("--plan: " + *plan_path + ": no frame " + frames_text(absent) + "; it plans "
+                        + frames_text([&] { std::vector<int> v; for (auto& kv : by_frame) v.push_back(kv.first); return v; }()));
+        how = "plan " + *plan_path;
+    } else {
+        const temporal::Options t = parse_temporal(a, shot_fps(a, shot.files.front()));
+        if (t.mode == temporal::Mode::Causal) {
+            // One pass: the streaming adapter, as plan()'s forward pass runs it
+            causal.emplace(t);
+            for (size_t c : cuts)
+                listed_cuts[c] = true;
+            how = "causal temporal adaptation, " + fmt_num(t.fps) + " fps";
+        } else if (t.mode == temporal::Mode::Centered) {
+            std::vector<temporal::Target> targets;
+            for (size_t i = 0; i < n; ++i) {
+                step("measuring frame " + std::to_string(shot.frames[i]));
+                const Image img = load(shot.files[i], o.ws, o.ws_given, read_options(a));
+                targets.push_back(temporal::target_of(measure_frame(img, pl.tone).setup));
+                info("measured frame " + std::to_string(shot.frames[i]) + " (" + std::to_string(i + 1) + "/"
+                     + std::to_string(n) + "): exposure target " + fmt_num(targets.back().exposure) + " stops");
+            }
+            for (const temporal::Planned& p : temporal::plan(targets, t, cuts, shot.frames))
+                planned.push_back(p.value);
+            how = temporal::mode_name(t.mode) + " temporal adaptation, " + fmt_num(t.fps) + " fps";
+        }
+    }
+    for (size_t i = 0; i < n; ++i) {
+        Image img = load(shot.files[i], o.ws, o.ws_given, read_options(a));
+        ToneResult m = measure_frame(img, pl.tone);
+        if (causal) {
+            const double dt = i ? (double(shot.frames[i]) - double(shot.frames[i - 1])) / causal->options().fps : 0.0;
+            temporal::apply_target(m.setup, causal->update(temporal::target_of(m.setup), dt, listed_cuts.count(i)));
+        } else if (!planned.empty())
+            temporal::apply_target(m.setup, planned[i]);
+        step("tone-mapping " + shot.files[i]);
+        const PipelineResult r = run_pipeline(pl, std::move(img), &m);
+        for (const std::string& line : r.log)
+            info(line);
+        WriteOptions w = write_options(a, o.depth);
+        display_output(w, pl, r.tone);
+        write_output(*outs[i], r.tone.image, w);
+        info("frame " + std::to_string(shot.frames[i]) + " (" + std::to_string(i + 1) + "/" + std::to_string(n)
+             + "): " + shot.files[i] + " -> " + outs[i]->target() + ", exposure " + fmt_num(std::log2(r.tone.setup.scale))
+             + " stops");
+    }
+    tx.commit();
+    info(operator_info(pl.tone.op).name() + ": " + std::to_string(n) + " frames, " + how + ": " + pattern.text + " -> "
+         + *out);
+    return 0;
+}
+
+}  // namespace otm::cli
