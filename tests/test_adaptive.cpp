@@ -89,7 +89,7 @@ TEST(Night, MesopicWeightIdentityInPhotopicAndContinuous)
     // The night operator on a daylight image equals the photographic operator
     Image day = make_scene("overcast", 48, 32);
     Params night, photo;
-    night.op = OperatorId::Night;
+    night.op = "night";
     const ToneResult a = tonemap_image(day, night, Display::Linear, resolve_calibration(day, std::nullopt), 1);
     const ToneResult b = tonemap_image(day, photo, Display::Linear, resolve_calibration(day, std::nullopt), 1);
     EXPECT_EQ(a.image.rgba, b.image.rgba);
@@ -138,7 +138,7 @@ TEST(Auto, BuiltInScenesGetDifferentDecisionsForTheExpectedReasons)
 
     const Recommendation overcast = recommend(make_scene("overcast", 320, 240));
     EXPECT_EQ(decision(overcast, "tone_curve").value, "normalize");
-    EXPECT_EQ(overcast.params.op, OperatorId::Normalize);
+    EXPECT_EQ(overcast.params.op, "normalize");
     EXPECT_FALSE(overcast.night);
     EXPECT_FALSE(overcast.bloom);
     EXPECT_EQ(decision(overcast, "burn_out").value, "no");

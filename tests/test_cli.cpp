@@ -167,7 +167,7 @@ TEST(Cli, ApplyEveryOperatorAndDisplay)
     const std::string dir = temp_dir("cli_apply");
     ASSERT_EQ(run(quote(cli()) + " scenes -o " + quote(dir) + " --size 64x48").code, 0);
     const std::string in = dir + "/sunlit_interior.exr";
-    for (const char* op : { "gamma", "normalize", "ward94", "reinhard" })
+    for (const std::string op : { "gamma", "normalize", "ward94", "reinhard" })
         for (const char* disp : { "srgb", "gamma", "linear" }) {
             const std::string out = dir + "/" + op + "_" + disp + (std::string(disp) == "linear" ? ".exr" : ".png");
             const RunResult r = run(quote(cli()) + " apply " + quote(in) + " -o " + quote(out) + " --operator " + op

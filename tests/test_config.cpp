@@ -280,7 +280,7 @@ TEST(Reference, WriteOcio21Outputs)
 
 // Real hosts: oiiotool applies our looks and views from --colorconfig (without the plugin, so
 // with each look's default dynamic value)
-TEST(Hosts, OiiotoolOciolookAndOciodisplay)
+TEST(Config, OiiotoolOciolookAndOciodisplay)
 {
     if (run("command -v oiiotool >/dev/null").code != 0)
         GTEST_SKIP() << "oiiotool (openimageio-tools) is not installed";
@@ -317,7 +317,7 @@ TEST(Hosts, OiiotoolOciolookAndOciodisplay)
 
 // Blender 3.4 (Debian `blender`, headless) loads the config, lists our views and looks, and
 // renders an EXR through one of our views to a PNG that matches the engine.
-TEST(Hosts, BlenderListsAndRendersOurViews)
+TEST(Config, BlenderListsAndRendersOurViews)
 {
     if (run("command -v blender >/dev/null").code != 0)
         GTEST_SKIP() << "blender is not installed (apt-get install blender)";
@@ -350,7 +350,7 @@ TEST(Hosts, BlenderListsAndRendersOurViews)
 
 // ociodisplay (Debian opencolorio-tools 2.1) under Xvfb opens a real EXR with our config and
 // one of our views; its screenshot matches the CPU processor for that view.
-TEST(Hosts, OciodisplayScreenshotMatchesCpu)
+TEST(Config, OciodisplayScreenshotMatchesCpu)
 {
     const std::string dir = temp_dir("hosts_ociodisplay");
     const Image scene = make_scene("sunlit_interior", 256, 192);
@@ -397,4 +397,17 @@ TEST(Hosts, OciodisplayScreenshotMatchesCpu)
     // (measured: 0.25 and 0.55 codes; the un-tone-mapped view differs by tens of codes)
     EXPECT_LE(median, 0.5);
     EXPECT_LE(p90, 1.0);
+}
+
+// Hosts open the first view of the first display: a tone-mapped one
+TEST(Config, LandingViewIsToneMapped)
+{
+    auto cfg = OCIO::Config::CreateFromFile(config_path().c_str());
+    EXPECT_STREQ(cfg->getDefaultDisplay(), "sRGB");
+    for (const char* disp : { "sRGB", "Gamma 2.2", "Gamma 1.8" }) {
+        EXPECT_STREQ(cfg->getDefaultView(disp), names::kLandingView) << disp;
+        EXPECT_STREQ(cfg->getDisplayViewLooks(disp, names::kLandingView), names::kLandingView) << disp;
+        EXPECT_STREQ(cfg->getView(disp, cfg->getNumViews(disp) - 1), names::kUntonemappedView) << disp;
+    }
+    EXPECT_NE(std::string(cfg->getDescription()).find("first view"), std::string::npos);
 }

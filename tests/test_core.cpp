@@ -154,7 +154,7 @@ TEST(Normalize, RobustMaxIgnoresOneHotPixel)
     Image img = constant_image(1001, 1, 0.5f, 0.5f, 0.5f);
     img.pixel(500)[0] = img.pixel(500)[1] = img.pixel(500)[2] = 1e6f;
     Params p;
-    p.op = OperatorId::Normalize;
+    p.op = "normalize";
     ToneResult r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
     EXPECT_NEAR(r.setup.scale, 1.0 / 0.5, 1e-6);
     EXPECT_NEAR(r.image.pixel(0)[1], 1.0, 1e-6);
@@ -195,7 +195,7 @@ TEST(Ward94, UsesAbsoluteLuminanceFromCalibration)
     const Calibration cal = resolve_calibration(img, std::nullopt);
     EXPECT_EQ(cal.nits_per_unit, 200.0);
     Params p;
-    p.op = OperatorId::Ward94;
+    p.op = "ward94";
     ToneResult r = tonemap_image(img, p, Display::Linear, cal, 1);
     // By hand (mpmath, 40 digits): Lwa = 0.50001 * 200 = 100.002 cd/m^2, Lda = 50:
     //   m = (1/100) ((1.219 + 50^0.4) / (1.219 + 100.002^0.4))^2.5 = 0.005671880703633837
@@ -390,11 +390,11 @@ TEST(Validate, ExactMessages)
     p.delta = INFINITY;
     EXPECT_EQ(message(p), "--delta: inf is out of range; expected 0 < delta <= 1");
     p = {};
-    p.op = OperatorId::Ward94;
+    p.op = "ward94";
     p.own<Ward94Options>().ld_max = -3;
     EXPECT_EQ(message(p), "--ld-max: -3 is out of range; expected 0 < ld-max <= 10000 cd/m^2");
     p = {};
-    p.op = OperatorId::Normalize;
+    p.op = "normalize";
     p.own<NormalizeOptions>().max_percentile = 0;
     EXPECT_EQ(message(p), "--max-percentile: 0 is out of range; expected 0 < percentile <= 100");
     p = {};
@@ -464,7 +464,7 @@ TEST(Params, EachOperatorReadsItsOwnOptions)
     EXPECT_EQ(message("drago", OptionMap()), "operator: unknown operator 'drago'");
     // A Params whose op was changed by hand after its options were set is an internal error
     p = make_params("ward94", OptionMap({ { "--ld-max", "200" } }));
-    p.op = OperatorId::Reinhard;
+    p.op = "reinhard";
     EXPECT_THROW(validate(p), Error);
 }
 
@@ -544,7 +544,7 @@ TEST(Stats, AllBlackImageIsFinite)
     EXPECT_EQ(s.max, 0.0);
     EXPECT_EQ(s.positive_count, 0u);
     EXPECT_EQ(s.dynamic_range_stops(), 0.0);
-    for (OperatorId op : { OperatorId::Gamma, OperatorId::Normalize, OperatorId::Ward94, OperatorId::Reinhard }) {
+    for (const std::string op : { "gamma", "normalize", "ward94", "reinhard" }) {
         Params p;
         p.op = op;
         ToneResult r = tonemap_image(img, p, Display::SRGB, reference_calibration(), 1);
@@ -661,17 +661,17 @@ TEST(Engine, InPlaceEqualsNewImageBitForBit)
     for (int k = 0; k < 6; ++k)
         img.pixel(size_t(17 * k + 3))[k % 3] = extremes[k];
     for (Display d : { Display::SRGB, Display::Linear, Display::Gamma })
-        for (OperatorId op : { OperatorId::Reinhard, OperatorId::Normalize, OperatorId::Gamma }) {
+        for (const std::string op : { "reinhard", "normalize", "gamma" }) {
             Params p;
             p.op = op;
-            if (op == OperatorId::Reinhard)
+            if (op == "reinhard")
                 p.own<ReinhardOptions>().white_mode = WhiteMode::Max;
             const ToneResult a = tonemap_image(img, p, d, reference_calibration(), 2);
             Image copy = img;
             const ToneResult b = tonemap_image(std::move(copy), p, d, reference_calibration(), 2);
             ASSERT_EQ(a.image.rgba.size(), b.image.rgba.size());
             EXPECT_EQ(std::memcmp(a.image.rgba.data(), b.image.rgba.data(), a.image.rgba.size() * sizeof(float)), 0)
-                << int(d) << " " << int(op);
+                << int(d) << " " << op;
         }
 }
 
@@ -777,7 +777,7 @@ TEST(Engine, OutputAlwaysInDisplayRangeAndMonotone)
         img.pixel(i)[0] = img.pixel(i)[1] = img.pixel(i)[2] = float(std::pow(10.0, i - 30));
     for (const auto& op : operators()) {
         Params p;
-        p.op = op->id();
+        p.op = op->name();
         ToneResult r = tonemap_image(img, p, Display::SRGB, reference_calibration(), 1);
         float prev = -1;
         for (int i = 0; i <= 60; ++i) {
@@ -810,7 +810,7 @@ TEST(Engine, OtherPrimariesUseTheirOwnLuminance)
     Image img = constant_image(1, 1, 0.0f, 1.0f, 0.0f);
     img.chromaticities = acescg_chromaticities();
     Params p;
-    p.op = OperatorId::Normalize;
+    p.op = "normalize";
     p.own<NormalizeOptions>().max_percentile = 100;
     ToneResult r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
     EXPECT_NEAR(r.stats.max, 0.6740817658, 1e-6);

@@ -193,7 +193,7 @@ TEST(Extremes, ExactEngineEveryOperatorAndLook)
         all.push_back(l.params);
     for (const auto& op : operators()) {
         Params p;
-        p.op = op->id();
+        p.op = op->name();
         all.push_back(p);
     }
     Params burn;
@@ -255,7 +255,7 @@ TEST(Extremes, ExactEngineDefaultReinhardOnExtremeFramesByHand)
     //     (to 1e-16), R = 1e10 / Lw * Ld = 0.7173771917158551, G = B = 0;
     //     sRGB 0.86364407482492107, gamma 2.2: 0.85986587002444327
     const Params p;
-    ASSERT_EQ(p.op, OperatorId::Reinhard);
+    ASSERT_EQ(p.op, "reinhard");
     ASSERT_EQ(p.own<ReinhardOptions>().key, 0.18);
     Image c = Image::make(9, 4);
     for (size_t i = 0; i < c.pixel_count(); ++i)
@@ -350,13 +350,13 @@ TEST(Extremes, BloomEveryMethod)
 // display values finite in [0, 1], through sRGB and display-linear
 TEST(Extremes, LocalAdaptation)
 {
-    for (OperatorId op : { OperatorId::Reinhard, OperatorId::Ward94 })
+    for (const std::string op : { "reinhard", "ward94" })
         for (Display d : { Display::SRGB, Display::Linear })
             for (const Image& img : extreme_images()) {
                 Pipeline pl;
                 pl.tone = operator_info(op).defaults();
                 pl.tone.local = true;
-                if (op == OperatorId::Ward94)
+                if (op == "ward94")
                     parse_adapt_radius("3px", pl.tone.own<Ward94Options>());  // the frames are small
 
                 pl.display = d;
@@ -380,7 +380,7 @@ TEST(Extremes, ThroughTheFilePathHalfAndFloat)
                 if (std::string(engine) == "ocio") {
                     std::string look;
                     for (const LookDef& l : all_looks())
-                        if (l.params.op == op->id() && look.empty())
+                        if (l.params.op == op->name() && look.empty())
                             look = l.name;
                     cmd += " --engine ocio --config " + quote(config_path()) + " --look " + quote(look);
                 } else {

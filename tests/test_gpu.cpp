@@ -88,11 +88,7 @@ TEST(GpuLook, CoexistsWithAHostDynamicExposure)
         gpu.set_look_exposure(look_stops);
         OCIO::DynamicPropertyRcPtr e = cpu->getDynamicProperty(OCIO::DYNAMIC_PROPERTY_EXPOSURE);
         OCIO::DynamicPropertyValue::AsDouble(e)->setValue(host_stops);
-        OCIO::DynamicPropertyRcPtr g = cpu->getDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY);
-        auto gp = OCIO::DynamicPropertyValue::AsGradingPrimary(g);
-        OCIO::GradingPrimary v = gp->getValue();
-        v.m_exposure.m_master = look_stops;
-        gp->setValue(v);
+        plugin::set_dynamic_exposure(cpu->getDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY), look_stops);
         Image c = img, out;
         OCIO::PackedImageDesc desc(c.rgba.data(), c.width, c.height, 4);
         cpu->apply(desc);

@@ -155,7 +155,7 @@ TEST(Grades, WriteGradesHoldTheMeasuredScale)
         EXPECT_NEAR(std::exp2(grade), e["scale"].get<double>(), 1e-9 * e["scale"].get<double>());
         // The viewer exposure adds to the neutral grade: the two give the measured scale
         EXPECT_NEAR(e["exposure_stops"].get<double>() + look_default_exposure(l), grade, 1e-9) << name;
-        if (l.params.op == OperatorId::Reinhard) {
+        if (l.params.op == "reinhard") {
             // s = a / L~w (Reinhard 2002 eq. 2), viewer exposure log2(0.18 / L~w) for every key
             nlohmann::json tags;  // the look's own options, as its tag in the config carries them
             l.op().params_to_json(l.params, tags);
@@ -177,7 +177,7 @@ TEST(Grades, WriteGradesHoldTheMeasuredScale)
         EXPECT_NEAR(read_grade_exposure(file.string()), grade, 1e-9) << name;
         const size_t at = text.find("<LogAverage>");
         ASSERT_NE(at, std::string::npos) << text;
-        if (l.params.op == OperatorId::Reinhard) {
+        if (l.params.op == "reinhard") {
             EXPECT_NEAR(std::stod(text.substr(at + 12)), lavg, 1e-6 * lavg);
         }
     }
@@ -333,19 +333,6 @@ TEST(Plugin, MeasurementReplacesTheGradeInEffect)
         << r.output;
 }
 
-// Hosts open the first view of the first display: a tone-mapped one
-TEST(Config, LandingViewIsToneMapped)
-{
-    auto cfg = OCIO::Config::CreateFromFile(config_path().c_str());
-    EXPECT_STREQ(cfg->getDefaultDisplay(), "sRGB");
-    for (const char* disp : { "sRGB", "Gamma 2.2", "Gamma 1.8" }) {
-        EXPECT_STREQ(cfg->getDefaultView(disp), names::kLandingView) << disp;
-        EXPECT_STREQ(cfg->getDisplayViewLooks(disp, names::kLandingView), names::kLandingView) << disp;
-        EXPECT_STREQ(cfg->getView(disp, cfg->getNumViews(disp) - 1), names::kUntonemappedView) << disp;
-    }
-    EXPECT_NE(std::string(cfg->getDescription()).find("first view"), std::string::npos);
-}
-
 // Blender 3.4's view exposure, set to analyze's exposure_stops, reproduces the plugin's result
 // through view "Photographic key 0.18"; so do the grade files with exposure 0
 TEST(Hosts, BlenderViewExposureAndGradesMatchThePlugin)
@@ -464,7 +451,7 @@ TEST(Hosts, OciodisplayExposureMatchesThePlugin)
         std::sort(diff.begin(), diff.end());
         const double median = diff[diff.size() / 2], p90 = diff[size_t(0.9 * double(diff.size()))];
         std::printf("[ ociodisplay ] %s: median %.2f, p90 %.2f 8-bit codes\n", what, median, p90);
-        // As Hosts.OciodisplayScreenshotMatchesCpu: the magnified, bilinear 8-bit drawing holds the
+        // As Config.OciodisplayScreenshotMatchesCpu (test_config.cpp): the magnified, bilinear 8-bit drawing holds the
         // median and the 90th percentile, not the maximum; 2 stops off would be tens of codes
         EXPECT_LE(median, 1.0) << what;
         EXPECT_LE(p90, 1.5) << what;

@@ -90,7 +90,7 @@ Image grey_image(int w, int h, const std::function<double(int, int)>& f)
     return img;
 }
 
-PipelineResult run_local(const Image& img, OperatorId op, bool local, Display d = Display::Linear)
+PipelineResult run_local(const Image& img, const std::string& op, bool local, Display d = Display::Linear)
 {
     Pipeline pl;
     pl.tone = operator_info(op).defaults();
@@ -143,7 +143,7 @@ TEST(Local, GaussiansMatchDirectDoubleConvolution)
 TEST(Local, ConstantImageGivesTheGlobalResult)
 {
     const Image img = grey_image(40, 30, [](int, int) { return 2.5; });
-    for (OperatorId op : { OperatorId::Reinhard, OperatorId::Ward94 }) {
+    for (const std::string op : { "reinhard", "ward94" }) {
         const PipelineResult g = run_local(img, op, false), l = run_local(img, op, true);
         ASSERT_EQ(l.log.size(), 1u);
         for (size_t i = 0; i < img.pixel_count(); ++i)
@@ -151,7 +151,7 @@ TEST(Local, ConstantImageGivesTheGlobalResult)
                 ASSERT_NEAR(l.tone.image.pixel(i)[c], g.tone.image.pixel(i)[c], 1e-6) << operator_info(op).name();
     }
     // And the global result is eq. 3 at the key: L = 0.18 (constant frame), Ld = 0.18 / 1.18
-    const PipelineResult l = run_local(img, OperatorId::Reinhard, true);
+    const PipelineResult l = run_local(img, "reinhard", true);
     EXPECT_NEAR(l.tone.image.pixel(0)[1], 0.18 / 1.18, 2e-6);
 }
 
@@ -193,7 +193,7 @@ TEST(Local, DiscFarFromTheEdgeMatchesTheGlobalCurve)
     // Ward 1994 with the local adaptation luminance: in the disc Lwa is the disc's own delta + Y
     Image img = grey_image(n, n, [&](int x, int y) { return inside(x, y) ? bright : dark; });
     Pipeline pl;
-    pl.tone = operator_info(OperatorId::Ward94).defaults();
+    pl.tone = operator_info("ward94").defaults();
     pl.tone.local = true;
     pl.tone.own<Ward94Options>().adapt_radius = 4;  // px
     pl.tone.own<Ward94Options>().adapt_radius_degrees = false;
@@ -256,7 +256,7 @@ TEST(Local, ColorKeepsChromaticity)
     Image img = grey_image(48, 32, [](int x, int) { return x < 24 ? 0.05 : 20.0; });
     for (size_t i = 0; i < img.pixel_count(); ++i)
         img.pixel(i)[0] *= 1.5f, img.pixel(i)[2] *= 0.5f;
-    const PipelineResult l = run_local(img, OperatorId::Reinhard, true);
+    const PipelineResult l = run_local(img, "reinhard", true);
     for (size_t i = 0; i < img.pixel_count(); ++i) {
         const float* in = img.pixel(i);
         const float* out = l.tone.image.pixel(i);
@@ -269,7 +269,7 @@ TEST(Local, ColorKeepsChromaticity)
 
 TEST(Local, OptionsAndErrors)
 {
-    Params p = operator_info(OperatorId::Ward94).defaults();
+    Params p = operator_info("ward94").defaults();
     Ward94Options& w = p.own<Ward94Options>();
     parse_adapt_radius("0.5deg", w);
     EXPECT_TRUE(w.adapt_radius_degrees);
@@ -279,10 +279,10 @@ TEST(Local, OptionsAndErrors)
     EXPECT_DOUBLE_EQ(w.adapt_radius, 16);
     EXPECT_THROW(parse_adapt_radius("0", w), Error);
     EXPECT_THROW(parse_adapt_radius("2degs", w), Error);
-    p = operator_info(OperatorId::Gamma).defaults();
+    p = operator_info("gamma").defaults();
     p.local = true;
     EXPECT_THROW(validate(p), Error);
-    p = operator_info(OperatorId::Reinhard).defaults();
+    p = operator_info("reinhard").defaults();
     p.local = true;
     p.own<ReinhardOptions>().per_channel = true;  // eq. 9 maps luminance
     EXPECT_THROW(validate(p), Error);
@@ -322,7 +322,7 @@ TEST(Local, AdviceByHand)
         const double lo = wide ? 1e-4 : 0.1, hi = wide ? 1e3 : 0.4;
         const Image img = grey_image(40, 20, [&](int x, int) { return x < 20 ? lo : hi; });
         const ImageStats st = compute_stats(img, luminance_weights(img.chromaticities));  // with percentiles
-        const ToneSetup t = operator_info(OperatorId::Reinhard).resolve(operator_info(OperatorId::Reinhard).defaults(), st,
+        const ToneSetup t = operator_info("reinhard").resolve(operator_info("reinhard").defaults(), st,
                                                                         reference_calibration());
         const LocalAdvice a = advise_local(img, t, st);
         EXPECT_NEAR(a.range_stops, std::log2(hi / lo), 1e-5);

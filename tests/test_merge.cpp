@@ -38,6 +38,13 @@ constexpr int kCode8Tolerance = 1;
 // The same look through our colour space or the base's: both are ACES2065-1 -> Rec.709 matrices
 // from the same 15-digit Bradford numbers, applied in float (about 1e-7 relative)
 constexpr double kSameMatrixTolerance = 1e-5;
+
+// Our looks that the merge adds: every operator's, less the looks that encode for the display
+// themselves (gamma correction)
+size_t tone_mapping_looks()
+{
+    return size_t(std::count_if(all_looks().begin(), all_looks().end(), [](const LookDef& l) { return !l.display_encoded; }));
+}
 // Blender rounds OCIO's float result to 8 bits (0.5 code); both sides are OCIO 2.1's CPU path in
 // float (measured: 0.500)
 constexpr double kBlenderCode8Tolerance = 0.5 + 1e-3;
@@ -199,11 +206,11 @@ TEST(Merge, StudioConfigGetsOnlyAdditions)
             EXPECT_NE(std::string(m->getDisplayViewDescription(d, v)).find("the only tone scale"), std::string::npos);
             EXPECT_NE(std::string(m->getActiveViews()).find(v), std::string::npos) << v << " is not active";
         }
-        EXPECT_EQ(ours, 7u) << d;  // the tone-mapping looks; not the two gamma-correction looks
+        EXPECT_EQ(ours, tone_mapping_looks()) << d;  // not the gamma-correction looks
     }
     // Our looks, in the base's Rec.709 scene-linear space, recognised by their tags
-    EXPECT_EQ(m->getNumLooks(), base->getNumLooks() + 7);
-    EXPECT_EQ(tagged_looks(m).size(), 7u);
+    EXPECT_EQ(m->getNumLooks(), base->getNumLooks() + int(tone_mapping_looks()));
+    EXPECT_EQ(tagged_looks(m).size(), tone_mapping_looks());
     for (const std::string& l : tagged_looks(m)) {
         EXPECT_STREQ(m->getLook(l.c_str())->getProcessSpace(), kBaseLinear709) << l;
         EXPECT_EQ(recognise_look(m, l).name, l);
@@ -315,11 +322,8 @@ TEST(Merge, AdaptiveLooksStaySettable)
     float unset[3] = { 0.72f, 0.72f, 0.72f };
     cpu->applyRGB(unset);
     // What set_look_exposure() does: the GradingPrimary's exposure, less the neutral grade (0)
-    OCIO::DynamicPropertyRcPtr dp = cpu->getDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY);
-    auto gp = OCIO::DynamicPropertyValue::AsGradingPrimary(dp);
-    OCIO::GradingPrimary v = gp->getValue();
-    v.m_exposure.m_master = stops - lp.grade_exposure();
-    gp->setValue(v);
+    plugin::set_dynamic_exposure(cpu->getDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY),
+                                 plugin::dynamic_value_for(stops, lp.grade_exposure()));
     cpu->applyRGB(px);
     const double grey = 0.72 * std::exp2(stops);  // 0.18, to the measurement's precision
     for (int c = 0; c < 3; ++c) {

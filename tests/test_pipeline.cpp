@@ -47,8 +47,8 @@ TEST(Registry, EveryOperatorOnceAndEveryLookOwnedByItsOperator)
     for (const Operator* op : operators()) {
         names.push_back(op->name());
         EXPECT_EQ(find_operator(op->name()), op);
-        EXPECT_EQ(&operator_info(op->id()), op);
-        EXPECT_EQ(op->defaults().op, op->id()) << op->name();
+        EXPECT_EQ(&operator_info(op->name()), op);
+        EXPECT_EQ(op->defaults().op, op->name()) << op->name();
     }
     EXPECT_EQ(names, (std::vector<std::string>{ "gamma", "normalize", "ward94", "reinhard", "night" }));
     EXPECT_EQ(find_operator("drago"), nullptr);
@@ -71,9 +71,9 @@ TEST(Engine, FastPathMatchesTheReferenceForEveryOperator)
     for (const Operator* op : operators())
         for (WhiteMode wm : { WhiteMode::None, WhiteMode::Max }) {
             Params p = op->defaults();
-            if (p.op == OperatorId::Reinhard)
+            if (p.op == "reinhard")
                 p.own<ReinhardOptions>().white_mode = wm;
-            if (p.op == OperatorId::Night) {
+            if (p.op == "night") {
                 p.own<NightOptions>().curve.white_mode = wm;
                 p.own<NightOptions>().weight = 1.0;  // photopic night: the identity map, so the fast path serves it
             }
@@ -91,7 +91,8 @@ TEST(Engine, FastPathMatchesTheReferenceForEveryOperator)
                 EXPECT_EQ(a.pixel(34)[0], 0.0f) << op->name();  // negative: black
             }
         }
-    EXPECT_EQ(fast_setups, 10);  // every operator's luminance-ratio setup has a fast path
+    // Every operator's luminance-ratio setups (both white modes) have a fast path: each ships a kernel
+    EXPECT_EQ(fast_setups, int(2 * operators().size()));
 }
 
 TEST(Config, LooksAreRecognisedFromTheConfigTags)
@@ -121,7 +122,7 @@ TEST(Config, LooksAreRecognisedFromTheConfigTags)
     look->setDescription(desc.c_str());
     edited->addLook(look);
     const LookDef r = recognise_look(edited, "Show bright");
-    EXPECT_EQ(r.params.op, OperatorId::Reinhard);
+    EXPECT_EQ(r.params.op, "reinhard");
     EXPECT_EQ(r.params.own<ReinhardOptions>().key, 0.25);
     // Measured for the tag's key: a 0.18 grey frame gets exposure log2(0.25/0.18)
     Image grey = Image::make(8, 8);
@@ -154,7 +155,7 @@ TEST(Pipeline, NightWithAZeroEffectBloomEqualsNightAlone)
 {
     const Image img = make_scene("night_street", 96, 64);
     Pipeline a;
-    a.tone = operator_info(OperatorId::Night).defaults();
+    a.tone = operator_info("night").defaults();
     a.display = Display::Linear;
     Pipeline b = a;
     BloomOptions bo;
@@ -175,7 +176,7 @@ TEST(Pipeline, DeltaReachesTheAdaptationLuminance)
     Image img = Image::make(2, 1);
     img.pixel(1)[0] = img.pixel(1)[1] = img.pixel(1)[2] = 1e-3f;
     for (double delta : { 1e-5, 1e-2 }) {
-        Params p = operator_info(OperatorId::Night).defaults();
+        Params p = operator_info("night").defaults();
         p.delta = delta;
         p.nits_per_unit = 100.0;
         const ToneResult r = measure(img, p);
@@ -253,9 +254,8 @@ TEST(Cli, OptionsComeFromOneTablePerCommand)
     const RunResult help = run(quote(cli()) + " help");
     for (const Operator* op : operators())
         for (const OptionDoc& d : op->options()) {
-            const std::string flag = d.name();
-            if (flag.find(',') != std::string::npos)
+            if (d.note)
                 continue;  // a row that documents other operators' options
-            EXPECT_NE(help.output.find("  " + d.flag), std::string::npos) << d.flag;
+            EXPECT_NE(help.output.find("  " + d.usage()), std::string::npos) << d.usage();
         }
 }

@@ -23,14 +23,14 @@ std::string exact_args(const LookDef& l)
 {
     const Params& p = l.params;
     std::string a = " --operator " + operator_info(p.op).name();
-    if (p.op == OperatorId::Gamma)
+    if (p.op == "gamma")
         return a + " --gamma " + fmt_full(p.gamma) + " --display gamma";
-    if (p.op == OperatorId::Night) {
+    if (p.op == "night") {
         const NightOptions& n = p.own<NightOptions>();
         a += " --night-weight " + fmt_full(n.weight.value_or(1.0)) + (n.acuity ? "" : " --no-acuity");
     }
-    if (p.op == OperatorId::Reinhard || p.op == OperatorId::Night) {
-        const ReinhardOptions& c = p.op == OperatorId::Night ? p.own<NightOptions>().curve : p.own<ReinhardOptions>();
+    if (p.op == "reinhard" || p.op == "night") {
+        const ReinhardOptions& c = p.op == "night" ? p.own<NightOptions>().curve : p.own<ReinhardOptions>();
         a += " --key " + fmt_full(c.key);
         if (c.white_mode == WhiteMode::Value)
             a += " --white " + fmt_full(c.white);

@@ -198,12 +198,12 @@ TEST(Temporal, EveryFieldUsesTheExposuresDirection)
 
 TEST(Temporal, TargetsOfASetupAndBack)
 {
-    Params p = operator_info(OperatorId::Reinhard).defaults();
+    Params p = operator_info("reinhard").defaults();
     p.own<ReinhardOptions>().white_mode = WhiteMode::Max;
     ImageStats s = reference_stats();
     s.log_average = 0.045;  // key 0.18: s = 4, log2 = 2
     s.max = 8;
-    ToneSetup t = operator_info(OperatorId::Reinhard).resolve(p, s, reference_calibration());
+    ToneSetup t = operator_info("reinhard").resolve(p, s, reference_calibration());
     const Target g = target_of(t);
     EXPECT_NEAR(g.exposure, 2.0, kTol);
     EXPECT_NEAR(g.white, 5.0, kTol);  // white = s max = 32
@@ -215,7 +215,7 @@ TEST(Temporal, TargetsOfASetupAndBack)
     EXPECT_NEAR(t.white, 32.0, 1e-12 * 32);
     // Without --white max the white is not adaptive
     p.own<ReinhardOptions>().white_mode = WhiteMode::None;
-    EXPECT_TRUE(std::isnan(target_of(operator_info(OperatorId::Reinhard).resolve(p, s, reference_calibration())).white));
+    EXPECT_TRUE(std::isnan(target_of(operator_info("reinhard").resolve(p, s, reference_calibration())).white));
 }
 
 TEST(Temporal, OptionRanges)

@@ -235,7 +235,7 @@ LookDef recognise_look(const OCIO::ConstConfigRcPtr& config, const std::string& 
     l.name = name;
     l.id = j.value("id", name);
     l.description = desc.substr(0, at);
-    l.params.op = op->id();
+    l.params.op = op->name();
     if (j.contains("params") && j["params"].is_object())
         op->params_from_json(j["params"], l.params);
     l.display_encoded = !l.adaptive();

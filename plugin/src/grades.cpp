@@ -236,7 +236,7 @@ nlohmann::ordered_json look_measurement_json(const LookDef& look, const plugin::
         j["exposure_stops"] = 0.0;
         return j;
     }
-    j["exposure_stops"] = json_number(ad.exposure - grade_exposure);
+    j["exposure_stops"] = json_number(plugin::dynamic_value_for(ad.exposure, grade_exposure));
     j["look_exposure_stops"] = json_number(ad.exposure);
     j["grade_exposure_stops"] = json_number(grade_exposure);
     j["scale"] = json_number(ad.setup.scale);

@@ -111,10 +111,7 @@ void set_primary(OCIO::DynamicPropertyRcPtr dp, double stops)
 {
     if (!std::isfinite(stops))
         throw std::runtime_error("stops: " + fmt_num(stops) + " is out of range; expected a finite number");
-    auto gp = OCIO::DynamicPropertyValue::AsGradingPrimary(dp);
-    OCIO::GradingPrimary v = gp->getValue();
-    v.m_exposure.m_master = stops;
-    gp->setValue(v);
+    otm::plugin::set_dynamic_exposure(dp, stops);
 }
 }  // namespace
 

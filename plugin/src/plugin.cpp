@@ -69,11 +69,21 @@ void LookProcessor::set_exposure(double stops)
                     + "': the processor has no dynamic exposure (a gamma look, or optimisation flags such as "
                       "OPTIMIZATION_DRAFT / OCIO_OPTIMIZATION_FLAGS stripped it)");
     OCIO::GradingPrimary v = dynamic_->getValue();
-    v.m_exposure.m_master = stops - grade_exposure_;  // the grade, then this: `stops` in all
+    v.m_exposure.m_master = dynamic_value_for(stops, grade_exposure_);  // the grade, then this: `stops` in all
     dynamic_->setValue(v);
 }
 
 double LookProcessor::dynamic_value() const { return dynamic_ ? dynamic_->getValue().m_exposure.m_master : 0.0; }
+
+void set_dynamic_exposure(OCIO::DynamicPropertyRcPtr dp, double stops)
+{
+    const auto gp = OCIO::DynamicPropertyValue::AsGradingPrimary(dp);
+    if (!gp)
+        throw Error("internal: the dynamic property is not a GradingPrimary");
+    OCIO::GradingPrimary v = gp->getValue();
+    v.m_exposure.m_master = stops;
+    gp->setValue(v);
+}
 
 double LookProcessor::exposure() const { return grade_exposure_ + dynamic_value(); }
 

@@ -34,6 +34,15 @@ namespace otm::plugin {
 
 namespace OCIO = OCIO_NAMESPACE;
 
+// Sets the master exposure (stops) of a look's dynamic GradingPrimary property (linear style):
+// the one place that writes it, for the plugin, the host API, the benchmarks and the tests' CPU
+// and GPU harnesses. Throws otm::Error for a property of another type.
+void set_dynamic_exposure(OCIO::DynamicPropertyRcPtr dp, double stops);
+// What the look's dynamic exposure is set to so that it and the look's grade (applied after it,
+// `grade_stops`) together make the measured exposure: the measurement replaces the grade, the
+// two never compound.
+inline double dynamic_value_for(double measured_stops, double grade_stops) { return measured_stops - grade_stops; }
+
 struct Adaptation {
     double exposure = 0.0;  // stops: the dynamic value, log2(scale)
     ToneSetup setup;        // scale and white, as the exact engine resolves them

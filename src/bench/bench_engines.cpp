@@ -220,11 +220,8 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
         {
             auto cpu = lp.processor()->getOptimizedCPUProcessor(OCIO::BIT_DEPTH_F16, OCIO::BIT_DEPTH_F32, OCIO::OPTIMIZATION_DEFAULT);
             if (lp.is_adaptive()) {
-                OCIO::DynamicPropertyRcPtr prop = cpu->getDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY);
-                auto dp = OCIO::DynamicPropertyValue::AsGradingPrimary(prop);
-                OCIO::GradingPrimary v = dp->getValue();
-                v.m_exposure.m_master = ad.exposure - lp.grade_exposure();  // with the look's grade
-                dp->setValue(v);
+                plugin::set_dynamic_exposure(cpu->getDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY),
+                                             plugin::dynamic_value_for(ad.exposure, lp.grade_exposure()));
             }
             std::vector<half> hin(img.rgba.size());
             for (size_t i = 0; i < hin.size(); ++i)

@@ -67,7 +67,7 @@ int bench_local(const std::string& out_md, const std::string& work, bool quick)
        << ", all threads. Medians of " << reps << " runs, global and local alternating.\n\n";
 
     // Ours, in process: the whole pipeline (statistics, resolve, local, tone map, sRGB) on the frame
-    auto pipeline = [&](OperatorId op, bool local) {
+    auto pipeline = [&](const std::string& op, bool local) {
         Pipeline pl;
         pl.tone = operator_info(op).defaults();
         pl.tone.local = local;
@@ -78,10 +78,10 @@ int bench_local(const std::string& out_md, const std::string& work, bool quick)
                                    timed([&] { Image c(frame); }) });
     std::vector<double> rg, rl, wg, wl;
     for (int i = 0; i < reps; ++i) {
-        rg.push_back(pipeline(OperatorId::Reinhard, false) - copy_t);
-        rl.push_back(pipeline(OperatorId::Reinhard, true) - copy_t);
-        wg.push_back(pipeline(OperatorId::Ward94, false) - copy_t);
-        wl.push_back(pipeline(OperatorId::Ward94, true) - copy_t);
+        rg.push_back(pipeline("reinhard", false) - copy_t);
+        rl.push_back(pipeline("reinhard", true) - copy_t);
+        wg.push_back(pipeline("ward94", false) - copy_t);
+        wl.push_back(pipeline("ward94", true) - copy_t);
         std::fprintf(stderr, "bench local: ours run %d of %d\n", i + 1, reps);
     }
     // pfstmo_reinhard02 on the same frame (pfsin's stream written once; its read and write of the

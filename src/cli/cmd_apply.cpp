@@ -11,7 +11,7 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, OutputFil
     if (!look_name)
         throw UsageError("--look: required with --engine ocio; see 'ocio-tonemap list' for the looks");
     if (o.params.gamut == GamutPolicy::Scale || o.params.gamut == GamutPolicy::Desaturate)
-        throw UsageError(std::string("--gamut: ") + (o.params.gamut == GamutPolicy::Scale ? "scale" : "desaturate")
+        throw UsageError(std::string("--gamut: ") + gamut_names().name(o.params.gamut)
                     + " is not available with --engine ocio (an OCIO display clips each channel); expected clip "
                       "or none, or --engine exact");
     if (o.auto_operator)
@@ -156,15 +156,7 @@ int cmd_apply(int argc, char** argv)
             std::snprintf(line, sizeof line, "auto: %-10s %-12s %s", d.name.c_str(), d.value.c_str(), d.reason.c_str());
             info(line);
         }
-        // The policy picks the operator and its parameters; the user's other options stay
-        Params t = rec->params;
-        t.gamma = o.params.gamma;
-        t.gamut = o.params.gamut;
-        t.nits_per_unit = o.params.nits_per_unit;
-        t.fov_degrees = o.params.fov_degrees;
-        for (const Params& given : o.auto_given)
-            if (given.op == t.op)
-                operator_info(t.op).keep_under_auto(given, t);
+        const Params t = auto_params(*rec, o.params, o.auto_given);
         pl.tone = t;
         if (rec->bloom && !pl.bloom) {
             BloomOptions bo = rec->bloom_options;

@@ -8,7 +8,7 @@ int cmd_list(int, char**)
     for (const Operator* op : operators()) {
         std::printf("%-10s %s\n", op->name().c_str(), op->summary().c_str());
         for (const auto& o : op->options())
-            std::printf("    %-26s default %-10s range %-20s %s\n", o.flag.c_str(), o.default_value.c_str(),
+            std::printf("    %-26s default %-10s range %-20s %s\n", o.usage().c_str(), o.default_value.c_str(),
                         o.range.c_str(), o.help.c_str());
     }
     std::printf("\nlooks in the OCIO config (%s):\n", config_name().c_str());

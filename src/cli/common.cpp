@@ -35,14 +35,10 @@ Options parse_options_unchecked(const Args& a)
     }
     if (auto d = a.str("--display")) {
         o.display_given = true;
-        if (*d == "srgb")
-            o.display = Display::SRGB;
-        else if (*d == "gamma")
-            o.display = Display::Gamma;
-        else if (*d == "linear")
-            o.display = Display::Linear;
-        else
-            throw UsageError("--display: unknown display '" + *d + "'; expected srgb, gamma or linear");
+        const std::optional<Display> v = display_names().parse(*d);
+        if (!v)
+            throw UsageError("--display: unknown display '" + *d + "'; expected " + display_names().list());
+        o.display = *v;
     }
     if (!o.display_given && operator_info(p.op).is_display_encoding())
         o.display = Display::Gamma;
@@ -51,33 +47,21 @@ Options parse_options_unchecked(const Args& a)
     if (auto ws = a.str("--working-space")) {
         auto w = parse_working_space(*ws);
         if (!w)
-            throw UsageError("--working-space: unknown space '" + *ws + "'; expected rec709 or acescg");
+            throw UsageError("--working-space: unknown space '" + *ws + "'; expected " + working_space_names().list());
         o.ws = *w;
         o.ws_given = true;
     }
     if (auto g = a.str("--gamut")) {
-        if (*g == "clip")
-            p.gamut = GamutPolicy::Clip;
-        else if (*g == "scale")
-            p.gamut = GamutPolicy::Scale;
-        else if (*g == "desaturate")
-            p.gamut = GamutPolicy::Desaturate;
-        else if (*g == "none")
-            p.gamut = GamutPolicy::None;
-        else
-            throw UsageError("--gamut: unknown policy '" + *g + "'; expected clip, scale, desaturate or none");
+        const std::optional<GamutPolicy> v = gamut_names().parse(*g);
+        if (!v)
+            throw UsageError("--gamut: unknown policy '" + *g + "'; expected " + gamut_names().list());
+        p.gamut = *v;
     }
     if (auto d = a.str("--depth")) {
-        if (*d == "8")
-            o.depth = PixelDepth::UInt8;
-        else if (*d == "16")
-            o.depth = PixelDepth::UInt16;
-        else if (*d == "half")
-            o.depth = PixelDepth::Half;
-        else if (*d == "float")
-            o.depth = PixelDepth::Float;
-        else
-            throw UsageError("--depth: unknown depth '" + *d + "'; expected 8, 16, half or float");
+        const std::optional<PixelDepth> v = depth_names().parse(*d);
+        if (!v)
+            throw UsageError("--depth: unknown depth '" + *d + "'; expected " + depth_names().list());
+        o.depth = *v;
     }
     // The shared options and the operator's own, each read by the code that uses it; under
     // auto, every operator reads the command line (for its validation and keep_under_auto)
@@ -85,15 +69,11 @@ Options parse_options_unchecked(const Args& a)
     set_options(values, p);
     validate(p);
     std::vector<std::string> read = values.read();
-    if (o.auto_operator)
-        for (const Operator* op : operators()) {
-            Params q = op->defaults();
-            const ArgValues mine(a);
-            op->set_options(mine, q);
-            op->validate(q);
-            read.insert(read.end(), mine.read().begin(), mine.read().end());
-            o.auto_given.push_back(std::move(q));
-        }
+    if (o.auto_operator) {
+        const ArgValues mine(a);
+        o.auto_given = auto_given_params(mine);
+        read.insert(read.end(), mine.read().begin(), mine.read().end());
+    }
     // An operator option that no one read belongs to another operator
     try {
         refuse_unread_options(values, read, operator_info(p.op).name());
@@ -139,7 +119,7 @@ BloomOptions parse_bloom(const Args& a, const std::string& prefix)
     if (auto m = a.str(prefix + "method")) {
         auto pm = parse_bloom_method(*m);
         if (!pm)
-            throw UsageError(prefix + "method: unknown method '" + *m + "'; expected direct, fft or fast");
+            throw UsageError(prefix + "method: unknown method '" + *m + "'; expected " + bloom_method_names().list());
         b.method = *pm;
     }
     if (auto m = a.num(prefix + "mix"))

@@ -76,7 +76,7 @@ temporal::Options parse_temporal(const Args& a, double fps)
 {
     temporal::Options t;
     if (auto m = a.str("--temporal"); m && !temporal::parse_mode(*m, t.mode))
-        throw UsageError("--temporal: unknown mode '" + *m + "'; expected none, causal or centered");
+        throw UsageError("--temporal: unknown mode '" + *m + "'; expected " + temporal::mode_names().list());
     if (auto v = a.num("--adapt-up"))
         t.adapt_up = *v;
     if (auto v = a.num("--adapt-down"))

@@ -26,14 +26,14 @@ Chromaticities rec709_chromaticities() { return { 0.64, 0.33, 0.30, 0.60, 0.15, 
 Chromaticities acescg_chromaticities() { return { 0.713, 0.293, 0.165, 0.830, 0.128, 0.044, 0.32168, 0.33767 }; }
 Chromaticities ap0_chromaticities() { return { 0.7347, 0.2653, 0.0, 1.0, 0.0001, -0.077, 0.32168, 0.33767 }; }
 
-std::optional<WorkingSpace> parse_working_space(const std::string& name)
+const Names<WorkingSpace>& working_space_names()
 {
-    if (name == "rec709" || name == "srgb")
-        return WorkingSpace::Rec709;
-    if (name == "acescg")
-        return WorkingSpace::ACEScg;
-    return std::nullopt;
+    static const Names<WorkingSpace> names{ { { WorkingSpace::Rec709, "rec709" }, { WorkingSpace::ACEScg, "acescg" } },
+                                            { { WorkingSpace::Rec709, "srgb" } } };
+    return names;
 }
+
+std::optional<WorkingSpace> parse_working_space(const std::string& name) { return working_space_names().parse(name); }
 
 Chromaticities chromaticities_of(WorkingSpace ws)
 {

@@ -13,6 +13,8 @@
 //   (Lam 1985; as in ACES and OpenColorIO-Config-ACES).
 #pragma once
 
+#include "util/names.h"
+
 #include <array>
 #include <optional>
 #include <string>
@@ -40,6 +42,7 @@ Chromaticities ap0_chromaticities();
 
 enum class WorkingSpace { Rec709, ACEScg };
 // "rec709" | "acescg"; returns std::nullopt for any other name.
+const Names<WorkingSpace>& working_space_names();  // rec709 (alias srgb), acescg
 std::optional<WorkingSpace> parse_working_space(const std::string& name);
 Chromaticities chromaticities_of(WorkingSpace ws);
 

@@ -104,4 +104,30 @@ nlohmann::ordered_json Recommendation::to_json() const
 
 std::string Recommendation::json() const { return to_json().dump(2) + "\n"; }
 
+std::vector<Params> auto_given_params(const OptionValues& v)
+{
+    std::vector<Params> given;
+    for (const Operator* op : operators()) {
+        Params q = op->defaults();
+        op->set_options(v, q);
+        op->validate(q);
+        given.push_back(std::move(q));
+    }
+    return given;
+}
+
+Params auto_params(const Recommendation& rec, const Params& user, const std::vector<Params>& given)
+{
+    // The policy picks the operator and its parameters; the user's other options stay
+    Params t = rec.params;
+    t.gamma = user.gamma;
+    t.gamut = user.gamut;
+    t.nits_per_unit = user.nits_per_unit;
+    t.fov_degrees = user.fov_degrees;
+    for (const Params& g : given)
+        if (g.op == t.op)
+            operator_info(t.op).keep_under_auto(g, t);
+    return t;
+}
+
 }  // namespace otm

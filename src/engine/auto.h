@@ -53,4 +53,15 @@ struct Recommendation {
 Recommendation recommend(const Image& img, std::optional<double> nits_per_unit = std::nullopt,
                          double delta = kDefaultDelta, int nthreads = 0);
 
+// Each operator's defaults with the options `v` gives, read by that operator and validated:
+// what keep_under_auto takes the user's own options from. Throws otm::Error naming an option
+// out of range for any operator.
+std::vector<Params> auto_given_params(const OptionValues& v);
+
+// What `--operator auto` runs: the policy's operator and parameters (rec.params), with the
+// user's shared options of `user` (display gamma, gamut policy, calibration, field of view) and,
+// for the operator picked, the options it keeps from the user's (Operator::keep_under_auto, e.g.
+// night's noise, seed and acuity; `given`: auto_given_params).
+Params auto_params(const Recommendation& rec, const Params& user, const std::vector<Params>& given = {});
+
 }  // namespace otm

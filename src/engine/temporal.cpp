@@ -37,22 +37,20 @@ void validate(const Options& o)
     check_range(o.fps > 0 && o.fps <= kMaxFps, "--fps", o.fps, "0 < fps <= 1000");
 }
 
-std::string mode_name(Mode m)
+const Names<Mode>& mode_names()
 {
-    return m == Mode::None ? "none" : m == Mode::Causal ? "causal" : "centered";
+    static const Names<Mode> names{ { Mode::None, "none" }, { Mode::Causal, "causal" }, { Mode::Centered, "centered" } };
+    return names;
 }
+
+std::string mode_name(Mode m) { return mode_names().name(m); }
 
 bool parse_mode(const std::string& s, Mode& m)
 {
-    if (s == "none")
-        m = Mode::None;
-    else if (s == "causal")
-        m = Mode::Causal;
-    else if (s == "centered")
-        m = Mode::Centered;
-    else
-        return false;
-    return true;
+    const std::optional<Mode> p = mode_names().parse(s);
+    if (p)
+        m = *p;
+    return bool(p);
 }
 
 double smooth(double state, double target, double dt, double tau)

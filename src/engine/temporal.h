@@ -39,6 +39,7 @@
 #pragma once
 
 #include "operators/operator.h"
+#include "util/names.h"
 
 #include <cstdint>
 #include <limits>
@@ -76,6 +77,7 @@ struct Options {
 // value and the range.
 void validate(const Options& o);
 // "none", "causal", "centered"; parse returns false for anything else.
+const Names<Mode>& mode_names();
 std::string mode_name(Mode m);
 bool parse_mode(const std::string& s, Mode& m);
 

@@ -247,4 +247,10 @@ std::function<double(double)> display_to_scene(const ToneSetup& t)
     return [t](double ld) { return t.inverse_curve(ld) / t.scale; };
 }
 
+const Names<Display>& display_names()
+{
+    static const Names<Display> names{ { Display::SRGB, "srgb" }, { Display::Gamma, "gamma" }, { Display::Linear, "linear" } };
+    return names;
+}
+
 }  // namespace otm

@@ -20,12 +20,14 @@
 #include "core/stats.h"
 #include "operators/operator.h"
 #include "operators/registry.h"
+#include "util/names.h"
 
 #include <functional>
 
 namespace otm {
 
 enum class Display { SRGB, Gamma, Linear };
+const Names<Display>& display_names();  // srgb, gamma, linear (--display)
 
 struct ToneResult {
     Image image;        // display-linear or encoded, see tonemap_image

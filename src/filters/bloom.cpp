@@ -17,21 +17,16 @@
 
 namespace otm {
 
-std::optional<BloomMethod> parse_bloom_method(const std::string& n)
+const Names<BloomMethod>& bloom_method_names()
 {
-    if (n == "direct")
-        return BloomMethod::Direct;
-    if (n == "fft")
-        return BloomMethod::FFT;
-    if (n == "fast")
-        return BloomMethod::Fast;
-    return std::nullopt;
+    static const Names<BloomMethod> names{ { BloomMethod::Direct, "direct" }, { BloomMethod::FFT, "fft" },
+                                           { BloomMethod::Fast, "fast" } };
+    return names;
 }
 
-const char* bloom_method_name(BloomMethod m)
-{
-    return m == BloomMethod::Direct ? "direct" : m == BloomMethod::FFT ? "fft" : "fast";
-}
+std::optional<BloomMethod> parse_bloom_method(const std::string& n) { return bloom_method_names().parse(n); }
+
+const char* bloom_method_name(BloomMethod m) { return bloom_method_names().name(m); }
 
 double bloom_kernel(double d, double r)
 {

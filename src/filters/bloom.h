@@ -41,6 +41,7 @@
 #pragma once
 
 #include "core/image.h"
+#include "util/names.h"
 
 #include <functional>
 #include <optional>
@@ -50,6 +51,7 @@
 namespace otm {
 
 enum class BloomMethod { Direct, FFT, Fast };
+const Names<BloomMethod>& bloom_method_names();
 std::optional<BloomMethod> parse_bloom_method(const std::string& name);
 const char* bloom_method_name(BloomMethod m);
 

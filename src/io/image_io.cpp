@@ -1024,4 +1024,11 @@ std::vector<std::string> BandWriter::close()
     return s_->plan.notes;
 }
 
+const Names<PixelDepth>& depth_names()
+{
+    static const Names<PixelDepth> names{ { PixelDepth::UInt8, "8" }, { PixelDepth::UInt16, "16" },
+                                          { PixelDepth::Half, "half" }, { PixelDepth::Float, "float" } };
+    return names;
+}
+
 }  // namespace otm

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "core/image.h"
+#include "util/names.h"
 
 #include <optional>
 #include <string>
@@ -50,6 +51,7 @@ struct FileInfo {
 std::optional<FileInfo> file_info(const Image& img);
 
 enum class PixelDepth { Auto, UInt8, UInt16, Half, Float };
+const Names<PixelDepth>& depth_names();  // 8, 16, half, float (--depth; Auto is the default, unnamed)
 
 using AttributeValue = std::variant<std::string, double>;
 

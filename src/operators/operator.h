@@ -18,6 +18,7 @@
 
 #include "core/stats.h"
 #include "operators/package.h"
+#include "util/names.h"
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -36,8 +37,6 @@ namespace otm {
 
 class Operator;
 
-// The registry's keys (operators/registry.cpp lists one entry per operator).
-enum class OperatorId { Gamma, Normalize, Ward94, Reinhard, Night };
 // What happens to a display-linear channel above 1 (or below 0) after the colour step.
 //   clip:        clamp each channel to [0, 1] (what every OCIO display does; the default)
 //   scale:       divide RGB by its largest channel when above 1 (keeps hue and RGB ratios, dims)
@@ -45,6 +44,7 @@ enum class OperatorId { Gamma, Normalize, Ward94, Reinhard, Night };
 //   none:        leave display-linear values above 1 as they are (for --display linear EXRs
 //                that another tool will grade; what pfstools writes)
 enum class GamutPolicy { Clip, Scale, Desaturate, None };
+const Names<GamutPolicy>& gamut_names();  // clip, scale, desaturate, none (--gamut)
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -54,7 +54,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Hosts and the CLI set options by flag (set_options, operators/registry.h) or by the look
 // tags' JSON (Operator::params_from_json); code that knows the operator uses own<T>().
 struct Params {
-    OperatorId op = OperatorId::Reinhard;
+    // The operator, by its registry name (Operator::name(); operators/registry.cpp lists them)
+    std::string op = "reinhard";
     // Shared by every operator and by the pipeline's steps
     double gamma = 2.2;                   // the `--display gamma` exponent, and the gamma operator's g, [1, 3]
     double delta = kDefaultDelta;         // log-average delta in (0, 1] (every log-average statistic)
@@ -210,10 +211,15 @@ struct LookDef {
     bool adaptive() const;    // whether the package has a dynamic scale for the plugin to set
 };
 
+// One of an operator's options, as the usage text, `list` and the refusal of another operator's
+// options read it (the CLI's option tables take flag and metavar as they are).
 struct OptionDoc {
-    std::string flag, default_value, range, help;  // flag: "--key A|auto", or "--key, --delta" (a note)
-    // The flag alone: "--key A|auto" -> "--key" ("--key," for a note row, which no one gives)
-    std::string name() const { return flag.substr(0, flag.find(' ')); }
+    std::string flag;     // "--key"; for a note row, the options it documents: "--key, --delta, --white"
+    std::string metavar;  // "A|auto"; empty for a flag without a value (and for a note)
+    std::string default_value, range, help;
+    bool note = false;    // a row about other operators' options (night's "as reinhard"), which no one gives
+    // "--key A|auto"
+    std::string usage() const { return metavar.empty() ? flag : flag + " " + metavar; }
 };
 
 // One decision of the auto policy: what was chosen and why, with the numbers.
@@ -248,15 +254,14 @@ struct KernelArgs {
 class Operator {
 public:
     virtual ~Operator() = default;
-    virtual OperatorId id() const = 0;
-    virtual std::string name() const = 0;     // CLI name and the config's look-tag operator
+    virtual std::string name() const = 0;     // registry key, CLI name and the config's look-tag operator
     virtual std::string summary() const = 0;  // one line, with its citation
     virtual std::vector<OptionDoc> options() const = 0;
     // The parameters `--operator NAME` starts from (its own defaults, then the options given).
     virtual Params defaults() const
     {
         Params p;
-        p.op = id();
+        p.op = name();
         return p;
     }
     // True for an operator that is itself a display encoding (gamma correction): `apply` then
@@ -302,20 +307,28 @@ public:
     virtual bool resolves_from_statistics() const { return true; }
 
     // The curve f in double precision (the reference) and its inverse: the scaled L with
-    // f(L) = Ld, or +Inf when f never reaches Ld. Default: the identity (values above 1 clip).
-    virtual double curve(const ToneSetup&, double L) const;
-    virtual double inverse_curve(const ToneSetup&, double Ld) const;
+    // f(L) = Ld, or +Inf when f never reaches Ld. An operator whose map is its scale alone
+    // derives from ScaleOnlyOperator (below), which gives the identity.
+    virtual double curve(const ToneSetup&, double L) const = 0;
+    virtual double inverse_curve(const ToneSetup&, double Ld) const = 0;
     // Per-pixel map before the curve, on finite non-negative working-space RGB (night).
     virtual void premap(const ToneSetup&, double /*rgb*/[3]) const {}
 
-    // The fast path: whether `fast_block` serves this setup (luminance-ratio colour, no pre-map).
-    virtual bool has_fast_path(const ToneSetup& t) const;
+    // The fast path: whether `fast_block` serves this setup. None unless the operator gives a
+    // kernel: the default is false, so the engine runs the reference for an operator that has
+    // no fast_block of its own. An operator with a kernel usually returns
+    // luminance_ratio_setup(t) (luminance-ratio colour, no pre-map).
+    virtual bool has_fast_path(const ToneSetup&) const { return false; }
     // Luminance-ratio tone mapping of n RGBA pixels `in` to `out` (no overlap) in float:
     // C_d = C k(L), k = f(L)/Y. big[i] := 1 where the float path cannot hold the pixel (s Y at
     // or above kFloatLimit: +Inf, overflow, a huge scale); the engine redoes those in double.
-    // Returns whether any pixel is flagged. Default: the identity curve, k = s.
+    // Returns whether any pixel is flagged. Called only where has_fast_path(t); the default
+    // throws (an operator that claims a fast path gives its kernel).
     virtual bool fast_block(const ToneSetup& t, const KernelArgs& a, const float* in, float* out, int n,
                             uint32_t* big) const;
+    // Whether a setup is one the luminance-ratio kernels serve: one luminance ratio for the
+    // three channels (not per channel) and no saturation exponent.
+    static bool luminance_ratio_setup(const ToneSetup& t);
     static constexpr float kFloatLimit = 1e18f;
 
     virtual std::vector<LookDef> looks() const = 0;
@@ -337,6 +350,17 @@ public:
     // The options the user gave that the auto policy keeps when it picks this operator (those
     // it does not choose itself, e.g. night's noise and seed): from `given` into `picked`.
     virtual void keep_under_auto(const Params& /*given*/, Params& /*picked*/) const {}
+};
+
+// An operator whose map is its image-adaptive scale alone (Ld = s Y: normalisation, Ward
+// 1994, gamma's linear part): the identity curve, its inverse, and the float kernel k = s.
+class ScaleOnlyOperator : public Operator {
+public:
+    double curve(const ToneSetup&, double L) const override;
+    double inverse_curve(const ToneSetup&, double Ld) const override;
+    bool has_fast_path(const ToneSetup& t) const override { return luminance_ratio_setup(t); }
+    bool fast_block(const ToneSetup& t, const KernelArgs& a, const float* in, float* out, int n,
+                    uint32_t* big) const override;
 };
 
 // The scene a look assumes when no plugin measured the image: log-average 0.18, maximum and

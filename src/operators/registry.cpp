@@ -29,12 +29,11 @@ const std::vector<const Operator*>& operators()
 
 const Operator& default_operator() { return operator_info(Params{}.op); }
 
-const Operator& operator_info(OperatorId id)
+const Operator& operator_info(const std::string& name)
 {
-    for (const Operator* op : operators())
-        if (op->id() == id)
-            return *op;
-    throw Error("internal: operator id not registered");
+    if (const Operator* op = find_operator(name))
+        return *op;
+    throw Error("internal: operator '" + name + "' is not registered");
 }
 
 const Operator* find_operator(const std::string& name)
@@ -117,13 +116,13 @@ void refuse_unread_options(const OptionValues& v, const std::vector<std::string>
 {
     for (const Operator* o : operators())
         for (const OptionDoc& d : o->options()) {
-            const std::string flag = d.name();
-            if (!(v.text(flag) || v.given(flag)) || std::find(read.begin(), read.end(), flag) != read.end())
+            const std::string& flag = d.flag;
+            if (d.note || !(v.text(flag) || v.given(flag)) || std::find(read.begin(), read.end(), flag) != read.end())
                 continue;
             std::vector<std::string> owners;
             for (const Operator* other : operators())
                 for (const OptionDoc& od : other->options())
-                    if (od.name() == flag)
+                    if (!od.note && od.flag == flag)
                         owners.push_back(other->name());
             throw Error(flag + ": not an option of operator '" + op + "'; it is " + OIIO::Strutil::join(owners, " and ")
                         + "'s");
@@ -228,14 +227,19 @@ std::string Operator::local_luminance(const Params&, const ToneSetup&, const Ima
     throw Error("--local: operator '" + name() + "' has no local variant");
 }
 
-double Operator::curve(const ToneSetup&, double L) const { return L > 0 ? L : 0.0; }
+double ScaleOnlyOperator::curve(const ToneSetup&, double L) const { return L > 0 ? L : 0.0; }
 
-double Operator::inverse_curve(const ToneSetup&, double Ld) const { return Ld > 0 ? Ld : 0.0; }
+double ScaleOnlyOperator::inverse_curve(const ToneSetup&, double Ld) const { return Ld > 0 ? Ld : 0.0; }
 
-bool Operator::has_fast_path(const ToneSetup& t) const { return !t.per_channel && t.saturation == 1.0; }
+bool Operator::luminance_ratio_setup(const ToneSetup& t) { return !t.per_channel && t.saturation == 1.0; }
 
-bool Operator::fast_block(const ToneSetup& t, const KernelArgs& a, const float* in, float* out, int n,
-                          uint32_t* big) const
+bool Operator::fast_block(const ToneSetup&, const KernelArgs&, const float*, float*, int, uint32_t*) const
+{
+    throw Error("internal: operator '" + name() + "' claims a fast path but gives no kernel (fast_block)");
+}
+
+bool ScaleOnlyOperator::fast_block(const ToneSetup& t, const KernelArgs& a, const float* in, float* out, int n,
+                                   uint32_t* big) const
 {
     const float s = float(t.scale);
     return ratio_block(in, out, n, a, big, [s](float) { return s; }, s);
@@ -315,6 +319,13 @@ std::vector<PackStep> pack_to_xyY()
 std::vector<PackStep> pack_from_xyY()
 {
     return { pack_step(PackStep::Kind::FromxyY), pack_matrix(invert(rgb_to_xyz(rec709_chromaticities()))) };
+}
+
+const Names<GamutPolicy>& gamut_names()
+{
+    static const Names<GamutPolicy> names{ { GamutPolicy::Clip, "clip" }, { GamutPolicy::Scale, "scale" },
+                                           { GamutPolicy::Desaturate, "desaturate" }, { GamutPolicy::None, "none" } };
+    return names;
 }
 
 }  // namespace otm

@@ -11,7 +11,8 @@ namespace otm {
 
 // Every operator, in registry order.
 const std::vector<const Operator*>& operators();
-const Operator& operator_info(OperatorId id);
+// By registry name; throws otm::Error for a name that is not registered.
+const Operator& operator_info(const std::string& name);
 // By CLI name; nullptr when none has it.
 const Operator* find_operator(const std::string& name);
 // The operator `apply` runs when --operator is not given.

@@ -20,14 +20,12 @@ OptionTable operator_options()
     OptionTable t;
     for (const Operator* op : operators())
         for (const OptionDoc& d : op->options()) {
-            // "--key A|auto" -> flag and metavar; rows that only document others ("--key, --delta") are skipped
-            const std::string flag = d.name();
-            if (flag.find(',') != std::string::npos)
+            // Rows that only document others' options ("--key, --delta") are no options
+            if (d.note)
                 continue;
-            const std::string meta = flag.size() < d.flag.size() ? d.flag.substr(flag.size() + 1) : "";
             const std::string range = d.range.empty() ? "" : ", " + d.range;
             const std::string def = d.default_value.empty() ? "" : " [" + d.default_value + "]";
-            t.push_back({ flag, meta, op->name() + ": " + d.help + range + def });
+            t.push_back({ d.flag, d.metavar, op->name() + ": " + d.help + range + def });
         }
     return t;
 }

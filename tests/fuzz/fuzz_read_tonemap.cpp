@@ -34,7 +34,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
             return 0;
         for (const auto& op : otm::operators()) {
             otm::Params p;
-            p.op = op->id();
+            p.op = op->name();
             otm::tonemap_image(img, p, otm::Display::SRGB, otm::resolve_calibration(img, std::nullopt), 1);
         }
         if (img.pixel_count() <= 4096) {

@@ -1,5 +1,7 @@
 #include "gpu/gpu.h"
 
+#include "plugin.h"
+
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/osmesa.h>
 #include <GL/gl.h>
@@ -155,11 +157,7 @@ bool GpuRenderer::has_dynamic(OCIO::DynamicPropertyType type) const { return imp
 
 void GpuRenderer::set_look_exposure(double stops)
 {
-    auto dp = impl_->desc->getDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY);
-    auto gp = OCIO::DynamicPropertyValue::AsGradingPrimary(dp);
-    OCIO::GradingPrimary v = gp->getValue();
-    v.m_exposure.m_master = stops;
-    gp->setValue(v);
+    set_dynamic_exposure(impl_->desc->getDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY), stops);
 }
 
 void GpuRenderer::set_host_exposure(double stops)

@@ -9,9 +9,8 @@ namespace otm {
 
 namespace {
 
-class GammaOperator final : public Operator {
+class GammaOperator final : public ScaleOnlyOperator {
 public:
-    OperatorId id() const override { return OperatorId::Gamma; }
     std::string name() const override { return "gamma"; }
     std::string summary() const override
     {
@@ -19,7 +18,7 @@ public:
     }
     std::vector<OptionDoc> options() const override
     {
-        return { { "--gamma G", fmt_num(kDefaultGamma), "[1, 3]", "display exponent g" } };
+        return { { "--gamma", "G", fmt_num(kDefaultGamma), "[1, 3]", "display exponent g" } };
     }
     bool is_display_encoding() const override { return true; }
     // g is Params::gamma, shared with `--display gamma` (read and validated with the shared options)
@@ -41,7 +40,7 @@ public:
                             + ") per channel (Jensen CSE168 'Gamma Correction'; g from 1.7 to 2.2). "
                               "Not tone mapping: no scaling, so scene values above 1 clip. Use it "
                               "only with a display colour space that does no encoding of its own (Raw).";
-            l.params.op = OperatorId::Gamma;
+            l.params.op = "gamma";
             l.params.gamma = g;
             l.display_encoded = true;
             looks.push_back(l);

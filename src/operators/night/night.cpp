@@ -48,14 +48,13 @@ const Operator& curve_op() { return reinhard_operator(); }
 Params curve_params(const Params& p)
 {
     Params q = p;
-    q.op = curve_op().id();
+    q.op = curve_op().name();
     q.set_own(p.own<NightOptions>().curve);
     return q;
 }
 
 class NightOperator final : public Operator {
 public:
-    OperatorId id() const override { return OperatorId::Night; }
     std::string name() const override { return "night"; }
     std::string summary() const override
     {
@@ -65,12 +64,12 @@ public:
     std::vector<OptionDoc> options() const override
     {
         return {
-            { "--night-weight W", "from La", "[0, 1]", "photopic weight of the mesopic blend (1 = identity)" },
-            { "--night-noise S", "0 (off)", "[0, 1]", "seeded luminance noise, std. dev. relative" },
-            { "--seed N", "1", "", "noise seed" },
-            { "--fov DEG", "60", "(0, 180)", "horizontal field of view, for the acuity blur" },
-            { "--no-acuity", "", "", "skip the acuity blur" },
-            { "--key, --delta, --white", "as reinhard", "", "the curve after the night map" },
+            { "--night-weight", "W", "from La", "[0, 1]", "photopic weight of the mesopic blend (1 = identity)" },
+            { "--night-noise", "S", "0 (off)", "[0, 1]", "seeded luminance noise, std. dev. relative" },
+            { "--seed", "N", "1", "", "noise seed" },
+            { "--fov", "DEG", "60", "(0, 180)", "horizontal field of view, for the acuity blur" },
+            { "--no-acuity", "", "", "", "skip the acuity blur" },
+            { "--key, --delta, --white", "", "as reinhard", "", "the curve after the night map", true },
         };
     }
     // The acuity blur and the noise (operators/night/acuity.h) at the adaptation it resolved
@@ -92,7 +91,7 @@ public:
     Params defaults() const override
     {
         Params p;
-        p.op = id();
+        p.op = name();
         p.own<NightOptions>().curve.key_auto = true;
         return p;
     }
@@ -179,7 +178,7 @@ public:
                         "and scotopic colour per pixel (a 3-channel OCIO chain cannot carry both). The scale a/V~w is "
                         "a dynamic property (GradingPrimary exposure) set by the plugin; without it the look "
                         "assumes a log-average of 0.18.";
-        l.params.op = OperatorId::Night;
+        l.params.op = "night";
         l.params.own<NightOptions>().weight = 0.0;
         l.params.own<NightOptions>().acuity = false;
         return { l };
@@ -262,7 +261,7 @@ public:
         if (!night)
             return std::nullopt;
         Params p;
-        p.op = id();
+        p.op = name();
         log.push_back({ "tone_curve", "night", "the night model, then the photographic curve with the automatic key" });
         p.delta = f.delta;
         p.own<NightOptions>().curve = reinhard_auto_options(f, log);

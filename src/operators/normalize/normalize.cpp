@@ -11,9 +11,8 @@ namespace otm {
 
 namespace {
 
-class NormalizeOperator final : public Operator {
+class NormalizeOperator final : public ScaleOnlyOperator {
 public:
-    OperatorId id() const override { return OperatorId::Normalize; }
     std::string name() const override { return "normalize"; }
     std::string summary() const override
     {
@@ -21,7 +20,7 @@ public:
     }
     std::vector<OptionDoc> options() const override
     {
-        return { { "--max-percentile P", fmt_num(kDefaultMaxPercentile), "(0, 100]",
+        return { { "--max-percentile", "P", fmt_num(kDefaultMaxPercentile), "(0, 100]",
                    "Lmax is this percentile of positive luminance; 100 = true maximum" } };
     }
     void set_options(const OptionValues& v, Params& p) const override
@@ -60,7 +59,7 @@ public:
                         "Lmax is a dynamic property (GradingPrimary exposure = -log2 Lmax) that the "
                         "ocio-tonemap plugin sets to the image's 99.9th-percentile luminance; without "
                         "the plugin the look assumes Lmax = 1 (identity).";
-        l.params.op = OperatorId::Normalize;
+        l.params.op = "normalize";
         return { l };
     }
     // Clamp negatives, then the dynamic scale 1/Lmax: the identity curve needs no LUT
@@ -85,7 +84,7 @@ public:
         if (orders > kLdrOrders)
             return std::nullopt;
         Params p;
-        p.op = id();
+        p.op = name();
         p.delta = f.delta;
         log.push_back({ "tone_curve", "normalize",
                         "robust range p1..p99.9 is " + fmt_num(orders) + " orders <= " + fmt_num(kLdrOrders)

@@ -3,6 +3,7 @@
 #include "operators/kernel.h"
 #include "operators/operator.h"
 #include "util/format.h"
+#include "util/names.h"
 
 #include <nlohmann/json.hpp>
 
@@ -10,14 +11,16 @@ namespace otm {
 
 namespace {
 
-const char* white_mode_name(WhiteMode m)
+// The white modes' names in the look tags' JSON and on the command line (--white none|max|auto)
+const Names<WhiteMode>& white_mode_names()
 {
-    return m == WhiteMode::None ? "none" : m == WhiteMode::Value ? "value" : m == WhiteMode::Max ? "max" : "auto";
+    static const Names<WhiteMode> names{ { WhiteMode::None, "none" }, { WhiteMode::Value, "value" },
+                                         { WhiteMode::Max, "max" }, { WhiteMode::Auto, "auto" } };
+    return names;
 }
 
 class ReinhardOperator final : public Operator {
 public:
-    OperatorId id() const override { return OperatorId::Reinhard; }
     std::string name() const override { return "reinhard"; }
     std::string summary() const override
     {
@@ -26,16 +29,16 @@ public:
     std::vector<OptionDoc> options() const override
     {
         return {
-            { "--key A|auto", fmt_num(kDefaultKey), "(0, 1]", "key a; auto = Reinhard 2002 JGT eq. 1 on p1/p99" },
-            { "--delta D", fmt_num(kDefaultDelta), "(0, 1]", "log-average offset, eq. 1" },
-            { "--white W|max|auto|none", "none", "W > 0",
+            { "--key", "A|auto", fmt_num(kDefaultKey), "(0, 1]", "key a; auto = Reinhard 2002 JGT eq. 1 on p1/p99" },
+            { "--delta", "D", fmt_num(kDefaultDelta), "(0, 1]", "log-average offset, eq. 1" },
+            { "--white", "W|max|auto|none", "none", "W > 0",
               "Lwhite of eq. 4 in scaled units; max = max scaled L (pfstools); auto = JGT eq. 2" },
-            { "--per-channel", "off", "", "apply the curve to R, G, B instead of luminance" },
-            { "--saturation S", "1", "[0, 2]", "colour exponent, Cd = (Cw/Lw)^S Ld" },
-            { "--local", "off", "", "dodging-and-burning, Reinhard 2002 eq. 5-9 (spatial; no Lwhite)" },
-            { "--scales N", "8", "[1, 16]", "--local: scales s = 1.6^i, i < N (Reinhard 2002 sec. 3.2)" },
-            { "--phi P", "8", "[0, 64]", "--local: sharpening phi of eq. 7 (pfstools default: 1)" },
-            { "--epsilon E", "0.05", "(0, 1]", "--local: scale-selection threshold of eq. 8" },
+            { "--per-channel", "", "off", "", "apply the curve to R, G, B instead of luminance" },
+            { "--saturation", "S", "1", "[0, 2]", "colour exponent, Cd = (Cw/Lw)^S Ld" },
+            { "--local", "", "off", "", "dodging-and-burning, Reinhard 2002 eq. 5-9 (spatial; no Lwhite)" },
+            { "--scales", "N", "8", "[1, 16]", "--local: scales s = 1.6^i, i < N (Reinhard 2002 sec. 3.2)" },
+            { "--phi", "P", "8", "[0, 64]", "--local: sharpening phi of eq. 7 (pfstools default: 1)" },
+            { "--epsilon", "E", "0.05", "(0, 1]", "--local: scale-selection threshold of eq. 8" },
         };
     }
     void set_options(const OptionValues& v, Params& p) const override
@@ -104,6 +107,7 @@ public:
     }
     double curve(const ToneSetup& t, double L) const override { return reinhard_curve(L, t.white); }
     double inverse_curve(const ToneSetup& t, double Ld) const override { return reinhard_inverse_curve(Ld, t.white); }
+    bool has_fast_path(const ToneSetup& t) const override { return luminance_ratio_setup(t); }
     // k = Ld / Y = s (1 + L / W^2) / (1 + L), eq. 4 over L = s Y (eq. 3 when W = +Inf)
     bool fast_block(const ToneSetup& t, const KernelArgs& a, const float* in, float* out, int n,
                     uint32_t* big) const override
@@ -124,7 +128,7 @@ public:
             l.name = std::move(name);
             l.id = std::move(id);
             l.description = std::move(desc) + assume;
-            l.params.op = OperatorId::Reinhard;
+            l.params.op = "reinhard";
             ReinhardOptions& o = l.params.own<ReinhardOptions>();
             o.key = key;
             o.white_mode = std::isinf(white) ? WhiteMode::None : WhiteMode::Value;
@@ -202,7 +206,7 @@ public:
     {
         const double orders = f.stats.robust_range_orders();
         Params p;
-        p.op = id();
+        p.op = name();
         p.delta = f.delta;
         log.push_back({ "tone_curve", "photographic", "robust range p1..p99.9 is " + fmt_num(orders) + " orders" });
         p.set_own(reinhard_auto_options(f, log));
@@ -242,12 +246,9 @@ void reinhard_set_curve_options(const OptionValues& v, ReinhardOptions& o)
             o.key = *v.num("--key");
     }
     if (auto w = v.str("--white")) {
-        if (*w == "none")
-            o.white_mode = WhiteMode::None;
-        else if (*w == "max")
-            o.white_mode = WhiteMode::Max;
-        else if (*w == "auto")
-            o.white_mode = WhiteMode::Auto;
+        const std::optional<WhiteMode> m = white_mode_names().parse(*w);
+        if (m && *m != WhiteMode::Value)
+            o.white_mode = *m;
         else {
             o.white_mode = WhiteMode::Value;
             o.white = *v.num("--white");
@@ -294,7 +295,7 @@ void reinhard_params_to_json(const ReinhardOptions& o, double delta, nlohmann::j
     else
         j["key"] = o.key;
     j["delta"] = delta;
-    j["white_mode"] = white_mode_name(o.white_mode);
+    j["white_mode"] = white_mode_names().name(o.white_mode);
     if (o.white_mode == WhiteMode::Value)
         j["white"] = o.white;
     j["per_channel"] = o.per_channel;
@@ -310,10 +311,8 @@ void reinhard_params_from_json(const nlohmann::json& j, ReinhardOptions& o, doub
             o.key = j["key"].get<double>();
     }
     delta = j.value("delta", delta);
-    const std::string wm = j.value("white_mode", std::string(white_mode_name(o.white_mode)));
-    for (WhiteMode m : { WhiteMode::None, WhiteMode::Value, WhiteMode::Max, WhiteMode::Auto })
-        if (wm == white_mode_name(m))
-            o.white_mode = m;
+    if (const std::optional<WhiteMode> m = white_mode_names().parse(j.value("white_mode", std::string())))
+        o.white_mode = *m;
     o.white = j.value("white", o.white);
     o.per_channel = j.value("per_channel", o.per_channel);
     o.saturation = j.value("saturation", o.saturation);

@@ -15,9 +15,8 @@ namespace otm {
 
 namespace {
 
-class Ward94Operator final : public Operator {
+class Ward94Operator final : public ScaleOnlyOperator {
 public:
-    OperatorId id() const override { return OperatorId::Ward94; }
     std::string name() const override { return "ward94"; }
     std::string summary() const override
     {
@@ -26,11 +25,11 @@ public:
     std::vector<OptionDoc> options() const override
     {
         return {
-            { "--ld-max N", fmt_num(kDefaultLdMax), "(0, 10000] cd/m^2", "display maximum luminance; Lda = Ld_max/2" },
-            { "--nits-per-unit N", "file, else " + fmt_num(kDefaultNitsPerUnit), "(0, 1e9] cd/m^2",
+            { "--ld-max", "N", fmt_num(kDefaultLdMax), "(0, 10000] cd/m^2", "display maximum luminance; Lda = Ld_max/2" },
+            { "--nits-per-unit", "N", "file, else " + fmt_num(kDefaultNitsPerUnit), "(0, 1e9] cd/m^2",
               "absolute calibration of scene value 1.0 (overrides whiteLuminance / Radiance 179)" },
-            { "--local", "off", "", "Lwa per pixel: a Gaussian log-average around it (spatial)" },
-            { "--adapt-radius R[px|deg]", "0.5deg", "(0, 16384] px, (0, 180] deg",
+            { "--local", "", "off", "", "Lwa per pixel: a Gaussian log-average around it (spatial)" },
+            { "--adapt-radius", "R[px|deg]", "0.5deg", "(0, 16384] px, (0, 180] deg",
               "--local: the Gaussian's sigma; deg of the --fov field (1-deg fovea, Ward Larson 1997)" },
         };
     }
@@ -91,7 +90,7 @@ public:
                         "the image's log-average luminance in cd/m^2; without the plugin the look assumes "
                         "a log-average of 0.18 at " + fmt_num(kDefaultNitsPerUnit) + " cd/m^2 per unit (Lwa = "
                         + fmt_num(0.18 * kDefaultNitsPerUnit) + " cd/m^2).";
-        l.params.op = OperatorId::Ward94;
+        l.params.op = "ward94";
         return { l };
     }
     // Clamp negatives, then the dynamic scale m * nits: Ld = m Lw is linear
