@@ -27,6 +27,7 @@
 #include "io/banded.h"
 #include "io/preflight.h"
 #include "io/sequence.h"
+#include "io/shot.h"
 #include "engine/temporal.h"
 #include "io/write_to.h"
 #include "scenes/scenes.h"
@@ -163,11 +164,8 @@ Shot resolve_shot(const Args& a, const FramePattern& p);
 double shot_fps(const Args& a, const std::string& first_file, std::optional<double> recorded = std::nullopt);
 temporal::Options parse_temporal(const Args& a, double fps);
 std::vector<size_t> cut_indices(const Args& a, const std::vector<int>& frames);
-nlohmann::ordered_json operator_json(const Params& p);
-nlohmann::ordered_json temporal_json(const temporal::Options& t);
 ToneResult measure_frame(const Image& img, const Params& p);
 void refuse_for_sequence(const Args& a, std::initializer_list<const char*> flags, const std::string& why);
-nlohmann::json read_json_file(const std::string& path, const std::string& label, const std::string& format);
 int analyze_shot(const Args& a, const FramePattern& pattern);
 
 // cmd_analyze.cpp

@@ -101,20 +101,6 @@ std::vector<size_t> cut_indices(const Args& a, const std::vector<int>& frames)
     return out;
 }
 
-// The operator and its parameters, as a plan and a stats file record them
-nlohmann::ordered_json operator_json(const Params& p)
-{
-    nlohmann::json j = nlohmann::json::object();
-    operator_info(p.op).params_to_json(p, j);
-    return { { "operator", operator_info(p.op).name() }, { "params", j } };
-}
-
-nlohmann::ordered_json temporal_json(const temporal::Options& t)
-{
-    return { { "mode", temporal::mode_name(t.mode) }, { "adapt_up_s", t.adapt_up }, { "adapt_down_s", t.adapt_down },
-             { "cut_threshold_stops", json_number(t.cut_threshold) }, { "fps", t.fps } };
-}
-
 // A frame's statistics and targets: what apply measures, before the temporal model
 ToneResult measure_frame(const Image& img, const Params& p)
 {
@@ -126,22 +112,6 @@ void refuse_for_sequence(const Args& a, std::initializer_list<const char*> flags
     for (const char* f : flags)
         if (a.has(f) || a.flag(f))
             throw UsageError(std::string(f) + ": " + why);
-}
-
-nlohmann::json read_json_file(const std::string& path, const std::string& label, const std::string& format)
-{
-    std::ifstream f(path);
-    if (!f)
-        throw Error(label + ": " + path + ": cannot read");
-    nlohmann::json j;
-    try {
-        f >> j;
-    } catch (const std::exception& e) {
-        throw Error(label + ": " + path + ": not JSON (" + one_line(e.what()) + ")");
-    }
-    if (!j.is_object() || j.value("format", "") != format)
-        throw Error(label + ": " + path + ": not an " + format + " file");
-    return j;
 }
 
 int analyze_shot(const Args& a, const FramePattern& pattern)

@@ -1,0 +1,144 @@
+// A shot's files and its plan (io/shot.h)
+#include "io/shot.h"
+
+#include "engine/stats_json.h"
+#include "operators/registry.h"
+#include "io/sequence.h"
+#include "util/format.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace fs = std::filesystem;
+
+namespace otm {
+
+nlohmann::json read_json_file(const std::string& path, const std::string& label, const std::string& format)
+{
+    std::ifstream f(path);
+    if (!f)
+        throw Error(label + ": " + path + ": cannot read");
+    nlohmann::json j;
+    try {
+        f >> j;
+    } catch (const std::exception& e) {
+        throw Error(label + ": " + path + ": not JSON (" + one_line(e.what()) + ")");
+    }
+    if (!j.is_object() || j.value("format", "") != format)
+        throw Error(label + ": " + path + ": not an " + format + " file");
+    return j;
+}
+
+nlohmann::ordered_json operator_json(const Params& p)
+{
+    nlohmann::json j = nlohmann::json::object();
+    operator_info(p.op).params_to_json(p, j);
+    return { { "operator", operator_info(p.op).name() }, { "params", j } };
+}
+
+nlohmann::ordered_json temporal_json(const temporal::Options& t)
+{
+    return { { "mode", temporal::mode_name(t.mode) }, { "adapt_up_s", t.adapt_up }, { "adapt_down_s", t.adapt_down },
+             { "cut_threshold_stops", json_number(t.cut_threshold) }, { "fps", t.fps } };
+}
+
+StatsFolder list_stats_folder(const std::string& dir)
+{
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec))
+        throw Error(dir + ": not a folder; expected the --stats-dir of 'analyze SEQ'");
+    // Every frame_N.json, in frame order
+    std::vector<std::pair<int, std::string>> files;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+        const std::string n = e.path().filename().string();
+        int f = 0;
+        char tail[8] = {};
+        if (std::sscanf(n.c_str(), "frame_%d.%7s", &f, tail) == 2 && std::string(tail) == "json"
+            && n == "frame_" + std::to_string(f) + ".json")
+            files.emplace_back(f, e.path().string());
+    }
+    if (files.empty())
+        throw Error(dir + ": no frame_N.json files; expected the --stats-dir of 'analyze SEQ --stats-dir DIR'");
+    std::sort(files.begin(), files.end());
+    StatsFolder s;
+    for (const auto& [f, path] : files) {
+        s.frames.push_back(f);
+        s.files.push_back(path);
+    }
+    return s;
+}
+
+void read_stats_folder(StatsFolder& s, const std::string& dir)
+{
+    for (size_t i = 0; i < s.files.size(); ++i) {
+        const int f = s.frames[i];
+        const std::string& path = s.files[i];
+        nlohmann::json j = read_json_file(path, dir, "ocio-tonemap-frame-stats");
+        if (!j.contains("frame") || j["frame"] != f)
+            throw Error(path + ": its frame is not " + std::to_string(f));
+        const nlohmann::json this_op = { { "operator", j.value("operator", "") }, { "params", j.value("params", nlohmann::json()) } };
+        if (s.op.is_null())
+            s.op = this_op;
+        else if (this_op != s.op)
+            throw Error(path + ": measured for " + this_op.dump() + ", frame " + std::to_string(s.frames.front())
+                        + " for " + s.op.dump() + "; expected one operator and options for the shot (re-run analyze)");
+        if (!s.recorded_fps && j.contains("fps") && j["fps"].is_number())
+            s.recorded_fps = j["fps"].get<double>();
+        s.targets.push_back(target_from_json(j["target"], path));
+        s.stats.push_back(std::move(j));
+    }
+}
+
+ShotPlan plan_shot(const StatsFolder& s, const temporal::Options& t, const std::vector<size_t>& cuts)
+{
+    ShotPlan p;
+    p.temporal = t;
+    p.planned = temporal::plan(s.targets, t, cuts, s.frames);
+    // Each adaptive look's exposure, with the same model and the shot's cuts
+    std::map<std::string, std::vector<temporal::Target>> looks;
+    for (size_t i = 0; i < s.stats.size(); ++i)
+        if (s.stats[i].contains("looks") && s.stats[i]["looks"].is_object())
+            for (auto it = s.stats[i]["looks"].begin(); it != s.stats[i]["looks"].end(); ++it) {
+                auto& v = looks[it.key()];
+                v.resize(s.stats.size());
+                if (it.value().contains("exposure_stops") && it.value()["exposure_stops"].is_number())
+                    v[i].exposure = it.value()["exposure_stops"].get<double>();
+            }
+    for (size_t i = 0; i < p.planned.size(); ++i)
+        if (p.planned[i].cut)
+            p.cuts.push_back(i);
+    temporal::Options lt = t;
+    lt.cut_threshold = kInf;  // the shot's cuts, not each look's own
+    for (const auto& [name, v] : looks)
+        p.looks[name] = temporal::plan(v, lt, p.cuts, s.frames);
+    return p;
+}
+
+nlohmann::ordered_json plan_json(const StatsFolder& s, const ShotPlan& p)
+{
+    nlohmann::ordered_json j;
+    j["format"] = "ocio-tonemap-plan";
+    j["version"] = 1;
+    j["operator"] = s.op["operator"];
+    j["params"] = s.op["params"];
+    j["temporal"] = temporal_json(p.temporal);
+    nlohmann::ordered_json fr = nlohmann::ordered_json::array();
+    for (size_t i = 0; i < s.frames.size(); ++i) {
+        nlohmann::ordered_json e;
+        e["frame"] = s.frames[i];
+        e["cut"] = p.planned[i].cut;
+        e["planned"] = target_json(p.planned[i].value);
+        e["target"] = target_json(s.targets[i]);
+        nlohmann::ordered_json lj = nlohmann::ordered_json::object();
+        for (const auto& [name, lp] : p.looks)
+            lj[name] = json_number(lp[i].value.exposure);
+        e["looks"] = lj;
+        fr.push_back(e);
+    }
+    j["frames"] = fr;
+    return j;
+}
+
+}  // namespace otm
