@@ -1,5 +1,7 @@
 #include "operators/registry.h"
 
+#include "operators/option.h"
+
 #include "core/encoding.h"
 #include "core/image.h"
 #include "core/units.h"
@@ -69,10 +71,10 @@ const LookDef& find_look(const std::string& name)
 
 void set_options(const OptionValues& v, Params& p)
 {
-    v.set("--gamma", p.gamma);
-    v.set("--delta", p.delta);
-    v.set("--nits-per-unit", p.nits_per_unit);
-    v.set("--fov", p.fov_degrees);
+    kGammaOption.read(v, p.gamma);
+    kDeltaOption.read(v, p.delta);
+    kNitsPerUnitOption.read(v, p.nits_per_unit);
+    kFovOption.read(v, p.fov_degrees);
     if (v.flag("--local"))
         p.local = true;
     operator_info(p.op).set_options(v, p);
@@ -81,12 +83,11 @@ void set_options(const OptionValues& v, Params& p)
 void validate(const Params& p)
 {
     // The shared options
-    check_range(p.gamma >= kMinGamma && p.gamma <= kMaxGamma, "--gamma", p.gamma, "1 <= gamma <= 3");
-    check_range(p.delta > 0 && p.delta <= 1, "--delta", p.delta, "0 < delta <= 1");
+    kGammaOption.check(p.gamma);
+    kDeltaOption.check(p.delta);
     if (p.nits_per_unit)
-        check_range(*p.nits_per_unit > 0 && *p.nits_per_unit <= 1e9, "--nits-per-unit", *p.nits_per_unit,
-                    "0 < nits-per-unit <= 1e9 cd/m^2");
-    check_range(p.fov_degrees > 0 && p.fov_degrees < 180, "--fov", p.fov_degrees, "0 < fov < 180 degrees");
+        kNitsPerUnitOption.check(*p.nits_per_unit);
+    kFovOption.check(p.fov_degrees);
     // The operator's own, then whether it has the local step
     const Operator& op = operator_info(p.op);
     op.validate(p);
@@ -327,5 +328,41 @@ const Names<GamutPolicy>& gamut_names()
                                            { GamutPolicy::Desaturate, "desaturate" }, { GamutPolicy::None, "none" } };
     return names;
 }
+
+namespace {
+// A bound as the range texts print it: "0.05", "10000", "1e9" (not "1e+09")
+std::string bound_text(double v)
+{
+    std::string s = fmt_num(v);
+    const size_t e = s.find('e');
+    if (e != std::string::npos) {
+        size_t d = e + 1;
+        if (d < s.size() && s[d] == '+')
+            s.erase(d, 1);
+        else if (d < s.size() && s[d] == '-')
+            ++d;
+        while (d + 1 < s.size() && s[d] == '0')
+            s.erase(d, 1);
+    }
+    return s;
+}
+}  // namespace
+
+std::string Range::interval() const
+{
+    return std::string(lo_open ? "(" : "[") + bound_text(lo) + ", " + bound_text(hi) + (hi_open ? ")" : "]") + unit;
+}
+
+std::string Range::inequality(const std::string& name) const
+{
+    return bound_text(lo) + (lo_open ? " < " : " <= ") + name + (hi_open ? " < " : " <= ") + bound_text(hi) + unit;
+}
+
+const NumberOption kGammaOption{ "--gamma", "G", "gamma", { kMinGamma, kMaxGamma }, "display exponent g" };
+const NumberOption kDeltaOption{ "--delta", "D", "delta", { 0, 1, true }, "log-average offset, eq. 1" };
+const NumberOption kNitsPerUnitOption{ "--nits-per-unit", "N", "nits-per-unit", { 0, 1e9, true, false, " cd/m^2" },
+                                       "absolute calibration of scene value 1.0 (overrides whiteLuminance / Radiance 179)" };
+const NumberOption kFovOption{ "--fov", "DEG", "fov", { 0, 180, true, true, " degrees" },
+                               "horizontal field of view, for the acuity blur" };
 
 }  // namespace otm

@@ -1,6 +1,7 @@
 #include "operators/gamma/gamma.h"
 
 #include "operators/operator.h"
+#include "operators/option.h"
 #include "util/format.h"
 
 #include <nlohmann/json.hpp>
@@ -18,7 +19,7 @@ public:
     }
     std::vector<OptionDoc> options() const override
     {
-        return { { "--gamma", "G", fmt_num(kDefaultGamma), "[1, 3]", "display exponent g" } };
+        return { kGammaOption.doc(fmt_num(kDefaultGamma)) };
     }
     bool is_display_encoding() const override { return true; }
     // g is Params::gamma, shared with `--display gamma` (read and validated with the shared options)

@@ -2,6 +2,7 @@
 #include "operators/night/acuity.h"
 
 #include "operators/operator.h"
+#include "operators/option.h"
 #include "operators/registry.h"
 #include "operators/reinhard/reinhard.h"
 #include "util/format.h"
@@ -53,6 +54,10 @@ Params curve_params(const Params& p)
     return q;
 }
 
+const NumberOption kWeightOption{ "--night-weight", "W", "weight", { 0, 1 },
+                                  "photopic weight of the mesopic blend (1 = identity)" };
+const NumberOption kNoiseOption{ "--night-noise", "S", "noise", { 0, 1 }, "seeded luminance noise, std. dev. relative" };
+
 class NightOperator final : public Operator {
 public:
     std::string name() const override { return "night"; }
@@ -64,10 +69,10 @@ public:
     std::vector<OptionDoc> options() const override
     {
         return {
-            { "--night-weight", "W", "from La", "[0, 1]", "photopic weight of the mesopic blend (1 = identity)" },
-            { "--night-noise", "S", "0 (off)", "[0, 1]", "seeded luminance noise, std. dev. relative" },
+            kWeightOption.doc("from La"),
+            kNoiseOption.doc("0 (off)"),
             { "--seed", "N", "1", "", "noise seed" },
-            { "--fov", "DEG", "60", "(0, 180)", "horizontal field of view, for the acuity blur" },
+            kFovOption.doc("60"),
             { "--no-acuity", "", "", "", "skip the acuity blur" },
             { "--key, --delta, --white", "", "as reinhard", "", "the curve after the night map", true },
         };
@@ -99,8 +104,8 @@ public:
     {
         NightOptions& o = p.own<NightOptions>();
         reinhard_set_curve_options(v, o.curve);
-        v.set("--night-weight", o.weight);
-        v.set("--night-noise", o.noise);
+        kWeightOption.read(v, o.weight);
+        kNoiseOption.read(v, o.noise);
         if (auto s = v.num("--seed")) {
             if (!(*s >= 0 && *s <= 4294967295.0) || std::floor(*s) != *s)
                 throw Error("--seed: '" + *v.str("--seed") + "' is out of range; expected an integer 0 <= seed <= 4294967295");
@@ -114,8 +119,8 @@ public:
         const NightOptions& o = p.own<NightOptions>();
         reinhard_validate_curve(o.curve);
         if (o.weight)
-            check_range(*o.weight >= 0 && *o.weight <= 1, "--night-weight", *o.weight, "0 <= weight <= 1");
-        check_range(o.noise >= 0 && o.noise <= 1, "--night-noise", o.noise, "0 <= noise <= 1");
+            kWeightOption.check(*o.weight);
+        kNoiseOption.check(o.noise);
     }
     void request_statistics(const Params& p, StatsOptions& so) const override
     {

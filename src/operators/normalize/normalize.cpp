@@ -1,6 +1,7 @@
 #include "operators/normalize/normalize.h"
 
 #include "operators/operator.h"
+#include "operators/option.h"
 #include "util/format.h"
 
 #include <nlohmann/json.hpp>
@@ -11,6 +12,9 @@ namespace otm {
 
 namespace {
 
+const NumberOption kMaxPercentileOption{ "--max-percentile", "P", "percentile", { 0, 100, true },
+                                         "Lmax is this percentile of positive luminance; 100 = true maximum" };
+
 class NormalizeOperator final : public ScaleOnlyOperator {
 public:
     std::string name() const override { return "normalize"; }
@@ -20,17 +24,15 @@ public:
     }
     std::vector<OptionDoc> options() const override
     {
-        return { { "--max-percentile", "P", fmt_num(kDefaultMaxPercentile), "(0, 100]",
-                   "Lmax is this percentile of positive luminance; 100 = true maximum" } };
+        return { kMaxPercentileOption.doc(fmt_num(kDefaultMaxPercentile)) };
     }
     void set_options(const OptionValues& v, Params& p) const override
     {
-        v.set("--max-percentile", p.own<NormalizeOptions>().max_percentile);
+        kMaxPercentileOption.read(v, p.own<NormalizeOptions>().max_percentile);
     }
     void validate(const Params& p) const override
     {
-        const double pc = p.own<NormalizeOptions>().max_percentile;
-        check_range(pc > 0 && pc <= 100, "--max-percentile", pc, "0 < percentile <= 100");
+        kMaxPercentileOption.check(p.own<NormalizeOptions>().max_percentile);
     }
     // A percentile below 100 is a partial sort of every pixel
     void request_statistics(const Params& p, StatsOptions& so) const override

@@ -2,6 +2,7 @@
 
 #include "operators/kernel.h"
 #include "operators/operator.h"
+#include "operators/option.h"
 #include "util/format.h"
 #include "util/names.h"
 
@@ -19,6 +20,15 @@ const Names<WhiteMode>& white_mode_names()
     return names;
 }
 
+// Each numeric option once: its range gives the usage row and the validation's text
+const NumberOption kKeyOption{ "--key", "A|auto", "key", { 0, 1, true }, "key a; auto = Reinhard 2002 JGT eq. 1 on p1/p99",
+                               ", or auto" };
+const NumberOption kSaturationOption{ "--saturation", "S", "saturation", { 0, 2 }, "colour exponent, Cd = (Cw/Lw)^S Ld" };
+const NumberOption kScalesOption{ "--scales", "N", "scales", { 1, 16 },
+                                  "--local: scales s = 1.6^i, i < N (Reinhard 2002 sec. 3.2)" };
+const NumberOption kPhiOption{ "--phi", "P", "phi", { 0, 64 }, "--local: sharpening phi of eq. 7 (pfstools default: 1)" };
+const NumberOption kEpsilonOption{ "--epsilon", "E", "epsilon", { 0, 1, true }, "--local: scale-selection threshold of eq. 8" };
+
 class ReinhardOperator final : public Operator {
 public:
     std::string name() const override { return "reinhard"; }
@@ -29,33 +39,33 @@ public:
     std::vector<OptionDoc> options() const override
     {
         return {
-            { "--key", "A|auto", fmt_num(kDefaultKey), "(0, 1]", "key a; auto = Reinhard 2002 JGT eq. 1 on p1/p99" },
-            { "--delta", "D", fmt_num(kDefaultDelta), "(0, 1]", "log-average offset, eq. 1" },
+            kKeyOption.doc(fmt_num(kDefaultKey)),
+            kDeltaOption.doc(fmt_num(kDefaultDelta)),
             { "--white", "W|max|auto|none", "none", "W > 0",
               "Lwhite of eq. 4 in scaled units; max = max scaled L (pfstools); auto = JGT eq. 2" },
             { "--per-channel", "", "off", "", "apply the curve to R, G, B instead of luminance" },
-            { "--saturation", "S", "1", "[0, 2]", "colour exponent, Cd = (Cw/Lw)^S Ld" },
+            kSaturationOption.doc("1"),
             { "--local", "", "off", "", "dodging-and-burning, Reinhard 2002 eq. 5-9 (spatial; no Lwhite)" },
-            { "--scales", "N", "8", "[1, 16]", "--local: scales s = 1.6^i, i < N (Reinhard 2002 sec. 3.2)" },
-            { "--phi", "P", "8", "[0, 64]", "--local: sharpening phi of eq. 7 (pfstools default: 1)" },
-            { "--epsilon", "E", "0.05", "(0, 1]", "--local: scale-selection threshold of eq. 8" },
+            kScalesOption.doc(std::to_string(kLocalScales)),
+            kPhiOption.doc(fmt_num(kLocalPhi)),
+            kEpsilonOption.doc(fmt_num(kLocalEpsilon)),
         };
     }
     void set_options(const OptionValues& v, Params& p) const override
     {
         ReinhardOptions& o = p.own<ReinhardOptions>();
         reinhard_set_curve_options(v, o);
-        v.set("--scales", o.local_scales);
-        v.set("--phi", o.local_phi);
-        v.set("--epsilon", o.local_epsilon);
+        kScalesOption.read(v, o.local_scales);
+        kPhiOption.read(v, o.local_phi);
+        kEpsilonOption.read(v, o.local_epsilon);
     }
     void validate(const Params& p) const override
     {
         const ReinhardOptions& o = p.own<ReinhardOptions>();
         reinhard_validate_curve(o);
-        check_range(o.local_scales >= 1 && o.local_scales <= 16, "--scales", o.local_scales, "1 <= scales <= 16");
-        check_range(o.local_phi >= 0 && o.local_phi <= 64, "--phi", o.local_phi, "0 <= phi <= 64");
-        check_range(o.local_epsilon > 0 && o.local_epsilon <= 1, "--epsilon", o.local_epsilon, "0 < epsilon <= 1");
+        kScalesOption.check(o.local_scales);
+        kPhiOption.check(o.local_phi);
+        kEpsilonOption.check(o.local_epsilon);
         if (p.local && o.per_channel)
             throw Error("--local: not with --per-channel (Reinhard 2002 eq. 9 maps luminance)");
     }
@@ -256,16 +266,16 @@ void reinhard_set_curve_options(const OptionValues& v, ReinhardOptions& o)
     }
     if (v.flag("--per-channel"))
         o.per_channel = true;
-    v.set("--saturation", o.saturation);
+    kSaturationOption.read(v, o.saturation);
 }
 
 void reinhard_validate_curve(const ReinhardOptions& o)
 {
     if (!o.key_auto)
-        check_range(o.key > 0 && o.key <= 1, "--key", o.key, "0 < key <= 1, or auto");
+        kKeyOption.check(o.key);
     if (o.white_mode == WhiteMode::Value)
         check_range(o.white > 0 && !std::isnan(o.white), "--white", o.white, "white > 0, or max, auto, none");
-    check_range(o.saturation >= 0 && o.saturation <= 2, "--saturation", o.saturation, "0 <= saturation <= 2");
+    kSaturationOption.check(o.saturation);
 }
 
 ReinhardOptions reinhard_auto_options(const SceneFacts& f, std::vector<Decision>& log)

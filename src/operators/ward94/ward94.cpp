@@ -2,6 +2,7 @@
 
 #include "filters/gaussian.h"
 #include "operators/operator.h"
+#include "operators/option.h"
 #include "util/format.h"
 #include "util/parallel.h"
 
@@ -15,6 +16,9 @@ namespace otm {
 
 namespace {
 
+const NumberOption kLdMaxOption{ "--ld-max", "N", "ld-max", { 0, 1e4, true, false, " cd/m^2" },
+                                 "display maximum luminance; Lda = Ld_max/2" };
+
 class Ward94Operator final : public ScaleOnlyOperator {
 public:
     std::string name() const override { return "ward94"; }
@@ -25,9 +29,8 @@ public:
     std::vector<OptionDoc> options() const override
     {
         return {
-            { "--ld-max", "N", fmt_num(kDefaultLdMax), "(0, 10000] cd/m^2", "display maximum luminance; Lda = Ld_max/2" },
-            { "--nits-per-unit", "N", "file, else " + fmt_num(kDefaultNitsPerUnit), "(0, 1e9] cd/m^2",
-              "absolute calibration of scene value 1.0 (overrides whiteLuminance / Radiance 179)" },
+            kLdMaxOption.doc(fmt_num(kDefaultLdMax)),
+            kNitsPerUnitOption.doc("file, else " + fmt_num(kDefaultNitsPerUnit)),
             { "--local", "", "off", "", "Lwa per pixel: a Gaussian log-average around it (spatial)" },
             { "--adapt-radius", "R[px|deg]", "0.5deg", "(0, 16384] px, (0, 180] deg",
               "--local: the Gaussian's sigma; deg of the --fov field (1-deg fovea, Ward Larson 1997)" },
@@ -36,14 +39,13 @@ public:
     void set_options(const OptionValues& v, Params& p) const override
     {
         Ward94Options& o = p.own<Ward94Options>();
-        v.set("--ld-max", o.ld_max);
+        kLdMaxOption.read(v, o.ld_max);
         if (auto r = v.str("--adapt-radius"))
             parse_adapt_radius(*r, o);
     }
     void validate(const Params& p) const override
     {
-        const double ld = p.own<Ward94Options>().ld_max;
-        check_range(ld > 0 && ld <= 1e4, "--ld-max", ld, "0 < ld-max <= 10000 cd/m^2");
+        kLdMaxOption.check(p.own<Ward94Options>().ld_max);
     }
     bool has_local() const override { return true; }
     // Eq. 6 per pixel with Lwa the Gaussian log-average around it (relative Y in, cd/m^2 via cal)
