@@ -74,20 +74,9 @@ int apply_in_bands(const Pipeline& pl, const std::string& in, const InputInfo& i
     const Image& header = reader.header();
     const BandPrepare prepare = input_policy(in, input, header, o.ws, o.ws_given);
     report_layout(in, header);
-    // Bands of about an eighth of the limit (at most 256 MiB), and never above it with the
-    // statistics' 4 bytes per pixel for the percentiles
-    const uint64_t width = uint64_t(header.width), bpp = reader.bytes_per_pixel();
-    const uint64_t band_target = std::min<uint64_t>(max_memory() / 8, uint64_t(256) << 20);
-    const int rows = std::min(header.height, reader.band_rows(int(std::min<uint64_t>(uint64_t(header.height),
-                                                                                     band_target / (width * bpp) + 1))));
-    const bool percentiles = stats_options(pl.tone).percentiles;
-    const uint64_t need = uint64_t(rows) * width * bpp
-                          + (percentiles ? uint64_t(4) * width * uint64_t(header.height) : 0);
-    if (need > max_memory())
-        throw Error(in + ": even in bands of " + std::to_string(rows) + " rows, " + std::to_string(header.width) + " x "
-                    + std::to_string(header.height) + " pixels need about " + format_bytes(need)
-                    + " of working memory, above the limit of " + format_bytes(max_memory()) + "; pass --max-memory "
-                    + format_size_option(need) + " to allow it");
+    const BandPlan bands = plan_bands(pl, reader, in);
+    const int rows = bands.rows;
+    const uint64_t need = bands.working_bytes;
     step("measuring " + in);
     const ToneResult m = measure_banded(pl, reader, rows, prepare);
     display_output(w, pl, m);

@@ -2,8 +2,29 @@
 
 #include "engine/calibration.h"
 #include "operators/registry.h"
+#include "io/preflight.h"
+
+#include <algorithm>
 
 namespace otm {
+
+BandPlan plan_bands(const Pipeline& p, const BandReader& in, const std::string& path)
+{
+    const Image& header = in.header();
+    const uint64_t width = uint64_t(header.width), bpp = in.bytes_per_pixel();
+    const uint64_t band_target = std::min<uint64_t>(max_memory() / 8, uint64_t(256) << 20);
+    BandPlan b;
+    b.rows = std::min(header.height,
+                      in.band_rows(int(std::min<uint64_t>(uint64_t(header.height), band_target / (width * bpp) + 1))));
+    const bool percentiles = stats_options(p.tone).percentiles;
+    b.working_bytes = uint64_t(b.rows) * width * bpp + (percentiles ? uint64_t(4) * width * uint64_t(header.height) : 0);
+    if (b.working_bytes > max_memory())
+        throw Error(path + ": even in bands of " + std::to_string(b.rows) + " rows, " + std::to_string(header.width)
+                    + " x " + std::to_string(header.height) + " pixels need about " + format_bytes(b.working_bytes)
+                    + " of working memory, above the limit of " + format_bytes(max_memory()) + "; pass --max-memory "
+                    + format_size_option(b.working_bytes) + " to allow it");
+    return b;
+}
 
 std::string banded_obstacle(const Pipeline& p)
 {

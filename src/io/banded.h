@@ -24,6 +24,17 @@ std::string banded_obstacle(const Pipeline& p);
 // integer samples, the working space's primaries); may be empty
 using BandPrepare = std::function<void(Image&)>;
 
+// The bands for `in` under the working-memory limit (io/preflight.h max_memory()): bands of
+// about an eighth of the limit (at most 256 MiB), and never above it with the statistics' 4
+// bytes per pixel for the percentiles where the operator needs them.
+struct BandPlan {
+    int rows = 0;                 // rows per band (BandReader::band_rows)
+    uint64_t working_bytes = 0;   // the working memory they need
+};
+// Throws otm::Error naming `path` and the --max-memory that would allow it when even bands
+// of the smallest height the file allows are above the limit.
+BandPlan plan_bands(const Pipeline& p, const BandReader& in, const std::string& path);
+
 // Steps 2 and 3 (engine/pipeline.h) over the bands of `in`, `rows` rows each
 // (BandReader::band_rows). `p` must pass banded_obstacle; the result's image is empty.
 ToneResult measure_banded(const Pipeline& p, BandReader& in, int rows, const BandPrepare& prepare);
