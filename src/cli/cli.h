@@ -158,7 +158,6 @@ LookDef recognise(const LoadedConfig& c, const std::string& look);
 std::pair<std::string, std::string> input_and_output(const Args& a, const std::string& cmd);
 
 // shot.cpp
-std::string frame_stats_file(const std::string& dir, int frame);
 std::optional<FramePattern> sequence_input(const Args& a, const std::string& cmd);
 Shot resolve_shot(const Args& a, const FramePattern& p);
 double shot_fps(const Args& a, const std::string& first_file, std::optional<double> recorded = std::nullopt);

@@ -3,12 +3,6 @@
 
 namespace otm::cli {
 
-// The stats-dir file of one frame
-std::string frame_stats_file(const std::string& dir, int frame)
-{
-    return (fs::path(dir) / ("frame_" + std::to_string(frame) + ".json")).string();
-}
-
 // A frame pattern IN, when the command was given one; the shot-only options are refused for a
 // single image. A file that exists as named is a single image even with '#' or '%' in its name.
 std::optional<FramePattern> sequence_input(const Args& a, const std::string& cmd)
@@ -142,25 +136,12 @@ int analyze_shot(const Args& a, const FramePattern& pattern)
         const std::string& file = shot.files[i];
         const Image img = load(file, o.ws, o.ws_given, read_options(a));
         const ToneResult m = measure_frame(img, o.params);
-        const temporal::Target t = temporal::target_of(m.setup);
-        nlohmann::ordered_json j;
-        j["format"] = "ocio-tonemap-frame-stats";
-        j["version"] = 1;
-        j["frame"] = f;
-        j["file"] = file;
-        const auto fps = file_fps(file);
-        j["fps"] = fps ? nlohmann::ordered_json(*fps) : nlohmann::ordered_json();
-        const nlohmann::ordered_json op = operator_json(o.params);
-        j["operator"] = op["operator"];
-        j["params"] = op["params"];
-        j["target"] = target_json(t);
         nlohmann::ordered_json looks = nlohmann::ordered_json::object();
         if (config)
             for (const LookGrade& g : measure_grades(config, img, o.params.nits_per_unit))
                 looks[g.look.name] = { { "exposure_stops", json_number(g.adaptation.exposure) },
                                        { "viewer_exposure_stops", json_number(g.viewer_exposure()) } };
-        j["looks"] = looks;
-        j["stats"] = stats_json(m.stats, {});
+        const nlohmann::ordered_json j = frame_stats_json(f, file, file_fps(file), o.params, m, looks);
         if (dir) {
             const std::string path = frame_stats_file(*dir, f);
             write_file_guarded(path, j.dump(2) + "\n", shot.files, "--stats-dir");
@@ -169,7 +150,7 @@ int analyze_shot(const Args& a, const FramePattern& pattern)
         } else if (a.flag("--json"))
             all.push_back(j);
         else
-            std::printf("%-8d %-14.6g %+-14.6f\n", f, m.stats.log_average, t.exposure);
+            std::printf("%-8d %-14.6g %+-14.6f\n", f, m.stats.log_average, temporal::target_of(m.setup).exposure);
     }
     if (!dir && a.flag("--json"))
         std::cout << all.dump(2) << "\n";

@@ -44,6 +44,29 @@ nlohmann::ordered_json temporal_json(const temporal::Options& t)
              { "cut_threshold_stops", json_number(t.cut_threshold) }, { "fps", t.fps } };
 }
 
+std::string frame_stats_file(const std::string& dir, int frame)
+{
+    return (fs::path(dir) / ("frame_" + std::to_string(frame) + ".json")).string();
+}
+
+nlohmann::ordered_json frame_stats_json(int frame, const std::string& file, std::optional<double> fps,
+                                        const Params& p, const ToneResult& m, const nlohmann::ordered_json& looks)
+{
+    nlohmann::ordered_json j;
+    j["format"] = "ocio-tonemap-frame-stats";
+    j["version"] = 1;
+    j["frame"] = frame;
+    j["file"] = file;
+    j["fps"] = fps ? nlohmann::ordered_json(*fps) : nlohmann::ordered_json();
+    const nlohmann::ordered_json op = operator_json(p);
+    j["operator"] = op["operator"];
+    j["params"] = op["params"];
+    j["target"] = target_json(temporal::target_of(m.setup));
+    j["looks"] = looks;
+    j["stats"] = stats_json(m.stats, {});
+    return j;
+}
+
 StatsFolder list_stats_folder(const std::string& dir)
 {
     std::error_code ec;

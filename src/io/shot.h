@@ -5,6 +5,7 @@
 #pragma once
 
 #include "engine/temporal.h"
+#include "engine/tonemap.h"
 #include "operators/operator.h"
 
 #include <nlohmann/json.hpp>
@@ -25,6 +26,15 @@ nlohmann::json read_json_file(const std::string& path, const std::string& label,
 nlohmann::ordered_json operator_json(const Params& p);
 // The temporal model's options as a plan records them
 nlohmann::ordered_json temporal_json(const temporal::Options& t);
+
+// The stats-dir file of one frame: DIR/frame_N.json
+std::string frame_stats_file(const std::string& dir, int frame);
+// One frame's measurement as a stats folder records it (format "ocio-tonemap-frame-stats",
+// version 1): frame, file, fps (null where the file has none), the operator and its parameters,
+// the operator's targets (temporal::target_of), each adaptive look's measurement (`looks`: the
+// OCIO side measures them, by look name) and the statistics.
+nlohmann::ordered_json frame_stats_json(int frame, const std::string& file, std::optional<double> fps,
+                                        const Params& p, const ToneResult& m, const nlohmann::ordered_json& looks);
 
 // A stats folder: every frame_N.json, in frame order, all measured for one operator and options
 struct StatsFolder {
