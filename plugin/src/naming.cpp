@@ -1,5 +1,7 @@
 #include "naming.h"
 
+#include <cmath>
+
 #ifndef OTM_PROJECT_VERSION
 #error "OTM_PROJECT_VERSION must come from CMake"
 #endif
@@ -34,6 +36,20 @@ const char* const kGamma22Display = "Gamma 2.2 Display";
 const char* const kGamma18Display = "Gamma 1.8 Display";
 const char* const kUntonemappedView = "Un-tone-mapped";
 const char* const kLandingView = "Photographic key 0.18";
+
+std::string display_space(bool srgb, bool linear, double gamma)
+{
+    if (linear)
+        return kDisplayLinear;
+    if (srgb)
+        return kSRGBDisplay;
+    if (std::fabs(gamma - 2.2) < 1e-9)
+        return kGamma22Display;
+    if (std::fabs(gamma - 1.8) < 1e-9)
+        return kGamma18Display;
+    return "";
+}
+
 }  // namespace names
 
 }  // namespace otm

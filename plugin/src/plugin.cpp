@@ -9,6 +9,7 @@
 
 #include <OpenImageIO/parallel.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace otm::plugin {
@@ -97,6 +98,17 @@ Adaptation LookProcessor::adapt(const Image& img, std::optional<double> nits, in
     Adaptation a = measure(img, look_, nits, nthreads);
     set_exposure(a.exposure);
     return a;
+}
+
+void LookProcessor::clip_to_display(Image& img, GamutPolicy gamut)
+{
+    if (gamut == GamutPolicy::None)
+        return;
+    for (size_t i = 0; i < img.pixel_count(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            float& v = img.pixel(i)[c];
+            v = std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f);
+        }
 }
 
 void LookProcessor::apply(Image& img, int nthreads, bool sanitize) const

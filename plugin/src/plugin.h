@@ -89,6 +89,9 @@ public:
     // display white. After OCIO it clamps at 0 the -1e-7 that the float xyY round trip leaves
     // on saturated primaries. Without the plugin, hosts get OCIO's own NaN/Inf behaviour.
     void apply(Image& img, int nthreads = 0, bool sanitize = true) const;
+    // What an OCIO display does after the look: each channel clamped to [0, 1], NaN as 0 (the
+    // gamut policies clip and none of the exact engine; none leaves the values as they are)
+    static void clip_to_display(Image& img, GamutPolicy gamut);
 
     OCIO::ConstProcessorRcPtr processor() const { return processor_; }
     OCIO::ConstCPUProcessorRcPtr cpu() const { return cpu_; }

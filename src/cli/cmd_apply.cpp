@@ -19,31 +19,17 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, OutputFil
     const LoadedConfig cfg = load_config(a);
     const OCIO::ConstConfigRcPtr config = cfg.config;
     const LookDef look = recognise(cfg, *look_name);
-    std::string dst = names::kDisplayLinear;
-    if (!look.display_encoded) {
-        if (o.display == Display::SRGB)
-            dst = names::kSRGBDisplay;
-        else if (o.display == Display::Gamma) {
-            if (std::fabs(o.params.gamma - 2.2) < 1e-9)
-                dst = names::kGamma22Display;
-            else if (std::fabs(o.params.gamma - 1.8) < 1e-9)
-                dst = names::kGamma18Display;
-            else
-                throw UsageError("--gamma: " + fmt_num(o.params.gamma)
-                            + " has no display colour space in the config; expected 2.2 or 1.8 with --engine ocio");
-        }
-    }
+    const std::string dst = names::display_space(!look.display_encoded && o.display == Display::SRGB,
+                                                 look.display_encoded || o.display == Display::Linear, o.params.gamma);
+    if (dst.empty())
+        throw UsageError("--gamma: " + fmt_num(o.params.gamma)
+                         + " has no display colour space in the config; expected 2.2 or 1.8 with --engine ocio");
     Image img = load(in, o.ws, o.ws_given, read_options(a));
     to_rec709(img);
     plugin::LookProcessor lp(config, look.name, names::kSceneLinear, dst);
     const plugin::Adaptation ad = lp.adapt(img, o.params.nits_per_unit);
     lp.apply(img);
-    if (o.params.gamut != GamutPolicy::None)
-        for (size_t i = 0; i < img.pixel_count(); ++i)
-            for (int c = 0; c < 3; ++c) {
-                float& v = img.pixel(i)[c];
-                v = std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f);
-            }
+    plugin::LookProcessor::clip_to_display(img, o.params.gamut);
     WriteOptions w = write_options(a, o.depth);
     w.chromaticities = rec709_chromaticities();
     w.display_referred = true;
