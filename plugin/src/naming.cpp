@@ -37,11 +37,11 @@ const char* const kGamma18Display = "Gamma 1.8 Display";
 const char* const kUntonemappedView = "Un-tone-mapped";
 const char* const kLandingView = "Photographic key 0.18";
 
-std::string display_space(bool srgb, bool linear, double gamma)
+std::string display_space(Display d, double gamma)
 {
-    if (linear)
+    if (d == Display::Linear)
         return kDisplayLinear;
-    if (srgb)
+    if (d == Display::SRGB)
         return kSRGBDisplay;
     if (std::fabs(gamma - 2.2) < 1e-9)
         return kGamma22Display;

@@ -2,6 +2,8 @@
 // (after OpenColorIO-Config-ACES' naming functions).
 #pragma once
 
+#include "engine/tonemap.h"
+
 #include <string>
 
 namespace otm {
@@ -37,9 +39,9 @@ extern const char* const kDisplayLinear;   // "Display Linear"
 extern const char* const kSRGBDisplay;     // "sRGB Display"
 extern const char* const kGamma22Display;  // "Gamma 2.2 Display"
 extern const char* const kGamma18Display;  // "Gamma 1.8 Display"
-// The config's display colour space for an encoding: srgb, linear, or gamma 2.2 / 1.8 (the
-// displays it has); "" for a gamma it has no display for.
-std::string display_space(bool srgb, bool linear, double gamma);
+// The config's display colour space for a display encoding (gamma: 2.2 or 1.8, the displays
+// it has); "" for a gamma it has no display for.
+std::string display_space(Display d, double gamma);
 extern const char* const kUntonemappedView;  // "Un-tone-mapped"
 // The first view of every encoded display, where hosts land: "Photographic key 0.18"
 extern const char* const kLandingView;

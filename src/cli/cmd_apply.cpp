@@ -19,8 +19,8 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, OutputFil
     const LoadedConfig cfg = load_config(a);
     const OCIO::ConstConfigRcPtr config = cfg.config;
     const LookDef look = recognise(cfg, *look_name);
-    const std::string dst = names::display_space(!look.display_encoded && o.display == Display::SRGB,
-                                                 look.display_encoded || o.display == Display::Linear, o.params.gamma);
+    // A look that encodes for the display itself sits under Display Linear
+    const std::string dst = names::display_space(look.display_encoded ? Display::Linear : o.display, o.params.gamma);
     if (dst.empty())
         throw UsageError("--gamma: " + fmt_num(o.params.gamma)
                          + " has no display colour space in the config; expected 2.2 or 1.8 with --engine ocio");

@@ -34,7 +34,7 @@
 //           (prefix sums), not a transform.
 //   fast    the fft method in single precision (each plane first scaled by a power of two to at
 //           most 1, so that no sum overflows float); its time against fft is measured in docs/bloom.md
-//           (scripts/bench.sh): 1.3-1.4x slower than fft there, since fft became pocketfft. Its error against direct
+//           (scripts/bench.sh): 1.3-1.4x slower than fft there. Its error against direct
 //           is measured in tests/test_bloom.cpp and docs/bloom.md: ~2e-7 of the frame's peak,
 //           ~2e-5 per pixel on average; the largest relative errors (~1e-3) are in pixels far
 //           darker than the peak.
