@@ -1,5 +1,6 @@
 // The temporal adapter (engine/temporal.h): values computed by hand from its formulas.
 #include "engine/temporal.h"
+#include "io/sequence.h"
 #include "operators/registry.h"
 #include "operators/reinhard/reinhard.h"
 
@@ -177,23 +178,94 @@ TEST(Temporal, NonFiniteTargetsHold)
         EXPECT_FALSE(p[i].cut) << i;
     // A field that is never adaptive stays NaN (apply_target leaves the setup's own)
     for (const Planned& f : p)
-        EXPECT_TRUE(std::isnan(f.value.white));
+        EXPECT_TRUE(std::isnan(f.value.values.scalar("white_stops")));
 }
 
 TEST(Temporal, EveryFieldUsesTheExposuresDirection)
 {
     // The exposure rises (up: 1 s); the white and night weight fall, with the same constant
     Target a, b;
-    a.exposure = 0, a.white = 3, a.la = 1, a.night_weight = 0.8;
-    b.exposure = 1, b.white = 2, b.la = 0, b.night_weight = 0.4;
+    a.exposure = 0, b.exposure = 1;
+    a.values.set("white_stops", 3), a.values.set("la_stops", 1), a.values.set("night_weight", 0.8);
+    b.values.set("white_stops", 2), b.values.set("la_stops", 0), b.values.set("night_weight", 0.4);
     Adapter ad(opts(Mode::Causal, 1.0, 0.1));
     ad.update(a);
     const Target r = ad.update(b);
     const double k = 1 - std::exp(-1.0 / 24);
     EXPECT_NEAR(r.exposure, k, kTol);
-    EXPECT_NEAR(r.white, 3 - k, kTol);
-    EXPECT_NEAR(r.la, 1 - k, kTol);
-    EXPECT_NEAR(r.night_weight, 0.8 - 0.4 * k, kTol);
+    EXPECT_NEAR(r.values.scalar("white_stops"), 3 - k, kTol);
+    EXPECT_NEAR(r.values.scalar("la_stops"), 1 - k, kTol);
+    EXPECT_NEAR(r.values.scalar("night_weight"), 0.8 - 0.4 * k, kTol);
+}
+
+TEST(Temporal, CurvesSmoothNodeByNode)
+{
+    // A curve's nodes each take the step k = 1 - exp(-dt / tau) of the exposure's direction (up:
+    // 1 s); a NaN node holds; a value the target lacks holds; a curve of another size restarts.
+    Target a, b;
+    a.exposure = 0, b.exposure = 1;
+    a.values.set_curve("nodes", { 0, 1, 2 });
+    a.values.set("held", 7);
+    b.values.set_curve("nodes", { 1, 1, kNan });
+    Adapter ad(opts(Mode::Causal, 1.0, 0.1));
+    ad.update(a);
+    const Target r = ad.update(b);
+    const double k = 1 - std::exp(-1.0 / 24);
+    const AdaptiveValue* n = r.values.find("nodes");
+    ASSERT_TRUE(n);
+    ASSERT_EQ(n->nodes.size(), 3u);
+    EXPECT_TRUE(n->curve);
+    EXPECT_NEAR(n->nodes[0], k, kTol);
+    EXPECT_EQ(n->nodes[1], 1.0);
+    EXPECT_EQ(n->nodes[2], 2.0);
+    EXPECT_EQ(r.values.scalar("held"), 7.0);
+    Target c = b;
+    c.values.set_curve("nodes", { 5, 6, 7, 8 });
+    const AdaptiveValue* m = ad.update(c).values.find("nodes");
+    ASSERT_TRUE(m);
+    EXPECT_EQ(m->nodes, (std::vector<double>{ 5, 6, 7, 8 }));
+    // Centered planning smooths each node as it smooths the exposure (a ramp of both)
+    std::vector<Target> ramp(6);
+    for (int i = 0; i < 6; ++i) {
+        ramp[i].exposure = 0.1 * i;
+        ramp[i].values.set_curve("nodes", { 0.1 * i, -0.1 * i });
+    }
+    const std::vector<Planned> p = plan(ramp, opts(Mode::Centered, 1.0, 1.0));
+    for (const Planned& f : p) {
+        const AdaptiveValue* v = f.value.values.find("nodes");
+        ASSERT_TRUE(v);
+        EXPECT_NEAR(v->nodes[0], f.value.exposure, kTol);
+        EXPECT_NEAR(v->nodes[1], -f.value.exposure, kTol);
+    }
+}
+
+TEST(Temporal, TargetJsonCarriesAnyValue)
+{
+    // The frame-stats files' target: exposure_stops, then each value by its key, NaN as null
+    Target t;
+    t.exposure = 1.5;
+    t.values.set("white_stops", kNan);
+    t.values.set("la_stops", -3.25);
+    t.values.set_curve("nodes", { 0.25, kNan, 3 });
+    const nlohmann::ordered_json j = target_json(t);
+    EXPECT_EQ(j.dump(), R"({"exposure_stops":1.5,"white_stops":null,"la_stops":-3.25,"nodes":[0.25,null,3.0]})");
+    const Target r = target_from_json(nlohmann::json::parse(j.dump()), "f.json");
+    EXPECT_EQ(r.exposure, 1.5);
+    EXPECT_TRUE(std::isnan(r.values.scalar("white_stops")));
+    EXPECT_EQ(r.values.scalar("la_stops"), -3.25);
+    const AdaptiveValue* n = r.values.find("nodes");
+    ASSERT_TRUE(n);
+    EXPECT_TRUE(n->curve);
+    ASSERT_EQ(n->nodes.size(), 3u);
+    EXPECT_EQ(n->nodes[0], 0.25);
+    EXPECT_TRUE(std::isnan(n->nodes[1]));
+    EXPECT_EQ(n->nodes[2], 3.0);
+    try {
+        target_from_json(nlohmann::json::parse(R"({"exposure_stops":0,"lwmax_stops":"x"})"), "f.json");
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_STREQ(e.what(), "f.json: lwmax_stops is not a number, null or an array of them");
+    }
 }
 
 TEST(Temporal, TargetsOfASetupAndBack)
@@ -206,8 +278,8 @@ TEST(Temporal, TargetsOfASetupAndBack)
     ToneSetup t = operator_info("reinhard").resolve(p, s, reference_calibration());
     const Target g = target_of(t);
     EXPECT_NEAR(g.exposure, 2.0, kTol);
-    EXPECT_NEAR(g.white, 5.0, kTol);  // white = s max = 32
-    EXPECT_TRUE(std::isnan(g.la));
+    EXPECT_NEAR(g.values.scalar("white_stops"), 5.0, kTol);  // white = s max = 32
+    EXPECT_TRUE(std::isnan(g.values.scalar("la_stops")));
     Target v = g;
     v.exposure = 1.5;
     apply_target(t, v);
@@ -215,7 +287,7 @@ TEST(Temporal, TargetsOfASetupAndBack)
     EXPECT_NEAR(t.white, 32.0, 1e-12 * 32);
     // Without --white max the white is not adaptive
     p.own<ReinhardOptions>().white_mode = WhiteMode::None;
-    EXPECT_TRUE(std::isnan(target_of(operator_info("reinhard").resolve(p, s, reference_calibration())).white));
+    EXPECT_TRUE(std::isnan(target_of(operator_info("reinhard").resolve(p, s, reference_calibration())).values.scalar("white_stops")));
 }
 
 TEST(Temporal, OptionRanges)

@@ -7,25 +7,6 @@
 
 namespace otm::temporal {
 
-namespace {
-
-// The four values of a target, for loops
-constexpr int kFields = 4;
-double& field(Target& t, int i)
-{
-    return i == 0 ? t.exposure : i == 1 ? t.white : i == 2 ? t.la : t.night_weight;
-}
-double field(const Target& t, int i) { return field(const_cast<Target&>(t), i); }
-
-Target smooth_all(const Target& state, const Target& target, double dt, double tau)
-{
-    Target r;
-    for (int i = 0; i < kFields; ++i)
-        field(r, i) = smooth(field(state, i), field(target, i), dt, tau);
-    return r;
-}
-
-}  // namespace
 
 void validate(const Options& o)
 {
@@ -65,6 +46,27 @@ double smooth(double state, double target, double dt, double tau)
     return state + (target - state) * k;
 }
 
+Target smooth(const Target& state, const Target& target, double dt, double tau)
+{
+    Target r;
+    r.exposure = smooth(state.exposure, target.exposure, dt, tau);
+    for (const AdaptiveValue& t : target.values.values()) {
+        const AdaptiveValue* s = state.values.find(t.key);
+        if (!s || s->nodes.size() != t.nodes.size() || s->curve != t.curve) {
+            r.values.put(t);
+            continue;
+        }
+        AdaptiveValue v = t;
+        for (size_t i = 0; i < v.nodes.size(); ++i)
+            v.nodes[i] = smooth(s->nodes[i], t.nodes[i], dt, tau);
+        r.values.put(std::move(v));
+    }
+    for (const AdaptiveValue& s : state.values.values())
+        if (!target.values.find(s.key))
+            r.values.put(s);
+    return r;
+}
+
 double time_constant(double state, double target, const Options& o)
 {
     return target > state ? o.adapt_up : o.adapt_down;
@@ -96,7 +98,7 @@ Target Adapter::update(const Target& target, double dt, bool cut)
         state_ = target;
         return state_;
     }
-    state_ = smooth_all(state_, target, dt, time_constant(state_.exposure, target.exposure, o_));
+    state_ = smooth(state_, target, dt, time_constant(state_.exposure, target.exposure, o_));
     return state_;
 }
 
@@ -156,7 +158,7 @@ std::vector<Planned> plan(const std::vector<Target>& targets, const Options& o, 
         Target b = in[end - 1];
         for (size_t i = end; i-- > begin;) {
             const Target& f = in[i];
-            b = smooth_all(b, f, i + 1 < end ? dt(i + 1) : 0.0, time_constant(f.exposure, b.exposure, o));
+            b = smooth(b, f, i + 1 < end ? dt(i + 1) : 0.0, time_constant(f.exposure, b.exposure, o));
             res[i] = b;
         }
     };
@@ -168,7 +170,7 @@ std::vector<Planned> plan(const std::vector<Target>& targets, const Options& o, 
         backward(begin, end, targets, pre);
         fwd[begin] = pre[begin];
         for (size_t i = begin + 1; i < end; ++i)
-            fwd[i] = smooth_all(fwd[i - 1], targets[i], dt(i), time_constant(fwd[i - 1].exposure, targets[i].exposure, o));
+            fwd[i] = smooth(fwd[i - 1], targets[i], dt(i), time_constant(fwd[i - 1].exposure, targets[i].exposure, o));
         backward(begin, end, fwd, res);
         for (size_t i = begin; i < end; ++i)
             out[i].value = res[i];
@@ -181,14 +183,8 @@ Target target_of(const ToneSetup& t)
 {
     Target r;
     r.exposure = std::log2(t.scale);
-    if (t.white_from_frame && std::isfinite(t.white) && t.white > 0)
-        r.white = std::log2(t.white);
-    if (t.viewer.modelled) {
-        if (t.viewer.la_nits > 0)
-            r.la = std::log2(t.viewer.la_nits);
-        if (t.viewer.weight_from_frame)
-            r.night_weight = t.viewer.photopic_weight;
-    }
+    if (t.op)
+        r.values = t.op->adaptive_values(t);
     return r;
 }
 
@@ -199,18 +195,9 @@ void apply_target(ToneSetup& t, const Target& v)
         t.scale = std::exp2(v.exposure);
         what += "exposure " + fmt_num(v.exposure) + " stops (scale " + fmt_num(t.scale) + ")";
     }
-    if (std::isfinite(v.white)) {
-        t.white = std::exp2(v.white);
-        what += ", Lwhite " + fmt_num(t.white);
-    }
-    if (t.viewer.modelled && std::isfinite(v.la)) {
-        t.viewer.la_nits = std::exp2(v.la);
-        what += ", La " + fmt_num(t.viewer.la_nits) + " cd/m^2";
-    }
-    if (t.viewer.modelled && std::isfinite(v.night_weight)) {
-        t.viewer.photopic_weight = std::clamp(v.night_weight, 0.0, 1.0);
-        what += ", w " + fmt_num(t.viewer.photopic_weight);
-    }
+    if (t.op)
+        if (const std::string own = t.op->set_adaptive_values(t, v.values); !own.empty())
+            what += (what.empty() ? "" : ", ") + own;
     if (!what.empty())
         t.explain += "; temporal: " + what;
 }

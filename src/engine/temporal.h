@@ -1,13 +1,12 @@
 // Temporal adaptation of a shot's adaptive values: pure functions, no I/O.
 //
 // An adaptive look measured per frame flickers: the log-average moves with every spark and
-// every noisy frame. This adapter smooths every adaptive value of a frame's setup, kept in stops:
-//   exposure      log2 of the adaptive scale s (ToneSetup::scale)
-//   white         log2 of the burn-out white L_white in scaled units, where it is adaptive
-//                 (Reinhard --white max|auto); NaN where it is not
-//   la            log2 of the adaptation luminance La in cd/m^2 (night; the acuity blur)
-//   night_weight  the mesopic weight w in [0, 1] (night, where not given by --night-weight);
-//                 dimensionless, smoothed as it is
+// every noisy frame. This adapter smooths every adaptive value of a frame's setup:
+//   exposure      log2 of the adaptive scale s (ToneSetup::scale), every operator's
+//   values        the operator's own, by name (operators/adaptive.h, Operator::adaptive_values):
+//                 scalars and curves, each node in the domain its operator chose (stops for a
+//                 scale or a luminance: Reinhard's white_stops, night's la_stops; as it is for a
+//                 weight: night_weight); a curve node by node
 // by asymmetric exponential smoothing in real time, the model of pfstmo_pattanaik00
 // (Pattanaik et al. 2000, "Time-dependent visual adaptation for fast realistic image display":
 //     A += (G - A) (1 - exp(-dt / t0)))
@@ -81,17 +80,19 @@ const Names<Mode>& mode_names();
 std::string mode_name(Mode m);
 bool parse_mode(const std::string& s, Mode& m);
 
-// One frame's adaptive values in stops (see the top of this file); NaN: not adaptive / no value.
+// One frame's adaptive values (see the top of this file); NaN: not adaptive / no value.
 struct Target {
-    double exposure = kNaN;
-    double white = kNaN;
-    double la = kNaN;
-    double night_weight = kNaN;
+    double exposure = kNaN;  // stops
+    AdaptiveValues values;   // the operator's own, by name
 };
 
 // One smoothing step of one value: state + (target - state)(1 - exp(-dt / tau)), tau >= 0
 // (tau 0: the target). A non-finite target returns the state; a non-finite state the target.
 double smooth(double state, double target, double dt, double tau);
+// The same for every value of a target, matched by key: node by node where the state has the
+// value with as many nodes; the target's value where the state lacks it or its node count
+// differs (a curve that changed shape restarts); the state's where the target lacks it.
+Target smooth(const Target& state, const Target& target, double dt, double tau);
 
 // The time constant of a step from `state` to `target` exposure: adapt_up when it rises,
 // adapt_down otherwise.
@@ -134,13 +135,13 @@ std::vector<Planned> plan(const std::vector<Target>& targets, const Options& o,
 std::vector<size_t> find_cuts(const std::vector<Target>& targets, double cut_threshold,
                               const std::vector<size_t>& cuts = {});
 
-// The targets of a resolved setup: exposure always (log2 scale), white where the frame gave it
-// (ToneSetup::white_from_frame) and it is finite, la and night_weight for a night setup
-// (night_weight only where the frame gave it, not a given --night-weight).
+// The targets of a resolved setup: exposure always (log2 scale), then its operator's adaptive
+// values (Operator::adaptive_values).
 Target target_of(const ToneSetup& t);
-// Sets the setup's values from planned ones (in stops); a non-finite field leaves its value.
-// The operator's curve and kernel read only these fields, so the result is the operator's own
-// map at the planned values (no second copy of the operator's logic). Appends to t.explain.
+// Sets the setup's values from planned ones; a non-finite value leaves its field. The scale
+// here, the rest by the operator (Operator::set_adaptive_values), whose curve and kernel read
+// only those fields: the result is the operator's own map at the planned values (no second copy
+// of the operator's logic). Appends to t.explain.
 void apply_target(ToneSetup& t, const Target& v);
 
 }  // namespace otm::temporal

@@ -198,26 +198,46 @@ namespace otm {
 
 nlohmann::ordered_json target_json(const temporal::Target& t)
 {
-    return { { "exposure_stops", json_number(t.exposure) }, { "white_stops", json_number(t.white) },
-             { "la_stops", json_number(t.la) }, { "night_weight", json_number(t.night_weight) } };
+    nlohmann::ordered_json j;
+    j["exposure_stops"] = json_number(t.exposure);
+    for (const AdaptiveValue& v : t.values.values()) {
+        if (!v.curve && v.nodes.size() == 1) {
+            j[v.key] = json_number(v.nodes[0]);
+            continue;
+        }
+        nlohmann::ordered_json a = nlohmann::ordered_json::array();
+        for (double n : v.nodes)
+            a.push_back(json_number(n));
+        j[v.key] = a;
+    }
+    return j;
 }
 
 temporal::Target target_from_json(const nlohmann::json& j, const std::string& what)
 {
     temporal::Target t;
     if (!j.is_object())
-        throw Error(what + ": expected an object of exposure_stops, white_stops, la_stops, night_weight");
-    auto get = [&](const char* k, double& v) {
-        if (!j.contains(k) || j[k].is_null())
-            return;
-        if (!j[k].is_number())
-            throw Error(what + ": " + k + " is not a number or null");
-        v = j[k].get<double>();
+        throw Error(what + ": expected an object of exposure_stops and the operator's adaptive values");
+    auto number = [&](const nlohmann::json& v, const std::string& k) {
+        if (v.is_null())
+            return temporal::kNaN;
+        if (!v.is_number())
+            throw Error(what + ": " + k + " is not a number, null or an array of them");
+        return v.get<double>();
     };
-    get("exposure_stops", t.exposure);
-    get("white_stops", t.white);
-    get("la_stops", t.la);
-    get("night_weight", t.night_weight);
+    for (auto it = j.begin(); it != j.end(); ++it) {
+        const std::string& k = it.key();
+        if (k == "exposure_stops") {
+            t.exposure = number(*it, k);
+        } else if (it->is_array()) {
+            std::vector<double> nodes;
+            for (const nlohmann::json& n : *it)
+                nodes.push_back(number(n, k));
+            t.values.set_curve(k, std::move(nodes));
+        } else {
+            t.values.set(k, number(*it, k));
+        }
+    }
     return t;
 }
 

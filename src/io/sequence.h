@@ -49,10 +49,13 @@ std::vector<int> read_cut_list(const std::string& path);
 
 namespace otm {
 
-// A target as JSON: {"exposure_stops", "white_stops", "la_stops", "night_weight"}, null for NaN;
-// doubles keep every bit (nlohmann writes the shortest text that reads back exactly).
+// A target as JSON: {"exposure_stops": stops, then each of the operator's adaptive values by its
+// key (operators/adaptive.h): a number for a scalar, an array for a curve's nodes}, null for NaN,
+// e.g. Reinhard's "white_stops", night's "la_stops" and "night_weight". Doubles keep every bit
+// (nlohmann writes the shortest text that reads back exactly).
 nlohmann::ordered_json target_json(const temporal::Target& t);
-// The inverse; `what` names the file in errors (a field that is neither a number nor null).
+// The inverse; `what` names the file in errors (a field that is not a number, null or an array
+// of them).
 temporal::Target target_from_json(const nlohmann::json& j, const std::string& what);
 
 }  // namespace otm

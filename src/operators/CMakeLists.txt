@@ -1,7 +1,7 @@
 # The operator interface and registry, and one folder per operator (its maths, options, local
 # and spatial variants, looks and OCIO packaging). Adding an operator: its folder, its sources
 # here, one line in registry.cpp.
-add_library(otm_operators STATIC registry.cpp
+add_library(otm_operators STATIC registry.cpp adaptive.cpp
   gamma/gamma.cpp
   normalize/normalize.cpp
   ward94/ward94.cpp

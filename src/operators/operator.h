@@ -17,6 +17,7 @@
 #pragma once
 
 #include "core/stats.h"
+#include "operators/adaptive.h"
 #include "operators/package.h"
 #include "util/names.h"
 
@@ -24,6 +25,7 @@
 
 #include <algorithm>
 #include <any>
+#include <array>
 #include <cstdint>
 #include <initializer_list>
 #include <limits>
@@ -183,6 +185,9 @@ struct ToneSetup {
     // The viewer's adaptation, for an operator that models it (night): the pipeline's acuity
     // step reads it, temporal adaptation smooths it, the operator's premap() uses it.
     ViewerAdaptation viewer;
+    // Constants of the operator's curve that do not adapt and that only its curve and kernel read
+    // (Drago's bias exponent), by index as the operator defines them
+    std::array<double, 4> shape{};
     Mat3 to_xyz = identity3(), from_xyz = identity3();  // working space <-> XYZ for premap(), set by the engine
     std::string explain;   // one line: how s and white were derived, with the numbers
 
@@ -305,6 +310,14 @@ public:
     // Whether resolve_image is resolve (the statistics of the scene as given suffice), so that a
     // frame can be measured and tone-mapped in bands without ever being whole in memory.
     virtual bool resolves_from_statistics() const { return true; }
+
+    // Its image-adaptive values beyond the scale (operators/adaptive.h), as this setup resolved
+    // them: each of its keys always, NaN where the user fixed the value rather than the frame.
+    // Temporal adaptation smooths them across a shot; the frame-stats files and the plan carry them.
+    virtual AdaptiveValues adaptive_values(const ToneSetup&) const { return {}; }
+    // Sets the setup's fields from `v` (planned values); an absent or non-finite value leaves its
+    // field. Returns what it set for the log ("Lwhite 32"), or "" when nothing.
+    virtual std::string set_adaptive_values(ToneSetup&, const AdaptiveValues& /*v*/) const { return {}; }
 
     // The curve f in double precision (the reference) and its inverse: the scaled L with
     // f(L) = Ld, or +Inf when f never reaches Ld. An operator whose map is its scale alone

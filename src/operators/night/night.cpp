@@ -154,6 +154,28 @@ public:
         return t;
     }
     bool resolves_from_statistics() const override { return false; }
+    // The curve's (Lwhite), then La in stops of cd/m^2 and w where the frame gave it
+    AdaptiveValues adaptive_values(const ToneSetup& t) const override
+    {
+        AdaptiveValues v = curve_op().adaptive_values(t);
+        v.set("la_stops", t.viewer.la_nits > 0 ? std::log2(t.viewer.la_nits) : std::nan(""));
+        v.set("night_weight", t.viewer.weight_from_frame ? t.viewer.photopic_weight : std::nan(""));
+        return v;
+    }
+    std::string set_adaptive_values(ToneSetup& t, const AdaptiveValues& v) const override
+    {
+        std::string what = curve_op().set_adaptive_values(t, v);
+        auto add = [&](const std::string& s) { what += (what.empty() ? "" : ", ") + s; };
+        if (const double la = v.scalar("la_stops"); std::isfinite(la)) {
+            t.viewer.la_nits = std::exp2(la);
+            add("La " + fmt_num(t.viewer.la_nits) + " cd/m^2");
+        }
+        if (const double w = v.scalar("night_weight"); std::isfinite(w)) {
+            t.viewer.photopic_weight = std::clamp(w, 0.0, 1.0);
+            add("w " + fmt_num(t.viewer.photopic_weight));
+        }
+        return what;
+    }
     double curve(const ToneSetup& t, double L) const override { return curve_op().curve(t, L); }
     double inverse_curve(const ToneSetup& t, double Ld) const override { return curve_op().inverse_curve(t, Ld); }
     void premap(const ToneSetup& t, double rgb[3]) const override

@@ -115,6 +115,22 @@ public:
                     + fmt_num(t.scale) + ", Lwhite = " + fmt_num(t.white);
         return t;
     }
+    // Lwhite where the frame gave it (--white max|auto), in stops; NaN where given or none
+    AdaptiveValues adaptive_values(const ToneSetup& t) const override
+    {
+        AdaptiveValues v;
+        v.set("white_stops", t.white_from_frame && std::isfinite(t.white) && t.white > 0 ? std::log2(t.white)
+                                                                                        : std::nan(""));
+        return v;
+    }
+    std::string set_adaptive_values(ToneSetup& t, const AdaptiveValues& v) const override
+    {
+        const double w = v.scalar("white_stops");
+        if (!std::isfinite(w))
+            return {};
+        t.white = std::exp2(w);
+        return "Lwhite " + fmt_num(t.white);
+    }
     double curve(const ToneSetup& t, double L) const override { return reinhard_curve(L, t.white); }
     double inverse_curve(const ToneSetup& t, double Ld) const override { return reinhard_inverse_curve(Ld, t.white); }
     bool has_fast_path(const ToneSetup& t) const override { return luminance_ratio_setup(t); }
