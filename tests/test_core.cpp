@@ -461,7 +461,7 @@ TEST(Params, EachOperatorReadsItsOwnOptions)
     EXPECT_EQ(message("reinhard", OptionMap({ { "--scales", "2.5" } })), "--scales: '2.5' is not an integer");
     EXPECT_EQ(message("night", OptionMap({ { "--seed", "-1" } })),
               "--seed: '-1' is out of range; expected an integer 0 <= seed <= 4294967295");
-    EXPECT_EQ(message("drago", OptionMap()), "operator: unknown operator 'drago'");
+    EXPECT_EQ(message("fattal", OptionMap()), "operator: unknown operator 'fattal'");
     // A Params whose op was changed by hand after its options were set is an internal error
     p = make_params("ward94", OptionMap({ { "--ld-max", "200" } }));
     p.op = "reinhard";

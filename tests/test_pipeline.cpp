@@ -51,11 +51,39 @@ TEST(Registry, EveryOperatorOnceAndEveryLookOwnedByItsOperator)
         EXPECT_EQ(op->defaults().op, op->name()) << op->name();
     }
     EXPECT_EQ(names, (std::vector<std::string>{ "gamma", "normalize", "ward94", "reinhard", "night" }));
-    EXPECT_EQ(find_operator("drago"), nullptr);
+    EXPECT_EQ(find_operator("fattal"), nullptr);
     for (const LookDef& l : all_looks()) {
         EXPECT_EQ(&l.op(), &operator_info(l.params.op)) << l.name;
         EXPECT_FALSE(l.package().steps.empty()) << l.name;
         EXPECT_EQ(l.adaptive(), !l.display_encoded) << l.name;
+    }
+}
+
+// options_of is the inverse of set_options: every operator's defaults and every look's parameters
+// come back from their options, own fields (the look tags' JSON) and shared ones alike
+TEST(Registry, OptionsGiveTheParametersBack)
+{
+    std::vector<Params> all;
+    for (const Operator* op : operators()) {
+        all.push_back(op->defaults());
+        Params p = op->defaults();
+        p.delta = 3e-5, p.fov_degrees = 45.5, p.nits_per_unit = 250.0, p.gamma = 1.9;
+        p.local = op->has_local();
+        all.push_back(p);
+    }
+    for (const LookDef& l : all_looks())
+        all.push_back(l.params);
+    for (const Params& p : all) {
+        const Params q = make_params(p.op, options_of(p));
+        nlohmann::json a = nlohmann::json::object(), b = nlohmann::json::object();
+        operator_info(p.op).params_to_json(p, a);
+        operator_info(q.op).params_to_json(q, b);
+        EXPECT_EQ(a, b) << p.op << " " << a.dump();
+        EXPECT_EQ(q.delta, p.delta) << p.op;
+        EXPECT_EQ(q.gamma, p.gamma) << p.op;
+        EXPECT_EQ(q.fov_degrees, p.fov_degrees) << p.op;
+        EXPECT_EQ(q.nits_per_unit, p.nits_per_unit) << p.op;
+        EXPECT_EQ(q.local, p.local) << p.op;
     }
 }
 

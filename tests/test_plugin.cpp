@@ -7,7 +7,6 @@
 #include "plugin.h"
 #include "scenes/scenes.h"
 #include "util/format.h"
-#include "operators/night/night.h"
 
 #include <cmath>
 #include <thread>
@@ -19,25 +18,17 @@ namespace {
 // The config's published LUT tolerance (README "Accuracy of the config", test_config.cpp)
 constexpr double kDisplayLinearTolerance = 3e-5;
 
+// The look's parameters as the CLI's options (registry.h options_of, the inverse of set_options)
 std::string exact_args(const LookDef& l)
 {
     const Params& p = l.params;
     std::string a = " --operator " + operator_info(p.op).name();
-    if (p.op == "gamma")
-        return a + " --gamma " + fmt_full(p.gamma) + " --display gamma";
-    if (p.op == "night") {
-        const NightOptions& n = p.own<NightOptions>();
-        a += " --night-weight " + fmt_full(n.weight.value_or(1.0)) + (n.acuity ? "" : " --no-acuity");
-    }
-    if (p.op == "reinhard" || p.op == "night") {
-        const ReinhardOptions& c = p.op == "night" ? p.own<NightOptions>().curve : p.own<ReinhardOptions>();
-        a += " --key " + fmt_full(c.key);
-        if (c.white_mode == WhiteMode::Value)
-            a += " --white " + fmt_full(c.white);
-        if (c.per_channel)
-            a += " --per-channel";
-    }
-    return a + " --display linear";
+    const OptionMap m = options_of(p);
+    for (const auto& [flag, text] : m.values())
+        a += " " + flag + " " + quote(text);
+    for (const std::string& flag : m.flags())
+        a += " " + flag;
+    return a + (operator_info(p.op).is_display_encoding() ? " --display gamma" : " --display linear");
 }
 
 double max_difference(const Image& a, const Image& b, bool finite_input_only, const Image& in)

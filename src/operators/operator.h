@@ -156,6 +156,15 @@ public:
     {
         return std::find(flags_.begin(), flags_.end(), flag) != flags_.end();
     }
+    // Adds (or replaces) a valued option, and a flag without a value
+    void put(const std::string& flag, const std::string& text) { values_[flag] = text; }
+    void put_flag(const std::string& flag)
+    {
+        if (!given(flag))
+            flags_.push_back(flag);
+    }
+    const std::map<std::string, std::string>& values() const { return values_; }
+    const std::vector<std::string>& flags() const { return flags_; }
 
 private:
     std::map<std::string, std::string> values_;
@@ -272,6 +281,10 @@ public:
     // True for an operator that is itself a display encoding (gamma correction): `apply` then
     // defaults to `--display gamma`, and its looks sit under the Raw display.
     virtual bool is_display_encoding() const { return false; }
+    // The inverse of set_options: into `out`, the options that set p's own fields to their values
+    // (numbers exactly, fmt_full). registry.h options_of adds the shared ones; make_params(name(),
+    // options_of(p)) gives p back (tests run each look's parameters through the CLI this way).
+    virtual void own_options(const Params& /*p*/, OptionMap& /*out*/) const {}
     // Reads its own options (those of options()) from `v` into p.own<its type>(); the shared
     // ones (Params' fields) are read by set_options (registry.h). Throws otm::Error naming the
     // option for a value that does not parse.

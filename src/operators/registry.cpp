@@ -80,6 +80,20 @@ void set_options(const OptionValues& v, Params& p)
     operator_info(p.op).set_options(v, p);
 }
 
+OptionMap options_of(const Params& p)
+{
+    OptionMap m;
+    m.put(kGammaOption.flag, fmt_full(p.gamma));
+    m.put(kDeltaOption.flag, fmt_full(p.delta));
+    if (p.nits_per_unit)
+        m.put(kNitsPerUnitOption.flag, fmt_full(*p.nits_per_unit));
+    m.put(kFovOption.flag, fmt_full(p.fov_degrees));
+    if (p.local)
+        m.put_flag("--local");
+    operator_info(p.op).own_options(p, m);
+    return m;
+}
+
 void validate(const Params& p)
 {
     // The shared options

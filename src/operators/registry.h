@@ -27,6 +27,9 @@ const LookDef& find_look(const std::string& name);
 // Reads the shared options (--gamma, --delta, --nits-per-unit, --fov, --local) into p's fields,
 // then p.op's own (Operator::set_options). Throws otm::Error naming an option that does not parse.
 void set_options(const OptionValues& v, Params& p);
+// The options that give `p` (the inverse of set_options): the shared ones (--gamma, --delta,
+// --fov, --nits-per-unit where set, --local where on), then the operator's own (Operator::own_options).
+OptionMap options_of(const Params& p);
 // The operator `name`'s defaults with the options `v`, validated: what `apply --operator NAME`
 // plus those options runs. Throws otm::Error for an unknown operator, a bad value or an
 // option that `name` does not read.

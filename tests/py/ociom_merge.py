@@ -57,6 +57,9 @@ def main():
         print("FAIL: make-config --base")
         return 1
     ref = OCIO.Config.CreateFromFile(os.path.join(ref_dir, "config.ocio"))
+    # Our tone-mapping views: those of our own config's sRGB display that apply a look
+    own = OCIO.Config.CreateFromFile(os.path.join(src, "ocio", "config.ocio"))
+    expected_views = sum(1 for v in own.getViews("sRGB") if own.getDisplayViewLooks("sRGB", v))
 
     pixels = []
     for i in range(48):
@@ -118,7 +121,7 @@ def main():
         grey = through(m, "sRGB - Display", "ocio-tonemap Photographic key 0.18", [0.18, 0.18, 0.18])
         print("%s: %d base views unchanged; %d of our views active on sRGB - Display; vs make-config --base: "
               "worst %.3g; grey 0.18 -> %s" % (tag, n, len(ours), worst, grey))
-        if len(ours) != 7 or worst > tolerance or any(abs(g - K_GREY) > K_GREY_TOLERANCE for g in grey):
+        if len(ours) != expected_views or worst > tolerance or any(abs(g - K_GREY) > K_GREY_TOLERANCE for g in grey):
             print("FAIL:", tag)
             failures += 1
     return 1 if failures else 0

@@ -100,6 +100,17 @@ public:
         p.own<NightOptions>().curve.key_auto = true;
         return p;
     }
+    void own_options(const Params& p, OptionMap& out) const override
+    {
+        const NightOptions& o = p.own<NightOptions>();
+        reinhard_curve_options(o.curve, out);
+        if (o.weight)
+            out.put(kWeightOption.flag, fmt_full(*o.weight));
+        out.put(kNoiseOption.flag, fmt_full(o.noise));
+        out.put("--seed", std::to_string(o.seed));
+        if (!o.acuity)
+            out.put_flag("--no-acuity");
+    }
     void set_options(const OptionValues& v, Params& p) const override
     {
         NightOptions& o = p.own<NightOptions>();

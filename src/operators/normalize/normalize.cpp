@@ -26,6 +26,10 @@ public:
     {
         return { kMaxPercentileOption.doc(fmt_num(kDefaultMaxPercentile)) };
     }
+    void own_options(const Params& p, OptionMap& out) const override
+    {
+        out.put(kMaxPercentileOption.flag, fmt_full(p.own<NormalizeOptions>().max_percentile));
+    }
     void set_options(const OptionValues& v, Params& p) const override
     {
         kMaxPercentileOption.read(v, p.own<NormalizeOptions>().max_percentile);

@@ -51,6 +51,14 @@ public:
             kEpsilonOption.doc(fmt_num(kLocalEpsilon)),
         };
     }
+    void own_options(const Params& p, OptionMap& out) const override
+    {
+        const ReinhardOptions& o = p.own<ReinhardOptions>();
+        reinhard_curve_options(o, out);
+        out.put(kScalesOption.flag, std::to_string(o.local_scales));
+        out.put(kPhiOption.flag, fmt_full(o.local_phi));
+        out.put(kEpsilonOption.flag, fmt_full(o.local_epsilon));
+    }
     void set_options(const OptionValues& v, Params& p) const override
     {
         ReinhardOptions& o = p.own<ReinhardOptions>();
@@ -283,6 +291,15 @@ void reinhard_set_curve_options(const OptionValues& v, ReinhardOptions& o)
     if (v.flag("--per-channel"))
         o.per_channel = true;
     kSaturationOption.read(v, o.saturation);
+}
+
+void reinhard_curve_options(const ReinhardOptions& o, OptionMap& out)
+{
+    out.put("--key", o.key_auto ? std::string("auto") : fmt_full(o.key));
+    out.put("--white", o.white_mode == WhiteMode::Value ? fmt_full(o.white) : white_mode_names().name(o.white_mode));
+    if (o.per_channel)
+        out.put_flag("--per-channel");
+    out.put(kSaturationOption.flag, fmt_full(o.saturation));
 }
 
 void reinhard_validate_curve(const ReinhardOptions& o)

@@ -95,6 +95,8 @@ double reinhard_inverse_curve(double Ld, double white);
 const Operator& reinhard_operator();
 void reinhard_set_curve_options(const OptionValues& v, ReinhardOptions& o);
 void reinhard_validate_curve(const ReinhardOptions& o);
+// The inverse of reinhard_set_curve_options (Operator::own_options)
+void reinhard_curve_options(const ReinhardOptions& o, OptionMap& out);
 // The auto policy's photographic parameters: JGT key, burn-out (white = auto) when the scaled
 // maximum exceeds the JGT eq. 2 white. Logs the "key" and "burn_out" decisions.
 ReinhardOptions reinhard_auto_options(const SceneFacts& f, std::vector<Decision>& log);

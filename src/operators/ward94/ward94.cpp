@@ -36,6 +36,12 @@ public:
               "--local: the Gaussian's sigma; deg of the --fov field (1-deg fovea, Ward Larson 1997)" },
         };
     }
+    void own_options(const Params& p, OptionMap& out) const override
+    {
+        const Ward94Options& o = p.own<Ward94Options>();
+        out.put(kLdMaxOption.flag, fmt_full(o.ld_max));
+        out.put("--adapt-radius", fmt_full(o.adapt_radius) + (o.adapt_radius_degrees ? "deg" : "px"));
+    }
     void set_options(const OptionValues& v, Params& p) const override
     {
         Ward94Options& o = p.own<Ward94Options>();
