@@ -51,6 +51,7 @@ otm_test(test_extremes extremes)
 otm_test(test_badinput badinput)
 otm_test(test_pipeline pipeline)
 otm_test(test_local local)
+otm_test(test_drago operators)
 
 # libFuzzer target (configure with CXX=clang++ -DOCIO_TONEMAP_FUZZ=ON; see scripts/fuzz.sh)
 if(OCIO_TONEMAP_FUZZ)
