@@ -29,7 +29,7 @@ from . import _core
 __version__ = _core.__version__
 Error = _core.Error
 
-ExposureAdapter = _core.ExposureAdapter  # a live host's temporal adaptation: update(stops, dt, cut)
+ExposureAdapter = _core.ExposureAdapter  # a live host's temporal adaptation: update(stops, dt, cut), update_target(target, dt, cut)
 
 __all__ = ["measure", "set_exposure", "look_processor", "tagged_looks", "bundled_config", "ExposureAdapter", "Error",
            "__version__"]

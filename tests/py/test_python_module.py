@@ -283,6 +283,20 @@ def main():
     check(e1 == 1.0 and abs(e2 - (1 + k)) < 1e-12
           and abs(e3 - (e2 + (1.0 - e2) * (1 - math.exp(-1.5)))) < 1e-12 and e4 == -3.0 and ad.last_was_cut,
           f"ExposureAdapter: {e1}, {e2} = 1 + {k}, {e3}, cut to {e4}")
+    # Every adaptive value of a frame, by key (a frame-stats file's "target"): a scalar and a curve
+    # take the exposure's step (rising: 1 s), node by node; None holds
+    ad = ocio_tonemap.ExposureAdapter()
+    t0 = ad.update_target({"exposure_stops": 0.0, "lwmax_stops": 8.0, "nodes": [0.0, 1.0]})
+    t1 = ad.update_target({"exposure_stops": 1.0, "lwmax_stops": 9.0, "nodes": [1.0, None]})
+    check(t0 == {"exposure_stops": 0.0, "lwmax_stops": 8.0, "nodes": [0.0, 1.0]}
+          and abs(t1["exposure_stops"] - k) < 1e-12 and abs(t1["lwmax_stops"] - (8 + k)) < 1e-12
+          and abs(t1["nodes"][0] - k) < 1e-12 and t1["nodes"][1] == 1.0,
+          f"ExposureAdapter.update_target: {t0}, {t1} (k = {k})")
+    try:
+        ad.update_target({"exposure_stops": 0.0, "lwmax_stops": "x"})
+        check(False, "update_target with a string raises")
+    except ocio_tonemap.Error as e:
+        check(str(e) == "update_target: lwmax_stops is not a number, None or a list of them", f"update_target: {e}")
     try:
         ocio_tonemap.ExposureAdapter(fps=0)
         check(False, "ExposureAdapter(fps=0) raises")
