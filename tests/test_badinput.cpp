@@ -11,6 +11,7 @@
 #include <ImfHeader.h>
 #include <ImfPartType.h>
 #include <OpenColorIO/OpenColorIO.h>
+#include <nlohmann/json.hpp>
 
 #include <fstream>
 #include <functional>
@@ -93,6 +94,7 @@ struct Case {
     std::string args;     // after the binary
     std::string message;  // must appear in the one line
     std::string input;    // file that must stay unchanged ("" for none)
+    std::string env = {};  // environment for the command ("NAME=VALUE ...", "" for none)
 };
 
 class BadInput : public ::testing::Test {
@@ -134,7 +136,7 @@ void check(const Case& c, const std::string& out_dir)
 {
     const std::string before = c.input.empty() ? "" : slurp(c.input);
     const size_t files_before = files_in(out_dir);
-    const RunResult r = run("timeout 60 " + quote(cli()) + " " + c.args);  // a hang fails, not blocks
+    const RunResult r = run((c.env.empty() ? "" : "env " + c.env + " ") + "timeout 60 " + quote(cli()) + " " + c.args);  // a hang fails, not blocks
     EXPECT_NE(r.code, 0) << c.name << ": exit code 0\n" << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << c.name << ": not one line\n" << r.output;
     EXPECT_NE(r.output.find(c.message), std::string::npos) << c.name << ": message lacks '" << c.message << "'\n"
@@ -320,6 +322,85 @@ TEST_F(BadInput, Catalogue)
         check(c, out_dir);
         ::unsetenv("OCIO");
     }
+
+}
+
+// The files shots and studios bring (frame-stats files, plans, cut lists, grades) get the checks
+// images get: no FIFO, device or directory is opened, a version or a value out of range is
+// refused naming the file, the frame and the key
+TEST_F(BadInput, ShotFilesAreCheckedLikeImages)
+{
+    for (int f = 1; f <= 2; ++f)
+        fs::copy_file(good, dir + "/seq." + std::to_string(f) + ".exr");
+    const std::string seq = quote(dir + "/seq.%d.exr") + " --frames 1-2";
+    const std::string o = " -o " + quote(out_dir + "/o.%d.exr");
+    const std::string fifo = dir + "/fifo.exr", folder = dir + "/a_directory.exr";
+    // A real plan of the shot, then forged copies
+    ASSERT_EQ(run(quote(cli()) + " analyze " + seq + " --stats-dir " + quote(dir + "/stats")).code, 0);
+    ASSERT_EQ(run(quote(cli()) + " plan " + quote(dir + "/stats") + " -o " + quote(dir + "/plan.json")).code, 0);
+    const nlohmann::json plan = nlohmann::json::parse(slurp(dir + "/plan.json"));
+    auto forged = [&](const std::string& name, const std::function<void(nlohmann::json&)>& change) {
+        nlohmann::json j = plan;
+        change(j);
+        spit(dir + "/" + name, j.dump());
+        return dir + "/" + name;
+    };
+    const std::string v99 = forged("v99.json", [](nlohmann::json& j) { j["version"] = 99; });
+    const std::string twice = forged("twice.json", [](nlohmann::json& j) { j["frames"][1]["frame"] = 1; });
+    const std::string wide = forged("wide.json", [](nlohmann::json& j) { j["frames"][0]["frame"] = 4294967299ULL; });
+    const std::string dark = forged("dark.json", [](nlohmann::json& j) { j["frames"][1]["planned"]["exposure_stops"] = -200; });
+    const std::string huge = forged("huge.json", [](nlohmann::json& j) { j["frames"][0]["planned"]["exposure_stops"] = 1e308; });
+    // A stats folder whose frame is a FIFO; one whose look exposure is 1e308
+    fs::create_directories(dir + "/fifo_stats");
+    ASSERT_EQ(::mkfifo((dir + "/fifo_stats/frame_1.json").c_str(), 0644), 0);
+    fs::create_directories(dir + "/bad_stats");
+    for (int f = 1; f <= 2; ++f) {
+        nlohmann::json j = nlohmann::json::parse(slurp(dir + "/stats/frame_" + std::to_string(f) + ".json"));
+        j["looks"]["Normalize"]["exposure_stops"] = f == 2 ? 1e308 : 0.0;
+        spit(dir + "/bad_stats/frame_" + std::to_string(f) + ".json", j.dump());
+    }
+    // A grade folder whose Normalize grade is a FIFO
+    fs::create_directories(dir + "/fifo_grades");
+    ASSERT_EQ(::mkfifo((dir + "/fifo_grades/normalize_grade.clf").c_str(), 0644), 0);
+    const std::string cfg = " --config " + quote(config_path());
+    const std::vector<Case> cases = {
+        { "FIFO as --cuts", "apply " + seq + " --cuts " + quote(fifo) + o,
+          "ocio-tonemap: --cuts: " + fifo + ": is a FIFO (named pipe), not a regular file; expected a cut list (frame numbers)", "" },
+        { "/dev/zero as --cuts", "apply " + seq + " --cuts /dev/zero" + o,
+          "ocio-tonemap: --cuts: /dev/zero: is a device, not a regular file; expected a cut list (frame numbers)", "" },
+        { "/dev/urandom as --cuts", "apply " + seq + " --cuts /dev/urandom" + o,
+          "ocio-tonemap: --cuts: /dev/urandom: is a device, not a regular file", "" },
+        { "directory as --cuts", "apply " + seq + " --cuts " + quote(folder) + o,
+          "ocio-tonemap: --cuts: " + folder + ": is a directory; expected a cut list (frame numbers)", "" },
+        { "FIFO as --plan", "apply " + seq + " --plan " + quote(fifo) + o,
+          "ocio-tonemap: --plan: " + fifo + ": is a FIFO (named pipe), not a regular file; expected an ocio-tonemap-plan file", "" },
+        { "missing --plan", "apply " + seq + " --plan " + quote(dir + "/none.json") + o,
+          "ocio-tonemap: --plan: " + dir + "/none.json: no such file", "" },
+        { "plan of another version", "apply " + seq + " --plan " + quote(v99) + o,
+          "ocio-tonemap: --plan: " + v99 + ": version 99; expected 1 (a file of another ocio-tonemap version?)", v99 },
+        { "frame planned twice", "apply " + seq + " --plan " + quote(twice) + o,
+          "ocio-tonemap: --plan: " + twice + ": frame 1 is planned twice", twice },
+        { "frame beyond int", "apply " + seq + " --plan " + quote(wide) + o,
+          "has no frame number in -2147483647..2147483647", wide },
+        { "planned -200 stops", "apply " + seq + " --plan " + quote(dark) + o, "ocio-tonemap: --plan: " + dark
+          + ": frame 2: exposure_stops: -200 is out of range; expected -128 <= value <= 128, or null", dark },
+        { "planned 1e308 stops", "apply " + seq + " --plan " + quote(huge) + o, "ocio-tonemap: --plan: " + huge
+          + ": frame 1: exposure_stops: 1e+308 is out of range; expected -128 <= value <= 128, or null", huge },
+        { "FIFO in the stats folder", "plan " + quote(dir + "/fifo_stats") + " -o " + quote(out_dir + "/p.json"),
+          "ocio-tonemap: " + dir + "/fifo_stats: " + dir
+          + "/fifo_stats/frame_1.json: is a FIFO (named pipe), not a regular file; expected an ocio-tonemap-frame-stats file", "" },
+        { "look exposure 1e308 in a stats file", "plan " + quote(dir + "/bad_stats") + " -o " + quote(out_dir + "/p.json"),
+          "ocio-tonemap: " + dir + "/bad_stats/frame_2.json: looks: Normalize: exposure_stops: 1e+308 is out of range", "" },
+        { "FIFO as a grade", "analyze " + quote(good) + " --look Normalize" + cfg,
+          "ocio-tonemap: OTM_GRADES: " + dir + "/fifo_grades/normalize_grade.clf: is a FIFO (named pipe), not a regular file; "
+          "expected a grade file (.clf)", good, "OTM_GRADES=" + quote(dir + "/fifo_grades") },
+        { "FIFO as a grade (ocio engine)", "apply " + quote(good) + " -o " + quote(out_dir + "/g.png") + " --engine ocio"
+          + cfg + " --look Normalize",
+          "ocio-tonemap: OTM_GRADES: " + dir + "/fifo_grades/normalize_grade.clf: is a FIFO (named pipe)", good,
+          "OTM_GRADES=" + quote(dir + "/fifo_grades") },
+    };
+    for (const Case& c : cases)
+        check(c, out_dir);
 }
 
 TEST_F(BadInput, DiskFullLeavesNothingBehind)

@@ -4,6 +4,7 @@
 #include "naming.h"
 #include "operators/registry.h"
 #include "engine/stats_json.h"
+#include "fs/input_file.h"
 #include "fs/output_file.h"
 #include "util/format.h"
 
@@ -90,6 +91,8 @@ std::string grade_clf_text(const OCIO::GroupTransformRcPtr& g)
 
 double read_grade_exposure(const std::string& path)
 {
+    // Before OCIO opens it: a FIFO would block, a device never end
+    check_input_file(path, kGradesVar, "a grade file (.clf)", kMaxGradeFileBytes);
     OCIO::ConstGroupTransformRcPtr g;
     try {
         auto ft = OCIO::FileTransform::Create();
@@ -108,7 +111,7 @@ double read_grade_exposure(const std::string& path)
             m->getOffset(off);
         }
         if (!m || v[1] || v[2] || v[4] || v[6] || v[8] || v[9] || v[0] != v[5] || v[0] != v[10] || off[0] || off[1]
-            || off[2] || !(v[0] > 0))
+            || off[2] || !(v[0] > 0) || !std::isfinite(v[0]))
             throw Error(std::string(kGradesVar) + ": " + path
                         + ": not a grade (expected one uniform positive scale, as analyze --write-grades writes)");
         s *= v[0];

@@ -36,6 +36,14 @@ LookProcessor::LookProcessor(OCIO::ConstConfigRcPtr config, const std::string& l
     // takes the first view transform (in the ACES configs a tone scale, so a second one)
     cfg->setDefaultViewTransformName(config->getDefaultViewTransformName());
     cfg->setProcessorCacheFlags(OCIO::PROCESSOR_CACHE_OFF);
+    // The grade in effect: the look's FileTransform that names the grades variable, resolved
+    // through the config's current context, checked (a regular file: a FIFO would block OCIO)
+    // and read before the processor below reads the same file
+    if (look_adaptive_) {
+        const GradeInEffect g = grade_in_effect(cfg, look);
+        grade_path_ = g.path;
+        grade_exposure_ = g.exposure;
+    }
     auto lt = OCIO::LookTransform::Create();
     lt->setSrc(src.c_str());
     lt->setDst(dst.c_str());
@@ -53,13 +61,6 @@ LookProcessor::LookProcessor(OCIO::ConstConfigRcPtr config, const std::string& l
         } catch (const OCIO::Exception&) {
             dynamic_.reset();  // stripped by the optimisation flags
         }
-    }
-    // The grade in effect: the look's FileTransform that names the grades variable, resolved
-    // through the config's current context (the processor above has read the same file)
-    if (look_adaptive_) {
-        const GradeInEffect g = grade_in_effect(cfg, look);
-        grade_path_ = g.path;
-        grade_exposure_ = g.exposure;
     }
 }
 

@@ -53,10 +53,23 @@ int apply_shot(const Args& a, const FramePattern& pattern)
             throw Error("--plan: " + *plan_path + ": planned for " + theirs.dump() + ", this command's operator is "
                         + nlohmann::json(mine).dump() + "; expected the options given to 'analyze --stats-dir'");
         std::map<int, temporal::Target> by_frame;
-        if (j.contains("frames") && j["frames"].is_array())
-            for (const auto& e : j["frames"])
-                if (e.contains("frame") && e["frame"].is_number_integer())
-                    by_frame[e["frame"].get<int>()] = target_from_json(e.value("planned", nlohmann::json()), *plan_path);
+        if (!j.contains("frames") || !j["frames"].is_array())
+            throw Error("--plan: " + *plan_path + ": no frames array; expected the output of 'plan'");
+        for (const auto& e : j["frames"]) {
+            bool ok = e.is_object() && e.contains("frame") && e["frame"].is_number_integer();
+            if (ok && e["frame"].is_number_unsigned())
+                ok = e["frame"].get<uint64_t>() <= 2147483647ULL;
+            else if (ok)
+                ok = e["frame"].get<int64_t>() >= -2147483647LL && e["frame"].get<int64_t>() <= 2147483647LL;
+            if (!ok)
+                throw Error("--plan: " + *plan_path + ": a frame entry " + printable(e.dump(), 60)
+                            + " has no frame number in -2147483647..2147483647");
+            const int f = int(e["frame"].get<int64_t>());
+            if (by_frame.count(f))
+                throw Error("--plan: " + *plan_path + ": frame " + std::to_string(f) + " is planned twice");
+            by_frame[f] = target_from_json(e.value("planned", nlohmann::json()),
+                                           "--plan: " + *plan_path + ": frame " + std::to_string(f));
+        }
         std::vector<int> absent;
         for (int f : shot.frames) {
             const auto it = by_frame.find(f);

@@ -2,6 +2,8 @@
 
 #include "core/image.h"
 #include "engine/stats_json.h"
+#include "fs/input_file.h"
+#include "util/format.h"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -165,9 +167,7 @@ std::optional<double> file_fps(const std::string& path)
 
 std::vector<int> read_cut_list(const std::string& path)
 {
-    std::ifstream f(path);
-    if (!f)
-        throw Error("--cuts: " + path + ": cannot read the cut list");
+    std::istringstream f(read_input_file(path, "--cuts", "a cut list (frame numbers)", kMaxCutListBytes));
     std::vector<int> cuts;
     std::string line;
     while (std::getline(f, line)) {
@@ -184,7 +184,7 @@ std::vector<int> read_cut_list(const std::string& path)
                 used = 0;
             }
             if (used != tok.size() || v < -2147483647LL || v > 2147483647LL)
-                throw Error("--cuts: " + path + ": '" + tok + "' is not a frame number; expected integers separated "
+                throw Error("--cuts: " + path + ": '" + printable(tok) + "' is not a frame number; expected integers separated "
                             "by spaces, commas or new lines ('#' starts a comment)");
             cuts.push_back(int(v));
         }
@@ -213,18 +213,25 @@ nlohmann::ordered_json target_json(const temporal::Target& t)
     return j;
 }
 
+double adaptive_number(const nlohmann::json& v, const std::string& key, const std::string& what)
+{
+    if (v.is_null())
+        return temporal::kNaN;
+    if (!v.is_number())
+        throw Error(what + ": " + key + " is not a number, null or an array of them");
+    const double x = v.get<double>();
+    if (!(std::fabs(x) <= kMaxAdaptiveMagnitude))
+        throw Error(what + ": " + key + ": " + fmt_num(x) + " is out of range; expected -"
+                    + fmt_num(kMaxAdaptiveMagnitude) + " <= value <= " + fmt_num(kMaxAdaptiveMagnitude) + ", or null");
+    return x;
+}
+
 temporal::Target target_from_json(const nlohmann::json& j, const std::string& what)
 {
     temporal::Target t;
     if (!j.is_object())
         throw Error(what + ": expected an object of exposure_stops and the operator's adaptive values");
-    auto number = [&](const nlohmann::json& v, const std::string& k) {
-        if (v.is_null())
-            return temporal::kNaN;
-        if (!v.is_number())
-            throw Error(what + ": " + k + " is not a number, null or an array of them");
-        return v.get<double>();
-    };
+    auto number = [&](const nlohmann::json& v, const std::string& k) { return adaptive_number(v, k, what); };
     for (auto it = j.begin(); it != j.end(); ++it) {
         const std::string& k = it.key();
         if (k == "exposure_stops") {

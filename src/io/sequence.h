@@ -54,8 +54,14 @@ namespace otm {
 // e.g. Reinhard's "white_stops", night's "la_stops" and "night_weight". Doubles keep every bit
 // (nlohmann writes the shortest text that reads back exactly).
 nlohmann::ordered_json target_json(const temporal::Target& t);
-// The inverse; `what` names the file in errors (a field that is not a number, null or an array
-// of them).
+// The inverse; `what` names the file (and frame) in errors: a field that is not a number, null or
+// an array of them, or a number beyond kMaxAdaptiveMagnitude.
 temporal::Target target_from_json(const nlohmann::json& j, const std::string& what);
+// Every adaptive value is stops (log2) or a weight: |v| <= 128, i.e. a scale within 2^+-128, the
+// range of a float (a forged -200 or 1e308 would render black or white with exit 0)
+constexpr double kMaxAdaptiveMagnitude = 128.0;
+// One adaptive value read from a file: null as NaN, a number within kMaxAdaptiveMagnitude;
+// throws otm::Error "WHAT: KEY: V is out of range; expected ..." otherwise
+double adaptive_number(const nlohmann::json& v, const std::string& key, const std::string& what);
 
 }  // namespace otm

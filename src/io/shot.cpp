@@ -2,6 +2,7 @@
 #include "io/shot.h"
 
 #include "engine/stats_json.h"
+#include "fs/input_file.h"
 #include "operators/registry.h"
 #include "io/sequence.h"
 #include "util/format.h"
@@ -17,17 +18,18 @@ namespace otm {
 
 nlohmann::json read_json_file(const std::string& path, const std::string& label, const std::string& format)
 {
-    std::ifstream f(path);
-    if (!f)
-        throw Error(label + ": " + path + ": cannot read");
+    const std::string text = read_input_file(path, label, "an " + format + " file", kMaxJsonFileBytes);
     nlohmann::json j;
     try {
-        f >> j;
+        j = nlohmann::json::parse(text);
     } catch (const std::exception& e) {
         throw Error(label + ": " + path + ": not JSON (" + one_line(e.what()) + ")");
     }
-    if (!j.is_object() || j.value("format", "") != format)
+    if (!j.is_object() || !j.contains("format") || j["format"] != format)
         throw Error(label + ": " + path + ": not an " + format + " file");
+    if (!j.contains("version") || j["version"] != kShotFileVersion)
+        throw Error(label + ": " + path + ": version " + (j.contains("version") ? j["version"].dump() : "missing")
+                    + "; expected " + std::to_string(kShotFileVersion) + " (a file of another ocio-tonemap version?)");
     return j;
 }
 
@@ -54,7 +56,7 @@ nlohmann::ordered_json frame_stats_json(int frame, const std::string& file, std:
 {
     nlohmann::ordered_json j;
     j["format"] = "ocio-tonemap-frame-stats";
-    j["version"] = 1;
+    j["version"] = kShotFileVersion;
     j["frame"] = frame;
     j["file"] = file;
     j["fps"] = fps ? nlohmann::ordered_json(*fps) : nlohmann::ordered_json();
@@ -126,8 +128,9 @@ ShotPlan plan_shot(const StatsFolder& s, const temporal::Options& t, const std::
             for (auto it = s.stats[i]["looks"].begin(); it != s.stats[i]["looks"].end(); ++it) {
                 auto& v = looks[it.key()];
                 v.resize(s.stats.size());
-                if (it.value().contains("exposure_stops") && it.value()["exposure_stops"].is_number())
-                    v[i].exposure = it.value()["exposure_stops"].get<double>();
+                if (it.value().is_object() && it.value().contains("exposure_stops"))
+                    v[i].exposure = adaptive_number(it.value()["exposure_stops"], "looks: " + it.key() + ": exposure_stops",
+                                                    s.files[i]);
             }
     for (size_t i = 0; i < p.planned.size(); ++i)
         if (p.planned[i].cut)
@@ -143,7 +146,7 @@ nlohmann::ordered_json plan_json(const StatsFolder& s, const ShotPlan& p)
 {
     nlohmann::ordered_json j;
     j["format"] = "ocio-tonemap-plan";
-    j["version"] = 1;
+    j["version"] = kShotFileVersion;
     j["operator"] = s.op["operator"];
     j["params"] = s.op["params"];
     j["temporal"] = temporal_json(p.temporal);

@@ -17,8 +17,12 @@
 
 namespace otm {
 
-// A JSON file of ours, checked for its `format` ("ocio-tonemap-frame-stats", "ocio-tonemap-plan");
-// errors are one line naming `label` and the file.
+// The version of the frame-stats and plan files this build writes and reads
+constexpr int kShotFileVersion = 1;
+
+// A JSON file of ours: a regular file of at most kMaxJsonFileBytes (fs/input_file.h: no FIFO,
+// device or directory), checked for its `format` ("ocio-tonemap-frame-stats", "ocio-tonemap-plan")
+// and its version (kShotFileVersion); errors are one line naming `label` and the file.
 nlohmann::json read_json_file(const std::string& path, const std::string& label, const std::string& format);
 
 // The operator and its parameters, as a plan and a stats file record them:

@@ -68,6 +68,16 @@ int parse_integer(const std::string& flag, const std::string& text)
     return int(v);
 }
 
+std::string printable(const std::string& text, size_t max)
+{
+    std::string s;
+    for (size_t i = 0; i < text.size() && i < max; ++i) {
+        const unsigned char c = static_cast<unsigned char>(text[i]);
+        s += c >= 0x20 && c < 0x7f ? char(c) : '?';
+    }
+    return text.size() > max ? s + "..." : s;
+}
+
 std::string one_line(const std::string& message)
 {
     std::string s;

@@ -21,5 +21,8 @@ double parse_number(const std::string& flag, const std::string& text);
 int parse_integer(const std::string& flag, const std::string& text);
 // An error message as one line: line breaks and the indentation after them become one space.
 std::string one_line(const std::string& message);
+// Text read from a file, safe to quote in an error: bytes outside printable ASCII as '?', and at
+// most `max` characters (then "...")
+std::string printable(const std::string& text, size_t max = 40);
 
 }  // namespace otm
