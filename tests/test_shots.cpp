@@ -158,6 +158,34 @@ TEST(Shots, CausalFollowsTheFormulaAndCutsRestart)
     EXPECT_NEAR(attr(d + "/out.5.exr", "ocio-tonemap:exposure_stops"), target(1.44), kTol);  // the cut: no fade
 }
 
+// A frame whose every pixel is NaN (or Inf) carries no measurement (docs/shots.md): its target is
+// null, it makes no cut, and the adapted exposure holds through it (causal: frame 2 keeps frame
+// 1's value, frame 3 takes one step from it, k = 1 - exp(-1 / 24) at the default --adapt-up 1 s)
+TEST(Shots, AFrameWithoutFinitePixelsCarriesNoMeasurement)
+{
+    const std::string d = temp_dir("shots_nan");
+    write_frame(d + "/in.1.exr", 0.18);
+    write_frame(d + "/in.2.exr", std::nan(""));
+    write_frame(d + "/in.3.exr", 0.09);
+    RunResult r = run(cli() + " analyze " + quote(d + "/in.%d.exr") + " --frames 1-3 --stats-dir " + quote(d + "/stats"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    const nlohmann::json f2 = read_json(d + "/stats/frame_2.json");
+    EXPECT_TRUE(f2["target"]["exposure_stops"].is_null()) << f2["target"].dump();
+    EXPECT_EQ(f2["stats"]["nan_count"].get<uint64_t>(), 16u * 9u);
+    r = run(cli() + " plan " + quote(d + "/stats") + " -o " + quote(d + "/plan.json") + " --temporal causal");
+    ASSERT_EQ(r.code, 0) << r.output;
+    const nlohmann::json plan = read_json(d + "/plan.json");
+    ASSERT_EQ(plan["frames"].size(), 3u);
+    EXPECT_TRUE(plan["frames"][0]["cut"].get<bool>());
+    EXPECT_FALSE(plan["frames"][1]["cut"].get<bool>());
+    EXPECT_FALSE(plan["frames"][2]["cut"].get<bool>());
+    EXPECT_NEAR(plan["frames"][1]["planned"]["exposure_stops"].get<double>(), target(0.18), kTol);
+    // Frame 3 is one stop darker than 1 (the exposure rises: 1 s)
+    const double k = 1 - std::exp(-1.0 / 24);
+    EXPECT_NEAR(plan["frames"][2]["planned"]["exposure_stops"].get<double>(),
+                target(0.18) + (target(0.09) - target(0.18)) * k, kTol);
+}
+
 TEST(Shots, FpsFromTheFile)
 {
     // framesPerSecond 48 on the first frame: one frame is 1/48 s

@@ -95,7 +95,8 @@ int apply_shot(const Args& a, const FramePattern& pattern)
             for (size_t i = 0; i < n; ++i) {
                 step("measuring frame " + std::to_string(shot.frames[i]));
                 const Image img = load(shot.files[i], o.ws, o.ws_given, read_options(a));
-                targets.push_back(temporal::target_of(measure_frame(img, pl.tone).setup));
+                const ToneResult m = measure_frame(img, pl.tone);
+                targets.push_back(temporal::target_of(m.setup, m.stats));
                 info("measured frame " + std::to_string(shot.frames[i]) + " (" + std::to_string(i + 1) + "/"
                      + std::to_string(n) + "): exposure target " + fmt_num(targets.back().exposure) + " stops");
             }
@@ -109,7 +110,7 @@ int apply_shot(const Args& a, const FramePattern& pattern)
         ToneResult m = measure_frame(img, pl.tone);
         if (causal) {
             const double dt = i ? (double(shot.frames[i]) - double(shot.frames[i - 1])) / causal->options().fps : 0.0;
-            temporal::apply_target(m.setup, causal->update(temporal::target_of(m.setup), dt, listed_cuts.count(i)));
+            temporal::apply_target(m.setup, causal->update(temporal::target_of(m.setup, m.stats), dt, listed_cuts.count(i)));
         } else if (!planned.empty())
             temporal::apply_target(m.setup, planned[i]);
         step("tone-mapping " + shot.files[i]);

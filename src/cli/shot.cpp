@@ -150,7 +150,7 @@ int analyze_shot(const Args& a, const FramePattern& pattern)
         } else if (a.flag("--json"))
             all.push_back(j);
         else
-            std::printf("%-8d %-14.6g %+-14.6f\n", f, m.stats.log_average, temporal::target_of(m.setup).exposure);
+            std::printf("%-8d %-14.6g %+-14.6f\n", f, m.stats.log_average, temporal::target_of(m.setup, m.stats).exposure);
     }
     if (!dir && a.flag("--json"))
         std::cout << all.dump(2) << "\n";

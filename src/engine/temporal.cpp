@@ -188,6 +188,22 @@ Target target_of(const ToneSetup& t)
     return r;
 }
 
+Target target_of(const ToneSetup& t, const ImageStats& s)
+{
+    Target r = target_of(t);
+    if (s.finite_count > 0)
+        return r;
+    r.exposure = kNaN;
+    AdaptiveValues none;
+    for (const AdaptiveValue& v : r.values.values()) {
+        AdaptiveValue n = v;
+        std::fill(n.nodes.begin(), n.nodes.end(), kNaN);
+        none.put(std::move(n));
+    }
+    r.values = none;
+    return r;
+}
+
 void apply_target(ToneSetup& t, const Target& v)
 {
     std::string what;

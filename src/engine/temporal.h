@@ -138,6 +138,10 @@ std::vector<size_t> find_cuts(const std::vector<Target>& targets, double cut_thr
 // The targets of a resolved setup: exposure always (log2 scale), then its operator's adaptive
 // values (Operator::adaptive_values).
 Target target_of(const ToneSetup& t);
+// The same for a frame measured with statistics `s`: NaN throughout (no measurement, which the
+// model holds through and which never makes a cut) when no pixel of the frame is finite (all NaN
+// or Inf), whose setup is only the operator's fallback for an empty measurement.
+Target target_of(const ToneSetup& t, const ImageStats& s);
 // Sets the setup's values from planned ones; a non-finite value leaves its field. The scale
 // here, the rest by the operator (Operator::set_adaptive_values), whose curve and kernel read
 // only those fields: the result is the operator's own map at the planned values (no second copy

@@ -63,7 +63,7 @@ nlohmann::ordered_json frame_stats_json(int frame, const std::string& file, std:
     const nlohmann::ordered_json op = operator_json(p);
     j["operator"] = op["operator"];
     j["params"] = op["params"];
-    j["target"] = target_json(temporal::target_of(m.setup));
+    j["target"] = target_json(temporal::target_of(m.setup, m.stats));
     j["looks"] = looks;
     j["stats"] = stats_json(m.stats, {});
     return j;
