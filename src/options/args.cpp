@@ -64,6 +64,7 @@ Args::Args(int argc, char** argv, int first, const OptionTable& table, const std
             words.push_back(w);
         }
     }
+    std::string repeated;  // the first option given twice with different values
     OIIO::ArgParse ap;
     ap.exit_on_error(false).add_help(false);
     ap.arg("positional").hidden().action([this](OIIO::cspan<const char*> a) { positional.emplace_back(a[0]); });
@@ -72,13 +73,22 @@ Args::Args(int argc, char** argv, int first, const OptionTable& table, const std
             ap.arg(o.flag.c_str()).help(o.help).action([this, f = o.flag](OIIO::cspan<const char*>) { flags_[f] = true; });
         else
             ap.arg((o.flag + " %s").c_str()).metavar(o.metavar).help(o.help).action(
-                [this, f = o.flag](OIIO::cspan<const char*> a) { values_[f] = a[1]; });
+                [this, f = o.flag, &repeated](OIIO::cspan<const char*> a) {
+                    const auto it = values_.find(f);
+                    if (it != values_.end() && it->second != a[1] && repeated.empty())
+                        repeated = f + ": given twice ('" + printable(it->second) + "', then '" + printable(a[1])
+                                   + "'); give it once";
+                    values_[f] = a[1];
+                });
     }
     std::vector<const char*> cargv;
     for (const std::string& w : words)
         cargv.push_back(w.c_str());
-    if (ap.parse_args(int(cargv.size()), cargv.data()) >= 0)
+    if (ap.parse_args(int(cargv.size()), cargv.data()) >= 0) {
+        if (!repeated.empty())
+            throw UsageError(repeated);
         return;
+    }
     // ArgParse's messages, in the tool's one-line form naming the option
     const std::string e = ap.geterror();
     const size_t q0 = e.find('"'), q1 = e.find('"', q0 + 1);

@@ -47,7 +47,9 @@ class Args {
 public:
     // Parses argv[first..] against `table` (OIIO ArgParse). Throws otm::Error naming the option:
     // "X: unknown option[ of 'COMMAND'][ (did you mean Y?)]; see 'ocio-tonemap help'",
-    // "X: missing value", "X: takes no value". `--flag=value` is accepted for valued options.
+    // "X: missing value", "X: takes no value", "X: given twice ('A', then 'B'); give it once" (an
+    // option repeated with another value: which one was meant?). `--flag=value` is accepted for
+    // valued options.
     Args(int argc, char** argv, int first, const OptionTable& table, const std::string& command = "");
     std::vector<std::string> positional;
     bool has(const std::string& opt) const { return values_.count(opt) != 0; }
