@@ -3,6 +3,7 @@
 
 #include "io/image_io.h"
 #include "core/image.h"
+#include "core/stats.h"
 
 #include <gtest/gtest.h>
 
@@ -42,6 +43,21 @@ inline const std::vector<std::string>& real_images()
         "MultiResolution/StageEnvLatLong.exr",
     };
     return v;
+}
+
+// The real images pfstools' operators take as they are: no non-positive, NaN or Inf pixel (pfstmo
+// divides by Y), Rec.709 (no chromaticities attribute), one resolution
+inline std::vector<std::string> pfs_clean_images()
+{
+    std::vector<std::string> out;
+    for (const std::string& rel : real_images()) {
+        const Image src = read_image(shared_hdr() + "/" + rel);
+        const ImageStats s = compute_stats(src, luminance_weights(src.chromaticities));
+        if (!(s.nonpositive_count || s.nan_count || s.inf_count || s.negative_channel_count
+              || src.chromaticities_from_file || rel.find("MultiResolution") != std::string::npos))
+            out.push_back(rel);
+    }
+    return out;
 }
 
 struct RunResult {

@@ -229,14 +229,9 @@ TEST(Peer, ReinhardMatchesPfstmoReinhard02)
         GTEST_SKIP() << "pfstools is not installed (apt-get install pfstools pfstmo)";
     const std::string dir = temp_dir("peer_pfs");
     int compared = 0;
-    for (const std::string& rel : real_images()) {
+    // pfstmo fails on non-positive pixels (every pixel becomes 65504): compare only clean files
+    for (const std::string& rel : pfs_clean_images()) {
         const std::string in = shared_hdr() + "/" + rel;
-        const Image src = read_image(in);
-        const ImageStats s = compute_stats(src, luminance_weights(src.chromaticities));
-        // pfstmo fails on non-positive pixels (every pixel becomes 65504): compare only clean files
-        if (s.nonpositive_count || s.nan_count || s.inf_count || s.negative_channel_count
-            || src.chromaticities_from_file || rel.find("MultiResolution") != std::string::npos)
-            continue;
         const std::string pfs = dir + "/pfs.exr", ours = dir + "/ours.exr";
         ASSERT_EQ(run("pfsinexr " + quote(in) + " | pfstmo_reinhard02 --key 0.18 | pfsoutexr " + quote(pfs)).code, 0);
         const RunResult r = run(quote(cli()) + " apply " + quote(in) + " -o " + quote(ours)

@@ -176,14 +176,8 @@ TEST(Peer, DragoMatchesPfstmoDrago03)
         GTEST_SKIP() << "pfstools is not installed (apt-get install pfstools pfstmo)";
     const std::string dir = temp_dir("peer_drago");
     int compared = 0;
-    for (const std::string& rel : real_images()) {
+    for (const std::string& rel : pfs_clean_images()) {
         const std::string in = shared_hdr() + "/" + rel;
-        const Image src = read_image(in);
-        const ImageStats s = compute_stats(src, luminance_weights(src.chromaticities));
-        // pfstmo divides by Y (non-positive pixels break it): compare only clean Rec.709 files
-        if (s.nonpositive_count || s.nan_count || s.inf_count || s.negative_channel_count
-            || src.chromaticities_from_file || rel.find("MultiResolution") != std::string::npos)
-            continue;
         for (const char* bias : { "0.85", "0.7" }) {
             const std::string pfs = dir + "/pfs.exr", ours = dir + "/ours.exr";
             ASSERT_EQ(run("pfsinexr " + quote(in) + " | pfstmo_drago03 --bias " + bias + " | pfsoutexr " + quote(pfs)).code, 0);

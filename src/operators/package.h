@@ -51,5 +51,9 @@ PackStep pack_dynamic_scale(const LookDef& look);
 // black: OCIO's xyY guards its divisions). The config's reference space is Linear Rec.709.
 std::vector<PackStep> pack_to_xyY();
 std::vector<PackStep> pack_from_xyY();
+// A tone curve on luminance with chromaticity kept: Rec.709 -> xyY, the half-domain LUT `lut`
+// (its id and description as given) applying f to Y (x and y pass, non-finite as 0; a NaN code
+// gives 0), and back; appended to `pk`
+void pack_luminance_curve(LookPackage& pk, PackStep lut, std::function<double(double)> f);
 
 }  // namespace otm

@@ -333,6 +333,20 @@ std::vector<PackStep> pack_to_xyY()
     return { pack_matrix(rgb_to_xyz(rec709_chromaticities())), pack_step(PackStep::Kind::ToxyY) };
 }
 
+void pack_luminance_curve(LookPackage& pk, PackStep lut, std::function<double(double)> f)
+{
+    lut.kind = PackStep::Kind::HalfLut;
+    lut.lut = [f = std::move(f)](float v, float o[3]) {
+        o[0] = o[1] = std::isfinite(v) ? v : 0.0f;
+        o[2] = std::isnan(v) ? 0.0f : float(f(double(v)));
+    };
+    for (const PackStep& s : pack_to_xyY())
+        pk.steps.push_back(s);
+    pk.steps.push_back(std::move(lut));
+    for (const PackStep& s : pack_from_xyY())
+        pk.steps.push_back(s);
+}
+
 std::vector<PackStep> pack_from_xyY()
 {
     return { pack_step(PackStep::Kind::FromxyY), pack_matrix(invert(rgb_to_xyz(rec709_chromaticities()))) };

@@ -133,17 +133,7 @@ public:
         lut.description = "Tone curve " + lut.id + " on every half-float code of Y (channels x, y identity): Drago 2003 "
                           "eq. 4, bias " + fmt_num(bias) + ", Lwmax " + fmt_num(t.white);
         const double W = t.white, p = t.shape[0];
-        // f of the code; NaN codes give 0, +Inf gives white; x and y pass (non-finite as 0)
-        lut.lut = [W, p](float v, float o[3]) {
-            o[0] = std::isfinite(v) ? v : 0.0f;
-            o[1] = o[0];
-            o[2] = std::isnan(v) ? 0.0f : float(drago_curve(double(v), W, p));
-        };
-        for (const PackStep& s : pack_to_xyY())
-            pk.steps.push_back(s);
-        pk.steps.push_back(lut);
-        for (const PackStep& s : pack_from_xyY())
-            pk.steps.push_back(s);
+        pack_luminance_curve(pk, lut, [W, p](double L) { return drago_curve(L, W, p); });
         return pk;
     }
     void params_to_json(const Params& p, nlohmann::json& j) const override

@@ -209,21 +209,15 @@ public:
                           + (std::isfinite(t.white) ? " Reinhard 2002 eq. 4, Lwhite " + fmt_num(t.white)
                                                     : std::string(" Reinhard 2002 eq. 3"));
         const double white = t.white;
-        // f of the code; NaN codes give 0, +Inf gives white; x and y pass (non-finite as 0)
-        lut.lut = [rgb, white](float v, float o[3]) {
-            const float f = std::isnan(v) ? 0.0f : float(reinhard_curve(double(v), white));
-            const float id = std::isfinite(v) ? v : 0.0f;
-            o[0] = rgb ? f : id;
-            o[1] = rgb ? f : id;
-            o[2] = f;
+        if (!rgb) {
+            pack_luminance_curve(pk, lut, [white](double L) { return reinhard_curve(L, white); });
+            return pk;
+        }
+        // f of each channel's code; NaN codes give 0, +Inf gives white
+        lut.lut = [white](float v, float o[3]) {
+            o[0] = o[1] = o[2] = std::isnan(v) ? 0.0f : float(reinhard_curve(double(v), white));
         };
-        if (!rgb)
-            for (const PackStep& s : pack_to_xyY())
-                pk.steps.push_back(s);
         pk.steps.push_back(lut);
-        if (!rgb)
-            for (const PackStep& s : pack_from_xyY())
-                pk.steps.push_back(s);
         return pk;
     }
     void params_to_json(const Params& p, nlohmann::json& j) const override
