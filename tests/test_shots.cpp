@@ -97,6 +97,23 @@ TEST(Shots, FrameLists)
                                          "1001-1100x2 or 1001,1005,1010-1020");
     }
     EXPECT_THROW(parse_frame_list("1-3,2"), Error);  // a frame twice
+    // Checked from the ranges before any list is built: a frame beyond 32 bits, a step of 0, a
+    // count above kMaxFrames (1-2000000000: 2e9 frames)
+    auto error = [](const std::string& spec) {
+        try {
+            parse_frame_list(spec);
+        } catch (const Error& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_EQ(error("99999999999"),
+              "--frames: '99999999999': frame 99999999999 is out of range; expected -2147483647 <= frame <= 2147483647");
+    EXPECT_EQ(error("1-10x0"), "--frames: '1-10x0': step 0 is out of range; expected a step >= 1");
+    EXPECT_EQ(error("1-2000000000"), "--frames: '1-2000000000' has 2000000000 frames; expected at most 1000000");
+    EXPECT_EQ(parse_frame_list("1-2000000x2").size(), kMaxFrames);  // exactly the limit
+    EXPECT_EQ(parse_frame_list("-3--1"), (std::vector<int>{ -3, -2, -1 }));
+    EXPECT_EQ(parse_frame_list("1-10y3"), (std::vector<int>{ 2, 3, 5, 6, 8, 9 }));
     EXPECT_THROW(parse_frame_list("a"), Error);
     EXPECT_EQ(frames_text({ 1005, 1001, 1002, 1003, 1007, 1008 }), "1001-1003, 1005, 1007-1008");
     const std::string d = temp_dir("shots_cuts");

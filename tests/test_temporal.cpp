@@ -221,7 +221,8 @@ TEST(Temporal, CurvesSmoothNodeByNode)
     EXPECT_EQ(r.values.scalar("held"), 7.0);
     Target c = b;
     c.values.set_curve("nodes", { 5, 6, 7, 8 });
-    const AdaptiveValue* m = ad.update(c).values.find("nodes");
+    const Target rc = ad.update(c);
+    const AdaptiveValue* m = rc.values.find("nodes");
     ASSERT_TRUE(m);
     EXPECT_EQ(m->nodes, (std::vector<double>{ 5, 6, 7, 8 }));
     // Centered planning smooths each node as it smooths the exposure (a ramp of both)

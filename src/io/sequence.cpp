@@ -9,11 +9,14 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <climits>
 #include <cmath>
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <set>
 #include <sstream>
 
@@ -86,8 +89,39 @@ std::vector<int> parse_frame_list(const std::string& spec, const std::string& op
     const bool chars_ok = !spec.empty() && std::all_of(spec.begin(), spec.end(), [](char c) {
         return std::isdigit((unsigned char)c) || c == '-' || c == ',' || c == 'x' || c == 'y';
     });
+    if (!chars_ok)
+        throw Error(option + ": '" + spec + "' is not a frame list" + expected);
+    // Before OIIO enumerates it: every frame within 32 bits, steps of at least 1, and the count
+    // (from the ranges alone: 1-2000000000 is refused without building its list)
+    static const std::regex piece(R"(^(-?\d+)(?:-(-?\d+)(?:([xy])(\d+))?)?$)");
+    uint64_t count = 0;
+    std::stringstream pieces(spec);
+    for (std::string p; std::getline(pieces, p, ',');) {
+        std::smatch m;
+        if (!std::regex_match(p, m, piece))
+            throw Error(option + ": '" + spec + "' is not a frame list" + expected);
+        auto frame = [&](const std::string& t) {
+            errno = 0;
+            const long long v = t.size() > 12 ? LLONG_MAX : std::strtoll(t.c_str(), nullptr, 10);
+            if (v < -2147483647LL || v > 2147483647LL)
+                throw Error(option + ": '" + spec + "': frame " + t + " is out of range; expected -2147483647 <= frame <= 2147483647");
+            return v;
+        };
+        const long long a = frame(m[1]), b = m[2].matched ? frame(m[2]) : a;
+        long long step = 1;
+        if (m[4].matched) {
+            step = m[4].length() > 10 ? LLONG_MAX : std::strtoll(m[4].str().c_str(), nullptr, 10);
+            if (step < 1)
+                throw Error(option + ": '" + spec + "': step " + m[4].str() + " is out of range; expected a step >= 1");
+        }
+        const uint64_t span = uint64_t(a > b ? a - b : b - a);
+        count += m[3].matched && m[3] == "y" ? span + 1 : span / uint64_t(step) + 1;
+    }
+    if (count > kMaxFrames)
+        throw Error(option + ": '" + spec + "' has " + std::to_string(count) + " frames; expected at most "
+                    + std::to_string(kMaxFrames));
     std::vector<int> frames;
-    if (!chars_ok || !OIIO::Filesystem::enumerate_sequence(spec, frames) || frames.empty())
+    if (!OIIO::Filesystem::enumerate_sequence(spec, frames) || frames.empty())
         throw Error(option + ": '" + spec + "' is not a frame list" + expected);
     if (frames.size() > kMaxFrames)
         throw Error(option + ": '" + spec + "' has " + std::to_string(frames.size()) + " frames; expected at most "
