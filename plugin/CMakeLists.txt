@@ -18,7 +18,7 @@ set_target_properties(otm_ocio PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # header <ocio_tonemap/ocio_tonemap.h>): the objects of the layers up to otm_ocio in one library,
 # static or shared (BUILD_SHARED_LIBS; shared, it exports only OTM_API). No image files, no
 # command line. Its installed headers: ocio_tonemap.h and the generated version.h.
-set(OTM_HOST_LAYERS otm_util otm_core otm_filters otm_operators otm_engine otm_fs otm_ocio)
+set(OTM_HOST_LAYERS otm_util otm_core otm_filters otm_metrics otm_operators otm_engine otm_fs otm_ocio)
 set(_objects "")
 foreach(layer IN LISTS OTM_HOST_LAYERS)
   list(APPEND _objects $<TARGET_OBJECTS:${layer}>)

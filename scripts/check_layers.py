@@ -7,7 +7,7 @@ Fails (exit 1, one line per finding) on:
   - an include of a higher layer, or of a sibling that is not below (io and plugin, say);
   - a CMake target that links an otm_ target it may not, or a source list with a `../` path, or
     a folder whose sources feed a target defined elsewhere;
-  - file or OCIO I/O headers in the layers that do none (util, core, filters, operators, engine);
+  - file or OCIO I/O headers in the layers that do none (util, core, filters, metrics, operators, engine);
   - with BUILD_DIR: an otm:: symbol that a layer's archive (lib/libotm_*.a) uses and only a layer
     it may not depend on defines (nm), so a dependency hidden from the includes is caught too.
 """
@@ -24,7 +24,8 @@ LAYERS = {
     "core": ["util"],
     "filters": ["core"],
     "operators": ["filters"],
-    "engine": ["operators"],
+    "metrics": ["core"],
+    "engine": ["operators", "metrics"],
     "fs": ["util"],
     "io": ["engine", "fs"],
     "plugin": ["engine", "fs"],
@@ -35,10 +36,10 @@ LAYERS = {
     "python": ["plugin"],
 }
 # The layers that do no I/O: they may not include these headers
-NO_IO = {"util", "core", "filters", "operators", "engine", "scenes"}
+NO_IO = {"util", "core", "filters", "metrics", "operators", "engine", "scenes"}
 IO_HEADERS = re.compile(r"^(fstream|filesystem|fcntl\.h|unistd\.h|dirent\.h|signal\.h|sys/stat\.h|"
                         r"OpenImageIO/(imageio|imagebuf|imagebufalgo|filesystem)\.h|OpenEXR/.*|Imf\w*\.h|OpenColorIO/.*)$")
-TARGETS = {"otm_util": "util", "otm_core": "core", "otm_filters": "filters", "otm_operators": "operators",
+TARGETS = {"otm_util": "util", "otm_core": "core", "otm_filters": "filters", "otm_metrics": "metrics", "otm_operators": "operators",
            "otm_engine": "engine", "otm_fs": "fs", "otm_io": "io", "otm_ocio": "plugin",
            "otm_scenes": "scenes", "otm_options": "options"}
 # Every target whose links are checked: the layers' archives and the programs and module above them

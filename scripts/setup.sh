@@ -10,7 +10,8 @@ packages=(build-essential cmake ninja-build pkg-config
           libopenexr-dev libimath-dev libgtest-dev nlohmann-json3-dev fonts-dejavu-core
           python3-dev pybind11-dev)
 if [[ " $* " == *" --test "* ]]; then
-  packages+=(pfstools pfstmo python3-venv blender libosmesa6-dev xvfb x11-apps imagemagick libxtst6)
+  packages+=(pfstools pfstmo python3-venv blender libosmesa6-dev xvfb x11-apps imagemagick libxtst6
+            octave octave-image octave-statistics)
 fi
 
 missing=()

@@ -4,6 +4,7 @@
 #   util        strings, numbers, the error type, thread helpers (OIIO's thread pool)
 #   core        colour, encodings, the image in memory, statistics. No I/O
 #   filters     Gaussians (an exact DCT bank), bloom's kernels and blurs. No I/O
+#   metrics     image quality: TMQI (Yeganeh & Wang 2013). No I/O
 #   operators   the operator interface, the registry and each operator in its folder, with its
 #               local and spatial variants. No I/O
 #   engine      tone map, one pipeline, local step, temporal adaptation, the auto policy. No I/O
@@ -17,6 +18,7 @@
 add_subdirectory(util)
 add_subdirectory(core)
 add_subdirectory(filters)
+add_subdirectory(metrics)
 add_subdirectory(operators)
 add_subdirectory(engine)
 add_subdirectory(fs)

@@ -29,6 +29,7 @@
 #include "io/sequence.h"
 #include "io/shot.h"
 #include "engine/temporal.h"
+#include "metrics/tmqi.h"
 #include "io/write_to.h"
 #include "scenes/scenes.h"
 #include "util/clock.h"
@@ -108,6 +109,7 @@ extern const OptionTable kShotOptions;
 extern const OptionTable kTemporalOptions;
 extern const OptionTable kPlanOwn;
 extern const OptionTable kScenesOwn;
+extern const OptionTable kScoreOwn;
 extern const OptionTable kDemoOwn;
 extern const char* kEnvironment;
 extern int g_verbosity;
@@ -178,6 +180,10 @@ int cmd_apply(int argc, char** argv);
 
 // cmd_bloom.cpp
 int cmd_bloom(int argc, char** argv);
+
+// cmd_score.cpp
+nlohmann::ordered_json tmqi_json(const TmqiResult& r);
+int cmd_score(int argc, char** argv);
 
 // cmd_scenes.cpp
 int cmd_list(int, char**);

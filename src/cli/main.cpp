@@ -65,6 +65,8 @@ int main(int argc, char** argv)
             return cmd_apply(argc, argv);
         if (cmd == "bloom")
             return cmd_bloom(argc, argv);
+        if (cmd == "score")
+            return cmd_score(argc, argv);
         if (cmd == "plan")
             return cmd_plan(argc, argv);
         if (cmd == "list")

@@ -22,6 +22,7 @@ commands:
   plan DIR -o PLAN [options]          a shot's temporal adaptation from 'analyze SEQ --stats-dir DIR'
   list                                operators, their options and defaults
   bloom IN -o OUT --radius R [options] the lecture's bloom on scene-linear HDR (writes EXR)
+  score HDR LDR [--json]              the tone-mapped image's quality against its scene (TMQI)
   scenes -o DIR [--size WxH]          write the built-in HDR scenes as EXR
   demo [--out DIR] [--size WxH]       every operator on every built-in scene, PNGs + contact sheet
   make-config DIR                     generate the OCIO config (config.ocio, luts/, grades/) into DIR
@@ -106,6 +107,13 @@ const OptionTable kAnalyzeOwn = {
     kViewOption,
     kLayerOption,
     kMaxMemoryOption,
+};
+const OptionTable kScoreOwn = {
+    { "--json", "", "the index Q (key tmqi), S and N, each scale's S and the naturalness' figures as JSON" },
+    kWorkingSpaceOption,
+    kPartOption,
+    kViewOption,
+    kLayerOption,
 };
 // Frame sequences (apply, analyze): IN is a pattern, shot.%04d.exr or shot.####.exr
 const OptionTable kShotOptions = {
@@ -217,6 +225,10 @@ std::string command_usage(const std::string& cmd)
         { "list", "list", "operators, their options and defaults, and the config's looks", &none, false },
         { "bloom", "bloom IN -o OUT --radius R [options]", "the lecture's bloom on scene-linear HDR (EXR or HDR out)",
           &kBloomOwn, true },
+        { "score", "score HDR LDR [options]",
+          "the tone-mapped image quality index (TMQI, Yeganeh & Wang 2013) of LDR (8 or 16 bits, as displayed) "
+          "against its scene HDR: Q, structural fidelity S and naturalness N, each 0..1",
+          &kScoreOwn, false },
         { "scenes", "scenes -o DIR [options]", "write the built-in HDR scenes as EXR", &kScenesOwn, false },
         { "demo", "demo [options]", "every operator on every built-in scene: PNGs and a contact sheet", &kDemoOwn, false },
         { "make-config", "make-config DIR [--base CONFIG [--rename]]",
