@@ -2,8 +2,11 @@
 // zero-padded blocks, the pyramid step, a constant scene), the extremes, the errors, the thread
 // count, and agreement with the authors' code (TMQI.m as HDR Toolbox ships it, run in Octave: an
 // oracle only, GPL-3, never linked) on ../shared/hdr through `ocio-tonemap score`.
+#include "engine/quality.h"
 #include "helpers.h"
 #include "metrics/tmqi.h"
+#include "operators/registry.h"
+#include "util/format.h"
 
 #include <nlohmann/json.hpp>
 
@@ -323,4 +326,64 @@ TEST(Oracle, TmqiMatchesTheAuthorsCode)
                     got[i][0], s, got[i][1], n, got[i][2]);
     }
     std::printf("worst difference from the authors' code: %.3g (bound %g)\n", worst, kOracleTol);
+}
+
+// --operator auto --auto-score on the real images: the pick scores within 0.01 of the best of
+// ours, or the decision says why not (the night model kept); the decision names the pick, and
+// apply writes what was scored
+TEST(AutoScore, PickIsWithinTheMarginOrSaysWhy)
+{
+    OTM_REQUIRE_SHARED_HDR();
+    for (const std::string& rel : real_images()) {
+        const Image img = read_image(shared_hdr() + "/" + rel);
+        const ScoredAuto sa = scored_auto(img, Params{});
+        ASSERT_EQ(sa.candidates.size(), 1 + operators().size() + 2) << rel;  // the pick, each operator, 2 local
+        double best = 0;
+        for (const OperatorScore& c : sa.candidates) {
+            EXPECT_TRUE(c.tmqi.q >= 0 && c.tmqi.q <= 1) << rel << " " << c.label;
+            best = std::max(best, c.tmqi.q);
+        }
+        const OperatorScore& chosen = sa.candidates[sa.chosen];
+        EXPECT_EQ(sa.decision.name, "quality");
+        EXPECT_EQ(sa.decision.value, chosen.label);
+        if (sa.rec.night) {
+            EXPECT_EQ(sa.chosen, 0u) << rel;
+            EXPECT_NE(sa.decision.reason.find("the night model is kept"), std::string::npos) << sa.decision.reason;
+        } else {
+            EXPECT_GE(chosen.tmqi.q, best - kAutoScoreMargin) << rel << ": " << sa.decision.reason;
+        }
+        std::printf("%-36s %-28s Q %.4f (best %.4f): %s\n", rel.c_str(), chosen.label.c_str(), chosen.tmqi.q, best,
+                    sa.decision.reason.c_str());
+    }
+}
+
+TEST(AutoScore, ApplyWritesTheScoredPickAndReportsIt)
+{
+    OTM_REQUIRE_SHARED_HDR();
+    const std::string dir = temp_dir("auto_score");
+    const std::string in = shared_hdr() + "/ScanLines/MtTamWest.exr";
+    const RunResult r = run(cli() + " apply " + quote(in) + " -o " + dir + "/out.png --operator auto --auto-score --report "
+                            + dir + "/report.json");
+    ASSERT_EQ(r.code, 0) << r.output;
+    const nlohmann::json rep = nlohmann::json::parse(slurp(dir + "/report.json"));
+    std::string value, reason;
+    for (const auto& d : rep["decisions"])
+        if (d["name"] == "quality")
+            value = d["value"], reason = d["reason"];
+    const ScoredAuto sa = scored_auto(read_image(in), Params{});
+    EXPECT_EQ(value, sa.decision.value);
+    EXPECT_EQ(reason.substr(0, 12), "TMQI " + fmt_fixed(sa.candidates[sa.chosen].tmqi.q, 4) + ",");
+    // The file holds the scored pick: its score is the candidate's (the file is opaque), up to the
+    // writer's own float-to-8-bit rounding of a few codes (measured 2e-7)
+    const RunResult s = run(cli() + " -q score " + quote(in) + " " + dir + "/out.png --json");
+    ASSERT_EQ(s.code, 0) << s.output;
+    EXPECT_NEAR(nlohmann::json::parse(s.output)["tmqi"].get<double>(), sa.candidates[sa.chosen].tmqi.q, 1e-5);
+    // Without --auto-score the report says the choice was not scored, and why
+    const RunResult u = run(cli() + " apply " + quote(in) + " -o " + dir + "/plain.png --operator auto --report " + dir
+                            + "/plain.json");
+    ASSERT_EQ(u.code, 0) << u.output;
+    EXPECT_NE(slurp(dir + "/plain.json").find("\"not scored\""), std::string::npos);
+    // Refused where it cannot apply
+    EXPECT_EQ(run(cli() + " apply " + quote(in) + " -o " + dir + "/x.png --auto-score").output,
+              "ocio-tonemap: --auto-score: only with --operator auto\n");
 }

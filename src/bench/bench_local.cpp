@@ -47,13 +47,6 @@ void sh(const std::string& cmd)
 
 std::string q(const std::string& s) { return "'" + s + "'"; }
 
-std::string fmt_fixed(double v, int digits)
-{
-    char b[64];
-    std::snprintf(b, sizeof b, "%.*f", digits, v);
-    return b;
-}
-
 }  // namespace
 
 int bench_local(const std::string& out_md, const std::string& work, bool quick)

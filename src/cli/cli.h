@@ -30,6 +30,7 @@
 #include "io/shot.h"
 #include "engine/temporal.h"
 #include "metrics/tmqi.h"
+#include "engine/quality.h"
 #include "io/write_to.h"
 #include "scenes/scenes.h"
 #include "util/clock.h"

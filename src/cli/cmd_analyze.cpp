@@ -28,6 +28,12 @@ int cmd_analyze(int argc, char** argv)
         warn(std::string(e.what()) + "; no looks measured");
     }
     std::fputs(primaries_warning(a.positional[0], img, std::nullopt, true).c_str(), stderr);
+    // Every operator and auto, scored (engine/quality.h)
+    std::optional<ScoredAuto> scored;
+    if (a.flag("--score")) {
+        step("scoring every operator on " + a.positional[0]);
+        scored = scored_auto(img, o.params);
+    }
     if (auto dir = a.str("--write-grades"))
         for (const std::string& f : write_grades(*dir, grades, a.positional[0]))
             info("wrote " + f);
@@ -61,6 +67,25 @@ int cmd_analyze(int argc, char** argv)
                                    { "grade_exposure_stops", json_number(g.adaptation.exposure) },
                                    { "grade_file", grade_file(g.look) } };
         j["looks"] = looks;
+        if (scored) {
+            nlohmann::ordered_json v = nlohmann::ordered_json::array();
+            for (const OperatorScore& sc : scored->candidates) {
+                nlohmann::ordered_json e;
+                e["label"] = sc.label;
+                e["operator"] = sc.pipeline.tone.op;
+                e["local"] = sc.pipeline.tone.local;
+                e["bloom"] = sc.pipeline.bloom.has_value();
+                const nlohmann::ordered_json t = tmqi_json(sc.tmqi);
+                for (auto it = t.begin(); it != t.end(); ++it)
+                    e[it.key()] = it.value();
+                e["seconds"] = json_number(sc.seconds);
+                v.push_back(e);
+            }
+            j["scores"] = v;
+            j["scored_auto"] = { { "label", scored->candidates[scored->chosen].label },
+                                 { "tmqi", json_number(scored->candidates[scored->chosen].tmqi.q) },
+                                 { "reason", scored->decision.reason } };
+        }
         std::cout << j.dump(2) << "\n";
         return 0;
     }
@@ -92,6 +117,14 @@ int cmd_analyze(int argc, char** argv)
     for (const LookGrade& g : grades)
         std::printf("  %-30s exposure %+.4f stops  (scale %g)\n", g.look.name.c_str(), g.viewer_exposure(),
                     g.adaptation.setup.scale);
+    if (scored) {
+        std::printf("quality (TMQI of the 8-bit result against this image; Q, S, N in 0..1, higher is better) and time:\n");
+        for (const OperatorScore& sc : scored->candidates)
+            std::printf("  %-32s Q %.4f  S %.4f  N %.4f  %7.3f s\n", sc.label.c_str(), sc.tmqi.q, sc.tmqi.s,
+                        sc.tmqi.n, sc.seconds);
+        std::printf("apply --operator auto --auto-score: %s (%s)\n", scored->candidates[scored->chosen].label.c_str(),
+                    scored->decision.reason.c_str());
+    }
     return 0;
 }
 

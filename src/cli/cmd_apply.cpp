@@ -88,6 +88,8 @@ int cmd_apply(int argc, char** argv)
         return apply_shot(a, *seq);
     const auto [in, out] = input_and_output(a, "apply");
     Options o = parse_options(a);
+    if (a.flag("--auto-score") && !o.auto_operator)
+        throw UsageError("--auto-score: only with --operator auto");
     if (a.has("--report") && !o.auto_operator)
         throw UsageError("--report: only with --operator auto");
     if (const std::string d = depth_problem(out, o.depth); !d.empty())
@@ -125,23 +127,39 @@ int cmd_apply(int argc, char** argv)
     std::optional<ToneResult> measured;  // auto has measured the scene already
     const char* prefix = "";
     if (o.auto_operator) {
-        rec = recommend(img, o.params.nits_per_unit, o.params.delta);
+        std::optional<ScoredAuto> scored;
+        if (a.flag("--auto-score")) {
+            step("scoring every operator on " + in);
+            scored = scored_auto(img, o.params, o.auto_given);
+            rec = scored->rec;
+            rec->decisions.push_back(scored->decision);
+        } else {
+            rec = recommend(img, o.params.nits_per_unit, o.params.delta);
+            rec->decisions.push_back({ "quality", "not scored",
+                                       "the statistics decide (one tone map); --auto-score scores every operator (TMQI, "
+                                       "about 10 tone maps) and takes the best within "
+                                           + fmt_num(kAutoScoreMargin) });
+        }
         for (const Decision& d : rec->decisions) {
             char line[512];
             std::snprintf(line, sizeof line, "auto: %-10s %-12s %s", d.name.c_str(), d.value.c_str(), d.reason.c_str());
             info(line);
         }
-        const Params t = auto_params(*rec, o.params, o.auto_given);
+        const Params t = scored ? scored->pipeline().tone : auto_params(*rec, o.params, o.auto_given);
         pl.tone = t;
+        if (scored && !o.display_given)
+            pl.display = scored->pipeline().display;
         if (rec->bloom && !pl.bloom) {
             BloomOptions bo = rec->bloom_options;
             bo.progress = bloom_progress();
             pl.bloom = bo;
         }
-        // Its statistics and setup serve the pipeline (the user's options above change neither,
-        // but for the gamut policy the setup carries)
-        measured = ToneResult{ {}, rec->stats, rec->setup, rec->calibration, luminance_weights(img.chromaticities) };
-        measured->setup.gamut = t.gamut;
+        // Its statistics and setup serve the pipeline where it runs the statistics' pick (the
+        // user's options above change neither, but for the gamut policy the setup carries)
+        if (!scored || scored->chosen == 0) {
+            measured = ToneResult{ {}, rec->stats, rec->setup, rec->calibration, luminance_weights(img.chromaticities) };
+            measured->setup.gamut = t.gamut;
+        }
         prefix = "auto: ";
     }
     step("tone-mapping " + in);

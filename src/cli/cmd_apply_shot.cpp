@@ -14,6 +14,8 @@ int apply_shot(const Args& a, const FramePattern& pattern)
     if (!out_pattern)
         throw UsageError("-o: " + *out + ": a sequence needs an output pattern, e.g. out.%04d.png or out.####.png");
     refuse_for_sequence(a, { "--report", "--look", "--config" }, "not available for a sequence");
+    refuse_for_sequence(a, { "--auto-score" },
+                        "not available for a sequence (one operator for the whole shot: score a frame with 'analyze FRAME --score' and give --operator)");
     if (a.str("--engine").value_or("exact") != "exact")
         throw UsageError("--engine: " + *a.str("--engine") + " is not available for a sequence; expected exact");
     Options o = parse_options(a);

@@ -41,7 +41,11 @@ int cmd_score(int argc, char** argv)
     if (!li.integer_samples)
         throw Error(ldr_path + ": TMQI scores a display-encoded image of 8- or 16-bit samples (PNG, TIFF, JPEG, ...); "
                     "this file holds floating-point samples");
-    const Image ldr = read_preflighted_image(ldr_path, {});
+    // The colour as the file holds it, not multiplied by its alpha: the scores ignore alpha, as
+    // the authors' code does
+    ReadOptions lro;
+    lro.unassociated_alpha = true;
+    const Image ldr = read_preflighted_image(ldr_path, lro);
     if (ldr.width != hdr.width || ldr.height != hdr.height)
         throw Error(ldr_path + ": " + std::to_string(ldr.width) + " x " + std::to_string(ldr.height)
                     + " pixels, but " + hdr_path + " has " + std::to_string(hdr.width) + " x "

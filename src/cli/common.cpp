@@ -40,8 +40,8 @@ Options parse_options_unchecked(const Args& a)
             throw UsageError("--display: unknown display '" + *d + "'; expected " + display_names().list());
         o.display = *v;
     }
-    if (!o.display_given && operator_info(p.op).is_display_encoding())
-        o.display = Display::Gamma;
+    if (!o.display_given)
+        o.display = default_display(p);
     if (auto e = a.str("--engine"); e && *e != "exact" && *e != "ocio")
         throw UsageError("--engine: unknown engine '" + *e + "'; expected exact or ocio");
     if (auto ws = a.str("--working-space")) {

@@ -63,6 +63,7 @@ const OptionTable kApplyOwn = {
     { "-o", "OUT", "output image (PNG, TIFF, EXR, ...)" },
     { "--operator", "NAME|auto", "an operator below [the default operator]; auto: what 'analyze' recommends" },
     { "--report", "FILE", "with --operator auto: write the decisions and statistics as JSON" },
+    { "--auto-score", "", "with --operator auto: score every operator, global and --local (TMQI, about 10 tone maps), and take the first within 0.01 of the best, cheapest first; the decision says why" },
     { "--display", "srgb|gamma|linear", "output encoding [srgb; gamma for a display-encoding operator]" },
     { "--engine", "exact|ocio", "exact: the engine (double reference, float fast path); ocio: the config's look [exact]" },
     { "--config", "PATH", "OCIO config for --engine ocio [$OCIO, else the bundled ocio/config.ocio]" },
@@ -100,6 +101,7 @@ const OptionTable kBloomOwn = {
 const OptionTable kAnalyzeOwn = {
     { "--json", "", "statistics, the recommendation and each adaptive look's scale and viewer exposure as JSON" },
     { "--write-grades", "DIR", "write each adaptive look's grade for this image into DIR (OTM_GRADES=DIR)" },
+    { "--score", "", "tone-map with auto and every operator (global and --local), and score each (TMQI) with its time" },
     { "--look", "NAME", "also measure for this look of --config: its statistics and exposure_stops" },
     { "--config", "PATH", "the config whose looks are measured [$OCIO, else the bundled ocio/config.ocio]" },
     kWorkingSpaceOption,

@@ -280,7 +280,10 @@ struct OpenPart {
 // nullopt: a luminance/chroma (RY, BY) EXR, which only OpenEXR's RGBA interface reads
 std::optional<OpenPart> open_part(const std::string& path, const ReadOptions& ro)
 {
-    auto in = OIIO::ImageInput::open(path);
+    OIIO::ImageSpec config;
+    if (ro.unassociated_alpha)
+        config.attribute("oiio:UnassociatedAlpha", 1);
+    auto in = OIIO::ImageInput::open(path, &config);
     if (!in) {
         std::string err = OIIO::geterror();
         // OIIO 2.4 refuses subsampled luminance/chroma EXRs; OpenEXR itself reads them

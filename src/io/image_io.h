@@ -26,6 +26,9 @@ struct ReadOptions {
     std::string part;   // a part (subimage) by name or index; "" = the only part with colour channels
     std::string view;   // a view of a multi-view (stereo) file, e.g. "left"; "" = the only view
     std::string layer;  // colour layer: channels LAYER.R, LAYER.G, LAYER.B[, LAYER.A]; "" = R, G, B[, A]
+    // The colour as the file stores it where its alpha is unassociated (PNG, TIFF): OpenImageIO
+    // otherwise multiplies it by alpha on reading (oiio:UnassociatedAlpha)
+    bool unassociated_alpha = false;
 };
 
 // Reads one part of EXR (scanline, tiled, multi-part, multi-view, luminance/chroma), Radiance

@@ -8,6 +8,15 @@
 
 namespace otm {
 
+std::string fmt_fixed(double v, int digits)
+{
+    if (!std::isfinite(v))
+        return fmt_num(v);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+    return buf;
+}
+
 std::string fmt_num(double v)
 {
     if (std::isnan(v))

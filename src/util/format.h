@@ -8,6 +8,8 @@ namespace otm {
 
 // Shortest round-trip-ish text: up to 6 significant digits, no trailing zeros ("0.18", "1e-05").
 std::string fmt_num(double v);
+// Fixed notation with `digits` decimals ("0.9640" for 4)
+std::string fmt_fixed(double v, int digits);
 // Full precision (17 significant digits) for machine-readable output.
 std::string fmt_full(double v);
 // Names for an error message: "'A', 'B', 'C'" ("" for none).
