@@ -31,7 +31,7 @@ Error = _core.Error
 
 ExposureAdapter = _core.ExposureAdapter  # a live host's temporal adaptation: update(stops, dt, cut), update_target(target, dt, cut)
 
-__all__ = ["measure", "set_exposure", "look_processor", "tagged_looks", "bundled_config", "ExposureAdapter", "Error",
+__all__ = ["measure", "tmqi", "set_exposure", "look_processor", "tagged_looks", "bundled_config", "ExposureAdapter", "Error",
            "__version__"]
 
 
@@ -69,6 +69,28 @@ def measure(rgb, look: str, config: str | os.PathLike | None = None, nits_per_un
     if not os.path.isfile(path):
         raise Error(f"config: {path}: no such config file")
     return _core.measure(rgb, look, path, nits_per_unit, int(threads))
+
+
+def tmqi(hdr, ldr, threads: int = 0) -> dict:
+    """The tone-mapped image quality index of ``ldr`` against its scene ``hdr``.
+
+    Yeganeh & Wang 2013, "Objective quality assessment of tone-mapped images" (IEEE TIP 22(2)),
+    as ``ocio-tonemap score HDR LDR --json`` computes it (the same code).
+
+    hdr: numpy array, height x width x 3 or 4 (alpha ignored), float16, float32 or float64,
+        scene-linear Rec.709, any scale (TMQI normalises it). NaN counts as 0, +Inf as the
+        brightest finite luminance, negative channels as 0 (the engine's input policy).
+    ldr: the tone-mapped image as displayed on an sRGB display: uint8 (codes 0..255), uint16
+        (0..65535) or float (display-encoded values in [0, 1]), the same height and width.
+    threads: 0 for all cores. The GIL is released meanwhile.
+
+    Returns a dict: tmqi (Q, 0..1, higher is better), structural_fidelity (S), naturalness (N),
+    structural_fidelity_per_scale (5 values, finest first), brightness (the LDR's mean luminance,
+    0..255), contrast (its mean 11 x 11 block standard deviation), nan_count, inf_count.
+    Raises ValueError for a shape or size mismatch or an image under 11 x 11, TypeError for
+    another dtype.
+    """
+    return _core.tmqi(hdr, ldr, int(threads))
 
 
 def set_exposure(processor, stops: float) -> None:

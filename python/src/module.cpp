@@ -7,6 +7,7 @@
 #include "plugin.h"
 #include "engine/stats_json.h"
 #include "engine/temporal.h"
+#include "metrics/tmqi.h"
 #include "util/format.h"
 
 #include <pybind11/numpy.h>
@@ -114,6 +115,86 @@ py::dict measure(py::array rgb, const std::string& look, const std::string& conf
     return to_python(otm::look_measurement_json(def, ad, grade)).cast<py::dict>();
 }
 
+// An H x W x 3|4 array as an Image (alpha ignored): float16/32/64 as they are, uint8 and uint16
+// as code / max (display-encoded [0, 1]); `name` names the argument in errors
+otm::Image image_from_array(const py::array& a, const std::string& name, bool allow_integer)
+{
+    if (a.ndim() != 3 || (a.shape(2) != 3 && a.shape(2) != 4))
+        throw py::value_error(name + ": shape " + std::string(py::str(py::tuple(py::cast(std::vector<py::ssize_t>(
+                                                   a.shape(), a.shape() + a.ndim())))))
+                              + " is not an image; expected (height, width, 3) or (height, width, 4)");
+    const py::dtype dt = a.dtype();
+    const char k = dt.kind();
+    const int size = int(dt.itemsize());
+    const bool ok = (k == 'f' && (size == 2 || size == 4 || size == 8)) || (allow_integer && k == 'u' && (size == 1 || size == 2));
+    if (!ok)
+        throw py::type_error(name + ": dtype " + std::string(py::str(dt)) + " is not supported; expected "
+                             + (allow_integer ? "uint8, uint16, float16, float32 or float64" : "float16, float32 or float64"));
+    const py::ssize_t h = a.shape(0), w = a.shape(1);
+    if (h < 1 || w < 1 || h > (1 << 30) || w > (1 << 30))
+        throw py::value_error(name + ": " + std::to_string(h) + " x " + std::to_string(w)
+                              + " is not a valid size; expected height and width >= 1");
+    otm::Image img = otm::Image::make_for_overwrite(int(w), int(h));
+    const char* base = static_cast<const char*>(a.data());
+    const py::ssize_t sy = a.strides(0), sx = a.strides(1), sc = a.strides(2);
+    auto copy = [&](auto zero, double scale) {
+        using T = decltype(zero);
+        for (py::ssize_t y = 0; y < h; ++y)
+            for (py::ssize_t x = 0; x < w; ++x) {
+                const char* p = base + y * sy + x * sx;
+                float* q = img.pixel(size_t(y) * size_t(w) + size_t(x));
+                for (int c = 0; c < 3; ++c) {
+                    T v;
+                    std::memcpy(&v, p + c * sc, sizeof(T));
+                    q[c] = float(double(float(v)) * scale);
+                }
+                q[3] = 1.0f;
+            }
+    };
+    if (k == 'u')
+        size == 1 ? copy(std::uint8_t{}, 1.0 / 255) : copy(std::uint16_t{}, 1.0 / 65535);
+    else if (size == 2)
+        copy(Imath::half{}, 1.0);
+    else if (size == 4)
+        copy(float{}, 1.0);
+    else
+        copy(double{}, 1.0);
+    return img;
+}
+
+py::dict tmqi_py(const py::array& hdr, const py::array& ldr, int threads)
+{
+    if (threads < 0)
+        throw py::value_error("threads: " + std::to_string(threads) + " is out of range; expected >= 0 (0: all cores)");
+    const otm::Image h = image_from_array(hdr, "hdr", false);
+    const otm::Image l = image_from_array(ldr, "ldr", true);
+    if (h.width != l.width || h.height != l.height)
+        throw py::value_error("ldr: " + std::to_string(l.height) + " x " + std::to_string(l.width) + " pixels, but hdr has "
+                              + std::to_string(h.height) + " x " + std::to_string(h.width)
+                              + "; TMQI compares images of one size");
+    if (h.width < otm::kTmqiWindow || h.height < otm::kTmqiWindow)
+        throw py::value_error("hdr: " + std::to_string(h.height) + " x " + std::to_string(h.width)
+                              + " pixels; TMQI needs at least 11 x 11 (its window)");
+    otm::TmqiResult r;
+    {
+        py::gil_scoped_release nogil;
+        r = otm::tmqi(h, l, 0, threads);
+    }
+    py::dict d;
+    d["tmqi"] = r.q;
+    d["structural_fidelity"] = r.s;
+    d["naturalness"] = r.n;
+    py::list scales;
+    for (double v : r.s_local)
+        scales.append(v);
+    d["structural_fidelity_per_scale"] = scales;
+    d["brightness"] = r.brightness;
+    d["contrast"] = r.contrast;
+    d["nan_count"] = r.nan_count;
+    d["inf_count"] = r.inf_count;
+    return d;
+}
+
 // A target as a dict: "exposure_stops" and the operator's values by key (a frame-stats file's
 // "target"); None for NaN, a list for a curve's nodes
 double target_number(const py::handle& v, const std::string& key)
@@ -172,6 +253,8 @@ PYBIND11_MODULE(_core, m)
           py::arg("threads") = 0,
           "Measures rgb (H x W x 3|4, float32|float16) for the look of the config at path `config`; the GIL is "
           "released while it runs. Returns the dict of `ocio-tonemap analyze --json --look`'s \"look\" object.");
+    m.def("tmqi", &tmqi_py, py::arg("hdr"), py::arg("ldr"), py::arg("threads") = 0,
+          "TMQI (Yeganeh & Wang 2013) of ldr against hdr; see ocio_tonemap.tmqi.");
     m.def("tagged_looks", [](const std::string& config_path) {
         return otm::tagged_looks(OCIO::Config::CreateFromFile(config_path.c_str()));
     }, py::arg("config"), "The names of the config's ocio-tonemap looks, in config order.");

@@ -15,6 +15,7 @@ usage (tests/py/python_module.sh): test_python_module.py SOURCE_DIR CLI WORKDIR
 - the processor cache: two look_processor()s keep their own values; set_exposure raises on a
   processor without the property (gamma look; OPTIMIZATION_DRAFT where it strips it).
 - errors: one line naming the look / the dtype / the shape; the GIL is released while measuring.
+- tmqi() equals `ocio-tonemap score --json` for uint8, uint16 and float LDR arrays; its errors.
 - README's "Use it from Python" block runs.
 """
 import json
@@ -87,6 +88,14 @@ def same(a, b, path=""):
     if isinstance(a, int) and isinstance(b, int):
         return None if a == b else f"{path}: {a} != {b}"
     return None if rel(float(a), float(b)) <= 1e-9 else f"{path}: {a!r} != {b!r}"
+
+
+def pytest_approx(v, tol=1e-6):
+    """A list equal to any list of the same length within `tol` relative, element by element."""
+    class Approx(list):
+        def __eq__(self, other):
+            return len(self) == len(other) and all(rel(a, b) <= tol for a, b in zip(self, other))
+    return Approx(v)
 
 
 def analyze(path, look):
@@ -302,6 +311,37 @@ def main():
         check(False, "ExposureAdapter(fps=0) raises")
     except ocio_tonemap.Error as e:
         check(str(e) == "--fps: 0 is out of range; expected 0 < fps <= 1000", f"ExposureAdapter(fps=0): {e}")
+
+    # tmqi() is `ocio-tonemap score HDR LDR --json`: the same numbers for uint8, uint16 and float
+    # LDR arrays and float16/32/64 HDR arrays holding the same values
+    for name, rgb in images().items():
+        hdr_path = os.path.join(WORK, f"tmqi_{name}.pfm")
+        ldr_path = os.path.join(WORK, f"tmqi_{name}.png")
+        write_pfm(hdr_path, rgb)
+        subprocess.run([CLI, "-q", "apply", hdr_path, "-o", ldr_path], check=True)
+        r = subprocess.run([CLI, "-q", "score", hdr_path, ldr_path, "--json"], capture_output=True, text=True)
+        check(r.returncode == 0, f"score {name}: {r.stderr.strip()}")
+        cli = json.loads(r.stdout)
+        codes = np.rint(read_image(ldr_path)).astype(np.uint8)  # --dumpdata gives an 8-bit file's codes
+        for label, hdr, ldr in [("float32 / uint8", rgb, codes),
+                                ("float64 / uint16", rgb.astype(np.float64), codes.astype(np.uint16) * 257),
+                                ("float32 / float", rgb, codes.astype(np.float32) / 255)]:
+            t = ocio_tonemap.tmqi(hdr, ldr)
+            keys = ["tmqi", "structural_fidelity", "naturalness", "brightness", "contrast"]
+            worst = max(rel(t[k], cli[k]) for k in keys)
+            check(worst < 1e-6 and t["structural_fidelity_per_scale"] == pytest_approx(cli["structural_fidelity_per_scale"])
+                  and t["nan_count"] == cli["nan_count"] and 0 <= t["tmqi"] <= 1,
+                  f"tmqi({label}) on {name} is score --json (worst {worst:.2g}; Q {t['tmqi']:.6f})")
+    try:
+        ocio_tonemap.tmqi(np.ones((20, 20, 3), np.float32), np.ones((20, 21, 3), np.uint8))
+        check(False, "tmqi with different sizes raises")
+    except ValueError as e:
+        check(str(e) == "ldr: 20 x 21 pixels, but hdr has 20 x 20; TMQI compares images of one size", f"tmqi sizes: {e}")
+    try:
+        ocio_tonemap.tmqi(np.ones((20, 20, 3), np.int32), np.ones((20, 20, 3), np.uint8))
+        check(False, "tmqi with int32 raises")
+    except TypeError as e:
+        check(str(e) == "hdr: dtype int32 is not supported; expected float16, float32 or float64", f"tmqi dtype: {e}")
 
     # README "Use it from Python" runs as written
     text = open(os.path.join(SRC, "README.md")).read()
