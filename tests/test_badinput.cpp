@@ -365,6 +365,18 @@ TEST_F(BadInput, ShotFilesAreCheckedLikeImages)
         j["looks"]["Normalize"]["exposure_stops"] = f == 2 ? 1e308 : 0.0;
         spit(dir + "/bad_stats/frame_" + std::to_string(f) + ".json", j.dump());
     }
+    // Frame 10 of the shot, which frame 1's output of -o seq.%d0.exr would replace
+    fs::copy_file(good, dir + "/seq.10.exr");
+    // A stats folder that measures a look the config lacks
+    fs::create_directories(dir + "/alien_stats");
+    for (int f = 1; f <= 2; ++f) {
+        nlohmann::json j = nlohmann::json::parse(slurp(dir + "/stats/frame_" + std::to_string(f) + ".json"));
+        j["looks"]["Mystery"] = j["looks"]["Normalize"];
+        spit(dir + "/alien_stats/frame_" + std::to_string(f) + ".json", j.dump());
+    }
+    // The score command's inputs: a FIFO, a folder, a float image as LDR, a tone-mapped image of another size
+    ASSERT_EQ(run(quote(cli()) + " apply " + quote(good) + " -o " + quote(dir + "/ldr.png")).code, 0);
+    ASSERT_EQ(run("oiiotool " + quote(dir + "/ldr.png") + " --resize 16x12 -o " + quote(dir + "/half.png")).code, 0);
     // A grade folder whose Normalize grade is a FIFO
     fs::create_directories(dir + "/fifo_grades");
     ASSERT_EQ(::mkfifo((dir + "/fifo_grades/normalize_grade.clf").c_str(), 0644), 0);
@@ -397,6 +409,23 @@ TEST_F(BadInput, ShotFilesAreCheckedLikeImages)
           + "/fifo_stats/frame_1.json: is a FIFO (named pipe), not a regular file; expected an ocio-tonemap-frame-stats file", "" },
         { "look exposure 1e308 in a stats file", "plan " + quote(dir + "/bad_stats") + " -o " + quote(out_dir + "/p.json"),
           "ocio-tonemap: " + dir + "/bad_stats/frame_2.json: looks: Normalize: exposure_stops: 1e+308 is out of range", "" },
+        { "plan --write-grades with a look the config lacks",
+          "plan " + quote(dir + "/alien_stats") + " -o " + quote(out_dir + "/p.json") + " --write-grades "
+              + quote(out_dir + "/grades") + cfg,
+          "ocio-tonemap: " + dir + "/alien_stats: the statistics files measure the look 'Mystery', but " + config_path()
+              + " (--config) cannot give its grade: unknown look 'Mystery'; expected one of", "" },
+        { "-o over another frame of the shot", "apply " + quote(dir + "/seq.%d.exr") + " --frames 1 -o "
+              + quote(dir + "/seq.%d0.exr"),
+          "ocio-tonemap: -o: " + dir + "/seq.10.exr: is frame 10 of the input shot " + dir
+              + "/seq.%d.exr, outside this run's frames; choose another -o pattern", dir + "/seq.10.exr" },
+        { "FIFO as the score's LDR", "score " + quote(good) + " " + quote(fifo),
+          "ocio-tonemap: " + fifo + ": is a FIFO (named pipe), not a regular file", "" },
+        { "folder as the score's HDR", "score " + quote(folder) + " " + quote(dir + "/ldr.png"),
+          "ocio-tonemap: " + folder + ": is a directory", "" },
+        { "float LDR to score", "score " + quote(good) + " " + quote(good),
+          "ocio-tonemap: " + good + ": TMQI scores a display-encoded image of 8- or 16-bit samples", good },
+        { "LDR of another size to score", "score " + quote(good) + " " + quote(dir + "/half.png"),
+          "ocio-tonemap: " + dir + "/half.png: 16 x 12 pixels, but " + good + " has 32 x 24; TMQI compares images of one size", "" },
         { "FIFO as a grade", "analyze " + quote(good) + " --look Normalize" + cfg,
           "ocio-tonemap: OTM_GRADES: " + dir + "/fifo_grades/normalize_grade.clf: is a FIFO (named pipe), not a regular file; "
           "expected a grade file (.clf)", good, "OTM_GRADES=" + quote(dir + "/fifo_grades") },
@@ -407,6 +436,27 @@ TEST_F(BadInput, ShotFilesAreCheckedLikeImages)
     };
     for (const Case& c : cases)
         check(c, out_dir);
+    EXPECT_FALSE(fs::exists(out_dir + "/grades")) << "plan --write-grades left a folder behind";
+}
+
+// An image whose whole range is below what a float OCIO chain holds (1e-40: float denormals)
+// through an adaptive look: refused in one line instead of a wrong picture (the exact engine,
+// in double, maps it as any other image)
+TEST_F(BadInput, DenormalImageThroughALookIsRefused)
+{
+    Image img = Image::make(16, 16);
+    for (size_t i = 0; i < img.pixel_count(); ++i)
+        for (int c = 0; c < 3; ++c)
+            img.pixel(i)[c] = 1e-40f;
+    const std::string in = dir + "/denormal.exr";
+    write_exr(in, img, PixelDepth::Float);
+    check({ "1e-40 image through Normalize", "apply " + quote(in) + " -o " + quote(out_dir + "/n.png")
+                + " --engine ocio --config " + quote(config_path()) + " --look Normalize",
+            "is out of range; expected -64 <= stops <= 64 (beyond 2^64 float pixels overflow or flush to 0: scale the "
+            "image first)", in },
+          out_dir);
+    const RunResult r = run(quote(cli()) + " apply " + quote(in) + " -o " + quote(out_dir + "/e.png") + " --operator normalize");
+    EXPECT_EQ(r.code, 0) << r.output;
 }
 
 TEST_F(BadInput, DiskFullLeavesNothingBehind)

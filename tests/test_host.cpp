@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <cstring>
 #include <string>
 #include <thread>
@@ -265,5 +267,42 @@ TEST(Host, DistinctProcessorsOnThreads)
     for (int t = 0; t < 4; ++t) {
         EXPECT_EQ(got[size_t(t)], ref);
         EXPECT_DOUBLE_EQ(set[size_t(t)], 0.5 * t + 0.199);
+    }
+}
+
+// The dynamic exposure is bounded (plugin.h, kMaxDynamicStops): 1000 stops would turn grey into
+// NaN; 64 still gives finite pixels
+TEST(Host, ExposureBeyond64StopsIsRefused)
+{
+    auto cpu = look_processor(config(), kPhoto)->getDefaultCPUProcessor();
+    for (double bad : { 1000.0, -64.5, std::nan(""), std::numeric_limits<double>::infinity() }) {
+        try {
+            otm::set_look_exposure(cpu, bad);
+            ADD_FAILURE() << bad << " accepted";
+        } catch (const std::runtime_error& e) {
+            char v[32];
+            std::snprintf(v, sizeof v, "%.6g", bad);
+            EXPECT_EQ(std::string(e.what()), std::string("stops: ") + v
+                                                 + " is out of range; expected -64 <= stops <= 64 (beyond 2^64 float "
+                                                   "pixels overflow or flush to 0: scale the image first)");
+        }
+    }
+    otm::set_look_exposure(cpu, 64.0);
+    float px[3] = { 0.18f, 0.18f, 0.18f };
+    cpu->applyRGB(px);
+    for (float v : px)
+        EXPECT_TRUE(std::isfinite(v) && v >= 0 && v <= 1) << v;
+}
+
+// A frame with nothing to measure (all NaN, all +Inf, all 0) keeps the look's grade: 0 stops,
+// not the 14 stops that the log-average's delta alone would give
+TEST(Host, NothingToMeasureKeepsTheGrade)
+{
+    const auto cfg = config();
+    for (float v : { std::nanf(""), std::numeric_limits<float>::infinity(), 0.0f }) {
+        std::vector<float> rgb(16 * 16 * 3, v);
+        OCIO::PackedImageDesc img(rgb.data(), 16, 16, 3);
+        for (const char* look : { kPhoto, "Normalize", "Ward 1994" })
+            EXPECT_EQ(otm::look_exposure(cfg, look, img), 0.0) << look << " on " << v;
     }
 }

@@ -481,3 +481,48 @@ TEST(Merge, UndeclaredContextVariableInBaseIsOneLineError)
                               "environment)\n");
     EXPECT_FALSE(fs::exists(dir + "/out/config.ocio"));
 }
+
+// A base whose search path leaves its folder ('../luts'): the merged config, written elsewhere,
+// still finds the base's own file there (by absolute path), not another of that name, and says so
+TEST(Merge, SearchPathOutsideTheBaseFolderIsKeptByAbsolutePath)
+{
+    OTM_REQUIRE_VENV();
+    const std::string dir = temp_dir("merge_outside");
+    fs::create_directories(dir + "/show/config");
+    fs::create_directories(dir + "/show/luts");
+    fs::create_directories(dir + "/out/../luts");  // a decoy of the same name beside the result
+    // The base's look: a 1D LUT that halves (its decoy doubles)
+    std::ofstream(dir + "/show/luts/show.spi1d") << "Version 1\nFrom 0 1\nLength 2\nComponents 1\n{\n0\n0.5\n}\n";
+    std::ofstream(dir + "/luts/show.spi1d") << "Version 1\nFrom 0 1\nLength 2\nComponents 1\n{\n0\n2\n}\n";
+    auto studio = load(studio21());
+    auto base = studio->createEditableCopy();
+    base->setDefaultViewTransformName(studio->getDefaultViewTransformName());
+    base->setSearchPath("../luts");
+    auto look = OCIO::Look::Create();
+    look->setName("Show LUT");
+    look->setProcessSpace("ACEScg");
+    auto f = OCIO::FileTransform::Create();
+    f->setSrc("show.spi1d");
+    f->setInterpolation(OCIO::INTERP_LINEAR);
+    look->setTransform(f);
+    base->addLook(look);
+    {
+        std::ofstream o(dir + "/show/config/base.ocio");
+        base->serialize(o);
+    }
+    const RunResult r = run(cli() + " make-config " + quote(dir + "/out") + " --base " + quote(dir + "/show/config/base.ocio"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    const std::string abs = (fs::path(dir) / "show" / "luts").lexically_normal().generic_string();
+    EXPECT_NE(r.output.find("the base's search path '../luts' is outside its folder: the merged config names it as '" + abs
+                            + "' (not copied"),
+              std::string::npos)
+        << r.output;
+    auto m = load(dir + "/out/config.ocio");
+    auto lt = OCIO::LookTransform::Create();
+    lt->setSrc("ACEScg");
+    lt->setDst("ACEScg");
+    lt->setLooks("Show LUT");
+    float px[3] = { 0.5f, 0.5f, 0.5f };
+    m->getProcessor(lt)->getDefaultCPUProcessor()->applyRGB(px);
+    EXPECT_NEAR(px[0], 0.25f, 1e-6) << "the merged config found another show.spi1d";
+}

@@ -239,8 +239,10 @@ nlohmann::ordered_json look_measurement_json(const LookDef& look, const plugin::
         j["exposure_stops"] = 0.0;
         return j;
     }
-    j["exposure_stops"] = json_number(plugin::dynamic_value_for(ad.exposure, grade_exposure));
-    j["look_exposure_stops"] = json_number(ad.exposure);
+    // A frame with no finite pixel of Y > 0 carries no measurement: the grade stays (0)
+    j["measured"] = ad.measured;
+    j["exposure_stops"] = json_number(ad.measured ? plugin::dynamic_value_for(ad.exposure, grade_exposure) : 0.0);
+    j["look_exposure_stops"] = ad.measured ? json_number(ad.exposure) : nlohmann::ordered_json();
     j["grade_exposure_stops"] = json_number(grade_exposure);
     j["scale"] = json_number(ad.setup.scale);
     j["nits_per_unit"] = json_number(ad.calibration.nits_per_unit);

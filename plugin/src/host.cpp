@@ -86,8 +86,10 @@ double look_exposure(const OCIO::ConstConfigRcPtr& config, const std::string& lo
         if (!def.adaptive())
             return 0.0;
         // The dynamic property adds to the look's grade in effect (grades.h)
-        const double measured = plugin::measure(to_image(image), def, options.nits_per_unit, options.threads).exposure;
-        return measured - grade_in_effect(config, def.name).exposure;
+        const plugin::Adaptation ad = plugin::measure(to_image(image), def, options.nits_per_unit, options.threads);
+        if (!ad.measured)
+            return 0.0;  // nothing to measure: the look keeps its grade
+        return ad.exposure - grade_in_effect(config, def.name).exposure;
     } catch (...) {
         rethrow_one_line("look '" + look + "': ");
     }
@@ -109,9 +111,7 @@ const char* const kNoProperty =
 
 void set_primary(OCIO::DynamicPropertyRcPtr dp, double stops)
 {
-    if (!std::isfinite(stops))
-        throw std::runtime_error("stops: " + fmt_num(stops) + " is out of range; expected a finite number");
-    otm::plugin::set_dynamic_exposure(dp, stops);
+    otm::plugin::set_dynamic_exposure(dp, stops);  // checks the range, NaN included (kMaxDynamicStops)
 }
 }  // namespace
 

@@ -308,6 +308,22 @@ MergedConfig merge_into_base(const OCIO::ConstConfigRcPtr& base, const std::stri
                         + "', a name the ocio-tonemap looks read");
         out.files[folder + "/" + rel] = text;
     }
+    // The base's relative entries that leave its folder would resolve from the result's folder
+    // to other files, or none: the result names them by absolute path instead
+    std::vector<std::string> entries;
+    for (int i = 0; i < base->getNumSearchPaths(); ++i)
+        entries.push_back(base->getSearchPath(i));
+    cfg->clearSearchPaths();
+    for (const std::string& e : entries) {
+        const fs::path p = e, norm = p.lexically_normal();
+        if (!e.empty() && !p.is_absolute() && e.find('$') == std::string::npos && norm.string().rfind("..", 0) == 0) {
+            const std::string abs = (fs::path(base_dir) / norm).lexically_normal().generic_string();
+            out.outside_paths.emplace_back(e, abs);
+            cfg->addSearchPath(abs.c_str());
+        } else {
+            cfg->addSearchPath(e.c_str());
+        }
+    }
     if (base->getNumSearchPaths() == 0)
         cfg->addSearchPath(".");  // what OCIO searches for an empty search path: the config's folder
     cfg->addSearchPath((folder + "/luts").c_str());
@@ -440,6 +456,9 @@ std::string merge_summary(const MergedConfig& m)
                     + std::to_string(m.displays.size()) + " displays:";
     for (const auto& [d, v] : m.displays)
         s += "\n  '" + d + "' through its view '" + v + "'";
+    for (const auto& [e, abs] : m.outside_paths)
+        s += "\n  the base's search path '" + e + "' is outside its folder: the merged config names it as '" + abs
+             + "' (not copied; move the files into the base's folder for a config that travels)";
     return s;
 }
 

@@ -40,6 +40,9 @@ struct MergedConfig {
     bool linear_space_added = false;           // the base had no Rec.709 scene-linear space
     std::vector<std::string> looks;            // the looks added, in order
     std::vector<std::string> copied_dirs;      // the base's search-path folders whose files are in `files`
+    // The base's relative search-path entries outside its folder ('../shared'), which the result
+    // names by absolute path (entry -> path): not copied, still found
+    std::vector<std::pair<std::string, std::string>> outside_paths;
     // Display -> the base view whose path our views take
     std::vector<std::pair<std::string, std::string>> displays;
 };

@@ -23,7 +23,16 @@ Adaptation measure(const Image& img, const LookDef& look, std::optional<double> 
     a.calibration = r.calibration;
     a.setup = std::move(r.setup);
     a.exposure = exposure_for_scale(a.setup.scale);
+    a.measured = a.stats.positive_count > 0;
     return a;
+}
+
+void check_dynamic_stops(double stops, const std::string& what)
+{
+    if (!(std::fabs(stops) <= kMaxDynamicStops))
+        throw Error(what + ": " + fmt_num(stops) + " is out of range; expected " + fmt_num(-kMaxDynamicStops)
+                    + " <= stops <= " + fmt_num(kMaxDynamicStops)
+                    + " (beyond 2^64 float pixels overflow or flush to 0: scale the image first)");
 }
 
 LookProcessor::LookProcessor(OCIO::ConstConfigRcPtr config, const std::string& look, const std::string& src,
@@ -70,6 +79,7 @@ void LookProcessor::set_exposure(double stops)
         throw Error("--look '" + look_.name
                     + "': the processor has no dynamic exposure (a gamma look, or optimisation flags such as "
                       "OPTIMIZATION_DRAFT / OCIO_OPTIMIZATION_FLAGS stripped it)");
+    check_dynamic_stops(stops, "--look '" + look_.name + "': exposure");
     OCIO::GradingPrimary v = dynamic_->getValue();
     v.m_exposure.m_master = dynamic_value_for(stops, grade_exposure_);  // the grade, then this: `stops` in all
     dynamic_->setValue(v);
@@ -82,6 +92,7 @@ void set_dynamic_exposure(OCIO::DynamicPropertyRcPtr dp, double stops)
     const auto gp = OCIO::DynamicPropertyValue::AsGradingPrimary(dp);
     if (!gp)
         throw Error("internal: the dynamic property is not a GradingPrimary");
+    check_dynamic_stops(stops, "stops");
     OCIO::GradingPrimary v = gp->getValue();
     v.m_exposure.m_master = stops;
     gp->setValue(v);
@@ -97,7 +108,7 @@ Adaptation LookProcessor::adapt(const Image& img, std::optional<double> nits, in
         return a;
     }
     Adaptation a = measure(img, look_, nits, nthreads);
-    set_exposure(a.exposure);
+    set_exposure(a.measured ? a.exposure : grade_exposure_);  // nothing measured: the grade alone
     return a;
 }
 

@@ -34,9 +34,17 @@ namespace otm::plugin {
 
 namespace OCIO = OCIO_NAMESPACE;
 
+// The largest dynamic exposure, in stops, either way: OCIO multiplies float pixels by
+// 2^stops, and beyond 2^64 (1.8e19) an ordinary pixel value overflows to Inf or flushes to 0
+// (an image whose whole range lies below 1e-19 or above 1e19 is outside what a float OCIO chain
+// holds: scale it first). Every setter checks it; an error names the value and the range.
+constexpr double kMaxDynamicStops = 64.0;
+// Throws otm::Error "WHAT: STOPS is out of range; expected -64 <= stops <= 64 ..." otherwise
+void check_dynamic_stops(double stops, const std::string& what);
 // Sets the master exposure (stops) of a look's dynamic GradingPrimary property (linear style):
 // the one place that writes it, for the plugin, the host API, the benchmarks and the tests' CPU
-// and GPU harnesses. Throws otm::Error for a property of another type.
+// and GPU harnesses. Throws otm::Error for a property of another type or stops beyond
+// kMaxDynamicStops.
 void set_dynamic_exposure(OCIO::DynamicPropertyRcPtr dp, double stops);
 // What the look's dynamic exposure is set to so that it and the look's grade (applied after it,
 // `grade_stops`) together make the measured exposure: the measurement replaces the grade, the
@@ -44,6 +52,9 @@ void set_dynamic_exposure(OCIO::DynamicPropertyRcPtr dp, double stops);
 inline double dynamic_value_for(double measured_stops, double grade_stops) { return measured_stops - grade_stops; }
 
 struct Adaptation {
+    // Some finite pixel with Y > 0 was measured. A frame without one (all NaN, all Inf, all 0)
+    // carries no measurement: the look keeps its grade (a dynamic value of 0)
+    bool measured = true;
     double exposure = 0.0;  // stops: the dynamic value, log2(scale)
     ToneSetup setup;        // scale and white, as the exact engine resolves them
     ImageStats stats;

@@ -58,9 +58,11 @@ def measure(rgb, look: str, config: str | os.PathLike | None = None, nits_per_un
     finite pixel with Y <= 0 as 0.
 
     Returns the dict ``ocio-tonemap analyze IN --json --look NAME`` prints as "look": name,
-    operator, adaptive, exposure_stops (the value for :func:`set_exposure`: the look's exposure
-    minus that of its grade file in effect, the neutral one unless OTM_GRADES is set; 0 for the
-    gamma looks, which have nothing to measure) and, for adaptive looks, look_exposure_stops
+    operator, adaptive, measured (False for an image without a finite pixel of Y > 0: all NaN, all
+    Inf or all black, which carries no measurement: exposure_stops is then 0, the grade unchanged,
+    and look_exposure_stops None), exposure_stops (the value for :func:`set_exposure`: the look's
+    exposure minus that of its grade file in effect, the neutral one unless OTM_GRADES is set; 0
+    for the gamma looks, which have nothing to measure) and, for adaptive looks, look_exposure_stops
     (log2 of the look's scale for this image), grade_exposure_stops, scale (2**look_exposure_stops),
     nits_per_unit, calibration, robust_max and stats (log_average with its delta, min, max,
     mean, p1, p50, p99, p99_9, ranges and the NaN/Inf/non-positive counts).
@@ -112,8 +114,9 @@ def set_exposure(processor, stops: float) -> None:
     import PyOpenColorIO as OCIO
 
     stops = float(stops)
-    if stops != stops or stops in (float("inf"), float("-inf")):
-        raise Error(f"stops: {stops} is out of range; expected a finite number")
+    if not abs(stops) <= 64:  # the C++ host API's kMaxDynamicStops (plugin/src/plugin.h); NaN fails too
+        raise Error(f"stops: {stops:g} is out of range; expected -64 <= stops <= 64 (beyond 2^64 float pixels "
+                    "overflow or flush to 0: scale the image first)")
     kind = OCIO.DynamicPropertyType.DYNAMIC_PROPERTY_GRADING_PRIMARY
     if not processor.hasDynamicProperty(kind):
         raise Error("set_exposure: the processor has no GradingPrimary dynamic property (a gamma look, a look "

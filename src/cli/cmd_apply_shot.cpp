@@ -1,6 +1,10 @@
 // ocio-tonemap: apply SEQ: per frame, with the temporal model, or from a plan.
 #include "cli/cli.h"
 
+#include <map>
+#include <set>
+#include <sys/stat.h>
+
 namespace otm::cli {
 
 // apply SEQ -o OUTSEQ: per frame, or with the temporal model (two passes: measure every frame,
@@ -36,6 +40,24 @@ int apply_shot(const Args& a, const FramePattern& pattern)
     if (a.has("--bloom-radius"))
         pl.bloom = parse_bloom(a, "--bloom-");
     // Every output is checked before the work, and all are committed together after it
+    // An output may be an input of this run only with --force (in place); never another frame of
+    // the input shot on disk (-o s.00%d0.exr writes frame 1's result over frame 10)
+    {
+        std::map<std::pair<dev_t, ino_t>, int> others;  // the shot's other frames on disk, by file identity
+        const std::set<int> mine(shot.frames.begin(), shot.frames.end());
+        struct stat st;
+        for (int g : scan_frames(pattern))
+            if (!mine.count(g) && ::stat(frame_path(pattern, g).c_str(), &st) == 0)
+                others.emplace(std::make_pair(st.st_dev, st.st_ino), g);
+        for (int f : shot.frames) {
+            const std::string target = frame_path(*out_pattern, f);
+            if (others.empty() || ::stat(target.c_str(), &st) != 0)
+                continue;
+            if (auto it = others.find({ st.st_dev, st.st_ino }); it != others.end())
+                throw Error("-o: " + target + ": is frame " + std::to_string(it->second) + " of the input shot "
+                            + pattern.text + ", outside this run's frames; choose another -o pattern");
+        }
+    }
     OutputTransaction tx;
     std::vector<OutputFile*> outs;
     for (int f : shot.frames)

@@ -26,6 +26,21 @@ int cmd_plan(int argc, char** argv)
     // --write-grades DIR: DIR/<frame>/<look>_grade.clf, for OTM_GRADES=DIR/<frame> in stock hosts
     if (auto gdir = a.str("--write-grades")) {
         const LoadedConfig cfg = load_config(a);
+        // Step 1: every look the statistics name, recognised in the config before any folder is made
+        std::map<std::string, LookDef> defs;
+        for (const auto& [name, p] : plan.looks) {
+            try {
+                defs.emplace(name, recognise(cfg, name));
+            } catch (const Error& e) {
+                std::string why = e.what();
+                if (why.rfind("--look: ", 0) == 0)
+                    why = why.substr(8);
+                throw Error(dir + ": the statistics files measure the look '" + name + "', but " + cfg.path + " ("
+                            + cfg.source + ") cannot give its grade: " + why
+                            + "; give the --config the statistics were made with");
+            }
+        }
+        // Step 2: the grades, one folder per frame
         make_folder("--write-grades", *gdir);
         for (size_t i = 0; i < frames.size(); ++i) {
             const std::string fdir = (fs::path(*gdir) / std::to_string(frames[i])).string();
@@ -34,7 +49,7 @@ int cmd_plan(int argc, char** argv)
                 const double e = p[i].value.exposure;
                 if (!std::isfinite(e))
                     continue;
-                const LookDef look = recognise(cfg, name);
+                const LookDef& look = defs.at(name);
                 const std::string desc = "Grade of look '" + name + "' for frame " + std::to_string(frames[i])
                                          + ": scale 2^" + fmt_num(e) + ", " + temporal::mode_name(t.mode)
                                          + " temporal adaptation by ocio-tonemap plan. Read through $" + kGradesVar + ".";

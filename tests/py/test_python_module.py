@@ -343,6 +343,20 @@ def main():
     except TypeError as e:
         check(str(e) == "hdr: dtype int32 is not supported; expected float16, float32 or float64", f"tmqi dtype: {e}")
 
+    # Nothing to measure (all NaN, all +Inf, all 0): no measurement, the grade kept (0 stops)
+    for label, v in [("NaN", np.nan), ("+Inf", np.inf), ("0", 0.0)]:
+        m = ocio_tonemap.measure(np.full((8, 8, 3), v, np.float32), look="Photographic key 0.18", config=CONFIG)
+        check(m["measured"] is False and m["exposure_stops"] == 0.0 and m["look_exposure_stops"] is None,
+              f"measure() of an all-{label} image: measured {m['measured']}, exposure_stops {m['exposure_stops']}")
+    cpu = ocio_tonemap.look_processor(OCIO.Config.CreateFromFile(CONFIG), "Photographic key 0.18")
+    for bad in (1000.0, -65.0, float("nan")):
+        try:
+            ocio_tonemap.set_exposure(cpu, bad)
+            check(False, f"set_exposure({bad}) raises")
+        except ocio_tonemap.Error as e:
+            check(str(e) == f"stops: {bad:g} is out of range; expected -64 <= stops <= 64 (beyond 2^64 float pixels "
+                  "overflow or flush to 0: scale the image first)", f"set_exposure({bad}): {e}")
+
     # README "Use it from Python" runs as written
     text = open(os.path.join(SRC, "README.md")).read()
     sec = text.split("## Use it from Python", 1)[1].split("\n## ", 1)[0]
