@@ -9,6 +9,8 @@
 #include <ImfDeepFrameBuffer.h>
 #include <ImfDeepScanLineOutputFile.h>
 #include <ImfHeader.h>
+#include <ImfIntAttribute.h>
+#include <ImfRgbaFile.h>
 #include <ImfPartType.h>
 #include <OpenColorIO/OpenColorIO.h>
 #include <nlohmann/json.hpp>
@@ -16,6 +18,7 @@
 #include <fstream>
 #include <functional>
 #include <sstream>
+#include <chrono>
 #include <csignal>
 #include <cstring>
 #include <sys/mount.h>
@@ -680,4 +683,33 @@ TEST(OutputFile, TransactionCommitsAllOrNone)
     OutputTransaction tx;
     tx.add(d + "/c.txt");
     EXPECT_THROW(tx.add(d + "/./c.txt"), Error);
+}
+
+// An EXR with 100,000 attributes (2.9 MB): OpenImageIO 2.4 would take minutes to open it; it is
+// refused in one line, quickly (100,008: with the 8 that every EXR header has). One with 2,000
+// keeps every attribute through apply.
+TEST_F(BadInput, HundredThousandAttributesAreRefusedQuickly)
+{
+    auto make = [&](const std::string& path, int n) {
+        Imf::Header h(16, 16);
+        for (int i = 0; i < n; ++i)
+            h.insert("note" + std::to_string(i), Imf::IntAttribute(i));
+        std::vector<Imf::Rgba> px(16 * 16, Imf::Rgba(0.5f, 0.5f, 0.5f, 1.0f));
+        Imf::RgbaOutputFile f(path.c_str(), h, Imf::WRITE_RGBA);
+        f.setFrameBuffer(px.data(), 1, 16);
+        f.writePixels(16);
+    };
+    const std::string many = dir + "/many.exr", some = dir + "/some.exr";
+    make(many, 100000);
+    make(some, 2000);
+    const auto t0 = std::chrono::steady_clock::now();
+    check({ "100,000 attributes", "apply " + quote(many) + " -o " + quote(out_dir + "/o.exr"),
+            "ocio-tonemap: " + many + ": 100008 header attributes; at most 10000 are read (OpenImageIO's EXR reader takes "
+            "time quadratic in their count); remove some first", many },
+          out_dir);
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 30.0);
+    const RunResult r = run(quote(cli()) + " apply " + quote(some) + " -o " + quote(out_dir + "/some.exr") + " --display linear");
+    ASSERT_EQ(r.code, 0) << r.output;
+    const RunResult d = run("oiiotool --info -v " + quote(out_dir + "/some.exr") + " | grep -c ' note[0-9]*:'");
+    EXPECT_EQ(d.output, "2000\n");
 }

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <vector>
 
@@ -315,6 +316,61 @@ std::string format_size_option(uint64_t b)
     return s;
 }
 
+// OpenImageIO 2.4's EXR reader adds each header attribute after a linear search of those before
+// it: time quadratic in their count (100,000 attributes, a 1.9 MB file: minutes). They are
+// counted here from the file's bytes, before any decoder opens it: every header (parts of a
+// multi-part file), each attribute a name, a type name, a 4-byte size and its value.
+void check_exr_attributes(const std::string& path)
+{
+    std::ifstream f(path, std::ios::binary);
+    char magic_version[8];
+    if (!f.read(magic_version, 8))
+        return;  // the decoder words a truncated file
+    const bool multipart = (static_cast<unsigned char>(magic_version[5]) & 0x10) != 0;  // version bit 12
+    size_t count = 0;
+    auto read_name = [&](std::string& out) {
+        out.clear();
+        for (char c; f.get(c);) {
+            if (c == '\0')
+                return true;
+            if (out.size() >= 255)
+                return false;
+            out += c;
+        }
+        return false;
+    };
+    std::string name, type;
+    for (;;) {
+        if (!read_name(name))
+            return;  // malformed: the decoder words it
+        if (name.empty()) {
+            if (!multipart || count == 0)
+                return;  // the end of the (last) header
+            // a multi-part file: another header follows, or an empty one ends the list
+            if (f.peek() == 0)
+                return;
+            continue;
+        }
+        if (!read_name(type))
+            return;
+        unsigned char b[4];
+        if (!f.read(reinterpret_cast<char*>(b), 4))
+            return;
+        const uint32_t size = uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 | uint32_t(b[3]) << 24;
+        if (++count > kMaxExrAttributes) {
+            // Count them all for the message, cheaply: the rest of the headers are skipped the same way
+            for (f.seekg(size, std::ios::cur); read_name(name) && !name.empty() && read_name(type) && f.read(reinterpret_cast<char*>(b), 4);) {
+                ++count;
+                f.seekg(uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 | uint32_t(b[3]) << 24, std::ios::cur);
+            }
+            throw Error(path + ": " + std::to_string(count) + " header attributes; at most "
+                        + std::to_string(kMaxExrAttributes)
+                        + " are read (OpenImageIO's EXR reader takes time quadratic in their count); remove some first");
+        }
+        f.seekg(size, std::ios::cur);
+    }
+}
+
 InputInfo preflight_input(const std::string& path, bool check_memory)
 {
     struct stat st {};
@@ -351,6 +407,8 @@ InputInfo preflight_input(const std::string& path, bool check_memory)
         check_png(path, uint64_t(st.st_size));
     if (info.format == "jpeg")
         check_jpeg(path, uint64_t(st.st_size));
+    if (info.format == "openexr")
+        check_exr_attributes(path);
 
     // The header, by the decoder the magic number names (the extension's otherwise)
     std::unique_ptr<OIIO::ImageInput> in = info.format.empty() ? OIIO::ImageInput::create(path)

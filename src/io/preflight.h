@@ -10,6 +10,11 @@
 
 namespace otm {
 
+// The most header attributes an EXR may have (all parts together): OpenImageIO 2.4 reads them in
+// time quadratic in their count (10,000: well under a second; 100,000: minutes). Studio files
+// have tens to hundreds.
+constexpr size_t kMaxExrAttributes = 10000;
+
 struct InputInfo {
     std::string format;       // OIIO's format name from the file's magic number ("openexr", "png"...); "" unknown
     int width = 0, height = 0, channels = 0;
