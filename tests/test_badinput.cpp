@@ -455,8 +455,8 @@ TEST_F(BadInput, DenormalImageThroughALookIsRefused)
     write_exr(in, img, PixelDepth::Float);
     check({ "1e-40 image through Normalize", "apply " + quote(in) + " -o " + quote(out_dir + "/n.png")
                 + " --engine ocio --config " + quote(config_path()) + " --look Normalize",
-            "is out of range; expected -64 <= stops <= 64 (beyond 2^64 float pixels overflow or flush to 0: scale the "
-            "image first)", in },
+            "ocio-tonemap: look 'Normalize': the image needs an exposure of 132.877 stops, beyond the 126 a float OCIO "
+            "chain applies (its luminance lies below about 1e-38): scale it first, or use the exact engine", in },
           out_dir);
     const RunResult r = run(quote(cli()) + " apply " + quote(in) + " -o " + quote(out_dir + "/e.png") + " --operator normalize");
     EXPECT_EQ(r.code, 0) << r.output;

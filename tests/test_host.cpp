@@ -271,11 +271,12 @@ TEST(Host, DistinctProcessorsOnThreads)
 }
 
 // The dynamic exposure is bounded (plugin.h, kMaxDynamicStops): 1000 stops would turn grey into
-// NaN; 64 still gives finite pixels
-TEST(Host, ExposureBeyond64StopsIsRefused)
+// NaN; 126 still gives finite pixels. An image that needs more than 126 (1e-40 through
+// Normalize) is refused by look_exposure
+TEST(Host, ExposureBeyond126StopsIsRefused)
 {
     auto cpu = look_processor(config(), kPhoto)->getDefaultCPUProcessor();
-    for (double bad : { 1000.0, -64.5, std::nan(""), std::numeric_limits<double>::infinity() }) {
+    for (double bad : { 1000.0, -126.5, std::nan(""), std::numeric_limits<double>::infinity() }) {
         try {
             otm::set_look_exposure(cpu, bad);
             ADD_FAILURE() << bad << " accepted";
@@ -283,15 +284,26 @@ TEST(Host, ExposureBeyond64StopsIsRefused)
             char v[32];
             std::snprintf(v, sizeof v, "%.6g", bad);
             EXPECT_EQ(std::string(e.what()), std::string("stops: ") + v
-                                                 + " is out of range; expected -64 <= stops <= 64 (beyond 2^64 float "
-                                                   "pixels overflow or flush to 0: scale the image first)");
+                                                 + " is out of range; expected -126 <= stops <= 126 (2^126: beyond it "
+                                                   "the float scale overflows or flushes to 0)");
         }
     }
-    otm::set_look_exposure(cpu, 64.0);
+    otm::set_look_exposure(cpu, 126.0);
     float px[3] = { 0.18f, 0.18f, 0.18f };
     cpu->applyRGB(px);
     for (float v : px)
         EXPECT_TRUE(std::isfinite(v) && v >= 0 && v <= 1) << v;
+    std::vector<float> tiny(16 * 16 * 3, 1e-40f);
+    OCIO::PackedImageDesc img(tiny.data(), 16, 16, 3);
+    try {
+        otm::look_exposure(config(), "Normalize", img);
+        ADD_FAILURE() << "a 1e-40 image through Normalize was measured";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("look 'Normalize': the image needs an exposure of 132.877 stops, beyond the "
+                                             "126 a float OCIO chain applies"),
+                  std::string::npos)
+            << e.what();
+    }
 }
 
 // A frame with nothing to measure (all NaN, all +Inf, all 0) keeps the look's grade: 0 stops,

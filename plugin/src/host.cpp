@@ -89,6 +89,7 @@ double look_exposure(const OCIO::ConstConfigRcPtr& config, const std::string& lo
         const plugin::Adaptation ad = plugin::measure(to_image(image), def, options.nits_per_unit, options.threads);
         if (!ad.measured)
             return 0.0;  // nothing to measure: the look keeps its grade
+        plugin::check_applicable(ad, def.name);
         return ad.exposure - grade_in_effect(config, def.name).exposure;
     } catch (...) {
         rethrow_one_line("look '" + look + "': ");

@@ -23,8 +23,21 @@ Adaptation measure(const Image& img, const LookDef& look, std::optional<double> 
     a.calibration = r.calibration;
     a.setup = std::move(r.setup);
     a.exposure = exposure_for_scale(a.setup.scale);
+    a.needed = a.setup.scale > 0 && std::isfinite(a.setup.scale) ? std::log2(a.setup.scale) : a.exposure;
     a.measured = a.stats.positive_count > 0;
     return a;
+}
+
+void check_applicable(const Adaptation& a, const std::string& look)
+{
+    // Above +126 the clamped scale darkens the whole picture (1e-40 through Normalize would show
+    // 0.0085, not 1): refused. Below -126 (a robust maximum above 8.5e37) only values beyond
+    // 2^126 times the look's white clip, as they would in any float chain: kept, clamped.
+    if (a.measured && !(a.needed <= kMaxDynamicStops))
+        throw Error("look '" + look + "': the image needs an exposure of " + fmt_num(a.needed)
+                    + " stops, beyond the " + fmt_num(kMaxDynamicStops)
+                    + " a float OCIO chain applies (its luminance lies below about 1e-38): scale it first, "
+                      "or use the exact engine");
 }
 
 void check_dynamic_stops(double stops, const std::string& what)
@@ -32,7 +45,7 @@ void check_dynamic_stops(double stops, const std::string& what)
     if (!(std::fabs(stops) <= kMaxDynamicStops))
         throw Error(what + ": " + fmt_num(stops) + " is out of range; expected " + fmt_num(-kMaxDynamicStops)
                     + " <= stops <= " + fmt_num(kMaxDynamicStops)
-                    + " (beyond 2^64 float pixels overflow or flush to 0: scale the image first)");
+                    + " (2^126: beyond it the float scale overflows or flushes to 0)");
 }
 
 LookProcessor::LookProcessor(OCIO::ConstConfigRcPtr config, const std::string& look, const std::string& src,
@@ -108,6 +121,7 @@ Adaptation LookProcessor::adapt(const Image& img, std::optional<double> nits, in
         return a;
     }
     Adaptation a = measure(img, look_, nits, nthreads);
+    check_applicable(a, look_.name);
     set_exposure(a.measured ? a.exposure : grade_exposure_);  // nothing measured: the grade alone
     return a;
 }

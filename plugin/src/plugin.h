@@ -34,12 +34,14 @@ namespace otm::plugin {
 
 namespace OCIO = OCIO_NAMESPACE;
 
-// The largest dynamic exposure, in stops, either way: OCIO multiplies float pixels by
-// 2^stops, and beyond 2^64 (1.8e19) an ordinary pixel value overflows to Inf or flushes to 0
-// (an image whose whole range lies below 1e-19 or above 1e19 is outside what a float OCIO chain
-// holds: scale it first). Every setter checks it; an error names the value and the range.
-constexpr double kMaxDynamicStops = 64.0;
-// Throws otm::Error "WHAT: STOPS is out of range; expected -64 <= stops <= 64 ..." otherwise
+// The largest dynamic exposure, in stops, either way: OCIO multiplies float pixels by 2^stops,
+// and 2^126 is the largest power of two whose reciprocal is a normal float (the engine's scales
+// are clamped there too, exposure_for_scale). An image that needs more than +126 (its luminance
+// all below about 1e-38, e.g. 1e-40 through Normalize) cannot go through a float OCIO chain:
+// the plugin refuses it instead of a darkened picture (the exact engine maps it in double).
+// Below -126 the exposure is clamped: only values beyond 2^126 times the look's white clip.
+constexpr double kMaxDynamicStops = 126.0;
+// Throws otm::Error "WHAT: STOPS is out of range; expected -126 <= stops <= 126 ..." otherwise
 void check_dynamic_stops(double stops, const std::string& what);
 // Sets the master exposure (stops) of a look's dynamic GradingPrimary property (linear style):
 // the one place that writes it, for the plugin, the host API, the benchmarks and the tests' CPU
@@ -55,15 +57,19 @@ struct Adaptation {
     // Some finite pixel with Y > 0 was measured. A frame without one (all NaN, all Inf, all 0)
     // carries no measurement: the look keeps its grade (a dynamic value of 0)
     bool measured = true;
-    double exposure = 0.0;  // stops: the dynamic value, log2(scale)
+    double exposure = 0.0;  // stops: the dynamic value, log2(scale), within kMaxDynamicStops
+    double needed = 0.0;    // log2(scale) unclamped: beyond kMaxDynamicStops the look cannot show the image
     ToneSetup setup;        // scale and white, as the exact engine resolves them
     ImageStats stats;
     Calibration calibration;
 };
 
 // Measures `img` for `look` (delta, percentile and calibration as the look's params say).
+// check_applicable(a, look) throws where a look cannot apply the measured exposure (`needed`
+// beyond kMaxDynamicStops), naming the look and the stops.
 Adaptation measure(const Image& img, const LookDef& look, std::optional<double> nits_per_unit = std::nullopt,
                    int nthreads = 0);
+void check_applicable(const Adaptation& a, const std::string& look);
 
 class LookProcessor {
 public:

@@ -114,9 +114,9 @@ def set_exposure(processor, stops: float) -> None:
     import PyOpenColorIO as OCIO
 
     stops = float(stops)
-    if not abs(stops) <= 64:  # the C++ host API's kMaxDynamicStops (plugin/src/plugin.h); NaN fails too
-        raise Error(f"stops: {stops:g} is out of range; expected -64 <= stops <= 64 (beyond 2^64 float pixels "
-                    "overflow or flush to 0: scale the image first)")
+    if not abs(stops) <= 126:  # the C++ host API's kMaxDynamicStops (plugin/src/plugin.h); NaN fails too
+        raise Error(f"stops: {stops:g} is out of range; expected -126 <= stops <= 126 (2^126: beyond it the float "
+                    "scale overflows or flushes to 0)")
     kind = OCIO.DynamicPropertyType.DYNAMIC_PROPERTY_GRADING_PRIMARY
     if not processor.hasDynamicProperty(kind):
         raise Error("set_exposure: the processor has no GradingPrimary dynamic property (a gamma look, a look "

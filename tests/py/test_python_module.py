@@ -349,13 +349,13 @@ def main():
         check(m["measured"] is False and m["exposure_stops"] == 0.0 and m["look_exposure_stops"] is None,
               f"measure() of an all-{label} image: measured {m['measured']}, exposure_stops {m['exposure_stops']}")
     cpu = ocio_tonemap.look_processor(OCIO.Config.CreateFromFile(CONFIG), "Photographic key 0.18")
-    for bad in (1000.0, -65.0, float("nan")):
+    for bad in (1000.0, -127.0, float("nan")):
         try:
             ocio_tonemap.set_exposure(cpu, bad)
             check(False, f"set_exposure({bad}) raises")
         except ocio_tonemap.Error as e:
-            check(str(e) == f"stops: {bad:g} is out of range; expected -64 <= stops <= 64 (beyond 2^64 float pixels "
-                  "overflow or flush to 0: scale the image first)", f"set_exposure({bad}): {e}")
+            check(str(e) == f"stops: {bad:g} is out of range; expected -126 <= stops <= 126 (2^126: beyond it the "
+                  "float scale overflows or flushes to 0)", f"set_exposure({bad}): {e}")
 
     # README "Use it from Python" runs as written
     text = open(os.path.join(SRC, "README.md")).read()
