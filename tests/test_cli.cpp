@@ -278,7 +278,7 @@ TEST(Cli, AnalyzeLookGivesTheLooksExposure)
         EXPECT_EQ(j["stats"]["log_average"].get<double>(), s.log_average) << look;
     }
     const RunResult bad = run(quote(cli()) + " analyze " + quote(file) + " --look 'Not ours'");
-    EXPECT_EQ(bad.code, 1);
+    EXPECT_EQ(bad.code, 2);  // a name the config lacks: a command-line mistake
     EXPECT_EQ(bad.output.find("log-average"), std::string::npos) << "printed before the error: " << bad.output;
     EXPECT_NE(bad.output.find("unknown look 'Not ours'"), std::string::npos) << bad.output;
 }

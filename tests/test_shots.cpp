@@ -292,7 +292,7 @@ TEST(Shots, ChunkedFarmRunIsBitIdenticalToTheSingleRun)
     // A plan made for other options is refused, naming both
     r = run(cli() + " apply " + seq + " --frames 1001-1002 --key 0.18 --plan " + quote(d + "/plan.json") + " -o "
             + quote(d + "/bad.####.exr"));
-    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(r.code, 2);  // options that do not match the plan: a command-line mistake
     EXPECT_NE(r.output.find("--plan: " + d + "/plan.json: planned for"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(d + "/bad.1001.exr"));
 }

@@ -74,7 +74,8 @@ int apply_shot(const Args& a, const FramePattern& pattern)
         const nlohmann::json theirs = { { "operator", j.value("operator", "") },
                                         { "params", j.value("params", nlohmann::json()) } };
         if (nlohmann::json(mine) != theirs)
-            throw Error("--plan: " + *plan_path + ": planned for " + theirs.dump() + ", this command's operator is "
+            // The options given do not match the file: a command-line mistake (exit 2)
+            throw UsageError("--plan: " + *plan_path + ": planned for " + theirs.dump() + ", this command's operator is "
                         + nlohmann::json(mine).dump() + "; expected the options given to 'analyze --stats-dir'");
         std::map<int, temporal::Target> by_frame;
         if (!j.contains("frames") || !j["frames"].is_array())

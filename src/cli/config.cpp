@@ -54,6 +54,8 @@ LookDef recognise(const LoadedConfig& c, const std::string& look)
         if (m.rfind("--config: ", 0) == 0)  // about the config: name its file
             throw Error(c.source + ": " + c.path + ":"
                         + m.substr(std::min(m.size(), 10 + std::strlen(c.config->getName()))));
+        if (m.rfind("--look: ", 0) == 0)  // a name the config does not have: a command-line mistake (exit 2)
+            throw UsageError(m);
         throw;
     }
 }
