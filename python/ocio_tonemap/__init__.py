@@ -44,7 +44,8 @@ def measure(rgb, look: str, config: str | os.PathLike | None = None, nits_per_un
             threads: int = 0) -> dict:
     """Measures an image for one look of an ocio-tonemap config.
 
-    rgb: numpy array, height x width x 3 or 4 (alpha ignored), float32 or float16, any strides,
+    rgb: numpy array, height x width x 3 or 4 (alpha ignored), float16, float32 or float64 (read as
+        float32, as the engine holds pixels), any strides,
         scene-linear in the config's Linear Rec.709.
     look: the look's name in the config. It is recognised from the tag line its description
         ends with ("ocio-tonemap-look: {...}"), so renamed or re-keyed looks are measured for

@@ -12,7 +12,7 @@ from ._core import ExposureAdapter as ExposureAdapter
 
 def bundled_config() -> str: ...
 def measure(
-    rgb: Union[npt.NDArray[np.float32], npt.NDArray[np.float16]],
+    rgb: Union[npt.NDArray[np.float32], npt.NDArray[np.float16], npt.NDArray[np.float64]],
     look: str,
     config: Union[str, os.PathLike[str], None] = ...,
     nits_per_unit: Optional[float] = ...,

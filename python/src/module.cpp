@@ -53,68 +53,6 @@ py::object to_python(const nlohmann::ordered_json& j)
     }
 }
 
-template <class T>
-void copy_rgb(const char* base, py::ssize_t h, py::ssize_t w, py::ssize_t sy, py::ssize_t sx, py::ssize_t sc,
-              otm::Image& img)
-{
-    for (py::ssize_t y = 0; y < h; ++y)
-        for (py::ssize_t x = 0; x < w; ++x) {
-            const char* p = base + y * sy + x * sx;
-            float* q = img.pixel(size_t(y) * size_t(w) + size_t(x));
-            for (int c = 0; c < 3; ++c) {
-                T v;
-                std::memcpy(&v, p + c * sc, sizeof(T));
-                q[c] = float(v);
-            }
-            q[3] = 1.0f;
-        }
-}
-
-py::dict measure(py::array rgb, const std::string& look, const std::string& config_path,
-                 std::optional<double> nits_per_unit, int threads)
-{
-    if (rgb.ndim() != 3 || (rgb.shape(2) != 3 && rgb.shape(2) != 4))
-        throw py::value_error("rgb: shape " + std::string(py::str(py::tuple(py::cast(std::vector<py::ssize_t>(
-                                                  rgb.shape(), rgb.shape() + rgb.ndim())))))
-                              + " is not an image; expected (height, width, 3) or (height, width, 4)");
-    const py::dtype dt = rgb.dtype();
-    const bool f32 = dt.kind() == 'f' && dt.itemsize() == 4, f16 = dt.kind() == 'f' && dt.itemsize() == 2;
-    if (!f32 && !f16)
-        throw py::type_error("rgb: dtype " + std::string(py::str(dt)) + " is not supported; expected float32 or float16");
-    const py::ssize_t h = rgb.shape(0), w = rgb.shape(1);
-    if (h < 1 || w < 1 || h > (1 << 30) || w > (1 << 30))
-        throw py::value_error("rgb: " + std::to_string(h) + " x " + std::to_string(w)
-                              + " is not a valid size; expected height and width >= 1");
-    if (nits_per_unit && !(std::isfinite(*nits_per_unit) && *nits_per_unit > 0))
-        throw py::value_error("nits_per_unit: " + otm::fmt_num(*nits_per_unit) + " is out of range; expected > 0");
-    if (threads < 0)
-        throw py::value_error("threads: " + std::to_string(threads) + " is out of range; expected >= 0 (0: all cores)");
-    const char* base = static_cast<const char*>(rgb.data());
-    const py::ssize_t sy = rgb.strides(0), sx = rgb.strides(1), sc = rgb.strides(2);
-
-    otm::LookDef def;
-    otm::plugin::Adaptation ad;
-    double grade = 0.0;  // the exposure of the look's grade in effect (grades.h)
-    {
-        // The array stays referenced by `rgb` (and unchanged in size: numpy does not resize an
-        // array whose buffer is exported), so the copy may run without the GIL
-        py::gil_scoped_release nogil;
-        const OCIO::ConstConfigRcPtr config = otm::load_config_file(config_path, "config");
-        def = otm::recognise_look(config, look);
-        if (def.adaptive()) {
-            otm::Image img = otm::Image::make_for_overwrite(int(w), int(h));
-            if (f32)
-                copy_rgb<float>(base, h, w, sy, sx, sc, img);
-            else
-                copy_rgb<Imath::half>(base, h, w, sy, sx, sc, img);
-            ad = otm::plugin::measure(img, def, nits_per_unit, threads);
-            grade = otm::grade_in_effect(config, def.name).exposure;
-        }
-    }
-    // analyze --json --look's "look" object, from the same function
-    return to_python(otm::look_measurement_json(def, ad, grade)).cast<py::dict>();
-}
-
 // An H x W x 3|4 array as an Image (alpha ignored): float16/32/64 as they are, uint8 and uint16
 // as code / max (display-encoded [0, 1]); `name` names the argument in errors
 otm::Image image_from_array(const py::array& a, const std::string& name, bool allow_integer)
@@ -160,6 +98,30 @@ otm::Image image_from_array(const py::array& a, const std::string& name, bool al
     else
         copy(double{}, 1.0);
     return img;
+}
+
+py::dict measure(py::array rgb, const std::string& look, const std::string& config_path,
+                 std::optional<double> nits_per_unit, int threads)
+{
+    const otm::Image img = image_from_array(rgb, "rgb", false);
+    if (nits_per_unit && !(std::isfinite(*nits_per_unit) && *nits_per_unit > 0))
+        throw py::value_error("nits_per_unit: " + otm::fmt_num(*nits_per_unit) + " is out of range; expected > 0");
+    if (threads < 0)
+        throw py::value_error("threads: " + std::to_string(threads) + " is out of range; expected >= 0 (0: all cores)");
+    otm::LookDef def;
+    otm::plugin::Adaptation ad;
+    double grade = 0.0;  // the exposure of the look's grade in effect (grades.h)
+    {
+        py::gil_scoped_release nogil;
+        const OCIO::ConstConfigRcPtr config = otm::load_config_file(config_path, "config");
+        def = otm::recognise_look(config, look);
+        if (def.adaptive()) {
+            ad = otm::plugin::measure(img, def, nits_per_unit, threads);
+            grade = otm::grade_in_effect(config, def.name).exposure;
+        }
+    }
+    // analyze --json --look's "look" object, from the same function
+    return to_python(otm::look_measurement_json(def, ad, grade)).cast<py::dict>();
 }
 
 py::dict tmqi_py(const py::array& hdr, const py::array& ldr, int threads)
@@ -251,7 +213,7 @@ PYBIND11_MODULE(_core, m)
     py::register_exception<otm::Error>(m, "Error", PyExc_ValueError);
     m.def("measure", &measure, py::arg("rgb"), py::arg("look"), py::arg("config"), py::arg("nits_per_unit") = py::none(),
           py::arg("threads") = 0,
-          "Measures rgb (H x W x 3|4, float32|float16) for the look of the config at path `config`; the GIL is "
+          "Measures rgb (H x W x 3|4, float16|float32|float64) for the look of the config at path `config`; the GIL is "
           "released while it runs. Returns the dict of `ocio-tonemap analyze --json --look`'s \"look\" object.");
     m.def("tmqi", &tmqi_py, py::arg("hdr"), py::arg("ldr"), py::arg("threads") = 0,
           "TMQI (Yeganeh & Wang 2013) of ldr against hdr; see ocio_tonemap.tmqi.");

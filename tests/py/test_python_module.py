@@ -245,11 +245,16 @@ def main():
         except ocio_tonemap.Error as e:
             check("OPTIMIZATION_DRAFT" in str(e), "set_exposure on an OPTIMIZATION_DRAFT processor raises")
 
+    # float64 arrays: the float32 array's numbers (the image is float either way)
+    m32 = ocio_tonemap.measure(imgs["synthetic"], look=look, config=CONFIG)
+    m64 = ocio_tonemap.measure(imgs["synthetic"].astype(np.float64), look=look, config=CONFIG)
+    check(same(m32, m64) is None, f"measure() of float64 is float32's: {same(m32, m64)}")
+
     # errors: one line naming what is wrong
     rgb = imgs["synthetic"]
     for what, call, exc, needle in (
             ("unknown look", lambda: ocio_tonemap.measure(rgb, look="Not ours", config=CONFIG), ValueError, "Not ours"),
-            ("float64", lambda: ocio_tonemap.measure(rgb.astype(np.float64), look=look, config=CONFIG), TypeError, "float64"),
+            ("int32", lambda: ocio_tonemap.measure(rgb.astype(np.int32), look=look, config=CONFIG), TypeError, "int32"),
             ("2 channels", lambda: ocio_tonemap.measure(rgb[..., :2], look=look, config=CONFIG), ValueError, "2"),
             ("missing config", lambda: ocio_tonemap.measure(rgb, look=look, config="/nonexistent.ocio"), ValueError, "nonexistent"),
             ("nits_per_unit", lambda: ocio_tonemap.measure(rgb, look="Ward 1994", config=CONFIG, nits_per_unit=-1), ValueError, "nits_per_unit")):
