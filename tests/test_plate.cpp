@@ -455,7 +455,7 @@ TEST(Cli, VersionHelpVerbosityAndExitCodes)
     EXPECT_NE(v.find("OpenImageIO 2."), std::string::npos);
     EXPECT_NE(v.find("OpenEXR 3."), std::string::npos);
     // Each command's own options, with -h, --help and help COMMAND alike
-    for (const char* cmd : { "analyze", "apply", "bloom", "scenes", "demo", "make-config", "list" }) {
+    for (const char* cmd : { "analyze", "apply", "bloom", "scenes", "demo", "make-config", "list", "score", "plan" }) {
         const std::string h1 = ok(std::string(cmd) + " --help"), h2 = ok(std::string(cmd) + " -h"),
                           h3 = ok(std::string("help ") + cmd);
         EXPECT_EQ(h1, h2);
@@ -466,6 +466,15 @@ TEST(Cli, VersionHelpVerbosityAndExitCodes)
     EXPECT_NE(apply_help.find("--bloom-radius"), std::string::npos);
     EXPECT_EQ(apply_help.find("--json"), std::string::npos);  // analyze's, not apply's
     EXPECT_NE(ok("analyze --help").find("--json"), std::string::npos);
+    // A bare command: the commands in a screenful, how to get more, exit 2
+    const RunResult bare = run(quote(cli()));
+    EXPECT_EQ(bare.code, 2);
+    EXPECT_LT(std::count(bare.output.begin(), bare.output.end(), '\n'), 40) << bare.output;
+    EXPECT_NE(bare.output.find("one command's options: ocio-tonemap COMMAND --help; every option: ocio-tonemap help"),
+              std::string::npos)
+        << bare.output;
+    EXPECT_NE(bare.output.find("--rename"), std::string::npos) << bare.output;
+    EXPECT_NE(ok("make-config --help").find("grades/"), std::string::npos);
     // Exit codes: 2 for usage, 1 for runtime
     const std::string dir = temp_dir("cli_codes");
     EXPECT_EQ(run(quote(cli()) + " apply x.exr -o y.png --no-such-option").code, 2);

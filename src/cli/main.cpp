@@ -33,7 +33,10 @@ int main(int argc, char** argv)
         return 0;
     }
     if (argc < 2) {
-        std::fputs(usage().c_str(), stderr);
+        // The commands only; every option is one command away
+        std::fputs((std::string(kCommands) + "\none command's options: ocio-tonemap COMMAND --help; every option: "
+                                             "ocio-tonemap help\n").c_str(),
+                   stderr);
         return 2;
     }
     const std::string cmd = argv[1];

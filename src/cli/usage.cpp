@@ -26,7 +26,7 @@ commands:
   scenes -o DIR [--size WxH]          write the built-in HDR scenes as EXR
   demo [--out DIR] [--size WxH]       every operator on every built-in scene, PNGs + contact sheet
   make-config DIR                     generate the OCIO config (config.ocio, luts/, grades/) into DIR
-  make-config DIR --base CONFIG       CONFIG (a studio's config) plus our looks and views, into DIR
+  make-config DIR --base CONFIG [--rename]  CONFIG (a studio's config) plus our looks and views, into DIR
   help [COMMAND]                      this text, or one command's
 
 global options (before or after the command):
@@ -234,7 +234,7 @@ std::string command_usage(const std::string& cmd)
         { "scenes", "scenes -o DIR [options]", "write the built-in HDR scenes as EXR", &kScenesOwn, false },
         { "demo", "demo [options]", "every operator on every built-in scene: PNGs and a contact sheet", &kDemoOwn, false },
         { "make-config", "make-config DIR [--base CONFIG [--rename]]",
-          "generate the OCIO config (config.ocio + luts/) into DIR; with --base, CONFIG plus our looks and views",
+          "generate the OCIO config (config.ocio, luts/, grades/) into DIR; with --base, CONFIG plus our looks and views",
           &kMakeConfigOwn, false },
         { "help", "help [COMMAND]", "the usage of every command, or of one", &none, false },
     };
