@@ -87,7 +87,11 @@ def main():
         inp.addViewTransform(m.getViewTransform(vt))
     for role in ("aces_interchange", "cie_xyz_d65_interchange"):
         inp.setRole(role, m.getColorSpace(role).getName())
-    inp.setRole("default", m.getColorSpace("aces_interchange").getName())
+    # No default role: a base without one would get ours (ACES2065-1) from the merge, and every host
+    # would warn about it; the file rules' default names the interchange space instead
+    rules = inp.getFileRules()
+    rules.setColorSpace(rules.getNumEntries() - 1, m.getColorSpace("aces_interchange").getName())
+    inp.setFileRules(rules)
     for var in m.getEnvironmentVarNames():
         if var in ("OTM_GRADES", "SHOT"):
             inp.addEnvironmentVar(var, m.getEnvironmentVarDefault(var))

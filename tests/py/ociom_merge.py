@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The OCIO 2.5+ merge kit (scripts/ociom.sh): `ociomergeconfigs` with our .ociom into the newest
 built-in ACES studio and CG configs and into the ACES 1.3 studio config v1.0.0 (OCIO 2.1 form).
-ociocheck 2.6 passes; every view of the base gives the same pixels before and after; our views
+ociocheck 2.6 passes; no role is added; every view of the base gives the same pixels before and after; our views
 are active and give sRGB(0.18/1.18) for grey 0.18; on the v1.0.0 base they match
 `make-config --base` pixel for pixel, and on the newest ones within K_GENERATION_TOLERANCE.
 
@@ -106,6 +106,10 @@ def main():
                         print("FAIL: %s: base view %s / %s changed" % (tag, d, v))
                         failures += 1
                     n += 1
+        added_roles = set(m.getRoleNames()) - set(b.getRoleNames())
+        if added_roles:
+            print("FAIL: %s: the merge added roles the base lacks: %s" % (tag, sorted(added_roles)))
+            failures += 1
         for l in b.getLookNames():
             if str(b.getLook(l)) != str(m.getLook(l)):
                 print("FAIL: %s: base look %s changed" % (tag, l))
