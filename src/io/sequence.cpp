@@ -9,7 +9,6 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <climits>
 #include <cmath>
 #include <cctype>
@@ -101,7 +100,7 @@ std::vector<int> parse_frame_list(const std::string& spec, const std::string& op
         if (!std::regex_match(p, m, piece))
             throw Error(option + ": '" + spec + "' is not a frame list" + expected);
         auto frame = [&](const std::string& t) {
-            errno = 0;
+            // At most 12 characters ("-" and 11 digits) fit a long long; longer is out of range anyway
             const long long v = t.size() > 12 ? LLONG_MAX : std::strtoll(t.c_str(), nullptr, 10);
             if (v < -2147483647LL || v > 2147483647LL)
                 throw Error(option + ": '" + spec + "': frame " + t + " is out of range; expected -2147483647 <= frame <= 2147483647");
