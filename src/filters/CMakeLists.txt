@@ -1,4 +1,4 @@
-add_library(otm_filters STATIC gaussian.cpp bloom.cpp bloom_pocketfft.cpp)
+add_library(otm_filters STATIC dct.cpp gaussian.cpp poisson.cpp bloom.cpp bloom_pocketfft.cpp)
 target_link_libraries(otm_filters PUBLIC otm_core)
 # pocketfft (BSD-3, header-only, vendored): a system include, so that its code is not held to
 # our warnings

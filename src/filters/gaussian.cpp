@@ -1,16 +1,12 @@
 // The Gaussian bank by DCT (filters/gaussian.h): pocketfft, double.
 #include "filters/gaussian.h"
 
+#include "filters/dct.h"
+
 #include "core/image.h"
 #include "util/parallel.h"
 
 #include <OpenImageIO/parallel.h>
-
-// The same configuration as bloom_pocketfft.cpp (one definition of pocketfft's inline code in
-// the library): a shared plan cache, no thread pool of its own (OIIO's parallel_for instead)
-#define POCKETFFT_CACHE_SIZE 16
-#define POCKETFFT_NO_MULTITHREADING
-#include <pocketfft_hdronly.h>
 
 #include <algorithm>
 #include <atomic>
@@ -28,22 +24,6 @@ constexpr int kColBand = 16;  // columns per transform call
 int64_t bands(int n, int band) { return (int64_t(n) + band - 1) / band; }
 
 double sinc(double x) { return x == 0.0 ? 1.0 : std::sin(M_PI * x) / (M_PI * x); }
-
-// 1D DCT (type 2 forward, 3 inverse) along rows (axis 1) of rows [y0, y1) of a w-wide plane
-void dct_rows(double* p, int w, int y0, int y1, int type)
-{
-    const ptrdiff_t s = ptrdiff_t(sizeof(double));
-    pocketfft::dct<double>({ size_t(y1 - y0), size_t(w) }, { ptrdiff_t(w) * s, s }, { ptrdiff_t(w) * s, s }, { 1 },
-                           type, p + size_t(y0) * w, p + size_t(y0) * w, 1.0, false, 1);
-}
-
-// 1D DCT along columns (axis 0) of columns [x0, x1) of a w x h plane
-void dct_cols(double* p, int w, int h, int x0, int x1, int type)
-{
-    const ptrdiff_t s = ptrdiff_t(sizeof(double));
-    pocketfft::dct<double>({ size_t(h), size_t(x1 - x0) }, { ptrdiff_t(w) * s, s }, { ptrdiff_t(w) * s, s }, { 0 },
-                           type, p + x0, p + x0, 1.0, false, 1);
-}
 
 }  // namespace
 
@@ -199,15 +179,7 @@ GaussianBank::GaussianBank(const std::vector<double>& plane, int w, int h, int n
     if (plane.size() != size_t(w) * size_t(h))
         throw Error("internal: GaussianBank plane of " + std::to_string(plane.size()) + " values for " + std::to_string(w)
                     + " x " + std::to_string(h));
-    double* p = impl_->spec.data();
-    OIIO::parallel_for_range(int64_t(0), bands(h, kRowBand), [&](int64_t b0, int64_t b1) {
-        for (int64_t b = b0; b < b1; ++b)
-            dct_rows(p, w, int(b) * kRowBand, std::min(h, int(b + 1) * kRowBand), 2);
-    }, par(nthreads));
-    OIIO::parallel_for_range(int64_t(0), bands(w, kColBand), [&](int64_t b0, int64_t b1) {
-        for (int64_t b = b0; b < b1; ++b)
-            dct_cols(p, w, h, int(b) * kColBand, std::min(w, int(b + 1) * kColBand), 2);
-    }, par(nthreads));
+    dct_2d(impl_->spec.data(), w, h, 2, nthreads);
 }
 
 GaussianBank::~GaussianBank() { delete impl_; }
