@@ -171,7 +171,7 @@ TEST_F(BadInput, Catalogue)
         { "config without our looks", "apply " + in + o + " --engine ocio --config " + quote(dir + "/foreign.ocio") + " --look Normalize",
           "has no look 'Normalize' (is it an ocio-tonemap config?)", good },
         { "unknown look", "apply " + in + o + cfg + " --look Drago", "--look: unknown look 'Drago'; expected one of", good },
-        { "unknown operator", "apply " + in + o + " --operator fattal", "--operator: unknown operator 'fattal'", good },
+        { "unknown operator", "apply " + in + o + " --operator durand", "--operator: unknown operator 'durand'", good },
         { "key <= 0", "apply " + in + o + " --key -0.5", "--key: -0.5 is out of range; expected 0 < key <= 1, or auto", good },
         { "negative white", "apply " + in + o + " --white -4", "--white: -4 is out of range; expected white > 0", good },
         { "gamma <= 0", "apply " + in + o + " --gamma 0", "--gamma: 0 is out of range; expected 1 <= gamma <= 3", good },

@@ -207,7 +207,7 @@ TEST(Cli, ErrorsNameTheParameterAndLeaveNoOutput)
         { "apply " + in + " -o " + quote(out) + " --key 0", "--key: 0 is out of range; expected 0 < key <= 1, or auto", 2 },
         { "apply " + in + " -o " + quote(out) + " --key nan", "--key: nan is out of range; expected 0 < key <= 1, or auto", 2 },
         { "apply " + in + " -o " + quote(out) + " --key abc", "--key: 'abc' is not a number", 2 },
-        { "apply " + in + " -o " + quote(out) + " --operator fattal", "--operator: unknown operator 'fattal'", 2 },
+        { "apply " + in + " -o " + quote(out) + " --operator durand", "--operator: unknown operator 'durand'", 2 },
         { "apply " + quote(dir + "/none.exr") + " -o " + quote(out), dir + "/none.exr: no such file", 1 },
         { "apply " + in + " -o " + quote(out) + " --white -2", "--white: -2 is out of range", 2 },
         { "apply " + in + " -o " + quote(out) + " --gamma 0", "--gamma: 0 is out of range; expected 1 <= gamma <= 3", 2 },

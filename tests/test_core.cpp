@@ -455,13 +455,13 @@ TEST(Params, EachOperatorReadsItsOwnOptions)
     EXPECT_EQ(message("ward94", OptionMap({ { "--key", "0.5" } })),
               "--key: not an option of operator 'ward94'; it is reinhard's");
     EXPECT_EQ(message("night", OptionMap({}, { "--local" })),
-              "--local: operator 'night' has no local variant; expected --operator ward94 or --operator reinhard");
+              "--local: operator 'night' has no local variant; expected --operator ward94 or --operator reinhard or --operator fattal");
     EXPECT_EQ(message("reinhard", OptionMap({ { "--key", "x" } })), "--key: 'x' is not a number");
     EXPECT_EQ(message("reinhard", OptionMap({ { "--key", "0" } })), "--key: 0 is out of range; expected 0 < key <= 1, or auto");
     EXPECT_EQ(message("reinhard", OptionMap({ { "--scales", "2.5" } })), "--scales: '2.5' is not an integer");
     EXPECT_EQ(message("night", OptionMap({ { "--seed", "-1" } })),
               "--seed: '-1' is out of range; expected an integer 0 <= seed <= 4294967295");
-    EXPECT_EQ(message("fattal", OptionMap()), "operator: unknown operator 'fattal'");
+    EXPECT_EQ(message("durand", OptionMap()), "operator: unknown operator 'durand'");
     // A Params whose op was changed by hand after its options were set is an internal error
     p = make_params("ward94", OptionMap({ { "--ld-max", "200" } }));
     p.op = "reinhard";

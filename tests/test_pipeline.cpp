@@ -10,6 +10,7 @@
 #include "io/image_io.h"
 #include "plugin.h"
 #include "operators/night/night.h"
+#include "operators/fattal/fattal.h"
 #include "operators/registry.h"
 #include "engine/pipeline.h"
 #include "scenes/scenes.h"
@@ -50,8 +51,8 @@ TEST(Registry, EveryOperatorOnceAndEveryLookOwnedByItsOperator)
         EXPECT_EQ(&operator_info(op->name()), op);
         EXPECT_EQ(op->defaults().op, op->name()) << op->name();
     }
-    EXPECT_EQ(names, (std::vector<std::string>{ "gamma", "normalize", "ward94", "reinhard", "night", "drago" }));
-    EXPECT_EQ(find_operator("fattal"), nullptr);
+    EXPECT_EQ(names, (std::vector<std::string>{ "gamma", "normalize", "ward94", "reinhard", "night", "drago", "fattal" }));
+    EXPECT_EQ(find_operator("durand"), nullptr);
     for (const LookDef& l : all_looks()) {
         EXPECT_EQ(&l.op(), &operator_info(l.params.op)) << l.name;
         EXPECT_FALSE(l.package().steps.empty()) << l.name;
@@ -104,6 +105,10 @@ TEST(Engine, FastPathMatchesTheReferenceForEveryOperator)
             if (p.op == "night") {
                 p.own<NightOptions>().curve.white_mode = wm;
                 p.own<NightOptions>().weight = 1.0;  // photopic night: the identity map, so the fast path serves it
+            }
+            if (p.op == "fattal") {
+                p.local = false;                              // its global form, the curve the kernel serves
+                p.own<FattalOptions>().saturation = 1.0;      // luminance ratio (its look's)
             }
             const ToneResult r = measure(img, p);
             const bool fast = r.setup.op->has_fast_path(r.setup);

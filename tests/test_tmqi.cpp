@@ -337,7 +337,11 @@ TEST(AutoScore, PickIsWithinTheMarginOrSaysWhy)
     for (const std::string& rel : real_images()) {
         const Image img = read_image(shared_hdr() + "/" + rel);
         const ScoredAuto sa = scored_auto(img, Params{});
-        ASSERT_EQ(sa.candidates.size(), 1 + operators().size() + 2) << rel;  // the pick, each operator, 2 local
+        // The pick, each operator's global form (not fattal's: it is spatial), each local variant
+        size_t global = 0, local = 0;
+        for (const Operator* op : operators())
+            global += !op->defaults().local, local += op->has_local();
+        ASSERT_EQ(sa.candidates.size(), 1 + global + local) << rel;
         double best = 0;
         for (const OperatorScore& c : sa.candidates) {
             EXPECT_TRUE(c.tmqi.q >= 0 && c.tmqi.q <= 1) << rel << " " << c.label;

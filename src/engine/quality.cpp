@@ -35,7 +35,9 @@ std::vector<OperatorScore> score_operators(const Image& img, const Params& share
     std::vector<OperatorScore> out;
     for (bool local : { false, true })
         for (const Operator* op : operators()) {
-            if (local && !op->has_local())
+            // An operator whose defaults are spatial (fattal) runs once, as itself
+            const bool spatial = op->defaults().local;
+            if ((local && !op->has_local()) || (!local && spatial))
                 continue;
             Pipeline pl;
             pl.tone = op->defaults();
@@ -51,7 +53,7 @@ std::vector<OperatorScore> score_operators(const Image& img, const Params& share
             pl.bloom = bloom;
             pl.display = default_display(pl.tone);
             pl.nthreads = nthreads;
-            out.push_back(score_pipeline(pl, img, op->name() + (local ? " --local" : "") + (bloom ? " + bloom" : "")));
+            out.push_back(score_pipeline(pl, img, op->name() + (local && !spatial ? " --local" : "") + (bloom ? " + bloom" : "")));
         }
     return out;
 }

@@ -7,7 +7,8 @@ add_library(otm_operators STATIC registry.cpp adaptive.cpp
   ward94/ward94.cpp
   reinhard/reinhard.cpp reinhard/dodge_burn.cpp
   night/night.cpp night/acuity.cpp
-  drago/drago.cpp)
+  drago/drago.cpp
+  fattal/fattal.cpp)
 target_link_libraries(otm_operators PUBLIC otm_filters nlohmann_json::nlohmann_json)
 set_target_properties(otm_operators PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The block kernels vectorise only when FP compares may not trap; results are the same either way
