@@ -175,6 +175,35 @@ TEST(Fattal, AttenuationUpsamplesLinearly)
             EXPECT_NEAR(phi.v[size_t(y) * 4 + x], want[x], 1e-15) << x << "," << y;
 }
 
+TEST(Fattal, RowsOfPhiEqualThePlane)
+{
+    // FattalPhi (by rows, as fattal_compress uses it) against fattal_attenuation (the plane), on an
+    // odd-sized frame of several levels, attenuating from level 0 and from the default level 3
+    const int w = 101, h = 67;
+    FattalLevel H{ w, h, {} };
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-9.0, 4.6);
+    for (int i = 0; i < w * h; ++i)
+        H.v.push_back(u(rng));
+    const int levels = fattal_levels(w, h);
+    ASSERT_EQ(levels, 4);
+    EXPECT_EQ(fattal_reduce(H).v, fattal_pyramid(H, 2)[1].v);
+    for (int detail : { 0, 3 }) {
+        FattalOptions o;
+        o.detail_level = detail;
+        FattalLevel plane;
+        fattal_attenuation(fattal_pyramid(H, levels), o, plane);
+        const FattalPhi rows(H, o, levels);
+        std::vector<double> r(static_cast<size_t>(w));
+        for (int y = 0; y < h; ++y) {
+            rows.row(y, r.data());
+            for (int x = 0; x < w; ++x)
+                ASSERT_NEAR(r[size_t(x)], plane.v[size_t(y) * w + x], 1e-14 * plane.v[size_t(y) * w + x])
+                    << "detail " << detail << " at " << x << "," << y;
+        }
+    }
+}
+
 // ---- The operator ---------------------------------------------------------------------------
 
 TEST(Fattal, BetaOneReturnsTheLuminance)
@@ -281,16 +310,22 @@ TEST(Fattal, ExtremesStayFiniteInTheDisplayRange)
         p[2] = vals[(i / 7) % 12];
         p[3] = 1;
     }
-    Pipeline pl;
-    pl.tone = make_params("fattal", OptionMap());
-    const PipelineResult r = run_pipeline(pl, std::move(img));
-    for (size_t i = 0; i < r.tone.image.pixel_count(); ++i)
-        for (int c = 0; c < 3; ++c) {
-            const float v = r.tone.image.pixel(i)[c];
-            ASSERT_TRUE(std::isfinite(v)) << i << " " << c;
-            ASSERT_GE(v, 0.0f);
-            ASSERT_LE(v, 1.0f);
-        }
+    // The defaults, a beta that expands contrast (exp(gamma I) far beyond double's range without
+    // the normalisation's overflow-free form), and the global form
+    for (const OptionMap& opts : { OptionMap(), OptionMap({ { "--beta", "2" }, { "--lgamma", "3" } }),
+                                   OptionMap({}, { "--global" }) }) {
+        Pipeline pl;
+        pl.tone = make_params("fattal", opts);
+        pl.display = Display::Linear;
+        const PipelineResult r = run_pipeline(pl, Image(img));
+        for (size_t i = 0; i < r.tone.image.pixel_count(); ++i)
+            for (int c = 0; c < 3; ++c) {
+                const float v = r.tone.image.pixel(i)[c];
+                ASSERT_TRUE(std::isfinite(v)) << i << " " << c;
+                ASSERT_GE(v, 0.0f);
+                ASSERT_LE(v, 1.0f);
+            }
+    }
 }
 
 // ---- The peer -------------------------------------------------------------------------------

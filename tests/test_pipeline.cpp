@@ -10,7 +10,6 @@
 #include "io/image_io.h"
 #include "plugin.h"
 #include "operators/night/night.h"
-#include "operators/fattal/fattal.h"
 #include "operators/registry.h"
 #include "engine/pipeline.h"
 #include "scenes/scenes.h"
@@ -105,10 +104,6 @@ TEST(Engine, FastPathMatchesTheReferenceForEveryOperator)
             if (p.op == "night") {
                 p.own<NightOptions>().curve.white_mode = wm;
                 p.own<NightOptions>().weight = 1.0;  // photopic night: the identity map, so the fast path serves it
-            }
-            if (p.op == "fattal") {
-                p.local = false;                              // its global form, the curve the kernel serves
-                p.own<FattalOptions>().saturation = 1.0;      // luminance ratio (its look's)
             }
             const ToneResult r = measure(img, p);
             const bool fast = r.setup.op->has_fast_path(r.setup);

@@ -50,7 +50,7 @@ const OptionSpec kViewOption = { "--view", "NAME", "the view of a multi-view (st
 const OptionSpec kLayerOption = { "--layer", "NAME", "colour channels NAME.R, NAME.G, NAME.B[, NAME.A] [R, G, B, A]" };
 const OptionSpec kCompressionOption = { "--compression", "NAME[:LEVEL]",
                                         "EXR compression: none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab "
-                                        "[the EXR input's, else zip]" };
+                                        "[the EXR input's, else zip]; TIFF: none or zip" };
 const OptionSpec kMaxMemoryOption = { "--max-memory", "SIZE",
                                       "refuse inputs whose working memory exceeds SIZE (e.g. 16G) [this machine's memory]" };
 

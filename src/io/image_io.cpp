@@ -820,6 +820,13 @@ OutputPlan plan_output(const std::string& path, const Image& img, const WriteOpt
         if (chans[k].name == "Z" || chans[k].name == "z")
             spec.z_channel = int(k);
     }
+    if (format == "tiff" && !opt.compression.empty()) {
+        // TIFF takes two of the EXR names: none (what Luminance HDR's --ldrTiffDeflate false writes) and zip
+        const std::string name = opt.compression.substr(0, opt.compression.find(':'));
+        if (name != "none" && name != "zip")
+            throw Error(path + ": --compression " + name + " is an EXR compression; a TIFF takes none or zip");
+        spec.attribute("compression", name);
+    }
     if (exr) {
         if (!opt.compression.empty())
             spec.attribute("compression", opt.compression);

@@ -49,26 +49,49 @@ void fattal_blur(FattalLevel& l)
     }
 }
 
+FattalLevel fattal_reduce(const FattalLevel& f, int nthreads)
+{
+    const int w = f.w, h = f.h;
+    FattalLevel d;
+    d.w = std::max(1, w / 2);
+    d.h = std::max(1, h / 2);
+    d.v.assign(size_t(d.w) * size_t(d.h), 0.0);
+    OIIO::parallel_for_range(int64_t(0), int64_t(d.h), [&](int64_t r0, int64_t r1) {
+        // The x-blurred rows 2y - 1 .. 2y + 2 (the edge repeated), then their y-blur, then the mean
+        std::vector<double> xb(size_t(4) * w), yb(size_t(2) * w);
+        auto xblur = [&](int y, double* out) {
+            const double* in = f.v.data() + size_t(std::clamp(y, 0, h - 1)) * w;
+            for (int x = 0; x < w; ++x)
+                out[x] = 0.25 * (in[x > 0 ? x - 1 : x] + 2.0 * in[x] + in[x + 1 < w ? x + 1 : x]);
+        };
+        for (int64_t yo = r0; yo < r1; ++yo) {
+            const int ya = std::min(2 * int(yo), h - 1), yc = std::min(2 * int(yo) + 1, h - 1);
+            for (int j = 0; j < 2; ++j) {
+                const int y = j == 0 ? ya : yc;
+                // y-blur of row y: rows y - 1, y, y + 1 of the x-blur, the edge repeated
+                xblur(y - 1, xb.data());
+                xblur(y, xb.data() + w);
+                xblur(y + 1, xb.data() + 2 * size_t(w));
+                double* o = yb.data() + size_t(j) * w;
+                for (int x = 0; x < w; ++x)
+                    o[x] = 0.25 * (xb[size_t(x)] + 2.0 * xb[size_t(w) + x] + xb[2 * size_t(w) + x]);
+            }
+            double* out = d.v.data() + size_t(yo) * d.w;
+            for (int x = 0; x < d.w; ++x) {
+                const int x0 = std::min(2 * x, w - 1), x1 = std::min(2 * x + 1, w - 1);
+                out[x] = 0.25 * (yb[size_t(x0)] + yb[size_t(x1)] + yb[size_t(w) + x0] + yb[size_t(w) + x1]);
+            }
+        }
+    }, par(nthreads));
+    return d;
+}
+
 std::vector<FattalLevel> fattal_pyramid(const FattalLevel& H, int levels)
 {
     std::vector<FattalLevel> p(size_t(std::max(levels, 1)));
     p[0] = H;
-    for (size_t k = 1; k < p.size(); ++k) {
-        // Blur the finer level, then the 2x2 mean
-        FattalLevel b = p[k - 1];
-        fattal_blur(b);
-        FattalLevel& d = p[k];
-        d.w = std::max(1, b.w / 2);
-        d.h = std::max(1, b.h / 2);
-        d.v.assign(size_t(d.w) * size_t(d.h), 0.0);
-        for (int y = 0; y < d.h; ++y)
-            for (int x = 0; x < d.w; ++x) {
-                const int x0 = std::min(2 * x, b.w - 1), x1 = std::min(2 * x + 1, b.w - 1);
-                const int y0 = std::min(2 * y, b.h - 1), y1 = std::min(2 * y + 1, b.h - 1);
-                d.v[size_t(y) * d.w + x] = 0.25 * (b.v[size_t(y0) * b.w + x0] + b.v[size_t(y0) * b.w + x1]
-                                                   + b.v[size_t(y1) * b.w + x0] + b.v[size_t(y1) * b.w + x1]);
-            }
-    }
+    for (size_t k = 1; k < p.size(); ++k)
+        p[k] = fattal_reduce(p[k - 1]);
     return p;
 }
 
@@ -130,11 +153,143 @@ void fattal_attenuation(const std::vector<FattalLevel>& pyramid, const FattalOpt
     phi = std::move(cur);
 }
 
+namespace {
+
+// |grad H| at (x, y) of a w x h level by central differences over `div`, the edge repeated
+inline double central_gradient(const double* v, int w, int h, int x, int y, double div)
+{
+    const double* c = v + size_t(y) * w;
+    const double gx = (c[x + 1 < w ? x + 1 : x] - c[x > 0 ? x - 1 : x]) / div;
+    const double gy = (v[size_t(y + 1 < h ? y + 1 : y) * w + x] - v[size_t(y > 0 ? y - 1 : y) * w + x]) / div;
+    return std::sqrt(gx * gx + gy * gy);
+}
+
+}  // namespace
+
+FattalPhi::FattalPhi(const FattalLevel& H, const FattalOptions& o, int levels, int nthreads)
+    : H_(H), o_(o), levels_(std::max(levels, 1))
+{
+    const int n = levels_;
+    attenuate0_ = o.detail_level == 0 || n == 1;
+    if (n >= 2) {
+        // Levels 1 .. n - 1, and their attenuation down to level 1 (as fattal_attenuation)
+        std::vector<FattalLevel> pyr(static_cast<size_t>(n));
+        pyr[1] = fattal_reduce(H, nthreads);
+        for (int k = 2; k < n; ++k)
+            pyr[size_t(k)] = fattal_reduce(pyr[size_t(k - 1)], nthreads);
+        FattalLevel cur;
+        cur.w = pyr[size_t(n - 1)].w;
+        cur.h = pyr[size_t(n - 1)].h;
+        cur.v.assign(size_t(cur.w) * size_t(cur.h), 1.0);
+        for (int k = n - 1; k >= 1; --k) {
+            if (k >= o.detail_level || k == n - 1) {
+                FattalLevel g;
+                const double a = o.alpha * fattal_gradient(pyr[size_t(k)], k, g);
+                for (size_t i = 0; i < cur.v.size(); ++i)
+                    cur.v[i] *= fattal_phi(g.v[i], a, o.beta, o.noise);
+            }
+            if (k == 1)
+                break;
+            const FattalLevel& fine = pyr[size_t(k - 1)];
+            FattalLevel up;
+            up.w = fine.w;
+            up.h = fine.h;
+            up.v.resize(size_t(up.w) * size_t(up.h));
+            for (int y = 0; y < up.h; ++y)
+                for (int x = 0; x < up.w; ++x)
+                    up.v[size_t(y) * up.w + x] =
+                        cur.v[size_t(std::min(y / 2, cur.h - 1)) * cur.w + std::min(x / 2, cur.w - 1)];
+            fattal_blur(up);
+            cur = std::move(up);
+        }
+        coarse_ = std::move(cur);
+    }
+    if (attenuate0_) {
+        // alpha mean|grad H_0|, summed by rows and merged in order (the same for any thread count)
+        const int w = H.w, h = H.h;
+        std::vector<double> rows(size_t(h), 0.0);
+        OIIO::parallel_for_range(int64_t(0), int64_t(h), [&](int64_t y0, int64_t y1) {
+            for (int64_t y = y0; y < y1; ++y) {
+                double acc = 0;
+                for (int x = 0; x < w; ++x)
+                    acc += central_gradient(H.v.data(), w, h, x, int(y), 2.0);
+                rows[size_t(y)] = acc;
+            }
+        }, par(nthreads));
+        double sum = 0;
+        for (double r : rows)
+            sum += r;
+        a0_ = o.alpha * (H.v.empty() ? 0.0 : sum / double(H.v.size()));
+    }
+}
+
+void FattalPhi::row(int y, double* out) const
+{
+    const int w = H_.w, h = H_.h;
+    if (levels_ == 1) {
+        std::fill(out, out + w, 1.0);
+    } else {
+        // Nearest neighbour from level 1, then the [1 2 1]/4 blur in x, then in y (fattal_blur's
+        // order), for rows y - 1, y, y + 1 of the upsampled plane, the edge repeated
+        const FattalLevel& c = coarse_;
+        auto xb = [&](int r, int x) {
+            const double* u = c.v.data() + size_t(std::min(std::clamp(r, 0, h - 1) / 2, c.h - 1)) * c.w;
+            auto at = [&](int xx) { return u[std::min(xx / 2, c.w - 1)]; };
+            return 0.25 * (at(x > 0 ? x - 1 : x) + 2.0 * at(x) + at(x + 1 < w ? x + 1 : x));
+        };
+        for (int x = 0; x < w; ++x)
+            out[x] = 0.25 * (xb(y - 1, x) + 2.0 * xb(y, x) + xb(y + 1, x));
+    }
+    if (attenuate0_)
+        for (int x = 0; x < w; ++x)
+            out[x] *= fattal_phi(central_gradient(H_.v.data(), w, h, x, y, 2.0), a0_, o_.beta, o_.noise);
+}
+
+namespace {
+
+// div G, G = Phi grad H on forward differences (Phi at the midpoints), zero across the border,
+// by backward differences; in bands of rows, each computing Phi's rows y0 - 1 .. y1 once
+void divergence(const FattalLevel& H, const FattalPhi& phi, std::vector<double>& f, int nthreads)
+{
+    const int w = H.w, h = H.h;
+    constexpr int kBand = 32;
+    OIIO::parallel_for_range(int64_t(0), (int64_t(h) + kBand - 1) / kBand, [&](int64_t b0, int64_t b1) {
+        std::vector<double> ring(static_cast<size_t>(3) * w);
+        auto prow = [&](int r) { return ring.data() + size_t(r % 3) * w; };  // Phi's row r
+        for (int64_t b = b0; b < b1; ++b) {
+            const int y0 = int(b) * kBand, y1 = std::min(h, y0 + kBand);
+            if (y0 > 0)
+                phi.row(y0 - 1, prow(y0 - 1));
+            phi.row(y0, prow(y0));
+            for (int y = y0; y < y1; ++y) {
+                if (y + 1 < h)
+                    phi.row(y + 1, prow(y + 1));
+                const double* pc = prow(y);
+                const double* pn = y > 0 ? prow(y - 1) : nullptr;
+                const double* ps = y + 1 < h ? prow(y + 1) : nullptr;
+                const double* hc = H.v.data() + size_t(y) * w;
+                const double* hn = y > 0 ? hc - w : nullptr;
+                const double* hs = y + 1 < h ? hc + w : nullptr;
+                double* out = f.data() + size_t(y) * w;
+                for (int x = 0; x < w; ++x) {
+                    const double ge = x + 1 < w ? (hc[x + 1] - hc[x]) * 0.5 * (pc[x + 1] + pc[x]) : 0.0;
+                    const double gw = x > 0 ? (hc[x] - hc[x - 1]) * 0.5 * (pc[x] + pc[x - 1]) : 0.0;
+                    const double gs = ps ? (hs[x] - hc[x]) * 0.5 * (ps[x] + pc[x]) : 0.0;
+                    const double gn = pn ? (hc[x] - hn[x]) * 0.5 * (pc[x] + pn[x]) : 0.0;
+                    out[x] = ge - gw + gs - gn;
+                }
+            }
+        }
+    }, par(nthreads));
+}
+
+}  // namespace
+
 std::string fattal_compress(const std::vector<double>& Y, int w, int h, const FattalOptions& o,
                             std::vector<double>& Ld, int nthreads)
 {
     const size_t n = size_t(w) * size_t(h);
-    Ld.assign(n, 0.0);
+    Ld.clear();
     if (n == 0)
         return "Fattal 2002: an empty frame";
     // H = ln(100 (Y - Ymin) / (Ymax - Ymin) + 1e-4)
@@ -151,58 +306,32 @@ std::string fattal_compress(const std::vector<double>& Y, int w, int h, const Fa
         for (int64_t i = i0; i < i1; ++i)
             H.v[size_t(i)] = std::log(k100 * (Y[size_t(i)] - ymin) + kFattalLogOffset);
     }, par(nthreads));
-    // The attenuation Phi from the pyramid
+    // div G from the attenuation Phi, row by row; H is then no longer needed
     const int levels = fattal_levels(w, h);
-    FattalLevel phi;
-    fattal_attenuation(fattal_pyramid(H, levels), o, phi);
-    // div G, G = Phi grad H on forward differences (Phi at the midpoints), zero across the border
     std::vector<double> f(n);
-    OIIO::parallel_for_range(int64_t(0), int64_t(h), [&](int64_t y0, int64_t y1) {
-        auto gx = [&](int x, int y) {
-            if (x < 0 || x + 1 >= w)
-                return 0.0;
-            const size_t i = size_t(y) * w + x;
-            return (H.v[i + 1] - H.v[i]) * 0.5 * (phi.v[i + 1] + phi.v[i]);
-        };
-        auto gy = [&](int x, int y) {
-            if (y < 0 || y + 1 >= h)
-                return 0.0;
-            const size_t i = size_t(y) * w + x, j = i + size_t(w);
-            return (H.v[j] - H.v[i]) * 0.5 * (phi.v[j] + phi.v[i]);
-        };
-        for (int64_t yy = y0; yy < y1; ++yy) {
-            const int y = int(yy);
-            for (int x = 0; x < w; ++x)
-                f[size_t(y) * w + x] = gx(x, y) - gx(x - 1, y) + gy(x, y) - gy(x, y - 1);
-        }
-    }, par(nthreads));
-    H.v = {};
-    phi.v = {};
+    divergence(H, FattalPhi(H, o, levels, nthreads), f, nthreads);
+    std::vector<double>().swap(H.v);
     // lap I = div G (Neumann), exactly
     solve_poisson_neumann(f, w, h, nthreads);
-    // Lout = exp(gamma I)
-    OIIO::parallel_for_range(int64_t(0), int64_t(n), [&](int64_t i0, int64_t i1) {
-        for (int64_t i = i0; i < i1; ++i)
-            f[size_t(i)] = std::exp(o.gamma * f[size_t(i)]);
-    }, par(nthreads));
-    // The black and white points: the sorted values at those fractions of the pixels (pfstmo's
-    // indices), white at the maximum for a white point of 0
+    // The black and white points of Lout = exp(gamma I): the sorted values at those fractions of
+    // the pixels (pfstmo's indices; white at the maximum for a white point of 0), found on I
+    // (exp keeps the order), and Ld = (Lout - Lout_b) / (Lout_w - Lout_b) in the form that cannot
+    // overflow: (exp(gamma (I - I_w)) - e_b) / (1 - e_b), e_b = exp(gamma (I_b - I_w))
     std::vector<double> sorted(f);
     auto at = [&](double frac) {
-        size_t k = size_t(frac * double(n));
-        k = std::min(k, n - 1);
+        const size_t k = std::min(size_t(frac * double(n)), n - 1);
         std::nth_element(sorted.begin(), sorted.begin() + ptrdiff_t(k), sorted.end());
         return sorted[k];
     };
-    const double lb = at(0.01 * o.black_point);
-    const double lw = at(1.0 - 0.01 * o.white_point);
-    sorted = {};
-    const double span = lw - lb;
+    const double ib = at(0.01 * o.black_point), iw = at(1.0 - 0.01 * o.white_point);
+    const double eb = std::exp(o.gamma * (ib - iw));
+    const bool flat = !(iw > ib) || !(eb < 1.0);
+    Ld = std::move(sorted);  // its memory, overwritten below
     OIIO::parallel_for_range(int64_t(0), int64_t(n), [&](int64_t i0, int64_t i1) {
         for (int64_t i = i0; i < i1; ++i) {
             const size_t j = size_t(i);
             // A flat result (a constant frame): the global form, white for any light
-            Ld[j] = span > 0 && std::isfinite(span) ? std::max(0.0, (f[j] - lb) / span) : (Y[j] > 0 ? 1.0 : 0.0);
+            Ld[j] = flat ? (Y[j] > 0 ? 1.0 : 0.0) : std::max(0.0, (std::exp(o.gamma * (f[j] - iw)) - eb) / (1.0 - eb));
         }
     }, par(nthreads));
     return "Fattal 2002 gradient-domain compression, " + std::to_string(levels) + " levels, alpha " + fmt_num(o.alpha)
@@ -304,11 +433,12 @@ public:
         kBlackPointOption.check(o.black_point);
         kWhitePointOption.check(o.white_point);
     }
-    // The global form's white: the white-point percentile of Y
+    // The global form's white: the white-point percentile of Y (the gradient step normalises its
+    // own result, so the step needs no percentile of the input)
     void request_statistics(const Params& p, StatsOptions& so) const override
     {
         so.robust_max_percentile = 100.0 - p.own<FattalOptions>().white_point;
-        so.percentiles = true;
+        so.percentiles = !p.local;
     }
     bool has_local() const override { return true; }
     std::string local_luminance(const Params& p, const ToneSetup&, const ImageStats&, const Calibration&,
@@ -317,39 +447,67 @@ public:
     {
         return fattal_compress(Y, w, h, p.own<FattalOptions>(), Ld, nthreads);
     }
-    // s = 1 / Yw (the white point's percentile), f(L) = L^gamma, the colour exponent
+    // s = 1 / Yw (the white point's percentile), f(L) = L^gamma, the colour exponent. With the
+    // gradient step, which writes Ld with its gamma applied and normalised itself, the setup only
+    // carries Ld through the engine (engine/local.h): s = 1 / Ymax and f the identity, any
+    // invertible curve giving the same pixels
     ToneSetup resolve(const Params& p, const ImageStats& s, const Calibration&) const override
     {
         const FattalOptions& o = p.own<FattalOptions>();
         ToneSetup t;
         t.op = this;
-        const double yw = o.white_point > 0 ? s.robust_max : s.max;
+        const bool percentile = o.white_point > 0 && !p.local;
+        const double yw = percentile ? s.robust_max : s.max;
         t.scale = yw > 0 && yw < 1e300 ? 1.0 / yw : 1.0;
         t.saturation = o.saturation;
-        t.shape[0] = o.gamma;
-        t.explain = "Yw = " + fmt_num(yw) + " (p" + fmt_num(100.0 - o.white_point) + "), s = 1/Yw = " + fmt_num(t.scale)
-                    + ", gamma " + fmt_num(o.gamma) + ", saturation " + fmt_num(o.saturation);
+        t.shape[0] = p.local ? 1.0 : o.gamma;
+        t.explain = "Yw = " + fmt_num(yw) + (percentile ? " (p" + fmt_num(100.0 - o.white_point) + ")" : " (max)")
+                    + ", s = 1/Yw = " + fmt_num(t.scale) + ", gamma " + fmt_num(o.gamma)
+                    + (p.local ? " (in the gradient step)" : "") + ", saturation " + fmt_num(o.saturation);
         return t;
     }
     double curve(const ToneSetup& t, double L) const override
     {
         if (!(L > 0))
             return 0.0;
-        return std::pow(L, t.shape[0]);
+        return t.shape[0] == 1.0 ? L : std::pow(L, t.shape[0]);
     }
     double inverse_curve(const ToneSetup& t, double Ld) const override
     {
         if (!(Ld > 0))
             return 0.0;
-        return std::pow(Ld, 1.0 / t.shape[0]);
+        return t.shape[0] == 1.0 ? Ld : std::pow(Ld, 1.0 / t.shape[0]);
     }
-    bool has_fast_path(const ToneSetup& t) const override { return luminance_ratio_setup(t); }
-    // k = Ld / Y = s L^(gamma - 1) over L = s Y, in float (0 at L = 0, where C = 0)
+    // The kernel serves the saturation exponent too (the CLI's default 0.8): Cd = (C/Y)^S Ld
+    bool has_fast_path(const ToneSetup& t) const override { return !t.per_channel; }
     bool fast_block(const ToneSetup& t, const KernelArgs& a, const float* in, float* out, int n,
                     uint32_t* big) const override
     {
-        const float s = float(t.scale), e = float(t.shape[0] - 1.0);
-        return ratio_block(in, out, n, a, big, [=](float L) { return L > 0.0f ? s * std::pow(L, e) : 0.0f; }, s);
+        const float s = float(t.scale), g = float(t.shape[0]);
+        // Luminance ratio, k = Ld / Y = s L^(gamma - 1) over L = s Y (0 at L = 0, where C = 0)
+        if (t.saturation == 1.0) {
+            const float e = g - 1.0f;
+            if (e == 0.0f)
+                return ratio_block(in, out, n, a, big, [=](float) { return s; }, s);
+            return ratio_block(in, out, n, a, big, [=](float L) { return L > 0.0f ? s * std::pow(L, e) : 0.0f; }, s);
+        }
+        const float sat = float(t.saturation), top = a.top;
+        uint32_t any = 0;
+        for (int i = 0; i < n; ++i) {
+            const float* p = in + 4 * i;
+            float* o = out + 4 * i;
+            const float c[3] = { p[0] > 0.0f ? p[0] : 0.0f, p[1] > 0.0f ? p[1] : 0.0f, p[2] > 0.0f ? p[2] : 0.0f };
+            const float Y = a.wr * c[0] + a.wg * c[1] + a.wb * c[2], L = s * Y;
+            const float Ld = !(L > 0.0f) ? 0.0f : g == 1.0f ? L : std::pow(L, g), iy = Y > 0.0f ? 1.0f / Y : 0.0f;
+            for (int ch = 0; ch < 3; ++ch) {
+                const float v = std::pow(c[ch] * iy, sat) * Ld;
+                o[ch] = v < top ? v : top;
+            }
+            o[3] = p[3];
+            big[i] = !(L < Operator::kFloatLimit);
+            any |= big[i];
+        }
+        return any != 0;
     }
     std::vector<LookDef> looks() const override
     {

@@ -39,11 +39,16 @@
 // pfstmo's upsampling (nearest neighbour, then the [1 2 1]/4 blur) is the linear interpolation of
 // eq. 5 on grids whose pixel centres align at half a coarse pixel, so the two agree there.
 //
-// The global form. Without its spatial step (the OCIO look, and `analyze`'s curve), the operator
-// is its beta = 1 case: no gradient is attenuated, I = H, and Ld = ((Y - Ymin) / (Yw - Ymin))^gamma
-// with Yw the white-point percentile; for Ymin = 0 (any frame with a black pixel) that is the
-// curve f(L) = L^gamma on L = s Y, s = 1 / Yw. The step (engine/local.h) writes each pixel so that
-// this curve gives the gradient-domain Ld, as the local variants of Reinhard and Ward do.
+// The global form. Without its spatial step (the OCIO look, `--global`, and `analyze`'s curve),
+// the operator is its beta = 1 case: no gradient is attenuated, I = H, and for a frame with a
+// black pixel (Ymin = 0) Ld = ((Y + e)^gamma - e^gamma) / ((Yw + e)^gamma - e^gamma), e = 1e-4 Ymax/100:
+// the curve f(L) = L^gamma on L = s Y, s = 1 / Yw, Yw the white point's percentile (exactly so
+// for gamma = 1; for gamma < 1 within the offset e near black). The gradient step (engine/local.h)
+// writes each pixel so that the global setup gives the gradient-domain Ld, as the local
+// variants of Reinhard and Ward do; since the step normalises its own result, the setup it
+// runs with is s = 1 / Ymax and f the identity (no percentile of the input, no power twice).
+// The saturation exponent, which OCIO's xyY step cannot express, is 1 in the look.
+//
 #pragma once
 
 #include "operators/operator.h"
@@ -103,6 +108,28 @@ inline double fattal_phi(double grad, double a, double beta, double noise)
 }
 // The attenuation Phi at level 0 (size of pyramid[0]) from the pyramid of H
 void fattal_attenuation(const std::vector<FattalLevel>& pyramid, const FattalOptions& o, FattalLevel& phi);
+
+// Phi at level 0 row by row, without its full plane (what fattal_compress uses; equal to
+// fattal_attenuation's plane, tested): the levels from 1 on are reduced from H by rows, their
+// attenuation is done once, then row(y) interpolates level 1 onto row y of level 0 (and
+// attenuates it there when the detail level is 0). `H` must outlive it.
+class FattalPhi {
+public:
+    FattalPhi(const FattalLevel& H, const FattalOptions& o, int levels, int nthreads = 0);
+    // Row y of Phi at level 0 (H.w values)
+    void row(int y, double* out) const;
+
+private:
+    const FattalLevel& H_;
+    FattalOptions o_;
+    int levels_;
+    FattalLevel coarse_;    // Phi at level 1 (levels >= 2), else unused
+    double a0_ = 0;         // alpha mean|grad H_0|, where level 0 is attenuated
+    bool attenuate0_ = false;
+};
+
+// Level k + 1 of the pyramid from level k: the [1 2 1]/4 blur, then the 2x2 mean, by rows
+FattalLevel fattal_reduce(const FattalLevel& fine, int nthreads = 0);
 
 // The whole operator on a luminance plane (w x h, finite, >= 0): Ld display-linear, >= 0 (above
 // 1 for the white point's pixels). Returns the line for the log.
