@@ -142,19 +142,8 @@ py::dict tmqi_py(const py::array& hdr, const py::array& ldr, int threads)
         py::gil_scoped_release nogil;
         r = otm::tmqi(h, l, 0, threads);
     }
-    py::dict d;
-    d["tmqi"] = r.q;
-    d["structural_fidelity"] = r.s;
-    d["naturalness"] = r.n;
-    py::list scales;
-    for (double v : r.s_local)
-        scales.append(v);
-    d["structural_fidelity_per_scale"] = scales;
-    d["brightness"] = r.brightness;
-    d["contrast"] = r.contrast;
-    d["nan_count"] = r.nan_count;
-    d["inf_count"] = r.inf_count;
-    return d;
+    // score --json's keys, from the same function
+    return to_python(otm::tmqi_json(r, true)).cast<py::dict>();
 }
 
 // A target as a dict: "exposure_stops" and the operator's values by key (a frame-stats file's

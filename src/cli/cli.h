@@ -183,7 +183,6 @@ int cmd_apply(int argc, char** argv);
 int cmd_bloom(int argc, char** argv);
 
 // cmd_score.cpp
-nlohmann::ordered_json tmqi_json(const TmqiResult& r);
 int cmd_score(int argc, char** argv);
 
 // cmd_scenes.cpp

@@ -75,9 +75,7 @@ int cmd_analyze(int argc, char** argv)
                 e["operator"] = sc.pipeline.tone.op;
                 e["local"] = sc.pipeline.tone.local;
                 e["bloom"] = sc.pipeline.bloom.has_value();
-                const nlohmann::ordered_json t = tmqi_json(sc.tmqi);
-                for (auto it = t.begin(); it != t.end(); ++it)
-                    e[it.key()] = it.value();
+                merge_json(e, tmqi_json(sc.tmqi));
                 e["seconds"] = json_number(sc.seconds);
                 v.push_back(e);
             }

@@ -3,21 +3,6 @@
 
 namespace otm::cli {
 
-nlohmann::ordered_json tmqi_json(const TmqiResult& r)
-{
-    nlohmann::ordered_json j;
-    j["tmqi"] = json_number(r.q);
-    j["structural_fidelity"] = json_number(r.s);
-    j["naturalness"] = json_number(r.n);
-    nlohmann::ordered_json scales = nlohmann::ordered_json::array();
-    for (double s : r.s_local)
-        scales.push_back(json_number(s));
-    j["structural_fidelity_per_scale"] = scales;
-    j["brightness"] = json_number(r.brightness);
-    j["contrast"] = json_number(r.contrast);
-    return j;
-}
-
 int cmd_score(int argc, char** argv)
 {
     Args a(argc, argv, 2, kScoreOwn, "score");
@@ -66,11 +51,7 @@ int cmd_score(int argc, char** argv)
         j["ldr"] = ldr_path;
         j["width"] = r.width;
         j["height"] = r.height;
-        const nlohmann::ordered_json t = tmqi_json(r);
-        for (auto it = t.begin(); it != t.end(); ++it)
-            j[it.key()] = it.value();
-        j["nan_count"] = r.nan_count;
-        j["inf_count"] = r.inf_count;
+        merge_json(j, tmqi_json(r, true));
         std::cout << j.dump(2) << "\n";
         return 0;
     }

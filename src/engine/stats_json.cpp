@@ -36,4 +36,29 @@ nlohmann::ordered_json stats_json(const ImageStats& s, const std::vector<Figure>
     return j;
 }
 
+nlohmann::ordered_json tmqi_json(const TmqiResult& r, bool counts)
+{
+    nlohmann::ordered_json j;
+    j["tmqi"] = json_number(r.q);
+    j["structural_fidelity"] = json_number(r.s);
+    j["naturalness"] = json_number(r.n);
+    nlohmann::ordered_json scales = nlohmann::ordered_json::array();
+    for (double s : r.s_local)
+        scales.push_back(json_number(s));
+    j["structural_fidelity_per_scale"] = scales;
+    j["brightness"] = json_number(r.brightness);
+    j["contrast"] = json_number(r.contrast);
+    if (counts) {
+        j["nan_count"] = r.nan_count;
+        j["inf_count"] = r.inf_count;
+    }
+    return j;
+}
+
+void merge_json(nlohmann::ordered_json& into, const nlohmann::ordered_json& from)
+{
+    for (auto it = from.begin(); it != from.end(); ++it)
+        into[it.key()] = it.value();
+}
+
 }  // namespace otm
