@@ -120,6 +120,12 @@ Params auto_params(const Recommendation& rec, const Params& user, const std::vec
 {
     // The policy picks the operator and its parameters; the user's other options stay
     Params t = rec.params;
+    keep_user_options(t, user, given);
+    return t;
+}
+
+void keep_user_options(Params& t, const Params& user, const std::vector<Params>& given)
+{
     t.gamma = user.gamma;
     t.gamut = user.gamut;
     t.nits_per_unit = user.nits_per_unit;
@@ -127,7 +133,6 @@ Params auto_params(const Recommendation& rec, const Params& user, const std::vec
     for (const Params& g : given)
         if (g.op == t.op)
             operator_info(t.op).keep_under_auto(g, t);
-    return t;
 }
 
 }  // namespace otm

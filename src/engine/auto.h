@@ -63,5 +63,9 @@ std::vector<Params> auto_given_params(const OptionValues& v);
 // for the operator picked, the options it keeps from the user's (Operator::keep_under_auto, e.g.
 // night's noise, seed and acuity; `given`: auto_given_params).
 Params auto_params(const Recommendation& rec, const Params& user, const std::vector<Params>& given = {});
+// The part of auto_params that any chosen parameters take: into `picked`, the options every
+// operator shares from `user` (gamma, gamut, nits_per_unit, fov) and those of its own operator
+// that it keeps under auto, from `given` (the scored candidates of engine/quality.h take it too)
+void keep_user_options(Params& picked, const Params& user, const std::vector<Params>& given);
 
 }  // namespace otm

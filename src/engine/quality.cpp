@@ -41,14 +41,8 @@ std::vector<OperatorScore> score_operators(const Image& img, const Params& share
                 continue;
             Pipeline pl;
             pl.tone = op->defaults();
-            pl.tone.gamma = shared.gamma;
             pl.tone.delta = shared.delta;
-            pl.tone.nits_per_unit = shared.nits_per_unit;
-            pl.tone.fov_degrees = shared.fov_degrees;
-            pl.tone.gamut = shared.gamut;
-            for (const Params& g : given)
-                if (g.op == pl.tone.op)
-                    op->keep_under_auto(g, pl.tone);
+            keep_user_options(pl.tone, shared, given);
             pl.tone.local = local;
             pl.bloom = bloom;
             pl.display = default_display(pl.tone);
