@@ -327,7 +327,7 @@ void check_exr_attributes(const std::string& path)
     if (!f.read(magic_version, 8))
         return;  // the decoder words a truncated file
     const bool multipart = (static_cast<unsigned char>(magic_version[5]) & 0x10) != 0;  // version bit 12
-    size_t count = 0;
+    // A null-terminated name of at most 255 characters, and a little-endian 32-bit size
     auto read_name = [&](std::string& out) {
         out.clear();
         for (char c; f.get(c);) {
@@ -339,36 +339,36 @@ void check_exr_attributes(const std::string& path)
         }
         return false;
     };
+    auto read_size = [&](uint32_t& v) {
+        unsigned char b[4];
+        if (!f.read(reinterpret_cast<char*>(b), 4))
+            return false;
+        v = uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 | uint32_t(b[3]) << 24;
+        return true;
+    };
+    // Every attribute of every header, its value skipped; a malformed header ends the count
+    // (the decoder words it), and the count so far still decides
+    size_t count = 0;
     std::string name, type;
     for (;;) {
         if (!read_name(name))
-            return;  // malformed: the decoder words it
+            break;
         if (name.empty()) {
-            if (!multipart || count == 0)
-                return;  // the end of the (last) header
-            // a multi-part file: another header follows, or an empty one ends the list
-            if (f.peek() == 0)
-                return;
+            // The end of a header: the only one, or a part's, where an empty header ends the list
+            if (!multipart || f.peek() == 0 || f.peek() == std::char_traits<char>::eof())
+                break;
             continue;
         }
-        if (!read_name(type))
-            return;
-        unsigned char b[4];
-        if (!f.read(reinterpret_cast<char*>(b), 4))
-            return;
-        const uint32_t size = uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 | uint32_t(b[3]) << 24;
-        if (++count > kMaxExrAttributes) {
-            // Count them all for the message, cheaply: the rest of the headers are skipped the same way
-            for (f.seekg(size, std::ios::cur); read_name(name) && !name.empty() && read_name(type) && f.read(reinterpret_cast<char*>(b), 4);) {
-                ++count;
-                f.seekg(uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 | uint32_t(b[3]) << 24, std::ios::cur);
-            }
-            throw Error(path + ": " + std::to_string(count) + " header attributes; at most "
-                        + std::to_string(kMaxExrAttributes)
-                        + " are read (OpenImageIO's EXR reader takes time quadratic in their count); remove some first");
-        }
+        uint32_t size = 0;
+        if (!read_name(type) || !read_size(size))
+            break;
+        ++count;
         f.seekg(size, std::ios::cur);
     }
+    if (count > kMaxExrAttributes)
+        throw Error(path + ": " + std::to_string(count) + " header attributes; at most "
+                    + std::to_string(kMaxExrAttributes)
+                    + " are read (OpenImageIO's EXR reader takes time quadratic in their count); remove some first");
 }
 
 InputInfo preflight_input(const std::string& path, bool check_memory)
