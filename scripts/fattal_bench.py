@@ -60,7 +60,7 @@ def main():
     if have_pfs:
         pthrough = measure(f"pfsin '{big}' | pfsoutexr '{out_exr}'")
         pfs = measure(f"pfsin '{big}' | pfstmo_fattal02 | pfsoutexr '{out_exr}'")
-        rows.append(("`pfsin | pfstmo_fattal02 | pfsoutexr` (FFT solver)", pfs, pfs[0] - pthrough[0], pthrough[0]))
+        rows.append(("pfstmo_fattal02 (its FFT solver), through pfsin and pfsoutexr", pfs, pfs[0] - pthrough[0], pthrough[0]))
     tif = []
     ours_tif = measure(f"'{CLI}' -q apply '{big}' -o '{out_tif}' --operator fattal --depth 16 --compression none")
     tif.append(("ours, `apply --operator fattal --depth 16`", ours_tif))

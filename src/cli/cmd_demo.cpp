@@ -110,8 +110,11 @@ int cmd_demo(int argc, char** argv)
                 wo.write_alpha = false;
                 write_image((fs::path(dir) / ("sunlit_interior_" + name + ".png")).string(), r.tone.image, wo);
                 paste_tile(sheet, r.tone.image, col * tw, row * (th + pad) + pad, tw, th);
+                // An operator that is spatial by default (fattal) names its global form instead
+                const bool spatial = op->defaults().local;
                 labelled = label(sheet, col * tw + 4, row * (th + pad) + 3,
-                                 "sunlit_interior / " + op->name() + (local ? " --local" : " global"))
+                                 "sunlit_interior / " + op->name()
+                                     + (local ? (spatial ? "" : " --local") : (spatial ? " --global" : " global")))
                            && labelled;
                 ++col;
             }
