@@ -251,6 +251,31 @@ TEST(Plate, EveryCompressionIsKept)
     EXPECT_FALSE(fs::exists(dir + "/bad.exr"));
 }
 
+// A TIFF takes --compression none (what Luminance HDR's --ldrTiffDeflate false writes) or zip; an
+// EXR-only name is refused before any output
+TEST(Plate, TiffTakesNoneOrZip)
+{
+    const std::string dir = temp_dir("plate_tiff_compression");
+    P::Part p;
+    p.channels = { { "R" }, { "G" }, { "B" } };
+    const std::string in = dir + "/in.exr";
+    P::write(in, { p });
+    for (const char* c : { "none", "zip" }) {
+        const std::string out = dir + "/" + c + ".tif";
+        ok("apply " + quote(in) + " -o " + quote(out) + " --depth 16 --compression " + c);
+        const auto so = specs_of(out);
+        ASSERT_EQ(so.size(), 1u);
+        EXPECT_EQ(so[0].get_string_attribute("compression"), std::string(c));
+        EXPECT_EQ(so[0].format, OIIO::TypeDesc::UINT16);
+    }
+    const std::string bad = dir + "/piz.tif";
+    const RunResult r = run(quote(cli()) + " apply " + quote(in) + " -o " + quote(bad) + " --compression piz");
+    EXPECT_NE(r.code, 0);
+    EXPECT_NE(r.output.find(bad + ": --compression piz is an EXR compression; a TIFF takes none or zip"), std::string::npos)
+        << r.output;
+    EXPECT_FALSE(fs::exists(bad));
+}
+
 TEST(Plate, WindowsOffsetOverscanAndOnePixel)
 {
     const std::string dir = temp_dir("plate_windows");

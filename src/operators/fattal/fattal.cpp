@@ -118,27 +118,27 @@ double fattal_gradient(const FattalLevel& Hk, int k, FattalLevel& grad)
     return Hk.v.empty() ? 0.0 : sum / double(Hk.v.size());
 }
 
-void fattal_attenuation(const std::vector<FattalLevel>& pyramid, const FattalOptions& o, FattalLevel& phi)
+namespace {
+
+// Phi on level `stop` of the pyramid (its levels from `stop` on): from the coarsest level (Phi = 1
+// there) down to `stop`, attenuated at each level from the detail level on (the coarsest always),
+// and linearly interpolated onto the next finer grid: nearest neighbour, then [1 2 1]/4 (fattal.h)
+FattalLevel attenuate_to(const std::vector<FattalLevel>& pyramid, const FattalOptions& o, int stop)
 {
     const int n = int(pyramid.size());
-    const double noise = o.noise;
-    // From the coarsest level (Phi = 1 there) to the finest
     FattalLevel cur;
     cur.w = pyramid[size_t(n - 1)].w;
     cur.h = pyramid[size_t(n - 1)].h;
     cur.v.assign(size_t(cur.w) * size_t(cur.h), 1.0);
-    for (int k = n - 1; k >= 0; --k) {
-        // Attenuate at this level (the coarsest always, the others from the detail level on)
+    for (int k = n - 1; k >= stop; --k) {
         if (k >= o.detail_level || k == n - 1) {
             FattalLevel g;
-            const double mean = fattal_gradient(pyramid[size_t(k)], k, g);
-            const double a = o.alpha * mean;
+            const double a = o.alpha * fattal_gradient(pyramid[size_t(k)], k, g);
             for (size_t i = 0; i < cur.v.size(); ++i)
-                cur.v[i] *= fattal_phi(g.v[i], a, o.beta, noise);
+                cur.v[i] *= fattal_phi(g.v[i], a, o.beta, o.noise);
         }
-        if (k == 0)
+        if (k == stop)
             break;
-        // Linear interpolation onto the finer grid: nearest neighbour, then [1 2 1]/4 (see fattal.h)
         const FattalLevel& fine = pyramid[size_t(k - 1)];
         FattalLevel up;
         up.w = fine.w;
@@ -150,7 +150,14 @@ void fattal_attenuation(const std::vector<FattalLevel>& pyramid, const FattalOpt
         fattal_blur(up);
         cur = std::move(up);
     }
-    phi = std::move(cur);
+    return cur;
+}
+
+}  // namespace
+
+void fattal_attenuation(const std::vector<FattalLevel>& pyramid, const FattalOptions& o, FattalLevel& phi)
+{
+    phi = attenuate_to(pyramid, o, 0);
 }
 
 namespace {
@@ -172,37 +179,12 @@ FattalPhi::FattalPhi(const FattalLevel& H, const FattalOptions& o, int levels, i
     const int n = levels_;
     attenuate0_ = o.detail_level == 0 || n == 1;
     if (n >= 2) {
-        // Levels 1 .. n - 1, and their attenuation down to level 1 (as fattal_attenuation)
+        // Levels 1 .. n - 1 (level 0 is H itself, read by row()), and their attenuation down to level 1
         std::vector<FattalLevel> pyr(static_cast<size_t>(n));
         pyr[1] = fattal_reduce(H, nthreads);
         for (int k = 2; k < n; ++k)
             pyr[size_t(k)] = fattal_reduce(pyr[size_t(k - 1)], nthreads);
-        FattalLevel cur;
-        cur.w = pyr[size_t(n - 1)].w;
-        cur.h = pyr[size_t(n - 1)].h;
-        cur.v.assign(size_t(cur.w) * size_t(cur.h), 1.0);
-        for (int k = n - 1; k >= 1; --k) {
-            if (k >= o.detail_level || k == n - 1) {
-                FattalLevel g;
-                const double a = o.alpha * fattal_gradient(pyr[size_t(k)], k, g);
-                for (size_t i = 0; i < cur.v.size(); ++i)
-                    cur.v[i] *= fattal_phi(g.v[i], a, o.beta, o.noise);
-            }
-            if (k == 1)
-                break;
-            const FattalLevel& fine = pyr[size_t(k - 1)];
-            FattalLevel up;
-            up.w = fine.w;
-            up.h = fine.h;
-            up.v.resize(size_t(up.w) * size_t(up.h));
-            for (int y = 0; y < up.h; ++y)
-                for (int x = 0; x < up.w; ++x)
-                    up.v[size_t(y) * up.w + x] =
-                        cur.v[size_t(std::min(y / 2, cur.h - 1)) * cur.w + std::min(x / 2, cur.w - 1)];
-            fattal_blur(up);
-            cur = std::move(up);
-        }
-        coarse_ = std::move(cur);
+        coarse_ = attenuate_to(pyr, o, 1);
     }
     if (attenuate0_) {
         // alpha mean|grad H_0|, summed by rows and merged in order (the same for any thread count)
