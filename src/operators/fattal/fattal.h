@@ -25,16 +25,18 @@
 //   alpha 1 (the paper 0.1): with pfstmo a_k = alpha mean|grad H_k|, and alpha other than 1
 //     only acts as a global gamma alpha^(levels (1 - beta)) (pfstmo's man page)
 //   beta 0.9 (the paper 0.8 .. 0.9); gamma 0.8 (the paper none, i.e. 1); saturation 0.8 (the
-//     paper 0.4 .. 0.6); noise 0.002 (the paper none; pfstmo's man page says 0.001 alpha, but
-//     pfstmo_fattal02 -v reports a floor of 0.002 for every alpha, and its output matches that); detail level 3 (the paper 0); black point 0.1 %,
-//     white point 0.5 % (the paper none)
+//     paper 0.4 .. 0.6); detail level 3 (the paper 0); black point 0.1 %, white point 0.5 %
+//     (the paper none)
+//   noise 0.002 (the paper none): pfstmo's man page says 0.001 alpha, but pfstmo_fattal02 -v
+//     reports a floor of 0.002 for every alpha, and its output matches that value
 //   kFattalMinSize 8: pfstmo's with its FFT solver (the paper's pyramid stops at 32 px)
 // Where this differs from pfstmo_fattal02 (tests/test_fattal.cpp measures the difference):
 //   - the boundary: pfstmo's FFT solver reflects about the edge pixel (U(-1) = U(1)) and adjusts
 //     the right-hand side; here the gradient field is zero across the border and the solve is
 //     the exact Neumann problem of that field (U(-1) = U(0)), so `--beta 1` returns H exactly
 //   - pfstmo subtracts 1e-4 from exp(gamma I), whose scale its solver fixes arbitrarily; here
-//     Lout = exp(gamma I) with I of zero mean, and black is 0 (pfstmo writes 1e-4)
+//     Lout = exp(gamma I), normalised in a form that cannot overflow (fattal_compress), and
+//     black is 0 (pfstmo writes 1e-4)
 //   - the white point 0 is the maximum (pfstmo aborts)
 // pfstmo's upsampling (nearest neighbour, then the [1 2 1]/4 blur) is the linear interpolation of
 // eq. 5 on grids whose pixel centres align at half a coarse pixel, so the two agree there.
