@@ -16,15 +16,6 @@
 
 namespace otm {
 
-namespace {
-
-constexpr int kRowBand = 16;  // rows per transform call (pocketfft runs them in its SIMD lanes)
-constexpr int kColBand = 16;  // columns per transform call
-
-int64_t bands(int n, int band) { return (int64_t(n) + band - 1) / band; }
-
-}  // namespace
-
 void dct_rows(double* p, int w, int y0, int y1, int type)
 {
     const ptrdiff_t s = ptrdiff_t(sizeof(double));
@@ -42,15 +33,15 @@ void dct_cols(double* p, int w, int h, int x0, int x1, int type)
 void dct_2d(double* p, int w, int h, int type, int nthreads)
 {
     auto rows = [&] {
-        OIIO::parallel_for_range(int64_t(0), bands(h, kRowBand), [&](int64_t b0, int64_t b1) {
+        OIIO::parallel_for_range(int64_t(0), dct_bands(h, kDctRowBand), [&](int64_t b0, int64_t b1) {
             for (int64_t b = b0; b < b1; ++b)
-                dct_rows(p, w, int(b) * kRowBand, std::min(h, int(b + 1) * kRowBand), type);
+                dct_rows(p, w, int(b) * kDctRowBand, std::min(h, int(b + 1) * kDctRowBand), type);
         }, par(nthreads));
     };
     auto cols = [&] {
-        OIIO::parallel_for_range(int64_t(0), bands(w, kColBand), [&](int64_t b0, int64_t b1) {
+        OIIO::parallel_for_range(int64_t(0), dct_bands(w, kDctColBand), [&](int64_t b0, int64_t b1) {
             for (int64_t b = b0; b < b1; ++b)
-                dct_cols(p, w, h, int(b) * kColBand, std::min(w, int(b + 1) * kColBand), type);
+                dct_cols(p, w, h, int(b) * kDctColBand, std::min(w, int(b + 1) * kDctColBand), type);
         }, par(nthreads));
     };
     if (type == 2) {

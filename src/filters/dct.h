@@ -7,7 +7,15 @@
 // Neumann Laplacian (filters/poisson.h) are diagonal in it.
 #pragma once
 
+#include <cstdint>
+
 namespace otm {
+
+// The banding of the 2D transforms: lines per dct_rows / dct_cols call (pocketfft runs them in
+// its SIMD lanes), and the number of bands of n lines
+constexpr int kDctRowBand = 16;
+constexpr int kDctColBand = 16;
+inline int64_t dct_bands(int n, int band) { return (int64_t(n) + band - 1) / band; }
 
 // 1D transforms (type 2 forward, 3 inverse), in place: along the rows [y0, y1) of a w-wide
 // plane, and along the columns [x0, x1) of a w x h plane (one call, the lines in SIMD lanes)

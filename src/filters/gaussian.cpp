@@ -18,11 +18,6 @@ namespace otm {
 
 namespace {
 
-constexpr int kRowBand = 16;  // rows per transform call (pocketfft runs them in its SIMD lanes)
-constexpr int kColBand = 16;  // columns per transform call
-
-int64_t bands(int n, int band) { return (int64_t(n) + band - 1) / band; }
-
 double sinc(double x) { return x == 0.0 ? 1.0 : std::sin(M_PI * x) / (M_PI * x); }
 
 }  // namespace
@@ -105,9 +100,9 @@ struct GaussianBank::Impl {
                 }
             }
         }, par(nthreads));
-        OIIO::parallel_for_range(int64_t(0), bands(h, kRowBand), [&](int64_t b0, int64_t b1) {
+        OIIO::parallel_for_range(int64_t(0), dct_bands(h, kDctRowBand), [&](int64_t b0, int64_t b1) {
             for (int64_t b = b0; b < b1; ++b) {
-                const int y0 = int(b) * kRowBand, y1 = std::min(h, int(b + 1) * kRowBand);
+                const int y0 = int(b) * kDctRowBand, y1 = std::min(h, int(b + 1) * kDctRowBand);
                 for (int y = y0; y < y1; ++y) {
                     double* out = o + size_t(y) * w;
                     std::fill(out, out + w, 0.0);
@@ -158,13 +153,13 @@ struct GaussianBank::Impl {
                     oi[x] = si[x] * (k * hxn[size_t(x)]);
             }
         }, par(nthreads));
-        OIIO::parallel_for_range(int64_t(0), bands(std::min(kx, w), kColBand), [&](int64_t b0, int64_t b1) {
+        OIIO::parallel_for_range(int64_t(0), dct_bands(std::min(kx, w), kDctColBand), [&](int64_t b0, int64_t b1) {
             for (int64_t b = b0; b < b1; ++b)
-                dct_cols(o, w, h, int(b) * kColBand, std::min(w, int(b + 1) * kColBand), 3);
+                dct_cols(o, w, h, int(b) * kDctColBand, std::min(w, int(b + 1) * kDctColBand), 3);
         }, par(nthreads));
-        OIIO::parallel_for_range(int64_t(0), bands(h, kRowBand), [&](int64_t b0, int64_t b1) {
+        OIIO::parallel_for_range(int64_t(0), dct_bands(h, kDctRowBand), [&](int64_t b0, int64_t b1) {
             for (int64_t b = b0; b < b1; ++b) {
-                const int y0 = int(b) * kRowBand, y1 = std::min(h, int(b + 1) * kRowBand);
+                const int y0 = int(b) * kDctRowBand, y1 = std::min(h, int(b + 1) * kDctRowBand);
                 dct_rows(o, w, y0, y1, 3);
                 if (rows)
                     rows(y0, y1);
