@@ -15,9 +15,10 @@ Every tool at its defaults.
 import os
 import shutil
 import statistics
-import subprocess
 import sys
 import time
+
+from benchlib import sh, wall_times
 
 CLI, WORK, OUT_MD = sys.argv[1:4]
 QUICK = "--quick" in sys.argv[4:]
@@ -26,21 +27,12 @@ SIZE = "960x540" if QUICK else "3840x2160"
 TIME = shutil.which("time") or "/usr/bin/time"
 
 
-def sh(cmd):
-    r = subprocess.run(cmd, shell=True, capture_output=True, text=True)
-    if r.returncode != 0:
-        sys.exit(f"fattal_bench.py: failed ({r.returncode}): {cmd}\n{r.stderr}")
-    return r.stdout
-
-
 def measure(cmd):
     """Median wall time (s) and peak resident set (MB) of RUNS runs"""
-    walls, peaks = [], []
     mem = os.path.join(WORK, "mem.txt")
+    walls, peaks = [], []
     for _ in range(RUNS):
-        t0 = time.perf_counter()
-        sh(f"{TIME} -f %M -o '{mem}' sh -c \"{cmd}\"")
-        walls.append(time.perf_counter() - t0)
+        walls += wall_times(f"{TIME} -f %M -o '{mem}' sh -c \"{cmd}\"", 1)
         peaks.append(int(open(mem).read().split()[-1]) / 1024.0)
     return statistics.median(walls), max(peaks)
 

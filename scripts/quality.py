@@ -19,9 +19,10 @@ usage: quality.py CLI SHARED_HDR WORK OUT_MD OUT_PNG [--quick]
 import json
 import os
 import shutil
-import subprocess
 import sys
 import time
+
+from benchlib import sh, wall_times
 
 CLI, SHARED, WORK, OUT_MD, OUT_PNG = sys.argv[1:6]
 QUICK = "--quick" in sys.argv[6:]
@@ -33,20 +34,8 @@ PFS = [("drago03", True), ("durand02", True), ("fattal02", False), ("mai11", Fal
        ("mantiuk08", False), ("reinhard02", True), ("reinhard05", True), ("pattanaik00", True)]
 
 
-def sh(cmd):
-    r = subprocess.run(cmd, shell=True, capture_output=True, text=True)
-    if r.returncode != 0:
-        sys.exit(f"quality.py: failed ({r.returncode}): {cmd}\n{r.stderr}")
-    return r.stdout
-
-
 def timed(cmd):
-    best = float("inf")
-    for _ in range(RUNS):
-        t0 = time.perf_counter()
-        sh(cmd)
-        best = min(best, time.perf_counter() - t0)
-    return best
+    return min(wall_times(cmd, RUNS))
 
 
 def ours_cmd(name, extra, src, out):
