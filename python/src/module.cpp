@@ -53,47 +53,66 @@ py::object to_python(const nlohmann::ordered_json& j)
     }
 }
 
-// An H x W x 3|4 array as an Image (alpha ignored): float16/32/64 as they are, uint8 and uint16
-// as code / max (display-encoded [0, 1]); `name` names the argument in errors
-otm::Image image_from_array(const py::array& a, const std::string& name, bool allow_integer)
+// An H x W x 3|4 array, checked with the GIL held: float16/32/64 as they are, uint8 and uint16
+// as code / max (display-encoded [0, 1]); `name` names the argument in errors. The copy into an
+// Image (alpha ignored) can then run without the GIL while the caller holds the array.
+struct ArrayView {
+    const char* base = nullptr;
+    py::ssize_t h = 0, w = 0, sy = 0, sx = 0, sc = 0;
+    char kind = 'f';
+    int size = 4;
+};
+
+ArrayView array_view(const py::array& a, const std::string& name, bool allow_integer)
 {
     if (a.ndim() != 3 || (a.shape(2) != 3 && a.shape(2) != 4))
         throw py::value_error(name + ": shape " + std::string(py::str(py::tuple(py::cast(std::vector<py::ssize_t>(
                                                    a.shape(), a.shape() + a.ndim())))))
                               + " is not an image; expected (height, width, 3) or (height, width, 4)");
     const py::dtype dt = a.dtype();
-    const char k = dt.kind();
-    const int size = int(dt.itemsize());
-    const bool ok = (k == 'f' && (size == 2 || size == 4 || size == 8)) || (allow_integer && k == 'u' && (size == 1 || size == 2));
+    ArrayView v;
+    v.kind = dt.kind();
+    v.size = int(dt.itemsize());
+    const bool ok = (v.kind == 'f' && (v.size == 2 || v.size == 4 || v.size == 8))
+                    || (allow_integer && v.kind == 'u' && (v.size == 1 || v.size == 2));
     if (!ok)
         throw py::type_error(name + ": dtype " + std::string(py::str(dt)) + " is not supported; expected "
                              + (allow_integer ? "uint8, uint16, float16, float32 or float64" : "float16, float32 or float64"));
-    const py::ssize_t h = a.shape(0), w = a.shape(1);
-    if (h < 1 || w < 1 || h > (1 << 30) || w > (1 << 30))
-        throw py::value_error(name + ": " + std::to_string(h) + " x " + std::to_string(w)
+    v.h = a.shape(0);
+    v.w = a.shape(1);
+    if (v.h < 1 || v.w < 1 || v.h > (1 << 30) || v.w > (1 << 30))
+        throw py::value_error(name + ": " + std::to_string(v.h) + " x " + std::to_string(v.w)
                               + " is not a valid size; expected height and width >= 1");
-    otm::Image img = otm::Image::make_for_overwrite(int(w), int(h));
-    const char* base = static_cast<const char*>(a.data());
-    const py::ssize_t sy = a.strides(0), sx = a.strides(1), sc = a.strides(2);
+    v.base = static_cast<const char*>(a.data());
+    v.sy = a.strides(0);
+    v.sx = a.strides(1);
+    v.sc = a.strides(2);
+    return v;
+}
+
+// The copy of a checked array into an Image; needs no GIL
+otm::Image image_from_view(const ArrayView& v)
+{
+    otm::Image img = otm::Image::make_for_overwrite(int(v.w), int(v.h));
     auto copy = [&](auto zero, double scale) {
         using T = decltype(zero);
-        for (py::ssize_t y = 0; y < h; ++y)
-            for (py::ssize_t x = 0; x < w; ++x) {
-                const char* p = base + y * sy + x * sx;
-                float* q = img.pixel(size_t(y) * size_t(w) + size_t(x));
+        for (py::ssize_t y = 0; y < v.h; ++y)
+            for (py::ssize_t x = 0; x < v.w; ++x) {
+                const char* p = v.base + y * v.sy + x * v.sx;
+                float* q = img.pixel(size_t(y) * size_t(v.w) + size_t(x));
                 for (int c = 0; c < 3; ++c) {
-                    T v;
-                    std::memcpy(&v, p + c * sc, sizeof(T));
-                    q[c] = float(double(float(v)) * scale);
+                    T e;
+                    std::memcpy(&e, p + c * v.sc, sizeof(T));
+                    q[c] = float(double(float(e)) * scale);
                 }
                 q[3] = 1.0f;
             }
     };
-    if (k == 'u')
-        size == 1 ? copy(std::uint8_t{}, 1.0 / 255) : copy(std::uint16_t{}, 1.0 / 65535);
-    else if (size == 2)
+    if (v.kind == 'u')
+        v.size == 1 ? copy(std::uint8_t{}, 1.0 / 255) : copy(std::uint16_t{}, 1.0 / 65535);
+    else if (v.size == 2)
         copy(Imath::half{}, 1.0);
-    else if (size == 4)
+    else if (v.size == 4)
         copy(float{}, 1.0);
     else
         copy(double{}, 1.0);
@@ -103,7 +122,7 @@ otm::Image image_from_array(const py::array& a, const std::string& name, bool al
 py::dict measure(py::array rgb, const std::string& look, const std::string& config_path,
                  std::optional<double> nits_per_unit, int threads)
 {
-    const otm::Image img = image_from_array(rgb, "rgb", false);
+    const ArrayView view = array_view(rgb, "rgb", false);
     if (nits_per_unit && !(std::isfinite(*nits_per_unit) && *nits_per_unit > 0))
         throw py::value_error("nits_per_unit: " + otm::fmt_num(*nits_per_unit) + " is out of range; expected > 0");
     if (threads < 0)
@@ -116,7 +135,8 @@ py::dict measure(py::array rgb, const std::string& look, const std::string& conf
         const OCIO::ConstConfigRcPtr config = otm::load_config_file(config_path, "config");
         def = otm::recognise_look(config, look);
         if (def.adaptive()) {
-            ad = otm::plugin::measure(img, def, nits_per_unit, threads);
+            // Only an adaptive look needs the pixels
+            ad = otm::plugin::measure(image_from_view(view), def, nits_per_unit, threads);
             grade = otm::grade_in_effect(config, def.name).exposure;
         }
     }
@@ -128,19 +148,18 @@ py::dict tmqi_py(const py::array& hdr, const py::array& ldr, int threads)
 {
     if (threads < 0)
         throw py::value_error("threads: " + std::to_string(threads) + " is out of range; expected >= 0 (0: all cores)");
-    const otm::Image h = image_from_array(hdr, "hdr", false);
-    const otm::Image l = image_from_array(ldr, "ldr", true);
-    if (h.width != l.width || h.height != l.height)
-        throw py::value_error("ldr: " + std::to_string(l.height) + " x " + std::to_string(l.width) + " pixels, but hdr has "
-                              + std::to_string(h.height) + " x " + std::to_string(h.width)
+    const ArrayView hv = array_view(hdr, "hdr", false), lv = array_view(ldr, "ldr", true);
+    if (hv.w != lv.w || hv.h != lv.h)
+        throw py::value_error("ldr: " + std::to_string(lv.h) + " x " + std::to_string(lv.w) + " pixels, but hdr has "
+                              + std::to_string(hv.h) + " x " + std::to_string(hv.w)
                               + "; TMQI compares images of one size");
-    if (h.width < otm::kTmqiWindow || h.height < otm::kTmqiWindow)
-        throw py::value_error("hdr: " + std::to_string(h.height) + " x " + std::to_string(h.width)
+    if (hv.w < otm::kTmqiWindow || hv.h < otm::kTmqiWindow)
+        throw py::value_error("hdr: " + std::to_string(hv.h) + " x " + std::to_string(hv.w)
                               + " pixels; TMQI needs at least 11 x 11 (its window)");
     otm::TmqiResult r;
     {
         py::gil_scoped_release nogil;
-        r = otm::tmqi(h, l, 0, threads);
+        r = otm::tmqi(image_from_view(hv), image_from_view(lv), 0, threads);
     }
     // score --json's keys, from the same function
     return to_python(otm::tmqi_json(r, true)).cast<py::dict>();
