@@ -195,7 +195,8 @@ TEST(Auto, CliRunsOnlyWhatIsNeededAndWritesTheReport)
     // the report, in order, then the summary line. A bloom or night step would add a line, so
     // the absent texts above are absent because nothing else ran, not because a message changed.
     const std::vector<std::string> lines = lines_of(r.output);
-    // night, tone_curve, burn_out, bloom, local (normalisation has no key), quality (not scored)
+    // night, tone_curve, burn_out, local (normalisation has no key, and no local variant, so no
+    // gradient decision), bloom (for the operator finally chosen), quality (not scored)
     ASSERT_EQ(ds.size(), 6u) << js.str();
     ASSERT_EQ(lines.size(), ds.size() + 1) << r.output;
     std::vector<std::string> names;
@@ -221,7 +222,7 @@ TEST(Auto, CliRunsOnlyWhatIsNeededAndWritesTheReport)
             EXPECT_EQ(reason.rfind("robust range p1..p99.9 is ", 0), 0u) << reason;
         }
     }
-    EXPECT_EQ(names, (std::vector<std::string>{ "night", "tone_curve", "burn_out", "bloom", "local", "quality" }));
+    EXPECT_EQ(names, (std::vector<std::string>{ "night", "tone_curve", "burn_out", "local", "bloom", "quality" }));
     EXPECT_EQ(lines.back(), "auto (normalize): " + dir + "/overcast.exr -> " + dir + "/o.png") << r.output;
     // Lights: bloom runs; night street: the night model runs
     r = run(quote(cli()) + " apply " + quote(dir + "/lights.exr") + " -o " + quote(dir + "/l.png") + " --operator auto");

@@ -133,8 +133,9 @@ TEST(Cli, AnalyzeJsonHasTheContractKeys)
         names.push_back(d["name"]);
     }
     // Overcast goes to normalisation, which has no key: the photographic operator's automatic key
-    // is the top-level auto_key figure, not a decision
-    EXPECT_EQ(names, (std::vector<std::string>{ "night", "tone_curve", "burn_out", "bloom", "local" }));
+    // is the top-level auto_key figure, not a decision; nor has it a local variant, so there is no
+    // gradient decision; bloom is decided for the operator finally chosen, after local
+    EXPECT_EQ(names, (std::vector<std::string>{ "night", "tone_curve", "burn_out", "local", "bloom" }));
     ASSERT_TRUE(rec.contains("local"));
     EXPECT_EQ(rec["local"], false);  // normalisation has no local variant
     // The local-adaptation figures: the p1..p99 range is the statistics' robust range

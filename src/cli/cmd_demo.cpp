@@ -111,7 +111,7 @@ int cmd_demo(int argc, char** argv)
                 write_image((fs::path(dir) / ("sunlit_interior_" + name + ".png")).string(), r.tone.image, wo);
                 paste_tile(sheet, r.tone.image, col * tw, row * (th + pad) + pad, tw, th);
                 // An operator that is spatial by default (fattal) names its global form instead
-                const bool spatial = op->defaults().local;
+                const bool spatial = op->spatial_by_default();
                 labelled = label(sheet, col * tw + 4, row * (th + pad) + 3,
                                  "sunlit_interior / " + op->name()
                                      + (local ? (spatial ? "" : " --local") : (spatial ? " --global" : " global")))

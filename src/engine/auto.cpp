@@ -43,8 +43,43 @@ Recommendation recommend(const Image& img, std::optional<double> nits, double de
         }
     if (!chosen)
         throw Error("internal: no operator took the scene in the auto policy");
-    // Bloom: what does the chosen curve map to display white?
+    // Local adaptation: where the global curve crushes much of a wide-range frame
     r.setup = resolve_setup(r.params, img, s, r.calibration, nthreads);
+    const LocalAdvice la = advise_local(img, r.setup, s, nthreads);
+    r.figures.push_back({ "local_range_stops", la.range_stops, "p1..p99 range, stops (local adaptation)" });
+    r.figures.push_back({ "local_crushed_fraction", la.crushed, "frame in the outer 5 % of codes, global curve" });
+    const Operator& picked = operator_info(r.params.op);
+    r.local = la.recommended && picked.has_local() && !r.setup.per_channel;
+    r.params.local = r.local;
+    r.decisions.push_back({ "local", r.local ? "yes" : "no",
+                            picked.has_local() ? la.reason : picked.name() + " has no local variant" });
+    // Gradient compression: where the crushed regions are wider than the local variant reaches
+    if (picked.has_local() && !r.setup.per_channel) {
+        const double reach = picked.local_reach_px(r.params, img.width);
+        const GradientAdvice ga = advise_gradient(img, r.setup, reach, nthreads);
+        r.figures.push_back({ "gradient_wide_crushed_fraction", ga.wide_crushed,
+                              "frame in cells of the local variant's reach that the global curve crushes" });
+        const Operator* grad = nullptr;
+        for (const Operator* op : operators())
+            if (op->spatial_by_default() && std::isinf(op->local_reach_px(op->defaults(), img.width)))
+                grad = op;
+        const bool use = r.local && ga.recommended && grad != nullptr && grad != &picked;
+        std::string why = ga.reason;
+        if (!r.local)
+            why = "local adaptation is not called for; " + why;
+        else if (use)
+            why += ": regions wider than " + picked.name() + "'s widest neighbourhood keep its global tone; gradient-domain "
+                   "compression (" + grad->name() + ", at its defaults) attenuates the large gradients between them at every scale";
+        else
+            why += ": " + picked.name() + "'s dodging-and-burning reaches the crushed regions";
+        r.decisions.push_back({ "gradient", use ? "yes" : "no", why });
+        if (use) {
+            r.params = grad->defaults();
+            r.params.delta = delta;
+            r.setup = resolve_setup(r.params, img, s, r.calibration, nthreads);
+        }
+    }
+    // Bloom: what does the chosen curve map to display white?
     const ToneSetup& t = r.setup;
     r.night = t.viewer.modelled;
     const double white_scene = t.inverse_curve(1.0) / t.scale;
@@ -59,15 +94,6 @@ Recommendation recommend(const Image& img, std::optional<double> nits, double de
                                       + " x display white " + fmt_num(white_scene)
                                       + (r.bloom ? "; radius " + fmt_num(r.bloom_options.radius) + " px (1 % of the diagonal)" : "")
                                 : std::string("the curve never reaches display white: nothing to bloom") });
-    // Local adaptation: where the global curve crushes much of a wide-range frame
-    const LocalAdvice la = advise_local(img, t, s, nthreads);
-    r.figures.push_back({ "local_range_stops", la.range_stops, "p1..p99 range, stops (local adaptation)" });
-    r.figures.push_back({ "local_crushed_fraction", la.crushed, "frame in the outer 5 % of codes, global curve" });
-    const Operator& picked = operator_info(r.params.op);
-    r.local = la.recommended && picked.has_local() && !t.per_channel;
-    r.params.local = r.local;
-    r.decisions.push_back({ "local", r.local ? "yes" : "no",
-                            picked.has_local() ? la.reason : picked.name() + " has no local variant" });
     return r;
 }
 

@@ -109,4 +109,58 @@ LocalAdvice advise_local(const Image& img, const ToneSetup& t, const ImageStats&
     return a;
 }
 
+GradientAdvice advise_gradient(const Image& img, const ToneSetup& t, double reach_px, int nthreads)
+{
+    GradientAdvice a;
+    const int w = img.width, h = img.height;
+    // Cells of the local variant's reach (one cell when it spans the frame)
+    const double side = double(std::max(w, h));
+    const int B = int(std::max(1.0, std::ceil(std::min(std::isfinite(reach_px) ? reach_px : side, side))));
+    a.reach_px = reach_px;
+    a.cells_x = (w + B - 1) / B;
+    a.cells_y = (h + B - 1) / B;
+    const size_t gx = size_t(a.cells_x);
+    const Vec3 wt = luminance_weights(img.chromaticities);
+    std::vector<double> sum(gx * size_t(a.cells_y), 0.0);
+    std::vector<uint64_t> cnt(sum.size(), 0);
+    // Sum the finite pixels' luminance per cell, one row of cells per task
+    OIIO::parallel_for(int64_t(0), int64_t(a.cells_y), [&](int64_t cy) {
+        double* cs = sum.data() + size_t(cy) * gx;
+        uint64_t* cc = cnt.data() + size_t(cy) * gx;
+        const int y1 = std::min(h, int(cy + 1) * B);
+        for (int y = int(cy) * B; y < y1; ++y)
+            for (int x = 0; x < w; ++x) {
+                const float* c = img.pixel(size_t(y) * size_t(w) + size_t(x));
+                if (!(std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2])))
+                    continue;
+                cs[x / B] += wt[0] * std::max(0.0f, c[0]) + wt[1] * std::max(0.0f, c[1]) + wt[2] * std::max(0.0f, c[2]);
+                ++cc[x / B];
+            }
+    }, par(nthreads));
+    // The global curve on each cell's mean, weighted by its pixels
+    uint64_t L = 0, H = 0, N = 0;
+    for (size_t i = 0; i < sum.size(); ++i) {
+        if (cnt[i] == 0)
+            continue;
+        const double code = srgb_encode(t.curve(t.scale * (sum[i] / double(cnt[i]))));
+        N += cnt[i];
+        if (code < kLocalCodeBand)
+            L += cnt[i];
+        else if (code > 1.0 - kLocalCodeBand)
+            H += cnt[i];
+    }
+    if (N > 0) {
+        a.wide_crushed_low = double(L) / double(N);
+        a.wide_crushed_high = double(H) / double(N);
+        a.wide_crushed = a.wide_crushed_low + a.wide_crushed_high;
+    }
+    a.recommended = a.wide_crushed >= kGradientWideCrushed;
+    a.reason = "averaged over " + fmt_num(a.cells_x) + " x " + fmt_num(a.cells_y) + " cells of " + fmt_num(B)
+               + " px (the local variant's widest neighbourhood), the global curve puts " + fmt_num(100 * a.wide_crushed)
+               + " % of the frame (" + fmt_num(100 * a.wide_crushed_low) + " % low, " + fmt_num(100 * a.wide_crushed_high)
+               + " % high) in the outer " + fmt_num(100 * kLocalCodeBand) + " % of display codes"
+               + (a.recommended ? " >= " : " < ") + fmt_num(100 * kGradientWideCrushed) + " %";
+    return a;
+}
+
 }  // namespace otm

@@ -60,4 +60,27 @@ struct LocalAdvice {
 };
 LocalAdvice advise_local(const Image& img, const ToneSetup& t, const ImageStats& stats, int nthreads = 0);
 
+// When a scene that calls for local adaptation needs gradient-domain compression rather than
+// the operator's own neighbourhoods (dodging-and-burning). A local variant adapts over
+// neighbourhoods of at most Operator::local_reach_px: inside a region wider than that, V = L and
+// it gives the global curve's tone (Reinhard 2002 eq. 7 with V1 = L is eq. 3). So the figure is
+// the global curve on the frame averaged over cells of that reach:
+//   wide_crushed: the fraction of finite pixels whose cell's mean luminance the global curve puts
+//                 in the outer 5 % of sRGB codes (as LocalAdvice::crushed, on the cell means)
+// Gradient compression when wide_crushed >= kGradientWideCrushed: most of the frame is in
+// regions whose tone dodging-and-burning cannot lift, while the gradient-domain pyramid attenuates
+// the large gradients between them at every scale. Checked against TMQI on the four frames of
+// docs/local.md that call for local adaptation: the rule picks the higher score on each (the
+// interior 21.9 %, Desk 12.4 % and Tree 5.8 % keep dodging-and-burning; the wide-float-range chart,
+// 100 %, goes to gradient compression).
+constexpr double kGradientWideCrushed = 0.50;
+struct GradientAdvice {
+    bool recommended = false;
+    double reach_px = 0;  // the cell size, pixels
+    int cells_x = 0, cells_y = 0;
+    double wide_crushed = 0, wide_crushed_low = 0, wide_crushed_high = 0;
+    std::string reason;  // one line, with the numbers and the threshold
+};
+GradientAdvice advise_gradient(const Image& img, const ToneSetup& t, double reach_px, int nthreads = 0);
+
 }  // namespace otm

@@ -36,7 +36,7 @@ std::vector<OperatorScore> score_operators(const Image& img, const Params& share
     for (bool local : { false, true })
         for (const Operator* op : operators()) {
             // An operator whose defaults are spatial (fattal) runs once, as itself
-            const bool spatial = op->defaults().local;
+            const bool spatial = op->spatial_by_default();
             if ((local && !op->has_local()) || (!local && spatial))
                 continue;
             Pipeline pl;

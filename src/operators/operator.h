@@ -297,6 +297,16 @@ public:
     virtual void request_statistics(const Params&, StatsOptions&) const {}
     // Whether it has a local-adaptation variant (Params::local; engine/local.h)
     virtual bool has_local() const { return false; }
+    // Whether the operator is a spatial step by default (defaults().local: gradient-domain
+    // compression); its global form is then `--global`, and it has no separate local candidate.
+    bool spatial_by_default() const { return has_local() && defaults().local; }
+    // The widest neighbourhood its local variant adapts over, in pixels of a frame `width` wide:
+    // regions wider than this keep the global curve's tone inside them (0: no local variant;
+    // +Inf: every scale of the frame, as a gradient-domain pyramid). The auto policy compares
+    // it with the scene's wide regions (engine/local.h, advise_local).
+    virtual double local_reach_px(const Params&, int /*width*/) const { return 0.0; }
+    // A Gaussian neighbourhood's width for local_reach_px: +-2 sigma, 95.4 % of its weight.
+    static constexpr double kGaussianReachSigmas = 4.0;
     // The local variant, for local_adapt (engine/local.h). Its input is the frame's
     // luminance times local_luminance_scale(t) (w x h, row-major, finite, >= 0): Reinhard's
     // dodging-and-burning works on the scaled L of eq. 2, Ward's on relative Y (scale 1). It

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace otm {
 
@@ -423,6 +424,8 @@ public:
         so.percentiles = !p.local;
     }
     bool has_local() const override { return true; }
+    // The pyramid attenuates gradients at every scale down to kFattalMinSize: the whole frame
+    double local_reach_px(const Params&, int) const override { return std::numeric_limits<double>::infinity(); }
     std::string local_luminance(const Params& p, const ToneSetup&, const ImageStats&, const Calibration&,
                                 const std::vector<double>& Y, int w, int h, std::vector<double>& Ld,
                                 std::vector<uint8_t>*, int nthreads) const override

@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+
 namespace otm {
 
 namespace {
@@ -84,6 +86,11 @@ public:
         so.percentiles = o.key_auto || o.white_mode == WhiteMode::Auto;
     }
     bool has_local() const override { return true; }
+    // The widest surround of sec. 3.2: V2 at the last scale, sigma = alpha_2 1.6^(n-1) px
+    double local_reach_px(const Params& p, int) const override
+    {
+        return kGaussianReachSigmas * kLocalAlpha2 * std::pow(kLocalScaleRatio, p.own<ReinhardOptions>().local_scales - 1);
+    }
     // Dodging-and-burning on the scaled luminance L = s Y of eq. 2, with the key a = s L~w
     double local_luminance_scale(const ToneSetup& t) const override { return t.scale; }
     std::string local_luminance(const Params& p, const ToneSetup& t, const ImageStats& stats, const Calibration&,

@@ -54,6 +54,11 @@ public:
         kLdMaxOption.check(p.own<Ward94Options>().ld_max);
     }
     bool has_local() const override { return true; }
+    // The Gaussian of the local log-average: sigma = --adapt-radius
+    double local_reach_px(const Params& p, int width) const override
+    {
+        return kGaussianReachSigmas * adapt_radius_px(p, width);
+    }
     // Eq. 6 per pixel with Lwa the Gaussian log-average around it (relative Y in, cd/m^2 via cal)
     std::string local_luminance(const Params& p, const ToneSetup&, const ImageStats& stats, const Calibration& cal,
                                 const std::vector<double>& Y, int w, int h, std::vector<double>& Ld,
