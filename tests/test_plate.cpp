@@ -16,6 +16,9 @@
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
 #include <set>
 
 namespace fs = std::filesystem;
@@ -64,6 +67,23 @@ std::vector<float> channel_floats(const std::string& path, int part, const std::
     if (!f.empty())
         std::memcpy(f.data(), b.data(), f.size() * sizeof(float));
     return f;
+}
+
+// The compressed image stream of a PNG: its IDAT chunks' data, concatenated (the text chunks,
+// which hold the command line, left out)
+std::string png_idat(const std::string& path)
+{
+    std::ifstream f(path, std::ios::binary);
+    const std::string b((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    std::string idat;
+    for (size_t at = 8; at + 12 <= b.size();) {
+        const auto* u = reinterpret_cast<const unsigned char*>(b.data() + at);
+        const size_t len = (size_t(u[0]) << 24) | (size_t(u[1]) << 16) | (size_t(u[2]) << 8) | size_t(u[3]);
+        if (b.compare(at + 4, 4, "IDAT") == 0)
+            idat += b.substr(at + 8, len);
+        at += 12 + len;
+    }
+    return idat;
 }
 
 // Attributes of `in` the tool updates or removes by design (README, "What is kept")
@@ -251,16 +271,24 @@ TEST(Plate, EveryCompressionIsKept)
     EXPECT_FALSE(fs::exists(dir + "/bad.exr"));
 }
 
-// A TIFF takes --compression none (what Luminance HDR's --ldrTiffDeflate false writes) or zip; an
-// EXR-only name is refused before any output
-TEST(Plate, TiffTakesNoneOrZip)
+// --compression per output format, checked before any work (an error leaves no file):
+//   TIFF none, lzw or zip; PNG none or zip[:0..9] (zlib's level; default zip:2, io/image_io.h
+//   kPngZipLevel); JPEG jpeg:1..100; EXR as above; other formats none. PNG is lossless at every
+//   level: the same pixels, smaller files at higher levels; the default is zip:2 to the byte.
+TEST(Plate, CompressionPerFormat)
 {
-    const std::string dir = temp_dir("plate_tiff_compression");
-    P::Part p;
-    p.channels = { { "R" }, { "G" }, { "B" } };
+    const std::string dir = temp_dir("plate_format_compression");
+    // Noise, so that the levels differ
+    Image img = Image::make_for_overwrite(96, 64);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(0.0f, 4.0f);
+    for (size_t i = 0; i < img.pixel_count(); ++i) {
+        float* c = img.pixel(i);
+        c[0] = u(rng), c[1] = u(rng), c[2] = u(rng), c[3] = 1.0f;
+    }
     const std::string in = dir + "/in.exr";
-    P::write(in, { p });
-    for (const char* c : { "none", "zip" }) {
+    write_exr(in, img, PixelDepth::Half);
+    for (const char* c : { "none", "lzw", "zip" }) {
         const std::string out = dir + "/" + c + ".tif";
         ok("apply " + quote(in) + " -o " + quote(out) + " --depth 16 --compression " + c);
         const auto so = specs_of(out);
@@ -268,12 +296,56 @@ TEST(Plate, TiffTakesNoneOrZip)
         EXPECT_EQ(so[0].get_string_attribute("compression"), std::string(c));
         EXPECT_EQ(so[0].format, OIIO::TypeDesc::UINT16);
     }
-    const std::string bad = dir + "/piz.tif";
-    const RunResult r = run(quote(cli()) + " apply " + quote(in) + " -o " + quote(bad) + " --compression piz");
-    EXPECT_NE(r.code, 0);
-    EXPECT_NE(r.output.find(bad + ": --compression piz is an EXR compression; a TIFF takes none or zip"), std::string::npos)
-        << r.output;
-    EXPECT_FALSE(fs::exists(bad));
+    std::map<std::string, size_t> size;  // of the image stream
+    std::map<std::string, std::vector<unsigned char>> pixels;
+    for (const char* c : { "none", "zip:0", "zip:1", "zip:2", "zip:6", "zip:9", "" }) {
+        const std::string name = *c ? std::string(c) : "default";
+        std::string file = name;
+        file.erase(std::remove(file.begin(), file.end(), ':'), file.end());
+        const std::string out = dir + "/" + file + ".png";
+        ok("apply " + quote(in) + " -o " + quote(out) + (*c ? std::string(" --compression ") + c : std::string()));
+        size[name] = png_idat(out).size();
+        pixels[name] = channel_bytes(out, 0, "G");
+        ASSERT_FALSE(pixels[name].empty()) << out;
+    }
+    for (const auto& [name, p] : pixels)
+        EXPECT_EQ(p, pixels["zip:1"]) << name;
+    EXPECT_EQ(size["none"], size["zip:0"]);
+    EXPECT_GT(size["zip:0"], size["zip:1"]);
+    EXPECT_GE(size["zip:1"], size["zip:6"]);
+    EXPECT_GE(size["zip:6"], size["zip:9"]);
+    const std::string idat_default = png_idat(dir + "/default.png");
+    EXPECT_FALSE(idat_default.empty());
+    EXPECT_TRUE(idat_default == png_idat(dir + "/zip2.png"));
+    ok("apply " + quote(in) + " -o " + quote(dir + "/q95.jpg") + " --compression jpeg:95");
+    ok("apply " + quote(in) + " -o " + quote(dir + "/q30.jpg") + " --compression jpeg:30");
+    EXPECT_GT(fs::file_size(dir + "/q95.jpg"), fs::file_size(dir + "/q30.jpg"));
+    const struct {
+        const char* file;
+        const char* value;
+        std::string error;
+    } bad[] = {
+        { "piz.tif", "piz", "--compression: 'piz' is not a TIFF compression (DIR/piz.tif); expected none, lzw or zip" },
+        { "zip9.tif", "zip:9", "--compression: 'zip:9' is not a TIFF compression (DIR/zip9.tif); expected none, lzw or zip" },
+        { "l10.png", "zip:10", "--compression: 'zip:10' is not a PNG compression (DIR/l10.png); expected none or "
+                               "zip[:LEVEL], LEVEL 0..9 (zlib's level) [zip:2]" },
+        { "lzw.png", "lzw", "--compression: 'lzw' is not a PNG compression (DIR/lzw.png); expected none or zip[:LEVEL], "
+                            "LEVEL 0..9 (zlib's level) [zip:2]" },
+        { "q0.jpg", "jpeg:0", "--compression: 'jpeg:0' is not a JPEG compression (DIR/q0.jpg); expected jpeg:QUALITY, "
+                              "QUALITY 1..100" },
+        { "q.jpg", "jpeg:nan", "--compression: 'jpeg:nan' is not a JPEG compression (DIR/q.jpg); expected "
+                               "jpeg:QUALITY, QUALITY 1..100" },
+        { "z.bmp", "zip", "--compression: DIR/z.bmp: this format has no compression to choose; EXR, TIFF, PNG and JPEG do" },
+    };
+    for (const auto& b : bad) {
+        const std::string out = dir + "/" + b.file;
+        const RunResult r = run(quote(cli()) + " apply " + quote(in) + " -o " + quote(out) + " --compression " + b.value);
+        EXPECT_EQ(r.code, 2) << r.output;
+        std::string want = b.error;
+        want.replace(want.find("DIR"), 3, dir);
+        EXPECT_NE(r.output.find("ocio-tonemap: " + want), std::string::npos) << r.output;
+        EXPECT_FALSE(fs::exists(out)) << out;
+    }
 }
 
 TEST(Plate, WindowsOffsetOverscanAndOnePixel)

@@ -145,7 +145,7 @@ BandPrepare input_policy(const std::string& path, const InputInfo& input, const 
                          bool ws_given);
 void report_layout(const std::string& path, const Image& img);
 Image load(const std::string& path, WorkingSpace ws, bool ws_given, const ReadOptions& ro = {});
-WriteOptions write_options(const Args& a, PixelDepth depth);
+WriteOptions write_options(const Args& a, PixelDepth depth, const std::string& out);
 void add_provenance(WriteOptions& w, const ToneResult& t, const Params& p);
 std::string display_color_space(Display d, double gamma);
 void display_output(WriteOptions& w, const Pipeline& pl, const ToneResult& t);

@@ -30,7 +30,7 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, OutputFil
     const plugin::Adaptation ad = lp.adapt(img, o.params.nits_per_unit);
     lp.apply(img);
     plugin::LookProcessor::clip_to_display(img, o.params.gamut);
-    WriteOptions w = write_options(a, o.depth);
+    WriteOptions w = write_options(a, o.depth, out);
     w.chromaticities = rec709_chromaticities();
     w.display_referred = true;
     w.color_space = look.display_encoded ? "Gamma" + fmt_num(look.params.gamma)
@@ -94,7 +94,7 @@ int cmd_apply(int argc, char** argv)
         throw UsageError("--report: only with --operator auto");
     if (const std::string d = depth_problem(out, o.depth); !d.empty())
         throw UsageError(d);
-    WriteOptions w = write_options(a, o.depth);
+    WriteOptions w = write_options(a, o.depth, out);
     // Every output is checked before the work, and committed together after it
     OutputTransaction tx;
     OutputFile& image_file = tx.add(out, { in }, a.flag("--force"));

@@ -34,6 +34,7 @@ int apply_shot(const Args& a, const FramePattern& pattern)
     const Shot shot = resolve_shot(a, pattern);
     if (const std::string d = depth_problem(frame_path(*out_pattern, shot.frames.front()), o.depth); !d.empty())
         throw UsageError(d);
+    const WriteOptions frame_write = write_options(a, o.depth, frame_path(*out_pattern, shot.frames.front()));
     Pipeline pl;
     pl.tone = o.params;
     pl.display = o.display;
@@ -142,7 +143,7 @@ int apply_shot(const Args& a, const FramePattern& pattern)
         const PipelineResult r = run_pipeline(pl, std::move(img), &m);
         for (const std::string& line : r.log)
             info(line);
-        WriteOptions w = write_options(a, o.depth);
+        WriteOptions w = frame_write;
         display_output(w, pl, r.tone);
         write_output(*outs[i], r.tone.image, w);
         info("frame " + std::to_string(shot.frames[i]) + " (" + std::to_string(i + 1) + "/" + std::to_string(n)

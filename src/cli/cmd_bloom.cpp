@@ -15,7 +15,7 @@ int cmd_bloom(int argc, char** argv)
         throw UsageError(out + ": bloom writes scene-linear HDR; use .exr or .hdr");
     if (const std::string d = depth_problem(out, o.depth); !d.empty())
         throw UsageError(d);
-    WriteOptions w = write_options(a, o.depth);
+    WriteOptions w = write_options(a, o.depth, out);
     OutputFile out_file(out, { in }, a.flag("--force"));
     const Image img = load(in, o.ws, o.ws_given, read_options(a));
     ToneSetup setup;

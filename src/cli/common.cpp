@@ -230,14 +230,14 @@ Image load(const std::string& path, WorkingSpace ws, bool ws_given, const ReadOp
     return img;
 }
 
-// -o OUT's sample type, compression and same-file rule
-WriteOptions write_options(const Args& a, PixelDepth depth)
+// -o OUT's sample type, compression (for OUT's format) and same-file rule
+WriteOptions write_options(const Args& a, PixelDepth depth, const std::string& out)
 {
     WriteOptions w;
     w.depth = depth;
     w.force = a.flag("--force");
     if (auto c = a.str("--compression"))
-        w.compression = as_usage([&] { return parse_compression(*c); });
+        w.compression = as_usage([&] { return parse_compression(*c, out); });
     return w;
 }
 

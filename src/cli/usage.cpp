@@ -49,8 +49,9 @@ const OptionSpec kPartOption = { "--part", "NAME|INDEX", "the part of a multi-pa
 const OptionSpec kViewOption = { "--view", "NAME", "the view of a multi-view (stereo) EXR; the others pass through" };
 const OptionSpec kLayerOption = { "--layer", "NAME", "colour channels NAME.R, NAME.G, NAME.B[, NAME.A] [R, G, B, A]" };
 const OptionSpec kCompressionOption = { "--compression", "NAME[:LEVEL]",
-                                        "EXR compression: none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab "
-                                        "[the EXR input's, else zip]; TIFF: none or zip" };
+                                        "EXR: none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab [the EXR input's, "
+                                        "else zip]; TIFF: none, lzw, zip [zip]; PNG: none or zip:0..9 [zip:2]; JPEG: "
+                                        "jpeg:1..100" };
 const OptionSpec kMaxMemoryOption = { "--max-memory", "SIZE",
                                       "refuse inputs whose working memory exceeds SIZE (e.g. 16G) [this machine's memory]" };
 

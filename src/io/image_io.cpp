@@ -561,19 +561,60 @@ const std::vector<std::string>& rewritten_attributes()
     return v;
 }
 
-std::string parse_compression(const std::string& value)
+namespace {
+
+// An integer in [lo, hi] after "name:", or nullopt
+std::optional<int> compression_level(const std::string& text, int lo, int hi)
 {
-    static const char* names[] = { "none", "rle", "zips", "zip", "piz", "pxr24", "b44", "b44a", "dwaa", "dwab" };
+    char* end = nullptr;
+    const long v = std::strtol(text.c_str(), &end, 10);
+    if (text.empty() || end != text.c_str() + text.size() || v < lo || v > hi)
+        return std::nullopt;
+    return int(v);
+}
+
+}  // namespace
+
+std::string parse_compression(const std::string& value, const std::string& path)
+{
     const size_t colon = value.find(':');
     const std::string name = OIIO::Strutil::lower(value.substr(0, colon));
+    const std::string level = colon == std::string::npos ? "" : value.substr(colon + 1);
+    const std::string e = file_extension(path);
+    if (e == ".tif" || e == ".tiff") {
+        if (colon != std::string::npos || (name != "none" && name != "lzw" && name != "zip"))
+            throw Error("--compression: '" + value + "' is not a TIFF compression (" + path
+                        + "); expected none, lzw or zip");
+        return name;
+    }
+    if (e == ".png") {
+        if (name == "none" && colon == std::string::npos)
+            return "zip:0";
+        const std::optional<int> l = colon == std::string::npos ? std::optional<int>(kPngZipLevel)
+                                                                : compression_level(level, 0, 9);
+        if (name != "zip" || !l)
+            throw Error("--compression: '" + value + "' is not a PNG compression (" + path
+                        + "); expected none or zip[:LEVEL], LEVEL 0..9 (zlib's level) [zip:"
+                        + std::to_string(kPngZipLevel) + "]");
+        return "zip:" + std::to_string(*l);
+    }
+    if (e == ".jpg" || e == ".jpeg") {
+        const std::optional<int> q = colon == std::string::npos ? std::nullopt : compression_level(level, 1, 100);
+        if (name != "jpeg" || !q)
+            throw Error("--compression: '" + value + "' is not a JPEG compression (" + path
+                        + "); expected jpeg:QUALITY, QUALITY 1..100");
+        return "jpeg:" + std::to_string(*q);
+    }
+    if (e != ".exr")
+        throw Error("--compression: " + path + ": this format has no compression to choose; EXR, TIFF, PNG and JPEG do");
+    static const char* names[] = { "none", "rle", "zips", "zip", "piz", "pxr24", "b44", "b44a", "dwaa", "dwab" };
     const bool known = std::any_of(std::begin(names), std::end(names), [&](const char* n) { return name == n; });
     const bool levelled = name == "zip" || name == "zips" || name == "dwaa" || name == "dwab";
     bool level_ok = colon == std::string::npos;
     if (!level_ok && levelled) {
-        const std::string l = value.substr(colon + 1);
         char* end = nullptr;
-        const double v = std::strtod(l.c_str(), &end);
-        level_ok = !l.empty() && end == l.c_str() + l.size() && std::isfinite(v) && v >= 0
+        const double v = std::strtod(level.c_str(), &end);
+        level_ok = !level.empty() && end == level.c_str() + level.size() && std::isfinite(v) && v >= 0
                    && (name.rfind("zip", 0) == 0 ? v <= 9 && std::floor(v) == v : v <= 1e6);
     }
     if (!known || !level_ok)
@@ -820,13 +861,12 @@ OutputPlan plan_output(const std::string& path, const Image& img, const WriteOpt
         if (chans[k].name == "Z" || chans[k].name == "z")
             spec.z_channel = int(k);
     }
-    if (format == "tiff" && !opt.compression.empty()) {
-        // TIFF takes two of the EXR names: none (what Luminance HDR's --ldrTiffDeflate false writes) and zip
-        const std::string name = opt.compression.substr(0, opt.compression.find(':'));
-        if (name != "none" && name != "zip")
-            throw Error(path + ": --compression " + name + " is an EXR compression; a TIFF takes none or zip");
-        spec.attribute("compression", name);
-    }
+    // The format's compression, checked for this path's format (the CLI checked it before the work)
+    const std::string comp = opt.compression.empty() ? std::string() : parse_compression(opt.compression, path);
+    if ((format == "tiff" || format == "jpeg") && !comp.empty())
+        spec.attribute("compression", comp);
+    if (format == "png")  // "zip:N"
+        spec.attribute("png:compressionLevel", comp.empty() ? kPngZipLevel : std::atoi(comp.c_str() + 4));
     if (exr) {
         if (!opt.compression.empty())
             spec.attribute("compression", opt.compression);

@@ -62,8 +62,9 @@ struct WriteOptions {
     // Auto: for EXR the input's colour pixel type (half in, half out; float for other inputs),
     // 8 bit for PNG/JPEG/BMP/TGA, 16 for TIFF, float otherwise
     PixelDepth depth = PixelDepth::Auto;
-    // EXR compression, as OpenImageIO names it ("zip", "piz", "dwaa:45", "none", ...):
-    // "" follows the EXR input, else zip
+    // The format's compression, from parse_compression ("zip", "piz", "dwaa:45", "none", ...):
+    // "" gives the default: for EXR the input's, else zip; for TIFF zip; for PNG zip at
+    // kPngZipLevel; for JPEG OpenImageIO's quality
     std::string compression;
     bool write_alpha = true;
     bool force = false;                   // allow OUT == IN
@@ -91,8 +92,19 @@ std::vector<std::string> write_image(const std::string& path, const Image& img, 
 // True when the extension names a format that stores display-encoded integers (PNG, JPEG...).
 bool is_integer_format(const std::string& path);
 
-// EXR compressions OpenImageIO writes, for --compression (name[:level] for zip, zips, dwaa, dwab).
-// Throws otm::Error naming the option and the valid names.
-std::string parse_compression(const std::string& value);
+// --compression for the format of `path` (by its extension), checked before any work:
+//   EXR   none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab; zip and zips take :1..9, dwaa
+//         and dwab :LEVEL (e.g. dwaa:45)
+//   TIFF  none, lzw, zip
+//   PNG   none (zlib level 0) or zip[:0..9], the zlib level
+//   JPEG  jpeg:1..100, the quality
+// Returns the value as write_image takes it (lower case; PNG as zip:LEVEL). Throws otm::Error
+// naming the option, the value and the valid names; a format without a choice is an error too.
+std::string parse_compression(const std::string& value, const std::string& path);
+
+// PNG's zlib level when --compression is not given. Measured at 4K (scripts/png_bench.sh,
+// docs/png-bench.md): level 6, zlib's default, spends most of the end-to-end time in the encoder
+// on one thread; level 2 writes files about 15 % larger in well under half the time.
+constexpr int kPngZipLevel = 2;
 
 }  // namespace otm
