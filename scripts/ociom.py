@@ -11,7 +11,7 @@ usage: build/venv/bin/python scripts/ociom.py MERGED_DIR OUT_DIR
 Then, in OUT_DIR (OCIO 2.5+):
   ociomergeconfigs NAME.ociom --out config.ocio --validate
 writes config.ocio beside ocio-tonemap/: ocio://studio-config-latest with our looks and views,
-the same as `make-config --base` gives. For another base, edit the .ociom's `base:`.
+named and made as `make-config --base` would. For another base, edit the .ociom's `base:` and `name:`.
 
 The input config is what make-config --base added, taken from MERGED_DIR: the looks, the views
 on the displays that every built-in ACES config of this OCIO has (with the view transform and
@@ -99,6 +99,12 @@ def main():
     inp.setActiveDisplays(", ".join(displays))
     inp.setActiveViews(", ".join(views))
 
+    # The merged config's name as make-config --base forms it (plugin/src/naming.cpp merged_name):
+    # the base's name, resolved by this OCIO, and our suffix
+    suffix = m.getName()[m.getName().rindex("_ocio-tonemap-v"):]
+    base = "ocio://studio-config-latest"
+    merged_name = OCIO.Config.CreateFromFile(base).getName() + suffix
+
     os.makedirs(out, exist_ok=True)
     if os.path.exists(os.path.join(out, FOLDER)):
         shutil.rmtree(os.path.join(out, FOLDER))
@@ -112,12 +118,13 @@ def main():
 # Adds the ocio-tonemap looks and views to an ACES config (OCIO 2.5+). In this folder:
 #   ociomergeconfigs %(name)s.ociom --out config.ocio --validate
 # config.ocio then reads its LUTs and grades from %(folder)s/ beside it. Another base: edit `base:`
-# (a built-in ocio:// name or a config file; its displays need an 'Un-tone-mapped' view transform).
+# (a built-in ocio:// name or a config file; its displays need an 'Un-tone-mapped' view transform)
+# and `name:` (the base's name followed by %(suffix)s).
 search_path:
   - .
 merge:
   %(name)s_merged:
-    base: ocio://studio-config-latest
+    base: %(base)s
     input: %(name)s_merge-input.ocio
     options:
       input_family_prefix: ""
@@ -127,7 +134,9 @@ merge:
       default_strategy: PreferBase
       avoid_duplicates: true
       adjust_input_reference_space: true
-""" % {"name": name, "folder": FOLDER})
+    overrides:
+      name: %(merged_name)s
+""" % {"name": name, "folder": FOLDER, "suffix": suffix, "base": base, "merged_name": merged_name})
     print(os.path.join(out, name + ".ociom"))
     return 0
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The OCIO 2.5+ merge kit (scripts/ociom.sh): `ociomergeconfigs` with our .ociom into the newest
 built-in ACES studio and CG configs and into the ACES 1.3 studio config v1.0.0 (OCIO 2.1 form).
-ociocheck 2.6 passes; no role is added; every view of the base gives the same pixels before and after; our views
+ociocheck 2.6 passes; no role is added; the merge is named as make-config --base names it; every view of the base gives the same pixels before and after; our views
 are active and give sRGB(0.18/1.18) for grey 0.18; on the v1.0.0 base they match
 `make-config --base` pixel for pixel, and on the newest ones within K_GENERATION_TOLERANCE.
 
@@ -57,6 +57,12 @@ def main():
         print("FAIL: make-config --base")
         return 1
     ref = OCIO.Config.CreateFromFile(os.path.join(ref_dir, "config.ocio"))
+    # The merged config is named as make-config --base names it: the base's name and our suffix
+    suffix = ref.getName()[len(OCIO.Config.CreateFromFile(studio21).getName()):]
+    latest_name = OCIO.Config.CreateFromFile("ocio://studio-config-latest").getName()
+    if not suffix.startswith("_ocio-tonemap-v") or "name: " + latest_name + suffix not in text:
+        print("FAIL: the kit does not name its merge %s%s (make-config --base's suffix)" % (latest_name, suffix))
+        return 1
     # Our tone-mapping views: those of our own config's sRGB display that apply a look
     own = OCIO.Config.CreateFromFile(os.path.join(src, "ocio", "config.ocio"))
     expected_views = sum(1 for v in own.getViews("sRGB") if own.getDisplayViewLooks("sRGB", v))
@@ -81,7 +87,8 @@ def main():
                                  ("studio21", studio21, K_SAME_BASE_TOLERANCE)):
         f = os.path.join(kit, tag + ".ociom")
         with open(f, "w") as o:
-            o.write(text.replace("base: ocio://studio-config-latest", "base: " + base))
+            o.write(text.replace("base: ocio://studio-config-latest", "base: " + base)
+                    .replace("name: " + latest_name + suffix, "name: " + OCIO.Config.CreateFromFile(base).getName() + suffix))
         out = os.path.join(kit, tag + ".ocio")
         r = subprocess.run([os.path.join(venv, "bin", "ociomergeconfigs"), f, "--out", out, "--validate"],
                            cwd=kit, capture_output=True, text=True)
@@ -106,6 +113,9 @@ def main():
                         print("FAIL: %s: base view %s / %s changed" % (tag, d, v))
                         failures += 1
                     n += 1
+        if m.getName() != b.getName() + suffix or (tag == "studio21" and m.getName() != ref.getName()):
+            print("FAIL: %s: the merge is named %s; expected %s" % (tag, m.getName(), b.getName() + suffix))
+            failures += 1
         added_roles = set(m.getRoleNames()) - set(b.getRoleNames())
         if added_roles:
             print("FAIL: %s: the merge added roles the base lacks: %s" % (tag, sorted(added_roles)))
