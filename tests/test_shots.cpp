@@ -280,6 +280,27 @@ TEST(Shots, ChunkedFarmRunIsBitIdenticalToTheSingleRun)
         }
         EXPECT_EQ(size_t(n), looks.size());
     }
+    // The stock-host render of the whole shot in one command (docs/shots.md): oiiotool's --frames
+    // puts each frame's number into the grade folder (OTM_GRADES=DIR/#), so frame F is frame F
+    // rendered alone with DIR/F, and not with another frame's grades
+    if (run("command -v oiiotool >/dev/null").code == 0) {
+        const std::string g = d + "/grades";
+        auto host = [&](const std::string& frames, const std::string& in, const std::string& grades, const std::string& out) {
+            return run("env -u OTM_GRADES oiiotool " + frames + "--colorconfig " + quote(config_path()) + " " + quote(in)
+                       + " --ociodisplay:key=OTM_GRADES:value=" + quote(grades)
+                       + " sRGB 'Photographic key 0.18' -d uint8 -o " + quote(out));
+        };
+        r = host("--frames 1001-1012 ", d + "/shot.#.exr", g + "/#", d + "/host.#.png");
+        ASSERT_EQ(r.code, 0) << r.output;
+        for (const char* f : { "1001", "1009", "1012" }) {
+            r = host("", d + "/shot." + f + ".exr", g + "/" + f, d + "/alone." + f + ".png");
+            ASSERT_EQ(r.code, 0) << r.output;
+            EXPECT_EQ(pixels(d + "/host." + f + ".png"), pixels(d + "/alone." + f + ".png")) << f;
+        }
+        r = host("", d + "/shot.1009.exr", g + "/1001", d + "/wrong.1009.png");
+        ASSERT_EQ(r.code, 0) << r.output;
+        EXPECT_NE(pixels(d + "/host.1009.png"), pixels(d + "/wrong.1009.png"));
+    }
     // No fade across the cut: frames 1009-1012 planned alone get the same values, to the bit
     r = run(cli() + " analyze " + seq + " --frames 1009-1012 --key 0.25 --stats-dir " + quote(d + "/stats2"));
     ASSERT_EQ(r.code, 0) << r.output;
