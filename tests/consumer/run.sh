@@ -8,7 +8,8 @@
 #   5. the example's pixels equal the installed CLI's (apply --engine ocio --display linear, the
 #      config found by the CLI beside itself, no --config, no $OCIO) within 1e-5, for three
 #      looks (three operators) on a synthetic HDR image and a real photograph;
-#   6. a look that is not ours fails with one line.
+#   6. a look that is not ours fails with one line;
+#   7. configuring the consumer prints only CMake's own lines (no warning of a dependency).
 # usage: run.sh SOURCE_DIR BUILD_DIR WORKDIR
 set -euo pipefail
 src=$1 build=$2 work=$3
@@ -42,7 +43,12 @@ echo "== consumer: find_package against the moved prefix"
 gen=(); command -v ninja >/dev/null && gen=(-G Ninja)
 launcher=(); command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cmake -S "$here" -B "$work/consumer" "${gen[@]}" "${launcher[@]}" -DCMAKE_BUILD_TYPE=Release \
-      -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
+      -DCMAKE_PREFIX_PATH="$prefix" > "$work/configure.log" 2>&1 || { cat "$work/configure.log"; exit 1; }
+# No noise: CMake's own status lines only (Debian's Imath files report missing Python targets)
+if grep -vE '^-- (The CXX compiler|Detecting|Check for working|Performing Test|Found Threads|Configuring done|Generating done|Build files)' \
+     "$work/configure.log" | grep -q .; then
+  echo "FAIL: find_package(ocio_tonemap) printed more than CMake's own lines:"; cat "$work/configure.log"; exit 1
+fi
 cmake --build "$work/consumer" >/dev/null
 example="$work/consumer/example"
 
