@@ -80,10 +80,12 @@ for base in studio-config-latest cg-config-latest; do
   (cd "$d" && "$venv/bin/ociomergeconfigs" "$kitfile" --out config.ocio --validate >/dev/null 2>&1) \
     || die "ociomergeconfigs failed on ocio://$base"
   rm "$d/$kitfile" "$d"/*_merge-input.ocio
-  "$py" - "$d/config.ocio" "$version" <<'PY'
+  # The kit names its merge for studio-config-latest; for this base, the base's name and our suffix
+  # (as make-config --base names it)
+  "$py" - "$d/config.ocio" "$version" "ocio://$base" <<'PY'
 import sys, PyOpenColorIO as O
 c = O.Config.CreateFromFile(sys.argv[1])
-c.setName(c.getName() + "_ocio-tonemap-v" + sys.argv[2])  # as make-config --base names it
+c.setName(O.Config.CreateFromFile(sys.argv[3]).getName() + "_ocio-tonemap-v" + sys.argv[2])
 open(sys.argv[1], "w").write(c.serialize())
 PY
   names+=("$(place "$d")")

@@ -356,32 +356,36 @@ TEST(Local, AutoRecommendsLocalOnlyWhereTheSceneNeedsIt)
 }
 
 // Gradient compression or dodging-and-burning, by hand. Reinhard's widest neighbourhood is
-// 4 sigma of the last surround (sec. 3.2): 4 alpha_2 1.6^7 = 4 (1.6 / (2 sqrt 2)) 1.6^7 = 60.74
-// px, cells of 61 px. Two frames with the same luminance histogram, half at Y = a, half at 4900 a
+// 4 sigma of the last surround (sec. 3.2): eq. 5's exp(-r^2/(alpha s)^2) has sigma = alpha s /
+// sqrt 2, so 4 alpha_2 1.6^7 / sqrt 2 = 4 (1.6 / (2 sqrt 2)) 1.6^7 / sqrt 2 = 1.6^8 = 42.95 px:
+// cells of 43 px. Two frames with the same luminance histogram, half at Y = a, half at 4900 a
 // (12.26 stops), a = 1: L~w = 70 (delta 1e-5 moves it by 5e-6 relative), s = 0.18 / 70, so
 // eq. 2 gives L = 12.6 and 0.00257, and eq. 3 maps them to 0.9265 (code 0.967 > 0.95) and
 // 0.00257 (code 0.033 < 0.05): every pixel is crushed, so local adaptation is called for in both.
-//   - halves, each 122 px wide: every 61-px cell is one of the two values, all crushed (1.0);
-//   - 1-px stripes: each cell's mean is about 12.6 x 30/61 or 31/61 = 6.2..6.4, which eq. 3 maps
-//     to 0.861..0.865 (code 0.936..0.938): no cell is crushed (0.0); the neighbourhoods of
+//   - halves, each 86 px wide: every 43-px cell is one of the two values, all crushed (1.0);
+//   - 1-px stripes: each cell's mean is about 12.6 x 21/43 or 22/43 = 6.15..6.45, which eq. 3
+//     maps to 0.860..0.866 (code 0.936..0.939): no cell is crushed (0.0); the neighbourhoods of
 //     dodging-and-burning see that mean too.
 TEST(Local, GradientAdviceByHand)
 {
     const double a = 1.0, b = 4900 * a;
-    const double reach = 4 * (1.6 / (2 * std::sqrt(2.0))) * std::pow(1.6, 7);
-    EXPECT_NEAR(operator_info("reinhard").local_reach_px(operator_info("reinhard").defaults(), 244), reach, 1e-12);
-    EXPECT_NEAR(reach, 60.74, 0.005);
-    EXPECT_TRUE(std::isinf(operator_info("fattal").local_reach_px(operator_info("fattal").defaults(), 244)));
+    const double reach = std::pow(1.6, 8);
+    EXPECT_NEAR(operator_info("reinhard").local_reach_px(operator_info("reinhard").defaults(), 172), reach, 1e-9);
+    EXPECT_NEAR(reach, 42.95, 0.005);
+    EXPECT_TRUE(std::isinf(operator_info("fattal").local_reach_px(operator_info("fattal").defaults(), 172)));
     EXPECT_TRUE(operator_info("fattal").spatial_by_default());
     EXPECT_FALSE(operator_info("reinhard").spatial_by_default());
     // Ward 1994 local: 4 sigma, sigma = --adapt-radius (0.5 deg of a 60 deg field = width / 120 px)
     EXPECT_NEAR(operator_info("ward94").local_reach_px(operator_info("ward94").defaults(), 1200), 4 * 1200 / 120.0, 1e-9);
+    ToneSetup halves_setup;
     for (const bool halves : { true, false }) {
-        const Image img = grey_image(244, 61, [&](int x, int) { return (halves ? x < 122 : x % 2 == 0) ? a : b; });
+        const Image img = grey_image(172, 43, [&](int x, int) { return (halves ? x < 86 : x % 2 == 0) ? a : b; });
         const ImageStats st = compute_stats(img, luminance_weights(img.chromaticities));
         const ToneSetup t = operator_info("reinhard").resolve(operator_info("reinhard").defaults(), st,
                                                               reference_calibration());
         EXPECT_NEAR(t.scale * b, 12.6, 1e-4);
+        if (halves)
+            halves_setup = t;
         const LocalAdvice la = advise_local(img, t, st);
         EXPECT_NEAR(la.crushed, 1.0, 1e-12);
         const GradientAdvice ga = advise_gradient(img, t, reach);
@@ -401,22 +405,26 @@ TEST(Local, GradientAdviceByHand)
             if (d.name == "gradient") {
                 found = true;
                 EXPECT_EQ(d.value, halves ? "yes" : "no");
-                EXPECT_NE(d.reason.find(halves ? "4 x 1 cells of 61 px" : "reaches the crushed regions"), std::string::npos)
+                EXPECT_NE(d.reason.find(halves ? "4 x 1 cells of 43 px" : "local variant reaches the crushed regions"),
+                          std::string::npos)
                     << d.reason;
             }
         EXPECT_TRUE(found);
     }
-    // NaN and Inf are counted out, never summed: the left half +Inf and NaN, the right half b.
-    // The one cell's mean is b, which the setup of the finite pixels (L~w = b) maps to the key
-    // 0.18 (code 0.46): nothing crushed. Summing +Inf would crush the cell high.
+    // NaN and Inf are counted out, never summed, with the halves' setup (a -> L = 0.00257,
+    // crushed low; b -> 12.6, crushed high). The 8 x 8 frame is one cell; its left half is +Inf
+    // or NaN, its right half a or b: the cell's mean is a or b. Summing +Inf would crush the
+    // dark cell high; summing NaN would crush nothing.
     const float inf = std::numeric_limits<float>::infinity();
-    const Image bad = grey_image(8, 8, [&](int x, int y) { return x < 4 ? ((x + y) % 2 ? inf : std::nan("")) : b; });
-    const ImageStats bs = compute_stats(bad, luminance_weights(bad.chromaticities));
-    const ToneSetup bt = operator_info("reinhard").resolve(operator_info("reinhard").defaults(), bs, reference_calibration());
-    const GradientAdvice bg = advise_gradient(bad, bt, reach);
-    EXPECT_EQ(bg.cells_x, 1);
-    EXPECT_EQ(bg.wide_crushed, 0.0);
-    EXPECT_FALSE(bg.recommended);
+    const Image with_inf = grey_image(8, 8, [&](int x, int) { return x < 4 ? double(inf) : a; });
+    const GradientAdvice gi = advise_gradient(with_inf, halves_setup, reach);
+    EXPECT_EQ(gi.cells_x, 1);
+    EXPECT_EQ(gi.wide_crushed_low, 1.0);
+    EXPECT_EQ(gi.wide_crushed_high, 0.0);
+    const Image with_nan = grey_image(8, 8, [&](int x, int) { return x < 4 ? std::nan("") : b; });
+    const GradientAdvice gn = advise_gradient(with_nan, halves_setup, reach);
+    EXPECT_EQ(gn.wide_crushed_high, 1.0);
+    EXPECT_TRUE(gn.recommended);
 }
 
 // On the real images where local adaptation is called for (docs/local.md): the wide-range test

@@ -298,7 +298,7 @@ TEST(Plate, CompressionPerFormat)
     }
     std::map<std::string, size_t> size;  // of the image stream
     std::map<std::string, std::vector<unsigned char>> pixels;
-    for (const char* c : { "none", "zip:0", "zip:1", "zip:2", "zip:6", "zip:9", "" }) {
+    for (const char* c : { "none", "zip:0", "ZIP:1", "zip:2", "zip:6", "zip:9", "" }) {
         const std::string name = *c ? std::string(c) : "default";
         std::string file = name;
         file.erase(std::remove(file.begin(), file.end(), ':'), file.end());
@@ -309,10 +309,10 @@ TEST(Plate, CompressionPerFormat)
         ASSERT_FALSE(pixels[name].empty()) << out;
     }
     for (const auto& [name, p] : pixels)
-        EXPECT_EQ(p, pixels["zip:1"]) << name;
+        EXPECT_EQ(p, pixels["ZIP:1"]) << name;
     EXPECT_EQ(size["none"], size["zip:0"]);
-    EXPECT_GT(size["zip:0"], size["zip:1"]);
-    EXPECT_GE(size["zip:1"], size["zip:6"]);
+    EXPECT_GT(size["zip:0"], size["ZIP:1"]);
+    EXPECT_GE(size["ZIP:1"], size["zip:6"]);
     EXPECT_GE(size["zip:6"], size["zip:9"]);
     const std::string idat_default = png_idat(dir + "/default.png");
     EXPECT_FALSE(idat_default.empty());
@@ -336,13 +336,25 @@ TEST(Plate, CompressionPerFormat)
         { "q.jpg", "jpeg:nan", "--compression: 'jpeg:nan' is not a JPEG compression (DIR/q.jpg); expected "
                                "jpeg:QUALITY, QUALITY 1..100" },
         { "z.bmp", "zip", "--compression: DIR/z.bmp: this format has no compression to choose; EXR, TIFF, PNG and JPEG do" },
+        // Levels are digits only: no sign, space or exponent
+        { "plus.png", "zip:+3", "--compression: 'zip:+3' is not a PNG compression (DIR/plus.png); expected none or "
+                                "zip[:LEVEL], LEVEL 0..9 (zlib's level) [zip:2]" },
+        { "space.png", "zip: 3", "--compression: 'zip: 3' is not a PNG compression (DIR/space.png); expected none or "
+                                 "zip[:LEVEL], LEVEL 0..9 (zlib's level) [zip:2]" },
+        { "plus.jpg", "jpeg:+5", "--compression: 'jpeg:+5' is not a JPEG compression (DIR/plus.jpg); expected "
+                                 "jpeg:QUALITY, QUALITY 1..100" },
+        { "z0.exr", "zip:0", "--compression: 'zip:0' is not an EXR compression; expected none, rle, zips, zip, piz, "
+                             "pxr24, b44, b44a, dwaa or dwab, with :LEVEL for zip and zips (1..9) or dwaa and dwab (e.g. dwaa:45)" },
+        { "e.exr", "zip:3e0", "--compression: 'zip:3e0' is not an EXR compression; expected none, rle, zips, zip, piz, "
+                              "pxr24, b44, b44a, dwaa or dwab, with :LEVEL for zip and zips (1..9) or dwaa and dwab (e.g. dwaa:45)" },
     };
     for (const auto& b : bad) {
         const std::string out = dir + "/" + b.file;
-        const RunResult r = run(quote(cli()) + " apply " + quote(in) + " -o " + quote(out) + " --compression " + b.value);
+        const RunResult r = run(quote(cli()) + " apply " + quote(in) + " -o " + quote(out) + " --compression " + quote(b.value));
         EXPECT_EQ(r.code, 2) << r.output;
         std::string want = b.error;
-        want.replace(want.find("DIR"), 3, dir);
+        if (want.find("DIR") != std::string::npos)
+            want.replace(want.find("DIR"), 3, dir);
         EXPECT_NE(r.output.find("ocio-tonemap: " + want), std::string::npos) << r.output;
         EXPECT_FALSE(fs::exists(out)) << out;
     }

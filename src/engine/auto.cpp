@@ -70,8 +70,10 @@ Recommendation recommend(const Image& img, std::optional<double> nits, double de
         else if (use)
             why += ": regions wider than " + picked.name() + "'s widest neighbourhood keep its global tone; gradient-domain "
                    "compression (" + grad->name() + ", at its defaults) attenuates the large gradients between them at every scale";
+        else if (!ga.recommended)
+            why += ": " + picked.name() + "'s local variant reaches the crushed regions";
         else
-            why += ": " + picked.name() + "'s dodging-and-burning reaches the crushed regions";
+            why += ", but no operator compresses gradients at every scale: " + picked.name() + "'s local variant is kept";
         r.decisions.push_back({ "gradient", use ? "yes" : "no", why });
         if (use) {
             r.params = grad->defaults();

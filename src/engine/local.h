@@ -46,7 +46,7 @@ LocalReport local_adapt(Image& img, const ToneSetup& t, const Params& p, const I
 // Recommended when range_stops >= kLocalRangeStops and crushed >= kLocalCrushed. Tuned on the
 // built-in sunlit interior and the OpenEXR sample images (docs/local.md lists what it chose on
 // each): 12 stops is where the global curve starts to lose a room's shadows or a window's
-// highlights (Desk 15.0, Tree 13.1, interior 16.8 stops pass; Bonita 11.6, MtTamNorth 10.4 do not);
+// highlights (Desk 15.5, Tree 13.1, interior 16.8 stops pass; Bonita 11.6, MtTamNorth 10.4 do not);
 // 10 % of the frame in the outer codes separates those scenes (12.5 %, 15.5 %, 24 %) from
 // wide-range frames where only a light source or a shadow corner is crushed (StageEnvLatLong:
 // 13.8 stops, 7 %).
@@ -71,8 +71,8 @@ LocalAdvice advise_local(const Image& img, const ToneSetup& t, const ImageStats&
 // regions whose tone dodging-and-burning cannot lift, while the gradient-domain pyramid attenuates
 // the large gradients between them at every scale. Checked against TMQI on the four frames of
 // docs/local.md that call for local adaptation: the rule picks the higher score on each (the
-// interior 21.9 %, Desk 12.4 % and Tree 5.8 % keep dodging-and-burning; the wide-float-range chart,
-// 100 %, goes to gradient compression).
+// interior 25.0 %, Desk 11.9 % and Tree 7.7 % keep dodging-and-burning; the wide-float-range chart,
+// 91.4 %, goes to gradient compression).
 constexpr double kGradientWideCrushed = 0.50;
 struct GradientAdvice {
     bool recommended = false;

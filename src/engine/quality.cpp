@@ -64,7 +64,8 @@ OperatorScore score_recommendation(const Recommendation& rec, const Image& img, 
     pl.display = default_display(pl.tone);
     pl.nthreads = nthreads;
     return score_pipeline(pl, img,
-                          "auto (" + operator_info(pl.tone.op).name() + (pl.tone.local ? " --local" : "")
+                          "auto (" + operator_info(pl.tone.op).name()
+                              + (pl.tone.local && !operator_info(pl.tone.op).spatial_by_default() ? " --local" : "")
                               + (pl.bloom ? " + bloom" : "") + ")");
 }
 

@@ -21,6 +21,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cmath>
+#include <cctype>
 #include <cstdlib>
 #include <cstdio>
 #include <cstring>
@@ -563,14 +564,33 @@ const std::vector<std::string>& rewritten_attributes()
 
 namespace {
 
-// An integer in [lo, hi] after "name:", or nullopt
-std::optional<int> compression_level(const std::string& text, int lo, int hi)
+// A level after "name:": digits only (no sign, space or exponent), then for `fraction` an
+// optional ".digits"; in [lo, hi]. nullopt otherwise.
+std::optional<double> compression_level(const std::string& text, double lo, double hi, bool fraction = false)
 {
-    char* end = nullptr;
-    const long v = std::strtol(text.c_str(), &end, 10);
-    if (text.empty() || end != text.c_str() + text.size() || v < lo || v > hi)
+    size_t k = 0, digits = 0;
+    while (k < text.size() && std::isdigit(static_cast<unsigned char>(text[k])))
+        ++k, ++digits;
+    if (fraction && k < text.size() && text[k] == '.') {
+        size_t f = 0;
+        for (++k; k < text.size() && std::isdigit(static_cast<unsigned char>(text[k])); ++k)
+            ++f;
+        if (f == 0)
+            return std::nullopt;
+    }
+    if (digits == 0 || digits > 9 || k != text.size())
         return std::nullopt;
-    return int(v);
+    const double v = std::strtod(text.c_str(), nullptr);
+    if (v < lo || v > hi)
+        return std::nullopt;
+    return v;
+}
+
+// The format OpenImageIO writes for this path ("openexr", "tiff", "png", "jpeg", ...), "" if none
+std::string output_format(const std::string& path)
+{
+    const auto o = OIIO::ImageOutput::create(path);
+    return o ? std::string(o->format_name()) : std::string();
 }
 
 }  // namespace
@@ -579,49 +599,48 @@ std::string parse_compression(const std::string& value, const std::string& path)
 {
     const size_t colon = value.find(':');
     const std::string name = OIIO::Strutil::lower(value.substr(0, colon));
-    const std::string level = colon == std::string::npos ? "" : value.substr(colon + 1);
-    const std::string e = file_extension(path);
-    if (e == ".tif" || e == ".tiff") {
-        if (colon != std::string::npos || (name != "none" && name != "lzw" && name != "zip"))
+    const bool has_level = colon != std::string::npos;
+    const std::string level = has_level ? value.substr(colon + 1) : "";
+    const std::string format = output_format(path);
+    if (format == "tiff") {
+        if (has_level || (name != "none" && name != "lzw" && name != "zip"))
             throw Error("--compression: '" + value + "' is not a TIFF compression (" + path
                         + "); expected none, lzw or zip");
         return name;
     }
-    if (e == ".png") {
-        if (name == "none" && colon == std::string::npos)
+    if (format == "png") {
+        if (name == "none" && !has_level)
             return "zip:0";
-        const std::optional<int> l = colon == std::string::npos ? std::optional<int>(kPngZipLevel)
-                                                                : compression_level(level, 0, 9);
+        const std::optional<double> l = has_level ? compression_level(level, 0, 9) : std::optional<double>(kPngZipLevel);
         if (name != "zip" || !l)
             throw Error("--compression: '" + value + "' is not a PNG compression (" + path
                         + "); expected none or zip[:LEVEL], LEVEL 0..9 (zlib's level) [zip:"
                         + std::to_string(kPngZipLevel) + "]");
-        return "zip:" + std::to_string(*l);
+        return "zip:" + std::to_string(int(*l));
     }
-    if (e == ".jpg" || e == ".jpeg") {
-        const std::optional<int> q = colon == std::string::npos ? std::nullopt : compression_level(level, 1, 100);
+    if (format == "jpeg") {
+        const std::optional<double> q = has_level ? compression_level(level, 1, 100) : std::nullopt;
         if (name != "jpeg" || !q)
             throw Error("--compression: '" + value + "' is not a JPEG compression (" + path
                         + "); expected jpeg:QUALITY, QUALITY 1..100");
-        return "jpeg:" + std::to_string(*q);
+        return "jpeg:" + std::to_string(int(*q));
     }
-    if (e != ".exr")
+    if (format != "openexr")
         throw Error("--compression: " + path + ": this format has no compression to choose; EXR, TIFF, PNG and JPEG do");
     static const char* names[] = { "none", "rle", "zips", "zip", "piz", "pxr24", "b44", "b44a", "dwaa", "dwab" };
     const bool known = std::any_of(std::begin(names), std::end(names), [&](const char* n) { return name == n; });
-    const bool levelled = name == "zip" || name == "zips" || name == "dwaa" || name == "dwab";
-    bool level_ok = colon == std::string::npos;
-    if (!level_ok && levelled) {
-        char* end = nullptr;
-        const double v = std::strtod(level.c_str(), &end);
-        level_ok = !level.empty() && end == level.c_str() + level.size() && std::isfinite(v) && v >= 0
-                   && (name.rfind("zip", 0) == 0 ? v <= 9 && std::floor(v) == v : v <= 1e6);
-    }
-    if (!known || !level_ok)
+    const bool zip = name == "zip" || name == "zips", dwa = name == "dwaa" || name == "dwab";
+    std::optional<double> l;
+    if (has_level && zip)
+        l = compression_level(level, 1, 9);
+    else if (has_level && dwa)
+        l = compression_level(level, 0, 1e6, true);
+    if (!known || (has_level && !l))
         throw Error("--compression: '" + value
                     + "' is not an EXR compression; expected none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa or "
                       "dwab, with :LEVEL for zip and zips (1..9) or dwaa and dwab (e.g. dwaa:45)");
-    return name + (colon == std::string::npos ? "" : value.substr(colon));
+    // Canonical: the name in lower case, the level as written (digits, checked above)
+    return name + (has_level ? ":" + level : "");
 }
 
 namespace {

@@ -86,10 +86,12 @@ public:
         so.percentiles = o.key_auto || o.white_mode == WhiteMode::Auto;
     }
     bool has_local() const override { return true; }
-    // The widest surround of sec. 3.2: V2 at the last scale, sigma = alpha_2 1.6^(n-1) px
+    // The widest surround of sec. 3.2, V2 at the last scale: eq. 5's exp(-r^2/(alpha s)^2) has the
+    // standard deviation alpha s / sqrt 2, so 4 sigma = 4 alpha_2 1.6^(n-1) / sqrt 2 = 1.6^n px
     double local_reach_px(const Params& p, int) const override
     {
-        return kGaussianReachSigmas * kLocalAlpha2 * std::pow(kLocalScaleRatio, p.own<ReinhardOptions>().local_scales - 1);
+        return kGaussianReachSigmas * kLocalAlpha2 * std::pow(kLocalScaleRatio, p.own<ReinhardOptions>().local_scales - 1)
+               / std::sqrt(2.0);
     }
     // Dodging-and-burning on the scaled luminance L = s Y of eq. 2, with the key a = s L~w
     double local_luminance_scale(const ToneSetup& t) const override { return t.scale; }
