@@ -18,6 +18,7 @@ fi
 echo "| image | operator | p1..p99 (stops) | crushed by the global curve | crushed in cells of the local reach | local | gradient |"
 echo "|---|---|---|---|---|---|---|"
 local_files=()
+local_chose=()
 for f in "${files[@]}"; do
   name="${f#"$shared"/}"
   [ "$f" = "$tmp/sunlit_interior.exr" ] && name="built-in sunlit_interior (640x480)"
@@ -35,17 +36,18 @@ print("| %s | %s | %.1f | %s | %s | %s | %s |" % (sys.argv[1], r["operator"], j.
       d["local"]["value"] if "local" in d else "-", d["gradient"]["value"] if "gradient" in d else "-"))
 ' "$name" "$out")"
   echo "$row"
-  case "$row" in *"| yes | "*) local_files+=("$f");; esac
+  # The operator the rules chose is the row's second column
+  case "$row" in *"| yes | "*) local_files+=("$f"); local_chose+=("$(cut -d'|' -f3 <<<"$row" | tr -d ' ')");; esac
 done
 echo
 echo "| image (local adaptation called for) | TMQI Q (S, N), reinhard --local | TMQI Q (S, N), fattal | the rule chose |"
 echo "|---|---|---|---|"
 q() { "$cli" score "$1" "$2" --json 2>/dev/null | python3 -c 'import json,sys; j = json.load(sys.stdin); print("%.4f (%.3f, %.3f)" % (j["tmqi"], j["structural_fidelity"], j["naturalness"]))'; }
-for f in "${local_files[@]}"; do
+for i in "${!local_files[@]}"; do
+  f="${local_files[$i]}"
   name="${f#"$shared"/}"
   [ "$f" = "$tmp/sunlit_interior.exr" ] && name="built-in sunlit_interior (640x480)"
   "$cli" apply "$f" -o "$tmp/r.png" --operator reinhard --local >/dev/null 2>&1
   "$cli" apply "$f" -o "$tmp/f.png" --operator fattal >/dev/null 2>&1
-  chose="$("$cli" analyze --json "$f" 2>/dev/null | python3 -c 'import json,sys; print(json.load(sys.stdin)["recommendation"]["operator"])')"
-  echo "| $name | $(q "$f" "$tmp/r.png") | $(q "$f" "$tmp/f.png") | $chose |"
+  echo "| $name | $(q "$f" "$tmp/r.png") | $(q "$f" "$tmp/f.png") | ${local_chose[$i]} |"
 done

@@ -32,9 +32,10 @@ int apply_shot(const Args& a, const FramePattern& pattern)
         refuse_for_sequence(a, { "--temporal", "--adapt-up", "--adapt-down", "--cut-threshold", "--cuts", "--fps" },
                             "not with --plan (the plan holds the temporal model's result)");
     const Shot shot = resolve_shot(a, pattern);
-    if (const std::string d = depth_problem(frame_path(*out_pattern, shot.frames.front()), o.depth); !d.empty())
+    const std::string first_out = frame_path(*out_pattern, shot.frames.front());
+    if (const std::string d = depth_problem(first_out, o.depth); !d.empty())
         throw UsageError(d);
-    const WriteOptions frame_write = write_options(a, o.depth, frame_path(*out_pattern, shot.frames.front()));
+    const WriteOptions frame_write = write_options(a, o.depth, first_out);
     Pipeline pl;
     pl.tone = o.params;
     pl.display = o.display;

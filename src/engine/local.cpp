@@ -11,8 +11,25 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace otm {
+
+namespace {
+
+// A pixel's luminance under the input policy: negative channels count as 0; nullopt for a
+// non-finite pixel, which is counted out, never summed
+std::optional<double> pixel_luminance(const float* c, const Vec3& wt)
+{
+    if (!(std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2])))
+        return std::nullopt;
+    return wt[0] * std::max(0.0f, c[0]) + wt[1] * std::max(0.0f, c[1]) + wt[2] * std::max(0.0f, c[2]);
+}
+
+// The outer band of sRGB display codes an encoded value falls in: -1 bottom, +1 top, 0 neither
+int code_band(double code) { return code < kLocalCodeBand ? -1 : code > 1.0 - kLocalCodeBand ? 1 : 0; }
+
+}  // namespace
 
 // ---- The pipeline step ---------------------------------------------------------------------
 
@@ -34,12 +51,9 @@ LocalReport local_adapt(Image& img, const ToneSetup& t, const Params& p, const I
     std::vector<uint8_t> finite(n);
     OIIO::parallel_for_range(int64_t(0), int64_t(n), [&](int64_t i0, int64_t i1) {
         for (int64_t i = i0; i < i1; ++i) {
-            const float* c = img.pixel(size_t(i));
-            const bool ok = std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2]);
-            finite[size_t(i)] = ok;
-            Y[size_t(i)] = ok ? ys * (wt[0] * std::max(0.0f, c[0]) + wt[1] * std::max(0.0f, c[1])
-                                      + wt[2] * std::max(0.0f, c[2]))
-                              : 0.0;
+            const std::optional<double> y = pixel_luminance(img.pixel(size_t(i)), wt);
+            finite[size_t(i)] = y.has_value();
+            Y[size_t(i)] = y ? ys * *y : 0.0;
         }
     }, par(nthreads));
     // The local display luminance Ld per pixel
@@ -80,16 +94,13 @@ LocalAdvice advise_local(const Image& img, const ToneSetup& t, const ImageStats&
     OIIO::parallel_for(int64_t(0), nb, [&](int64_t b) {
         const size_t i0 = n * size_t(b) / size_t(nb), i1 = n * size_t(b + 1) / size_t(nb);
         for (size_t i = i0; i < i1; ++i) {
-            const float* c = img.pixel(i);
-            if (!(std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2])))
+            const std::optional<double> Y = pixel_luminance(img.pixel(i), wt);
+            if (!Y)
                 continue;
-            const double Y = wt[0] * std::max(0.0f, c[0]) + wt[1] * std::max(0.0f, c[1]) + wt[2] * std::max(0.0f, c[2]);
-            const double code = srgb_encode(t.curve(t.scale * Y));
+            const int band = code_band(srgb_encode(t.curve(t.scale * *Y)));
             ++cnt[size_t(b)];
-            if (code < kLocalCodeBand)
-                ++lo[size_t(b)];
-            else if (code > 1.0 - kLocalCodeBand)
-                ++hi[size_t(b)];
+            lo[size_t(b)] += band < 0;
+            hi[size_t(b)] += band > 0;
         }
     }, par(nthreads));
     uint64_t L = 0, H = 0, N = 0;
@@ -130,10 +141,10 @@ GradientAdvice advise_gradient(const Image& img, const ToneSetup& t, double reac
         const int y1 = std::min(h, int(cy + 1) * B);
         for (int y = int(cy) * B; y < y1; ++y)
             for (int x = 0; x < w; ++x) {
-                const float* c = img.pixel(size_t(y) * size_t(w) + size_t(x));
-                if (!(std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2])))
+                const std::optional<double> Y = pixel_luminance(img.pixel(size_t(y) * size_t(w) + size_t(x)), wt);
+                if (!Y)
                     continue;
-                cs[x / B] += wt[0] * std::max(0.0f, c[0]) + wt[1] * std::max(0.0f, c[1]) + wt[2] * std::max(0.0f, c[2]);
+                cs[x / B] += *Y;
                 ++cc[x / B];
             }
     }, par(nthreads));
@@ -142,12 +153,10 @@ GradientAdvice advise_gradient(const Image& img, const ToneSetup& t, double reac
     for (size_t i = 0; i < sum.size(); ++i) {
         if (cnt[i] == 0)
             continue;
-        const double code = srgb_encode(t.curve(t.scale * (sum[i] / double(cnt[i]))));
+        const int band = code_band(srgb_encode(t.curve(t.scale * (sum[i] / double(cnt[i])))));
         N += cnt[i];
-        if (code < kLocalCodeBand)
-            L += cnt[i];
-        else if (code > 1.0 - kLocalCodeBand)
-            H += cnt[i];
+        L += band < 0 ? cnt[i] : 0;
+        H += band > 0 ? cnt[i] : 0;
     }
     if (N > 0) {
         a.wide_crushed_low = double(L) / double(N);

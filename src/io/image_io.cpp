@@ -593,15 +593,13 @@ std::string output_format(const std::string& path)
     return o ? std::string(o->format_name()) : std::string();
 }
 
-}  // namespace
-
-std::string parse_compression(const std::string& value, const std::string& path)
+// parse_compression for an output of OpenImageIO's `format` (path names it in errors)
+std::string parse_compression_for(const std::string& value, const std::string& format, const std::string& path)
 {
     const size_t colon = value.find(':');
     const std::string name = OIIO::Strutil::lower(value.substr(0, colon));
     const bool has_level = colon != std::string::npos;
     const std::string level = has_level ? value.substr(colon + 1) : "";
-    const std::string format = output_format(path);
     if (format == "tiff") {
         if (has_level || (name != "none" && name != "lzw" && name != "zip"))
             throw Error("--compression: '" + value + "' is not a TIFF compression (" + path
@@ -641,6 +639,13 @@ std::string parse_compression(const std::string& value, const std::string& path)
                       "dwab, with :LEVEL for zip and zips (1..9) or dwaa and dwab (e.g. dwaa:45)");
     // Canonical: the name in lower case, the level as written (digits, checked above)
     return name + (has_level ? ":" + level : "");
+}
+
+}  // namespace
+
+std::string parse_compression(const std::string& value, const std::string& path)
+{
+    return parse_compression_for(value, output_format(path), path);
 }
 
 namespace {
@@ -881,14 +886,14 @@ OutputPlan plan_output(const std::string& path, const Image& img, const WriteOpt
             spec.z_channel = int(k);
     }
     // The format's compression, checked for this path's format (the CLI checked it before the work)
-    const std::string comp = opt.compression.empty() ? std::string() : parse_compression(opt.compression, path);
+    const std::string comp = opt.compression.empty() ? std::string() : parse_compression_for(opt.compression, format, path);
     if ((format == "tiff" || format == "jpeg") && !comp.empty())
         spec.attribute("compression", comp);
     if (format == "png")  // "zip:N"
         spec.attribute("png:compressionLevel", comp.empty() ? kPngZipLevel : std::atoi(comp.c_str() + 4));
     if (exr) {
-        if (!opt.compression.empty())
-            spec.attribute("compression", opt.compression);
+        if (!comp.empty())
+            spec.attribute("compression", comp);
         else if (!L || spec.get_string_attribute("compression").empty())
             spec.attribute("compression", "zip");
         if (opt.chromaticities) {
