@@ -29,7 +29,7 @@ echo "== the shot: $work/shot.####.pfm" >&2
 echo "== ocio-tonemap: analyze once, plan per mode (Reinhard key 0.18, defaults)" >&2
 "$cli" -q analyze shot.####.pfm --stats-dir stats
 stops() {  # PLAN KEY: one value per frame
-  "$py" -c 'import json,sys; [print(repr(f[sys.argv[2]]["exposure_stops"])) for f in json.load(open(sys.argv[1]))["frames"]]' "$1" "$2"
+  "$py" -c 'import json,sys; [print(repr(f[sys.argv[2]]["scale_stops"])) for f in json.load(open(sys.argv[1]))["frames"]]' "$1" "$2"
 }
 for mode in none causal centered; do
   "$cli" -q plan stats -o "plan-$mode.json" --temporal "$mode"

@@ -363,15 +363,15 @@ TEST_F(BadInput, ShotFilesAreCheckedLikeImages)
     const std::string v99 = forged("v99.json", [](nlohmann::json& j) { j["version"] = 99; });
     const std::string twice = forged("twice.json", [](nlohmann::json& j) { j["frames"][1]["frame"] = 1; });
     const std::string wide = forged("wide.json", [](nlohmann::json& j) { j["frames"][0]["frame"] = 4294967299ULL; });
-    const std::string dark = forged("dark.json", [](nlohmann::json& j) { j["frames"][1]["planned"]["exposure_stops"] = -200; });
-    const std::string huge = forged("huge.json", [](nlohmann::json& j) { j["frames"][0]["planned"]["exposure_stops"] = 1e308; });
+    const std::string dark = forged("dark.json", [](nlohmann::json& j) { j["frames"][1]["planned"]["scale_stops"] = -200; });
+    const std::string huge = forged("huge.json", [](nlohmann::json& j) { j["frames"][0]["planned"]["scale_stops"] = 1e308; });
     // A stats folder whose frame is a FIFO; one whose look exposure is 1e308
     fs::create_directories(dir + "/fifo_stats");
     ASSERT_EQ(::mkfifo((dir + "/fifo_stats/frame_1.json").c_str(), 0644), 0);
     fs::create_directories(dir + "/bad_stats");
     for (int f = 1; f <= 2; ++f) {
         nlohmann::json j = nlohmann::json::parse(slurp(dir + "/stats/frame_" + std::to_string(f) + ".json"));
-        j["looks"]["Normalize"]["exposure_stops"] = f == 2 ? 1e308 : 0.0;
+        j["looks"]["Normalize"]["scale_stops"] = f == 2 ? 1e308 : 0.0;
         spit(dir + "/bad_stats/frame_" + std::to_string(f) + ".json", j.dump());
     }
     // Frame 10 of the shot, which frame 1's output of -o seq.%d0.exr would replace
@@ -404,20 +404,20 @@ TEST_F(BadInput, ShotFilesAreCheckedLikeImages)
         { "missing --plan", "apply " + seq + " --plan " + quote(dir + "/none.json") + o,
           "ocio-tonemap: --plan: " + dir + "/none.json: no such file", "" },
         { "plan of another version", "apply " + seq + " --plan " + quote(v99) + o,
-          "ocio-tonemap: --plan: " + v99 + ": version 99; expected 1 (a file of another ocio-tonemap version?)", v99 },
+          "ocio-tonemap: --plan: " + v99 + ": version 99; expected 1 to 2 (a file of another ocio-tonemap version?)", v99 },
         { "frame planned twice", "apply " + seq + " --plan " + quote(twice) + o,
           "ocio-tonemap: --plan: " + twice + ": frame 1 is planned twice", twice },
         { "frame beyond int", "apply " + seq + " --plan " + quote(wide) + o,
           "has no frame number in -2147483647..2147483647", wide },
         { "planned -200 stops", "apply " + seq + " --plan " + quote(dark) + o, "ocio-tonemap: --plan: " + dark
-          + ": frame 2: exposure_stops: -200 is out of range; expected -128 <= value <= 128, or null", dark },
+          + ": frame 2: scale_stops: -200 is out of range; expected -128 <= value <= 128, or null", dark },
         { "planned 1e308 stops", "apply " + seq + " --plan " + quote(huge) + o, "ocio-tonemap: --plan: " + huge
-          + ": frame 1: exposure_stops: 1e+308 is out of range; expected -128 <= value <= 128, or null", huge },
+          + ": frame 1: scale_stops: 1e+308 is out of range; expected -128 <= value <= 128, or null", huge },
         { "FIFO in the stats folder", "plan " + quote(dir + "/fifo_stats") + " -o " + quote(out_dir + "/p.json"),
           "ocio-tonemap: " + dir + "/fifo_stats: " + dir
           + "/fifo_stats/frame_1.json: is a FIFO (named pipe), not a regular file; expected an ocio-tonemap-frame-stats file", "" },
         { "look exposure 1e308 in a stats file", "plan " + quote(dir + "/bad_stats") + " -o " + quote(out_dir + "/p.json"),
-          "ocio-tonemap: " + dir + "/bad_stats/frame_2.json: looks: Normalize: exposure_stops: 1e+308 is out of range", "" },
+          "ocio-tonemap: " + dir + "/bad_stats/frame_2.json: looks: Normalize: scale_stops: 1e+308 is out of range", "" },
         { "plan --write-grades with a look the config lacks",
           "plan " + quote(dir + "/alien_stats") + " -o " + quote(out_dir + "/p.json") + " --write-grades "
               + quote(out_dir + "/grades") + cfg,

@@ -153,10 +153,12 @@ TEST(Cli, AnalyzeJsonHasTheContractKeys)
     // the scale; normalisation's is 1 / p99.9 (its viewer exposure adds to a neutral scale of 1)
     ASSERT_TRUE(j.contains("looks") && j["looks"].is_object()) << r.output;
     ASSERT_TRUE(j["looks"].contains("Normalize")) << j["looks"].dump();
-    for (const char* k : { "exposure_stops", "scale", "grade_exposure_stops", "grade_file" })
+    for (const char* k : { "viewer_exposure_stops", "scale_stops", "scale", "neutral_scale_stops", "grade_file" })
         EXPECT_TRUE(j["looks"]["Normalize"].contains(k)) << k;
     EXPECT_NEAR(j["looks"]["Normalize"]["scale"].get<double>(), 1.0 / s.p999, 1e-9 / s.p999);
-    EXPECT_NEAR(j["looks"]["Normalize"]["exposure_stops"].get<double>(), -std::log2(s.p999), 1e-9);
+    EXPECT_NEAR(j["looks"]["Normalize"]["viewer_exposure_stops"].get<double>(), -std::log2(s.p999), 1e-9);
+    EXPECT_NEAR(j["looks"]["Normalize"]["scale_stops"].get<double>(), -std::log2(s.p999), 1e-9);
+    EXPECT_EQ(j["looks"]["Normalize"]["neutral_scale_stops"].get<double>(), 0.0);
     
     ASSERT_TRUE(j.contains("file"));  // the file's layout (windows, channels, parts)
     EXPECT_EQ(j["file"]["data_window"], json({ 0, 0, j["width"].get<int>(), j["height"].get<int>() }));
@@ -273,9 +275,9 @@ TEST(Cli, AnalyzeLookGivesTheLooksExposure)
         ASSERT_EQ(r.code, 0) << r.output;
         const json j = json::parse(r.output)["look"];
         EXPECT_EQ(j["name"], look);
-        EXPECT_NEAR(j["look_exposure_stops"].get<double>(), stops, 1e-12) << look;
+        EXPECT_NEAR(j["scale_stops"].get<double>(), stops, 1e-12) << look;
         // The value to set on the dynamic property: the look's minus the neutral grade's
-        EXPECT_NEAR(j["exposure_stops"].get<double>(), stops - j["grade_exposure_stops"].get<double>(), 1e-12) << look;
+        EXPECT_NEAR(j["viewer_exposure_stops"].get<double>(), stops - j["grade_scale_stops"].get<double>(), 1e-12) << look;
         EXPECT_EQ(j["stats"]["log_average"].get<double>(), s.log_average) << look;
     }
     const RunResult bad = run(quote(cli()) + " analyze " + quote(file) + " --look 'Not ours'");

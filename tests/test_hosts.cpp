@@ -151,16 +151,17 @@ TEST(Grades, WriteGradesHoldTheMeasuredScale)
         const LookDef& l = find_look(name);
         ASSERT_TRUE(j["looks"].contains(name)) << name;
         const nlohmann::json& e = j["looks"][name];
-        const double grade = e["grade_exposure_stops"].get<double>();
+        const double grade = e["scale_stops"].get<double>();
         EXPECT_NEAR(std::exp2(grade), e["scale"].get<double>(), 1e-9 * e["scale"].get<double>());
         // The viewer exposure adds to the neutral grade: the two give the measured scale
-        EXPECT_NEAR(e["exposure_stops"].get<double>() + look_default_exposure(l), grade, 1e-9) << name;
+        EXPECT_NEAR(e["viewer_exposure_stops"].get<double>() + look_default_exposure(l), grade, 1e-9) << name;
+        EXPECT_NEAR(e["neutral_scale_stops"].get<double>(), look_default_exposure(l), 1e-12) << name;
         if (l.params.op == "reinhard") {
             // s = a / L~w (Reinhard 2002 eq. 2), viewer exposure log2(0.18 / L~w) for every key
             nlohmann::json tags;  // the look's own options, as its tag in the config carries them
             l.op().params_to_json(l.params, tags);
             EXPECT_NEAR(grade, std::log2(tags["key"].get<double>() / lavg), 2e-6) << name;
-            EXPECT_NEAR(e["exposure_stops"].get<double>(), std::log2(0.18 / lavg), 2e-6) << name;
+            EXPECT_NEAR(e["viewer_exposure_stops"].get<double>(), std::log2(0.18 / lavg), 2e-6) << name;
         }
         // The file, through OCIO: 1.0 comes out as 2^grade
         const fs::path file = fs::path(grades) / grade_file(l);
@@ -333,7 +334,7 @@ TEST(Plugin, MeasurementReplacesTheGradeInEffect)
         << r.output;
 }
 
-// Blender 3.4's view exposure, set to analyze's exposure_stops, reproduces the plugin's result
+// Blender 3.4's view exposure, set to analyze's viewer_exposure_stops, reproduces the plugin's result
 // through view "Photographic key 0.18"; so do the grade files with exposure 0
 TEST(Hosts, BlenderViewExposureAndGradesMatchThePlugin)
 {
@@ -343,7 +344,7 @@ TEST(Hosts, BlenderViewExposureAndGradesMatchThePlugin)
     write_exr(in, make_scene("sunlit_interior", 96, 64), PixelDepth::Float);
     const std::string look = names::kLandingView;
     const nlohmann::json j = analyze_json(in, "--write-grades " + quote(grades));
-    const double stops = j["looks"][look]["exposure_stops"].get<double>();
+    const double stops = j["looks"][look]["viewer_exposure_stops"].get<double>();
     ASSERT_GT(std::fabs(stops), 0.25);
     const std::string ref = dir + "/cli.png";
     cli_apply(in, look, ref);
@@ -391,7 +392,7 @@ TEST(Hosts, BlenderFileSavedWithBlendersConfigFindsOurNames)
 }
 
 // ociodisplay under Xvfb: its exposure control (Ctrl+Up, +1/4 stop) set to analyze's
-// exposure_stops gives the plugin's result, and so do the grade files (OTM_GRADES) at exposure 0.
+// viewer_exposure_stops gives the plugin's result, and so do the grade files (OTM_GRADES) at exposure 0.
 // Its control moves in quarter stops, so the scene
 // is scaled until its exposure is exactly 2 stops (8 presses).
 TEST(Hosts, OciodisplayExposureMatchesThePlugin)
@@ -414,7 +415,7 @@ TEST(Hosts, OciodisplayExposureMatchesThePlugin)
             scene.pixel(i)[c] = float(scene.pixel(i)[c] * lo);
     write_exr(in, scene, PixelDepth::Float);
     const nlohmann::json j = analyze_json(in);
-    const double stops = j["looks"][names::kLandingView]["exposure_stops"].get<double>();
+    const double stops = j["looks"][names::kLandingView]["viewer_exposure_stops"].get<double>();
     ASSERT_NEAR(stops, 2.0, 1e-4);
     const RunResult r = run(clean("bash " + quote(source_dir() + "/scripts/ociodisplay_shot.sh") + " " + quote(in) + " "
                                   + quote(shot) + " " + quote(names::kLandingView) + " 8"));

@@ -202,7 +202,7 @@ TEST(Plate, AttributesWindowsChannelsTypeAndCompressionSurviveApply)
     const double la = so[0].get_float_attribute("ocio-tonemap:log_average");
     const double scale = so[0].get_float_attribute("ocio-tonemap:scale");
     EXPECT_NEAR(scale, 0.18 / la, 1e-6 * scale);  // Reinhard 2002, eq. 2: s = a / L_w
-    EXPECT_NEAR(so[0].get_float_attribute("ocio-tonemap:exposure_stops"), std::log2(scale), 1e-6);
+    EXPECT_NEAR(so[0].get_float_attribute("ocio-tonemap:scale_stops"), std::log2(scale), 1e-6);
 }
 
 TEST(Plate, PassThroughChannelsBitExactAndColorMatchesPlainFile)

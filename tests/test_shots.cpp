@@ -169,10 +169,10 @@ TEST(Shots, CausalFollowsTheFormulaAndCutsRestart)
                             "--adapt-up 0.5 --adapt-down 0.25 -o " + quote(d + "/out.%d.exr"));
     ASSERT_EQ(r.code, 0) << r.output;
     const double k = 1 - std::exp(-1.0 / 6);
-    EXPECT_NEAR(attr(d + "/out.3.exr", "ocio-tonemap:exposure_stops"), target(0.18), kTol);
-    EXPECT_NEAR(attr(d + "/out.4.exr", "ocio-tonemap:exposure_stops"), target(0.18) + (target(0.09) - target(0.18)) * k,
+    EXPECT_NEAR(attr(d + "/out.3.exr", "ocio-tonemap:scale_stops"), target(0.18), kTol);
+    EXPECT_NEAR(attr(d + "/out.4.exr", "ocio-tonemap:scale_stops"), target(0.18) + (target(0.09) - target(0.18)) * k,
                 kTol);
-    EXPECT_NEAR(attr(d + "/out.5.exr", "ocio-tonemap:exposure_stops"), target(1.44), kTol);  // the cut: no fade
+    EXPECT_NEAR(attr(d + "/out.5.exr", "ocio-tonemap:scale_stops"), target(1.44), kTol);  // the cut: no fade
 }
 
 // A frame whose every pixel is NaN (or Inf) carries no measurement (docs/shots.md): its target is
@@ -187,7 +187,7 @@ TEST(Shots, AFrameWithoutFinitePixelsCarriesNoMeasurement)
     RunResult r = run(cli() + " analyze " + quote(d + "/in.%d.exr") + " --frames 1-3 --stats-dir " + quote(d + "/stats"));
     ASSERT_EQ(r.code, 0) << r.output;
     const nlohmann::json f2 = read_json(d + "/stats/frame_2.json");
-    EXPECT_TRUE(f2["target"]["exposure_stops"].is_null()) << f2["target"].dump();
+    EXPECT_TRUE(f2["target"]["scale_stops"].is_null()) << f2["target"].dump();
     EXPECT_EQ(f2["stats"]["nan_count"].get<uint64_t>(), 16u * 9u);
     r = run(cli() + " plan " + quote(d + "/stats") + " -o " + quote(d + "/plan.json") + " --temporal causal");
     ASSERT_EQ(r.code, 0) << r.output;
@@ -196,10 +196,10 @@ TEST(Shots, AFrameWithoutFinitePixelsCarriesNoMeasurement)
     EXPECT_TRUE(plan["frames"][0]["cut"].get<bool>());
     EXPECT_FALSE(plan["frames"][1]["cut"].get<bool>());
     EXPECT_FALSE(plan["frames"][2]["cut"].get<bool>());
-    EXPECT_NEAR(plan["frames"][1]["planned"]["exposure_stops"].get<double>(), target(0.18), kTol);
+    EXPECT_NEAR(plan["frames"][1]["planned"]["scale_stops"].get<double>(), target(0.18), kTol);
     // Frame 3 is one stop darker than 1 (the exposure rises: 1 s)
     const double k = 1 - std::exp(-1.0 / 24);
-    EXPECT_NEAR(plan["frames"][2]["planned"]["exposure_stops"].get<double>(),
+    EXPECT_NEAR(plan["frames"][2]["planned"]["scale_stops"].get<double>(),
                 target(0.18) + (target(0.09) - target(0.18)) * k, kTol);
 }
 
@@ -221,7 +221,7 @@ TEST(Shots, FpsFromTheFile)
     ASSERT_EQ(run(cli() + " apply " + quote(d + "/in.%d.exr") + " --temporal causal --adapt-up 1 -o "
                   + quote(d + "/out.%d.exr")).code, 0);
     const double k = 1 - std::exp(-1.0 / 48);
-    EXPECT_NEAR(attr(d + "/out.2.exr", "ocio-tonemap:exposure_stops"), target(0.18) + (target(0.09) - target(0.18)) * k,
+    EXPECT_NEAR(attr(d + "/out.2.exr", "ocio-tonemap:scale_stops"), target(0.18) + (target(0.09) - target(0.18)) * k,
                 kTol);
 }
 
@@ -262,8 +262,8 @@ TEST(Shots, ChunkedFarmRunIsBitIdenticalToTheSingleRun)
         EXPECT_EQ(pixels(d + "/farm." + n + ".exr"), pixels(d + "/one." + n + ".exr")) << f;
         const auto& e = plan["frames"][size_t(f - 1001)];
         EXPECT_EQ(e["cut"].get<bool>(), f == 1001 || f == 1009) << f;
-        EXPECT_NEAR(attr(d + "/farm." + n + ".exr", "ocio-tonemap:exposure_stops"),
-                    e["planned"]["exposure_stops"].get<double>(), kAttrTol);
+        EXPECT_NEAR(attr(d + "/farm." + n + ".exr", "ocio-tonemap:scale_stops"),
+                    e["planned"]["scale_stops"].get<double>(), kAttrTol);
     }
     // One grade folder per frame: each grade is a look's planned exposure
     for (int i : { 0, 8, 11 }) {
@@ -274,7 +274,7 @@ TEST(Shots, ChunkedFarmRunIsBitIdenticalToTheSingleRun)
             const double x = read_grade_exposure(e.path().string());
             bool found = false;
             for (const auto& v : looks)
-                found = found || (v.is_number() && std::fabs(v.get<double>() - x) < kTol);
+                found = found || (v["scale_stops"].is_number() && std::fabs(v["scale_stops"].get<double>() - x) < kTol);
             EXPECT_TRUE(found) << e.path();
             ++n;
         }
@@ -309,7 +309,49 @@ TEST(Shots, ChunkedFarmRunIsBitIdenticalToTheSingleRun)
     ASSERT_EQ(r.code, 0) << r.output;
     const nlohmann::json plan2 = read_json(d + "/plan2.json");
     for (size_t i = 0; i < 4; ++i)
-        EXPECT_EQ(plan2["frames"][i]["planned"]["exposure_stops"], plan["frames"][8 + i]["planned"]["exposure_stops"]);
+        EXPECT_EQ(plan2["frames"][i]["planned"]["scale_stops"], plan["frames"][8 + i]["planned"]["scale_stops"]);
+    // 0.2's files (version 1, where log2 of the scale was "exposure_stops") still read: a version-1
+    // plan renders the frames bit-identically, and version-1 stats plan the same shot
+    auto to_v1 = [](nlohmann::json j) {
+        j["version"] = 1;
+        auto old_key = [](nlohmann::json& o) {
+            o["exposure_stops"] = o["scale_stops"];
+            o.erase("scale_stops");
+        };
+        for (auto& e : j["frames"]) {
+            old_key(e["planned"]);
+            old_key(e["target"]);
+            for (auto& [name, v] : e["looks"].items())
+                v = v["scale_stops"];
+        }
+        return j;
+    };
+    {
+        std::ofstream(d + "/plan_v1.json") << to_v1(plan).dump(2);
+        r = run(cli() + " apply " + seq + " --frames 1009-1012 --key 0.25 --plan " + quote(d + "/plan_v1.json") + " -o "
+                + quote(d + "/v1.####.exr"));
+        ASSERT_EQ(r.code, 0) << r.output;
+        for (int f = 1009; f <= 1012; ++f)
+            EXPECT_EQ(pixels(d + "/v1." + std::to_string(f) + ".exr"), pixels(d + "/one." + std::to_string(f) + ".exr")) << f;
+        fs::create_directories(d + "/stats_v1");
+        for (int f = 1009; f <= 1012; ++f) {
+            nlohmann::json j = read_json(d + "/stats2/frame_" + std::to_string(f) + ".json");
+            j["version"] = 1;
+            j["target"]["exposure_stops"] = j["target"]["scale_stops"];
+            j["target"].erase("scale_stops");
+            for (auto& [name, v] : j["looks"].items()) {
+                v["exposure_stops"] = v["scale_stops"];
+                v.erase("scale_stops");
+            }
+            std::ofstream(d + "/stats_v1/frame_" + std::to_string(f) + ".json") << j.dump(2);
+        }
+        r = run(cli() + " plan " + quote(d + "/stats_v1") + " -o " + quote(d + "/plan_from_v1.json") + " --temporal centered "
+                "--adapt-up 0.2 --adapt-down 0.1");
+        ASSERT_EQ(r.code, 0) << r.output;
+        const nlohmann::json p1 = read_json(d + "/plan_from_v1.json");
+        EXPECT_EQ(p1["version"], 2);
+        EXPECT_EQ(p1["frames"], plan2["frames"]);
+    }
     // A plan made for other options is refused, naming both
     r = run(cli() + " apply " + seq + " --frames 1001-1002 --key 0.18 --plan " + quote(d + "/plan.json") + " -o "
             + quote(d + "/bad.####.exr"));

@@ -242,14 +242,14 @@ TEST(Temporal, CurvesSmoothNodeByNode)
 
 TEST(Temporal, TargetJsonCarriesAnyValue)
 {
-    // The frame-stats files' target: exposure_stops, then each value by its key, NaN as null
+    // The frame-stats files' target: scale_stops, then each value by its key, NaN as null
     Target t;
     t.exposure = 1.5;
     t.values.set("white_stops", kNan);
     t.values.set("la_stops", -3.25);
     t.values.set_curve("nodes", { 0.25, kNan, 3 });
     const nlohmann::ordered_json j = target_json(t);
-    EXPECT_EQ(j.dump(), R"({"exposure_stops":1.5,"white_stops":null,"la_stops":-3.25,"nodes":[0.25,null,3.0]})");
+    EXPECT_EQ(j.dump(), R"({"scale_stops":1.5,"white_stops":null,"la_stops":-3.25,"nodes":[0.25,null,3.0]})");
     const Target r = target_from_json(nlohmann::json::parse(j.dump()), "f.json");
     EXPECT_EQ(r.exposure, 1.5);
     EXPECT_TRUE(std::isnan(r.values.scalar("white_stops")));
@@ -262,7 +262,7 @@ TEST(Temporal, TargetJsonCarriesAnyValue)
     EXPECT_TRUE(std::isnan(n->nodes[1]));
     EXPECT_EQ(n->nodes[2], 3.0);
     try {
-        target_from_json(nlohmann::json::parse(R"({"exposure_stops":0,"lwmax_stops":"x"})"), "f.json");
+        target_from_json(nlohmann::json::parse(R"({"scale_stops":0,"lwmax_stops":"x"})"), "f.json");
         FAIL() << "no error";
     } catch (const Error& e) {
         EXPECT_STREQ(e.what(), "f.json: lwmax_stops is not a number, null or an array of them");

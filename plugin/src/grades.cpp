@@ -4,6 +4,7 @@
 #include "naming.h"
 #include "operators/registry.h"
 #include "engine/stats_json.h"
+#include "engine/temporal.h"
 #include "fs/input_file.h"
 #include "fs/output_file.h"
 #include "util/format.h"
@@ -61,7 +62,7 @@ OCIO::GroupTransformRcPtr grade_transform(const LookDef& look, double exposure, 
         add("Look", look.name);
         add("Operator", look.op().name());
         add("Scale", fmt_full(m->adaptation.setup.scale));
-        add("ExposureStops", fmt_full(m->adaptation.exposure));
+        add("ScaleStops", fmt_full(m->adaptation.exposure));
         add("ViewerExposureStops", fmt_full(m->viewer_exposure()));
         add("LogAverage", fmt_full(s.log_average));
         add("Delta", fmt_full(s.delta));
@@ -236,14 +237,14 @@ nlohmann::ordered_json look_measurement_json(const LookDef& look, const plugin::
     j["operator"] = look.op().name();
     j["adaptive"] = look.adaptive();
     if (!look.adaptive()) {
-        j["exposure_stops"] = 0.0;
+        j["viewer_exposure_stops"] = 0.0;
         return j;
     }
     // A frame with no finite pixel of Y > 0 carries no measurement: the grade stays (0)
     j["measured"] = ad.measured;
-    j["exposure_stops"] = json_number(ad.measured ? plugin::dynamic_value_for(ad.exposure, grade_exposure) : 0.0);
-    j["look_exposure_stops"] = ad.measured ? json_number(ad.exposure) : nlohmann::ordered_json();
-    j["grade_exposure_stops"] = json_number(grade_exposure);
+    j["viewer_exposure_stops"] = json_number(ad.measured ? plugin::dynamic_value_for(ad.exposure, grade_exposure) : 0.0);
+    j[temporal::kScaleStopsKey] = ad.measured ? json_number(ad.exposure) : nlohmann::ordered_json();
+    j["grade_scale_stops"] = json_number(grade_exposure);
     j["scale"] = json_number(ad.setup.scale);
     j["nits_per_unit"] = json_number(ad.calibration.nits_per_unit);
     j["calibration"] = ad.calibration.source;

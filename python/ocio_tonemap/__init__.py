@@ -16,7 +16,7 @@ Example::
     m = ocio_tonemap.measure(rgb, look=look, config=config_path)
     cpu = ocio_tonemap.look_processor(OCIO.Config.CreateFromFile(config_path), look,
                                       "Linear Rec.709", "sRGB Display")
-    ocio_tonemap.set_exposure(cpu, m["exposure_stops"])
+    ocio_tonemap.set_exposure(cpu, m["viewer_exposure_stops"])
     out = rgb.copy(); cpu.applyRGB(out)
 """
 
@@ -60,11 +60,12 @@ def measure(rgb, look: str, config: str | os.PathLike | None = None, nits_per_un
 
     Returns the dict ``ocio-tonemap analyze IN --json --look NAME`` prints as "look": name,
     operator, adaptive, measured (False for an image without a finite pixel of Y > 0: all NaN, all
-    Inf or all black, which carries no measurement: exposure_stops is then 0, the grade unchanged,
-    and look_exposure_stops None), exposure_stops (the value for :func:`set_exposure`: the look's
-    exposure minus that of its grade file in effect, the neutral one unless OTM_GRADES is set; 0
-    for the gamma looks, which have nothing to measure) and, for adaptive looks, look_exposure_stops
-    (log2 of the look's scale for this image), grade_exposure_stops, scale (2**look_exposure_stops),
+    Inf or all black, which carries no measurement: viewer_exposure_stops is then 0, the grade
+    unchanged, and scale_stops None), viewer_exposure_stops (the value for :func:`set_exposure`:
+    scale_stops minus grade_scale_stops, that of the look's grade file in effect, the neutral one
+    unless OTM_GRADES is set; 0 for the gamma looks, which have nothing to measure) and, for
+    adaptive looks, scale_stops (log2 of the look's scale for this image), grade_scale_stops,
+    scale (2**scale_stops),
     nits_per_unit, calibration, robust_max and stats (log_average with its delta, min, max,
     mean, p1, p50, p99, p99_9, ranges and the NaN/Inf/non-positive counts).
     """

@@ -165,7 +165,7 @@ py::dict tmqi_py(const py::array& hdr, const py::array& ldr, int threads)
     return to_python(otm::tmqi_json(r, true)).cast<py::dict>();
 }
 
-// A target as a dict: "exposure_stops" and the operator's values by key (a frame-stats file's
+// A target as a dict: "scale_stops" and the operator's values by key (a frame-stats file's
 // "target"); None for NaN, a list for a curve's nodes
 double target_number(const py::handle& v, const std::string& key)
 {
@@ -181,7 +181,7 @@ otm::temporal::Target target_from_dict(const py::dict& d)
     otm::temporal::Target t;
     for (const auto& [k, v] : d) {
         const std::string key = py::str(k);
-        if (key == "exposure_stops")
+        if (key == otm::temporal::kScaleStopsKey)
             t.exposure = target_number(v, key);
         else if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
             std::vector<double> nodes;
@@ -199,7 +199,7 @@ py::object target_number_py(double v) { return std::isfinite(v) ? py::object(py:
 py::dict target_to_dict(const otm::temporal::Target& t)
 {
     py::dict d;
-    d["exposure_stops"] = target_number_py(t.exposure);
+    d[otm::temporal::kScaleStopsKey] = target_number_py(t.exposure);
     for (const otm::AdaptiveValue& v : t.values.values()) {
         if (!v.curve && v.nodes.size() == 1) {
             d[py::str(v.key)] = target_number_py(v.nodes[0]);
@@ -246,16 +246,16 @@ PYBIND11_MODULE(_core, m)
                  return a.update(t, dt ? *dt : 1.0 / a.options().fps, cut).exposure;
              },
              py::arg("stops"), py::arg("dt") = py::none(), py::arg("cut") = false,
-             "The stops to set for this frame from its own (measure()[\"exposure_stops\"]); dt: seconds since the "
+             "The stops to set for this frame from its own (measure()[\"viewer_exposure_stops\"]); dt: seconds since the "
              "previous frame [1 / fps]")
         .def("update_target", [](otm::temporal::Adapter& a, const py::dict& target, std::optional<double> dt, bool cut) {
                  return target_to_dict(a.update(target_from_dict(target), dt ? *dt : 1.0 / a.options().fps, cut));
              },
              py::arg("target"), py::arg("dt") = py::none(), py::arg("cut") = false,
-             "Smooths all of a frame's adaptive values: a dict of \"exposure_stops\" and the operator's own values "
+             "Smooths all of a frame's adaptive values: a dict of \"scale_stops\" and the operator's own values "
              "by key (a frame-stats file's \"target\": a number or None for a scalar, a list for a curve's nodes, "
              "each in its own domain); returns the values for this frame in the same form. Cuts and the "
-             "direction of each step follow exposure_stops.")
+             "direction of each step follow scale_stops.")
         .def_property_readonly("last_was_cut", &otm::temporal::Adapter::last_was_cut)
         .def("reset", &otm::temporal::Adapter::reset);
     m.attr("__version__") = otm::project_version();

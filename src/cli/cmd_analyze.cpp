@@ -62,9 +62,10 @@ int cmd_analyze(int argc, char** argv)
             j["look"] = look;
         nlohmann::ordered_json looks = nlohmann::ordered_json::object();
         for (const LookGrade& g : grades)
-            looks[g.look.name] = { { "exposure_stops", json_number(g.viewer_exposure()) },
+            looks[g.look.name] = { { "viewer_exposure_stops", json_number(g.viewer_exposure()) },
+                                   { temporal::kScaleStopsKey, json_number(g.adaptation.exposure) },
                                    { "scale", json_number(g.adaptation.setup.scale) },
-                                   { "grade_exposure_stops", json_number(g.adaptation.exposure) },
+                                   { "neutral_scale_stops", json_number(g.default_exposure) },
                                    { "grade_file", grade_file(g.look) } };
         j["looks"] = looks;
         if (scored) {
@@ -108,13 +109,13 @@ int cmd_analyze(int argc, char** argv)
     for (const Decision& d : rec.decisions)
         std::printf("  %-10s %-12s %s\n", d.name.c_str(), d.value.c_str(), d.reason.c_str());
     if (a.has("--look"))
-        std::printf("look '%s' (%s): exposure %.17g stops\n", look["name"].get<std::string>().c_str(),
-                    look["operator"].get<std::string>().c_str(), look["exposure_stops"].get<double>());
+        std::printf("look '%s' (%s): viewer exposure %.17g stops\n", look["name"].get<std::string>().c_str(),
+                    look["operator"].get<std::string>().c_str(), look["viewer_exposure_stops"].get<double>());
     std::printf("adaptive looks in OCIO hosts (viewer exposure with the neutral grades, or OTM_GRADES=DIR of "
                 "analyze --write-grades DIR):\n");
     for (const LookGrade& g : grades)
-        std::printf("  %-30s exposure %+.4f stops  (scale %g)\n", g.look.name.c_str(), g.viewer_exposure(),
-                    g.adaptation.setup.scale);
+        std::printf("  %-30s viewer exposure %+.4f stops  (scale %g, %+.4f stops)\n", g.look.name.c_str(),
+                    g.viewer_exposure(), g.adaptation.setup.scale, g.adaptation.exposure);
     if (scored) {
         std::printf("quality (TMQI of the 8-bit result against this image; Q, S, N in 0..1, higher is better) and time:\n");
         for (const OperatorScore& sc : scored->candidates)

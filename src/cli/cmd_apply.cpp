@@ -43,7 +43,8 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, OutputFil
     write_output(out_file, img, w);
     out_file.commit();
     info("ocio look '" + look.name + "' (" + names::kSceneLinear + " -> " + dst + "): " + in + " -> " + out);
-    info("  dynamic exposure " + fmt_num(lp.exposure()) + " stops; " + ad.setup.explain);
+    info("  scale " + fmt_num(lp.exposure()) + " stops (dynamic exposure " + fmt_num(lp.dynamic_value()) + " + grade "
+         + fmt_num(lp.grade_exposure()) + "); " + ad.setup.explain);
     if (const char* g = std::getenv(kGradesVar); g && *g && lp.is_adaptive())
         info("  " + std::string(kGradesVar) + " is set: the plugin's measurement replaces the grade " + lp.grade_path()
              + " (" + fmt_num(lp.grade_exposure()) + " stops)");

@@ -125,7 +125,7 @@ int apply_shot(const Args& a, const FramePattern& pattern)
                 const ToneResult m = measure_frame(img, pl.tone);
                 targets.push_back(temporal::target_of(m.setup, m.stats));
                 info("measured frame " + std::to_string(shot.frames[i]) + " (" + std::to_string(i + 1) + "/"
-                     + std::to_string(n) + "): exposure target " + fmt_num(targets.back().exposure) + " stops");
+                     + std::to_string(n) + "): scale target " + fmt_num(targets.back().exposure) + " stops");
             }
             for (const temporal::Planned& p : temporal::plan(targets, t, cuts, shot.frames))
                 planned.push_back(p.value);
@@ -148,7 +148,7 @@ int apply_shot(const Args& a, const FramePattern& pattern)
         display_output(w, pl, r.tone);
         write_output(*outs[i], r.tone.image, w);
         info("frame " + std::to_string(shot.frames[i]) + " (" + std::to_string(i + 1) + "/" + std::to_string(n)
-             + "): " + shot.files[i] + " -> " + outs[i]->target() + ", exposure " + fmt_num(std::log2(r.tone.setup.scale))
+             + "): " + shot.files[i] + " -> " + outs[i]->target() + ", scale " + fmt_num(std::log2(r.tone.setup.scale))
              + " stops");
     }
     tx.commit();

@@ -255,7 +255,7 @@ void add_provenance(WriteOptions& w, const ToneResult& t, const Params& p)
     if (j.contains("key") && j["key"].is_number())
         w.attributes.push_back({ "ocio-tonemap:key", j["key"].get<double>() });
     w.attributes.push_back({ "ocio-tonemap:scale", t.setup.scale });
-    w.attributes.push_back({ "ocio-tonemap:exposure_stops", std::log2(t.setup.scale) });
+    w.attributes.push_back({ std::string("ocio-tonemap:") + temporal::kScaleStopsKey, std::log2(t.setup.scale) });
     if (std::isfinite(t.stats.log_average))
         w.attributes.push_back({ "ocio-tonemap:log_average", t.stats.log_average });
     if (std::isfinite(t.setup.white))

@@ -130,7 +130,7 @@ int analyze_shot(const Args& a, const FramePattern& pattern)
     }
     nlohmann::ordered_json all = nlohmann::ordered_json::array();
     if (!dir && !a.flag("--json"))
-        std::printf("%-8s %-14s %-14s %s\n", "frame", "log-average", "exposure", "(stops: log2 of the scale)");
+        std::printf("%-8s %-14s %-14s %s\n", "frame", "log-average", "scale_stops", "(log2 of the scale)");
     for (size_t i = 0; i < shot.frames.size(); ++i) {
         const int f = shot.frames[i];
         const std::string& file = shot.files[i];
@@ -139,7 +139,7 @@ int analyze_shot(const Args& a, const FramePattern& pattern)
         nlohmann::ordered_json looks = nlohmann::ordered_json::object();
         if (config)
             for (const LookGrade& g : measure_grades(config, img, o.params.nits_per_unit))
-                looks[g.look.name] = { { "exposure_stops", json_number(g.adaptation.exposure) },
+                looks[g.look.name] = { { temporal::kScaleStopsKey, json_number(g.adaptation.exposure) },
                                        { "viewer_exposure_stops", json_number(g.viewer_exposure()) } };
         const nlohmann::ordered_json j = frame_stats_json(f, file, file_fps(file), o.params, m, looks);
         if (dir) {

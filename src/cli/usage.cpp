@@ -103,7 +103,7 @@ const OptionTable kAnalyzeOwn = {
     { "--json", "", "statistics, the recommendation and each adaptive look's scale and viewer exposure as JSON" },
     { "--write-grades", "DIR", "write each adaptive look's grade for this image into DIR (OTM_GRADES=DIR)" },
     { "--score", "", "tone-map with auto and every operator (global and --local), and score each (TMQI) with its time" },
-    { "--look", "NAME", "also measure for this look of --config: its statistics and exposure_stops" },
+    { "--look", "NAME", "also measure for this look of --config: its statistics and viewer_exposure_stops" },
     { "--config", "PATH", "the config whose looks are measured [$OCIO, else the bundled ocio/config.ocio]" },
     kWorkingSpaceOption,
     kPartOption,

@@ -209,7 +209,7 @@ void apply_target(ToneSetup& t, const Target& v)
     std::string what;
     if (std::isfinite(v.exposure)) {
         t.scale = std::exp2(v.exposure);
-        what += "exposure " + fmt_num(v.exposure) + " stops (scale " + fmt_num(t.scale) + ")";
+        what += "scale " + fmt_num(t.scale) + " (" + fmt_num(v.exposure) + " stops)";
     }
     if (t.op)
         if (const std::string own = t.op->set_adaptive_values(t, v.values); !own.empty())

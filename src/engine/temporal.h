@@ -82,9 +82,13 @@ bool parse_mode(const std::string& s, Mode& m);
 
 // One frame's adaptive values (see the top of this file); NaN: not adaptive / no value.
 struct Target {
-    double exposure = kNaN;  // stops
+    double exposure = kNaN;  // stops: log2(s), kScaleStopsKey in files
     AdaptiveValues values;   // the operator's own, by name
 };
+// The key of log2(s), every operator's first adaptive value, in every file and dict: "scale_stops".
+// Not the viewer exposure: that is scale_stops minus the stops of the grade in effect (the
+// `viewer_exposure_stops` of analyze and Python's measure()).
+constexpr const char* kScaleStopsKey = "scale_stops";
 
 // One smoothing step of one value: state + (target - state)(1 - exp(-dt / tau)), tau >= 0
 // (tau 0: the target). A non-finite target returns the state; a non-finite state the target.

@@ -232,7 +232,7 @@ namespace otm {
 nlohmann::ordered_json target_json(const temporal::Target& t)
 {
     nlohmann::ordered_json j;
-    j["exposure_stops"] = json_number(t.exposure);
+    j[temporal::kScaleStopsKey] = json_number(t.exposure);
     for (const AdaptiveValue& v : t.values.values()) {
         if (!v.curve && v.nodes.size() == 1) {
             j[v.key] = json_number(v.nodes[0]);
@@ -263,11 +263,11 @@ temporal::Target target_from_json(const nlohmann::json& j, const std::string& wh
 {
     temporal::Target t;
     if (!j.is_object())
-        throw Error(what + ": expected an object of exposure_stops and the operator's adaptive values");
+        throw Error(what + ": expected an object of scale_stops and the operator's adaptive values");
     auto number = [&](const nlohmann::json& v, const std::string& k) { return adaptive_number(v, k, what); };
     for (auto it = j.begin(); it != j.end(); ++it) {
         const std::string& k = it.key();
-        if (k == "exposure_stops") {
+        if (k == temporal::kScaleStopsKey) {
             t.exposure = number(*it, k);
         } else if (it->is_array()) {
             std::vector<double> nodes;

@@ -49,7 +49,7 @@ std::vector<int> read_cut_list(const std::string& path);
 
 namespace otm {
 
-// A target as JSON: {"exposure_stops": stops, then each of the operator's adaptive values by its
+// A target as JSON: {"scale_stops": log2 of the scale s, then each of the operator's adaptive values by its
 // key (operators/adaptive.h): a number for a scalar, an array for a curve's nodes}, null for NaN,
 // e.g. Reinhard's "white_stops", night's "la_stops" and "night_weight". Doubles keep every bit
 // (nlohmann writes the shortest text that reads back exactly).

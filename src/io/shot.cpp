@@ -16,6 +16,43 @@ namespace fs = std::filesystem;
 
 namespace otm {
 
+namespace {
+
+// Version 1 named log2 of the scale "exposure_stops" in every target, planned value and look; the
+// same number is "scale_stops" from version 2 on. A key of a look or target that is not an object
+// is left for the readers to reject.
+void rename_key(nlohmann::json& o, const char* from, const char* to)
+{
+    if (o.is_object() && o.contains(from) && !o.contains(to)) {
+        o[to] = o[from];
+        o.erase(from);
+    }
+}
+
+void upgrade_from_version_1(nlohmann::json& j)
+{
+    const auto upgrade = [](nlohmann::json& holder) {
+        if (!holder.is_object())
+            return;
+        for (const char* k : { "target", "planned" })
+            if (holder.contains(k))
+                rename_key(holder[k], "exposure_stops", temporal::kScaleStopsKey);
+        if (holder.contains("looks") && holder["looks"].is_object())
+            for (auto& [name, look] : holder["looks"].items()) {
+                if (look.is_number() || look.is_null())  // a plan's look: its planned stops
+                    look = nlohmann::json{ { temporal::kScaleStopsKey, look } };
+                rename_key(look, "exposure_stops", temporal::kScaleStopsKey);
+            }
+    };
+    upgrade(j);
+    if (j.contains("frames") && j["frames"].is_array())
+        for (nlohmann::json& f : j["frames"])
+            upgrade(f);
+    j["version"] = kShotFileVersion;
+}
+
+}  // namespace
+
 nlohmann::json read_json_file(const std::string& path, const std::string& label, const std::string& format)
 {
     const std::string text = read_input_file(path, label, "an " + format + " file", kMaxJsonFileBytes);
@@ -27,9 +64,14 @@ nlohmann::json read_json_file(const std::string& path, const std::string& label,
     }
     if (!j.is_object() || !j.contains("format") || j["format"] != format)
         throw Error(label + ": " + path + ": not an " + format + " file");
-    if (!j.contains("version") || j["version"] != kShotFileVersion)
+    const bool known = j.contains("version") && j["version"].is_number_integer()
+                       && j["version"].get<int64_t>() >= kOldestShotFileVersion && j["version"].get<int64_t>() <= kShotFileVersion;
+    if (!known)
         throw Error(label + ": " + path + ": version " + (j.contains("version") ? j["version"].dump() : "missing")
-                    + "; expected " + std::to_string(kShotFileVersion) + " (a file of another ocio-tonemap version?)");
+                    + "; expected " + std::to_string(kOldestShotFileVersion) + " to " + std::to_string(kShotFileVersion)
+                    + " (a file of another ocio-tonemap version?)");
+    if (j["version"] == 1)
+        upgrade_from_version_1(j);
     return j;
 }
 
@@ -128,9 +170,9 @@ ShotPlan plan_shot(const StatsFolder& s, const temporal::Options& t, const std::
             for (auto it = s.stats[i]["looks"].begin(); it != s.stats[i]["looks"].end(); ++it) {
                 auto& v = looks[it.key()];
                 v.resize(s.stats.size());
-                if (it.value().is_object() && it.value().contains("exposure_stops"))
-                    v[i].exposure = adaptive_number(it.value()["exposure_stops"], "looks: " + it.key() + ": exposure_stops",
-                                                    s.files[i]);
+                if (it.value().is_object() && it.value().contains(temporal::kScaleStopsKey))
+                    v[i].exposure = adaptive_number(it.value()[temporal::kScaleStopsKey],
+                                                    "looks: " + it.key() + ": " + temporal::kScaleStopsKey, s.files[i]);
             }
     for (size_t i = 0; i < p.planned.size(); ++i)
         if (p.planned[i].cut)
@@ -159,7 +201,7 @@ nlohmann::ordered_json plan_json(const StatsFolder& s, const ShotPlan& p)
         e["target"] = target_json(s.targets[i]);
         nlohmann::ordered_json lj = nlohmann::ordered_json::object();
         for (const auto& [name, lp] : p.looks)
-            lj[name] = json_number(lp[i].value.exposure);
+            lj[name] = { { temporal::kScaleStopsKey, json_number(lp[i].value.exposure) } };
         e["looks"] = lj;
         fr.push_back(e);
     }

@@ -17,12 +17,15 @@
 
 namespace otm {
 
-// The version of the frame-stats and plan files this build writes and reads
-constexpr int kShotFileVersion = 1;
+// The version of the frame-stats and plan files this build writes. It reads version 1 too (0.2's,
+// whose "exposure_stops" was log2 of the scale, now "scale_stops": read_json_file renames it).
+constexpr int kShotFileVersion = 2;
+constexpr int kOldestShotFileVersion = 1;
 
 // A JSON file of ours: a regular file of at most kMaxJsonFileBytes (fs/input_file.h: no FIFO,
 // device or directory), checked for its `format` ("ocio-tonemap-frame-stats", "ocio-tonemap-plan")
-// and its version (kShotFileVersion); errors are one line naming `label` and the file.
+// and its version (kOldestShotFileVersion..kShotFileVersion; an older file comes back in this
+// version's keys); errors are one line naming `label` and the file.
 nlohmann::json read_json_file(const std::string& path, const std::string& label, const std::string& format);
 
 // The operator and its parameters, as a plan and a stats file record them:
@@ -34,9 +37,10 @@ nlohmann::ordered_json temporal_json(const temporal::Options& t);
 // The stats-dir file of one frame: DIR/frame_N.json
 std::string frame_stats_file(const std::string& dir, int frame);
 // One frame's measurement as a stats folder records it (format "ocio-tonemap-frame-stats",
-// version 1): frame, file, fps (null where the file has none), the operator and its parameters,
-// the operator's targets (temporal::target_of), each adaptive look's measurement (`looks`: the
-// OCIO side measures them, by look name) and the statistics.
+// kShotFileVersion): frame, file, fps (null where the file has none), the operator and its
+// parameters, the operator's targets (temporal::target_of), each adaptive look's measurement
+// (`looks`: by look name, {"scale_stops", "viewer_exposure_stops"}, which the OCIO side measures)
+// and the statistics.
 nlohmann::ordered_json frame_stats_json(int frame, const std::string& file, std::optional<double> fps,
                                         const Params& p, const ToneResult& m, const nlohmann::ordered_json& looks);
 
@@ -67,7 +71,8 @@ struct ShotPlan {
 };
 // `cuts`: the frame indices of the user's cuts (--cuts), besides those the model finds
 ShotPlan plan_shot(const StatsFolder& s, const temporal::Options& t, const std::vector<size_t>& cuts);
-// The plan file: format "ocio-tonemap-plan", version 1 (docs/shots.md)
+// The plan file: format "ocio-tonemap-plan", kShotFileVersion (docs/shots.md); each frame's
+// `looks` are {"scale_stops"} by look name
 nlohmann::ordered_json plan_json(const StatsFolder& s, const ShotPlan& p);
 
 }  // namespace otm

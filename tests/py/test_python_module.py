@@ -156,7 +156,7 @@ def main():
             d = same(m, analyze(path, look))
             check(d is None, f"{name} / {look}: measure == analyze --json --look ({d or 'equal'})")
             if not m["adaptive"]:
-                check(m["exposure_stops"] == 0.0, f"{name} / {look}: not adaptive, 0 stops")
+                check(m["viewer_exposure_stops"] == 0.0, f"{name} / {look}: not adaptive, 0 stops")
                 continue
             s = m["stats"]
             la = log_average(rgb, s["delta"])
@@ -165,22 +165,22 @@ def main():
             if look.startswith("Photographic key"):
                 key = float(look.split()[-1])
                 want = math.log2(key / s["log_average"])   # Reinhard 2002 eq. 2: a / Lw
-                check(rel(m["look_exposure_stops"], want) < 1e-12 or abs(m["look_exposure_stops"] - want) < 1e-12,
+                check(rel(m["scale_stops"], want) < 1e-12 or abs(m["scale_stops"] - want) < 1e-12,
                       f"{name} / {look}: exposure log2(a/Lw) = {want:.12g}")
             if look == "Ward 1994":
                 lwa = s["log_average"] * m["nits_per_unit"]
                 mw = (1 / 100) * ((1.219 + 50 ** 0.4) / (1.219 + lwa ** 0.4)) ** 2.5  # Ward 1994 eq. 6
                 want = math.log2(mw * m["nits_per_unit"])
-                check(abs(m["look_exposure_stops"] - want) < 1e-9, f"{name} / {look}: exposure log2(m nits) = {want:.12g}")
+                check(abs(m["scale_stops"] - want) < 1e-9, f"{name} / {look}: exposure log2(m nits) = {want:.12g}")
             if look == "Normalize":
                 v = rgb.reshape(-1, 3).astype(np.float64)
                 y = v[np.isfinite(v).all(axis=1)] @ W709
                 p999 = np.percentile(y[y > 0], 99.9)
                 check(rel(m["robust_max"], p999) < 2e-6, f"{name} / {look}: p99.9 {m['robust_max']:.9g} vs numpy {p999:.9g}")
-                check(abs(m["look_exposure_stops"] + math.log2(m["robust_max"])) < 1e-12, f"{name} / {look}: exposure -log2(p99.9)")
+                check(abs(m["scale_stops"] + math.log2(m["robust_max"])) < 1e-12, f"{name} / {look}: exposure -log2(p99.9)")
             # What set_exposure takes: the look's exposure minus the grade file's in effect
-            check(abs(m["exposure_stops"] - (m["look_exposure_stops"] - m["grade_exposure_stops"])) < 1e-12,
-                  f"{name} / {look}: exposure_stops = look - grade")
+            check(abs(m["viewer_exposure_stops"] - (m["scale_stops"] - m["grade_scale_stops"])) < 1e-12,
+                  f"{name} / {look}: viewer_exposure_stops = scale - grade")
 
         # layouts and half floats give the numbers of the float32 array they hold
         look = "Photographic key 0.18"
@@ -203,7 +203,7 @@ def main():
             m = ocio_tonemap.measure(rgb, look=look, config=CONFIG)
             cpu = ocio_tonemap.look_processor(config, look, "Linear Rec.709", "Display Linear")
             if m["adaptive"]:
-                ocio_tonemap.set_exposure(cpu, m["exposure_stops"])
+                ocio_tonemap.set_exposure(cpu, m["viewer_exposure_stops"])
             out = np.ascontiguousarray(rgb).copy()
             cpu.applyRGB(out)
             cli_out = os.path.join(WORK, f"{name}_cli.exr")
@@ -300,14 +300,14 @@ def main():
     # Every adaptive value of a frame, by key (a frame-stats file's "target"): a scalar and a curve
     # take the exposure's step (rising: 1 s), node by node; None holds
     ad = ocio_tonemap.ExposureAdapter()
-    t0 = ad.update_target({"exposure_stops": 0.0, "lwmax_stops": 8.0, "nodes": [0.0, 1.0]})
-    t1 = ad.update_target({"exposure_stops": 1.0, "lwmax_stops": 9.0, "nodes": [1.0, None]})
-    check(t0 == {"exposure_stops": 0.0, "lwmax_stops": 8.0, "nodes": [0.0, 1.0]}
-          and abs(t1["exposure_stops"] - k) < 1e-12 and abs(t1["lwmax_stops"] - (8 + k)) < 1e-12
+    t0 = ad.update_target({"scale_stops": 0.0, "lwmax_stops": 8.0, "nodes": [0.0, 1.0]})
+    t1 = ad.update_target({"scale_stops": 1.0, "lwmax_stops": 9.0, "nodes": [1.0, None]})
+    check(t0 == {"scale_stops": 0.0, "lwmax_stops": 8.0, "nodes": [0.0, 1.0]}
+          and abs(t1["scale_stops"] - k) < 1e-12 and abs(t1["lwmax_stops"] - (8 + k)) < 1e-12
           and abs(t1["nodes"][0] - k) < 1e-12 and t1["nodes"][1] == 1.0,
           f"ExposureAdapter.update_target: {t0}, {t1} (k = {k})")
     try:
-        ad.update_target({"exposure_stops": 0.0, "lwmax_stops": "x"})
+        ad.update_target({"scale_stops": 0.0, "lwmax_stops": "x"})
         check(False, "update_target with a string raises")
     except ocio_tonemap.Error as e:
         check(str(e) == "update_target: lwmax_stops is not a number, None or a list of them", f"update_target: {e}")
@@ -351,8 +351,8 @@ def main():
     # Nothing to measure (all NaN, all +Inf, all 0): no measurement, the grade kept (0 stops)
     for label, v in [("NaN", np.nan), ("+Inf", np.inf), ("0", 0.0)]:
         m = ocio_tonemap.measure(np.full((8, 8, 3), v, np.float32), look="Photographic key 0.18", config=CONFIG)
-        check(m["measured"] is False and m["exposure_stops"] == 0.0 and m["look_exposure_stops"] is None,
-              f"measure() of an all-{label} image: measured {m['measured']}, exposure_stops {m['exposure_stops']}")
+        check(m["measured"] is False and m["viewer_exposure_stops"] == 0.0 and m["scale_stops"] is None,
+              f"measure() of an all-{label} image: measured {m['measured']}, viewer_exposure_stops {m['viewer_exposure_stops']}")
     cpu = ocio_tonemap.look_processor(OCIO.Config.CreateFromFile(CONFIG), "Photographic key 0.18")
     for bad in (1000.0, -127.0, float("nan")):
         try:
@@ -369,7 +369,7 @@ def main():
     ns = {}
     exec(compile(code, "README.md (Use it from Python)", "exec"), ns)
     m, out = ns["m"], ns["out"]
-    check(abs(m["look_exposure_stops"] - math.log2(0.18 / m["stats"]["log_average"])) < 1e-12
+    check(abs(m["scale_stops"] - math.log2(0.18 / m["stats"]["log_average"])) < 1e-12
           and np.all(np.isfinite(out)) and out.min() >= 0 and out.max() <= 1,
           "README example: exposure log2(0.18/Lw), output finite in [0, 1]")
 
