@@ -36,6 +36,11 @@ add_test(NAME config.ociom_merge
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/py/ociom_merge.py ${PROJECT_BINARY_DIR}/venv ${PROJECT_SOURCE_DIR}
           ${PROJECT_BINARY_DIR} $<TARGET_FILE:ocio-tonemap> ${PROJECT_BINARY_DIR}/test-tmp/ociom)
 set_tests_properties(config.ociom_merge PROPERTIES LABELS config SKIP_RETURN_CODE 77 TIMEOUT 300)
+# Every command of README.md, as a user types it (placeholders made real, [options] both ways)
+add_test(NAME readme.commands
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/py/readme_commands.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+          ${PROJECT_BINARY_DIR}/test-tmp/readme)
+set_tests_properties(readme.commands PROPERTIES LABELS readme TIMEOUT 600)
 otm_test(test_plugin plugin)
 # The host API as a host links it: the ocio_tonemap library alone (static, or shared with only
 # OTM_API exported)
