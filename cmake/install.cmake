@@ -42,7 +42,7 @@ if(BUILD_SHARED_LIBS)
   set(OTM_PC_LIBS_PRIVATE "")
 else()
   set(OTM_PC_REQUIRES_PRIVATE "OpenImageIO Imath")
-  set(OTM_PC_LIBS_PRIVATE "-lOpenImageIO_Util -pthread")
+  set(OTM_PC_LIBS_PRIVATE "-lOpenImageIO -lOpenImageIO_Util -pthread")
 endif()
 configure_file(${PROJECT_SOURCE_DIR}/cmake/ocio_tonemap.pc.in ${PROJECT_BINARY_DIR}/generated/ocio_tonemap.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/generated/ocio_tonemap.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig

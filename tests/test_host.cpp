@@ -4,12 +4,15 @@
 #include <ocio_tonemap/ocio_tonemap.h>
 
 #include <Imath/half.h>
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <cstring>
+#include <filesystem>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -316,5 +319,117 @@ TEST(Host, NothingToMeasureKeepsTheGrade)
         OCIO::PackedImageDesc img(rgb.data(), 16, 16, 3);
         for (const char* look : { kPhoto, "Normalize", "Ward 1994" })
             EXPECT_EQ(otm::look_exposure(cfg, look, img), 0.0) << look << " on " << v;
+    }
+}
+
+// A file's calibration, as analyze reads it: OpenEXR whiteLuminance, Radiance's 179 lm/W, or none
+TEST(Host, CalibrationOfAFile)
+{
+    const std::string dir = OTM_BINARY_DIR "/test-tmp/host_calibration";
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    const float px[3] = { 0.18f, 0.18f, 0.18f };
+    auto write = [&](const std::string& path, std::optional<float> white) {
+        OIIO::ImageSpec spec(1, 1, 3, OIIO::TypeDesc::FLOAT);
+        if (white)
+            spec.attribute("whiteLuminance", *white);
+        auto out = OIIO::ImageOutput::create(path);
+        ASSERT_TRUE(out && out->open(path, spec) && out->write_image(OIIO::TypeDesc::FLOAT, px) && out->close()) << path;
+    };
+    write(dir + "/white.exr", 250.0f);
+    write(dir + "/plain.exr", std::nullopt);
+    write(dir + "/radiance.hdr", std::nullopt);
+    otm::FileCalibration c = otm::read_calibration(dir + "/white.exr");
+    EXPECT_EQ(c.nits_per_unit, std::optional<double>(250.0));
+    EXPECT_EQ(c.source, "whiteLuminance 250 cd/m^2");
+    c = otm::read_calibration(dir + "/radiance.hdr");
+    EXPECT_EQ(c.nits_per_unit, std::optional<double>(179.0));  // Radiance's luminous efficacy, lm/W
+    EXPECT_EQ(c.source, "Radiance 179 lm/W");
+    c = otm::read_calibration(dir + "/plain.exr");
+    EXPECT_FALSE(c.nits_per_unit);
+    EXPECT_EQ(c.source, "none in " + dir + "/plain.exr");
+    try {
+        otm::read_calibration(dir + "/absent.exr");
+        FAIL() << "no error";
+    } catch (const std::runtime_error& e) {
+        EXPECT_EQ(std::string(e.what()).rfind("read_calibration: " + dir + "/absent.exr: cannot open (", 0), 0u) << e.what();
+    }
+}
+
+// Ward 1994 works in cd/m^2: with a file's calibration the stops follow eq. 6 at that calibration;
+// with none given the default is used and the measurement says it was assumed. A photographic
+// look (relative) says nothing of it.
+TEST(Host, CalibrationIsAnInputAndAnAssumptionIsSaid)
+{
+    const auto cfg = config();
+    long w = 0, h = 0;
+    std::vector<float> rgb = scene(w, h);
+    OCIO::PackedImageDesc img(rgb.data(), w, h, 3);
+    auto ward_stops = [&](double nits) {  // Ward 1994 eq. 6 by hand: s = m nits, Ld_max 100 cd/m^2
+        const double lwa = log_average(rgb) * nits, lda = 50.0;
+        const double m = (1.0 / 100.0) * std::pow((1.219 + std::pow(lda, 0.4)) / (1.219 + std::pow(lwa, 0.4)), 2.5);
+        return std::log2(m * nits);
+    };
+    otm::MeasureOptions given;
+    given.nits_per_unit = 179.0;
+    const otm::LookMeasurement a = otm::measure_look(cfg, "Ward 1994", img, given);
+    EXPECT_TRUE(a.uses_absolute_luminance);
+    EXPECT_NEAR(a.scale_stops, ward_stops(179.0), 2e-6);
+    EXPECT_EQ(a.nits_per_unit, 179.0);
+    EXPECT_EQ(a.calibration, "nits_per_unit 179 cd/m^2 (given)");
+    EXPECT_NEAR(a.viewer_exposure_stops, a.scale_stops - a.grade_scale_stops, 1e-12);
+    EXPECT_EQ(otm::look_exposure(cfg, "Ward 1994", img, given), a.viewer_exposure_stops);
+    const otm::LookMeasurement d = otm::measure_look(cfg, "Ward 1994", img);
+    EXPECT_NEAR(d.scale_stops, ward_stops(100.0), 2e-6);
+    EXPECT_GT(std::fabs(d.scale_stops - a.scale_stops), 0.1);  // the calibration decides the picture
+    EXPECT_EQ(d.calibration, "default 100 cd/m^2 per unit, assumed: 'Ward 1994' works in absolute luminance (cd/m^2) "
+                             "and nothing gave this image's calibration (nits per unit; a file's: OpenEXR "
+                             "whiteLuminance, Radiance 179 lm/W)");
+    const otm::LookMeasurement p = otm::measure_look(cfg, kPhoto, img);
+    EXPECT_FALSE(p.uses_absolute_luminance);
+    EXPECT_EQ(p.calibration, "default 100 cd/m^2 per unit");
+    EXPECT_NEAR(p.scale_stops, std::log2(0.18 / log_average(rgb)), 2e-6);
+    // Not measured (all NaN): nothing to set, the grade stays
+    std::vector<float> nan(16 * 16 * 3, std::nanf(""));
+    OCIO::PackedImageDesc none(nan.data(), 16, 16, 3);
+    const otm::LookMeasurement n = otm::measure_look(cfg, "Ward 1994", none, given);
+    EXPECT_FALSE(n.measured);
+    EXPECT_TRUE(std::isnan(n.scale_stops));
+    EXPECT_EQ(n.viewer_exposure_stops, 0.0);
+}
+
+// The image in another colour space of the config (a studio config's ACEScg) is converted with the
+// config to the look's process space first: the same stops as the Rec.709 image
+TEST(Host, SourceColourSpaceIsConvertedWithTheConfig)
+{
+    const auto cfg = config();
+    long w = 0, h = 0;
+    std::vector<float> rgb = scene(w, h);
+    std::vector<float> ap1 = rgb;
+    OCIO::PackedImageDesc ap1_desc(ap1.data(), w, h, 3);
+    cfg->getProcessor("Linear Rec.709", "ACEScg")->getDefaultCPUProcessor()->apply(ap1_desc);
+    double moved = 0;  // other numbers (grey stays grey: the coloured rows move)
+    for (size_t i = 0; i < rgb.size(); ++i)
+        moved = std::max(moved, std::fabs(double(ap1[i]) - double(rgb[i])) / double(rgb[i]));
+    ASSERT_GT(moved, 0.01);
+    OCIO::PackedImageDesc rec709(rgb.data(), w, h, 3);
+    otm::MeasureOptions acescg;
+    acescg.source_colorspace = "ACEScg";
+    for (const char* look : { kPhoto, "Normalize", "Ward 1994" }) {
+        const double want = otm::measure_look(cfg, look, rec709).scale_stops;
+        EXPECT_NEAR(otm::measure_look(cfg, look, ap1_desc, acescg).scale_stops, want, 1e-5) << look;
+        // Taken as Rec.709, the ACEScg numbers measure otherwise
+        EXPECT_GT(std::fabs(otm::measure_look(cfg, look, ap1_desc).scale_stops - want), 1e-4) << look;
+    }
+    otm::MeasureOptions same;
+    same.source_colorspace = "Linear Rec.709";
+    EXPECT_EQ(otm::measure_look(cfg, kPhoto, rec709, same).scale_stops, otm::measure_look(cfg, kPhoto, rec709).scale_stops);
+    otm::MeasureOptions bad;
+    bad.source_colorspace = "Nope";
+    try {
+        otm::measure_look(cfg, kPhoto, rec709, bad);
+        FAIL() << "no error";
+    } catch (const std::runtime_error& e) {
+        EXPECT_STREQ(e.what(), "source_colorspace: 'Nope' is not a colour space of the config");
     }
 }

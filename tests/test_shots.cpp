@@ -300,6 +300,30 @@ TEST(Shots, ChunkedFarmRunIsBitIdenticalToTheSingleRun)
         r = host("", d + "/shot.1009.exr", g + "/1001", d + "/wrong.1009.png");
         ASSERT_EQ(r.code, 0) << r.output;
         EXPECT_NE(pixels(d + "/host.1009.png"), pixels(d + "/wrong.1009.png"));
+        // The shot through the look from the plan, with our tool and no grade files: the stock
+        // host's frames within one 8-bit code (its own rounding), each frame at its planned value
+        r = run("env -u OTM_GRADES " + cli() + " apply " + seq + " --frames 1001-1012 --engine ocio --look "
+                "'Photographic key 0.18' --config " + quote(config_path()) + " --plan " + quote(d + "/plan.json")
+                + " -o " + quote(d + "/look.####.png"));
+        ASSERT_EQ(r.code, 0) << r.output;
+        for (int f = 1001; f <= 1012; ++f) {
+            const std::string n = std::to_string(f);
+            const std::vector<float> ours = pixels(d + "/look." + n + ".png"), theirs = pixels(d + "/host." + n + ".png");
+            ASSERT_EQ(ours.size(), theirs.size());
+            double worst = 0;
+            for (size_t i = 0; i < ours.size(); ++i)
+                worst = std::max(worst, std::fabs(double(ours[i]) - double(theirs[i])));
+            EXPECT_LE(worst, 1.0 / 255 + 1e-6) << f;
+        }
+        // A chunk of it as EXR, which keeps the planned value (a PNG keeps only text attributes)
+        r = run("env -u OTM_GRADES " + cli() + " apply " + seq + " --frames 1008-1010 --engine ocio --look "
+                "'Photographic key 0.18' --config " + quote(config_path()) + " --plan " + quote(d + "/plan.json")
+                + " -o " + quote(d + "/look.####.exr"));
+        ASSERT_EQ(r.code, 0) << r.output;
+        for (int f = 1008; f <= 1010; ++f)
+            EXPECT_NEAR(attr(d + "/look." + std::to_string(f) + ".exr", "ocio-tonemap:scale_stops"),
+                        plan["frames"][size_t(f - 1001)]["looks"]["Photographic key 0.18"]["scale_stops"].get<double>(),
+                        kAttrTol) << f;
     }
     // No fade across the cut: frames 1009-1012 planned alone get the same values, to the bit
     r = run(cli() + " analyze " + seq + " --frames 1009-1012 --key 0.25 --stats-dir " + quote(d + "/stats2"));
@@ -358,6 +382,77 @@ TEST(Shots, ChunkedFarmRunIsBitIdenticalToTheSingleRun)
     EXPECT_EQ(r.code, 2);  // options that do not match the plan: a command-line mistake
     EXPECT_NE(r.output.find("--plan: " + d + "/plan.json: planned for"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(d + "/bad.1001.exr"));
+}
+
+// A shot through a look of the config (--engine ocio): per frame it is the single-image run; with
+// the temporal model the look's own scale adapts (the formula; `plan`'s value for the look)
+TEST(Shots, ThroughALook)
+{
+    const std::string d = temp_dir("shots_look");
+    const double ys[] = { 0.18, 0.18, 0.18, 0.09, 1.44 };
+    for (int i = 0; i < 5; ++i)
+        write_frame(d + "/in." + std::to_string(i + 1) + ".exr", ys[i]);
+    const std::string seq = quote(d + "/in.%d.exr");
+    const std::string look = " --engine ocio --look 'Photographic key 0.18' --config " + quote(config_path());
+    const std::string env = "env -u OTM_GRADES ";
+    RunResult r = run(env + cli() + " apply " + seq + " --frames 1-5 --temporal none" + look + " -o " + quote(d + "/per.%d.exr"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    for (int f = 1; f <= 5; ++f) {
+        const std::string n = std::to_string(f);
+        r = run(env + cli() + " apply " + quote(d + "/in." + n + ".exr") + look + " -o " + quote(d + "/one." + n + ".exr"));
+        ASSERT_EQ(r.code, 0) << r.output;
+        EXPECT_EQ(pixels(d + "/per." + n + ".exr"), pixels(d + "/one." + n + ".exr")) << f;
+        EXPECT_NEAR(attr(d + "/per." + n + ".exr", "ocio-tonemap:scale_stops"), target(ys[f - 1]), kTol) << f;
+    }
+    // Causal, as CausalFollowsTheFormulaAndCutsRestart: frame 4 one step toward its target, 5 a cut
+    r = run(env + cli() + " apply " + seq + " --frames 1-5 --temporal causal --fps 12 --adapt-up 0.5 --adapt-down 0.25"
+            + look + " -o " + quote(d + "/causal.%d.exr"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    const double k = 1 - std::exp(-1.0 / 6);
+    EXPECT_NEAR(attr(d + "/causal.3.exr", "ocio-tonemap:scale_stops"), target(0.18), kTol);
+    EXPECT_NEAR(attr(d + "/causal.4.exr", "ocio-tonemap:scale_stops"),
+                target(0.18) + (target(0.09) - target(0.18)) * k, kTol);
+    EXPECT_NEAR(attr(d + "/causal.5.exr", "ocio-tonemap:scale_stops"), target(1.44), kTol);
+    // Centered: the value `plan` gives the look from the frames' statistics
+    r = run(env + cli() + " analyze " + seq + " --frames 1-5 --stats-dir " + quote(d + "/stats") + " --config "
+            + quote(config_path()));
+    ASSERT_EQ(r.code, 0) << r.output;
+    r = run(cli() + " plan " + quote(d + "/stats") + " -o " + quote(d + "/plan.json") + " --temporal centered --fps 12");
+    ASSERT_EQ(r.code, 0) << r.output;
+    r = run(env + cli() + " apply " + seq + " --frames 1-5 --temporal centered --fps 12" + look + " -o "
+            + quote(d + "/centered.%d.exr"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    r = run(env + cli() + " apply " + seq + " --frames 2-4 --plan " + quote(d + "/plan.json") + look + " -o "
+            + quote(d + "/planned.%d.exr"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    const nlohmann::json plan = read_json(d + "/plan.json");
+    for (int f = 1; f <= 5; ++f) {
+        const std::string n = std::to_string(f);
+        const double want = plan["frames"][size_t(f - 1)]["looks"]["Photographic key 0.18"]["scale_stops"].get<double>();
+        EXPECT_NEAR(attr(d + "/centered." + n + ".exr", "ocio-tonemap:scale_stops"), want, kAttrTol) << f;
+        if (f >= 2 && f <= 4)
+            EXPECT_EQ(pixels(d + "/planned." + n + ".exr"), pixels(d + "/centered." + n + ".exr")) << f;
+    }
+    EXPECT_GT(std::fabs(attr(d + "/centered.4.exr", "ocio-tonemap:scale_stops") - target(0.09)), 0.01);  // adapted
+    // Mistakes: no --look, bloom, a plan without the look
+    auto expect = [](const RunResult& r, int code, const std::string& text) {
+        EXPECT_EQ(r.code, code) << r.output;
+        EXPECT_NE(r.output.find(text), std::string::npos) << r.output;
+    };
+    expect(run(cli() + " apply " + seq + " --engine ocio -o " + quote(d + "/x.%d.exr")), 2,
+           "ocio-tonemap: --look: required with --engine ocio");
+    expect(run(cli() + " apply " + seq + look + " --bloom-radius 8 -o " + quote(d + "/x.%d.exr")), 2,
+           "ocio-tonemap: --bloom-radius: not with --engine ocio (bloom is a spatial step OCIO cannot run)");
+    expect(run(cli() + " apply " + seq + " --look Normalize -o " + quote(d + "/x.%d.exr")), 2,
+           "ocio-tonemap: --look: only with --engine ocio");
+    nlohmann::json bare = plan;
+    for (auto& e : bare["frames"])
+        e["looks"] = nlohmann::json::object();
+    std::ofstream(d + "/bare.json") << bare.dump();
+    expect(run(env + cli() + " apply " + seq + " --frames 1-2 --plan " + quote(d + "/bare.json") + look + " -o "
+               + quote(d + "/x.%d.exr")),
+           1, "--plan: " + d + "/bare.json: no frame 1-2 for the look 'Photographic key 0.18'");
+    EXPECT_FALSE(fs::exists(d + "/x.1.exr"));
 }
 
 TEST(Shots, BadInputIsOneLineNamingTheProblem)

@@ -246,8 +246,9 @@ nlohmann::ordered_json look_measurement_json(const LookDef& look, const plugin::
     j[temporal::kScaleStopsKey] = ad.measured ? json_number(ad.exposure) : nlohmann::ordered_json();
     j["grade_scale_stops"] = json_number(grade_exposure);
     j["scale"] = json_number(ad.setup.scale);
+    j["uses_absolute_luminance"] = look.op().uses_absolute_luminance();
     j["nits_per_unit"] = json_number(ad.calibration.nits_per_unit);
-    j["calibration"] = ad.calibration.source;
+    j["calibration"] = plugin::calibration_line(look, ad.calibration);
     j["robust_max"] = json_number(ad.stats.robust_max);
     j["stats"] = stats_json(ad.stats);
     return j;

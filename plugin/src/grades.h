@@ -93,7 +93,8 @@ GradeInEffect grade_in_effect(const OCIO::ConstConfigRcPtr& config, const std::s
 // A look's measurement, as `analyze --json --look` prints it and Python's measure() returns it:
 // name, operator, adaptive and viewer_exposure_stops (the value to set on the look's dynamic
 // property: scale_stops minus grade_scale_stops, the grade in effect's); for an adaptive look also
-// scale_stops (log2 of the look's scale), grade_scale_stops, scale, nits_per_unit, calibration, robust_max and
+// scale_stops (log2 of the look's scale), grade_scale_stops, scale, uses_absolute_luminance,
+// nits_per_unit, calibration (plugin::calibration_line), robust_max and
 // stats (engine/stats_json.h). `ad` is not read for a look that is not adaptive.
 nlohmann::ordered_json look_measurement_json(const LookDef& look, const plugin::Adaptation& ad, double grade_exposure);
 

@@ -7,7 +7,10 @@
 #include "engine/temporal.h"
 #include "util/format.h"
 
+#include "engine/calibration.h"
+
 #include <Imath/half.h>
+#include <OpenImageIO/imageio.h>
 
 #include <cmath>
 #include <cstring>
@@ -72,8 +75,29 @@ Image to_image(const OCIO::ImageDesc& d)
 
 }  // namespace
 
-double look_exposure(const OCIO::ConstConfigRcPtr& config, const std::string& look, const OCIO::ImageDesc& image,
-                     const MeasureOptions& options)
+FileCalibration read_calibration(const std::string& path)
+{
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) {
+        std::string m = OIIO::geterror();
+        for (char& c : m)
+            if (c == '\n')
+                c = ' ';
+        throw std::runtime_error("read_calibration: " + path + ": cannot open (" + m + ")");
+    }
+    // The reader's rule (io/image_io.cpp) and resolve_calibration's order, without the pixels
+    Image header;
+    if (const OIIO::ParamValue* wl = in->spec().find_attribute("whiteLuminance", OIIO::TypeDesc::FLOAT))
+        header.white_luminance = double(*static_cast<const float*>(wl->data()));
+    header.source_format = in->format_name();
+    const Calibration c = resolve_calibration(header, std::nullopt);
+    if (c.assumed)
+        return { std::nullopt, "none in " + path };
+    return { c.nits_per_unit, c.source };
+}
+
+LookMeasurement measure_look(const OCIO::ConstConfigRcPtr& config, const std::string& look, const OCIO::ImageDesc& image,
+                             const MeasureOptions& options)
 {
     try {
         if (!config)
@@ -83,17 +107,35 @@ double look_exposure(const OCIO::ConstConfigRcPtr& config, const std::string& lo
             throw Error("nits_per_unit: " + fmt_num(*options.nits_per_unit) + " is out of range; expected > 0");
         if (options.threads < 0)
             throw Error("threads: " + std::to_string(options.threads) + " is out of range; expected >= 0 (0: all cores)");
-        if (!def.adaptive())
-            return 0.0;
+        LookMeasurement m;
+        m.uses_absolute_luminance = def.op().uses_absolute_luminance();
+        m.adaptive = def.adaptive();
+        if (!m.adaptive)
+            return m;
+        const plugin::Adaptation ad = plugin::measure_for_host(config, to_image(image), def, options.source_colorspace,
+                                                               options.nits_per_unit, options.threads);
+        m.nits_per_unit = ad.calibration.nits_per_unit;
+        m.calibration = plugin::calibration_line(def, ad.calibration);
         // The dynamic property adds to the look's grade in effect (grades.h)
-        const plugin::Adaptation ad = plugin::measure(to_image(image), def, options.nits_per_unit, options.threads);
-        if (!ad.measured)
-            return 0.0;  // nothing to measure: the look keeps its grade
+        m.grade_scale_stops = grade_in_effect(config, def.name).exposure;
+        m.measured = ad.measured;
+        if (!ad.measured) {
+            m.scale_stops = std::numeric_limits<double>::quiet_NaN();  // nothing to measure: the grade stays
+            return m;
+        }
         plugin::check_applicable(ad, def.name);
-        return ad.exposure - grade_in_effect(config, def.name).exposure;
+        m.scale_stops = ad.exposure;
+        m.viewer_exposure_stops = plugin::dynamic_value_for(ad.exposure, m.grade_scale_stops);
+        return m;
     } catch (...) {
         rethrow_one_line("look '" + look + "': ");
     }
+}
+
+double look_exposure(const OCIO::ConstConfigRcPtr& config, const std::string& look, const OCIO::ImageDesc& image,
+                     const MeasureOptions& options)
+{
+    return measure_look(config, look, image, options).viewer_exposure_stops;
 }
 
 bool look_is_adaptive(const OCIO::ConstConfigRcPtr& config, const std::string& look)

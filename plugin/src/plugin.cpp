@@ -2,6 +2,7 @@
 
 #include "config_builder.h"
 #include "grades.h"
+#include "naming.h"
 #include "engine/tonemap.h"
 #include "util/format.h"
 
@@ -38,6 +39,36 @@ void check_applicable(const Adaptation& a, const std::string& look)
                     + " stops, beyond the " + fmt_num(kMaxDynamicStops)
                     + " a float OCIO chain applies (its luminance lies below about 1e-38): scale it first, "
                       "or use the exact engine");
+}
+
+Adaptation measure_for_host(const OCIO::ConstConfigRcPtr& config, Image img, const LookDef& look,
+                            const std::string& source, std::optional<double> nits, int nthreads)
+{
+    // The pixels in the look's process space, converted with the config (a studio config's ACEScg)
+    if (!source.empty()) {
+        if (!config->getColorSpace(source.c_str()))
+            throw Error("source_colorspace: '" + source + "' is not a colour space of the config");
+        const OCIO::ConstLookRcPtr l = config->getLook(look.name.c_str());
+        const std::string process = l && l->getProcessSpace() ? l->getProcessSpace() : names::kSceneLinear;
+        if (source != process) {
+            OCIO::ConstCPUProcessorRcPtr cpu =
+                config->getProcessor(source.c_str(), process.c_str())->getDefaultCPUProcessor();
+            OCIO::PackedImageDesc desc(img.rgba.data(), img.width, img.height, 4);
+            cpu->apply(desc);
+        }
+    }
+    Adaptation a = measure(img, look, nits, nthreads);
+    if (nits)
+        a.calibration.source = "nits_per_unit " + fmt_num(*nits) + " cd/m^2 (given)";
+    return a;
+}
+
+std::string calibration_line(const LookDef& look, const Calibration& c)
+{
+    if (!c.assumed || !look.op().uses_absolute_luminance())
+        return c.source;
+    return c.source + ", assumed: '" + look.name + "' works in absolute luminance (cd/m^2) and nothing gave this "
+           "image's calibration (nits per unit; a file's: OpenEXR whiteLuminance, Radiance 179 lm/W)";
 }
 
 void check_dynamic_stops(double stops, const std::string& what)

@@ -70,6 +70,16 @@ struct Adaptation {
 Adaptation measure(const Image& img, const LookDef& look, std::optional<double> nits_per_unit = std::nullopt,
                    int nthreads = 0);
 void check_applicable(const Adaptation& a, const std::string& look);
+// measure() for a host (the C++ API, Python): `img` in the config's colour space `source`
+// converted to the look's process space first ("" or the process space itself: as is), and the
+// calibration described without command-line names ("nits_per_unit 250 cd/m^2 (given)").
+// Throws otm::Error "source_colorspace: ..." for a colour space the config lacks.
+Adaptation measure_for_host(const OCIO::ConstConfigRcPtr& config, Image img, const LookDef& look,
+                            const std::string& source, std::optional<double> nits_per_unit, int nthreads = 0);
+// The calibration a measurement used, in one line: its source, and for a look whose operator
+// works in absolute luminance (Operator::uses_absolute_luminance) on the assumed default, that it
+// was assumed. The same words from every caller (CLI, C++, Python).
+std::string calibration_line(const LookDef& look, const Calibration& c);
 
 class LookProcessor {
 public:

@@ -31,7 +31,7 @@ Error = _core.Error
 
 ExposureAdapter = _core.ExposureAdapter  # a live host's temporal adaptation: update(stops, dt, cut), update_target(target, dt, cut)
 
-__all__ = ["measure", "tmqi", "set_exposure", "look_processor", "tagged_looks", "bundled_config", "ExposureAdapter", "Error",
+__all__ = ["measure", "read_calibration", "tmqi", "set_exposure", "look_processor", "tagged_looks", "bundled_config", "ExposureAdapter", "Error",
            "__version__"]
 
 
@@ -41,18 +41,23 @@ def bundled_config() -> str:
 
 
 def measure(rgb, look: str, config: str | os.PathLike | None = None, nits_per_unit: float | None = None,
-            threads: int = 0) -> dict:
+            threads: int = 0, source_colorspace: str | None = None) -> dict:
     """Measures an image for one look of an ocio-tonemap config.
 
     rgb: numpy array, height x width x 3 or 4 (alpha ignored), float16, float32 or float64 (read as
         float32, as the engine holds pixels), any strides,
-        scene-linear in the config's Linear Rec.709.
+        scene-linear in the config's Linear Rec.709, or in ``source_colorspace``.
     look: the look's name in the config. It is recognised from the tag line its description
         ends with ("ocio-tonemap-look: {...}"), so renamed or re-keyed looks are measured for
         their own parameters; a look that is not ours raises ocio_tonemap.Error (ValueError).
     config: path of the config; default: :func:`bundled_config`.
-    nits_per_unit: cd/m^2 of scene value 1.0 (Ward 1994, night); default: the look's own (100).
+    nits_per_unit: cd/m^2 of scene value 1.0 (Ward 1994, night); default: the look's own, else
+        100, which the result's "calibration" then says was assumed for a look that works in
+        absolute luminance ("uses_absolute_luminance"). :func:`read_calibration` gives a file's.
     threads: threads of the measurement, 0 for all cores. The GIL is released meanwhile.
+    source_colorspace: the image's colour space in the config (e.g. "ACEScg" in a studio
+        config); it is converted with the config to the look's process space before measuring.
+        Default: the look's process space (Linear Rec.709).
 
     Input policy (the same as ``ocio-tonemap analyze``): NaN channels count as 0, a pixel with
     +Inf is the frame's white, -Inf and negative channels count as 0; the log-average takes every
@@ -72,7 +77,16 @@ def measure(rgb, look: str, config: str | os.PathLike | None = None, nits_per_un
     path = os.fspath(config) if config is not None else bundled_config()
     if not os.path.isfile(path):
         raise Error(f"config: {path}: no such config file")
-    return _core.measure(rgb, look, path, nits_per_unit, int(threads))
+    return _core.measure(rgb, look, path, nits_per_unit, int(threads), source_colorspace or "")
+
+
+def read_calibration(path: str | os.PathLike) -> dict:
+    """A file's absolute calibration, as ``ocio-tonemap analyze`` reads it (OpenImageIO): an
+    OpenEXR whiteLuminance attribute (cd/m^2 of RGB 1,1,1), else 179 lm/W for a Radiance RGBE
+    file, else none. Returns {"nits_per_unit": float or None, "source": one line}; give
+    nits_per_unit to :func:`measure`. Raises ocio_tonemap.Error if the file cannot be opened.
+    """
+    return _core.read_calibration(os.fspath(path))
 
 
 def tmqi(hdr, ldr, threads: int = 0) -> dict:

@@ -1,6 +1,7 @@
 // ocio_tonemap._core: the measurement behind ocio_tonemap.measure() (python/ocio_tonemap).
 // Takes numpy arrays and a config path; returns plain Python values. No OCIO object crosses
 // the boundary (the PyPI OpenColorIO wheel links its own OCIO statically).
+#include "ocio_tonemap/ocio_tonemap.h"
 #include "config_builder.h"
 #include "grades.h"
 #include "naming.h"
@@ -120,7 +121,7 @@ otm::Image image_from_view(const ArrayView& v)
 }
 
 py::dict measure(py::array rgb, const std::string& look, const std::string& config_path,
-                 std::optional<double> nits_per_unit, int threads)
+                 std::optional<double> nits_per_unit, int threads, const std::string& source_colorspace)
 {
     const ArrayView view = array_view(rgb, "rgb", false);
     if (nits_per_unit && !(std::isfinite(*nits_per_unit) && *nits_per_unit > 0))
@@ -136,7 +137,7 @@ py::dict measure(py::array rgb, const std::string& look, const std::string& conf
         def = otm::recognise_look(config, look);
         if (def.adaptive()) {
             // Only an adaptive look needs the pixels
-            ad = otm::plugin::measure(image_from_view(view), def, nits_per_unit, threads);
+            ad = otm::plugin::measure_for_host(config, image_from_view(view), def, source_colorspace, nits_per_unit, threads);
             grade = otm::grade_in_effect(config, def.name).exposure;
         }
     }
@@ -220,9 +221,21 @@ PYBIND11_MODULE(_core, m)
     m.doc() = "ocio_tonemap's measurement (use the ocio_tonemap package, not this module)";
     py::register_exception<otm::Error>(m, "Error", PyExc_ValueError);
     m.def("measure", &measure, py::arg("rgb"), py::arg("look"), py::arg("config"), py::arg("nits_per_unit") = py::none(),
-          py::arg("threads") = 0,
+          py::arg("threads") = 0, py::arg("source_colorspace") = "",
           "Measures rgb (H x W x 3|4, float16|float32|float64) for the look of the config at path `config`; the GIL is "
           "released while it runs. Returns the dict of `ocio-tonemap analyze --json --look`'s \"look\" object.");
+    m.def("read_calibration", [](const std::string& path) {
+        otm::FileCalibration c;
+        try {
+            c = otm::read_calibration(path);
+        } catch (const std::runtime_error& e) {
+            throw otm::Error(e.what());  // ocio_tonemap.Error
+        }
+        py::dict d;
+        d["nits_per_unit"] = c.nits_per_unit ? py::object(py::float_(*c.nits_per_unit)) : py::object(py::none());
+        d["source"] = c.source;
+        return d;
+    }, py::arg("path"), "A file's calibration (see ocio_tonemap.read_calibration).");
     m.def("tmqi", &tmqi_py, py::arg("hdr"), py::arg("ldr"), py::arg("threads") = 0,
           "TMQI (Yeganeh & Wang 2013) of ldr against hdr; see ocio_tonemap.tmqi.");
     m.def("tagged_looks", [](const std::string& config_path) {

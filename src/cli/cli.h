@@ -175,6 +175,8 @@ int cmd_analyze(int argc, char** argv);
 
 // cmd_apply.cpp
 int apply_ocio(const Args& a, const Options& o, const std::string& in, OutputFile& out_file);
+// --engine ocio's usage: --look given; no gamut policy, auto or bloom it cannot apply
+void check_ocio_options(const Args& a, const Options& o);
 int apply_in_bands(const Pipeline& pl, const std::string& in, const InputInfo& input, const Options& o,
                    const ReadOptions& ro, WriteOptions w, OutputTransaction& tx, OutputFile& image_file);
 int cmd_apply(int argc, char** argv);

@@ -3,12 +3,9 @@
 
 namespace otm::cli {
 
-// --engine ocio: the config's look with the plugin's adaptive value
-int apply_ocio(const Args& a, const Options& o, const std::string& in, OutputFile& out_file)
+void check_ocio_options(const Args& a, const Options& o)
 {
-    const std::string out = out_file.target();
-    const auto look_name = a.str("--look");
-    if (!look_name)
+    if (!a.has("--look"))
         throw UsageError("--look: required with --engine ocio; see 'ocio-tonemap list' for the looks");
     if (o.params.gamut == GamutPolicy::Scale || o.params.gamut == GamutPolicy::Desaturate)
         throw UsageError(std::string("--gamut: ") + gamut_names().name(o.params.gamut)
@@ -16,6 +13,18 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, OutputFil
                       "or none, or --engine exact");
     if (o.auto_operator)
         throw UsageError("--operator: auto is not available with --engine ocio; expected --look NAME");
+    for (const char* b : { "--bloom-radius", "--bloom-method", "--bloom-mix", "--bloom-threshold" })
+        if (a.has(b))
+            throw UsageError(std::string(b) + ": not with --engine ocio (bloom is a spatial step OCIO cannot run); "
+                             "expected --engine exact");
+}
+
+// --engine ocio: the config's look with the plugin's adaptive value
+int apply_ocio(const Args& a, const Options& o, const std::string& in, OutputFile& out_file)
+{
+    const std::string out = out_file.target();
+    check_ocio_options(a, o);
+    const auto look_name = a.str("--look");
     const LoadedConfig cfg = load_config(a);
     const OCIO::ConstConfigRcPtr config = cfg.config;
     const LookDef look = recognise(cfg, *look_name);

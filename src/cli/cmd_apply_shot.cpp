@@ -7,8 +7,196 @@
 
 namespace otm::cli {
 
+namespace {
+
+// A plan file (io/shot.h), by frame: the operator's planned values and each look's planned
+// scale_stops. Throws otm::Error naming the file and the frame of a bad entry.
+struct PlanFrames {
+    nlohmann::json op;  // {"operator", "params"} it was planned for
+    std::map<int, temporal::Target> planned;
+    std::map<int, std::map<std::string, double>> looks;
+};
+
+PlanFrames read_plan(const std::string& path)
+{
+    const nlohmann::json j = read_json_file(path, "--plan", "ocio-tonemap-plan");
+    PlanFrames p;
+    p.op = { { "operator", j.value("operator", "") }, { "params", j.value("params", nlohmann::json()) } };
+    if (!j.contains("frames") || !j["frames"].is_array())
+        throw Error("--plan: " + path + ": no frames array; expected the output of 'plan'");
+    for (const auto& e : j["frames"]) {
+        bool ok = e.is_object() && e.contains("frame") && e["frame"].is_number_integer();
+        if (ok && e["frame"].is_number_unsigned())
+            ok = e["frame"].get<uint64_t>() <= 2147483647ULL;
+        else if (ok)
+            ok = e["frame"].get<int64_t>() >= -2147483647LL && e["frame"].get<int64_t>() <= 2147483647LL;
+        if (!ok)
+            throw Error("--plan: " + path + ": a frame entry " + printable(e.dump(), 60)
+                        + " has no frame number in -2147483647..2147483647");
+        const int f = int(e["frame"].get<int64_t>());
+        if (p.planned.count(f))
+            throw Error("--plan: " + path + ": frame " + std::to_string(f) + " is planned twice");
+        const std::string what = "--plan: " + path + ": frame " + std::to_string(f);
+        p.planned[f] = target_from_json(e.value("planned", nlohmann::json()), what);
+        auto& looks = p.looks[f];
+        if (e.contains("looks") && e["looks"].is_object())
+            for (const auto& [name, v] : e["looks"].items()) {
+                const std::string key = std::string("looks: ") + name + ": " + temporal::kScaleStopsKey;
+                if (!v.is_object() || !v.contains(temporal::kScaleStopsKey))
+                    throw Error(what + ": looks: " + name + ": expected an object with " + temporal::kScaleStopsKey);
+                looks[name] = adaptive_number(v[temporal::kScaleStopsKey], key, what);
+            }
+    }
+    return p;
+}
+
+// Each of `frames`' values from a plan's (`planned` by frame); otm::Error naming the frames absent
+template <class T>
+std::vector<T> for_frames(const std::map<int, T>& planned, const std::vector<int>& frames, const std::string& path,
+                          const std::string& of = "")
+{
+    std::vector<T> out;
+    std::vector<int> absent;
+    for (int f : frames) {
+        const auto it = planned.find(f);
+        if (it == planned.end())
+            absent.push_back(f);
+        else
+            out.push_back(it->second);
+    }
+    if (!absent.empty()) {
+        std::vector<int> has;
+        for (const auto& kv : planned)
+            has.push_back(kv.first);
+        throw Error("--plan: " + path + ": no frame " + frames_text(absent) + of + "; it plans " + frames_text(has));
+    }
+    return out;
+}
+
+// Checks every output before the work: an output may be an input of this run only with --force
+// (in place), never another frame of the input shot on disk (-o s.00%d0.exr writes frame 1's
+// result over frame 10)
+void check_outputs(const Shot& shot, const FramePattern& pattern, const FramePattern& out_pattern)
+{
+    std::map<std::pair<dev_t, ino_t>, int> others;  // the shot's other frames on disk, by file identity
+    const std::set<int> mine(shot.frames.begin(), shot.frames.end());
+    struct stat st;
+    for (int g : scan_frames(pattern))
+        if (!mine.count(g) && ::stat(frame_path(pattern, g).c_str(), &st) == 0)
+            others.emplace(std::make_pair(st.st_dev, st.st_ino), g);
+    for (int f : shot.frames) {
+        const std::string target = frame_path(out_pattern, f);
+        if (others.empty() || ::stat(target.c_str(), &st) != 0)
+            continue;
+        if (auto it = others.find({ st.st_dev, st.st_ino }); it != others.end())
+            throw Error("-o: " + target + ": is frame " + std::to_string(it->second) + " of the input shot "
+                        + pattern.text + ", outside this run's frames; choose another -o pattern");
+    }
+}
+
+// apply SEQ --engine ocio --look NAME: the config's look on every frame through the plugin, its
+// scale per frame, under the temporal model (the look's own scale_stops adapted, as `plan` adapts
+// each look), or from a plan's `looks` (the values `plan --write-grades` writes as grades)
+void apply_shot_ocio(const Args& a, const Options& o, const Shot& shot, std::vector<OutputFile*>& outs,
+                     const WriteOptions& frame_write, const std::vector<size_t>& cuts)
+{
+    const auto look_name = a.str("--look");
+    if (!look_name)
+        throw UsageError("--look: required with --engine ocio; see 'ocio-tonemap list' for the looks");
+    const LoadedConfig cfg = load_config(a);
+    const LookDef look = recognise(cfg, *look_name);
+    const std::string dst = names::display_space(look.display_encoded ? Display::Linear : o.display, o.params.gamma);
+    if (dst.empty())
+        throw UsageError("--gamma: " + fmt_num(o.params.gamma)
+                         + " has no display colour space in the config; expected 2.2 or 1.8 with --engine ocio");
+    plugin::LookProcessor lp(cfg.config, look.name, names::kSceneLinear, dst);
+    const size_t n = shot.frames.size();
+    // Where each frame's scale comes from
+    std::vector<temporal::Target> planned;
+    std::optional<temporal::Adapter> causal;
+    std::string how = "per frame";
+    auto frame_target = [&](const plugin::Adaptation& ad) {
+        temporal::Target t;
+        t.exposure = ad.measured ? ad.exposure : temporal::kNaN;  // nothing measured: no target
+        return t;
+    };
+    auto load_frame = [&](size_t i) {
+        Image img = load(shot.files[i], o.ws, o.ws_given, read_options(a));
+        to_rec709(img);
+        return img;
+    };
+    if (!lp.is_adaptive()) {
+        how = "a gamma look: nothing to adapt";
+    } else if (auto plan_path = a.str("--plan")) {
+        const PlanFrames p = read_plan(*plan_path);
+        std::map<int, temporal::Target> mine;
+        for (const auto& [f, looks] : p.looks)
+            if (const auto it = looks.find(look.name); it != looks.end())
+                mine[f].exposure = it->second;
+        planned = for_frames(mine, shot.frames, *plan_path, " for the look '" + look.name + "' (its stats folder "
+                             "measured the looks of the config 'analyze SEQ --stats-dir' loaded)");
+        how = "plan " + *plan_path;
+    } else {
+        const temporal::Options t = parse_temporal(a, shot_fps(a, shot.files.front()));
+        if (t.mode == temporal::Mode::Causal) {
+            causal.emplace(t);
+            how = "causal temporal adaptation, " + fmt_num(t.fps) + " fps";
+        } else if (t.mode == temporal::Mode::Centered) {
+            std::vector<temporal::Target> targets;
+            for (size_t i = 0; i < n; ++i) {
+                step("measuring frame " + std::to_string(shot.frames[i]));
+                const plugin::Adaptation ad = plugin::measure(load_frame(i), look, o.params.nits_per_unit);
+                plugin::check_applicable(ad, look.name);
+                targets.push_back(frame_target(ad));
+            }
+            for (const temporal::Planned& pl : temporal::plan(targets, t, cuts, shot.frames))
+                planned.push_back(pl.value);
+            how = temporal::mode_name(t.mode) + " temporal adaptation, " + fmt_num(t.fps) + " fps";
+        }
+    }
+    const std::set<size_t> listed_cuts(cuts.begin(), cuts.end());
+    for (size_t i = 0; i < n; ++i) {
+        Image img = load_frame(i);
+        plugin::Adaptation ad = lp.adapt(img, o.params.nits_per_unit);  // the frame's own, as a single apply
+        if (lp.is_adaptive()) {
+            double stops = lp.exposure();
+            if (causal) {
+                const double dt = i ? (double(shot.frames[i]) - double(shot.frames[i - 1])) / causal->options().fps : 0.0;
+                stops = causal->update(frame_target(ad), dt, listed_cuts.count(i)).exposure;
+            } else if (!planned.empty()) {
+                stops = planned[i].exposure;
+            }
+            if (!std::isfinite(stops))  // nothing measured yet: the grade alone
+                stops = lp.grade_exposure();
+            lp.set_exposure(stops);
+            ad.setup.scale = std::exp2(stops);
+        }
+        step("applying '" + look.name + "' to " + shot.files[i]);
+        lp.apply(img);
+        plugin::LookProcessor::clip_to_display(img, o.params.gamut);
+        WriteOptions w = frame_write;
+        w.chromaticities = rec709_chromaticities();
+        w.display_referred = true;
+        w.color_space = look.display_encoded ? "Gamma" + fmt_num(look.params.gamma)
+                                             : display_color_space(o.display, o.params.gamma);
+        ToneResult t;
+        t.setup = ad.setup;
+        t.stats = ad.stats;
+        add_provenance(w, t, look.params);
+        w.attributes.push_back({ "ocio-tonemap:look", look.name });
+        write_output(*outs[i], img, w);
+        info("frame " + std::to_string(shot.frames[i]) + " (" + std::to_string(i + 1) + "/" + std::to_string(n)
+             + "): " + shot.files[i] + " -> " + outs[i]->target() + (lp.is_adaptive() ? ", scale " + fmt_num(lp.exposure()) + " stops" : std::string()));
+    }
+    info("ocio look '" + look.name + "' (" + names::kSceneLinear + " -> " + dst + "): " + std::to_string(n)
+         + " frames, " + how);
+}
+
+}  // namespace
+
 // apply SEQ -o OUTSEQ: per frame, or with the temporal model (two passes: measure every frame,
-// plan, render), or from a plan (any chunk of a shot, as the whole-shot run renders it)
+// plan, render), or from a plan (any chunk of a shot, as the whole-shot run renders it); with
+// --engine ocio, through a look of the config
 int apply_shot(const Args& a, const FramePattern& pattern)
 {
     const auto out = a.str("-o");
@@ -17,15 +205,18 @@ int apply_shot(const Args& a, const FramePattern& pattern)
     const auto out_pattern = as_usage([&] { return parse_frame_pattern(*out, "-o"); });
     if (!out_pattern)
         throw UsageError("-o: " + *out + ": a sequence needs an output pattern, e.g. out.%04d.png or out.####.png");
-    refuse_for_sequence(a, { "--report", "--look", "--config" }, "not available for a sequence");
+    refuse_for_sequence(a, { "--report" }, "not available for a sequence");
     refuse_for_sequence(a, { "--auto-score" },
                         "not available for a sequence (one operator for the whole shot: score a frame with 'analyze FRAME --score' and give --operator)");
-    if (a.str("--engine").value_or("exact") != "exact")
-        throw UsageError("--engine: " + *a.str("--engine") + " is not available for a sequence; expected exact");
+    const bool ocio = a.str("--engine").value_or("exact") == "ocio";
+    if (!ocio)
+        refuse_for_sequence(a, { "--look", "--config" }, "only with --engine ocio");
     Options o = parse_options(a);
     if (o.auto_operator)
         throw UsageError("--operator: auto is not available for a sequence (the operator must stay the same from "
                          "frame to frame); expected an operator name");
+    if (ocio)
+        check_ocio_options(a, o);
     if (!a.has("--bloom-radius"))
         refuse_for_sequence(a, { "--bloom-method", "--bloom-mix", "--bloom-threshold" }, "only with --bloom-radius R");
     if (a.has("--plan"))
@@ -42,24 +233,7 @@ int apply_shot(const Args& a, const FramePattern& pattern)
     if (a.has("--bloom-radius"))
         pl.bloom = parse_bloom(a, "--bloom-");
     // Every output is checked before the work, and all are committed together after it
-    // An output may be an input of this run only with --force (in place); never another frame of
-    // the input shot on disk (-o s.00%d0.exr writes frame 1's result over frame 10)
-    {
-        std::map<std::pair<dev_t, ino_t>, int> others;  // the shot's other frames on disk, by file identity
-        const std::set<int> mine(shot.frames.begin(), shot.frames.end());
-        struct stat st;
-        for (int g : scan_frames(pattern))
-            if (!mine.count(g) && ::stat(frame_path(pattern, g).c_str(), &st) == 0)
-                others.emplace(std::make_pair(st.st_dev, st.st_ino), g);
-        for (int f : shot.frames) {
-            const std::string target = frame_path(*out_pattern, f);
-            if (others.empty() || ::stat(target.c_str(), &st) != 0)
-                continue;
-            if (auto it = others.find({ st.st_dev, st.st_ino }); it != others.end())
-                throw Error("-o: " + target + ": is frame " + std::to_string(it->second) + " of the input shot "
-                            + pattern.text + ", outside this run's frames; choose another -o pattern");
-        }
-    }
+    check_outputs(shot, pattern, *out_pattern);
     OutputTransaction tx;
     std::vector<OutputFile*> outs;
     for (int f : shot.frames)
@@ -70,44 +244,19 @@ int apply_shot(const Args& a, const FramePattern& pattern)
     std::optional<temporal::Adapter> causal;
     std::map<size_t, bool> listed_cuts;
     std::string how = "per frame";
+    if (ocio) {
+        apply_shot_ocio(a, o, shot, outs, frame_write, cuts);
+        tx.commit();
+        return 0;
+    }
     if (auto plan_path = a.str("--plan")) {
-        const nlohmann::json j = read_json_file(*plan_path, "--plan", "ocio-tonemap-plan");
+        const PlanFrames p = read_plan(*plan_path);
         const nlohmann::ordered_json mine = operator_json(o.params);
-        const nlohmann::json theirs = { { "operator", j.value("operator", "") },
-                                        { "params", j.value("params", nlohmann::json()) } };
-        if (nlohmann::json(mine) != theirs)
+        if (nlohmann::json(mine) != p.op)
             // The options given do not match the file: a command-line mistake (exit 2)
-            throw UsageError("--plan: " + *plan_path + ": planned for " + theirs.dump() + ", this command's operator is "
+            throw UsageError("--plan: " + *plan_path + ": planned for " + p.op.dump() + ", this command's operator is "
                         + nlohmann::json(mine).dump() + "; expected the options given to 'analyze --stats-dir'");
-        std::map<int, temporal::Target> by_frame;
-        if (!j.contains("frames") || !j["frames"].is_array())
-            throw Error("--plan: " + *plan_path + ": no frames array; expected the output of 'plan'");
-        for (const auto& e : j["frames"]) {
-            bool ok = e.is_object() && e.contains("frame") && e["frame"].is_number_integer();
-            if (ok && e["frame"].is_number_unsigned())
-                ok = e["frame"].get<uint64_t>() <= 2147483647ULL;
-            else if (ok)
-                ok = e["frame"].get<int64_t>() >= -2147483647LL && e["frame"].get<int64_t>() <= 2147483647LL;
-            if (!ok)
-                throw Error("--plan: " + *plan_path + ": a frame entry " + printable(e.dump(), 60)
-                            + " has no frame number in -2147483647..2147483647");
-            const int f = int(e["frame"].get<int64_t>());
-            if (by_frame.count(f))
-                throw Error("--plan: " + *plan_path + ": frame " + std::to_string(f) + " is planned twice");
-            by_frame[f] = target_from_json(e.value("planned", nlohmann::json()),
-                                           "--plan: " + *plan_path + ": frame " + std::to_string(f));
-        }
-        std::vector<int> absent;
-        for (int f : shot.frames) {
-            const auto it = by_frame.find(f);
-            if (it == by_frame.end())
-                absent.push_back(f);
-            else
-                planned.push_back(it->second);
-        }
-        if (!absent.empty())
-            throw Error("--plan: " + *plan_path + ": no frame " + frames_text(absent) + "; it plans "
-                        + frames_text([&] { std::vector<int> v; for (auto& kv : by_frame) v.push_back(kv.first); return v; }()));
+        planned = for_frames(p.planned, shot.frames, *plan_path);
         how = "plan " + *plan_path;
     } else {
         const temporal::Options t = parse_temporal(a, shot_fps(a, shot.files.front()));

@@ -68,7 +68,7 @@ const OptionTable kApplyOwn = {
     { "--display", "srgb|gamma|linear", "output encoding [srgb; gamma for a display-encoding operator]" },
     { "--engine", "exact|ocio", "exact: the engine (double reference, float fast path); ocio: the config's look [exact]" },
     { "--config", "PATH", "OCIO config for --engine ocio [$OCIO, else the bundled ocio/config.ocio]" },
-    { "--look", "NAME", "look for --engine ocio (see 'list')" },
+    { "--look", "NAME", "look for --engine ocio (see 'list'); a sequence adapts its scale, or takes the plan's" },
     kWorkingSpaceOption,
     { "--gamut", "clip|scale|desaturate|none", "channels above 1 after the colour step [clip]; --engine ocio: clip, none" },
     { "--depth", "8|16|half|float", "output sample type [8 for PNG/JPEG, 16 for TIFF; EXR: the EXR input's, else float]" },

@@ -15,7 +15,7 @@ Calibration resolve_calibration(const Image& img, std::optional<double> flag)
         return { *img.white_luminance, "whiteLuminance " + fmt_num(*img.white_luminance) + " cd/m^2" };
     if (img.source_format == "hdr")
         return { kRadianceEfficacy, "Radiance 179 lm/W" };
-    return { kDefaultNitsPerUnit, "default " + fmt_num(kDefaultNitsPerUnit) + " cd/m^2 per unit" };
+    return { kDefaultNitsPerUnit, "default " + fmt_num(kDefaultNitsPerUnit) + " cd/m^2 per unit", true };
 }
 
 }  // namespace otm

@@ -209,6 +209,7 @@ struct ToneSetup {
 struct Calibration {
     double nits_per_unit = 100.0;
     std::string source;
+    bool assumed = false;  // the default: nothing (option, file) gave the image's
 };
 
 struct LookDef {
@@ -295,6 +296,9 @@ public:
     // The statistics it needs: percentiles (p1, p99, robust max) cost a partial sort of every
     // pixel, so they are off unless asked for; and the robust maximum's percentile.
     virtual void request_statistics(const Params&, StatsOptions&) const {}
+    // Whether its result depends on absolute luminance (cd/m^2: Calibration), not only on
+    // relative values: a host must then say what scene value 1.0 is, or the default is assumed
+    virtual bool uses_absolute_luminance() const { return false; }
     // Whether it has a local-adaptation variant (Params::local; engine/local.h)
     virtual bool has_local() const { return false; }
     // Whether the operator is a spatial step by default (defaults().local: gradient-domain

@@ -9,6 +9,7 @@ backslash continuations) and every inline `code` span that starts with one of ou
 README's placeholders are real files:
 
   IN.exr, in.exr, shot.exr, IN, HDR   the built-in sunlit_interior scene (from `scenes`)
+  shot.####.exr                       frames 1001-1100 of a small scene
   IN.hdr, IN.pfm                      the same scene as Radiance RGBE and PFM
   OUT, LDR                            out.png (OUT.png, OUT.exr, OUT.tif are kept as written)
   DIR, /shows/x/...                   folders under WORK
@@ -47,12 +48,16 @@ EXCUSED = {
 
 
 def sh_blocks(text):
-    """Each command of the ```sh blocks: continuations joined, comments dropped."""
+    """Each command of the ```sh blocks and of the indented code blocks (four spaces, after a
+    blank line): continuations joined, comments dropped."""
     out = []
-    for block in re.findall(r"^```sh\n(.*?)^```", text, flags=re.S | re.M):
+    prose = re.sub(r"^```.*?^```", "", text, flags=re.S | re.M)
+    indented = re.findall(r"(?:(?<=\n\n)|^)((?:    \S.*\n)+)", prose)
+    for block in re.findall(r"^```sh\n(.*?)^```", text, flags=re.S | re.M) + indented:
         joined = re.sub(r"\\\n\s*", " ", block)
         for line in joined.splitlines():
-            tokens = shlex.split(line, comments=True)
+            # A comment starts at a '#' after white space (shot.####.exr is a frame pattern)
+            tokens = shlex.split(re.sub(r"(^|\s)#.*$", "", line))
             if tokens:
                 out.append(tokens)
     return out
@@ -152,6 +157,10 @@ def main():
     assert run([sys.executable, os.path.join(repo, "tests", "consumer", "pfm.py"), "convert", scene,
                 os.path.join(work, "in.pfm")]).returncode == 0
     shutil.copytree(os.path.join(repo, "ocio"), os.path.join(work, "ocio"))
+    r = run([cli, "scenes", "-o", "small", "--size", "96x64"])
+    assert r.returncode == 0, r.stderr
+    for f in range(1001, 1101):
+        shutil.copy(os.path.join(work, "small", "lights.exr"), os.path.join(work, f"shot.{f}.exr"))
     commands = []
     # The commands, from the top-level usage's "commands:" list
     listing = run([cli, "--help"]).stdout.split("\ncommands:\n", 1)[1].split("\n\n", 1)[0]

@@ -362,6 +362,48 @@ def main():
             check(str(e) == f"stops: {bad:g} is out of range; expected -126 <= stops <= 126 (2^126: beyond it the "
                   "float scale overflows or flushes to 0)", f"set_exposure({bad}): {e}")
 
+    # Calibration: a file's (read_calibration), given to measure(), gives analyze's numbers for
+    # Ward 1994 on that file; with none given the default is used and said to be assumed
+    hdr, exr = os.path.join(WORK, "cal.hdr"), os.path.join(WORK, "cal.exr")
+    src = imgs["synthetic"]
+    write_pfm(os.path.join(WORK, "cal.pfm"), src)
+    for path, attrib in ((hdr, []), (exr, ["--attrib:type=float", "whiteLuminance", "250"])):
+        subprocess.run(["oiiotool", os.path.join(WORK, "cal.pfm")] + attrib + ["-o", path], check=True)
+    c = ocio_tonemap.read_calibration(hdr)
+    check(c == {"nits_per_unit": 179.0, "source": "Radiance 179 lm/W"}, f"read_calibration(.hdr): {c}")
+    c = ocio_tonemap.read_calibration(exr)
+    check(c == {"nits_per_unit": 250.0, "source": "whiteLuminance 250 cd/m^2"}, f"read_calibration(.exr): {c}")
+    try:
+        ocio_tonemap.read_calibration(os.path.join(WORK, "absent.exr"))
+        check(False, "read_calibration of a missing file raises")
+    except ocio_tonemap.Error as e:
+        check(str(e).startswith(f"read_calibration: {WORK}/absent.exr: cannot open ("), f"read_calibration missing: {e}")
+    for path in (hdr, exr):
+        w, h, vals = pfm.read_oiio(path)
+        pix = np.array(vals, np.float32).reshape(h, w, 3)
+        cal = ocio_tonemap.read_calibration(path)["nits_per_unit"]
+        m = ocio_tonemap.measure(pix, look="Ward 1994", config=CONFIG, nits_per_unit=cal)
+        want = analyze(path, "Ward 1994")
+        check(abs(m["scale_stops"] - want["scale_stops"]) < 1e-6 and m["nits_per_unit"] == want["nits_per_unit"] == cal,
+              f"Ward 1994 on {os.path.basename(path)} with its calibration: {m['scale_stops']:.9f} stops, "
+              f"analyze {want['scale_stops']:.9f}")
+        d = ocio_tonemap.measure(pix, look="Ward 1994", config=CONFIG)
+        check(abs(d["scale_stops"] - want["scale_stops"]) > 0.05 and d["uses_absolute_luminance"] is True
+              and "assumed: 'Ward 1994' works in absolute luminance" in d["calibration"],
+              f"Ward 1994 on {os.path.basename(path)} without: {d['scale_stops']:.4f} stops, {d['calibration']}")
+    # The source colour space, converted with the config (ACEScg numbers measure as the Rec.709 image)
+    ap1 = np.ascontiguousarray(src.copy())
+    OCIO.Config.CreateFromFile(CONFIG).getProcessor("Linear Rec.709", "ACEScg").getDefaultCPUProcessor().applyRGB(ap1)
+    for look in ("Photographic key 0.18", "Ward 1994", "Normalize"):
+        want = ocio_tonemap.measure(src, look=look, config=CONFIG)["scale_stops"]
+        got = ocio_tonemap.measure(ap1, look=look, config=CONFIG, source_colorspace="ACEScg")["scale_stops"]
+        check(abs(got - want) < 1e-5, f"{look}: ACEScg with source_colorspace= measures {got:.7f}, Rec.709 {want:.7f}")
+    try:
+        ocio_tonemap.measure(src, look="Photographic key 0.18", config=CONFIG, source_colorspace="Nope")
+        check(False, "an unknown colorspace raises")
+    except ocio_tonemap.Error as e:
+        check(str(e) == "source_colorspace: 'Nope' is not a colour space of the config", f"unknown colorspace: {e}")
+
     # README "Use it from Python" runs as written
     text = open(os.path.join(SRC, "README.md")).read()
     sec = text.split("## Use it from Python", 1)[1].split("\n## ", 1)[0]

@@ -44,8 +44,10 @@
 //         cpu->apply(image);
 //     }
 //
-// Input pixels: the config's scene-linear space (Linear Rec.709), any OCIO::ImageDesc with
-// 32-bit float or half channels: PackedImageDesc (RGB, RGBA, BGR, BGRA, ABGR; any x and y
+// Input pixels: the look's process space (Linear Rec.709, our looks' in every config) or the
+// colour space MeasureOptions::source_colorspace names (ACEScg in a studio config: converted
+// with the config first, as the look's processor converts it), any OCIO::ImageDesc with 32-bit
+// float or half channels: PackedImageDesc (RGB, RGBA, BGR, BGRA, ABGR; any x and y
 // strides) or PlanarImageDesc. The measurement follows the project's input policy: NaN
 // channels count as 0, a pixel with +Inf is the frame's white, -Inf and negative channels
 // count as 0.
@@ -73,11 +75,42 @@ namespace OCIO = OCIO_NAMESPACE;
 
 struct MeasureOptions {
     // Ward 1994 and the night look work in cd/m^2: scene value 1.0 is this many cd/m^2. Unset:
-    // the look's own value (the config's tag; 100 for our looks). Must be finite and > 0.
+    // the look's own value (the config's tag), else 100, which LookMeasurement::calibration
+    // then says was assumed. read_calibration() gives a file's. Must be finite and > 0.
     std::optional<double> nits_per_unit;
     // Threads of the measurement; 0: all cores (OpenImageIO's pool). Must be >= 0.
     int threads = 0;
+    // The image's colour space in the config, e.g. "ACEScg" in a studio config. Empty: the
+    // look's process space (Linear Rec.709), as is. Any other is converted to the process space
+    // with the config before measuring.
+    std::string source_colorspace;
 };
+
+// A file's absolute calibration as `ocio-tonemap analyze` reads it (OpenImageIO): an OpenEXR
+// whiteLuminance attribute (cd/m^2 of RGB 1,1,1), else 179 lm/W for a Radiance RGBE file (the
+// format's luminous efficacy), else none. Throws std::runtime_error naming the file if
+// OpenImageIO cannot open it.
+struct FileCalibration {
+    std::optional<double> nits_per_unit;  // cd/m^2 of scene value 1.0; unset: the file says nothing
+    std::string source;                   // one line: "whiteLuminance 250 cd/m^2", "Radiance 179 lm/W", ...
+};
+OTM_API FileCalibration read_calibration(const std::string& path);
+
+// Everything look_exposure() measures, for a host that shows or records it.
+struct LookMeasurement {
+    bool adaptive = false;  // the look has a dynamic exposure (not a gamma look)
+    bool measured = false;  // some finite pixel of Y > 0 (else the grade stays: 0 stops to set)
+    double viewer_exposure_stops = 0.0;  // the stops for set_look_exposure(): look_exposure()
+    double scale_stops = 0.0;            // log2 of the look's scale for the image; NaN if not measured
+    double grade_scale_stops = 0.0;      // that of the grade file in effect
+    bool uses_absolute_luminance = false;  // the look's operator works in cd/m^2 (Ward 1994, night)
+    double nits_per_unit = 100.0;           // the calibration the measurement used
+    // One line: where nits_per_unit came from; for a look that uses absolute luminance with no
+    // calibration given, that the default was assumed and how to give the image's
+    std::string calibration;
+};
+OTM_API LookMeasurement measure_look(const OCIO::ConstConfigRcPtr& config, const std::string& look,
+                                     const OCIO::ImageDesc& image, const MeasureOptions& options = {});
 
 // The stops to set with set_look_exposure() for `look` on `image`: log2 of the look's scale for
 // the image, minus the exposure of the grade file the config's current context resolves.

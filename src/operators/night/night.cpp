@@ -165,6 +165,7 @@ public:
         return t;
     }
     bool resolves_from_statistics() const override { return false; }
+    bool uses_absolute_luminance() const override { return true; }  // La in cd/m^2 (Ferwerda 1996)
     // The curve's (Lwhite), then La in stops of cd/m^2 and w where the frame gave it
     AdaptiveValues adaptive_values(const ToneSetup& t) const override
     {

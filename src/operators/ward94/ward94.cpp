@@ -54,6 +54,7 @@ public:
         kLdMaxOption.check(p.own<Ward94Options>().ld_max);
     }
     bool has_local() const override { return true; }
+    bool uses_absolute_luminance() const override { return true; }  // Lwa in cd/m^2 (Ward 1994, eq. 6)
     // The Gaussian of the local log-average: sigma = --adapt-radius
     double local_reach_px(const Params& p, int width) const override
     {
