@@ -488,3 +488,49 @@ TEST(BloomBound, FltMaxFrameStaysFinite)
                 ASSERT_FLOAT_EQ(b.pixel(i)[c], std::numeric_limits<float>::max()) << bloom_method_name(m) << " " << i;
     }
 }
+
+// A few very bright pixels (a 3e38 speck, a 1e8 sun) among ordinary ones: their band is
+// scattered directly, so every pixel keeps the error of its own neighbourhood's band, relative
+// to its own value: nothing leaks into the corners of the kernel's square outside its disc
+// (the transforms' residue there was 1e20 where direct gives 0.86, and 68x at r = 32 in float)
+TEST(BloomBound, SparseBrightPixelsLeaveEachPixelItsOwnError)
+{
+    const int w = 200, h = 150;
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<std::pair<std::string, std::vector<double>>> frames;
+    std::vector<double> p(size_t(w) * h);
+    for (double& v : p)
+        v = 0.01 + 1.99 * u(rng);
+    p[size_t(h / 2) * w + w / 2] = 3e38;
+    frames.push_back({ "3e38 among 0.01..2", p });
+    std::fill(p.begin(), p.end(), 1e-3);
+    for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+            p[size_t(h / 3 + dy) * w + w / 3 + dx] = 1e8;
+    frames.push_back({ "1e8 sun on 1e-3", p });
+    for (double r : { 8.0, 32.0 })
+        for (const auto& [name, plane] : frames) {
+            std::vector<std::vector<double>> d = { plane };
+            bloom_planes(d, w, h, r, BloomMethod::Direct);
+            for (BloomMethod m : { BloomMethod::FFT, BloomMethod::Fast }) {
+                std::vector<std::vector<double>> f = { plane };
+                bloom_planes(f, w, h, r, m);
+                double worst = 0;
+                for (size_t i = 0; i < plane.size(); ++i)
+                    worst = std::max(worst, std::fabs(f[0][i] - d[0][i]) / d[0][i]);
+                std::printf("[ bloom ] %-20s r = %2g %-4s |err| / direct <= %.2e\n", name.c_str(), r, bloom_method_name(m),
+                            worst);
+                EXPECT_LE(worst, m == BloomMethod::FFT ? 1e-12 : 1e-5) << name << " r = " << r;
+            }
+            // The corner of the square just outside the disc, beside the speck: direct's value
+            if (name[0] == '3') {
+                const int K = kernel_rows_K(r), x = w / 2 + K, y = h / 2 + K;
+                ASSERT_GT(std::hypot(K, K), r);
+                std::vector<std::vector<double>> f = { plane };
+                bloom_planes(f, w, h, r, BloomMethod::FFT);
+                EXPECT_NEAR(f[0][size_t(y) * w + x], d[0][size_t(y) * w + x], 1e-12 * d[0][size_t(y) * w + x]);
+                EXPECT_LT(d[0][size_t(y) * w + x], 3.0);
+            }
+        }
+}

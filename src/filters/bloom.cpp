@@ -354,8 +354,41 @@ namespace {
 // at a pixel is then bounded by its neighbourhood's own largest value M(x) (the maximum over the
 // (2K + 1)^2 square around it): |fft - direct| <= 1e-9 M(x), |fast - direct| <= 1e-4 M(x)
 // (kFftLocalBound and kFastLocalBound in tests/test_bloom.cpp, measured up to FLT_MAX).
+// A band whose pixels are few (its scatter, pixels x kernel taps, costs at most kSparseTaps per
+// frame pixel, less than a transform) is convolved directly instead: exact, so a few very
+// bright pixels (a sun, a 3e38 speck) leave nothing outside the kernel's disc, and the pixels
+// near them keep the error of their own band (tests/test_bloom.cpp, BloomBound.SparseBright*).
 constexpr int kBandOctavesDouble = 24;  // band peak / band floor = 2^24: 2^24 x ~1e-16 x the sums' growth
 constexpr int kBandOctavesFloat = 12;   // 2^12 x ~2e-7 (float rounding grown by the transform length)
+constexpr double kSparseTaps = 16.0;    // multiply-adds per frame pixel, below a band's transform cost
+
+// acc += (the band's pixels `pts`, by row, scattered through the kernel) x 1 / W: the direct
+// method's sum for the band alone, normalised as the transforms' output is
+void scatter_band(const std::vector<std::vector<std::pair<int, double>>>& pts, const detail::KernelRows& k,
+                  const detail::FrameWeights& inv_wsum, int w, int h, std::vector<double>& acc, int nthreads)
+{
+    OIIO::parallel_for(int64_t(0), int64_t(h), [&](int64_t y) {
+        std::vector<double> row;
+        for (int dy = -k.K; dy <= k.K; ++dy) {
+            const int sy = int(y) - dy;
+            const int s = k.span[dy + k.K];
+            if (sy < 0 || sy >= h || s < 0 || pts[size_t(sy)].empty())
+                continue;
+            if (row.empty())
+                row.assign(size_t(w), 0.0);
+            const double* kw = k.w[dy + k.K].data();
+            for (const auto& [x, v] : pts[size_t(sy)])
+                for (int dx = std::max(-s, -x); dx <= std::min(s, w - 1 - x); ++dx)
+                    row[size_t(x + dx)] += kw[dx + s] * v;
+        }
+        if (row.empty())
+            return;
+        const double* inv = inv_wsum.row(int(y));
+        double* out = acc.data() + size_t(y) * w;
+        for (int x = 0; x < w; ++x)
+            out[x] += row[size_t(x)] * inv[x];
+    }, par(nthreads));
+}
 
 int biased_exponent(double v) { return int((double_bits(v) >> 52) & 0x7ff); }
 
@@ -413,9 +446,13 @@ void detail::fft_bloom(FftPrecision prec, std::vector<Plane>& planes, int w, int
         int top = 0;
         bool whole = false;
         std::vector<int> present;
+        std::vector<char> sparse;  // per present band: scattered directly, not transformed
     };
     std::vector<Bands> bands(planes.size());
-    int total = 0;
+    int total = 0;  // transformed bands
+    double taps = 0;
+    for (int dy = 0; dy <= 2 * k.K; ++dy)
+        taps += k.span[size_t(dy)] >= 0 ? 2.0 * k.span[size_t(dy)] + 1.0 : 0.0;
     for (size_t c = 0; c < planes.size(); ++c) {
         Bands& b = bands[c];
         for (double v : planes[c]) {
@@ -426,16 +463,20 @@ void detail::fft_bloom(FftPrecision prec, std::vector<Plane>& planes, int w, int
         }
         if (b.whole) {
             b.present = { 0 };
+            b.sparse = { 0 };
         } else {
-            std::vector<char> seen(size_t(2048 / B + 2), 0);
+            std::vector<size_t> seen(size_t(2048 / B + 2), 0);
             for (double v : planes[c])
                 if (v != 0)
-                    seen[size_t((b.top - biased_exponent(v)) / B)] = 1;
+                    ++seen[size_t((b.top - biased_exponent(v)) / B)];
             for (size_t j = 0; j < seen.size(); ++j)
-                if (seen[j])
+                if (seen[j]) {
                     b.present.push_back(int(j));
+                    b.sparse.push_back(double(seen[j]) * taps <= kSparseTaps * double(n));
+                }
         }
-        total += int(b.present.size());
+        for (char sp : b.sparse)
+            total += !sp;
     }
     Progress prog(progress, pocket::progress_units(prec, k, w, h, std::max(total, 1)));
     const FrameWeights inv_wsum = frame_weights(k, w, h, nthreads);
@@ -449,10 +490,29 @@ void detail::fft_bloom(FftPrecision prec, std::vector<Plane>& planes, int w, int
             bi = 0;
         }
     };
+    // The band's pixels: (in, value) at each index
+    auto band_member = [&](const Bands& b, int j, double v) { return v != 0 && (b.top - biased_exponent(v)) / B == j; };
+    // After a band of plane c: the plane is done after its last
+    auto band_done = [&] {
+        if (bi + 1 == bands[c].present.size())
+            planes[c].swap(acc);
+        ++bi;
+    };
     pocket::convolve_stream(
         prec, w, h, k, inv_wsum, nthreads, prog,
         [&](Plane& p) {
-            skip_empty();
+            // Sparse bands directly, up to the next band to transform
+            for (skip_empty(); c < planes.size() && !bands[c].whole && bands[c].sparse[bi]; skip_empty()) {
+                const Bands& b = bands[c];
+                if (bi == 0)
+                    acc.assign(n, 0.0);
+                std::vector<std::vector<std::pair<int, double>>> pts{ size_t(h) };
+                for (size_t i = 0; i < n; ++i)
+                    if (const double v = planes[c][i]; band_member(b, b.present[bi], v))
+                        pts[i / size_t(w)].emplace_back(int(i % size_t(w)), v);
+                scatter_band(pts, k, inv_wsum, w, h, acc, nthreads);
+                band_done();
+            }
             if (c == planes.size())
                 return false;
             const Bands& b = bands[c];
@@ -465,7 +525,7 @@ void detail::fft_bloom(FftPrecision prec, std::vector<Plane>& planes, int w, int
             bool neg = false;
             for (size_t i = 0; i < n; ++i) {
                 const double v = planes[c][i];
-                const bool in = v != 0 && (b.top - biased_exponent(v)) / B == j;
+                const bool in = band_member(b, j, v);
                 p[i] = in ? v : 0.0;
                 ind[i] = in;
                 neg = neg || (in && v < 0);
@@ -484,8 +544,8 @@ void detail::fft_bloom(FftPrecision prec, std::vector<Plane>& planes, int w, int
                 for (size_t i = 0; i < n; ++i)
                     if (sup[i])
                         acc[i] += nonneg ? std::max(p[i], 0.0) : p[i];
-                if (bi + 1 == b.present.size())
-                    planes[c].swap(acc);
+                band_done();
+                return;
             }
             ++bi;
         });

@@ -23,7 +23,8 @@
 //
 // Methods (same result up to their error):
 //   direct  O(N r^2) reference, double accumulation.
-//   fft     exact up to rounding: double-precision FFT (pocketfft, BSD-3, the FFT of numpy and
+//   fft     exact up to rounding: double-precision FFT (by magnitude bands; a band of few pixels,
+//           such as a sun, directly: bloom.cpp) (pocketfft, BSD-3, the FFT of numpy and
 //           SciPy; third_party/pocketfft), padded so the circular convolution equals the linear
 //           one (borders identical to direct); O(N log N), cost nearly independent of r. Real-
 //           to-complex transforms of the rows, complex transforms of the pw/2 + 1 Hermitian
