@@ -17,6 +17,7 @@
 
 #include <fstream>
 #include <functional>
+#include <map>
 #include <sstream>
 #include <chrono>
 #include <csignal>
@@ -466,6 +467,36 @@ TEST_F(BadInput, DenormalImageThroughALookIsRefused)
           out_dir);
     const RunResult r = run(quote(cli()) + " apply " + quote(in) + " -o " + quote(out_dir + "/e.png") + " --operator normalize");
     EXPECT_EQ(r.code, 0) << r.output;
+}
+
+// A 3e38 speck among 0.5s, bloomed at r = 8: the transforms leave every pixel its own error (their
+// residue was 4e19 in the corners of the kernel's square outside its disc, 2e28 in float),
+// through the command as a user runs it
+TEST_F(BadInput, BloomBesideAnExtremeSpeckMatchesDirect)
+{
+    Image img = Image::make(96, 96);
+    for (size_t i = 0; i < img.pixel_count(); ++i)
+        for (int c = 0; c < 3; ++c)
+            img.pixel(i)[c] = i == 48 * 96 + 48 ? 3e38f : 0.5f;
+    const std::string in = dir + "/speck.exr";
+    write_exr(in, img, PixelDepth::Float);
+    std::map<std::string, Image> out;
+    for (const char* m : { "direct", "fft", "fast" }) {
+        const std::string o = out_dir + "/speck_" + m + ".exr";
+        const RunResult r = run(quote(cli()) + " bloom " + quote(in) + " -o " + quote(o) + " --radius 8 --method " + m);
+        ASSERT_EQ(r.code, 0) << r.output;
+        out[m] = read_image(o);
+    }
+    for (const char* m : { "fft", "fast" }) {
+        double worst = 0;
+        for (size_t i = 0; i < img.pixel_count(); ++i)
+            for (int c = 0; c < 3; ++c) {
+                const double d = out["direct"].pixel(i)[c], x = out[m].pixel(i)[c];
+                worst = std::max(worst, std::fabs(x - d) / d);
+            }
+        EXPECT_LE(worst, std::string(m) == "fft" ? 1e-7 : 1e-5) << m;  // float output: 6e-8 of rounding
+    }
+    EXPECT_FLOAT_EQ(out["fft"].pixel(size_t(48 + 7) * 96 + 48 + 7)[0], 0.5f);  // d = 9.9 > r, in the square
 }
 
 TEST_F(BadInput, DiskFullLeavesNothingBehind)
