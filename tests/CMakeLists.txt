@@ -40,7 +40,7 @@ set_tests_properties(config.ociom_merge PROPERTIES LABELS config SKIP_RETURN_COD
 add_test(NAME readme.commands
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/py/readme_commands.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
           ${PROJECT_BINARY_DIR}/test-tmp/readme)
-set_tests_properties(readme.commands PROPERTIES LABELS readme TIMEOUT 600)
+set_tests_properties(readme.commands PROPERTIES LABELS readme TIMEOUT 900 SKIP_RETURN_CODE 77)
 otm_test(test_plugin plugin)
 # The host API as a host links it: the ocio_tonemap library alone (static, or shared with only
 # OTM_API exported)

@@ -12,10 +12,13 @@
 #include <limits>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <sys/stat.h>
 
 namespace OCIO = OCIO_NAMESPACE;
 
@@ -348,11 +351,19 @@ TEST(Host, CalibrationOfAFile)
     c = otm::read_calibration(dir + "/plain.exr");
     EXPECT_FALSE(c.nits_per_unit);
     EXPECT_EQ(c.source, "none in " + dir + "/plain.exr");
-    try {
-        otm::read_calibration(dir + "/absent.exr");
-        FAIL() << "no error";
-    } catch (const std::runtime_error& e) {
-        EXPECT_EQ(std::string(e.what()).rfind("read_calibration: " + dir + "/absent.exr: cannot open (", 0), 0u) << e.what();
+    // Errors name the file; a FIFO is refused before anything opens it (it would block)
+    std::filesystem::remove(dir + "/fifo", ec);
+    ASSERT_EQ(::mkfifo((dir + "/fifo").c_str(), 0644), 0);
+    std::ofstream(dir + "/text.exr") << "not an image";
+    for (const auto& [file, why] : { std::pair<std::string, std::string>{ "/absent.exr", ": no such file" },
+                                     { "/fifo", ": is a FIFO (named pipe), not a regular file; expected an image file" },
+                                     { "/text.exr", ": not an image OpenImageIO reads" } }) {
+        try {
+            otm::read_calibration(dir + file);
+            FAIL() << "no error for " << file;
+        } catch (const std::runtime_error& e) {
+            EXPECT_EQ(std::string(e.what()).rfind("read_calibration: " + dir + file + why, 0), 0u) << e.what();
+        }
     }
 }
 

@@ -205,6 +205,35 @@ TEST(Plate, AttributesWindowsChannelsTypeAndCompressionSurviveApply)
     EXPECT_NEAR(so[0].get_float_attribute("ocio-tonemap:scale_stops"), std::log2(scale), 1e-6);
 }
 
+// A rendered file rendered again (or one from 0.2): the previous run's ocio-tonemap:* provenance
+// is replaced, not kept beside this run's (a stale :look or 0.2's :exposure_stops would describe
+// other pixels); other attributes stay
+TEST(Plate, PreviousProvenanceIsReplaced)
+{
+    const std::string dir = temp_dir("plate_provenance");
+    const std::string in = dir + "/in.exr", out = dir + "/out.exr";
+    OIIO::ImageSpec spec(8, 4, 3, OIIO::TypeDesc::FLOAT);
+    spec.attribute("ocio-tonemap:exposure_stops", 5.0f);
+    spec.attribute("ocio-tonemap:look", "Ward 1994");
+    spec.attribute("studio:shot", "sh010");
+    std::vector<float> px(8 * 4 * 3, 0.25f);
+    auto o = OIIO::ImageOutput::create(in);
+    ASSERT_TRUE(o && o->open(in, spec) && o->write_image(OIIO::TypeDesc::FLOAT, px.data()) && o->close());
+    ok("apply " + quote(in) + " -o " + quote(out));
+    const OIIO::ImageSpec so = specs_of(out)[0];
+    EXPECT_FALSE(so.find_attribute("ocio-tonemap:exposure_stops"));
+    EXPECT_FALSE(so.find_attribute("ocio-tonemap:look"));
+    EXPECT_EQ(so.get_string_attribute("studio:shot"), "sh010");
+    EXPECT_EQ(so.get_string_attribute("ocio-tonemap:operator"), "reinhard");
+    EXPECT_TRUE(so.find_attribute("ocio-tonemap:scale_stops"));
+    // bloom records its own command: the same
+    ok("bloom " + quote(in) + " -o " + quote(dir + "/bloom.exr") + " --radius 2");
+    const OIIO::ImageSpec sb = specs_of(dir + "/bloom.exr")[0];
+    EXPECT_FALSE(sb.find_attribute("ocio-tonemap:look"));
+    EXPECT_NE(sb.get_string_attribute("ocio-tonemap:command").find(" bloom "), std::string::npos);
+    EXPECT_EQ(sb.get_string_attribute("studio:shot"), "sh010");
+}
+
 TEST(Plate, PassThroughChannelsBitExactAndColorMatchesPlainFile)
 {
     const std::string dir = temp_dir("plate_lossless");

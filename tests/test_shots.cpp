@@ -357,6 +357,15 @@ TEST(Shots, ChunkedFarmRunIsBitIdenticalToTheSingleRun)
         ASSERT_EQ(r.code, 0) << r.output;
         for (int f = 1009; f <= 1012; ++f)
             EXPECT_EQ(pixels(d + "/v1." + std::to_string(f) + ".exr"), pixels(d + "/one." + std::to_string(f) + ".exr")) << f;
+        // ... and through a look: its looks were bare numbers in version 1
+        for (const char* v : { "plan.json", "plan_v1.json" }) {
+            r = run("env -u OTM_GRADES " + cli() + " apply " + seq + " --frames 1008-1009 --engine ocio --look "
+                    "'Photographic key 0.18' --config " + quote(config_path()) + " --plan " + quote(d + "/" + v) + " -o "
+                    + quote(d + "/" + v + ".####.exr"));
+            ASSERT_EQ(r.code, 0) << r.output;
+        }
+        for (const char* f : { "1008", "1009" })
+            EXPECT_EQ(pixels(d + "/plan_v1.json." + f + ".exr"), pixels(d + "/plan.json." + f + ".exr")) << f;
         fs::create_directories(d + "/stats_v1");
         for (int f = 1009; f <= 1012; ++f) {
             nlohmann::json j = read_json(d + "/stats2/frame_" + std::to_string(f) + ".json");
@@ -451,7 +460,23 @@ TEST(Shots, ThroughALook)
     std::ofstream(d + "/bare.json") << bare.dump();
     expect(run(env + cli() + " apply " + seq + " --frames 1-2 --plan " + quote(d + "/bare.json") + look + " -o "
                + quote(d + "/x.%d.exr")),
-           1, "--plan: " + d + "/bare.json: no frame 1-2 for the look 'Photographic key 0.18'");
+           1, "ocio-tonemap: --plan: " + d + "/bare.json: plans no look 'Photographic key 0.18'; it plans none (its "
+              "stats folder was made without a config)\n");
+    nlohmann::json other = plan;
+    for (auto& e : other["frames"])
+        e["looks"] = { { "Normalize", e["looks"]["Normalize"] }, { "Ward 1994", e["looks"]["Ward 1994"] } };
+    std::ofstream(d + "/other.json") << other.dump();
+    expect(run(env + cli() + " apply " + seq + " --frames 1-2 --plan " + quote(d + "/other.json") + look + " -o "
+               + quote(d + "/x.%d.exr")),
+           1, "ocio-tonemap: --plan: " + d + "/other.json: plans no look 'Photographic key 0.18'; its looks: "
+              "Normalize, Ward 1994\n");
+    nlohmann::json far = plan;
+    far["frames"][1]["looks"]["Photographic key 0.18"]["scale_stops"] = 127;
+    std::ofstream(d + "/far.json") << far.dump();
+    expect(run(env + cli() + " apply " + seq + " --frames 1-2 --plan " + quote(d + "/far.json") + look + " -o "
+               + quote(d + "/x.%d.exr")),
+           1, "ocio-tonemap: --plan: " + d + "/far.json: frame 2: looks: Photographic key 0.18: scale_stops: 127 is out "
+              "of range; expected -126 <= stops <= 126");
     EXPECT_FALSE(fs::exists(d + "/x.1.exr"));
 }
 

@@ -267,6 +267,14 @@ TEST(Temporal, TargetJsonCarriesAnyValue)
     } catch (const Error& e) {
         EXPECT_STREQ(e.what(), "f.json: lwmax_stops is not a number, null or an array of them");
     }
+    // 0.2's name for scale_stops, in a version-2 target: refused, not taken as an operator's value
+    try {
+        target_from_json(nlohmann::json::parse(R"({"exposure_stops":1.5})"), "f.json");
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_STREQ(e.what(), "f.json: exposure_stops: renamed scale_stops in version 2 of the shot files; expected "
+                               "scale_stops");
+    }
 }
 
 TEST(Temporal, TargetsOfASetupAndBack)

@@ -8,6 +8,7 @@
 #include "util/format.h"
 
 #include "engine/calibration.h"
+#include "fs/input_file.h"
 
 #include <Imath/half.h>
 #include <OpenImageIO/imageio.h>
@@ -77,13 +78,20 @@ Image to_image(const OCIO::ImageDesc& d)
 
 FileCalibration read_calibration(const std::string& path)
 {
+    // A regular file first (a FIFO would block OpenImageIO's open), then its header only
+    try {
+        check_input_file(path, "read_calibration", "an image file", std::numeric_limits<uint64_t>::max());
+    } catch (const std::exception& e) {
+        throw std::runtime_error(e.what());
+    }
     auto in = OIIO::ImageInput::open(path);
     if (!in) {
         std::string m = OIIO::geterror();
         for (char& c : m)
             if (c == '\n')
                 c = ' ';
-        throw std::runtime_error("read_calibration: " + path + ": cannot open (" + m + ")");
+        throw std::runtime_error("read_calibration: " + path + ": not an image OpenImageIO reads"
+                                 + (m.empty() ? std::string() : " (" + m + ")"));
     }
     // The reader's rule (io/image_io.cpp) and resolve_calibration's order, without the pixels
     Image header;

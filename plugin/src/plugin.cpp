@@ -18,8 +18,10 @@ namespace otm::plugin {
 Adaptation measure(const Image& img, const LookDef& look, std::optional<double> nits, int nthreads)
 {
     Adaptation a;
-    ToneResult r = otm::measure(img, look.params, resolve_calibration(img, nits ? nits : look.params.nits_per_unit),
-                                nthreads);
+    Calibration cal = resolve_calibration(img, nits ? nits : look.params.nits_per_unit);
+    if (!nits && look.params.nits_per_unit)  // the look's own (its tag), not an option given
+        cal.source = "the look's " + fmt_num(cal.nits_per_unit) + " cd/m^2 per unit";
+    ToneResult r = otm::measure(img, look.params, cal, nthreads);
     a.stats = r.stats;
     a.calibration = r.calibration;
     a.setup = std::move(r.setup);

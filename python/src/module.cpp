@@ -182,6 +182,9 @@ otm::temporal::Target target_from_dict(const py::dict& d)
     otm::temporal::Target t;
     for (const auto& [k, v] : d) {
         const std::string key = py::str(k);
+        if (key == "exposure_stops")
+            throw otm::Error("update_target: exposure_stops: renamed scale_stops (measure()'s scale_stops, a frame-stats "
+                             "file's target); expected scale_stops");
         if (key == otm::temporal::kScaleStopsKey)
             t.exposure = target_number(v, key);
         else if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
@@ -259,8 +262,9 @@ PYBIND11_MODULE(_core, m)
                  return a.update(t, dt ? *dt : 1.0 / a.options().fps, cut).exposure;
              },
              py::arg("stops"), py::arg("dt") = py::none(), py::arg("cut") = false,
-             "The stops to set for this frame from its own (measure()[\"viewer_exposure_stops\"]); dt: seconds since the "
-             "previous frame [1 / fps]")
+             "The stops to set for this frame from its own (measure()[\"viewer_exposure_stops\"], or NaN where "
+             "measure()[\"measured\"] is False: a frame with nothing to measure holds the adapted value); dt: "
+             "seconds since the previous frame [1 / fps]")
         .def("update_target", [](otm::temporal::Adapter& a, const py::dict& target, std::optional<double> dt, bool cut) {
                  return target_to_dict(a.update(target_from_dict(target), dt ? *dt : 1.0 / a.options().fps, cut));
              },

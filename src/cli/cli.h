@@ -150,7 +150,7 @@ void add_provenance(WriteOptions& w, const ToneResult& t, const Params& p);
 std::string display_color_space(Display d, double gamma);
 void display_output(WriteOptions& w, const Pipeline& pl, const ToneResult& t);
 void write_output(OutputFile& out, const Image& img, const WriteOptions& w);
-std::function<void(double)> bloom_progress();
+std::function<void(double)> step_fraction();
 
 // config.cpp
 void to_rec709(Image& img);
@@ -177,6 +177,12 @@ int cmd_analyze(int argc, char** argv);
 int apply_ocio(const Args& a, const Options& o, const std::string& in, OutputFile& out_file);
 // --engine ocio's usage: --look given; no gamut policy, auto or bloom it cannot apply
 void check_ocio_options(const Args& a, const Options& o);
+// The config's display colour space for a look under --engine ocio (UsageError for a --gamma
+// the config has no display for)
+std::string ocio_display_space(const LookDef& look, const Options& o);
+// An --engine ocio output: display-referred Rec.709 in the display's encoding, the provenance
+// of the look's measurement `ad` and the look's name
+void ocio_output(WriteOptions& w, const LookDef& look, const Options& o, const plugin::Adaptation& ad);
 int apply_in_bands(const Pipeline& pl, const std::string& in, const InputInfo& input, const Options& o,
                    const ReadOptions& ro, WriteOptions w, OutputTransaction& tx, OutputFile& image_file);
 int cmd_apply(int argc, char** argv);

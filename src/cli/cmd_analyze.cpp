@@ -114,7 +114,7 @@ int cmd_analyze(int argc, char** argv)
     std::printf("adaptive looks in OCIO hosts (viewer exposure with the neutral grades, or OTM_GRADES=DIR of "
                 "analyze --write-grades DIR):\n");
     for (const LookGrade& g : grades)
-        std::printf("  %-30s viewer exposure %+.4f stops  (scale %g, %+.4f stops)\n", g.look.name.c_str(),
+        std::printf("  %-30s viewer exposure %+.4f stops  (scale %g, scale_stops %+.4f)\n", g.look.name.c_str(),
                     g.viewer_exposure(), g.adaptation.setup.scale, g.adaptation.exposure);
     if (scored) {
         std::printf("quality (TMQI of the 8-bit result against this image; Q, S, N in 0..1, higher is better) and time:\n");

@@ -19,27 +19,18 @@ void check_ocio_options(const Args& a, const Options& o)
                              "expected --engine exact");
 }
 
-// --engine ocio: the config's look with the plugin's adaptive value
-int apply_ocio(const Args& a, const Options& o, const std::string& in, OutputFile& out_file)
+std::string ocio_display_space(const LookDef& look, const Options& o)
 {
-    const std::string out = out_file.target();
-    check_ocio_options(a, o);
-    const auto look_name = a.str("--look");
-    const LoadedConfig cfg = load_config(a);
-    const OCIO::ConstConfigRcPtr config = cfg.config;
-    const LookDef look = recognise(cfg, *look_name);
     // A look that encodes for the display itself sits under Display Linear
     const std::string dst = names::display_space(look.display_encoded ? Display::Linear : o.display, o.params.gamma);
     if (dst.empty())
         throw UsageError("--gamma: " + fmt_num(o.params.gamma)
                          + " has no display colour space in the config; expected 2.2 or 1.8 with --engine ocio");
-    Image img = load(in, o.ws, o.ws_given, read_options(a));
-    to_rec709(img);
-    plugin::LookProcessor lp(config, look.name, names::kSceneLinear, dst);
-    const plugin::Adaptation ad = lp.adapt(img, o.params.nits_per_unit);
-    lp.apply(img);
-    plugin::LookProcessor::clip_to_display(img, o.params.gamut);
-    WriteOptions w = write_options(a, o.depth, out);
+    return dst;
+}
+
+void ocio_output(WriteOptions& w, const LookDef& look, const Options& o, const plugin::Adaptation& ad)
+{
     w.chromaticities = rec709_chromaticities();
     w.display_referred = true;
     w.color_space = look.display_encoded ? "Gamma" + fmt_num(look.params.gamma)
@@ -49,6 +40,26 @@ int apply_ocio(const Args& a, const Options& o, const std::string& in, OutputFil
     t.stats = ad.stats;
     add_provenance(w, t, look.params);
     w.attributes.push_back({ "ocio-tonemap:look", look.name });
+}
+
+// --engine ocio: the config's look with the plugin's adaptive value
+int apply_ocio(const Args& a, const Options& o, const std::string& in, OutputFile& out_file)
+{
+    const std::string out = out_file.target();
+    check_ocio_options(a, o);
+    const auto look_name = a.str("--look");
+    const LoadedConfig cfg = load_config(a);
+    const OCIO::ConstConfigRcPtr config = cfg.config;
+    const LookDef look = recognise(cfg, *look_name);
+    const std::string dst = ocio_display_space(look, o);
+    Image img = load(in, o.ws, o.ws_given, read_options(a));
+    to_rec709(img);
+    plugin::LookProcessor lp(config, look.name, names::kSceneLinear, dst);
+    const plugin::Adaptation ad = lp.adapt(img, o.params.nits_per_unit);
+    lp.apply(img);
+    plugin::LookProcessor::clip_to_display(img, o.params.gamut);
+    WriteOptions w = write_options(a, o.depth, out);
+    ocio_output(w, look, o, ad);
     write_output(out_file, img, w);
     out_file.commit();
     info("ocio look '" + look.name + "' (" + names::kSceneLinear + " -> " + dst + "): " + in + " -> " + out);
@@ -161,7 +172,7 @@ int cmd_apply(int argc, char** argv)
             pl.display = scored->pipeline().display;
         if (rec->bloom && !pl.bloom) {
             BloomOptions bo = rec->bloom_options;
-            bo.progress = bloom_progress();
+            bo.progress = step_fraction();
             pl.bloom = bo;
         }
         // Its statistics and setup serve the pipeline where it runs the statistics' pick (the

@@ -1,6 +1,7 @@
 // ocio-tonemap: apply SEQ: per frame, with the temporal model, or from a plan.
 #include "cli/cli.h"
 
+#include <functional>
 #include <map>
 #include <set>
 #include <sys/stat.h>
@@ -95,20 +96,15 @@ void check_outputs(const Shot& shot, const FramePattern& pattern, const FramePat
 }
 
 // apply SEQ --engine ocio --look NAME: the config's look on every frame through the plugin, its
-// scale per frame, under the temporal model (the look's own scale_stops adapted, as `plan` adapts
-// each look), or from a plan's `looks` (the values `plan --write-grades` writes as grades)
+// scale per frame, under the temporal model (the look's own scale_stops adapted, its own jumps
+// the cuts; `plan` adapts each look with the operator's cuts), or from a plan's `looks` (the
+// values `plan --write-grades` writes as grades)
 void apply_shot_ocio(const Args& a, const Options& o, const Shot& shot, std::vector<OutputFile*>& outs,
                      const WriteOptions& frame_write, const std::vector<size_t>& cuts)
 {
-    const auto look_name = a.str("--look");
-    if (!look_name)
-        throw UsageError("--look: required with --engine ocio; see 'ocio-tonemap list' for the looks");
     const LoadedConfig cfg = load_config(a);
-    const LookDef look = recognise(cfg, *look_name);
-    const std::string dst = names::display_space(look.display_encoded ? Display::Linear : o.display, o.params.gamma);
-    if (dst.empty())
-        throw UsageError("--gamma: " + fmt_num(o.params.gamma)
-                         + " has no display colour space in the config; expected 2.2 or 1.8 with --engine ocio");
+    const LookDef look = recognise(cfg, *a.str("--look"));  // given: check_ocio_options
+    const std::string dst = ocio_display_space(look, o);
     plugin::LookProcessor lp(cfg.config, look.name, names::kSceneLinear, dst);
     const size_t n = shot.frames.size();
     // Where each frame's scale comes from
@@ -120,6 +116,14 @@ void apply_shot_ocio(const Args& a, const Options& o, const Shot& shot, std::vec
         t.exposure = ad.measured ? ad.exposure : temporal::kNaN;  // nothing measured: no target
         return t;
     };
+    // An error of one frame's measurement names the frame's file
+    auto in_frame = [&](size_t i, const std::function<void()>& f) {
+        try {
+            f();
+        } catch (const Error& e) {
+            throw Error(shot.files[i] + ": " + e.what());
+        }
+    };
     auto load_frame = [&](size_t i) {
         Image img = load(shot.files[i], o.ws, o.ws_given, read_options(a));
         to_rec709(img);
@@ -127,14 +131,31 @@ void apply_shot_ocio(const Args& a, const Options& o, const Shot& shot, std::vec
     };
     if (!lp.is_adaptive()) {
         how = "a gamma look: nothing to adapt";
+        for (const char* f : { "--plan", "--temporal" })
+            if (a.has(f))
+                warn(std::string(f) + ": '" + look.name + "' is a gamma look, with nothing to adapt: ignored");
     } else if (auto plan_path = a.str("--plan")) {
         const PlanFrames p = read_plan(*plan_path);
         std::map<int, temporal::Target> mine;
+        std::set<std::string> names;
         for (const auto& [f, looks] : p.looks)
-            if (const auto it = looks.find(look.name); it != looks.end())
-                mine[f].exposure = it->second;
-        planned = for_frames(mine, shot.frames, *plan_path, " for the look '" + look.name + "' (its stats folder "
-                             "measured the looks of the config 'analyze SEQ --stats-dir' loaded)");
+            for (const auto& [name, stops] : looks) {
+                names.insert(name);
+                if (name == look.name) {
+                    plugin::check_dynamic_stops(stops, "--plan: " + *plan_path + ": frame " + std::to_string(f) + ": looks: "
+                                                           + name + ": " + temporal::kScaleStopsKey);
+                    mine[f].exposure = stops;
+                }
+            }
+        if (mine.empty()) {
+            std::string list;
+            for (const std::string& n : names)
+                list += (list.empty() ? "" : ", ") + n;
+            throw Error("--plan: " + *plan_path + ": plans no look '" + look.name + "'; "
+                        + (list.empty() ? std::string("it plans none (its stats folder was made without a config)")
+                                        : "its looks: " + list));
+        }
+        planned = for_frames(mine, shot.frames, *plan_path, " for the look '" + look.name + "'");
         how = "plan " + *plan_path;
     } else {
         const temporal::Options t = parse_temporal(a, shot_fps(a, shot.files.front()));
@@ -146,7 +167,7 @@ void apply_shot_ocio(const Args& a, const Options& o, const Shot& shot, std::vec
             for (size_t i = 0; i < n; ++i) {
                 step("measuring frame " + std::to_string(shot.frames[i]));
                 const plugin::Adaptation ad = plugin::measure(load_frame(i), look, o.params.nits_per_unit);
-                plugin::check_applicable(ad, look.name);
+                in_frame(i, [&] { plugin::check_applicable(ad, look.name); });
                 targets.push_back(frame_target(ad));
             }
             for (const temporal::Planned& pl : temporal::plan(targets, t, cuts, shot.frames))
@@ -157,7 +178,8 @@ void apply_shot_ocio(const Args& a, const Options& o, const Shot& shot, std::vec
     const std::set<size_t> listed_cuts(cuts.begin(), cuts.end());
     for (size_t i = 0; i < n; ++i) {
         Image img = load_frame(i);
-        plugin::Adaptation ad = lp.adapt(img, o.params.nits_per_unit);  // the frame's own, as a single apply
+        plugin::Adaptation ad;
+        in_frame(i, [&] { ad = lp.adapt(img, o.params.nits_per_unit); });  // the frame's own, as a single apply
         if (lp.is_adaptive()) {
             double stops = lp.exposure();
             if (causal) {
@@ -175,15 +197,7 @@ void apply_shot_ocio(const Args& a, const Options& o, const Shot& shot, std::vec
         lp.apply(img);
         plugin::LookProcessor::clip_to_display(img, o.params.gamut);
         WriteOptions w = frame_write;
-        w.chromaticities = rec709_chromaticities();
-        w.display_referred = true;
-        w.color_space = look.display_encoded ? "Gamma" + fmt_num(look.params.gamma)
-                                             : display_color_space(o.display, o.params.gamma);
-        ToneResult t;
-        t.setup = ad.setup;
-        t.stats = ad.stats;
-        add_provenance(w, t, look.params);
-        w.attributes.push_back({ "ocio-tonemap:look", look.name });
+        ocio_output(w, look, o, ad);
         write_output(*outs[i], img, w);
         info("frame " + std::to_string(shot.frames[i]) + " (" + std::to_string(i + 1) + "/" + std::to_string(n)
              + "): " + shot.files[i] + " -> " + outs[i]->target() + (lp.is_adaptive() ? ", scale " + fmt_num(lp.exposure()) + " stops" : std::string()));

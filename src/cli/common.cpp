@@ -105,8 +105,8 @@ void step(const std::string& what)
         g_progress->step(what);
 }
 
-// Bloom's fraction done, for the progress report
-std::function<void(double)> bloom_progress()
+// The current step's fraction done (bloom, reading, writing), for the progress report
+std::function<void(double)> step_fraction()
 {
     return g_progress ? g_progress->fraction() : std::function<void(double)>{};
 }
@@ -126,7 +126,7 @@ BloomOptions parse_bloom(const Args& a, const std::string& prefix)
         b.mix = *m;
     if (auto t = a.num(prefix + "threshold"))
         b.threshold = *t;
-    b.progress = bloom_progress();
+    b.progress = step_fraction();
     try {
         validate(b);
     } catch (const Error& e) {
@@ -145,6 +145,7 @@ ReadOptions read_options(const Args& a)
     r.part = a.str("--part").value_or("");
     r.view = a.str("--view").value_or("");
     r.layer = a.str("--layer").value_or("");
+    r.progress = step_fraction();
     return r;
 }
 
@@ -282,7 +283,9 @@ void display_output(WriteOptions& w, const Pipeline& pl, const ToneResult& t)
 void write_output(OutputFile& out, const Image& img, const WriteOptions& w)
 {
     step("writing " + out.target());
-    for (const std::string& n : write_image(out, img, w))
+    WriteOptions with_progress = w;
+    with_progress.progress = step_fraction();
+    for (const std::string& n : write_image(out, img, with_progress))
         warn(n);
     if (g_progress)
         g_progress->done();

@@ -17,7 +17,7 @@ const char* kCommands = R"(usage: ocio-tonemap [-v|-q] [--progress] COMMAND [opt
        ocio-tonemap --version
 
 commands:
-  analyze IN [--json] [--look NAME]   image statistics, the operator they call for, a look's exposure
+  analyze IN [--json] [--look NAME]   image statistics, the operator they call for, a look's viewer exposure
   apply IN -o OUT [options]           tone-map one image, or a sequence (shot.%04d.exr --frames 1001-1100)
   plan DIR -o PLAN [options]          a shot's temporal adaptation from 'analyze SEQ --stats-dir DIR'
   list                                operators, their options and defaults
@@ -127,13 +127,13 @@ const OptionTable kShotOptions = {
 // The temporal model (apply SEQ, plan)
 const OptionTable kTemporalOptions = {
     { "--temporal", "none|causal|centered", "adaptation over time: per frame, causal (previews), centered (zero-phase, final renders) [centered]" },
-    { "--adapt-up", "S", "time constant, seconds, when the exposure rises (the scene got darker), [0, 3600] [1, Unity HDRP]" },
-    { "--adapt-down", "S", "time constant, seconds, when the exposure falls (the scene got brighter), [0, 3600] [0.333, Unity HDRP]" },
-    { "--cut-threshold", "STOPS", "a jump of a frame's exposure target above STOPS is a cut: adaptation restarts, > 0 or inf [1.5]" },
+    { "--adapt-up", "S", "time constant, seconds, when the scale rises (the scene got darker), [0, 3600] [1, Unity HDRP]" },
+    { "--adapt-down", "S", "time constant, seconds, when the scale falls (the scene got brighter), [0, 3600] [0.333, Unity HDRP]" },
+    { "--cut-threshold", "STOPS", "a jump of a frame's scale_stops target above STOPS is a cut: adaptation restarts, > 0 or inf [1.5]" },
     { "--cuts", "FILE", "frame numbers that start a new shot (cuts), separated by spaces, commas or lines" },
 };
 const OptionTable kPlanOwn = [] {
-    OptionTable t = { { "-o", "PLAN", "the plan: per-frame exposures (JSON) for 'apply SEQ --plan PLAN'" } };
+    OptionTable t = { { "-o", "PLAN", "the plan: per-frame scale_stops and adaptive values (JSON) for 'apply SEQ --plan PLAN'" } };
     t.insert(t.end(), kTemporalOptions.begin(), kTemporalOptions.end());
     t.push_back({ "--fps", "FPS", "frames per second, (0, 1000] [the frames' framesPerSecond, else 24]" });
     t.push_back({ "--write-grades", "DIR", "one grade folder per frame, DIR/FRAME (OTM_GRADES=DIR/FRAME in stock OCIO hosts)" });
@@ -149,7 +149,7 @@ OptionTable concat(OptionTable a, const OptionTable& b)
 const OptionTable& apply_own()
 {
     static const OptionTable t = concat(concat(concat(kApplyOwn, kShotOptions), kTemporalOptions),
-                                        { { "--plan", "PLAN", "a sequence's exposures from 'plan': render any --frames of the shot alone" } });
+                                        { { "--plan", "PLAN", "a sequence's adaptive values from 'plan': render any --frames of the shot alone" } });
     return t;
 }
 const OptionTable kScenesOwn = { { "-o", "DIR", "output folder" }, { "--size", "WxH", "[640x480]" }, kMaxMemoryOption };

@@ -498,21 +498,30 @@ void detail::fft_bloom(FftPrecision prec, std::vector<Plane>& planes, int w, int
             planes[c].swap(acc);
         ++bi;
     };
+    // Sparse bands directly, up to the next band to transform
+    auto scatter_sparse = [&] {
+        for (skip_empty(); c < planes.size() && !bands[c].whole && bands[c].sparse[bi]; skip_empty()) {
+            const Bands& b = bands[c];
+            if (bi == 0)
+                acc.assign(n, 0.0);
+            std::vector<std::vector<std::pair<int, double>>> pts{ size_t(h) };
+            for (size_t i = 0; i < n; ++i)
+                if (const double v = planes[c][i]; band_member(b, b.present[bi], v))
+                    pts[i / size_t(w)].emplace_back(int(i % size_t(w)), v);
+            scatter_band(pts, k, inv_wsum, w, h, acc, nthreads);
+            band_done();
+        }
+    };
+    if (total == 0) {  // nothing to transform: no kernel spectrum, no padded planes
+        scatter_sparse();
+        if (progress)
+            progress(1.0);
+        return;
+    }
     pocket::convolve_stream(
         prec, w, h, k, inv_wsum, nthreads, prog,
         [&](Plane& p) {
-            // Sparse bands directly, up to the next band to transform
-            for (skip_empty(); c < planes.size() && !bands[c].whole && bands[c].sparse[bi]; skip_empty()) {
-                const Bands& b = bands[c];
-                if (bi == 0)
-                    acc.assign(n, 0.0);
-                std::vector<std::vector<std::pair<int, double>>> pts{ size_t(h) };
-                for (size_t i = 0; i < n; ++i)
-                    if (const double v = planes[c][i]; band_member(b, b.present[bi], v))
-                        pts[i / size_t(w)].emplace_back(int(i % size_t(w)), v);
-                scatter_band(pts, k, inv_wsum, w, h, acc, nthreads);
-                band_done();
-            }
+            scatter_sparse();
             if (c == planes.size())
                 return false;
             const Bands& b = bands[c];

@@ -233,16 +233,44 @@ std::vector<std::string> layer_names(const OIIO::ImageSpec& spec)
 // own sample type. Scanline files go through read_native_scanlines: ImageInput::read_image
 // allocates a buffer of at least 256 scanlines whatever the image's height (8 GB for a fuzzed
 // 2.7M-pixel-wide float file). Tiled files: y0 and rows on tile boundaries (or the last row).
-std::unique_ptr<unsigned char[]> read_native_rows(OIIO::ImageInput& in, int subimage, const OIIO::ImageSpec& spec,
-                                                  int y0, int rows, const std::string& path)
+// Scanlines per read when progress is reported: 256 rows of a 4K float RGBA frame are 16 MB
+constexpr int kProgressRows = 256;
+
+// OpenImageIO's progress callback over a std::function<void(double)> (never aborts)
+bool oiio_progress(void* fn, float done)
 {
-    const size_t bytes = spec.pixel_bytes(true) * size_t(spec.width) * size_t(rows);
+    (*static_cast<const std::function<void(double)>*>(fn))(double(done));
+    return false;
+}
+
+// `progress` (may be null or empty): the fraction of the rows read, after each chunk of scanlines
+std::unique_ptr<unsigned char[]> read_native_rows(OIIO::ImageInput& in, int subimage, const OIIO::ImageSpec& spec,
+                                                  int y0, int rows, const std::string& path,
+                                                  const std::function<void(double)>* progress = nullptr)
+{
+    const size_t row_bytes = spec.pixel_bytes(true) * size_t(spec.width);
+    const size_t bytes = row_bytes * size_t(rows);
     std::unique_ptr<unsigned char[]> buf(new unsigned char[std::max<size_t>(bytes, 1)]);  // every byte read below
     const int yb = spec.y + y0, ye = yb + rows;
-    const bool ok = spec.tile_width == 0 ? in.read_native_scanlines(subimage, 0, yb, ye, spec.z, 0, spec.nchannels, buf.get())
-                    : rows == spec.height ? in.read_image(subimage, 0, 0, spec.nchannels, OIIO::TypeUnknown, buf.get())
-                                          : in.read_tiles(subimage, 0, spec.x, spec.x + spec.width, yb, ye, spec.z,
-                                                          spec.z + 1, 0, spec.nchannels, OIIO::TypeUnknown, buf.get());
+    const bool report = progress && *progress;
+    bool ok = true;
+    if (spec.tile_width == 0) {
+        // In chunks of scanlines when progress is reported (each read is multi-threaded by the reader)
+        const int chunk = report ? kProgressRows : rows;
+        for (int y = yb; ok && y < ye; y += chunk) {
+            const int e = std::min(ye, y + chunk);
+            ok = in.read_native_scanlines(subimage, 0, y, e, spec.z, 0, spec.nchannels, buf.get() + size_t(y - yb) * row_bytes);
+            if (report)
+                (*progress)(double(e - yb) / double(rows));
+        }
+    } else if (rows == spec.height) {
+        ok = in.read_image(subimage, 0, 0, spec.nchannels, OIIO::TypeUnknown, buf.get(), OIIO::AutoStride, OIIO::AutoStride,
+                           OIIO::AutoStride, report ? &oiio_progress : nullptr,
+                           report ? const_cast<std::function<void(double)>*>(progress) : nullptr);
+    } else {
+        ok = in.read_tiles(subimage, 0, spec.x, spec.x + spec.width, yb, ye, spec.z, spec.z + 1, 0, spec.nchannels,
+                           OIIO::TypeUnknown, buf.get());
+    }
     if (!ok) {
         std::string err = in.geterror();
         std::replace(err.begin(), err.end(), '\n', ' ');
@@ -252,9 +280,9 @@ std::unique_ptr<unsigned char[]> read_native_rows(OIIO::ImageInput& in, int subi
 }
 
 std::unique_ptr<unsigned char[]> read_native(OIIO::ImageInput& in, int subimage, const OIIO::ImageSpec& spec,
-                                             const std::string& path)
+                                             const std::string& path, const std::function<void(double)>* progress = nullptr)
 {
-    return read_native_rows(in, subimage, spec, 0, spec.height, path);
+    return read_native_rows(in, subimage, spec, 0, spec.height, path, progress);
 }
 
 void check_size(const OIIO::ImageSpec& spec, const std::string& path)
@@ -500,7 +528,7 @@ Image read_preflighted_image(const std::string& path, const ReadOptions& ro)
     // Pixels of the chosen part, every channel in its own type
     Image img = Image::make_for_overwrite(spec.width, spec.height);
     {
-        const std::unique_ptr<unsigned char[]> buf = read_native(*in, chosen, spec, path);
+        const std::unique_ptr<unsigned char[]> buf = read_native(*in, chosen, spec, path, &ro.progress);
         layout.passthrough_pixels.resize(layout.passthrough_bytes * size_t(spec.width) * size_t(spec.height));
         unpack_rows(buf.get(), spec.height, spec, op.cl, layout, img, layout.passthrough_pixels.data());
     }
@@ -684,13 +712,16 @@ struct OutChannel {
 // The whole part at once goes through write_image; bands through write_scanlines or, for tiled
 // parts, write_tiles (y0 and the height on tile boundaries, but the last band's).
 void write_rows(OIIO::ImageOutput& o, const OIIO::ImageSpec& spec, const Image& img,
-                const std::vector<OutChannel>& chans, const unsigned char* pt, size_t pb, int y0)
+                const std::vector<OutChannel>& chans, const unsigned char* pt, size_t pb, int y0,
+                const std::function<void(double)>* progress = nullptr)
 {
     const size_t w = size_t(img.width), h = size_t(img.height);
+    const bool report = progress && *progress;
     auto put = [&](OIIO::TypeDesc type, const void* data, OIIO::stride_t xstride) {
         bool ok;
         if (y0 == 0 && img.height == spec.height)
-            ok = o.write_image(type, data, xstride);
+            ok = o.write_image(type, data, xstride, OIIO::AutoStride, OIIO::AutoStride, report ? &oiio_progress : nullptr,
+                               report ? const_cast<std::function<void(double)>*>(progress) : nullptr);
         else if (spec.tile_width)
             ok = o.write_tiles(spec.x, spec.x + spec.width, spec.y + y0, spec.y + y0 + img.height, spec.z, spec.z + 1,
                                type, data, xstride);
@@ -851,6 +882,11 @@ OutputPlan plan_output(const std::string& path, const Image& img, const WriteOpt
         spec.channelformats.clear();
         for (const std::string& a : rewritten_attributes())
             spec.erase_attribute(a);
+        // A previous run's provenance goes where this write adds its own: a stale value (0.2's
+        // ocio-tonemap:exposure_stops, another run's :look) would describe other pixels
+        if (std::any_of(opt.attributes.begin(), opt.attributes.end(),
+                        [](const auto& kv) { return kv.first.rfind(kProvenancePrefix, 0) == 0; }))
+            spec.erase_attribute(std::string(kProvenancePrefix) + ".*");
         if (opt.display_referred)
             spec.erase_attribute("whiteLuminance");
         if (!opt.color_space.empty())
@@ -971,7 +1007,7 @@ std::vector<std::string> write_image(OutputFile& file, const Image& img, const W
                 throw std::runtime_error(o.geterror());
             if (int(i) == plan.self)
                 write_rows(o, plan.specs[i], img, plan.chans, L ? L->passthrough_pixels.data() : nullptr,
-                           L ? L->passthrough_bytes : 0, 0);
+                           L ? L->passthrough_bytes : 0, 0, &opt.progress);
             else if (!o.write_image(OIIO::TypeUnknown, L->parts[i].pixels.data()))
                 throw std::runtime_error(o.geterror());
         }

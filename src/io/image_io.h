@@ -11,6 +11,7 @@
 #include "core/image.h"
 #include "util/names.h"
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -29,6 +30,8 @@ struct ReadOptions {
     // The colour as the file stores it where its alpha is unassociated (PNG, TIFF): OpenImageIO
     // otherwise multiplies it by alpha on reading (oiio:UnassociatedAlpha)
     bool unassociated_alpha = false;
+    // The colour part's pixels read so far, a fraction in [0, 1] (for a progress report)
+    std::function<void(double)> progress;
 };
 
 // Reads one part of EXR (scanline, tiled, multi-part, multi-view, luminance/chroma), Radiance
@@ -76,7 +79,13 @@ struct WriteOptions {
     bool display_referred = false;
     // Added: provenance (e.g. Software, ocio-tonemap:operator), replacing any of the same name
     std::vector<std::pair<std::string, AttributeValue>> attributes;
+    // The image's pixels written so far, a fraction in [0, 1] (for a progress report)
+    std::function<void(double)> progress;
 };
+
+// The prefix of the provenance attributes the tool adds (ocio-tonemap:command, :scale_stops, ...).
+// Where a write adds any, the input's (a previous run's) are not carried over.
+constexpr const char* kProvenancePrefix = "ocio-tonemap:";
 
 // The attributes of the input that write_image never carries over, because they describe the
 // old file rather than the pixels: oiio:BitsPerSample, openexr:chunkCount, oiio:subimages (the

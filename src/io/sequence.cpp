@@ -267,6 +267,9 @@ temporal::Target target_from_json(const nlohmann::json& j, const std::string& wh
     auto number = [&](const nlohmann::json& v, const std::string& k) { return adaptive_number(v, k, what); };
     for (auto it = j.begin(); it != j.end(); ++it) {
         const std::string& k = it.key();
+        if (k == "exposure_stops")
+            throw Error(what + ": exposure_stops: renamed " + std::string(temporal::kScaleStopsKey)
+                        + " in version 2 of the shot files; expected " + temporal::kScaleStopsKey);
         if (k == temporal::kScaleStopsKey) {
             t.exposure = number(*it, k);
         } else if (it->is_array()) {

@@ -26,7 +26,7 @@ void rename_key(nlohmann::json& o, const char* from, const char* to)
     if (o.is_object() && o.contains(from) && !o.contains(to)) {
         o[to] = o[from];
         o.erase(from);
-    }
+    }  // both: left for target_from_json to refuse the old key
 }
 
 void upgrade_from_version_1(nlohmann::json& j)

@@ -119,6 +119,12 @@ def variants(tokens):
     return result
 
 
+def need(ok, what):
+    """A setup step that must hold (not an assert: python -O drops those)."""
+    if not ok:
+        sys.exit(f"FAIL: {what}")
+
+
 def excused(tokens):
     i = 0
     while i < len(tokens) - 1 and re.match(r"^[A-Z_]+=", tokens[i]):  # VAR=value program ...
@@ -149,23 +155,27 @@ def main():
     def run(argv, cwd=work, **kw):
         return subprocess.run(argv, cwd=cwd, env=env, capture_output=True, text=True, timeout=600, **kw)
 
+    if not have("oiiotool"):  # it makes the placeholders' files
+        print("SKIP: no oiiotool (OpenImageIO's tools) on PATH")
+        return 77
     r = run([cli, "scenes", "-o", "scenes"])
-    assert r.returncode == 0, r.stderr
+    if r.returncode != 0:
+        sys.exit(f"FAIL: {cli} scenes: {r.stderr}")
     scene = os.path.join(work, "scenes", "sunlit_interior.exr")
     shutil.copy(scene, os.path.join(work, "in.exr"))
-    assert run(["oiiotool", scene, "-o", os.path.join(work, "in.hdr")]).returncode == 0
-    assert run([sys.executable, os.path.join(repo, "tests", "consumer", "pfm.py"), "convert", scene,
-                os.path.join(work, "in.pfm")]).returncode == 0
+    need(run(["oiiotool", scene, "-o", os.path.join(work, "in.hdr")]).returncode == 0, "oiiotool: in.hdr")
+    need(run([sys.executable, os.path.join(repo, "tests", "consumer", "pfm.py"), "convert", scene,
+              os.path.join(work, "in.pfm")]).returncode == 0, "pfm.py convert: in.pfm")
     shutil.copytree(os.path.join(repo, "ocio"), os.path.join(work, "ocio"))
     r = run([cli, "scenes", "-o", "small", "--size", "96x64"])
-    assert r.returncode == 0, r.stderr
+    need(r.returncode == 0, f"{cli} scenes --size 96x64: {r.stderr}")
     for f in range(1001, 1101):
         shutil.copy(os.path.join(work, "small", "lights.exr"), os.path.join(work, f"shot.{f}.exr"))
     commands = []
     # The commands, from the top-level usage's "commands:" list
     listing = run([cli, "--help"]).stdout.split("\ncommands:\n", 1)[1].split("\n\n", 1)[0]
     names = sorted(set(re.findall(r"^  ([a-z][a-z-]*)\b", listing, flags=re.M)))
-    assert "apply" in names and "analyze" in names, listing
+    need("apply" in names and "analyze" in names, f"no commands in the usage text: {listing}")
 
     def substitute(tokens):
         out = []
@@ -214,7 +224,7 @@ def main():
             # then the script's job, which runs here as the script runs it
             job = [l.split(None, 1)[1] for l in open(os.path.join(repo, "scripts", "demo.sh"))
                    if l.startswith('"$root/build/bin/ocio-tonemap"')]
-            assert len(job) == 1, "scripts/demo.sh: expected one ocio-tonemap command"
+            need(len(job) == 1, "scripts/demo.sh: expected one ocio-tonemap command")
             tokens = ["ocio-tonemap"] + shlex.split(job[0].replace('"$root/out"', "out"))
         if prefix == "export":  # export OCIO=/path/to/...: the config's path here
             var = tokens[1].split("=", 1)[0]
@@ -247,7 +257,12 @@ def main():
             line = shlex.join(v)
             if ">" in tokens:  # a redirection in the README: run through the shell
                 line = " ".join(shlex.quote(t) if t != ">" else ">" for t in v)
-            r = subprocess.run(line, shell=True, cwd=cwd, env=env, capture_output=True, text=True, timeout=600)
+            try:
+                r = subprocess.run(line, shell=True, cwd=cwd, env=env, capture_output=True, text=True, timeout=300)
+            except subprocess.TimeoutExpired:
+                ran += 1
+                failures.append(f"{line}: still running after 300 s")
+                continue
             ran += 1
             status = "ok" if r.returncode == 0 else f"FAIL (exit {r.returncode})"
             print(f"{status}: {line}", flush=True)

@@ -307,6 +307,11 @@ def main():
           and abs(t1["nodes"][0] - k) < 1e-12 and t1["nodes"][1] == 1.0,
           f"ExposureAdapter.update_target: {t0}, {t1} (k = {k})")
     try:
+        ad.update_target({"exposure_stops": 0.0})
+        check(False, "update_target with 0.2's exposure_stops raises")
+    except ocio_tonemap.Error as e:
+        check(str(e).startswith("update_target: exposure_stops: renamed scale_stops"), f"update_target exposure_stops: {e}")
+    try:
         ad.update_target({"scale_stops": 0.0, "lwmax_stops": "x"})
         check(False, "update_target with a string raises")
     except ocio_tonemap.Error as e:
@@ -377,7 +382,7 @@ def main():
         ocio_tonemap.read_calibration(os.path.join(WORK, "absent.exr"))
         check(False, "read_calibration of a missing file raises")
     except ocio_tonemap.Error as e:
-        check(str(e).startswith(f"read_calibration: {WORK}/absent.exr: cannot open ("), f"read_calibration missing: {e}")
+        check(str(e) == f"read_calibration: {WORK}/absent.exr: no such file", f"read_calibration missing: {e}")
     for path in (hdr, exr):
         w, h, vals = pfm.read_oiio(path)
         pix = np.array(vals, np.float32).reshape(h, w, 3)

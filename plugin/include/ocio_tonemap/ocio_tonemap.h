@@ -138,7 +138,9 @@ OTM_API void set_look_exposure(const OCIO::GpuShaderDescRcPtr& shader, double st
 //
 //     otm::ExposureAdapter adapt;                       // per playback session
 //     for each frame:
-//         double stops = otm::look_exposure(config, look, image);
+//         const otm::LookMeasurement m = otm::measure_look(config, look, image);
+//         // A frame with nothing to measure (black, all NaN) is no target: NaN holds the value
+//         const double stops = m.measured ? m.viewer_exposure_stops : std::nan("");
 //         otm::set_look_exposure(cpu, adapt.update(stops, 1.0 / 24));
 struct TemporalOptions {
     double adapt_up = 1.0;           // s, [0, 3600]: exposure rising (0: instant)
