@@ -736,3 +736,34 @@ TEST(Plate, AboveMaxMemoryWithWholeFrameStepsIsRefused)
         EXPECT_FALSE(fs::exists(out));
     }
 }
+
+// Reading and writing report their fraction done (the --progress line of a long read or write),
+// in chunks of scanlines: monotone, ending at 1, and the file is the one written in one call
+TEST(Plate, ReadAndWriteReportTheirProgress)
+{
+    const std::string dir = temp_dir("plate_progress");
+    Image img = Image::make(64, 600);  // 600 rows: three chunks of at most 256
+    for (size_t i = 0; i < img.pixel_count(); ++i)
+        for (int c = 0; c < 3; ++c)
+            img.pixel(i)[c] = float(1e-3 * double(i % 997) * (c + 1));
+    for (const char* ext : { "exr", "tif", "png" }) {
+        std::vector<double> wrote, read;
+        WriteOptions w;
+        w.progress = [&](double f) { wrote.push_back(f); };
+        const std::string a = dir + "/a." + ext, b = dir + "/b." + ext;
+        write_image(a, img, w);
+        write_image(b, img, WriteOptions{});
+        ASSERT_FALSE(wrote.empty()) << ext;
+        EXPECT_EQ(wrote.back(), 1.0) << ext;
+        EXPECT_TRUE(std::is_sorted(wrote.begin(), wrote.end())) << ext;
+        EXPECT_GE(wrote.size(), 3u) << ext;
+        ReadOptions r;
+        r.progress = [&](double f) { read.push_back(f); };
+        const Image ra = read_image(a, r), rb = read_image(b);
+        EXPECT_EQ(std::vector<float>(ra.rgba.begin(), ra.rgba.end()), std::vector<float>(rb.rgba.begin(), rb.rgba.end()))
+            << ext;
+        ASSERT_FALSE(read.empty()) << ext;
+        EXPECT_EQ(read.back(), 1.0) << ext;
+        EXPECT_TRUE(std::is_sorted(read.begin(), read.end())) << ext;
+    }
+}

@@ -108,7 +108,8 @@ void step(const std::string& what)
 // The current step's fraction done (bloom, reading, writing), for the progress report
 std::function<void(double)> step_fraction()
 {
-    return g_progress ? g_progress->fraction() : std::function<void(double)>{};
+    // None when nothing is reported: readers and writers then work in one call
+    return g_progress && g_progress->enabled() ? g_progress->fraction() : std::function<void(double)>{};
 }
 
 BloomOptions parse_bloom(const Args& a, const std::string& prefix)

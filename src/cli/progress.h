@@ -29,6 +29,7 @@ public:
     void done();
     // A callback for the step's fraction done in [0, 1] (bloom's, say); safe from any thread
     std::function<void(double)> fraction();
+    bool enabled() const { return enabled_; }
 
 private:
     void run();

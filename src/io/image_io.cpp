@@ -718,8 +718,19 @@ void write_rows(OIIO::ImageOutput& o, const OIIO::ImageSpec& spec, const Image& 
     const size_t w = size_t(img.width), h = size_t(img.height);
     const bool report = progress && *progress;
     auto put = [&](OIIO::TypeDesc type, const void* data, OIIO::stride_t xstride) {
-        bool ok;
-        if (y0 == 0 && img.height == spec.height)
+        bool ok = true;
+        if (report && !spec.tile_width && y0 == 0 && img.height == spec.height) {
+            // In chunks of scanlines, reporting each (OpenImageIO's own callback comes once per
+            // call: the writers compress the whole frame in one)
+            const size_t px = xstride == OIIO::AutoStride ? type.size() * chans.size() : size_t(xstride);
+            const size_t row = px * size_t(spec.width);
+            for (int y = 0; ok && y < spec.height; y += kProgressRows) {
+                const int e = std::min(spec.height, y + kProgressRows);
+                ok = o.write_scanlines(spec.y + y, spec.y + e, spec.z, type,
+                                       static_cast<const unsigned char*>(data) + size_t(y) * row, xstride);
+                (*progress)(double(e) / double(spec.height));
+            }
+        } else if (y0 == 0 && img.height == spec.height)
             ok = o.write_image(type, data, xstride, OIIO::AutoStride, OIIO::AutoStride, report ? &oiio_progress : nullptr,
                                report ? const_cast<std::function<void(double)>*>(progress) : nullptr);
         else if (spec.tile_width)
