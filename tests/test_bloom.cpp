@@ -495,20 +495,9 @@ TEST(BloomBound, FltMaxFrameStaysFinite)
 // (the transforms' residue there was 1e20 where direct gives 0.86, and 68x at r = 32 in float)
 TEST(BloomBound, SparseBrightPixelsLeaveEachPixelItsOwnError)
 {
-    const int w = 200, h = 150;
-    std::mt19937 rng(11);
-    std::uniform_real_distribution<double> u(0, 1);
-    std::vector<std::pair<std::string, std::vector<double>>> frames;
-    std::vector<double> p(size_t(w) * h);
-    for (double& v : p)
-        v = 0.01 + 1.99 * u(rng);
-    p[size_t(h / 2) * w + w / 2] = 3e38;
-    frames.push_back({ "3e38 among 0.01..2", p });
-    std::fill(p.begin(), p.end(), 1e-3);
-    for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx)
-            p[size_t(h / 3 + dy) * w + w / 3 + dx] = 1e8;
-    frames.push_back({ "1e8 sun on 1e-3", p });
+    const int w = 200, h = 150;  // large enough that the background's band is transformed
+    std::vector<std::pair<std::string, std::vector<double>>> frames = range_frames(w, h);
+    frames.resize(2);  // "3e38 among 0.01..2", "1e8 sun on 1e-3"
     for (double r : { 8.0, 32.0 })
         for (const auto& [name, plane] : frames) {
             std::vector<std::vector<double>> d = { plane };

@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 
 using namespace otm;
 using namespace otm::test;
@@ -454,29 +455,26 @@ TEST(Shots, ThroughALook)
            "ocio-tonemap: --bloom-radius: not with --engine ocio (bloom is a spatial step OCIO cannot run)");
     expect(run(cli() + " apply " + seq + " --look Normalize -o " + quote(d + "/x.%d.exr")), 2,
            "ocio-tonemap: --look: only with --engine ocio");
-    nlohmann::json bare = plan;
-    for (auto& e : bare["frames"])
-        e["looks"] = nlohmann::json::object();
-    std::ofstream(d + "/bare.json") << bare.dump();
-    expect(run(env + cli() + " apply " + seq + " --frames 1-2 --plan " + quote(d + "/bare.json") + look + " -o "
-               + quote(d + "/x.%d.exr")),
-           1, "ocio-tonemap: --plan: " + d + "/bare.json: plans no look 'Photographic key 0.18'; it plans none (its "
-              "stats folder was made without a config)\n");
-    nlohmann::json other = plan;
-    for (auto& e : other["frames"])
-        e["looks"] = { { "Normalize", e["looks"]["Normalize"] }, { "Ward 1994", e["looks"]["Ward 1994"] } };
-    std::ofstream(d + "/other.json") << other.dump();
-    expect(run(env + cli() + " apply " + seq + " --frames 1-2 --plan " + quote(d + "/other.json") + look + " -o "
-               + quote(d + "/x.%d.exr")),
-           1, "ocio-tonemap: --plan: " + d + "/other.json: plans no look 'Photographic key 0.18'; its looks: "
-              "Normalize, Ward 1994\n");
-    nlohmann::json far = plan;
-    far["frames"][1]["looks"]["Photographic key 0.18"]["scale_stops"] = 127;
-    std::ofstream(d + "/far.json") << far.dump();
-    expect(run(env + cli() + " apply " + seq + " --frames 1-2 --plan " + quote(d + "/far.json") + look + " -o "
-               + quote(d + "/x.%d.exr")),
-           1, "ocio-tonemap: --plan: " + d + "/far.json: frame 2: looks: Photographic key 0.18: scale_stops: 127 is out "
-              "of range; expected -126 <= stops <= 126");
+    // A forged plan through the look: exit 1 and the whole one-line message
+    auto forged = [&](const std::string& name, const std::function<void(nlohmann::json&)>& change, const std::string& why) {
+        nlohmann::json j = plan;
+        change(j);
+        std::ofstream(d + "/" + name) << j.dump();
+        expect(run(env + cli() + " apply " + seq + " --frames 1-2 --plan " + quote(d + "/" + name) + look + " -o "
+                   + quote(d + "/x.%d.exr")),
+               1, "ocio-tonemap: --plan: " + d + "/" + name + ": " + why + "\n");
+    };
+    forged("bare.json", [](nlohmann::json& j) { for (auto& e : j["frames"]) e["looks"] = nlohmann::json::object(); },
+           "plans no look 'Photographic key 0.18'; it plans none (its stats folder was made without a config)");
+    forged("other.json",
+           [](nlohmann::json& j) {
+               for (auto& e : j["frames"])
+                   e["looks"] = { { "Normalize", e["looks"]["Normalize"] }, { "Ward 1994", e["looks"]["Ward 1994"] } };
+           },
+           "plans no look 'Photographic key 0.18'; its looks: Normalize, Ward 1994");
+    forged("far.json", [](nlohmann::json& j) { j["frames"][1]["looks"]["Photographic key 0.18"]["scale_stops"] = 127; },
+           "frame 2: looks: Photographic key 0.18: scale_stops: 127 is out of range; expected -126 <= stops <= 126 "
+           "(2^126: beyond it the float scale overflows or flushes to 0)");
     EXPECT_FALSE(fs::exists(d + "/x.1.exr"));
 }
 
