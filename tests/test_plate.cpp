@@ -766,4 +766,21 @@ TEST(Plate, ReadAndWriteReportTheirProgress)
         EXPECT_EQ(read.back(), 1.0) << ext;
         EXPECT_TRUE(std::is_sorted(read.begin(), read.end())) << ext;
     }
+    // A plate with pass-through channels of their own types (written from the native bytes): every
+    // channel the same, chunk by chunk, as written in one call
+    P::Part p = P::vfx_plate();
+    p.data = p.display = { { 0, 0 }, { 47, 599 } };
+    const std::string in = dir + "/plate.exr";
+    P::write(in, { p });
+    const Image plate = read_image(in);
+    std::vector<double> wrote;
+    WriteOptions w;
+    w.progress = [&](double f) { wrote.push_back(f); };
+    write_image(dir + "/plate_a.exr", plate, w);
+    write_image(dir + "/plate_b.exr", plate, WriteOptions{});
+    EXPECT_GE(wrote.size(), 3u);
+    for (const std::string& c : non_color_channels(in))
+        EXPECT_EQ(channel_bytes(dir + "/plate_a.exr", 0, c), channel_bytes(dir + "/plate_b.exr", 0, c)) << c;
+    for (const char* c : { "R", "G", "B" })
+        EXPECT_EQ(channel_bytes(dir + "/plate_a.exr", 0, c), channel_bytes(dir + "/plate_b.exr", 0, c)) << c;
 }

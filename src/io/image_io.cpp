@@ -722,7 +722,11 @@ void write_rows(OIIO::ImageOutput& o, const OIIO::ImageSpec& spec, const Image& 
         if (report && !spec.tile_width && y0 == 0 && img.height == spec.height) {
             // In chunks of scanlines, reporting each (OpenImageIO's own callback comes once per
             // call: the writers compress the whole frame in one)
-            const size_t px = xstride == OIIO::AutoStride ? type.size() * chans.size() : size_t(xstride);
+            // Bytes per pixel of `data`: the stride given, else the type's (TypeUnknown: the
+            // file's native channel types, pass-through channels included)
+            const size_t px = xstride != OIIO::AutoStride ? size_t(xstride)
+                              : type == OIIO::TypeUnknown ? spec.pixel_bytes(true)
+                                                          : type.size() * size_t(spec.nchannels);
             const size_t row = px * size_t(spec.width);
             for (int y = 0; ok && y < spec.height; y += kProgressRows) {
                 const int e = std::min(spec.height, y + kProgressRows);
