@@ -382,6 +382,8 @@ TEST(Extremes, ThroughTheFilePathHalfAndFloat)
                     for (const LookDef& l : all_looks())
                         if (l.params.op == op->name() && look.empty())
                             look = l.name;
+                    if (look.empty())
+                        continue;  // an operator without an OCIO look (ward97: its curve is per image)
                     cmd += " --engine ocio --config " + quote(config_path()) + " --look " + quote(look);
                 } else {
                     cmd += " --operator " + op->name();

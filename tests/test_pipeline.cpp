@@ -50,7 +50,7 @@ TEST(Registry, EveryOperatorOnceAndEveryLookOwnedByItsOperator)
         EXPECT_EQ(&operator_info(op->name()), op);
         EXPECT_EQ(op->defaults().op, op->name()) << op->name();
     }
-    EXPECT_EQ(names, (std::vector<std::string>{ "gamma", "normalize", "ward94", "reinhard", "night", "drago", "fattal" }));
+    EXPECT_EQ(names, (std::vector<std::string>{ "gamma", "normalize", "ward94", "reinhard", "night", "drago", "fattal", "ward97" }));
     EXPECT_EQ(find_operator("durand"), nullptr);
     for (const LookDef& l : all_looks()) {
         EXPECT_EQ(&l.op(), &operator_info(l.params.op)) << l.name;

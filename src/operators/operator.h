@@ -197,6 +197,10 @@ struct ToneSetup {
     // Constants of the operator's curve that do not adapt and that only its curve and kernel read
     // (Drago's bias exponent), by index as the operator defines them
     std::array<double, 4> shape{};
+    // A per-image curve's nodes, as the operator that resolved it defines them (histogram
+    // adjustment's range and cumulative distribution); temporal adaptation smooths them through
+    // the operator's adaptive values
+    std::vector<double> nodes;
     Mat3 to_xyz = identity3(), from_xyz = identity3();  // working space <-> XYZ for premap(), set by the engine
     std::string explain;   // one line: how s and white were derived, with the numbers
 

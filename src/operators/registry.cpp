@@ -23,12 +23,13 @@ const Operator& reinhard_operator();
 const Operator& night_operator();
 const Operator& drago_operator();
 const Operator& fattal_operator();
+const Operator& ward97_operator();
 
 const std::vector<const Operator*>& operators()
 {
     static const std::vector<const Operator*> ops = { &gamma_operator(), &normalize_operator(), &ward94_operator(),
                                                       &reinhard_operator(), &night_operator(),
-                                                      &drago_operator(), &fattal_operator() };
+                                                      &drago_operator(), &fattal_operator(), &ward97_operator() };
     return ops;
 }
 
