@@ -58,6 +58,7 @@ otm_test(test_badinput badinput)
 otm_test(test_pipeline pipeline)
 otm_test(test_local local)
 otm_test(test_drago operators)
+otm_test(test_ward97 operators)
 otm_test(test_fattal operators)
 otm_test(test_tmqi metrics)
 

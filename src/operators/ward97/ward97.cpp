@@ -81,10 +81,12 @@ Ward97Samples ward97_samples(const Image& img, const Vec3& w, double nits, doubl
 Ward97Histogram ward97_histogram(const std::vector<double>& boxes, const std::vector<double>& points)
 {
     Ward97Histogram h;
-    // 1. The extrema of every sample (pcond3.c comphist)
+    // 1. The extrema of every finite sample (pcond3.c comphist; NaN and Inf count nowhere)
     double lw_min = kInf, lw_max = 0;
     for (const auto* v : { &boxes, &points })
         for (double l : *v) {
+            if (!std::isfinite(l))
+                continue;
             lw_min = std::min(lw_min, l);
             lw_max = std::max(lw_max, l);
         }

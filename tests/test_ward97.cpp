@@ -1,0 +1,374 @@
+// Ward Larson, Rushmeier & Piatko 1997 histogram adjustment (operators/ward97/ward97.h): Ferwerda's
+// threshold, the histogram, the ceilings and the trim loop by hand, the linear fallback, the engine
+// on a frame whose pixels are its foveal boxes, NaN and Inf counted out, the adaptive curve through
+// temporal adaptation, and the option errors.
+#include "core/vision.h"
+#include "engine/temporal.h"
+#include "engine/tonemap.h"
+#include "helpers.h"
+#include "operators/registry.h"
+#include "operators/ward97/ward97.h"
+#include "scenes/scenes.h"
+#include "util/format.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+using namespace otm;
+using namespace otm::test;
+
+namespace {
+
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+const double kLn100 = std::log(100.0);
+
+// The first line of a command's output
+std::string first_line(const std::string& s) { return s.substr(0, s.find('\n')); }
+
+// A grey image (R = G = B = Y in Rec.709) of the given luminances, one pixel each
+Image grey(const std::vector<float>& Y)
+{
+    Image img = Image::make(int(Y.size()), 1);
+    for (size_t i = 0; i < Y.size(); ++i) {
+        float* p = img.pixel(i);
+        p[0] = p[1] = p[2] = Y[i];
+        p[3] = 1;
+    }
+    return img;
+}
+
+// A histogram of `counts` over [b_min, b_max] (ln cd/m^2), as ward97_histogram gives one
+Ward97Histogram histogram(std::vector<double> counts, double b_min, double b_max, double b_mean)
+{
+    Ward97Histogram h;
+    for (size_t i = 0; i < counts.size(); ++i)
+        h.counts[i] = counts[i];
+    for (double c : counts)
+        h.total += c;
+    h.b_min = b_min, h.b_max = b_max, h.b_mean = b_mean;
+    return h;
+}
+
+}  // namespace
+
+TEST(Ward97, FerwerdaThresholdByHand)
+{
+    // Each branch of Ferwerda 1996 (core/vision.h), log10 dLt from log10 La by hand:
+    //   La = 100:   2 - 1.255 = 0.745
+    //   La = 10:    (0.249 + 0.65)^2.7 - 0.72 = 0.899^2.7 - 0.72 = 0.750155 - 0.72 = 0.030155
+    //   La = 0.1:   -1 - 0.395 = -1.395
+    //   La = 0.01:  (0.405 (-2) + 1.6)^2.18 - 2.86 = 0.79^2.18 - 2.86 = 0.598173 - 2.86 = -2.261827
+    //   La = 1e-5:  -2.86 (the absolute threshold)
+    EXPECT_NEAR(std::log10(ferwerda_threshold_nits(100.0)), 0.745, 1e-12);
+    EXPECT_NEAR(std::log10(ferwerda_threshold_nits(10.0)), std::pow(0.899, 2.7) - 0.72, 1e-12);
+    EXPECT_NEAR(std::pow(0.899, 2.7), 0.750155, 1e-6);
+    EXPECT_NEAR(std::log10(ferwerda_threshold_nits(0.1)), -1.395, 1e-12);
+    EXPECT_NEAR(std::log10(ferwerda_threshold_nits(0.01)), std::pow(0.79, 2.18) - 2.86, 1e-12);
+    EXPECT_NEAR(std::pow(0.79, 2.18), 0.598173, 1e-6);
+    EXPECT_NEAR(std::log10(ferwerda_threshold_nits(1e-5)), -2.86, 1e-12);
+    // The rod and cone curves meet at log10 La = -0.0184 (within 1e-4 in log10 dLt)
+    const double below = std::log10(ferwerda_threshold_nits(std::pow(10.0, -0.0184 - 1e-12)));
+    const double above = std::log10(ferwerda_threshold_nits(std::pow(10.0, -0.0184 + 1e-12)));
+    EXPECT_NEAR(below, above, 1e-4);
+    // Monotone over 1e-8 .. 1e8 cd/m^2 (the Weber branches and the joins)
+    double prev = 0;
+    for (int i = -80; i <= 80; ++i) {
+        const double t = ferwerda_threshold_nits(std::pow(10.0, i / 10.0));
+        EXPECT_GE(t, prev) << i;
+        prev = t;
+    }
+    // The extremes: 0, negative and NaN the absolute threshold; +Inf +Inf
+    EXPECT_EQ(ferwerda_threshold_nits(0.0), std::pow(10.0, -2.86));
+    EXPECT_EQ(ferwerda_threshold_nits(-1.0), std::pow(10.0, -2.86));
+    EXPECT_EQ(ferwerda_threshold_nits(kNaN), std::pow(10.0, -2.86));
+    EXPECT_EQ(ferwerda_threshold_nits(kInf), kInf);
+}
+
+TEST(Ward97, HistogramByHand)
+{
+    // Boxes at 1, 10, 100, 1000 cd/m^2, no points. lw_max = 1.01 * 1000, b_max = ln 1010 = 6.917706;
+    // the minimum 1 is above 1e-7, so one bin is added below it:
+    //   b_min = b_max - (b_max - ln 1) 100/99 = 6.917706 - 6.987582 = -0.069876
+    // Bin of b: int(100 (b - b_min) / 6.987582): ln 1 -> 1 (the bottom edge of bin 1),
+    // ln 10 = 2.302585 -> 33.95 -> 33, ln 100 = 4.605170 -> 66.90 -> 66, ln 1000 = 6.907755 -> 99.86 -> 99.
+    // Then half of bin 1 moves into bin 0.
+    const Ward97Histogram h = ward97_histogram({ 1, 10, 100, 1000 }, {});
+    EXPECT_TRUE(h.bottom_duplicated);
+    EXPECT_NEAR(h.b_max, std::log(1010.0), 1e-12);
+    EXPECT_NEAR(h.b_min, std::log(1010.0) * (1 - 100.0 / 99.0), 1e-12);
+    EXPECT_NEAR(h.b_min, -0.069876, 1e-6);
+    EXPECT_EQ(h.total, 4.0);
+    EXPECT_EQ(h.samples, 4);
+    EXPECT_NEAR(h.b_mean, 1.5 * std::log(10.0), 1e-12);  // (0 + 1 + 2 + 3) ln 10 / 4
+    for (int i = 0; i < kWard97Bins; ++i) {
+        const double want = i == 0 || i == 1 ? 0.5 : (i == 33 || i == 66 || i == 99) ? 1.0 : 0.0;
+        EXPECT_EQ(h.counts[size_t(i)], want) << "bin " << i;
+    }
+    // Points weigh as much as the boxes together: boxes {1, 10}, four points at 100 -> 2/4 each;
+    // a zero sample puts the bottom at 1e-7 cd/m^2, with no bin added; NaN and Inf count nowhere
+    const Ward97Histogram p = ward97_histogram({ 0, 10, kNaN, kInf }, { 100, 100, 100, 100 });
+    EXPECT_FALSE(p.bottom_duplicated);
+    EXPECT_NEAR(p.b_min, std::log(1e-7), 1e-12);
+    EXPECT_NEAR(p.b_max, std::log(101.0), 1e-12);
+    EXPECT_EQ(p.samples, 5);  // 10 and the four points (0 is below the bins, NaN and Inf nowhere)
+    EXPECT_DOUBLE_EQ(p.total, 1.0 + 4 * 0.25);  // the boxes' count in range (1) over the 4 points
+    // Nothing visible: no bins, total 0, and the curve is the linear scale
+    const Ward97Histogram e = ward97_histogram({ 0, 1e-9, kNaN }, {});
+    EXPECT_EQ(e.total, 0.0);
+    const Ward97Curve c = ward97_adjust(e, {}, Ward97Ceiling::Linear);
+    EXPECT_TRUE(c.linear) << c.why;
+}
+
+TEST(Ward97, UniformHistogramIsItsOwnCumulative)
+{
+    // 100 equal bins over 10 ln units (4.34 decades > the display's 2): the linear ceiling is
+    // T db / ln 100 = 100 * 0.1 / 4.60517 = 2.17 per bin, above each bin's 1: nothing is cut, one
+    // pass, P = i / 100 at the edges. At b = 5 (the middle) P = 1/2: Bd = ln 1 + ln 100 / 2,
+    // Ld = 10 cd/m^2, shown as (10 - 1) / (100 - 1) = 0.090909
+    const Ward97Histogram h = histogram(std::vector<double>(100, 1.0), 0.0, 10.0, 5.0);
+    const Ward97Display d;
+    const Ward97Curve c = ward97_adjust(h, d, Ward97Ceiling::Linear);
+    EXPECT_FALSE(c.linear) << c.why;
+    EXPECT_EQ(c.iterations, 1);
+    EXPECT_NEAR(ward97_ceiling(c, d, Ward97Ceiling::Linear, 0, 100.0), 100 * 0.1 / kLn100, 1e-12);
+    for (int i = 0; i <= kWard97Bins; ++i)
+        EXPECT_NEAR(c.P[size_t(i)], i / 100.0, 1e-15) << i;
+    EXPECT_NEAR(ward97_display_value(c, d, 5.0), 9.0 / 99.0, 1e-12);
+    // Between edges P is linear in b: at b = 2.55, P = 0.255, Ld = 100^0.255 cd/m^2
+    EXPECT_NEAR(ward97_display_value(c, d, 2.55), (std::pow(100.0, 0.255) - 1) / 99, 1e-12);
+    // The ends: black at and below b_min, white at and above b_max; NaN black
+    EXPECT_EQ(ward97_display_value(c, d, -3.0), 0.0);
+    EXPECT_EQ(ward97_display_value(c, d, 0.0), 0.0);
+    EXPECT_EQ(ward97_display_value(c, d, 10.0), 1.0);
+    EXPECT_EQ(ward97_display_value(c, d, 40.0), 1.0);
+    EXPECT_EQ(ward97_display_value(c, d, kNaN), 0.0);
+    EXPECT_EQ(c.why, "histogram of " + std::string("4.34294") + " decades onto the display's 2, linear ceiling: 1 pass, "
+                                                                "100 % of the samples kept");
+}
+
+TEST(Ward97, ThePeakIsCutUntilTheTrimIsUnderTolerance)
+{
+    // Bin 50 holds 100 samples, the 99 others 1 each: T = 199, db = 0.1, display ln 100.
+    //   pass 1: ceiling c1 = 199 * 0.1 / ln 100 = 4.3212: bin 50 cut by 95.68 > 2.5 % of 199
+    //   pass 2: T2 = 99 + c1 = 103.32, c2 = T2 * 0.1 / ln 100 = 2.2436: cut by c1 - c2 = 2.08,
+    //           under 2.5 % of T2 = 2.58: done, bin 50 = c2
+    const Ward97Histogram h = [] {
+        std::vector<double> v(100, 1.0);
+        v[50] = 100;
+        return histogram(v, 0.0, 10.0, 5.0);
+    }();
+    const Ward97Display d;
+    const Ward97Curve c = ward97_adjust(h, d, Ward97Ceiling::Linear);
+    const double c1 = 199 * 0.1 / kLn100, T2 = 99 + c1, c2 = T2 * 0.1 / kLn100;
+    EXPECT_NEAR(c1, 4.3212, 1e-4);
+    EXPECT_NEAR(c2, 2.2436, 1e-4);
+    EXPECT_LT(c1 - c2, 0.025 * T2);
+    EXPECT_FALSE(c.linear) << c.why;
+    EXPECT_EQ(c.iterations, 2);
+    EXPECT_NEAR(c.counts[50], c2, 1e-12);
+    for (int i = 0; i < 100; ++i)
+        if (i != 50)
+            EXPECT_EQ(c.counts[size_t(i)], 1.0) << i;
+    // P from the trimmed counts: at edge 50, 50 / (99 + c2); at edge 51, (50 + c2) / (99 + c2)
+    EXPECT_NEAR(c.P[50], 50 / (99 + c2), 1e-12);
+    EXPECT_NEAR(c.P[51], (50 + c2) / (99 + c2), 1e-12);
+    // After trimming the ceiling holds within the tolerance: what exceeds the final T's ceiling
+    // is under 2.5 % of T
+    const double T = 99 + c2;
+    double over = 0;
+    for (int i = 0; i < 100; ++i)
+        over += std::max(0.0, c.counts[size_t(i)] - ward97_ceiling(c, d, Ward97Ceiling::Linear, i, T));
+    EXPECT_LE(over, 0.025 * T);
+    // Display slopes: nowhere steeper than the scene's (the linear ceiling's aim, dBd/db <= 1)
+    // beyond the tolerance
+    for (int i = 0; i < 100; ++i) {
+        const double slope = (c.P[size_t(i) + 1] - c.P[size_t(i)]) * kLn100 / 0.1;
+        EXPECT_LE(slope, 1.0 + 0.025) << i;
+    }
+}
+
+TEST(Ward97, HumanCeilingByHand)
+{
+    // The human ceiling of bin i under the current curve: T db / ln 100 * (dLt(Ld)/dLt(Lw)) (Lw/Ld)
+    // at the bin's centre. Uniform histogram over ln Lw in [0, 10]: bin 0's centre b = 0.05,
+    // P = 0.5 / 100 there, Ld = 100^0.005 = 1.023293 cd/m^2, Lw = e^0.05 = 1.051271 cd/m^2.
+    const Ward97Histogram h = histogram(std::vector<double>(100, 1.0), 0.0, 10.0, 5.0);
+    const Ward97Display d;
+    const Ward97Curve c = ward97_adjust(h, d, Ward97Ceiling::Linear);
+    const double Lw = std::exp(0.05), Ld = std::pow(100.0, 0.005);
+    const double want = 100 * 0.1 / kLn100 * ferwerda_threshold_nits(Ld) / ferwerda_threshold_nits(Lw) * Lw / Ld;
+    EXPECT_NEAR(ward97_ceiling(c, d, Ward97Ceiling::Human, 0, 100.0), want, 1e-12);
+    // Above 10^1.9 cd/m^2 on both sides dLt is Weber (dLt = La 10^-1.255): the human ceiling is
+    // the linear one. Display 1e3 .. 1e5 cd/m^2 (ldmax 1e5), scene e^7 .. e^17 cd/m^2.
+    const Ward97Display bright{ 1e5, 100 };
+    const Ward97Histogram hb = histogram(std::vector<double>(100, 1.0), 7.0, 17.0, 12.0);
+    const Ward97Curve cb = ward97_adjust(hb, bright, Ward97Ceiling::Human);
+    for (int i = 0; i < 100; i += 9)
+        EXPECT_NEAR(ward97_ceiling(cb, bright, Ward97Ceiling::Human, i, 100.0),
+                    ward97_ceiling(cb, bright, Ward97Ceiling::Linear, i, 100.0), 1e-9)
+            << i;
+}
+
+TEST(Ward97, LinearScaleWhereTheSceneFitsOrTheCeilingEmptiesTheHistogram)
+{
+    const Ward97Display d;
+    // A range of 1.5 decades fits the display's 2: Ld = k Lw with k = Ld_mid / Lwa (linear) or
+    // dLt(Ld_mid) / dLt(Lwa) (human), Ld_mid = sqrt(1 * 100) = 10 cd/m^2, Lwa = e^3 cd/m^2
+    const Ward97Histogram fits = histogram(std::vector<double>(100, 1.0), 2.0, 2.0 + 1.5 * std::log(10.0), 3.0);
+    const Ward97Curve lin = ward97_adjust(fits, d, Ward97Ceiling::Linear);
+    ASSERT_TRUE(lin.linear);
+    EXPECT_NEAR(lin.k, 10.0 / std::exp(3.0), 1e-12);
+    EXPECT_EQ(lin.black, 0.0);
+    const Ward97Curve hum = ward97_adjust(fits, d, Ward97Ceiling::Human);
+    EXPECT_NEAR(hum.k, ferwerda_threshold_nits(10.0) / ferwerda_threshold_nits(std::exp(3.0)), 1e-12);
+    // Shown as Ld / Ldmax (pcond's linear output): Lw = 2 cd/m^2 -> k 2 / 100, also below the
+    // curve's range (k Lw continues down to black); white from k Lw = 100 on
+    for (double Lw : { 2.0, 1e-3, 1e-12, 50.0 })
+        EXPECT_NEAR(ward97_display_value(lin, d, std::log(Lw)), std::min(lin.k * Lw / 100, 1.0), 1e-12) << Lw;
+    EXPECT_EQ(ward97_display_value(lin, d, std::log(100.0 / lin.k) + 1e-9), 1.0);
+    EXPECT_EQ(lin.why, "the scene's 1.5 decades fit the display's 2: linear, Ld = " + fmt_num(lin.k) + " Lw");
+    // Two spikes 16 decades apart: every pass cuts both to T db / ln 100 with db = 0.37, T falls
+    // by 0.16 each pass, and after a few passes under 2.5 % of the start: the linear scale
+    std::vector<double> two(100, 0.0);
+    two[1] = two[99] = 50;
+    const Ward97Histogram spikes = histogram(two, 0.0, 16 * std::log(10.0), 8 * std::log(10.0));
+    const Ward97Curve s = ward97_adjust(spikes, d, Ward97Ceiling::Linear);
+    EXPECT_TRUE(s.linear);
+    EXPECT_NE(s.why.find("under 2.5 %"), std::string::npos) << s.why;
+    // Each pass keeps 2 * (T db / ln 100) of T: the fraction 2 * 0.368414 / 4.605170 = 0.16 per pass;
+    // 0.16^2 = 0.0256 is still above 2.5 %, 0.16^3 under it: three cutting passes
+    const double keep = 2 * (16 * std::log(10.0) / 100) / kLn100;
+    EXPECT_NEAR(keep, 0.16, 1e-3);
+    EXPECT_EQ(s.iterations, 3);
+}
+
+TEST(Ward97, TheEngineMapsEachPixelOnItsOwnHistogram)
+{
+    // 66 pixels across at --fov 60 (2 tan 30 deg / (pi/180) = 66.2 boxes): each pixel is its own box
+    // and its own point sample (16 * 66 > 66), so the histogram is the pixels' twice over.
+    // Luminances 1e-2 .. 1e4 cd/m^2 at 100 cd/m^2 per unit: 6 decades onto the display's 2.
+    std::vector<float> Y;
+    for (int i = 0; i < 66; ++i)
+        Y.push_back(float(std::pow(10.0, -4 + 6.0 * i / 65)));
+    const Image img = grey(Y);
+    const Vec3 w = luminance_weights(img.chromaticities);
+    const Ward97Samples s = ward97_samples(img, w, 100.0, 60.0);
+    EXPECT_EQ(s.boxes_x, 66);
+    EXPECT_EQ(s.boxes_y, 1);
+    EXPECT_EQ(s.point_stride, 1);
+    ASSERT_EQ(s.boxes.size(), 66u);
+    for (size_t i = 0; i < 66; ++i) {
+        EXPECT_NEAR(s.boxes[i], 100.0 * (w[0] + w[1] + w[2]) * Y[i], 1e-9 * s.boxes[i]);
+        EXPECT_EQ(s.points[i], s.boxes[i]);
+    }
+    for (Ward97Ceiling ceiling : { Ward97Ceiling::Linear, Ward97Ceiling::Human }) {
+        Params p = operator_info("ward97").defaults();
+        p.own<Ward97Options>().ceiling = ceiling;
+        Calibration cal;
+        cal.nits_per_unit = 100;
+        const ToneResult r = tonemap_image(img, p, Display::Linear, cal, 1);
+        const Ward97Curve c = ward97_adjust(ward97_histogram(s.boxes, s.points), {}, ceiling);
+        EXPECT_FALSE(c.linear) << c.why;
+        EXPECT_NE(r.setup.explain.find(c.why), std::string::npos) << r.setup.explain;
+        for (size_t i = 0; i < 66; ++i) {
+            const double want = ward97_display_value(c, {}, std::log(s.boxes[i]));
+            EXPECT_NEAR(r.image.pixel(i)[1], want, 2e-6 + 1e-5 * want) << i << " " << r.setup.explain;
+        }
+        // The curve as the operator holds it (relative to Lwa) inverts to the pixels' own L
+        for (size_t i = 10; i < 66; i += 11) {
+            const double L = r.setup.scale * Y[i];
+            const double f = r.setup.curve(L);
+            if (f > 0 && f < 1)
+                EXPECT_NEAR(r.setup.inverse_curve(f), L, 1e-6 * L) << i;
+        }
+    }
+}
+
+TEST(Ward97, NanAndInfAreCountedOutNeverSummed)
+{
+    // A frame and the same frame with NaN and Inf pixels in place of some of its values give the
+    // same histogram as the frame without those pixels (a summed NaN would empty every box)
+    std::vector<float> Y;
+    for (int i = 0; i < 132; ++i)
+        Y.push_back(float(std::pow(10.0, -3 + 5.0 * (i % 66) / 65)));
+    Image a = grey(Y), b = grey(Y);
+    b.pixel(7)[0] = NAN;
+    b.pixel(70)[1] = INFINITY;
+    const Vec3 w = luminance_weights(a.chromaticities);
+    // 132 x 1 at --fov 60: 66 boxes of 2 pixels; the special pixels' boxes keep their other pixel
+    const Ward97Samples sa = ward97_samples(a, w, 100.0, 60.0), sb = ward97_samples(b, w, 100.0, 60.0);
+    ASSERT_EQ(sb.boxes.size(), sa.boxes.size());
+    EXPECT_NEAR(sb.boxes[3], 100.0 * (w[0] + w[1] + w[2]) * Y[6], 1e-9 * sb.boxes[3]);  // pixel 6 alone
+    EXPECT_NEAR(sb.boxes[35], 100.0 * (w[0] + w[1] + w[2]) * Y[71], 1e-9 * sb.boxes[35]);
+    for (double v : sb.boxes)
+        EXPECT_TRUE(std::isfinite(v));
+    const Ward97Histogram h = ward97_histogram(sb.boxes, sb.points);
+    EXPECT_TRUE(std::isfinite(h.total) && h.total > 0);
+    EXPECT_TRUE(std::isfinite(h.b_mean));
+    // The special pixels map as the engine's policy says: NaN black, +Inf white
+    const ToneResult r = tonemap_image(b, operator_info("ward97").defaults(), Display::Linear, reference_calibration(), 1);
+    EXPECT_EQ(r.image.pixel(7)[0], 0.0f);
+    EXPECT_EQ(r.image.pixel(70)[1], 1.0f);
+}
+
+TEST(Ward97, AdaptiveCurveRoundTripsAndSmoothsMonotone)
+{
+    const Image img = make_scene("sunlit_interior", 160, 120);
+    const Params p = operator_info("ward97").defaults();
+    const ToneResult r = tonemap_image(img, p, Display::Linear, reference_calibration(), 1);
+    const Operator& op = operator_info("ward97");
+    const AdaptiveValues v = op.adaptive_values(r.setup);
+    ASSERT_NE(v.find("brightness"), nullptr);
+    EXPECT_TRUE(v.find("brightness")->curve);
+    EXPECT_EQ(v.find("brightness")->nodes.size(), size_t(kWard97Bins + 1));
+    // Set back onto a setup of another frame, the values give this frame's curve
+    const ToneResult other = tonemap_image(make_scene("overcast", 160, 120), p, Display::Linear, reference_calibration(), 1);
+    ToneSetup t = other.setup;
+    EXPECT_NE(op.set_adaptive_values(t, v), "");
+    t.scale = r.setup.scale;
+    EXPECT_EQ(t.nodes, r.setup.nodes);
+    for (double L : { 1e-3, 0.1, 1.0, 3.0, 50.0 })
+        EXPECT_EQ(t.curve(L), r.setup.curve(L)) << L;
+    // A mean of two curves' values (what temporal smoothing forms) is a monotone curve in [0, 1]
+    const AdaptiveValues u = op.adaptive_values(other.setup);
+    AdaptiveValues mid;
+    for (const AdaptiveValue& a : v.values()) {
+        AdaptiveValue m = a;
+        const AdaptiveValue* b = u.find(a.key);
+        ASSERT_NE(b, nullptr);
+        for (size_t i = 0; i < m.nodes.size(); ++i)
+            m.nodes[i] = 0.5 * (a.nodes[i] + b->nodes[i]);
+        mid.put(m);
+    }
+    ToneSetup tm = other.setup;
+    op.set_adaptive_values(tm, mid);
+    double prev = 0;
+    for (int i = -200; i <= 200; ++i) {
+        const double f = tm.curve(std::exp(i / 20.0));
+        EXPECT_GE(f, prev) << i;
+        EXPECT_LE(f, 1.0);
+        prev = f;
+    }
+}
+
+TEST(Ward97, OptionErrorsNameTheOptionAndItsRange)
+{
+    const std::string in = temp_dir("ward97_opts") + "/in.exr";
+    write_exr(in, make_scene("overcast", 32, 24), PixelDepth::Float);
+    const std::string base = quote(cli()) + " apply " + quote(in) + " -o " + quote(in + ".png") + " --operator ward97 ";
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        { "--ldmax 0", "ocio-tonemap: --ldmax: 0 is out of range; expected 0 < ldmax <= 1e6 cd/m^2" },
+        { "--ldmax 2e6", "ocio-tonemap: --ldmax: 2e+06 is out of range; expected 0 < ldmax <= 1e6 cd/m^2" },
+        { "--ldrange 1", "ocio-tonemap: --ldrange: 1 is out of range; expected 1 < ldrange <= 1e6" },
+        { "--ldrange nan", "ocio-tonemap: --ldrange: nan is out of range; expected 1 < ldrange <= 1e6" },
+        { "--ceiling visual", "ocio-tonemap: --ceiling: unknown ceiling 'visual'; expected human or linear" },
+    };
+    for (const auto& [opt, text] : cases) {
+        const RunResult r = run(base + opt);
+        EXPECT_NE(r.code, 0) << opt;
+        EXPECT_EQ(first_line(r.output), text) << opt;
+        EXPECT_FALSE(std::filesystem::exists(in + ".png")) << opt;
+    }
+}
