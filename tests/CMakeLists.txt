@@ -41,6 +41,13 @@ add_test(NAME readme.commands
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/py/readme_commands.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
           ${PROJECT_BINARY_DIR}/test-tmp/readme)
 set_tests_properties(readme.commands PROPERTIES LABELS readme TIMEOUT 900 SKIP_RETURN_CODE 77)
+# Histogram adjustment against its authors' code, Radiance's pcond (not in Debian: set
+# OTM_PCOND_DIR to a folder with pcond and pfilt, e.g. built by scripts/build_pcond.sh; skipped without)
+set(OTM_PCOND_DIR "$ENV{OTM_PCOND_DIR}" CACHE PATH "folder with Radiance's pcond and pfilt (parity.pcond)")
+add_test(NAME parity.pcond
+  COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/pcond_parity.py $<TARGET_FILE:ocio-tonemap>
+          "${OTM_PCOND_DIR}" ${PROJECT_BINARY_DIR}/test-tmp/pcond --check)
+set_tests_properties(parity.pcond PROPERTIES LABELS operators TIMEOUT 300 SKIP_RETURN_CODE 77)
 otm_test(test_plugin plugin)
 # The host API as a host links it: the ocio_tonemap library alone (static, or shared with only
 # OTM_API exported)

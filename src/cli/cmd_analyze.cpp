@@ -3,6 +3,35 @@
 
 namespace otm::cli {
 
+namespace {
+
+// A per-image curve for analyze --json: how it was resolved, its adaptive values as the frame-stats
+// files carry them, and the curve itself, display-linear at every 1/8 stop of scene luminance
+// (cd/m^2) where it is strictly between black and white, and one step beyond each end
+nlohmann::ordered_json curve_json(const ToneSetup& t, const Calibration& cal)
+{
+    nlohmann::ordered_json j;
+    j["explain"] = t.explain;
+    j["scale"] = json_number(t.scale);
+    temporal::Target target;
+    target.exposure = exposure_for_scale(t.scale);
+    target.values = t.op->adaptive_values(t);
+    j["adaptive"] = target_json(target);
+    const double lo = t.inverse_curve(1e-9), hi = t.inverse_curve(1.0);
+    nlohmann::ordered_json pts = nlohmann::ordered_json::array();
+    if (lo > 0 && std::isfinite(hi) && hi > lo) {
+        const double nits_per_L = cal.nits_per_unit / t.scale;
+        for (double e = std::floor(8 * std::log2(lo)) - 1; e <= std::ceil(8 * std::log2(hi)) + 1; ++e) {
+            const double L = std::exp2(e / 8);
+            pts.push_back({ json_number(L * nits_per_L), json_number(t.curve(L)) });
+        }
+    }
+    j["scene_nits_and_display"] = pts;
+    return j;
+}
+
+}  // namespace
+
 int cmd_analyze(int argc, char** argv)
 {
     Args a(argc, argv, 2, analyze_table(), "analyze");
@@ -34,6 +63,14 @@ int cmd_analyze(int argc, char** argv)
         step("scoring every operator on " + a.positional[0]);
         scored = scored_auto(img, o.params);
     }
+    // The operators whose curve is the image's own (histogram adjustment), at their defaults
+    std::vector<ToneSetup> curves;
+    for (const Operator* op : operators())
+        if (op->per_image_curve()) {
+            Params p = op->defaults();
+            p.nits_per_unit = o.params.nits_per_unit;
+            curves.push_back(resolve_setup(p, img, s, rec.calibration, 0));
+        }
     if (auto dir = a.str("--write-grades"))
         for (const std::string& f : write_grades(*dir, grades, a.positional[0]))
             info("wrote " + f);
@@ -68,6 +105,10 @@ int cmd_analyze(int argc, char** argv)
                                    { "neutral_scale_stops", json_number(g.default_exposure) },
                                    { "grade_file", grade_file(g.look) } };
         j["looks"] = looks;
+        nlohmann::ordered_json cj = nlohmann::ordered_json::object();
+        for (const ToneSetup& t : curves)
+            cj[t.op->name()] = curve_json(t, rec.calibration);
+        j["curves"] = cj;
         if (scored) {
             nlohmann::ordered_json v = nlohmann::ordered_json::array();
             for (const OperatorScore& sc : scored->candidates) {
@@ -116,6 +157,10 @@ int cmd_analyze(int argc, char** argv)
     for (const LookGrade& g : grades)
         std::printf("  %-30s viewer exposure %+.4f stops  (scale %g, scale_stops %+.4f)\n", g.look.name.c_str(),
                     g.viewer_exposure(), g.adaptation.setup.scale, g.adaptation.exposure);
+    if (!curves.empty())
+        std::printf("image-adaptive curves (apply --operator NAME, at its defaults):\n");
+    for (const ToneSetup& t : curves)
+        std::printf("  %-8s %s\n", t.op->name().c_str(), t.explain.c_str());
     if (scored) {
         std::printf("quality (TMQI of the 8-bit result against this image; Q, S, N in 0..1, higher is better) and time:\n");
         for (const OperatorScore& sc : scored->candidates)

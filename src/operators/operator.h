@@ -303,6 +303,9 @@ public:
     // Whether its result depends on absolute luminance (cd/m^2: Calibration), not only on
     // relative values: a host must then say what scene value 1.0 is, or the default is assumed
     virtual bool uses_absolute_luminance() const { return false; }
+    // Whether its curve is drawn from the whole image (a histogram), not from a few statistics:
+    // `analyze` then resolves it at its defaults and prints the curve
+    virtual bool per_image_curve() const { return false; }
     // Whether it has a local-adaptation variant (Params::local; engine/local.h)
     virtual bool has_local() const { return false; }
     // Whether the operator is a spatial step by default (defaults().local: gradient-domain

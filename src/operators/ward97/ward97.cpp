@@ -37,7 +37,7 @@ Ward97Samples ward97_samples(const Image& img, const Vec3& w, double nits, doubl
     //    getfovimg: sqrt(hn2) / FOVDIA with hn2 = (2 tan(fov/2))^2), no finer than the pixels
     const double across = 2.0 * std::tan(0.5 * fov_degrees * kPi / 180.0) / (kWard97FovealDegrees * kPi / 180.0);
     s.boxes_x = std::clamp(int(across + 0.5), 2, std::max(W, 2));
-    s.boxes_y = std::clamp(int(s.boxes_x * double(H) / W + 0.5), 2, std::max(H, 2));
+    s.boxes_y = std::clamp(int(across * double(H) / W + 0.5), 2, std::max(H, 2));  // the view's vertical size
     s.boxes_x = std::min(s.boxes_x, W);
     s.boxes_y = std::min(s.boxes_y, H);
     auto lum = [&](const float* p, double& y) {
@@ -321,6 +321,7 @@ public:
     }
     bool uses_absolute_luminance() const override { return true; }  // Lw in cd/m^2: the bins' limits, dLt
     bool resolves_from_statistics() const override { return false; }  // its histogram is of the image
+    bool per_image_curve() const override { return true; }
     // From statistics alone there is no histogram: the linear scale around the log-average
     ToneSetup resolve(const Params& p, const ImageStats& s, const Calibration& cal) const override
     {
