@@ -29,7 +29,7 @@ QUICK = "--quick" in sys.argv[6:]
 RUNS = 1 if QUICK else 2
 IMAGES = ["ScanLines/MtTamWest.exr", "ScanLines/Cannon.exr", "Tiles/GoldenGate.exr"]
 OURS = [("gamma", []), ("normalize", []), ("ward94", []), ("ward94 --local", ["--local"]),
-        ("reinhard", []), ("reinhard --local", ["--local"]), ("drago", []), ("fattal", []), ("night", [])]
+        ("reinhard", []), ("reinhard --local", ["--local"]), ("drago", []), ("ward97", []), ("fattal", []), ("night", [])]
 PFS = [("drago03", True), ("durand02", True), ("fattal02", False), ("mai11", False), ("mantiuk06", True),
        ("mantiuk08", False), ("reinhard02", True), ("reinhard05", True), ("pattanaik00", True)]
 

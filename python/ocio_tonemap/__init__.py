@@ -31,7 +31,7 @@ Error = _core.Error
 
 ExposureAdapter = _core.ExposureAdapter  # a live host's temporal adaptation: update(stops, dt, cut), update_target(target, dt, cut)
 
-__all__ = ["measure", "read_calibration", "tmqi", "set_exposure", "look_processor", "tagged_looks", "bundled_config", "ExposureAdapter", "Error",
+__all__ = ["tonemap", "measure", "read_calibration", "tmqi", "set_exposure", "look_processor", "tagged_looks", "bundled_config", "ExposureAdapter", "Error",
            "__version__"]
 
 
@@ -87,6 +87,48 @@ def read_calibration(path: str | os.PathLike) -> dict:
     nits_per_unit to :func:`measure`. Raises ocio_tonemap.Error if the file cannot be opened.
     """
     return _core.read_calibration(os.fspath(path))
+
+
+def tonemap(rgb, operator: str = "reinhard", display: str = "linear", nits_per_unit: float | None = None,
+            threads: int = 0, **options) -> tuple:
+    """Tone-maps ``rgb`` with the exact engine, as ``ocio-tonemap apply --operator NAME`` does.
+
+    For every operator, also those without an OCIO look (``ward97``, histogram adjustment, whose
+    curve is drawn from the image's own histogram).
+
+    rgb: numpy array, height x width x 3 or 4 (alpha ignored), float16, float32 or float64,
+        scene-linear Rec.709 (the engine's input policy: NaN as 0, +Inf as white).
+    operator: an operator name of ``ocio-tonemap list``.
+    display: "linear" (display-linear [0, 1]), "srgb" or "gamma" (encoded).
+    nits_per_unit: cd/m^2 of scene value 1.0 (operators on absolute luminance: ward94, ward97,
+        night); None assumes 100.
+    threads: 0 for all cores. The GIL is released meanwhile.
+    options: the operator's options by name, as ``apply`` takes them without the dashes and with
+        ``_`` for ``-``: ``key=0.5``, ``white="max"``, ``ceiling="linear"``, ``per_channel=True``.
+
+    Returns (out, info): out, a float32 array height x width x 3; info, a dict of operator,
+    explain (one line: how the scale and the curve were resolved, with the numbers), scale,
+    target (``scale_stops`` and the operator's adaptive values, as a frame-stats file's
+    "target"), nits_per_unit and calibration. Raises ValueError naming the option and its range.
+    """
+    flags = {}
+    for name, value in options.items():
+        flag = "--" + name.replace("_", "-")
+        if value is True:
+            flags[flag] = ""
+        elif value is False or value is None:
+            continue
+        else:
+            flags[flag] = value if isinstance(value, str) else repr(float(value)) if isinstance(value, float) else str(value)
+    try:
+        return _core.tonemap(rgb, operator, flags, display, nits_per_unit, int(threads))
+    except Error as e:
+        # The option's Python name, not its command-line flag
+        text = str(e)
+        for flag in flags:
+            if text.startswith(flag + ":"):
+                text = flag[2:].replace("-", "_") + text[len(flag):]
+        raise Error(text) from None
 
 
 def tmqi(hdr, ldr, threads: int = 0) -> dict:

@@ -6,8 +6,11 @@
 #include "grades.h"
 #include "naming.h"
 #include "plugin.h"
+#include "engine/calibration.h"
 #include "engine/stats_json.h"
 #include "engine/temporal.h"
+#include "engine/tonemap.h"
+#include "operators/registry.h"
 #include "metrics/tmqi.h"
 #include "util/format.h"
 
@@ -217,6 +220,57 @@ py::dict target_to_dict(const otm::temporal::Target& t)
     return d;
 }
 
+// The exact engine on an array: `operator` with `options` (flag -> text; "" for a flag without a
+// value), display-linear or encoded; returns the H x W x 3 float32 result and what was resolved
+py::tuple tonemap_py(const py::array& rgb, const std::string& op, const std::map<std::string, std::string>& options,
+                     const std::string& display, std::optional<double> nits_per_unit, int threads)
+{
+    const ArrayView view = array_view(rgb, "rgb", false);
+    if (threads < 0)
+        throw py::value_error("threads: " + std::to_string(threads) + " is out of range; expected >= 0 (0: all cores)");
+    const std::optional<otm::Display> d = otm::display_names().parse(display);
+    if (!d)
+        throw py::value_error("display: unknown display '" + display + "'; expected " + otm::display_names().list());
+    if (!otm::find_operator(op)) {
+        std::string names;
+        for (const otm::Operator* o : otm::operators())
+            names += (names.empty() ? "" : ", ") + o->name();
+        throw py::value_error("operator: unknown operator '" + op + "'; expected " + names);
+    }
+    std::map<std::string, std::string> values;
+    std::vector<std::string> flags;
+    for (const auto& [k, v] : options)
+        (v.empty() ? flags.push_back(k) : void(values[k] = v));
+    if (nits_per_unit)
+        values["--nits-per-unit"] = otm::fmt_full(*nits_per_unit);
+    const otm::Params p = otm::make_params(op, otm::OptionMap(values, flags));
+    otm::ToneResult r;
+    {
+        py::gil_scoped_release nogil;
+        const otm::Image img = image_from_view(view);
+        r = otm::tonemap_image(img, p, *d, otm::resolve_calibration(img, p.nits_per_unit), threads);
+    }
+    py::array_t<float> out({ view.h, view.w, py::ssize_t(3) });
+    auto o = out.mutable_unchecked<3>();
+    for (py::ssize_t y = 0; y < view.h; ++y)
+        for (py::ssize_t x = 0; x < view.w; ++x) {
+            const float* q = r.image.pixel(size_t(y) * size_t(view.w) + size_t(x));
+            for (int c = 0; c < 3; ++c)
+                o(y, x, c) = q[c];
+        }
+    otm::temporal::Target t;
+    t.exposure = otm::exposure_for_scale(r.setup.scale);
+    t.values = r.setup.op->adaptive_values(r.setup);
+    py::dict info;
+    info["operator"] = op;
+    info["explain"] = r.setup.explain;
+    info["scale"] = r.setup.scale;
+    info["target"] = target_to_dict(t);
+    info["nits_per_unit"] = r.calibration.nits_per_unit;
+    info["calibration"] = r.calibration.source;
+    return py::make_tuple(out, info);
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m)
@@ -239,6 +293,9 @@ PYBIND11_MODULE(_core, m)
         d["source"] = c.source;
         return d;
     }, py::arg("path"), "A file's calibration (see ocio_tonemap.read_calibration).");
+    m.def("tonemap", &tonemap_py, py::arg("rgb"), py::arg("operator"), py::arg("options"), py::arg("display"),
+          py::arg("nits_per_unit") = py::none(), py::arg("threads") = 0,
+          "The exact engine on rgb; see ocio_tonemap.tonemap.");
     m.def("tmqi", &tmqi_py, py::arg("hdr"), py::arg("ldr"), py::arg("threads") = 0,
           "TMQI (Yeganeh & Wang 2013) of ldr against hdr; see ocio_tonemap.tmqi.");
     m.def("tagged_looks", [](const std::string& config_path) {

@@ -409,6 +409,41 @@ def main():
     except ocio_tonemap.Error as e:
         check(str(e) == "source_colorspace: 'Nope' is not a colour space of the config", f"unknown colorspace: {e}")
 
+    # tonemap() is `apply --operator NAME --display linear` on the same pixels (the same engine):
+    # every operator at its defaults and ward97 with an option, to float precision
+    rgb = images()["synthetic"]
+    pfm_in = os.path.join(WORK, "tonemap_in.pfm")
+    write_pfm(pfm_in, rgb)
+    for op, opts, flags in [("reinhard", {}, []), ("drago", {}, []), ("ward97", {}, []),
+                            ("ward97", {"ceiling": "linear", "ldmax": 200.0}, ["--ceiling", "linear", "--ldmax", "200"]),
+                            ("reinhard", {"key": 0.5, "white": "max"}, ["--key", "0.5", "--white", "max"])]:
+        out_path = os.path.join(WORK, f"tonemap_{op}.exr")
+        subprocess.run([CLI, "-q", "apply", pfm_in, "-o", out_path, "--operator", op, "--display", "linear",
+                        "--nits-per-unit", "100"] + flags, check=True)
+        want = read_image(out_path)
+        got, info = ocio_tonemap.tonemap(rgb, operator=op, nits_per_unit=100, **opts)
+        worst = float(np.max(np.abs(got - want)))
+        check(got.shape == rgb.shape and got.dtype == np.float32 and worst <= 1e-6 and info["operator"] == op
+              and info["scale"] > 0 and "scale_stops" in info["target"],
+              f"tonemap({op}, {opts}) is apply --operator {op} {' '.join(flags)} (worst {worst:.2g})")
+    got, info = ocio_tonemap.tonemap(rgb, operator="ward97")
+    check(len(info["target"]["brightness"]) == 101 and "foveal boxes" in info["explain"]
+          and info["calibration"].startswith("default"),
+          f"tonemap(ward97): its curve in target, {info['explain'][:60]}..., {info['calibration']}")
+    enc, _ = ocio_tonemap.tonemap(rgb, operator="ward97", display="srgb")
+    check(np.all(np.isfinite(enc)) and enc.min() >= 0 and enc.max() <= 1 and float(np.max(enc - got)) > 0.01,
+          "tonemap(display='srgb') is encoded: finite, in [0, 1], above the linear values")
+    for kwargs, text in [({"operator": "ward97", "ldmax": 0.0}, "ldmax: 0 is out of range; expected 0 < ldmax <= 1e6 cd/m^2"),
+                         ({"operator": "ward97", "ceiling": "eye"}, "ceiling: unknown ceiling 'eye'; expected human or linear"),
+                         ({"operator": "durand"}, "operator: unknown operator 'durand'; expected gamma, normalize, "
+                          "ward94, reinhard, night, drago, fattal, ward97"),
+                         ({"display": "hdr"}, "display: unknown display 'hdr'; expected srgb, gamma or linear")]:
+        try:
+            ocio_tonemap.tonemap(rgb, **kwargs)
+            check(False, f"tonemap({kwargs}) raises")
+        except ValueError as e:
+            check(str(e) == text, f"tonemap({kwargs}): {e}")
+
     # README "Use it from Python" runs as written
     text = open(os.path.join(SRC, "README.md")).read()
     sec = text.split("## Use it from Python", 1)[1].split("\n## ", 1)[0]
