@@ -12,13 +12,19 @@ For both ceilings (pcond's default, the linear one, and `-s`, the human one) thi
 The two differ where the paper leaves room (see src/operators/ward97/ward97.h): pcond's point
 samples are random (drand48, unseeded), ours a regular grid; its foveal boxes are pfilt's.
 
-usage: pcond_parity.py OCIO_TONEMAP PCOND_BIN_DIR WORK_DIR [IMAGE.hdr ...] [--check]
+usage: pcond_parity.py OCIO_TONEMAP PCOND_BIN_DIR WORK_DIR [IMAGE ...] [--shared DIR] [--check]
   PCOND_BIN_DIR holds pcond and pfilt (pcond runs pfilt to average the foveal boxes).
-  Without images: the built-in scenes, written by `ocio-tonemap scenes`, as Radiance HDR.
-  --check: exit 1 unless every curve is within CURVE_TOL and every picture's mean within MEAN_TOL.
+  Without images: the built-in scenes, written by `ocio-tonemap scenes`. --shared DIR adds the
+  real photographs of DIR (../shared/hdr/openexr-images) where it exists. Every picture goes to
+  both tools as Radiance HDR (oiiotool converts others; 179 lm/W for both).
+  --check: exit 1 unless both pick the same mode (histogram or linear scale) but where the
+  scene's range is within 1 % of the display's (a borderline that sampling decides), every curve
+  is within CURVE_TOL and every picture's mean within MEAN_TOL.
 Exit 77 (skipped) when pcond, pfilt or oiiotool is absent.
 """
+import glob
 import json
+import re
 import math
 import os
 import shutil
@@ -40,7 +46,8 @@ def size_of(path):
 
 
 def our_curve(cli, hdr, ceiling, work):
-    """Our display value as a function of Lw (cd/m^2), from analyze --json's adaptive values."""
+    """Our display value as a function of Lw (cd/m^2), from analyze --json's adaptive values;
+    whether it is the linear scale; and the scene's range over the display's."""
     env = dict(os.environ)
     j = json.loads(run([cli, "analyze", hdr, "--json"], env=env).stdout)
     c = j["curves"]["ward97"]
@@ -74,7 +81,7 @@ def our_curve(cli, hdr, ceiling, work):
             ld = math.exp(math.log(ld_min) + p * (math.log(ld_max) - math.log(ld_min)))
         return min(max((ld - black * ld_min) / (ld_max - black * ld_min), 0.0), 1.0)
 
-    return value, black == 0
+    return value, black == 0, c["explain"]
 
 
 def mean_abs_diff(a, b):
@@ -92,6 +99,11 @@ def mean_abs_diff(a, b):
 def main(argv):
     check = "--check" in argv
     argv = [a for a in argv if a != "--check"]
+    shared = None
+    if "--shared" in argv:
+        i = argv.index("--shared")
+        shared = argv[i + 1]
+        del argv[i:i + 2]
     if len(argv) < 4:
         print(__doc__)
         return 2
@@ -111,6 +123,18 @@ def main(argv):
             hdr = os.path.join(work, n + ".hdr")
             run(["oiiotool", os.path.join(work, n + ".exr"), "-ch", "R,G,B", "-o", hdr])
             images.append(hdr)
+    if shared and os.path.isdir(shared):
+        images += [os.path.join(shared, "ScanLines", n + ".exr") for n in ("Desk", "StillLife", "Tree", "Cannon",
+                                                                          "MtTamWest")]
+    converted = []
+    for img in images:
+        if img.endswith(".hdr"):
+            converted.append(img)
+            continue
+        hdr = os.path.join(work, os.path.splitext(os.path.basename(img))[0] + ".hdr")
+        run(["oiiotool", img, "-ch", "R,G,B", "-o", hdr])
+        converted.append(hdr)
+    images = converted
     env = dict(os.environ, PATH=bindir + os.pathsep + os.environ.get("PATH", ""))
     ok = True
     print("| picture | ceiling | pcond | ours | curve max diff | picture mean diff |")
@@ -130,7 +154,7 @@ def main(argv):
             with open(out, "wb") as f:
                 subprocess.run([pcond] + flags + ["-x", mp, viewed], stdout=f, check=True, env=env)
             linear = b"EXPOSURE=" in open(out, "rb").read(4096)
-            value, our_linear = our_curve(cli, hdr, ceiling, work)
+            value, our_linear, explain = our_curve(cli, hdr, ceiling, work)
             worst = 0.0
             for line in open(mp):
                 lw, ld = (float(v) for v in line.split())
@@ -149,8 +173,13 @@ def main(argv):
             mode = lambda lin: "linear" if lin else "histogram"
             print("| %s | %s | %s | %s | %.4f | %.4f |" % (os.path.basename(hdr), ceiling, mode(linear),
                                                            mode(our_linear), worst, mean))
+            m = re.search(r"(?:histogram of|the scene's) ([0-9.e+-]+) decades (?:onto|fit) the display's ([0-9.e+-]+)",
+                          explain)
+            borderline = m is not None and abs(float(m.group(1)) / float(m.group(2)) - 1) < 0.01
             if linear != our_linear:
-                ok = False
+                if not borderline:
+                    ok = False
+                continue  # the curves of two modes are not comparable
             if worst > CURVE_TOL or mean > MEAN_TOL:
                 ok = False
     if check and not ok:

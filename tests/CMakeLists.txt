@@ -46,7 +46,8 @@ set_tests_properties(readme.commands PROPERTIES LABELS readme TIMEOUT 900 SKIP_R
 set(OTM_PCOND_DIR "$ENV{OTM_PCOND_DIR}" CACHE PATH "folder with Radiance's pcond and pfilt (parity.pcond)")
 add_test(NAME parity.pcond
   COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/pcond_parity.py $<TARGET_FILE:ocio-tonemap>
-          "${OTM_PCOND_DIR}" ${PROJECT_BINARY_DIR}/test-tmp/pcond --check)
+          "${OTM_PCOND_DIR}" ${PROJECT_BINARY_DIR}/test-tmp/pcond --shared ${PROJECT_SOURCE_DIR}/../shared/hdr/openexr-images
+          --check)
 set_tests_properties(parity.pcond PROPERTIES LABELS operators TIMEOUT 300 SKIP_RETURN_CODE 77)
 otm_test(test_plugin plugin)
 # The host API as a host links it: the ocio_tonemap library alone (static, or shared with only
