@@ -12,8 +12,10 @@
 #include "util/format.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <fstream>
 #include <limits>
 
 using namespace otm;
@@ -371,4 +373,66 @@ TEST(Ward97, OptionErrorsNameTheOptionAndItsRange)
         EXPECT_EQ(first_line(r.output), text) << opt;
         EXPECT_FALSE(std::filesystem::exists(in + ".png")) << opt;
     }
+}
+
+TEST(Ward97, ShotChunkedEqualsTheSingleRunAndTheCurveFollowsTheFrames)
+{
+    // 8 frames: the sunlit interior brightening by a quarter stop a frame, then a cut to the overcast
+    // scene (frames 7-8)
+    const std::string d = temp_dir("ward97_shot");
+    for (int f = 1; f <= 8; ++f) {
+        Image img = make_scene(f <= 6 ? "sunlit_interior" : "overcast", 96, 72);
+        const float k = float(std::exp2((f - 3) / 4.0));
+        for (size_t i = 0; i < img.pixel_count(); ++i)
+            for (int c = 0; c < 3; ++c)
+                img.pixel(i)[c] *= k;
+        write_exr(d + "/s." + std::to_string(f) + ".exr", img, PixelDepth::Float);
+    }
+    const std::string seq = quote(d + "/s.%d.exr");
+    RunResult r = run(cli() + " apply " + seq + " --frames 1-8 --operator ward97 --temporal centered --display linear -o "
+                      + quote(d + "/one.%d.exr"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    for (const char* chunk : { "5-8", "1-4" }) {
+        r = run(cli() + " analyze " + seq + " --frames " + chunk + " --operator ward97 --stats-dir " + quote(d + "/stats"));
+        ASSERT_EQ(r.code, 0) << r.output;
+    }
+    r = run(cli() + " plan " + quote(d + "/stats") + " -o " + quote(d + "/plan.json"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    for (const char* chunk : { "1-3", "4-8" }) {
+        r = run(cli() + " apply " + seq + " --frames " + chunk + " --operator ward97 --plan " + quote(d + "/plan.json")
+                + " --display linear -o " + quote(d + "/farm.%d.exr"));
+        ASSERT_EQ(r.code, 0) << r.output;
+    }
+    for (int f = 1; f <= 8; ++f) {
+        const Image a = read_image(d + "/farm." + std::to_string(f) + ".exr");
+        const Image b = read_image(d + "/one." + std::to_string(f) + ".exr");
+        EXPECT_EQ(a.rgba, b.rgba) << f;
+    }
+    // The plan: a cut at the scene change; within the first shot the planned curve is a smoothed
+    // curve (monotone nodes in [0, 1]) between the frames' own
+    std::ifstream pf(d + "/plan.json");
+    const nlohmann::json plan = nlohmann::json::parse(pf);
+    ASSERT_EQ(plan["frames"].size(), 8u);
+    for (int i = 0; i < 8; ++i) {
+        const auto& e = plan["frames"][size_t(i)];
+        EXPECT_EQ(e["cut"].get<bool>(), i == 0 || i == 6) << i;
+        const auto& nodes = e["planned"]["brightness"];
+        ASSERT_EQ(nodes.size(), size_t(kWard97Bins + 1));
+        double prev = 0;
+        for (const auto& n : nodes) {
+            EXPECT_GE(n.get<double>(), prev);
+            EXPECT_LE(n.get<double>(), 1.0);
+            prev = n.get<double>();
+        }
+    }
+    // Centered smoothing keeps the planned curve between the first shot's own extremes, node by node
+    std::ifstream s3(d + "/stats/frame_3.json");
+    const nlohmann::json f3 = nlohmann::json::parse(s3);
+    const auto& own = f3["target"]["brightness"];
+    const auto& planned = plan["frames"][2]["planned"]["brightness"];
+    double moved = 0;
+    for (size_t k = 0; k < own.size(); ++k)
+        moved = std::max(moved, std::fabs(own[k].get<double>() - planned[k].get<double>()));
+    EXPECT_GT(moved, 0.0);  // smoothed, not the frame's own
+    EXPECT_LT(moved, 0.2);
 }

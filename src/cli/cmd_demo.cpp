@@ -41,10 +41,16 @@ int cmd_demo(int argc, char** argv)
     make_folder("--out", dir);
     const auto [tw, th] = sheet_tile(w, h);
     const std::vector<LookDef> looks = all_looks();
+    // The operators without an OCIO look (histogram adjustment: its curve is per image), at
+    // their defaults after the looks
+    std::vector<const Operator*> lookless;
+    for (const Operator* op : operators())
+        if (std::none_of(looks.begin(), looks.end(), [&](const LookDef& l) { return l.params.op == op->name(); }))
+            lookless.push_back(op);
     const int pad = 22;
     // One row per scene and look, a row with the lecture's bloom on the lights scene, and a row
     // of global against local adaptation on the sunlit interior
-    OIIO::ImageBuf sheet(OIIO::ImageSpec(int(looks.size()) * tw, int(scene_list().size() + 2) * (th + pad), 3,
+    OIIO::ImageBuf sheet(OIIO::ImageSpec(int(looks.size() + lookless.size()) * tw, int(scene_list().size() + 2) * (th + pad), 3,
                                          OIIO::TypeDesc::FLOAT));
     OIIO::ImageBufAlgo::zero(sheet);
     bool labelled = true;
@@ -62,6 +68,15 @@ int cmd_demo(int argc, char** argv)
             write_image(path, r.image, wo);
             paste_tile(sheet, r.image, col * tw, row * (th + pad) + pad, tw, th);
             labelled = label(sheet, col * tw + 4, row * (th + pad) + 3, scene.name + " / " + look.name) && labelled;
+            ++col;
+        }
+        for (const Operator* op : lookless) {
+            const ToneResult r = tonemap_image(img, op->defaults(), Display::SRGB, cal);
+            WriteOptions wo;
+            wo.write_alpha = false;
+            write_image((fs::path(dir) / (scene.name + "_" + op->name() + ".png")).string(), r.image, wo);
+            paste_tile(sheet, r.image, col * tw, row * (th + pad) + pad, tw, th);
+            labelled = label(sheet, col * tw + 4, row * (th + pad) + 3, scene.name + " / " + op->name()) && labelled;
             ++col;
         }
         ++row;
@@ -127,12 +142,12 @@ int cmd_demo(int argc, char** argv)
     WriteOptions wo;
     wo.write_alpha = false;
     write_image(sheet_path, sheet_img, wo);
-    std::printf("wrote %zu tone-mapped PNGs (%zu scenes x %zu looks, 3 bloom radii, global and local adaptation) and the "
-                "contact sheet:\n  %s\n",
-                scene_list().size() * looks.size() + 3
+    std::printf("wrote %zu tone-mapped PNGs (%zu scenes x %zu looks and %zu %s without a look, 3 bloom radii, "
+                "global and local adaptation) and the contact sheet:\n  %s\n",
+                scene_list().size() * (looks.size() + lookless.size()) + 3
                     + 2 * size_t(std::count_if(operators().begin(), operators().end(),
                                                [](const Operator* op) { return op->has_local(); })),
-                scene_list().size(), looks.size(),
+                scene_list().size(), looks.size(), lookless.size(), lookless.size() == 1 ? "operator" : "operators",
                 fs::absolute(sheet_path).string().c_str());
     if (!labelled)
         std::printf("  (no labels: install fonts-dejavu-core for them)\n");
