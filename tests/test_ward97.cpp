@@ -436,3 +436,22 @@ TEST(Ward97, ShotChunkedEqualsTheSingleRunAndTheCurveFollowsTheFrames)
     EXPECT_GT(moved, 0.0);  // smoothed, not the frame's own
     EXPECT_LT(moved, 0.2);
 }
+
+TEST(Ward97, SamplesAreTheSameForAnyThreadCountAndCoverEveryPixel)
+{
+    // 301 x 157 at --fov 60: 66 x 35 boxes of uneven sizes; every pixel in exactly one box
+    Image img = make_scene("sunlit_interior", 301, 157);
+    const Vec3 w = luminance_weights(img.chromaticities);
+    const Ward97Samples one = ward97_samples(img, w, 100.0, 60.0, 1), all = ward97_samples(img, w, 100.0, 60.0, 0);
+    EXPECT_EQ(one.boxes, all.boxes);
+    EXPECT_EQ(one.points, all.points);
+    EXPECT_EQ(one.boxes_x, 66);
+    EXPECT_EQ(one.boxes_y, 35);  // 2 tan 30 deg / (pi/180) * 157 / 301 = 66.158 * 0.52159 = 34.51 -> 35
+    // A constant frame: every box's mean is the constant (no pixel lost or counted twice)
+    for (size_t i = 0; i < img.pixel_count(); ++i)
+        img.pixel(i)[0] = img.pixel(i)[1] = img.pixel(i)[2] = 0.25f;
+    const Ward97Samples c = ward97_samples(img, w, 100.0, 60.0, 0);
+    ASSERT_EQ(c.boxes.size(), size_t(66 * 35));
+    for (double v : c.boxes)
+        EXPECT_NEAR(v, 25.0 * (w[0] + w[1] + w[2]), 1e-12);
+}

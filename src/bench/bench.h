@@ -21,4 +21,8 @@ int bench_peers(const std::string& cli, const std::string& shared_hdr, const std
 // side by side, and the Gaussians against a direct convolution (docs/local.md).
 int bench_local(const std::string& out_md, const std::string& work, bool quick);
 
+// Every global operator's statistics + curve + apply on a 4K frame in process, against reinhard
+// and memcpy, side by side in one run (docs/curves-bench.md).
+int bench_curves(const std::string& out_md, bool quick);
+
 }  // namespace otm

@@ -21,6 +21,7 @@ commands:
   engines [--out F] [--csv F] [--quick]        every look through every engine and LUT method
   peers [--shared DIR] [--work DIR] [--out F]  pfstmo_reinhard02, oiiotool --ociolook and ours on the same files
   local [--work DIR] [--out F] [--quick]       local adaptation's extra time at 4K, ours and pfstmo's (docs/local.md)
+  curves [--out F] [--quick]                   every global operator at 4K in process, against reinhard and memcpy
 )";
 
 int run(int argc, char** argv)
@@ -39,6 +40,8 @@ int run(int argc, char** argv)
     }
     if (cmd == "local")
         return bench_local(a.str("--out").value_or(""), a.str("--work").value_or("build/bench"), a.flag("--quick"));
+    if (cmd == "curves")
+        return bench_curves(a.str("--out").value_or(""), a.flag("--quick"));
     if (cmd == "bloom")
         return bench_bloom(a.str("--out").value_or(""), a.flag("--quick"));
     if (cmd == "engines")

@@ -6,6 +6,7 @@
 #include "operators/option.h"
 #include "util/error.h"
 #include "util/format.h"
+#include "util/parallel.h"
 
 #include <nlohmann/json.hpp>
 
@@ -27,7 +28,7 @@ const Names<Ward97Ceiling>& ward97_ceiling_names()
 double Ward97Display::bd_min() const { return std::log(ld_max / ld_range); }
 double Ward97Display::bd_max() const { return std::log(ld_max); }
 
-Ward97Samples ward97_samples(const Image& img, const Vec3& w, double nits, double fov_degrees)
+Ward97Samples ward97_samples(const Image& img, const Vec3& w, double nits, double fov_degrees, int nthreads)
 {
     Ward97Samples s;
     const int W = img.width, H = img.height;
@@ -47,21 +48,26 @@ Ward97Samples ward97_samples(const Image& img, const Vec3& w, double nits, doubl
         y = std::max(y, 0.0) * nits;
         return std::isfinite(y);
     };
-    // 2. Box means of Lw (pfilt -1 -b: each pixel in the one box that holds it)
+    // 2. Box means of Lw (pfilt -1 -b: each pixel in the one box that holds it), a row of boxes
+    //    per task: each box sums its pixels in raster order whatever the thread count
     const size_t nb = size_t(s.boxes_x) * s.boxes_y;
     std::vector<double> sum(nb, 0.0);
     std::vector<uint32_t> count(nb, 0);
-    for (int y = 0; y < H; ++y) {
-        const size_t by = size_t(int64_t(y) * s.boxes_y / H) * s.boxes_x;
-        for (int x = 0; x < W; ++x) {
-            double Lw;
-            if (!lum(img.pixel(size_t(y) * W + x), Lw))
-                continue;
-            const size_t b = by + size_t(int64_t(x) * s.boxes_x / W);
-            sum[b] += Lw;
-            ++count[b];
-        }
-    }
+    const int bx = s.boxes_x, byn = s.boxes_y;
+    OIIO::parallel_for(int64_t(0), int64_t(byn), [&](int64_t row) {
+        // The image rows y with y * byn / H == row
+        const int y0 = int((row * H + byn - 1) / byn), y1 = int(((row + 1) * H + byn - 1) / byn);
+        const size_t base = size_t(row) * bx;
+        for (int y = y0; y < std::min(y1, H); ++y)
+            for (int x = 0; x < W; ++x) {
+                double Lw;
+                if (!lum(img.pixel(size_t(y) * W + x), Lw))
+                    continue;
+                const size_t b = base + size_t(int64_t(x) * bx / W);
+                sum[b] += Lw;
+                ++count[b];
+            }
+    }, par(nthreads));
     for (size_t b = 0; b < nb; ++b)
         if (count[b] > 0 && std::isfinite(sum[b]))
             s.boxes.push_back(sum[b] / count[b]);
@@ -333,10 +339,10 @@ public:
                      "statistics only (no histogram), Lwa = log-average");
     }
     ToneSetup resolve_image(const Params& p, const Image& img, const ImageStats&, const Calibration& cal,
-                            int) const override
+                            int nthreads) const override
     {
         const Ward97Samples s = ward97_samples(img, luminance_weights(img.chromaticities), cal.nits_per_unit,
-                                               p.fov_degrees);
+                                               p.fov_degrees, nthreads);
         const Ward97Histogram h = ward97_histogram(s.boxes, s.points);
         return setup(p, h, ward97_adjust(h, display_of(p), p.own<Ward97Options>().ceiling), cal,
                      std::to_string(s.boxes.size()) + " foveal boxes (" + std::to_string(s.boxes_x) + " x "

@@ -85,8 +85,9 @@ struct Ward97Samples {
 };
 // The foveal grid of a width x height frame at `fov_degrees` across, and its samples of Y
 // times nits_per_unit (Y = w . max(RGB, 0); a box's non-finite pixels left out, an empty box
-// dropped)
-Ward97Samples ward97_samples(const Image& img, const Vec3& weights, double nits_per_unit, double fov_degrees);
+// dropped); the same samples for any thread count (0: all cores)
+Ward97Samples ward97_samples(const Image& img, const Vec3& weights, double nits_per_unit, double fov_degrees,
+                             int nthreads = 0);
 
 // The brightness histogram (pcond3.c comphist)
 struct Ward97Histogram {
