@@ -3,9 +3,12 @@
 // on a frame whose pixels are its foveal boxes, NaN and Inf counted out, the adaptive curve through
 // temporal adaptation, and the option errors.
 #include "core/vision.h"
+#include "engine/pipeline.h"
 #include "engine/temporal.h"
 #include "engine/tonemap.h"
 #include "helpers.h"
+#include "operators/night/acuity.h"
+#include "operators/night/night.h"
 #include "operators/registry.h"
 #include "operators/ward97/ward97.h"
 #include "scenes/scenes.h"
@@ -454,4 +457,65 @@ TEST(Ward97, SamplesAreTheSameForAnyThreadCountAndCoverEveryPixel)
     ASSERT_EQ(c.boxes.size(), size_t(66 * 35));
     for (double v : c.boxes)
         EXPECT_NEAR(v, 25.0 * (w[0] + w[1] + w[2]), 1e-12);
+}
+
+TEST(Ward97, MesopicAndAcuityAreTheNightModelsAtTheHistogramsAdaptation)
+{
+    // A dim scene (night street at 10 cd/m^2 per unit: La in the mesopic range)
+    const Image img = make_scene("night_street", 160, 120);
+    Calibration cal;
+    cal.nits_per_unit = 10.0;
+    Params plain = operator_info("ward97").defaults();
+    Params dim = plain;
+    dim.own<Ward97Options>().mesopic = true;
+    const ToneResult a = tonemap_image(img, plain, Display::Linear, cal, 1);
+    const ToneResult b = tonemap_image(img, dim, Display::Linear, cal, 1);
+    // La is the histogram's Lwa, w is night's mesopic weight at La
+    const double la = b.setup.viewer.la_nits;
+    EXPECT_NEAR(la, cal.nits_per_unit / b.setup.scale, 1e-12 * la);
+    EXPECT_GT(la, kMesopicLow);
+    EXPECT_LT(la, kMesopicHigh);
+    EXPECT_DOUBLE_EQ(b.setup.viewer.photopic_weight, mesopic_weight(la));
+    EXPECT_FALSE(a.setup.viewer.modelled);
+    // Each pixel: night's map at w, then the same curve on the mapped luminance
+    const Vec3 w = luminance_weights(img.chromaticities);
+    for (size_t i = 0; i < img.pixel_count(); i += 997) {
+        double rgb[3] = { std::max(0.0f, img.pixel(i)[0]), std::max(0.0f, img.pixel(i)[1]), std::max(0.0f, img.pixel(i)[2]) };
+        const Mat3 m = rgb_to_xyz(img.chromaticities);
+        night_pixel(m, invert(m), b.setup.viewer.photopic_weight, rgb);
+        const double Y = w[0] * rgb[0] + w[1] * rgb[1] + w[2] * rgb[2];
+        const double Ld = b.setup.curve(b.setup.scale * Y);
+        for (int c = 0; c < 3; ++c) {
+            const double want = Y > 0 ? std::min(rgb[c] * Ld / Y, 1.0) : 0.0;
+            EXPECT_NEAR(b.image.pixel(i)[c], want, 1e-5 + 1e-5 * want) << i << " " << c;
+        }
+    }
+    // --acuity: the frame blurred with night's sigma at La before the curve (1200 px across 60
+    // degrees: 20 px per degree, sigma 0.5 px at this La)
+    const Image wide = make_scene("night_street", 1200, 300);
+    Params blur = plain;
+    blur.own<Ward97Options>().acuity = true;
+    Pipeline pl;
+    pl.tone = blur;
+    pl.display = Display::Linear;
+    pl.tone.nits_per_unit = 10.0;
+    const PipelineResult r = run_pipeline(pl, Image(wide));
+    ASSERT_FALSE(r.log.empty());
+    EXPECT_NE(r.log[0].find("ward97 --acuity"), std::string::npos) << r.log[0];
+    Image blurred = wide;
+    NightSpatialOptions no;
+    no.la_nits = r.tone.setup.viewer.la_nits;
+    no.fov_degrees = blur.fov_degrees;
+    night_spatial(blurred, no);
+    EXPECT_GT(acuity_sigma_px(no.la_nits, wide.width, no.fov_degrees), 0.3);  // it blurs at this La
+    Image want;
+    apply_setup(want, blurred, r.tone.setup, luminance_weights(wide.chromaticities), Display::Linear, blur.gamma);
+    float worst = 0;
+    for (size_t i = 0; i < want.rgba.size(); ++i)
+        worst = std::max(worst, std::fabs(want.rgba[i] - r.tone.image.rgba[i]));
+    EXPECT_LE(worst, 1e-6f);
+    // The options through the command line and the look tags' JSON
+    const Params q = make_params("ward97", OptionMap({}, { "--mesopic", "--acuity" }));
+    EXPECT_TRUE(q.own<Ward97Options>().mesopic);
+    EXPECT_TRUE(q.own<Ward97Options>().acuity);
 }

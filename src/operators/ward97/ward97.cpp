@@ -3,6 +3,8 @@
 #include "core/image.h"
 #include "core/vision.h"
 #include "operators/kernel.h"
+#include "operators/night/acuity.h"
+#include "operators/night/night.h"
 #include "operators/option.h"
 #include "util/error.h"
 #include "util/format.h"
@@ -298,6 +300,8 @@ public:
             kLdRangeOption.doc(fmt_num(kWard97LdRange)),
             { kFovOption.flag, kFovOption.metavar, "60", kFovOption.range.interval(),
               "horizontal field of view: the histogram's one-degree foveal boxes (pcond's view)" },
+            { "--mesopic", "", "off", "", "loss of colour in dim light: night's scotopic blend at La = Lwa" },
+            { "--acuity", "", "off", "", "loss of acuity in dim light: night's blur at La = Lwa" },
         };
     }
     void own_options(const Params& p, OptionMap& out) const override
@@ -306,6 +310,10 @@ public:
         out.put("--ceiling", ward97_ceiling_names().name(o.ceiling));
         out.put(kLdMaxOption.flag, fmt_full(o.ld_max));
         out.put(kLdRangeOption.flag, fmt_full(o.ld_range));
+        if (o.mesopic)
+            out.put_flag("--mesopic");
+        if (o.acuity)
+            out.put_flag("--acuity");
     }
     void set_options(const OptionValues& v, Params& p) const override
     {
@@ -318,6 +326,10 @@ public:
         }
         kLdMaxOption.read(v, o.ld_max);
         kLdRangeOption.read(v, o.ld_range);
+        if (v.flag("--mesopic"))
+            o.mesopic = true;
+        if (v.flag("--acuity"))
+            o.acuity = true;
     }
     void validate(const Params& p) const override
     {
@@ -377,7 +389,25 @@ public:
     }
     bool has_fast_path(const ToneSetup& t) const override
     {
-        return luminance_ratio_setup(t) && t.nodes.size() == kNodeCount;
+        return luminance_ratio_setup(t) && t.nodes.size() == kNodeCount
+               && !(t.viewer.modelled && t.viewer.photopic_weight < 1.0);
+    }
+    // --mesopic: night's per-pixel map toward the scotopic percept (w < 1 only)
+    void premap(const ToneSetup& t, double rgb[3]) const override
+    {
+        if (t.viewer.modelled && t.viewer.photopic_weight < 1.0)
+            night_pixel(t.to_xyz, t.from_xyz, t.viewer.photopic_weight, rgb);
+    }
+    // --acuity: night's blur at La = Lwa
+    std::optional<std::string> spatial_step(const Params& p, const ToneSetup& t, Image& img, int nthreads) const override
+    {
+        if (!p.own<Ward97Options>().acuity)
+            return std::nullopt;
+        NightSpatialOptions no;
+        no.la_nits = t.viewer.la_nits;
+        no.fov_degrees = p.fov_degrees;
+        no.nthreads = nthreads;
+        return "ward97 --acuity " + night_spatial(img, no).reason;
     }
     // k = s f(L) / L in float: P between edges, Ld = exp(Bd), display-linear
     bool fast_block(const ToneSetup& t, const KernelArgs& a, const float* in, float* out, int n,
@@ -423,6 +453,8 @@ public:
         j["ldmax"] = o.ld_max;
         j["ldrange"] = o.ld_range;
         j["fov"] = p.fov_degrees;
+        j["mesopic"] = o.mesopic;
+        j["acuity"] = o.acuity;
     }
     void params_from_json(const nlohmann::json& j, Params& p) const override
     {
@@ -432,6 +464,8 @@ public:
                 o.ceiling = *e;
         o.ld_max = j.value("ldmax", o.ld_max);
         o.ld_range = j.value("ldrange", o.ld_range);
+        o.mesopic = j.value("mesopic", o.mesopic);
+        o.acuity = j.value("acuity", o.acuity);
         p.fov_degrees = j.value("fov", p.fov_degrees);
     }
     AdaptiveValues adaptive_values(const ToneSetup& t) const override
@@ -443,6 +477,9 @@ public:
         v.set("black_weight", ok ? t.nodes[kNodeBlack] : std::nan(""));
         v.set_curve("brightness", ok ? std::vector<double>(t.nodes.begin() + kNodeP, t.nodes.end())
                                      : std::vector<double>(kWard97Bins + 1, std::nan("")));
+        // The adaptation of --mesopic and --acuity, as night's
+        v.set("la_stops", t.viewer.la_nits > 0 ? std::log2(t.viewer.la_nits) : std::nan(""));
+        v.set("night_weight", t.viewer.modelled ? t.viewer.photopic_weight : std::nan(""));
         return v;
     }
     std::string set_adaptive_values(ToneSetup& t, const AdaptiveValues& v) const override
@@ -470,6 +507,10 @@ public:
                 what += std::string(what.empty() ? "" : ", ") + "brightness curve";
             }
         }
+        if (const double la = v.scalar("la_stops"); std::isfinite(la))
+            t.viewer.la_nits = std::exp2(la);
+        if (const double w = v.scalar("night_weight"); std::isfinite(w) && t.viewer.modelled)
+            t.viewer.photopic_weight = std::clamp(w, 0.0, 1.0);
         return what;
     }
 
@@ -493,7 +534,18 @@ private:
         const Ward97Display d = display_of(p);
         t.shape[0] = d.ld_max;
         t.shape[1] = d.ld_range;
-        t.explain = sampled + ", Lwa = " + fmt_num(std::exp(b_ref)) + " cd/m^2 (" + cal.source + "); " + c.why;
+        // The adaptation La = Lwa of --mesopic and --acuity (night's model)
+        const Ward97Options& o = p.own<Ward97Options>();
+        t.viewer.la_nits = std::exp(b_ref);
+        if (o.mesopic) {
+            t.viewer.modelled = true;
+            t.viewer.weight_from_frame = true;
+            t.viewer.photopic_weight = mesopic_weight(t.viewer.la_nits);
+        }
+        t.explain = sampled + ", Lwa = " + fmt_num(std::exp(b_ref)) + " cd/m^2 (" + cal.source + "); " + c.why
+                    + (o.mesopic ? "; mesopic weight w = " + fmt_num(t.viewer.photopic_weight) + " (" +
+                                       vision_class_name(vision_class(t.viewer.la_nits)) + ")"
+                                 : std::string());
         return t;
     }
 };

@@ -32,7 +32,13 @@
 //   - the bin limits compare exactly (pcond adds FTINY = 1e-6 cd/m^2, which drops every sample of
 //     a scene darker than 1e-6 cd/m^2);
 //   - NaN and Inf pixels are counted out of every box and sample, never summed.
-// The paper's veiling glare, acuity loss and mesopic colour loss are not part of this operator.
+// The paper's loss of colour and of acuity in dim light are our night model's, which cites the same
+// paper for both (operators/night/night.h: scotopic V, LRP 1997 eq. 3; acuity after Shaler 1937):
+// --mesopic blends toward the scotopic percept with night's weight w(La), --acuity blurs with
+// night's sigma(La), both at La = Lwa, the samples' log-average in cd/m^2. pcond weighs the
+// scotopic share per pixel by the pixel's own luminance and its acuity by the local foveal
+// adaptation; our night model, and so this operator, takes one adaptation for the frame. The
+// paper's veiling glare is not modelled.
 //
 // Defaults and their reasons:
 //   --ceiling human: the paper's visibility-matching operator (pcond -s); linear keeps only the
@@ -74,6 +80,8 @@ struct Ward97Options {
     Ward97Ceiling ceiling = Ward97Ceiling::Human;  // --ceiling
     double ld_max = kWard97LdMax;                  // --ldmax: the display's maximum, cd/m^2
     double ld_range = kWard97LdRange;              // --ldrange: Ldmax / Ldmin
+    bool mesopic = false;                          // --mesopic: night's scotopic blend at La = Lwa
+    bool acuity = false;                           // --acuity: night's acuity blur at La = Lwa
 };
 
 // The foveal sampling of a frame: box means and point samples of Lw (cd/m^2), finite only.
