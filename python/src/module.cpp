@@ -141,6 +141,7 @@ py::dict measure(py::array rgb, const std::string& look, const std::string& conf
         if (def.adaptive()) {
             // Only an adaptive look needs the pixels
             ad = otm::plugin::measure_for_host(config, image_from_view(view), def, source_colorspace, nits_per_unit, threads);
+            otm::plugin::check_applicable(ad, def.name);  // as apply --engine ocio and otm::measure_look
             grade = otm::grade_in_effect(config, def.name).exposure;
         }
     }

@@ -10,6 +10,12 @@ namespace otm::cli {
 
 namespace {
 
+// The causal step's time since the previous frame of the shot (s; 0 for its first frame)
+double frame_dt(const Shot& shot, size_t i, double fps)
+{
+    return i ? (double(shot.frames[i]) - double(shot.frames[i - 1])) / fps : 0.0;
+}
+
 // A plan file (io/shot.h), by frame: the operator's planned values and each look's planned
 // scale_stops. Throws otm::Error naming the file and the frame of a bad entry.
 struct PlanFrames {
@@ -183,7 +189,7 @@ void apply_shot_ocio(const Args& a, const Options& o, const Shot& shot, std::vec
         if (lp.is_adaptive()) {
             double stops = lp.exposure();
             if (causal) {
-                const double dt = i ? (double(shot.frames[i]) - double(shot.frames[i - 1])) / causal->options().fps : 0.0;
+                const double dt = frame_dt(shot, i, causal->options().fps);
                 stops = causal->update(frame_target(ad), dt, listed_cuts.count(i)).exposure;
             } else if (!planned.empty()) {
                 stops = planned[i].exposure;
@@ -299,7 +305,7 @@ int apply_shot(const Args& a, const FramePattern& pattern)
         Image img = load(shot.files[i], o.ws, o.ws_given, read_options(a));
         ToneResult m = measure_frame(img, pl.tone);
         if (causal) {
-            const double dt = i ? (double(shot.frames[i]) - double(shot.frames[i - 1])) / causal->options().fps : 0.0;
+            const double dt = frame_dt(shot, i, causal->options().fps);
             temporal::apply_target(m.setup, causal->update(temporal::target_of(m.setup, m.stats), dt, listed_cuts.count(i)));
         } else if (!planned.empty())
             temporal::apply_target(m.setup, planned[i]);

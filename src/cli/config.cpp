@@ -15,8 +15,10 @@ nlohmann::ordered_json look_json(const Args& a, const Options& o, Image img)
     if (!look.adaptive())
         return look_measurement_json(look, {}, 0.0);
     // The value to set on the look's dynamic property: the look's exposure minus its grade's
-    return look_measurement_json(look, plugin::measure(img, look, o.params.nits_per_unit),
-                                 grade_in_effect(cfg.config, look.name).exposure);
+    // (refused beyond what a float chain applies, as apply --engine ocio refuses it)
+    const plugin::Adaptation ad = plugin::measure(img, look, o.params.nits_per_unit);
+    plugin::check_applicable(ad, look.name);
+    return look_measurement_json(look, ad, grade_in_effect(cfg.config, look.name).exposure);
 }
 
 // PREFIX/share/ocio-tonemap/ocio, so a moved install keeps working); else the source tree's

@@ -409,6 +409,21 @@ def main():
     except ocio_tonemap.Error as e:
         check(str(e) == "source_colorspace: 'Nope' is not a colour space of the config", f"unknown colorspace: {e}")
 
+    # An image that needs more than 126 stops is refused, as apply --engine ocio and analyze --look refuse it
+    tiny = np.full((16, 16, 3), 1e-40, np.float32)
+    try:
+        ocio_tonemap.measure(tiny, look="Normalize", config=CONFIG)
+        check(False, "measure() of a 1e-40 image through Normalize raises")
+    except ocio_tonemap.Error as e:
+        check(str(e).startswith("look 'Normalize': the image needs an exposure of 132.877 stops, beyond the 126 a float "
+                                "OCIO chain applies"), f"measure() beyond 126 stops: {e}")
+    tiny_path = os.path.join(WORK, "tiny.pfm")
+    write_pfm(tiny_path, tiny)
+    r = subprocess.run([CLI, "analyze", tiny_path, "--json", "--look", "Normalize", "--config", CONFIG],
+                       capture_output=True, text=True)
+    check(r.returncode == 1 and r.stderr.startswith("ocio-tonemap: look 'Normalize': the image needs an exposure of "
+                                                    "132.877 stops"), f"analyze --look beyond 126 stops: {r.stderr.strip()}")
+
     # tonemap() is `apply --operator NAME --display linear` on the same pixels (the same engine):
     # every operator at its defaults and ward97 with an option, to float precision
     rgb = images()["synthetic"]
