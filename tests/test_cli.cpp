@@ -162,7 +162,23 @@ TEST(Cli, AnalyzeJsonHasTheContractKeys)
     
     ASSERT_TRUE(j.contains("file"));  // the file's layout (windows, channels, parts)
     EXPECT_EQ(j["file"]["data_window"], json({ 0, 0, j["width"].get<int>(), j["height"].get<int>() }));
-    EXPECT_EQ(j.size(), 25u) << "20 statistics keys, the two local-adaptation figures, the file's layout, the recommendation and the looks";
+    // The image-adaptive curves (operators whose curve is the image's own: ward97), with their
+    // adaptive values and the curve as (cd/m^2, display-linear) pairs, monotone in both
+    ASSERT_TRUE(j.contains("curves") && j["curves"].contains("ward97")) << r.output;
+    const json& c = j["curves"]["ward97"];
+    for (const char* k : { "explain", "scale", "adaptive", "scene_nits_and_display" })
+        EXPECT_TRUE(c.contains(k)) << k;
+    EXPECT_EQ(c["adaptive"]["brightness"].size(), 101u);
+    const json& pts = c["scene_nits_and_display"];
+    ASSERT_GT(pts.size(), 10u);
+    for (size_t i = 1; i < pts.size(); ++i) {
+        EXPECT_GT(pts[i][0].get<double>(), pts[i - 1][0].get<double>()) << i;
+        EXPECT_GE(pts[i][1].get<double>(), pts[i - 1][1].get<double>()) << i;
+    }
+    EXPECT_LE(pts.front()[1].get<double>(), 1e-9);  // one step beyond each end: black, then white
+    EXPECT_EQ(pts.back()[1].get<double>(), 1.0);
+    EXPECT_EQ(j.size(), 26u) << "20 statistics keys, the two local-adaptation figures, the file's layout, the "
+                                "recommendation, the looks and the image-adaptive curves";
 }
 
 TEST(Cli, ApplyEveryOperatorAndDisplay)

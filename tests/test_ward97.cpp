@@ -233,6 +233,14 @@ TEST(Ward97, LinearScaleWhereTheSceneFitsOrTheCeilingEmptiesTheHistogram)
     for (double Lw : { 2.0, 1e-3, 1e-12, 50.0 })
         EXPECT_NEAR(ward97_display_value(lin, d, std::log(Lw)), std::min(lin.k * Lw / 100, 1.0), 1e-12) << Lw;
     EXPECT_EQ(ward97_display_value(lin, d, std::log(100.0 / lin.k) + 1e-9), 1.0);
+    // The operator's inverse: exact on the line, also below the curve's range
+    ToneSetup ts = operator_info("ward97").resolve(operator_info("ward97").defaults(), reference_stats(),
+                                                   reference_calibration());
+    ASSERT_EQ(ts.nodes.size(), size_t(3 + kWard97Bins + 1));
+    for (double v : { 1e-9, 1e-4, 0.005, 0.3, 0.99 }) {
+        const double L = ts.inverse_curve(v);
+        EXPECT_NEAR(ts.curve(L), v, 1e-9 * v + 1e-15) << v;
+    }
     EXPECT_EQ(lin.why, "the scene's 1.5 decades fit the display's 2: linear, Ld = " + fmt_num(lin.k) + " Lw");
     // Two spikes 16 decades apart: every pass cuts both to T db / ln 100 with db = 0.37, T falls
     // by 0.16 each pass, and after a few passes under 2.5 % of the start: the linear scale

@@ -378,6 +378,10 @@ public:
             return kInf;
         const Ward97Curve c = curve_of(t);
         const Ward97Display d{ t.shape[0], t.shape[1] };
+        // Below b_lo the linear scale continues (Ld proportional to L): there, exactly
+        const double v_lo = ward97_display_value(c, d, c.b_lo);
+        if (Ld <= v_lo && v_lo > 0)
+            return std::exp(c.b_lo + std::log(Ld / v_lo));
         double lo = c.b_lo, hi = c.b_hi;
         for (int i = 0; i < 200; ++i) {
             const double mid = 0.5 * (lo + hi);
