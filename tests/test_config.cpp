@@ -411,3 +411,65 @@ TEST(Config, LandingViewIsToneMapped)
     }
     EXPECT_NE(std::string(cfg->getDescription()).find("first view"), std::string::npos);
 }
+
+// config_blender.ocio: Blender's colour-space names, ours as aliases, and otherwise the same
+// config: every view of every display and every renamed space gives the same pixels
+TEST(Config, BlenderNamedTwinIsTheSameConfigUnderBlendersNames)
+{
+    auto ours = load_config();
+    auto blender = OCIO::Config::CreateFromFile((source_dir() + "/ocio/" + blender_config_file()).c_str());
+    EXPECT_EQ(std::string(blender->getName()), config_name() + "_blender");
+    for (const auto& [mine, theirs] : blender_names()) {
+        ASSERT_TRUE(blender->getColorSpace(theirs.c_str())) << theirs;
+        EXPECT_EQ(std::string(blender->getColorSpace(theirs.c_str())->getName()), theirs);
+        EXPECT_EQ(std::string(blender->getColorSpace(mine.c_str())->getName()), theirs) << mine << " is an alias";
+    }
+    ASSERT_TRUE(blender->getColorSpace(kBlenderData));
+    EXPECT_TRUE(blender->getColorSpace(kBlenderData)->isData());
+    EXPECT_TRUE(blender->getColorSpace(names::kRaw)->isData());
+    EXPECT_EQ(std::string(blender->getColorSpace(names::kRaw)->getName()), names::kRaw);  // Blender has Raw too
+    EXPECT_EQ(std::string(blender->getColorSpace(OCIO::ROLE_DATA)->getName()), kBlenderData);
+    EXPECT_EQ(std::string(blender->getColorSpace(OCIO::ROLE_SCENE_LINEAR)->getName()), "Linear");
+    EXPECT_EQ(blender->getNumColorSpaces(), ours->getNumColorSpaces() + 1);
+    // Pixels: a ramp of colours over 1e-3 .. 1e3, NaN and Inf, through every view
+    std::vector<float> px;
+    for (int i = 0; i < 64; ++i) {
+        const float y = float(std::pow(10.0, -3 + 6.0 * i / 63));
+        px.insert(px.end(), { y, 0.5f * y, 0.2f * y + 0.01f });
+    }
+    px.insert(px.end(), { NAN, 1.0f, 1.0f, INFINITY, 0.0f, 0.5f, -1.0f, 0.3f, 2.0f });
+    auto through = [&](const OCIO::ConstProcessorRcPtr& p) {
+        std::vector<float> v = px;
+        OCIO::PackedImageDesc d(v.data(), long(v.size() / 3), 1, 3);
+        p->getDefaultCPUProcessor()->apply(d);
+        return v;
+    };
+    auto same = [](const std::vector<float>& a, const std::vector<float>& b) {
+        if (a.size() != b.size())
+            return false;
+        for (size_t i = 0; i < a.size(); ++i)
+            if (!(a[i] == b[i] || (std::isnan(a[i]) && std::isnan(b[i]))))
+                return false;
+        return true;
+    };
+    int views = 0;
+    ASSERT_EQ(blender->getNumDisplays(), ours->getNumDisplays());
+    for (int d = 0; d < ours->getNumDisplays(); ++d) {
+        const char* disp = ours->getDisplay(d);
+        ASSERT_EQ(blender->getNumViews(disp), ours->getNumViews(disp)) << disp;
+        for (int v = 0; v < ours->getNumViews(disp); ++v) {
+            const char* view = ours->getView(disp, v);
+            EXPECT_STREQ(blender->getView(disp, v), view);
+            const auto a = through(ours->getProcessor(names::kSceneLinear, disp, view, OCIO::TRANSFORM_DIR_FORWARD));
+            const auto b = through(blender->getProcessor("Linear", disp, view, OCIO::TRANSFORM_DIR_FORWARD));
+            EXPECT_TRUE(same(a, b)) << disp << " / " << view;
+            ++views;
+        }
+    }
+    EXPECT_GT(views, 30);
+    for (const auto& [mine, theirs] : blender_names()) {
+        const auto a = through(ours->getProcessor(names::kSceneLinear, mine.c_str()));
+        const auto b = through(blender->getProcessor("Linear", theirs.c_str()));
+        EXPECT_TRUE(same(a, b)) << mine << " / " << theirs;
+    }
+}

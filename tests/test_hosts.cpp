@@ -391,6 +391,38 @@ TEST(Hosts, BlenderFileSavedWithBlendersConfigFindsOurNames)
         << r.output;
 }
 
+// config_blender.ocio serves Blender: a script sets Blender's own names (enum items, which our
+// config's aliases are not), and a .blend saved with Blender's config finds each under its own name
+TEST(Hosts, BlenderScriptsAndFilesFindBlendersNamesInTheBlenderConfig)
+{
+    if (!have("blender"))
+        GTEST_SKIP() << "blender is not installed (apt-get install blender)";
+    const std::string twin = source_dir() + "/ocio/" + blender_config_file();
+    const std::string script = quote(source_dir() + "/tests/py/blender_names.py");
+    const std::string names = " Non-Color Linear sRGB 'Linear ACES' 'Linear ACEScg' XYZ Raw";
+    RunResult r = run(clean("OCIO=" + quote(twin) + " blender -b --factory-startup --python " + script + " -- script" + names));
+    ASSERT_EQ(r.code, 0) << r.output;
+    for (const char* n : { "Non-Color -> Non-Color | is_data True", "Linear -> Linear | is_data False",
+                           "sRGB -> sRGB | is_data False", "Linear ACES -> Linear ACES", "Linear ACEScg -> Linear ACEScg",
+                           "XYZ -> XYZ", "Raw -> Raw" })
+        EXPECT_NE(r.output.find(std::string("OTM set ") + n), std::string::npos) << n << "\n" << r.output;
+    EXPECT_EQ(r.output.find("OTM refused"), std::string::npos) << r.output;
+    // The reason for the twin: under config.ocio the same script is refused 'Non-Color' (an alias)
+    r = run(clean("OCIO=" + quote(config_path()) + " blender -b --factory-startup --python " + script + " -- script Non-Color"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("OTM refused Non-Color"), std::string::npos) << r.output;
+    // A .blend saved with Blender's own config: every name as saved
+    const std::string dir = temp_dir("hosts_blender_twin"), blend = dir + "/own.blend";
+    r = run(clean("blender -b --factory-startup --python " + script + " -- save " + quote(blend)));
+    ASSERT_EQ(r.code, 0) << r.output;
+    r = run(clean("OCIO=" + quote(twin) + " blender -b " + quote(blend) + " --python " + script + " -- load"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(r.output.find("colorspace \""), std::string::npos) << "a colour space was not found:\n" << r.output;
+    for (const char* m : { "OTM image data -> Non-Color", "OTM image colour -> sRGB", "OTM image aces -> Linear ACES",
+                           "OTM image acescg -> Linear ACEScg", "OTM image xyz -> XYZ" })
+        EXPECT_NE(r.output.find(m), std::string::npos) << m << "\n" << r.output;
+}
+
 // ociodisplay under Xvfb: its exposure control (Ctrl+Up, +1/4 stop) set to analyze's
 // viewer_exposure_stops gives the plugin's result, and so do the grade files (OTM_GRADES) at exposure 0.
 // Its control moves in quarter stops, so the scene

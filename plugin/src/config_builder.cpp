@@ -470,6 +470,73 @@ std::map<std::string, std::string> config_files()
     return out;
 }
 
+OCIO::ConfigRcPtr blender_named(const OCIO::ConstConfigRcPtr& base)
+{
+    auto config = base->createEditableCopy();
+    config->setName(blender_config_name().c_str());
+    config->setDescription((std::string("Blender's colour-space names (Linear, Linear ACEScg, Linear ACES, XYZ, sRGB, "
+                                        "Non-Color beside Raw), our own names as their aliases; otherwise ")
+                            + base->getName() + ": " + base->getDescription())
+                               .c_str());
+    auto renamed = [](const std::string& n) {
+        for (const auto& [ours, blender] : blender_names())
+            if (n == ours)
+                return blender;
+        return n;
+    };
+    // 1. Every colour space in order, renamed where Blender has a name for it (ours becomes an
+    //    alias); Non-Color, a data space of its own, after Raw
+    std::vector<OCIO::ColorSpaceRcPtr> spaces;
+    for (int i = 0; i < base->getNumColorSpaces(OCIO::SEARCH_REFERENCE_SPACE_ALL, OCIO::COLORSPACE_ALL); ++i) {
+        const char* n = base->getColorSpaceNameByIndex(OCIO::SEARCH_REFERENCE_SPACE_ALL, OCIO::COLORSPACE_ALL, i);
+        auto cs = base->getColorSpace(n)->createEditableCopy();
+        const std::string to = renamed(n);
+        if (to != n) {
+            cs->removeAlias(to.c_str());
+            cs->setName(to.c_str());
+            cs->addAlias(n);
+            cs->setDescription((std::string(cs->getDescription()) + " Here named as Blender names it; '" + n
+                                + "' is an alias.").c_str());
+        }
+        if (std::string(n) == names::kRaw)
+            cs->removeAlias(kBlenderData);
+        spaces.push_back(cs);
+        if (std::string(n) == names::kRaw) {
+            auto data = cs->createEditableCopy();
+            data->setName(kBlenderData);
+            data->clearAliases();
+            data->setDescription("Non-color data (normals, masks, ids): no colour processing, as Raw; the name "
+                                 "Blender gives data textures, and the data role.");
+            spaces.push_back(data);
+        }
+    }
+    config->clearColorSpaces();
+    for (const auto& cs : spaces)
+        config->addColorSpace(cs);
+    // 2. Roles (data: Blender's Non-Color), looks' process spaces and views by the new names
+    for (int i = 0; i < base->getNumRoles(); ++i) {
+        const std::string role = base->getRoleName(i);
+        config->setRole(role.c_str(), role == OCIO::ROLE_DATA ? kBlenderData : renamed(base->getRoleColorSpace(i)).c_str());
+    }
+    for (int i = 0; i < base->getNumLooks(); ++i) {
+        auto look = base->getLook(base->getLookNameByIndex(i))->createEditableCopy();
+        look->setProcessSpace(renamed(look->getProcessSpace()).c_str());
+        config->addLook(look);
+    }
+    for (int d = 0; d < base->getNumDisplays(); ++d) {
+        const std::string disp = base->getDisplay(d);
+        for (int v = 0; v < base->getNumViews(disp.c_str()); ++v) {
+            const std::string view = base->getView(disp.c_str(), v);
+            config->addDisplayView(disp.c_str(), view.c_str(), base->getDisplayViewTransformName(disp.c_str(), view.c_str()),
+                                   renamed(base->getDisplayViewColorSpaceName(disp.c_str(), view.c_str())).c_str(),
+                                   base->getDisplayViewLooks(disp.c_str(), view.c_str()),
+                                   base->getDisplayViewRule(disp.c_str(), view.c_str()),
+                                   base->getDisplayViewDescription(disp.c_str(), view.c_str()));
+        }
+    }
+    return config;
+}
+
 void write_config(const std::string& dir)
 {
     std::error_code ec;
@@ -489,6 +556,12 @@ void write_config(const std::string& dir)
     config->validate();
     config->serialize(os);
     tx.add((fs::path(dir) / "config.ocio").string()).write(os.str());
+    auto blender = blender_named(config);
+    blender->setWorkingDir(dir.c_str());
+    blender->validate();
+    std::ostringstream ob;
+    blender->serialize(ob);
+    tx.add((fs::path(dir) / blender_config_file()).string()).write(ob.str());
     tx.commit();
 }
 

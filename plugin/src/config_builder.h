@@ -61,12 +61,18 @@ std::vector<std::string> tagged_looks(const OCIO::ConstConfigRcPtr& config);
 
 // The config in memory; its FileTransforms name files in the `luts` search path.
 OCIO::ConfigRcPtr make_config();
+// The config with Blender's colour-space names (naming.h blender_names: "Linear", "sRGB",
+// "Non-Color", ...), our names as their aliases: a Blender script's
+// `colorspace_settings.name = 'Non-Color'` needs a colour space of that name, not an alias.
+// The same transforms, looks, views and files; written beside the config as config_blender.ocio.
+OCIO::ConfigRcPtr blender_named(const OCIO::ConstConfigRcPtr& config);
 
 // The files the config reads, by path relative to its folder ("luts/curve_reinhard_Y.ctf",
 // "grades/normalize_grade.clf") with their content.
 std::map<std::string, std::string> config_files();
 
-// Writes DIR/config.ocio, DIR/luts/*.ctf and the neutral grades DIR/grades/*.ctf. Throws otm::Error on I/O failure.
+// Writes DIR/config.ocio, DIR/config_blender.ocio (blender_named), DIR/luts/*.ctf and the
+// neutral grades DIR/grades/*.ctf. Throws otm::Error on I/O failure.
 void write_config(const std::string& dir);
 
 }  // namespace otm

@@ -14,6 +14,16 @@ namespace otm {
 std::string project_version() { return OTM_PROJECT_VERSION; }
 std::string ocio_profile_version() { return OTM_OCIO_PROFILE; }
 std::string config_name() { return "ocio-tonemap-config-v" + project_version() + "_ocio-v" + ocio_profile_version(); }
+std::string blender_config_file() { return "config_blender.ocio"; }
+std::string blender_config_name() { return config_name() + "_blender"; }
+const std::vector<std::pair<std::string, std::string>>& blender_names()
+{
+    static const std::vector<std::pair<std::string, std::string>> v = {
+        { names::kSceneLinear, "Linear" }, { names::kACEScg, "Linear ACEScg" }, { names::kACES2065, "Linear ACES" },
+        { names::kXYZ, "XYZ" },            { names::kSRGBDisplay, "sRGB" },
+    };
+    return v;
+}
 std::string look_scale_file(const std::string& id) { return id + "_grade.clf"; }
 std::string look_dynamic_file(const std::string& id) { return id + "_dynamic.ctf"; }
 std::string curve_file(const std::string& id) { return "curve_" + id + ".ctf"; }

@@ -5,6 +5,8 @@
 #include "engine/tonemap.h"
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace otm {
 
@@ -12,6 +14,15 @@ std::string project_version();          // "0.2.0" (CMake project version)
 std::string ocio_profile_version();     // "2.1"
 // "ocio-tonemap-config-v0.2.0_ocio-v2.1"
 std::string config_name();
+// The same config with Blender's colour-space names, beside it: "config_blender.ocio",
+// named "ocio-tonemap-config-v0.2.0_ocio-v2.1_blender"
+std::string blender_config_file();
+std::string blender_config_name();
+// Blender 3.4's name (its bundled config) for each of our colour spaces it has, in config order:
+// Linear Rec.709 "Linear", ACEScg "Linear ACEScg", ACES2065-1 "Linear ACES", CIE XYZ D65 "XYZ",
+// sRGB Display "sRGB"; and its data space "Non-Color" beside our Raw (Blender has both)
+const std::vector<std::pair<std::string, std::string>>& blender_names();
+constexpr const char* kBlenderData = "Non-Color";
 // File names inside the config folder: grades in $OTM_GRADES (default grades/), curves in luts/.
 std::string look_scale_file(const std::string& look_id);   // "<id>_grade.clf" (grades)
 std::string look_dynamic_file(const std::string& look_id); // "<id>_dynamic.ctf" (luts)

@@ -32,15 +32,16 @@ def main():
         print("FAIL: expected OCIO 2.6, got", OCIO.__version__)
         return 1
 
-    # ociocheck of 2.6
-    r = subprocess.run([os.path.join(venv, "bin", "ociocheck"), "--iconfig", config],
-                       capture_output=True, text=True)
-    out = r.stdout + r.stderr
-    if r.returncode != 0 or "ERROR" in out or "WARNING" in out or "passed" not in out:
-        print(out)
-        print("FAIL: ociocheck 2.6")
-        return 1
-    print("ociocheck 2.6: passed, no warnings")
+    # ociocheck of 2.6, on the config and on its Blender-named twin beside it
+    for checked in (config, os.path.join(os.path.dirname(config), "config_blender.ocio")):
+        r = subprocess.run([os.path.join(venv, "bin", "ociocheck"), "--iconfig", checked],
+                           capture_output=True, text=True)
+        out = r.stdout + r.stderr
+        if r.returncode != 0 or "ERROR" in out or "WARNING" in out or "passed" not in out:
+            print(out)
+            print("FAIL: ociocheck 2.6 on", checked)
+            return 1
+        print("ociocheck 2.6:", os.path.basename(checked), "passed, no warnings")
 
     # OCIO 2.1 reference outputs
     os.makedirs(work, exist_ok=True)
