@@ -13,7 +13,8 @@ The two differ where the paper leaves room (see src/operators/ward97/ward97.h): 
 samples are random (drand48, unseeded), ours a regular grid; its foveal boxes are pfilt's.
 
 usage: pcond_parity.py OCIO_TONEMAP PCOND_BIN_DIR WORK_DIR [IMAGE ...] [--shared DIR] [--check]
-  PCOND_BIN_DIR holds pcond and pfilt (pcond runs pfilt to average the foveal boxes).
+  PCOND_BIN_DIR holds pcond and pfilt (pcond runs pfilt to average the foveal boxes); "" takes
+  $OTM_PCOND_DIR.
   Without images: the built-in scenes, written by `ocio-tonemap scenes`. --shared DIR adds the
   real photographs of DIR (../shared/hdr/openexr-images) where it exists. Every picture goes to
   both tools as Radiance HDR (oiiotool converts others; 179 lm/W for both).
@@ -107,7 +108,7 @@ def main(argv):
     if len(argv) < 4:
         print(__doc__)
         return 2
-    cli, bindir, work = argv[1], argv[2], argv[3]
+    cli, bindir, work = argv[1], argv[2] or os.environ.get("OTM_PCOND_DIR", ""), argv[3]
     images = argv[4:]
     pcond = os.path.join(bindir, "pcond")
     if not (os.access(pcond, os.X_OK) and os.access(os.path.join(bindir, "pfilt"), os.X_OK)):

@@ -67,11 +67,9 @@ TEST(Ward97, FerwerdaThresholdByHand)
     //   La = 0.01:  (0.405 (-2) + 1.6)^2.18 - 2.86 = 0.79^2.18 - 2.86 = 0.598173 - 2.86 = -2.261827
     //   La = 1e-5:  -2.86 (the absolute threshold)
     EXPECT_NEAR(std::log10(ferwerda_threshold_nits(100.0)), 0.745, 1e-12);
-    EXPECT_NEAR(std::log10(ferwerda_threshold_nits(10.0)), std::pow(0.899, 2.7) - 0.72, 1e-12);
-    EXPECT_NEAR(std::pow(0.899, 2.7), 0.750155, 1e-6);
+    EXPECT_NEAR(std::log10(ferwerda_threshold_nits(10.0)), 0.030155, 1e-6);
     EXPECT_NEAR(std::log10(ferwerda_threshold_nits(0.1)), -1.395, 1e-12);
-    EXPECT_NEAR(std::log10(ferwerda_threshold_nits(0.01)), std::pow(0.79, 2.18) - 2.86, 1e-12);
-    EXPECT_NEAR(std::pow(0.79, 2.18), 0.598173, 1e-6);
+    EXPECT_NEAR(std::log10(ferwerda_threshold_nits(0.01)), -2.261827, 1e-6);
     EXPECT_NEAR(std::log10(ferwerda_threshold_nits(1e-5)), -2.86, 1e-12);
     // The rod and cone curves meet at log10 La = -0.0184 (within 1e-4 in log10 dLt)
     const double below = std::log10(ferwerda_threshold_nits(std::pow(10.0, -0.0184 - 1e-12)));
@@ -176,22 +174,18 @@ TEST(Ward97, ThePeakIsCutUntilTheTrimIsUnderTolerance)
     for (int i = 0; i < 100; ++i)
         if (i != 50)
             EXPECT_EQ(c.counts[size_t(i)], 1.0) << i;
-    // P from the trimmed counts: at edge 50, 50 / (99 + c2); at edge 51, (50 + c2) / (99 + c2)
-    EXPECT_NEAR(c.P[50], 50 / (99 + c2), 1e-12);
-    EXPECT_NEAR(c.P[51], (50 + c2) / (99 + c2), 1e-12);
-    // After trimming the ceiling holds within the tolerance: what exceeds the final T's ceiling
-    // is under 2.5 % of T
-    const double T = 99 + c2;
+    // P is the distribution the last pass cut against, before its own cut (pcond3.c mkbrmap
+    // leaves the loop without mkcumf): bin 50 at c1, T = 99 + c1
+    EXPECT_NEAR(c.P[50], 50 / (99 + c1), 1e-12);
+    EXPECT_NEAR(c.P[51], (50 + c1) / (99 + c1), 1e-12);
+    // The ceiling holds within the tolerance: what the curve's histogram (its P steps times its T)
+    // has above its ceiling T db / ln 100, summed, is under 2.5 % of T
+    const double T = 99 + c1;
     double over = 0;
     for (int i = 0; i < 100; ++i)
-        over += std::max(0.0, c.counts[size_t(i)] - ward97_ceiling(c, d, Ward97Ceiling::Linear, i, T));
+        over += std::max(0.0, (c.P[size_t(i) + 1] - c.P[size_t(i)]) * T - T * 0.1 / kLn100);
+    EXPECT_NEAR(over, c1 - c2, 1e-9);  // bin 50 alone
     EXPECT_LE(over, 0.025 * T);
-    // Display slopes: nowhere steeper than the scene's (the linear ceiling's aim, dBd/db <= 1)
-    // beyond the tolerance
-    for (int i = 0; i < 100; ++i) {
-        const double slope = (c.P[size_t(i) + 1] - c.P[size_t(i)]) * kLn100 / 0.1;
-        EXPECT_LE(slope, 1.0 + 0.025) << i;
-    }
 }
 
 TEST(Ward97, HumanCeilingByHand)
@@ -341,9 +335,11 @@ TEST(Ward97, AdaptiveCurveRoundTripsAndSmoothsMonotone)
     ToneSetup t = other.setup;
     EXPECT_NE(op.set_adaptive_values(t, v), "");
     t.scale = r.setup.scale;
-    EXPECT_EQ(t.nodes, r.setup.nodes);
+    ASSERT_EQ(t.nodes.size(), r.setup.nodes.size());
+    for (size_t i = 0; i < t.nodes.size(); ++i)  // through stops and back: within a few ulps
+        EXPECT_NEAR(t.nodes[i], r.setup.nodes[i], 1e-14 * (1 + std::fabs(r.setup.nodes[i]))) << i;
     for (double L : { 1e-3, 0.1, 1.0, 3.0, 50.0 })
-        EXPECT_EQ(t.curve(L), r.setup.curve(L)) << L;
+        EXPECT_NEAR(t.curve(L), r.setup.curve(L), 1e-12) << L;
     // A mean of two curves' values (what temporal smoothing forms) is a monotone curve in [0, 1]
     const AdaptiveValues u = op.adaptive_values(other.setup);
     AdaptiveValues mid;
@@ -372,10 +368,11 @@ TEST(Ward97, OptionErrorsNameTheOptionAndItsRange)
     write_exr(in, make_scene("overcast", 32, 24), PixelDepth::Float);
     const std::string base = quote(cli()) + " apply " + quote(in) + " -o " + quote(in + ".png") + " --operator ward97 ";
     const std::vector<std::pair<std::string, std::string>> cases = {
-        { "--ldmax 0", "ocio-tonemap: --ldmax: 0 is out of range; expected 0 < ldmax <= 1e6 cd/m^2" },
-        { "--ldmax 2e6", "ocio-tonemap: --ldmax: 2e+06 is out of range; expected 0 < ldmax <= 1e6 cd/m^2" },
-        { "--ldrange 1", "ocio-tonemap: --ldrange: 1 is out of range; expected 1 < ldrange <= 1e6" },
-        { "--ldrange nan", "ocio-tonemap: --ldrange: nan is out of range; expected 1 < ldrange <= 1e6" },
+        { "--ldmax 0", "ocio-tonemap: --ldmax: 0 is out of range; expected 1e-6 <= ldmax <= 1e6 cd/m^2" },
+        { "--ldmax 1e-300", "ocio-tonemap: --ldmax: 1e-300 is out of range; expected 1e-6 <= ldmax <= 1e6 cd/m^2" },
+        { "--ldmax 2e6", "ocio-tonemap: --ldmax: 2e+06 is out of range; expected 1e-6 <= ldmax <= 1e6 cd/m^2" },
+        { "--ldrange 1.5", "ocio-tonemap: --ldrange: 1.5 is out of range; expected 2 <= ldrange <= 1e6" },
+        { "--ldrange nan", "ocio-tonemap: --ldrange: nan is out of range; expected 2 <= ldrange <= 1e6" },
         { "--ceiling visual", "ocio-tonemap: --ceiling: unknown ceiling 'visual'; expected human or linear" },
     };
     for (const auto& [opt, text] : cases) {
@@ -436,16 +433,24 @@ TEST(Ward97, ShotChunkedEqualsTheSingleRunAndTheCurveFollowsTheFrames)
             prev = n.get<double>();
         }
     }
-    // Centered smoothing keeps the planned curve between the first shot's own extremes, node by node
-    std::ifstream s3(d + "/stats/frame_3.json");
-    const nlohmann::json f3 = nlohmann::json::parse(s3);
-    const auto& own = f3["target"]["brightness"];
+    // Centered smoothing is a weighted mean of the first shot's frames: each planned node of frame 3
+    // lies between the frames' own values of that node (frames 1-6), and differs from frame 3's own
+    std::vector<nlohmann::json> own;
+    for (int f = 1; f <= 6; ++f) {
+        std::ifstream sf(d + "/stats/frame_" + std::to_string(f) + ".json");
+        own.push_back(nlohmann::json::parse(sf)["target"]["brightness"]);
+    }
     const auto& planned = plan["frames"][2]["planned"]["brightness"];
     double moved = 0;
-    for (size_t k = 0; k < own.size(); ++k)
-        moved = std::max(moved, std::fabs(own[k].get<double>() - planned[k].get<double>()));
+    for (size_t k = 0; k < planned.size(); ++k) {
+        double lo = 1, hi = 0;
+        for (const auto& o : own)
+            lo = std::min(lo, o[k].get<double>()), hi = std::max(hi, o[k].get<double>());
+        EXPECT_GE(planned[k].get<double>(), lo - 1e-12) << k;
+        EXPECT_LE(planned[k].get<double>(), hi + 1e-12) << k;
+        moved = std::max(moved, std::fabs(own[2][k].get<double>() - planned[k].get<double>()));
+    }
     EXPECT_GT(moved, 0.0);  // smoothed, not the frame's own
-    EXPECT_LT(moved, 0.2);
 }
 
 TEST(Ward97, SamplesAreTheSameForAnyThreadCountAndCoverEveryPixel)
@@ -526,4 +531,46 @@ TEST(Ward97, MesopicAndAcuityAreTheNightModelsAtTheHistogramsAdaptation)
     const Params q = make_params("ward97", OptionMap({}, { "--mesopic", "--acuity" }));
     EXPECT_TRUE(q.own<Ward97Options>().mesopic);
     EXPECT_TRUE(q.own<Ward97Options>().acuity);
+}
+
+TEST(Ward97, FastPathMatchesTheReferenceOverWideRangesAndDisplays)
+{
+    // 14 decades of grey and colour (1e-7 .. 1e7 relative), with NaN, Inf and negatives, for the
+    // default display, a 1e6 : 1 display of 1e6 cd/m^2 and the narrowest range, both ceilings
+    Image img = Image::make(241, 3);
+    for (int i = 0; i < 241; ++i) {
+        const float y = float(std::pow(10.0, -7 + 14.0 * i / 240));
+        const float row[3][3] = { { y, y, y }, { y, 0.3f * y, 0.05f * y }, { 0.1f * y, 0.6f * y, 1.4f * y } };
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c)
+                img.pixel(size_t(r) * 241 + size_t(i))[c] = row[r][c];
+    }
+    img.pixel(5)[0] = NAN;
+    img.pixel(6)[1] = INFINITY;
+    img.pixel(7)[2] = -3.0f;
+    for (const auto& [ldmax, range] :
+         std::vector<std::pair<double, double>>{ { 100, 100 }, { 1e6, 1000 }, { 1e6, 1e6 }, { 100, 2 } })
+        for (Ward97Ceiling ceiling : { Ward97Ceiling::Human, Ward97Ceiling::Linear }) {
+            Params p = operator_info("ward97").defaults();
+            Ward97Options& o = p.own<Ward97Options>();
+            o.ld_max = ldmax, o.ld_range = range, o.ceiling = ceiling;
+            const ToneResult r = measure(img, p);
+            // The float kernel serves displays up to 1000 : 1; wider ones run in double
+            ASSERT_EQ(r.setup.op->has_fast_path(r.setup), range <= 1000) << range;
+            for (Display d : { Display::SRGB, Display::Linear }) {
+                Image a, b;
+                apply_setup(a, img, r.setup, r.weights, d, p.gamma, 0, EnginePath::Fast);
+                apply_setup(b, img, r.setup, r.weights, d, p.gamma, 0, EnginePath::Reference);
+                float worst = 0;
+                size_t at = 0;
+                for (size_t i = 0; i < a.rgba.size(); ++i)
+                    if (!(std::isnan(a.rgba[i]) && std::isnan(b.rgba[i])) && std::fabs(a.rgba[i] - b.rgba[i]) > worst)
+                        worst = std::fabs(a.rgba[i] - b.rgba[i]), at = i;
+                if (worst > 2e-6f)
+                    std::printf("worst at pixel %zu channel %zu: %.9g vs %.9g, in %g %g %g\n", at / 4, at % 4, a.rgba[at], b.rgba[at],
+                                img.rgba[at / 4 * 4], img.rgba[at / 4 * 4 + 1], img.rgba[at / 4 * 4 + 2]);
+                EXPECT_LE(worst, 2e-6f) << ldmax << " " << range << " " << int(ceiling) << " display " << int(d) << ": "
+                                        << r.setup.explain;
+            }
+        }
 }

@@ -114,9 +114,11 @@ def tonemap(rgb, operator: str = "reinhard", display: str = "linear", nits_per_u
     flags = {}
     for name, value in options.items():
         flag = "--" + name.replace("_", "-")
-        if value is True:
-            flags[flag] = ""
-        elif value is False or value is None:
+        if isinstance(value, bool) or getattr(getattr(value, "dtype", None), "kind", "") == "b":  # numpy's too
+            if value:
+                flags[flag] = ""
+            continue
+        if value is None:
             continue
         else:
             flags[flag] = value if isinstance(value, str) else repr(float(value)) if isinstance(value, float) else str(value)
@@ -125,9 +127,10 @@ def tonemap(rgb, operator: str = "reinhard", display: str = "linear", nits_per_u
     except Error as e:
         # The option's Python name, not its command-line flag
         text = str(e)
-        for flag in flags:
+        for flag in list(flags) + ["--nits-per-unit"]:
             if text.startswith(flag + ":"):
-                text = flag[2:].replace("-", "_") + text[len(flag):]
+                name = flag[2:].replace("-", "_")
+                text = (name + text[len(flag):]).replace(flag[2:], name)
         raise Error(text) from None
 
 

@@ -20,6 +20,7 @@
 
 #include <Imath/half.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -238,10 +239,27 @@ py::tuple tonemap_py(const py::array& rgb, const std::string& op, const std::map
             names += (names.empty() ? "" : ", ") + o->name();
         throw py::value_error("operator: unknown operator '" + op + "'; expected " + names);
     }
+    // Only the operator's own options and the shared ones: a misspelt name is an error, not a default
+    std::vector<std::string> known = { "--gamma", "--delta", "--nits-per-unit", "--fov", "--local" };
+    for (const otm::OptionDoc& d : otm::operator_info(op).options())
+        if (!d.note && std::find(known.begin(), known.end(), d.flag) == known.end())
+            known.push_back(d.flag);
+    auto python_name = [](std::string f) {
+        f = f.substr(2);
+        std::replace(f.begin(), f.end(), '-', '_');
+        return f;
+    };
     std::map<std::string, std::string> values;
     std::vector<std::string> flags;
-    for (const auto& [k, v] : options)
+    for (const auto& [k, v] : options) {
+        if (std::find(known.begin(), known.end(), k) == known.end()) {
+            std::string list;
+            for (const std::string& f : known)
+                list += (list.empty() ? "" : ", ") + python_name(f);
+            throw py::value_error(python_name(k) + ": not an option of operator '" + op + "'; expected " + list);
+        }
         (v.empty() ? flags.push_back(k) : void(values[k] = v));
+    }
     if (nits_per_unit)
         values["--nits-per-unit"] = otm::fmt_full(*nits_per_unit);
     const otm::Params p = otm::make_params(op, otm::OptionMap(values, flags));

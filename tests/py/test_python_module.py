@@ -441,6 +441,9 @@ def main():
         check(got.shape == rgb.shape and got.dtype == np.float32 and worst <= 1e-6 and info["operator"] == op
               and info["scale"] > 0 and "scale_stops" in info["target"],
               f"tonemap({op}, {opts}) is apply --operator {op} {' '.join(flags)} (worst {worst:.2g})")
+    flagged, _ = ocio_tonemap.tonemap(rgb, operator="ward97", mesopic=np.True_, acuity=np.False_, nits_per_unit=1.0)
+    plain, _ = ocio_tonemap.tonemap(rgb, operator="ward97", nits_per_unit=1.0)
+    check(float(np.max(np.abs(flagged - plain))) > 1e-3, "tonemap(mesopic=np.True_) is the flag (a dim frame: the night blend)")
     got, info = ocio_tonemap.tonemap(rgb, operator="ward97")
     check(len(info["target"]["brightness"]) == 101 and "foveal boxes" in info["explain"]
           and info["calibration"].startswith("default"),
@@ -448,11 +451,15 @@ def main():
     enc, _ = ocio_tonemap.tonemap(rgb, operator="ward97", display="srgb")
     check(np.all(np.isfinite(enc)) and enc.min() >= 0 and enc.max() <= 1 and float(np.max(enc - got)) > 0.01,
           "tonemap(display='srgb') is encoded: finite, in [0, 1], above the linear values")
-    for kwargs, text in [({"operator": "ward97", "ldmax": 0.0}, "ldmax: 0 is out of range; expected 0 < ldmax <= 1e6 cd/m^2"),
+    for kwargs, text in [({"operator": "ward97", "ldmax": 0.0}, "ldmax: 0 is out of range; expected 1e-6 <= ldmax <= 1e6 cd/m^2"),
                          ({"operator": "ward97", "ceiling": "eye"}, "ceiling: unknown ceiling 'eye'; expected human or linear"),
                          ({"operator": "durand"}, "operator: unknown operator 'durand'; expected gamma, normalize, "
                           "ward94, reinhard, night, drago, fattal, ward97"),
-                         ({"display": "hdr"}, "display: unknown display 'hdr'; expected srgb, gamma or linear")]:
+                         ({"display": "hdr"}, "display: unknown display 'hdr'; expected srgb, gamma or linear"),
+                         ({"operator": "ward97", "ldmx": 200}, "ldmx: not an option of operator 'ward97'; expected gamma, "
+                          "delta, nits_per_unit, fov, local, ceiling, ldmax, ldrange, mesopic, acuity"),
+                         ({"operator": "ward97", "nits_per_unit": -1.0},
+                          "nits_per_unit: -1 is out of range; expected 0 < nits_per_unit <= 1e9 cd/m^2")]:
         try:
             ocio_tonemap.tonemap(rgb, **kwargs)
             check(False, f"tonemap({kwargs}) raises")

@@ -39,8 +39,8 @@ Ward97Samples ward97_samples(const Image& img, const Vec3& w, double nits, doubl
     // 1. The foveal grid: one-degree boxes across the horizontal field of view (pcond.c
     //    getfovimg: sqrt(hn2) / FOVDIA with hn2 = (2 tan(fov/2))^2), no finer than the pixels
     const double across = 2.0 * std::tan(0.5 * fov_degrees * kPi / 180.0) / (kWard97FovealDegrees * kPi / 180.0);
-    s.boxes_x = std::clamp(int(across + 0.5), 2, std::max(W, 2));
-    s.boxes_y = std::clamp(int(across * double(H) / W + 0.5), 2, std::max(H, 2));  // the view's vertical size
+    s.boxes_x = int(std::clamp(across + 0.5, 2.0, double(std::max(W, 2))));
+    s.boxes_y = int(std::clamp(across * double(H) / W + 0.5, 2.0, double(std::max(H, 2))));  // the view's vertical size
     s.boxes_x = std::min(s.boxes_x, W);
     s.boxes_y = std::min(s.boxes_y, H);
     auto lum = [&](const float* p, double& y) {
@@ -77,8 +77,8 @@ Ward97Samples ward97_samples(const Image& img, const Vec3& w, double nits, doubl
     const double wanted = std::min(double(kWard97PointsPerBox) * double(nb), double(W) * double(H));
     s.point_stride = std::max(1, int(std::sqrt(double(W) * double(H) / wanted)));
     const int k = s.point_stride;
-    for (int y = k / 2; y < H; y += k)
-        for (int x = k / 2; x < W; x += k) {
+    for (int y = std::min(k / 2, H - 1); y < H; y += k)
+        for (int x = std::min(k / 2, W - 1); x < W; x += k) {
             double Lw;
             if (lum(img.pixel(size_t(y) * W + x), Lw))
                 s.points.push_back(Lw);
@@ -98,6 +98,16 @@ Ward97Histogram ward97_histogram(const std::vector<double>& boxes, const std::ve
             lw_min = std::min(lw_min, l);
             lw_max = std::max(lw_max, l);
         }
+    {
+        double sum = 0;
+        size_t n = 0;
+        for (const auto* v : { &boxes, &points })
+            for (double l : *v)
+                if (std::isfinite(l) && l > 0)
+                    sum += std::log(l), ++n;
+        if (n > 0)
+            h.b_mean_all = sum / double(n);
+    }
     lw_max = std::min(lw_max * 1.01, kWard97LMax);
     if (!(lw_max > kWard97LMin))
         return h;  // nothing visible: no bins
@@ -190,6 +200,7 @@ Ward97Curve ward97_adjust(const Ward97Histogram& h, const Ward97Display& d, Ward
 {
     Ward97Curve c;
     c.counts = h.counts;
+    c.b_avg = h.b_mean;
     c.b_lo = h.b_min;
     c.b_hi = h.b_max;
     const double range = d.bd_max() - d.bd_min();
@@ -197,7 +208,8 @@ Ward97Curve ward97_adjust(const Ward97Histogram& h, const Ward97Display& d, Ward
         // Ld = k Lw, k from the display's middle brightness and the samples' log-average
         // (pcond.c mapimage); as a curve: P rises linearly over the display's range mapped back
         const double b_mid = 0.5 * (d.bd_min() + d.bd_max());
-        const double b_avg = h.total > 0 ? h.b_mean : b_mid;
+        const double b_avg = h.total > 0 ? h.b_mean : std::isfinite(h.b_mean_all) ? h.b_mean_all : b_mid;
+        c.b_avg = b_avg;
         c.k = ceiling == Ward97Ceiling::Linear
                   ? std::exp(b_mid - b_avg)
                   : ferwerda_threshold_nits(std::exp(b_mid)) / ferwerda_threshold_nits(std::exp(b_avg));
@@ -236,7 +248,11 @@ Ward97Curve ward97_adjust(const Ward97Histogram& h, const Ward97Display& d, Ward
         if (!(trimmed > T * kWard97Tolerance))
             break;
     } while (true);
-    const double T = cumulate(c);
+    // P stays the cumulative distribution the last pass cut against, before its own cut (pcond's
+    // mkbrmap leaves the loop without mkcumf); `counts` hold the cut histogram
+    double T = 0;
+    for (double n : c.counts)
+        T += n;
     c.why = "histogram of " + fmt_num((h.b_max - h.b_min) / std::log(10.0)) + " decades onto the display's "
             + fmt_num(range / std::log(10.0)) + ", " + ward97_ceiling_names().name(ceiling) + " ceiling: "
             + std::to_string(c.iterations) + (c.iterations == 1 ? " pass" : " passes") + ", " + fmt_num(100.0 * T / h.total)
@@ -248,19 +264,26 @@ double ward97_display_value(const Ward97Curve& c, const Ward97Display& d, double
 {
     if (std::isnan(b))
         return 0.0;
-    const double ld_min = std::exp(d.bd_min()), black = c.black * ld_min;
-    // Below b_lo the histogram's Ldmin (black) or the linear scale's k Lw (extrapolated)
-    const double Ld = b > c.b_lo ? std::exp(d.bd_min() + cumulative(c, b) * (d.bd_max() - d.bd_min()))
-                                 : black + (ld_min - black) * std::exp(b - c.b_lo);
-    return std::clamp((Ld - black) / (d.ld_max - black), 0.0, 1.0);
+    // In units of Ldmin, Ld = R^P with R = Ldmax / Ldmin, so v = (R^P - w) / (R - w) for black
+    // weight w: written as expm1(P ln R) + (1 - w), which does not cancel where R^P is near w.
+    // Below b_lo: the histogram's Ldmin (black), or the linear scale's k Lw continued.
+    const double R = d.ld_range, w = c.black;
+    const double num = b > c.b_lo ? std::expm1(cumulative(c, b) * std::log(R)) + (1.0 - w)
+                                  : (1.0 - w) * std::exp(b - c.b_lo);
+    return std::clamp(num / (R - w), 0.0, 1.0);
 }
 
 namespace {
 
-const NumberOption kLdMaxOption{ "--ldmax", "CD", "ldmax", { 0, 1e6, true, false, " cd/m^2" },
+const NumberOption kLdMaxOption{ "--ldmax", "CD", "ldmax", { 1e-6, 1e6, false, false, " cd/m^2" },
                                  "the display's maximum luminance Ldmax (pcond -u)", "" };
-const NumberOption kLdRangeOption{ "--ldrange", "R", "ldrange", { 1, 1e6, true, false, "" },
+const NumberOption kLdRangeOption{ "--ldrange", "R", "ldrange", { 2, 1e6, false, false, "" },
                                    "the display's range Ldmax / Ldmin (pcond -d)", "" };
+
+// The widest display range the float kernel serves: v = R^P / R amplifies an error in P by ln R,
+// so beyond 1000 : 1 (ln R = 6.9) float's P (about 2e-7) no longer holds 2e-6 of the double
+// curve, and the engine runs the double reference instead (tests/test_ward97.cpp)
+constexpr double kFloatRangeLimit = 1000.0;
 
 // The setup's nodes: [b_lo, b_hi] in ln L (L = Lw / Lwa), the black weight, then P at the 101 edges
 constexpr size_t kNodeLo = 0, kNodeHi = 1, kNodeBlack = 2, kNodeP = 3, kNodeCount = kNodeP + kWard97Bins + 1;
@@ -347,7 +370,7 @@ public:
         h.total = 1;
         h.b_mean = std::log(std::max(s.log_average, 1e-300) * cal.nits_per_unit);
         h.b_min = h.b_max = h.b_mean;
-        return setup(p, h, ward97_adjust(h, display_of(p), p.own<Ward97Options>().ceiling), cal,
+        return setup(p, ward97_adjust(h, display_of(p), p.own<Ward97Options>().ceiling), cal,
                      "statistics only (no histogram), Lwa = log-average");
     }
     ToneSetup resolve_image(const Params& p, const Image& img, const ImageStats&, const Calibration& cal,
@@ -356,7 +379,7 @@ public:
         const Ward97Samples s = ward97_samples(img, luminance_weights(img.chromaticities), cal.nits_per_unit,
                                                p.fov_degrees, nthreads);
         const Ward97Histogram h = ward97_histogram(s.boxes, s.points);
-        return setup(p, h, ward97_adjust(h, display_of(p), p.own<Ward97Options>().ceiling), cal,
+        return setup(p, ward97_adjust(h, display_of(p), p.own<Ward97Options>().ceiling), cal,
                      std::to_string(s.boxes.size()) + " foveal boxes (" + std::to_string(s.boxes_x) + " x "
                          + std::to_string(s.boxes_y) + ", 1 degree at --fov " + fmt_num(p.fov_degrees) + ") and "
                          + std::to_string(s.points.size()) + " point samples (every " + std::to_string(s.point_stride)
@@ -393,7 +416,7 @@ public:
     }
     bool has_fast_path(const ToneSetup& t) const override
     {
-        return luminance_ratio_setup(t) && t.nodes.size() == kNodeCount
+        return luminance_ratio_setup(t) && t.nodes.size() == kNodeCount && t.shape[1] <= kFloatRangeLimit
                && !(t.viewer.modelled && t.viewer.photopic_weight < 1.0);
     }
     // --mesopic: night's per-pixel map toward the scotopic percept (w < 1 only)
@@ -420,18 +443,21 @@ public:
         std::array<float, kWard97Bins + 1> P;
         for (size_t i = 0; i < P.size(); ++i)
             P[i] = float(t.nodes[kNodeP + i]);
-        const float s = float(t.scale), lo = float(t.nodes[kNodeLo]), hi = float(t.nodes[kNodeHi]);
+        // ln L about the middle of the curve's range, so that float's logarithm keeps its absolute
+        // error small across a wide range: b' = ln(L e^-mid) in [lo - mid, hi - mid]
+        const double mid = 0.5 * (t.nodes[kNodeLo] + t.nodes[kNodeHi]);
+        const float s = float(t.scale), cmid = float(std::exp(-mid));
+        const float lo = float(t.nodes[kNodeLo] - mid), hi = float(t.nodes[kNodeHi] - mid);
         const float per = float(kWard97Bins / (t.nodes[kNodeHi] - t.nodes[kNodeLo]));
         const Ward97Display d{ t.shape[0], t.shape[1] };
-        const double ld_min = std::exp(d.bd_min()), black = t.nodes[kNodeBlack] * ld_min;
-        const float bd0 = float(d.bd_min()), bdr = float(d.bd_max() - d.bd_min());
-        const float ld0 = float(black), ldi = float(1.0 / (d.ld_max - black));
-        // Below b_lo: k = s (1 - black) Ldmin / (Ldmax - black Ldmin) / L_lo, constant in L
-        const float k_lo = float(t.scale * (ld_min - black) / (d.ld_max - black) / std::exp(t.nodes[kNodeLo]));
+        const double w = t.nodes[kNodeBlack], R = d.ld_range;
+        const float lnR = float(std::log(R)), one_w = float(1.0 - w), inv = float(1.0 / (R - w));
+        // Below b_lo: k = s (1 - w) / (R - w) / L_lo, constant in L
+        const float k_lo = float(t.scale * (1.0 - w) / (R - w) / std::exp(t.nodes[kNodeLo]));
         return ratio_block(in, out, n, a, big, [&](float L) {
             if (!(L > 0.0f))
                 return 0.0f;
-            const float b = std::log(L);
+            const float b = std::log(L * cmid);
             if (!(b > lo))
                 return k_lo;
             if (!(b < hi))
@@ -440,7 +466,7 @@ public:
             const int i = std::min(int(x), kWard97Bins - 1);
             const float f = x - float(i);
             const float p = P[size_t(i)] * (1.0f - f) + P[size_t(i) + 1] * f;
-            const float v = std::min(std::max((std::exp(bd0 + p * bdr) - ld0) * ldi, 0.0f), 1.0f);
+            const float v = std::min(std::max((std::expm1(p * lnR) + one_w) * inv, 0.0f), 1.0f);
             return s * v / L;
         }, s);
     }
@@ -463,9 +489,13 @@ public:
     void params_from_json(const nlohmann::json& j, Params& p) const override
     {
         Ward97Options& o = p.own<Ward97Options>();
-        if (j.contains("ceiling"))
-            if (auto e = ward97_ceiling_names().parse(j["ceiling"].get<std::string>()))
-                o.ceiling = *e;
+        if (j.contains("ceiling")) {
+            const std::string c = j["ceiling"].is_string() ? j["ceiling"].get<std::string>() : j["ceiling"].dump();
+            const auto e = ward97_ceiling_names().parse(c);
+            if (!e)
+                throw Error("ceiling: unknown ceiling '" + c + "'; expected " + ward97_ceiling_names().list());
+            o.ceiling = *e;
+        }
         o.ld_max = j.value("ldmax", o.ld_max);
         o.ld_range = j.value("ldrange", o.ld_range);
         o.mesopic = j.value("mesopic", o.mesopic);
@@ -508,6 +538,8 @@ public:
                 double prev = 0;
                 for (size_t i = 0; i <= kWard97Bins; ++i)
                     t.nodes[kNodeP + i] = prev = std::clamp(c->nodes[i], prev, 1.0);
+                t.nodes[kNodeP] = 0.0;  // a cumulative distribution: 0 at its first edge, 1 at its last
+                t.nodes[kNodeP + kWard97Bins] = 1.0;
                 what += std::string(what.empty() ? "" : ", ") + "brightness curve";
             }
         }
@@ -520,13 +552,12 @@ public:
 
 private:
     // The setup: s = nits / Lwa, the curve's range relative to Lwa, the display in shape
-    ToneSetup setup(const Params& p, const Ward97Histogram& h, const Ward97Curve& c, const Calibration& cal,
+    ToneSetup setup(const Params& p, const Ward97Curve& c, const Calibration& cal,
                     const std::string& sampled) const
     {
         ToneSetup t;
         t.op = this;
-        const double b_avg = c.linear && !(h.total > 0) ? std::log(cal.nits_per_unit) : h.b_mean;
-        t.scale = cal.nits_per_unit / std::exp(b_avg);
+        t.scale = cal.nits_per_unit / std::exp(c.b_avg);
         if (!(t.scale > 0) || !std::isfinite(t.scale))
             t.scale = 1.0;
         const double b_ref = std::log(cal.nits_per_unit / t.scale);  // ln Lwa, as s gives it

@@ -25,13 +25,18 @@
 // it; the foveal image averages the frame in boxes of one degree (FOVDIA) across the horizontal
 // field of view, 2 tan(fov/2) / (pi/180) boxes wide (pcond's pfilt -1 -b); 16 point samples per
 // box join the histogram with the boxes' total weight; the cumulative distribution is linear
-// between bin edges; the trim loop and its tolerance (CVRATIO = 0.025) are pcond's mkbrmap.
+// between bin edges; the trim loop and its tolerance (CVRATIO = 0.025) are pcond's mkbrmap, whose
+// curve is the distribution the last pass cut against (it leaves the loop without mkcumf).
 // Where we differ from pcond, and why:
 //   - the point samples lie on a regular grid (every k-th pixel in x and y), not at random
 //     positions (frandom), so that a frame gives one curve, run to run and on a farm;
 //   - the bin limits compare exactly (pcond adds FTINY = 1e-6 cd/m^2, which drops every sample of
 //     a scene darker than 1e-6 cd/m^2);
-//   - NaN and Inf pixels are counted out of every box and sample, never summed.
+//   - NaN and Inf pixels are counted out of every box and sample, never summed;
+//   - the added bottom bin takes half the lowest bin whenever it is added (pcond also asks that its
+//     bottom be above LMIN + FTINY);
+//   - with no sample in [1e-7, 1e7] cd/m^2 the linear scale takes Lwa from every finite sample
+//     above 0 (pcond divides by zero there).
 // The paper's loss of colour and of acuity in dim light are our night model's, which cites the same
 // paper for both (operators/night/night.h: scotopic V, LRP 1997 eq. 3; acuity after Shaler 1937):
 // --mesopic blends toward the scotopic percept with night's weight w(La), --acuity blurs with
@@ -42,8 +47,9 @@
 //
 // Defaults and their reasons:
 //   --ceiling human: the paper's visibility-matching operator (pcond -s); linear keeps only the
-//     contrast ceiling and is independent of the calibration.
-//   --ldmax 100 cd/m^2, --ldrange 100: pcond's LDMAX and LDDYN, a CRT-era monitor the paper assumes.
+//     contrast ceiling.
+//   --ldmax 100 cd/m^2, --ldrange 100: pcond's LDMAX and LDDYN, a CRT-era monitor the paper assumes
+//     (ranges: 1e-6 to 1e6 cd/m^2, pcond refusing ldmax <= FTINY; 2 to 1e6).
 //   --fov 60 degrees (shared with night's acuity): the foveal grid, 66 boxes across.
 //
 // In the operator model: L = s Y with s = nits_per_unit / Lwa, so that the curve is of L = Lw/Lwa;
@@ -58,6 +64,7 @@
 #include "operators/operator.h"
 
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -103,6 +110,9 @@ struct Ward97Histogram {
     std::array<double, kWard97Bins> counts{};
     double total = 0;             // T before trimming
     double b_mean = 0;            // mean B of the samples counted: ln Lwa
+    // Mean B of every finite sample with Lw > 0, in the bins' span or not (NaN without one): the
+    // linear scale's Lwa where no sample is in [1e-7, 1e7] cd/m^2 (pcond has none there)
+    double b_mean_all = std::numeric_limits<double>::quiet_NaN();
     bool bottom_duplicated = false;
     int samples = 0;              // boxes and points counted (in the bins' span)
 };
@@ -131,6 +141,7 @@ struct Ward97Curve {
     std::array<double, kWard97Bins> counts{};  // the trimmed histogram (the input's for linear)
     int iterations = 0;             // passes of the trim loop
     double k = 0;                   // linear: Ld / Lw
+    double b_avg = 0;               // ln Lwa (cd/m^2) the curve is relative to
 };
 Ward97Curve ward97_adjust(const Ward97Histogram& h, const Ward97Display& d, Ward97Ceiling ceiling);
 
