@@ -91,6 +91,18 @@ inline std::string slurp(const std::filesystem::path& p)
 
 inline std::string quote(const std::string& s) { return "'" + s + "'"; }
 
+// A grey image (R = G = B = Y, alpha 1) one pixel high, of the given luminances
+inline Image grey_row(const std::vector<float>& Y)
+{
+    Image img = Image::make(int(Y.size()), 1);
+    for (size_t i = 0; i < Y.size(); ++i) {
+        float* p = img.pixel(i);
+        p[0] = p[1] = p[2] = Y[i];
+        p[3] = 1;
+    }
+    return img;
+}
+
 // Writes the RGB of `img` to an EXR of sample type `depth`, without alpha.
 inline void write_exr(const std::string& path, const Image& img, PixelDepth depth)
 {

@@ -22,18 +22,6 @@ const double kNaN = std::numeric_limits<double>::quiet_NaN();
 // rounding 4.9e-4 of values up to 1) and pfstools converts through XYZ in float.
 constexpr double kPeerTol = 5e-3;
 
-// A grey image (R = G = B = Y in Rec.709) of the given luminances, one pixel each
-Image grey(const std::vector<float>& Y)
-{
-    Image img = Image::make(int(Y.size()), 1);
-    for (size_t i = 0; i < Y.size(); ++i) {
-        float* p = img.pixel(i);
-        p[0] = p[1] = p[2] = Y[i];
-        p[3] = 1;
-    }
-    return img;
-}
-
 }  // namespace
 
 TEST(Drago, Eq4ByHand)
@@ -95,7 +83,7 @@ TEST(Drago, TwoLevelConstantAndRampImages)
     const double bp = drago_bias_exponent(kDragoBias);
     // Two levels 0.01 and 4: Lwa = exp((ln(1e-4 + 0.01) + ln(1e-4 + 4)) / 2), W = 4 / Lwa
     {
-        const Image img = grey({ 0.01f, 4.0f, 0.01f, 4.0f });
+        const Image img = grey_row({ 0.01f, 4.0f, 0.01f, 4.0f });
         const ToneResult r = tonemap_image(img, p, Display::Linear, Calibration{});
         const double lwa = std::exp((std::log(1e-4 + double(0.01f)) + std::log(1e-4 + 4.0)) / 2);
         // The statistics weigh luminance in float: relative 6e-8
@@ -110,7 +98,7 @@ TEST(Drago, TwoLevelConstantAndRampImages)
     }
     // A constant image: L = W, every pixel display white
     {
-        const ToneResult r = tonemap_image(grey(std::vector<float>(16, 0.3f)), p, Display::Linear, Calibration{});
+        const ToneResult r = tonemap_image(grey_row(std::vector<float>(16, 0.3f)), p, Display::Linear, Calibration{});
         for (size_t i = 0; i < 16; ++i)
             EXPECT_NEAR(r.image.pixel(i)[1], 1.0, 2e-6);
     }
@@ -119,7 +107,7 @@ TEST(Drago, TwoLevelConstantAndRampImages)
         std::vector<float> Y;
         for (int i = 0; i <= 64; ++i)
             Y.push_back(float(std::pow(10.0, -4 + 8.0 * i / 64)));
-        const ToneResult r = tonemap_image(grey(Y), p, Display::Linear, Calibration{});
+        const ToneResult r = tonemap_image(grey_row(Y), p, Display::Linear, Calibration{});
         for (size_t i = 1; i < Y.size(); ++i) {
             EXPECT_GT(r.image.pixel(i)[1], r.image.pixel(i - 1)[1]) << i;
             EXPECT_LE(r.image.pixel(i)[1], 1.0f);

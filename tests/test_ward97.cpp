@@ -32,18 +32,6 @@ const double kLn100 = std::log(100.0);
 // The first line of a command's output
 std::string first_line(const std::string& s) { return s.substr(0, s.find('\n')); }
 
-// A grey image (R = G = B = Y in Rec.709) of the given luminances, one pixel each
-Image grey(const std::vector<float>& Y)
-{
-    Image img = Image::make(int(Y.size()), 1);
-    for (size_t i = 0; i < Y.size(); ++i) {
-        float* p = img.pixel(i);
-        p[0] = p[1] = p[2] = Y[i];
-        p[3] = 1;
-    }
-    return img;
-}
-
 // A histogram of `counts` over [b_min, b_max] (ln cd/m^2), as ward97_histogram gives one
 Ward97Histogram histogram(std::vector<double> counts, double b_min, double b_max, double b_mean)
 {
@@ -259,7 +247,7 @@ TEST(Ward97, TheEngineMapsEachPixelOnItsOwnHistogram)
     std::vector<float> Y;
     for (int i = 0; i < 66; ++i)
         Y.push_back(float(std::pow(10.0, -4 + 6.0 * i / 65)));
-    const Image img = grey(Y);
+    const Image img = grey_row(Y);
     const Vec3 w = luminance_weights(img.chromaticities);
     const Ward97Samples s = ward97_samples(img, w, 100.0, 60.0);
     EXPECT_EQ(s.boxes_x, 66);
@@ -300,7 +288,7 @@ TEST(Ward97, NanAndInfAreCountedOutNeverSummed)
     std::vector<float> Y;
     for (int i = 0; i < 132; ++i)
         Y.push_back(float(std::pow(10.0, -3 + 5.0 * (i % 66) / 65)));
-    Image a = grey(Y), b = grey(Y);
+    Image a = grey_row(Y), b = grey_row(Y);
     b.pixel(7)[0] = NAN;
     b.pixel(70)[1] = INFINITY;
     const Vec3 w = luminance_weights(a.chromaticities);

@@ -20,6 +20,19 @@
 
 namespace otm {
 
+double bench_median(std::vector<double> v)
+{
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+double bench_seconds(const std::function<void()>& f)
+{
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    return seconds_since(t0);
+}
+
 std::string machine_description()
 {
     std::ostringstream m;

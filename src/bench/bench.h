@@ -3,11 +3,16 @@
 #include "util/clock.h"
 
 #include <chrono>
+#include <functional>
 #include <string>
+#include <vector>
 
 namespace otm {
 
 std::string machine_description();
+// The median of a sample of timings (0 for none), and the seconds one call of f takes
+double bench_median(std::vector<double> v);
+double bench_seconds(const std::function<void()>& f);
 // Times direct, fft and fast bloom at r = 8, 32, 128 on 1080p and 4K; writes a Markdown table.
 int bench_bloom(const std::string& out_path, bool quick);
 // Every look through every engine / LUT method against a double reference; statistics

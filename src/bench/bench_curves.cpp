@@ -20,23 +20,6 @@
 
 namespace otm {
 
-namespace {
-
-double median_of(std::vector<double> v)
-{
-    std::sort(v.begin(), v.end());
-    return v.empty() ? 0.0 : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
-double seconds(const std::function<void()>& f)
-{
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
-
 int bench_curves(const std::string& out_md, bool quick)
 {
     const int W = quick ? 960 : 3840, H = quick ? 540 : 2160, reps = quick ? 3 : 5;
@@ -52,18 +35,18 @@ int bench_curves(const std::string& out_md, bool quick)
     std::vector<float> dst(frame.rgba.size());
     for (int i = 0; i < reps; ++i) {
         // One memcpy of the frame's buffer
-        memcpy_t.push_back(seconds([&] { std::memcpy(dst.data(), frame.rgba.data(), frame.rgba.size() * sizeof(float)); }));
-        copy_t.push_back(seconds([&] { Image c(frame); }));
+        memcpy_t.push_back(bench_seconds([&] { std::memcpy(dst.data(), frame.rgba.data(), frame.rgba.size() * sizeof(float)); }));
+        copy_t.push_back(bench_seconds([&] { Image c(frame); }));
         // Every operator in turn, in each repetition (alternating, so load falls on all alike)
         for (const std::string& op : ops) {
             Pipeline pl;
             pl.tone = operator_info(op).defaults();
-            t[op].push_back(seconds([&] { run_pipeline(pl, Image(frame)); }));
+            t[op].push_back(bench_seconds([&] { run_pipeline(pl, Image(frame)); }));
         }
         std::fprintf(stderr, "bench curves: run %d of %d\n", i + 1, reps);
     }
-    const double copy = median_of(copy_t), floor = median_of(memcpy_t);
-    const double ref = median_of(t["reinhard"]) - copy;
+    const double copy = bench_median(copy_t), floor = bench_median(memcpy_t);
+    const double ref = bench_median(t["reinhard"]) - copy;
     std::ostringstream md;
     md << "Machine: " << machine_description() << ". Frame: built-in `sunlit_interior`, " << W << "x" << H
        << " RGBA float, all threads, in process (`run_pipeline`: statistics, the operator's scale and curve, the "
@@ -72,7 +55,7 @@ int bench_curves(const std::string& out_md, bool quick)
        << " ms) subtracted. One memcpy of the buffer: " << fmt_fixed(floor * 1e3, 1) << " ms.\n\n";
     md << "| operator | time (ms) | / reinhard | / memcpy |\n|---|---|---|---|\n";
     for (const std::string& op : ops) {
-        const double v = median_of(t[op]) - copy;
+        const double v = bench_median(t[op]) - copy;
         md << "| `" << op << "` | " << fmt_fixed(v * 1e3, 1) << " | " << fmt_fixed(v / ref, 2) << " | "
            << fmt_fixed(v / floor, 1) << " |\n";
     }

@@ -26,18 +26,8 @@ namespace otm {
 
 namespace {
 
-double median(std::vector<double> v)
-{
-    std::sort(v.begin(), v.end());
-    return v.empty() ? 0.0 : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
-double timed(const std::function<void()>& f)
-{
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    return seconds_since(t0);
-}
+double median(std::vector<double> v) { return bench_median(std::move(v)); }
+double timed(const std::function<void()>& f) { return bench_seconds(f); }
 
 void sh(const std::string& cmd)
 {
