@@ -722,7 +722,8 @@ TEST(Plate, AboveMaxMemoryWithWholeFrameStepsIsRefused)
         std::string options, why;
     } cases[] = { { "--bloom-radius 4", "--bloom-radius (bloom spreads light across the frame)" },
                   { "--local", "--local (local adaptation blurs across the frame)" },
-                  { "--operator night", "--operator night (it measures its own mapped image)" },
+                  { "--operator night", "--operator night (it measures the whole image, not only its statistics)" },
+                  { "--operator ward97", "--operator ward97 (it measures the whole image, not only its statistics)" },
                   { "--operator auto", "--operator auto (its policy measures the whole frame)" } };
     for (const auto& c : cases) {
         const auto r = run(cli() + " apply " + quote(in) + " -o " + quote(out) + " --max-memory 2M " + c.options);

@@ -33,7 +33,7 @@ std::string banded_obstacle(const Pipeline& p)
     if (p.tone.local)
         return "--local (local adaptation blurs across the frame)";
     if (!operator_info(p.tone.op).resolves_from_statistics())
-        return "--operator " + operator_info(p.tone.op).name() + " (it measures its own mapped image)";
+        return "--operator " + operator_info(p.tone.op).name() + " (it measures the whole image, not only its statistics)";
     return "";
 }
 
