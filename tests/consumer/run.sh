@@ -9,7 +9,10 @@
 #      config found by the CLI beside itself, no --config, no $OCIO) within 1e-5, for three
 #      looks (three operators) on a synthetic HDR image and a real photograph;
 #   6. a look that is not ours fails with one line;
-#   7. configuring the consumer prints only CMake's own lines (no warning of a dependency).
+#   7. configuring the consumer prints only CMake's own lines (no warning of a dependency);
+#   8. a consumer that also calls find_package(OpenImageIO) itself, before or after ours, and
+#      links it configures quietly and builds (Debian's OpenImageIO targets name a missing
+#      /usr/include/opencv4, which our package takes out).
 # usage: run.sh SOURCE_DIR BUILD_DIR WORKDIR
 set -euo pipefail
 src=$1 build=$2 work=$3
@@ -100,4 +103,24 @@ if out=$("$example" "$cfg" "Not a look" "$work/synthetic.pfm" "$work/x.pfm" 2>&1
 fi
 [[ $(printf '%s\n' "$out" | wc -l) -eq 1 && "$out" == *"Not a look"* ]] || { echo "FAIL: error not one line naming the look: $out"; exit 1; }
 echo "$out"
+
+echo "== a consumer's own find_package(OpenImageIO), before and after ours"
+for order in after before; do
+  own="$work/own_oiio_$order"
+  mkdir -p "$own"
+  cp "$here/example.cpp" "$own/"
+  ours='find_package(ocio_tonemap 0.2 REQUIRED)' theirs='find_package(OpenImageIO CONFIG REQUIRED)'
+  if [[ $order == after ]]; then first=$ours second=$theirs; else first=$theirs second=$ours; fi
+  printf '%s\n' 'cmake_minimum_required(VERSION 3.16)' 'project(own_oiio LANGUAGES CXX)' "$first" "$second" \
+    'add_executable(example example.cpp)' 'target_compile_features(example PRIVATE cxx_std_17)' \
+    'target_link_libraries(example PRIVATE ocio_tonemap::ocio_tonemap OpenImageIO::OpenImageIO)' > "$own/CMakeLists.txt"
+  cmake -S "$own" -B "$own/build" "${gen[@]}" "${launcher[@]}" -DCMAKE_BUILD_TYPE=Release \
+        -DCMAKE_PREFIX_PATH="$prefix" > "$own/configure.log" 2>&1 || { cat "$own/configure.log"; echo "FAIL: own OpenImageIO $order ours"; exit 1; }
+  if grep -iE 'warning|error|opencv' "$own/configure.log"; then
+    echo "FAIL: configuring with the consumer's own OpenImageIO ($order ours) printed the above"; exit 1
+  fi
+  cmake --build "$own/build" >/dev/null || { echo "FAIL: the consumer with its own OpenImageIO ($order ours) does not build"; exit 1; }
+  "$own/build/example" "$cfg" "Photographic key 0.18" "$work/synthetic.pfm" "$own/out.pfm"
+  python3 "$here/pfm.py" compare "$own/out.pfm" "$work/synthetic_Photographic_key_0.18.example.pfm" 0
+done
 echo "PASS"
