@@ -44,6 +44,8 @@ public:
         p.delta = kDragoDelta;
         return p;
     }
+    // Lwa and the maximum: the frame's percentiles (a partial sort) are not needed
+    void request_statistics(const Params&, StatsOptions& so) const override { so.percentiles = false; }
     void own_options(const Params& p, OptionMap& out) const override
     {
         const DragoOptions& o = p.own<DragoOptions>();

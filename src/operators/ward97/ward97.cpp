@@ -360,6 +360,8 @@ public:
         kLdMaxOption.check(o.ld_max);
         kLdRangeOption.check(o.ld_range);
     }
+    // Its statistic is its own histogram: the frame's percentiles (a partial sort) are not needed
+    void request_statistics(const Params&, StatsOptions& so) const override { so.percentiles = false; }
     bool uses_absolute_luminance() const override { return true; }  // Lw in cd/m^2: the bins' limits, dLt
     bool resolves_from_statistics() const override { return false; }  // its histogram is of the image
     bool per_image_curve() const override { return true; }
@@ -466,7 +468,11 @@ public:
             const int i = std::min(int(x), kWard97Bins - 1);
             const float f = x - float(i);
             const float p = P[size_t(i)] * (1.0f - f) + P[size_t(i) + 1] * f;
-            const float v = std::min(std::max((std::expm1(p * lnR) + one_w) * inv, 0.0f), 1.0f);
+            // R^P - 1: expm1 where it is near 0 (no cancellation), exp - 1 above (faster; the
+            // subtraction then loses at most e^0.5 / (e^0.5 - 1) = 1.5 ulps)
+            const float e = p * lnR;
+            const float r1 = e > 0.5f ? std::exp(e) - 1.0f : std::expm1(e);
+            const float v = std::min(std::max((r1 + one_w) * inv, 0.0f), 1.0f);
             return s * v / L;
         }, s);
     }
