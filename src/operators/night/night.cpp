@@ -14,6 +14,27 @@
 
 namespace otm {
 
+void put_viewer_values(const ToneSetup& t, AdaptiveValues& v)
+{
+    v.set("la_stops", t.viewer.la_nits > 0 ? std::log2(t.viewer.la_nits) : std::nan(""));
+    v.set("night_weight",
+          t.viewer.modelled && t.viewer.weight_from_frame ? t.viewer.photopic_weight : std::nan(""));
+}
+
+std::string set_viewer_values(ToneSetup& t, const AdaptiveValues& v)
+{
+    std::string what;
+    if (const double la = v.scalar("la_stops"); std::isfinite(la)) {
+        t.viewer.la_nits = std::exp2(la);
+        what = "La " + fmt_num(t.viewer.la_nits) + " cd/m^2";
+    }
+    if (const double w = v.scalar("night_weight"); std::isfinite(w) && t.viewer.modelled) {
+        t.viewer.photopic_weight = std::clamp(w, 0.0, 1.0);
+        what += (what.empty() ? "" : ", ") + ("w " + fmt_num(t.viewer.photopic_weight));
+    }
+    return what;
+}
+
 NightAdaptation night_adaptation(const Params& p, const ImageStats& photopic, const Calibration& cal)
 {
     NightAdaptation n;
@@ -170,23 +191,13 @@ public:
     AdaptiveValues adaptive_values(const ToneSetup& t) const override
     {
         AdaptiveValues v = curve_op().adaptive_values(t);
-        v.set("la_stops", t.viewer.la_nits > 0 ? std::log2(t.viewer.la_nits) : std::nan(""));
-        v.set("night_weight", t.viewer.weight_from_frame ? t.viewer.photopic_weight : std::nan(""));
+        put_viewer_values(t, v);
         return v;
     }
     std::string set_adaptive_values(ToneSetup& t, const AdaptiveValues& v) const override
     {
-        std::string what = curve_op().set_adaptive_values(t, v);
-        auto add = [&](const std::string& s) { what += (what.empty() ? "" : ", ") + s; };
-        if (const double la = v.scalar("la_stops"); std::isfinite(la)) {
-            t.viewer.la_nits = std::exp2(la);
-            add("La " + fmt_num(t.viewer.la_nits) + " cd/m^2");
-        }
-        if (const double w = v.scalar("night_weight"); std::isfinite(w)) {
-            t.viewer.photopic_weight = std::clamp(w, 0.0, 1.0);
-            add("w " + fmt_num(t.viewer.photopic_weight));
-        }
-        return what;
+        const std::string curve = curve_op().set_adaptive_values(t, v), viewer = set_viewer_values(t, v);
+        return curve + (curve.empty() || viewer.empty() ? "" : ", ") + viewer;
     }
     double curve(const ToneSetup& t, double L) const override { return curve_op().curve(t, L); }
     double inverse_curve(const ToneSetup& t, double Ld) const override { return curve_op().inverse_curve(t, Ld); }

@@ -85,6 +85,12 @@ struct NightAdaptation {
     double la_nits = 0, weight = 1;
 };
 NightAdaptation night_adaptation(const Params& p, const ImageStats& photopic, const Calibration& cal);
+// A setup's viewer adaptation (ToneSetup::viewer) as adaptive values, for every operator that uses
+// the night model: `la_stops` (log2 La, cd/m^2) and `night_weight` (w where the frame gave it;
+// NaN otherwise) into v; and back into the setup (w only where the viewer is modelled), with a
+// line for the log ("La 0.02 cd/m^2, w 0.5", "" when nothing was set)
+void put_viewer_values(const ToneSetup& t, AdaptiveValues& v);
+std::string set_viewer_values(ToneSetup& t, const AdaptiveValues& v);
 // The per-pixel night map of every pixel (policy first: NaN/negatives as 0; +Inf kept).
 Image night_map_image(const Image& in, double weight, int nthreads = 0);
 

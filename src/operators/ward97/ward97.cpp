@@ -155,7 +155,7 @@ Ward97Histogram ward97_histogram(const std::vector<double>& boxes, const std::ve
 namespace {
 
 // P at b on the edges' cumulative distribution (pcond3.c cf, BLw's range checks)
-double cumulative(const Ward97Curve& c, double b)
+double cumulative(const Ward97CurveView& c, double b)
 {
     if (!(b > c.b_lo))
         return 0.0;
@@ -192,7 +192,7 @@ double ward97_ceiling(const Ward97Curve& c, const Ward97Display& d, Ward97Ceilin
         return T * db / range;
     const double b = c.b_lo + (i + 0.5) * db;
     const double Lw = std::exp(b);
-    const double Ld = std::exp(d.bd_min() + cumulative(c, b) * range);
+    const double Ld = std::exp(d.bd_min() + cumulative(c.view(), b) * range);
     return T * db / range * (ferwerda_threshold_nits(Ld) / ferwerda_threshold_nits(Lw)) * (Lw / Ld);
 }
 
@@ -237,9 +237,9 @@ Ward97Curve ward97_adjust(const Ward97Histogram& h, const Ward97Display& d, Ward
                           + std::to_string(c.iterations) + " passes, under 2.5 %");
         ++c.iterations;
         trimmed = 0;
-        Ward97Curve at = c;  // every bin's ceiling under this pass's curve
+        // every bin's ceiling under this pass's curve: P is not touched while the counts are cut
         for (int i = 0; i < kWard97Bins; ++i) {
-            const double top = ward97_ceiling(at, d, ceiling, i, T);
+            const double top = ward97_ceiling(c, d, ceiling, i, T);
             if (c.counts[size_t(i)] > top) {
                 trimmed += c.counts[size_t(i)] - top;
                 c.counts[size_t(i)] = top;
@@ -260,7 +260,7 @@ Ward97Curve ward97_adjust(const Ward97Histogram& h, const Ward97Display& d, Ward
     return c;
 }
 
-double ward97_display_value(const Ward97Curve& c, const Ward97Display& d, double b)
+double ward97_display_value(const Ward97CurveView& c, const Ward97Display& d, double b)
 {
     if (std::isnan(b))
         return 0.0;
@@ -294,17 +294,13 @@ Ward97Display display_of(const Params& p)
     return { o.ld_max, o.ld_range };
 }
 
-// The curve of the setup's nodes, in ln L
-Ward97Curve curve_of(const ToneSetup& t)
+// The curve of the setup's nodes, in ln L, read in place (a setup without them: all black)
+Ward97CurveView curve_of(const ToneSetup& t)
 {
-    Ward97Curve c;
+    static const std::array<double, kWard97Bins + 1> none{};
     if (t.nodes.size() != kNodeCount)
-        return c;
-    c.b_lo = t.nodes[kNodeLo];
-    c.b_hi = t.nodes[kNodeHi];
-    c.black = t.nodes[kNodeBlack];
-    std::copy(t.nodes.begin() + kNodeP, t.nodes.end(), c.P.begin());
-    return c;
+        return { 0, 0, 1, none.data() };
+    return { t.nodes[kNodeLo], t.nodes[kNodeHi], t.nodes[kNodeBlack], t.nodes.data() + kNodeP };
 }
 
 class Ward97Operator final : public Operator {
@@ -401,7 +397,7 @@ public:
             return 0.0;
         if (Ld > 1.0)
             return kInf;
-        const Ward97Curve c = curve_of(t);
+        const Ward97CurveView c = curve_of(t);
         const Ward97Display d{ t.shape[0], t.shape[1] };
         // Below b_lo the linear scale continues (Ld proportional to L): there, exactly
         const double v_lo = ward97_display_value(c, d, c.b_lo);
@@ -517,9 +513,7 @@ public:
         v.set("black_weight", ok ? t.nodes[kNodeBlack] : std::nan(""));
         v.set_curve("brightness", ok ? std::vector<double>(t.nodes.begin() + kNodeP, t.nodes.end())
                                      : std::vector<double>(kWard97Bins + 1, std::nan("")));
-        // The adaptation of --mesopic and --acuity, as night's
-        v.set("la_stops", t.viewer.la_nits > 0 ? std::log2(t.viewer.la_nits) : std::nan(""));
-        v.set("night_weight", t.viewer.modelled ? t.viewer.photopic_weight : std::nan(""));
+        put_viewer_values(t, v);  // the adaptation of --mesopic and --acuity, as night's
         return v;
     }
     std::string set_adaptive_values(ToneSetup& t, const AdaptiveValues& v) const override
@@ -549,11 +543,8 @@ public:
                 what += std::string(what.empty() ? "" : ", ") + "brightness curve";
             }
         }
-        if (const double la = v.scalar("la_stops"); std::isfinite(la))
-            t.viewer.la_nits = std::exp2(la);
-        if (const double w = v.scalar("night_weight"); std::isfinite(w) && t.viewer.modelled)
-            t.viewer.photopic_weight = std::clamp(w, 0.0, 1.0);
-        return what;
+        const std::string viewer = set_viewer_values(t, v);
+        return what + (what.empty() || viewer.empty() ? "" : ", ") + viewer;
     }
 
 private:

@@ -128,6 +128,14 @@ struct Ward97Display {
     double bd_max() const;  // ln Ldmax
 };
 
+// A curve as its display value reads it: the range [b_lo, b_hi] (ln cd/m^2, or ln L in a
+// setup), the black weight and P at the kWard97Bins + 1 edges, viewed where they are held (a
+// Ward97Curve, a setup's nodes), so that a pixel reads the curve without copying it
+struct Ward97CurveView {
+    double b_lo = 0, b_hi = 0, black = 1;
+    const double* P = nullptr;
+};
+
 // The adjusted curve (pcond3.c mkbrmap, or the linear fallback of pcond.c mapimage)
 struct Ward97Curve {
     bool linear = false;            // the linear scale k, not the histogram
@@ -142,12 +150,17 @@ struct Ward97Curve {
     int iterations = 0;             // passes of the trim loop
     double k = 0;                   // linear: Ld / Lw
     double b_avg = 0;               // ln Lwa (cd/m^2) the curve is relative to
+    Ward97CurveView view() const { return { b_lo, b_hi, black, P.data() }; }
 };
 Ward97Curve ward97_adjust(const Ward97Histogram& h, const Ward97Display& d, Ward97Ceiling ceiling);
 
 // The display-linear value (Ld - Ldmin) / (Ldmax - Ldmin) of brightness b = ln Lw (cd/m^2) on the
 // curve, P linear between edges; NaN gives 0
-double ward97_display_value(const Ward97Curve& c, const Ward97Display& d, double b);
+double ward97_display_value(const Ward97CurveView& c, const Ward97Display& d, double b);
+inline double ward97_display_value(const Ward97Curve& c, const Ward97Display& d, double b)
+{
+    return ward97_display_value(c.view(), d, b);
+}
 
 // The ceiling of bin i's count for a total T: T db / (Bdmax - Bdmin) times, for the human
 // ceiling, (dLt(Ld) / dLt(Lw)) (Lw / Ld) at the bin's centre under the curve P (pcond3.c clampf)
