@@ -20,6 +20,68 @@ namespace otm {
 
 std::string grade_file(const LookDef& look) { return look_scale_file(look.id); }
 
+std::string curve_grade_file(const LookDef& look) { return look.id + "_curve.clf"; }
+
+bool has_curve_grade(const LookDef& look)
+{
+    const LookPackage p = look.package();
+    return std::any_of(p.steps.begin(), p.steps.end(),
+                       [](const PackStep& s) { return s.kind == PackStep::Kind::DynamicCurve; });
+}
+
+OCIO::GroupTransformRcPtr curve_grade_transform(const LookDef& look, const ToneSetup& t, int max_nodes,
+                                                const std::string& description, const LookGrade* m,
+                                                const std::string& source)
+{
+    const CurveTable c = curve_table(t, max_nodes);
+    auto g = OCIO::GroupTransform::Create();
+    OCIO::FormatMetadata& md = g->getFormatMetadata();
+    const std::string base = curve_grade_file(look);
+    md.setID(transform_id(base.substr(0, base.size() - 4)).c_str());
+    md.addChildElement(OCIO::METADATA_DESCRIPTION, description.c_str());
+    md.addChildElement(OCIO::METADATA_INFO, "");
+    OCIO::FormatMetadata& info = md.getChildElement(md.getNumChildrenElements() - 1);
+    const auto add = [&](const char* k, const std::string& v) { info.addChildElement(k, v.c_str()); };
+    if (!source.empty())
+        add("Source", source);
+    add("Look", look.name);
+    add("Operator", look.op().name());
+    add("DomainLog2", fmt_full(c.lo_stops) + " " + fmt_full(c.hi_stops));
+    add("Nodes", std::to_string(c.values.size()) + " (" + std::to_string(c.per_interval) + " per interval of the curve)");
+    if (m) {
+        add("ScaleStops", fmt_full(m->adaptation.exposure));
+        add("NitsPerUnit", fmt_full(m->adaptation.calibration.nits_per_unit) + " (" + m->adaptation.calibration.source + ")");
+        add("Width", std::to_string(m->adaptation.stats.width));
+        add("Height", std::to_string(m->adaptation.stats.height));
+    }
+    add("Explain", t.explain);
+    // x and y: the linear segment below 2, y = 1 x + (log2(2) + 1 - 2) = x exactly; L: log2 L in
+    // [lo, hi] -> [0, 1], its linear segment (slope 0) only below lo - 1 stop, which clamps to the
+    // LUT's first entry as any L under lo does
+    const double a = 1.0 / (c.hi_stops - c.lo_stops);
+    const double brk[3] = { 2.0, 2.0, std::exp2(c.lo_stops - 1.0) };
+    auto log = OCIO::LogCameraTransform::Create(brk);
+    log->setBase(2.0);
+    const double log_slope[3] = { 1.0, 1.0, a }, log_offset[3] = { 1.0, 1.0, -c.lo_stops * a };
+    const double one[3] = { 1.0, 1.0, 1.0 }, zero[3] = { 0.0, 0.0, 0.0 }, linear[3] = { 1.0, 1.0, 0.0 };
+    log->setLogSideSlopeValue(log_slope);
+    log->setLogSideOffsetValue(log_offset);
+    log->setLinSideSlopeValue(one);
+    log->setLinSideOffsetValue(zero);
+    log->setLinearSlopeValue(linear);
+    g->appendTransform(log);
+    auto lut = OCIO::Lut1DTransform::Create();
+    const unsigned n = unsigned(c.values.size());
+    lut->setLength(n);
+    for (unsigned k = 0; k < n; ++k) {
+        const float id = float(double(k) / (n - 1));
+        lut->setValue(k, id, id, float(c.values[k]));
+    }
+    lut->setInterpolation(OCIO::INTERP_LINEAR);
+    g->appendTransform(lut);
+    return g;
+}
+
 std::vector<LookGrade> measure_grades(const OCIO::ConstConfigRcPtr& config, const Image& src,
                                       std::optional<double> nits, int nthreads)
 {
@@ -137,6 +199,14 @@ std::vector<std::string> write_grades(const std::string& dir, const std::vector<
                                  + kGradesVar + ".";
         files.emplace_back(fs::path(dir) / grade_file(g.look),
                            grade_clf_text(grade_transform(g.look, g.adaptation.exposure, desc, &g, name)));
+        if (has_curve_grade(g.look))
+            files.emplace_back(fs::path(dir) / curve_grade_file(g.look),
+                               grade_clf_text(curve_grade_transform(
+                                   g.look, g.adaptation.setup, kCurveGradeNodes,
+                                   "Curve of look '" + g.look.name + "' for " + name + " over log2 of the scaled "
+                                       "luminance, measured by ocio-tonemap analyze --write-grades. Read through $"
+                                       + kGradesVar + ", after the scale of " + grade_file(g.look) + ".",
+                                   &g, name)));
     }
     // Every file through the guarded writer, committed together: all of them, or none
     OutputTransaction tx;
@@ -195,7 +265,8 @@ GradeInEffect grade_in_effect(const OCIO::ConstConfigRcPtr& cfg, const std::stri
     auto group = l ? OCIO::DynamicPtrCast<const OCIO::GroupTransform>(l->getTransform()) : nullptr;
     for (int i = 0; group && i < group->getNumTransforms(); ++i)
         if (auto f = OCIO::DynamicPtrCast<const OCIO::FileTransform>(group->getTransform(i)))
-            if (std::string(f->getSrc()).find(std::string("$") + kGradesVar) != std::string::npos) {
+            if (const std::string src = f->getSrc(); src.find(std::string("$") + kGradesVar) != std::string::npos
+                                                     && src.size() >= 10 && src.substr(src.size() - 10) == "_grade.clf") {
                 try {
                     g.path = cfg->getCurrentContext()->resolveFileLocation(f->getSrc());
                 } catch (const OCIO::Exception& e) {

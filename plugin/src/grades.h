@@ -53,6 +53,23 @@ struct LookGrade {
     double viewer_exposure() const { return adaptation.exposure - default_exposure; }
 };
 
+// A look with a per-image curve (Operator::per_image_curve; package.h DynamicCurve) reads a second
+// file beside its grade, FileTransform {src: $OTM_GRADES/<look id>_curve.clf}, on (x, y, L) in
+// xyY: a camera log (CLF cameraLinToLog) whose linear segment passes x and y unchanged (slope 1
+// below 2, offset 0) and whose log side takes log2 L from [lo, hi] stops into [0, 1], computed,
+// not tabulated (a half-domain LUT would hold L at 65504, 16 stops above Lwa); then a 3-channel
+// LUT1D, x and y the identity, L's channel the curve (package.h curve_table); the measured
+// statistics in its <Info>. A file holds at most kCurveGradeNodes entries (under 64 KB as CLF text); the plugin
+// puts its own LUT of kPluginCurveNodes in its place, in memory (LookProcessor::set_curve).
+std::string curve_grade_file(const LookDef& look);  // "<id>_curve.clf"
+bool has_curve_grade(const LookDef& look);
+constexpr int kCurveGradeNodes = 1201;
+constexpr int kPluginCurveNodes = 4097;
+// The curve of setup `t` (resolved by the look's operator) as that file's transform
+OCIO::GroupTransformRcPtr curve_grade_transform(const LookDef& look, const ToneSetup& t, int max_nodes,
+                                                const std::string& description, const LookGrade* measured = nullptr,
+                                                const std::string& source = "");
+
 // Measures `img` (any primaries; converted to the config's Linear Rec.709 first, as
 // `apply --engine ocio` does) for every adaptive ocio-tonemap look of `config`, in config order.
 std::vector<LookGrade> measure_grades(const OCIO::ConstConfigRcPtr& config, const Image& img,

@@ -83,10 +83,10 @@ void check_dynamic_stops(double stops, const std::string& what)
 
 LookProcessor::LookProcessor(OCIO::ConstConfigRcPtr config, const std::string& look, const std::string& src,
                              const std::string& dst, OCIO::OptimizationFlags flags)
-    : look_(recognise_look(config, look)), look_adaptive_(look_.adaptive())
+    : src_(src), dst_(dst), flags_(flags), look_(recognise_look(config, look)), look_adaptive_(look_.adaptive())
 {
     // Own processor per instance: no cache, so dynamic values are never shared
-    auto cfg = config->createEditableCopy();
+    auto cfg = cfg_ = config->createEditableCopy();
     // OCIO 2.1.2's copy drops default_view_transform: without it a scene -> display conversion
     // takes the first view transform (in the ACES configs a tone scale, so a second one)
     cfg->setDefaultViewTransformName(config->getDefaultViewTransformName());
@@ -98,16 +98,23 @@ LookProcessor::LookProcessor(OCIO::ConstConfigRcPtr config, const std::string& l
         const GradeInEffect g = grade_in_effect(cfg, look);
         grade_path_ = g.path;
         grade_exposure_ = g.exposure;
+        curve_ = has_curve_grade(look_);
     }
+    build(flags);
+}
+
+void LookProcessor::build(OCIO::OptimizationFlags flags)
+{
     auto lt = OCIO::LookTransform::Create();
-    lt->setSrc(src.c_str());
-    lt->setDst(dst.c_str());
-    lt->setLooks(look.c_str());
+    lt->setSrc(src_.c_str());
+    lt->setDst(dst_.c_str());
+    lt->setLooks(look_.name.c_str());
+    dynamic_.reset();
     try {
-        processor_ = cfg->getProcessor(lt);
+        processor_ = cfg_->getProcessor(lt);
         cpu_ = processor_->getOptimizedCPUProcessor(flags);
     } catch (const OCIO::Exception& e) {
-        throw Error("--look '" + look + "': OpenColorIO cannot build it (" + e.what() + ")");
+        throw Error("--look '" + look_.name + "': OpenColorIO cannot build it (" + e.what() + ")");
     }
     if (look_adaptive_ && processor_->hasDynamicProperty(OCIO::DYNAMIC_PROPERTY_GRADING_PRIMARY)) {
         try {
@@ -116,6 +123,49 @@ LookProcessor::LookProcessor(OCIO::ConstConfigRcPtr config, const std::string& l
         } catch (const OCIO::Exception&) {
             dynamic_.reset();  // stripped by the optimisation flags
         }
+    }
+}
+
+void LookProcessor::set_curve(const ToneSetup& t)
+{
+    if (!curve_)
+        throw Error("--look '" + look_.name + "': the look has no per-image curve");
+    // The look with its curve file replaced by the curve of t, in this processor's config copy
+    const OCIO::ConstLookRcPtr look = cfg_->getLook(look_.name.c_str());
+    auto group = look ? OCIO::DynamicPtrCast<const OCIO::GroupTransform>(look->getTransform()) : nullptr;
+    if (!group)
+        throw Error("--look '" + look_.name + "': its transform is not a group with a curve file");
+    auto edited = OCIO::GroupTransform::Create();
+    bool replaced = false;
+    const std::string file = curve_grade_file(look_);
+    const std::string curve_id = transform_id(file.substr(0, file.size() - 4));
+    for (int i = 0; i < group->getNumTransforms(); ++i) {
+        OCIO::ConstTransformRcPtr child = group->getTransform(i);
+        // The curve file, or the curve an earlier call put in its place (a group of the file's id)
+        const auto f = OCIO::DynamicPtrCast<const OCIO::FileTransform>(child);
+        const auto c = OCIO::DynamicPtrCast<const OCIO::GroupTransform>(child);
+        const std::string src = f ? f->getSrc() : "";
+        if ((f && src.size() >= file.size() && src.substr(src.size() - file.size()) == file)
+            || (c && std::string(c->getFormatMetadata().getID()) == curve_id)) {
+            edited->appendTransform(
+                curve_grade_transform(look_, t, kPluginCurveNodes, "The plugin's curve of look '" + look_.name + "'"));
+            replaced = true;
+        } else {
+            edited->appendTransform(child->createEditableCopy());
+        }
+    }
+    if (!replaced)
+        throw Error("--look '" + look_.name + "': the look reads no " + file
+                    + " (is the config one ocio-tonemap generated?)");
+    auto l = look->createEditableCopy();
+    l->setTransform(edited);
+    cfg_->addLook(l);
+    const double value = dynamic_value();
+    build(flags_);
+    if (dynamic_) {
+        OCIO::GradingPrimary v = dynamic_->getValue();
+        v.m_exposure.m_master = value;
+        dynamic_->setValue(v);
     }
 }
 
@@ -155,6 +205,8 @@ Adaptation LookProcessor::adapt(const Image& img, std::optional<double> nits, in
     }
     Adaptation a = measure(img, look_, nits, nthreads);
     check_applicable(a, look_.name);
+    if (curve_ && a.measured)
+        set_curve(a.setup);
     set_exposure(a.measured ? a.exposure : grade_exposure_);  // nothing measured: the grade alone
     return a;
 }

@@ -107,7 +107,16 @@ public:
     double dynamic_value() const;
     // The file the look's grade was read from ("" for a look without one).
     const std::string& grade_path() const { return grade_path_; }
-    // measure() + set_exposure(); a no-op returning the default for non-adaptive looks.
+    // True for a look with a per-image curve (histogram adjustment): besides the exposure, the
+    // curve of its grade file $OTM_GRADES/<id>_curve.clf (grades.h), which adapt() replaces.
+    bool has_curve() const { return curve_; }
+    // Replaces the look's curve file with the curve of `t` (a setup its operator resolved, e.g.
+    // adapt()'s) as an in-memory LUT of kPluginCurveNodes, and rebuilds the processor: OCIO has no
+    // dynamic LUT, so a host takes processor() again (on the GPU, a new LUT texture; the shader
+    // text is the same). The dynamic exposure is kept. Throws otm::Error for a look without a curve.
+    void set_curve(const ToneSetup& t);
+    // measure() + set_exposure() (+ set_curve() for a look with a curve); a no-op returning the
+    // default for non-adaptive looks.
     Adaptation adapt(const Image& img, std::optional<double> nits_per_unit = std::nullopt, int nthreads = 0);
     // Applies the processor to RGBA float pixels in place, in bands of scanlines. With
     // `sanitize` (the default) the project's input policy comes first, because OCIO's ops
@@ -124,6 +133,11 @@ public:
     OCIO::ConstCPUProcessorRcPtr cpu() const { return cpu_; }
 
 private:
+    void build(OCIO::OptimizationFlags flags);
+    OCIO::ConfigRcPtr cfg_;  // the processor's own copy (a curve look's curve is edited into it)
+    std::string src_, dst_;
+    OCIO::OptimizationFlags flags_;
+    bool curve_ = false;
     LookDef look_;
     bool look_adaptive_;  // look_.adaptive(): its package has a dynamic scale
     OCIO::ConstProcessorRcPtr processor_;

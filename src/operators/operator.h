@@ -306,6 +306,14 @@ public:
     // Whether its curve is drawn from the whole image (a histogram), not from a few statistics:
     // `analyze` then resolves it at its defaults and prints the curve
     virtual bool per_image_curve() const { return false; }
+    // Where a per-image curve may bend, for a LUT whose nodes fall on those points (package.h
+    // curve_table): [lo, hi] in ln L split into `intervals` equal ones, the curve smooth inside
+    // each; none for a curve drawn from a few statistics
+    struct CurveGrid {
+        double lo = 0, hi = 0;  // ln L
+        int intervals = 1;
+    };
+    virtual std::optional<CurveGrid> curve_grid(const ToneSetup&) const { return std::nullopt; }
     // Whether it has a local-adaptation variant (Params::local; engine/local.h)
     virtual bool has_local() const { return false; }
     // Whether the operator is a spatial step by default (defaults().local: gradient-domain

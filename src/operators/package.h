@@ -14,6 +14,7 @@
 namespace otm {
 
 struct LookDef;
+struct ToneSetup;
 
 struct PackStep {
     enum class Kind {
@@ -24,6 +25,11 @@ struct PackStep {
         ToxyY,          // FixedFunction XYZ_TO_xyY
         FromxyY,        // its inverse
         HalfLut,        // file curve_<id>.ctf: half-domain LUT1D, channel c of code value v -> lut(v)[c]
+        // grade file $OTM_GRADES/<id>_curve.clf (plugin/src/grades.h curve_grade_file) on (x, y, L):
+        // a camera log that passes x and y (its linear segment) and takes log2 L into [0, 1], then
+        // a 3-channel LUT1D of the image's curve (curve_table; x and y identity); default: the
+        // curve for reference_stats()
+        DynamicCurve,
     };
     Kind kind = Kind::ClampNegative;
     double value = 0;          // Exponent: the exponent; DynamicScale: the default exposure, stops
@@ -55,5 +61,24 @@ std::vector<PackStep> pack_from_xyY();
 // (its id and description as given) applying f to Y (x and y pass, non-finite as 0; a NaN code
 // gives 0), and back; appended to `pk`
 void pack_luminance_curve(LookPackage& pk, PackStep lut, std::function<double(double)> f);
+// A per-image curve on luminance (Operator::per_image_curve) with chromaticity kept: Rec.709 ->
+// xyY, the look's DynamicCurve (its grade file: the image's curve over log2 L), and back;
+// appended to `pk`. L is the scaled luminance: the look's dynamic scale comes before.
+void pack_image_curve(LookPackage& pk, const LookDef& look);
+
+// A per-image curve f(L) (Operator::curve) sampled for a LUT over log2 L: `values[k]` is f at
+// log2 L = lo_stops + k (hi_stops - lo_stops) / (n - 1), linear between (the LUT1D's
+// interpolation). The nodes fall on the operator's curve_grid (each of its intervals split into
+// the same number of steps, as many as `max_nodes` allows), and the table starts below the
+// grid's lo, by whole intervals, until f falls under kCurveTableFloor (at most two grid widths
+// lower): below its first node a LUT holds the first value. Without a grid: 24 stops either side
+// of L = 1, uniform.
+struct CurveTable {
+    double lo_stops = 0, hi_stops = 0;
+    int per_interval = 1;  // LUT steps per interval of the grid
+    std::vector<double> values;
+};
+constexpr double kCurveTableFloor = 1e-6;  // display-linear: 0.013 10-bit codes through sRGB
+CurveTable curve_table(const ToneSetup& t, int max_nodes);
 
 }  // namespace otm

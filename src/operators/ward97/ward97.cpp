@@ -472,11 +472,40 @@ public:
             return s * v / L;
         }, s);
     }
-    // No look yet: its curve is per image, and the grade files carry scales only (see docs)
-    std::vector<LookDef> looks() const override { return {}; }
-    LookPackage package(const LookDef& l) const override
+    // The histogram's bins: P is linear inside each, so the curve is smooth between their edges
+    std::optional<CurveGrid> curve_grid(const ToneSetup& t) const override
     {
-        throw Error("internal: look '" + l.name + "': the ward97 operator has no OCIO look");
+        if (t.nodes.size() != kNodeCount)
+            return std::nullopt;
+        return CurveGrid{ t.nodes[kNodeLo], t.nodes[kNodeHi], kWard97Bins };
+    }
+    std::vector<LookDef> looks() const override
+    {
+        LookDef l;
+        l.name = "Histogram adjustment";
+        l.id = "histogram_adjustment";
+        l.params = defaults();
+        const Ward97Options& o = l.params.own<Ward97Options>();
+        l.description =
+            "Ward Larson, Rushmeier and Piatko 1997 histogram adjustment (IEEE TVCG 3(4); Jensen CSE168 'More Tone "
+            "Mapping'): Bd = ln Ldmin + (ln Ldmax - ln Ldmin) P(ln Lw), P the cumulative histogram of the image's "
+            "foveal brightness (100 bins, 1-degree boxes at --fov " + fmt_num(l.params.fov_degrees) + "), every bin "
+            "capped by the " + ward97_ceiling_names().name(o.ceiling) + " contrast ceiling, for a display of "
+            "Ldmax " + fmt_num(o.ld_max) + " cd/m^2 and range " + fmt_num(o.ld_range) + ", with chromaticity kept "
+            "(xyY). The curve is per image: a LUT1D over log2(Y/Lwa) in $OTM_GRADES/" + l.id + "_curve.clf, after "
+            "the scale nits_per_unit/Lwa (a dynamic GradingPrimary exposure and $OTM_GRADES/" + l.id + "_grade.clf). "
+            "The ocio-tonemap plugin measures the image and sets both (the curve as an in-memory LUT in place of the "
+            "file); without it the shipped neutral grade is the curve of a scene of log-average 0.18 that nobody "
+            "measured, the paper's linear scale, and `ocio-tonemap analyze IN --write-grades DIR` writes an image's "
+            "curve and scale.";
+        return { l };
+    }
+    // Clamp negatives, the dynamic scale nits/Lwa, then the image's curve over log2 L in xyY
+    LookPackage package(const LookDef& look) const override
+    {
+        LookPackage pk{ { pack_step(PackStep::Kind::ClampNegative), pack_dynamic_scale(look) } };
+        pack_image_curve(pk, look);
+        return pk;
     }
     void params_to_json(const Params& p, nlohmann::json& j) const override
     {
