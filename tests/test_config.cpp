@@ -2,6 +2,7 @@
 // exact engine for every look, on a dense luminance grid and on the real images.
 #include "operators/registry.h"
 #include "config_builder.h"
+#include "grades.h"
 #include "naming.h"
 #include "core/stats.h"
 #include "engine/tonemap.h"
@@ -264,15 +265,27 @@ TEST(Reference, WriteOcio21Outputs)
         int i = 0;
         for (const LookDef& l : all_looks()) {
             plugin::LookProcessor lp(cfg, l.name, names::kSceneLinear, names::kSRGBDisplay);
-            lp.adapt(img);
+            const plugin::Adaptation a = lp.adapt(img);
             Image o = img;
             lp.apply(o);
-            const std::string out = name + "_" + std::to_string(i++) + ".f32";
+            const std::string out = name + "_" + std::to_string(i) + ".f32";
             std::ofstream(std::string(dir) + "/" + out, std::ios::binary)
                 .write(reinterpret_cast<const char*>(o.rgba.data()), std::streamsize(o.rgba.size() * sizeof(float)));
-            // name.f32 | width | height | look | dynamic value (stops, besides the grade) | output
+            // A look with a curve: the curve the plugin set, as a grade folder (with the neutral
+            // scale grade, which the dynamic value is relative to) for OTM_GRADES
+            std::string grades = "-";
+            if (lp.has_curve()) {
+                grades = name + "_" + std::to_string(i) + "_grades";
+                const fs::path gdir = fs::path(dir) / grades;
+                fs::create_directories(gdir);
+                fs::copy_file(lp.grade_path(), gdir / grade_file(l), fs::copy_options::overwrite_existing);
+                std::ofstream(gdir / curve_grade_file(l))
+                    << grade_clf_text(curve_grade_transform(l, a.setup, kPluginCurveNodes, "the plugin's curve"));
+            }
+            ++i;
+            // name.f32 | width | height | look | dynamic value (stops, besides the grade) | output | grades
             meta << name << ".f32\t" << img.width << "\t" << img.height << "\t" << l.name << "\t"
-                 << fmt_full(lp.dynamic_value()) << "\t" << out << "\n";
+                 << fmt_full(lp.dynamic_value()) << "\t" << out << "\t" << grades << "\n";
         }
     }
     ASSERT_TRUE(meta.good());

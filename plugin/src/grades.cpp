@@ -46,8 +46,9 @@ OCIO::GroupTransformRcPtr curve_grade_transform(const LookDef& look, const ToneS
         add("Source", source);
     add("Look", look.name);
     add("Operator", look.op().name());
-    add("DomainLog2", fmt_full(c.lo_stops) + " " + fmt_full(c.hi_stops));
-    add("Nodes", std::to_string(c.values.size()) + " (" + std::to_string(c.per_interval) + " per interval of the curve)");
+    add("DomainLog2", fmt_full(c.lo_stops) + " " + fmt_full(c.hi_stops) + " (linear in L below)");
+    add("Nodes", std::to_string(c.values.size()) + " (" + std::to_string(c.per_interval) + " per interval of the curve's "
+                     + std::to_string(c.intervals) + ", and one interval for L in [0, 2^" + fmt_num(c.lo_stops) + "])");
     if (m) {
         add("ScaleStops", fmt_full(m->adaptation.exposure));
         add("NitsPerUnit", fmt_full(m->adaptation.calibration.nits_per_unit) + " (" + m->adaptation.calibration.source + ")");
@@ -55,15 +56,16 @@ OCIO::GroupTransformRcPtr curve_grade_transform(const LookDef& look, const ToneS
         add("Height", std::to_string(m->adaptation.stats.height));
     }
     add("Explain", t.explain);
-    // x and y: the linear segment below 2, y = 1 x + (log2(2) + 1 - 2) = x exactly; L: log2 L in
-    // [lo, hi] -> [0, 1], its linear segment (slope 0) only below lo - 1 stop, which clamps to the
-    // LUT's first entry as any L under lo does
-    const double a = 1.0 / (c.hi_stops - c.lo_stops);
-    const double brk[3] = { 2.0, 2.0, std::exp2(c.lo_stops - 1.0) };
+    // x and y: the linear segment below 2, y = 1 x + (log2(2) + 1 - 2) = x exactly. L: log2 L
+    // from [lo - d, hi] (d one interval of the grid) into [0, 1] above the break 2^lo, and below
+    // it the linear segment from 0 at L = 0 to the log side's d / (hi - lo + d) at the break
+    const double lo = c.domain_lo_stops(), a = 1.0 / (c.hi_stops - lo), brk_L = std::exp2(c.lo_stops);
+    const double brk[3] = { 2.0, 2.0, brk_L };
     auto log = OCIO::LogCameraTransform::Create(brk);
     log->setBase(2.0);
-    const double log_slope[3] = { 1.0, 1.0, a }, log_offset[3] = { 1.0, 1.0, -c.lo_stops * a };
-    const double one[3] = { 1.0, 1.0, 1.0 }, zero[3] = { 0.0, 0.0, 0.0 }, linear[3] = { 1.0, 1.0, 0.0 };
+    const double log_slope[3] = { 1.0, 1.0, a }, log_offset[3] = { 1.0, 1.0, -lo * a };
+    const double one[3] = { 1.0, 1.0, 1.0 }, zero[3] = { 0.0, 0.0, 0.0 };
+    const double linear[3] = { 1.0, 1.0, a * (c.lo_stops - lo) / brk_L };
     log->setLogSideSlopeValue(log_slope);
     log->setLogSideOffsetValue(log_offset);
     log->setLinSideSlopeValue(one);

@@ -157,6 +157,9 @@ void LookProcessor::set_curve(const ToneSetup& t)
     if (!replaced)
         throw Error("--look '" + look_.name + "': the look reads no " + file
                     + " (is the config one ocio-tonemap generated?)");
+    // The curve's top: where +Inf pixels go (apply), when above the half maximum
+    const std::optional<Operator::CurveGrid> grid = look_.op().curve_grid(t);
+    white_L_ = std::max(65504.0, grid ? 2.0 * std::exp(grid->hi) : 0.0);
     auto l = look->createEditableCopy();
     l->setTransform(edited);
     cfg_->addLook(l);
@@ -227,7 +230,7 @@ void LookProcessor::apply(Image& img, int nthreads, bool sanitize) const
     constexpr int64_t kBand = 32;
     const int64_t bands = (img.height + kBand - 1) / kBand;
     // 65504 (half max) after the look's scale: the top of every LUT, display white
-    const float white = float(std::min(65504.0 / std::exp2(exposure()), 3.0e38));
+    const float white = float(std::min(white_L_ / std::exp2(exposure()), 3.0e38));
     OIIO::parallel_for(int64_t(0), bands, [&](int64_t b) {
         const int y0 = int(b * kBand), rows = int(std::min<int64_t>(kBand, img.height - y0));
         if (sanitize)

@@ -121,8 +121,8 @@ public:
     // Applies the processor to RGBA float pixels in place, in bands of scanlines. With
     // `sanitize` (the default) the project's input policy comes first, because OCIO's ops
     // propagate NaN and turn +Inf into NaN in the xyY step: NaN, -Inf and negative channels
-    // become 0, and a pixel with +Inf becomes grey 65504 / scale, which every look maps to
-    // display white. After OCIO it clamps at 0 the -1e-7 that the float xyY round trip leaves
+    // become 0, and a pixel with +Inf becomes grey 65504 / scale (a curve look: the top of its
+    // curve, when above), which every look maps to display white. After OCIO it clamps at 0 the -1e-7 that the float xyY round trip leaves
     // on saturated primaries. Without the plugin, hosts get OCIO's own NaN/Inf behaviour.
     void apply(Image& img, int nthreads = 0, bool sanitize = true) const;
     // What an OCIO display does after the look: each channel clamped to [0, 1], NaN as 0 (the
@@ -138,6 +138,7 @@ private:
     std::string src_, dst_;
     OCIO::OptimizationFlags flags_;
     bool curve_ = false;
+    double white_L_ = 65504.0;  // the scaled L that the look maps to display white (apply's +Inf)
     LookDef look_;
     bool look_adaptive_;  // look_.adaptive(): its package has a dynamic scale
     OCIO::ConstProcessorRcPtr processor_;

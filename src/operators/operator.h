@@ -308,7 +308,8 @@ public:
     virtual bool per_image_curve() const { return false; }
     // Where a per-image curve may bend, for a LUT whose nodes fall on those points (package.h
     // curve_table): [lo, hi] in ln L split into `intervals` equal ones, the curve smooth inside
-    // each; none for a curve drawn from a few statistics
+    // each, linear in L below lo (f(L) = f(e^lo) L / e^lo) and constant above hi; none for a
+    // curve drawn from a few statistics
     struct CurveGrid {
         double lo = 0, hi = 0;  // ln L
         int intervals = 1;

@@ -66,19 +66,22 @@ void pack_luminance_curve(LookPackage& pk, PackStep lut, std::function<double(do
 // appended to `pk`. L is the scaled luminance: the look's dynamic scale comes before.
 void pack_image_curve(LookPackage& pk, const LookDef& look);
 
-// A per-image curve f(L) (Operator::curve) sampled for a LUT over log2 L: `values[k]` is f at
-// log2 L = lo_stops + k (hi_stops - lo_stops) / (n - 1), linear between (the LUT1D's
-// interpolation). The nodes fall on the operator's curve_grid (each of its intervals split into
-// the same number of steps, as many as `max_nodes` allows), and the table starts below the
-// grid's lo, by whole intervals, until f falls under kCurveTableFloor (at most two grid widths
-// lower): below its first node a LUT holds the first value. Without a grid: 24 stops either side
-// of L = 1, uniform.
+// A per-image curve f(L) (Operator::curve) sampled for a LUT whose domain is linear in L below
+// the operator's curve_grid lo and logarithmic above it, as the grade's camera log is (CLF
+// cameraLinToLog, grades.h): `per_interval` steps of the LUT in each interval of the grid, and one
+// interval more below lo for L in [0, 2^lo_stops], where the curve is linear in L (Operator::
+// CurveGrid), so that linear interpolation is exact there. values[k] is f at
+//   L = 2^lo_stops k / per_interval                                  k <= per_interval
+//   log2 L = lo_stops + (hi_stops - lo_stops) (k - per_interval) / (n - 1 - per_interval)   above
+// Above hi_stops a LUT holds the last value. Throws otm::Error for a setup without a grid.
 struct CurveTable {
     double lo_stops = 0, hi_stops = 0;
+    int intervals = 1;     // the grid's
     int per_interval = 1;  // LUT steps per interval of the grid
     std::vector<double> values;
+    // The domain's start in the camera log's units: one grid interval below lo_stops
+    double domain_lo_stops() const { return lo_stops - (hi_stops - lo_stops) / intervals; }
 };
-constexpr double kCurveTableFloor = 1e-6;  // display-linear: 0.013 10-bit codes through sRGB
 CurveTable curve_table(const ToneSetup& t, int max_nodes);
 
 }  // namespace otm

@@ -362,35 +362,21 @@ void pack_image_curve(LookPackage& pk, const LookDef& look)
 
 CurveTable curve_table(const ToneSetup& t, int max_nodes)
 {
-    CurveTable c;
     const std::optional<Operator::CurveGrid> g = t.op ? t.op->curve_grid(t) : std::nullopt;
+    if (!g || !(g->hi > g->lo) || !std::isfinite(g->lo) || !std::isfinite(g->hi) || g->intervals < 1)
+        throw Error("internal: curve_table: the setup has no curve grid");
+    CurveTable c;
     const double ln2 = std::log(2.0);
-    const auto f = [&](double stops) { return t.curve(std::exp2(stops)); };
-    max_nodes = std::max(max_nodes, 3);
-    if (!g || !(g->hi > g->lo) || !std::isfinite(g->lo) || !std::isfinite(g->hi) || g->intervals < 1) {
-        c.lo_stops = -24;
-        c.hi_stops = 24;
-        c.per_interval = 1;
-        c.values.resize(size_t(max_nodes));
-        for (int k = 0; k < max_nodes; ++k)
-            c.values[size_t(k)] = f(c.lo_stops + (c.hi_stops - c.lo_stops) * k / (max_nodes - 1));
-        return c;
-    }
-    // Step 1: the extension below the grid, whole intervals, until f falls under the floor
-    const double d = (g->hi - g->lo) / g->intervals / ln2;  // an interval, stops
-    const double hi = g->hi / ln2, lo = g->lo / ln2;
-    int ext = 0;
-    while (ext < 2 * g->intervals && f(lo - ext * d) > kCurveTableFloor)
-        ++ext;
-    // Step 2: as many steps per interval as the nodes allow (at least one)
-    const int intervals = g->intervals + ext;
-    c.per_interval = std::max(1, (max_nodes - 1) / intervals);
-    const int n = intervals * c.per_interval + 1;
-    c.lo_stops = lo - ext * d;
-    c.hi_stops = hi;
+    c.lo_stops = g->lo / ln2;
+    c.hi_stops = g->hi / ln2;
+    c.intervals = g->intervals;
+    // As many steps per interval as the nodes allow (at least one), one interval more below lo
+    c.per_interval = std::max(1, (max_nodes - 1) / (g->intervals + 1));
+    const int m = c.per_interval, n = (g->intervals + 1) * m + 1;
     c.values.resize(size_t(n));
     for (int k = 0; k < n; ++k)
-        c.values[size_t(k)] = f(c.lo_stops + (c.hi_stops - c.lo_stops) * k / (n - 1));
+        c.values[size_t(k)] = k <= m ? t.curve(std::exp2(c.lo_stops) * k / m)
+                                     : t.curve(std::exp2(c.lo_stops + (c.hi_stops - c.lo_stops) * (k - m) / (n - 1 - m)));
     return c;
 }
 

@@ -57,7 +57,7 @@ def main():
     worst, compared = 0.0, 0
     with open(os.path.join(work, "meta.txt")) as meta:
         rows = [line.rstrip("\n").split("\t") for line in meta if line.strip()]
-    for inp, w, h, look, exposure, outname in rows:
+    for inp, w, h, look, exposure, outname, grades in rows:
         src = array.array("f")
         with open(os.path.join(work, inp), "rb") as f:
             src.frombytes(f.read())
@@ -65,7 +65,16 @@ def main():
         with open(os.path.join(work, outname), "rb") as f:
             ref.frombytes(f.read())
         lt = OCIO.LookTransform(src="Linear Rec.709", dst="sRGB Display", looks=look)
-        cpu = cfg.getProcessor(lt).getDefaultCPUProcessor()
+        if grades == "-":
+            cpu = cfg.getProcessor(lt).getDefaultCPUProcessor()
+        else:  # a look with a curve: the one 2.1's plugin set, through OTM_GRADES
+            os.environ["OTM_GRADES"] = os.path.join(work, grades)
+            try:
+                graded = OCIO.Config.CreateFromFile(config)  # the environment is read at load
+            finally:
+                del os.environ["OTM_GRADES"]
+            graded.setProcessorCacheFlags(OCIO.PROCESSOR_CACHE_OFF)
+            cpu = graded.getProcessor(lt).getDefaultCPUProcessor()
         if cpu.hasDynamicProperty(OCIO.DYNAMIC_PROPERTY_GRADING_PRIMARY):
             dp = cpu.getDynamicProperty(OCIO.DYNAMIC_PROPERTY_GRADING_PRIMARY)
             v = dp.getGradingPrimary()
