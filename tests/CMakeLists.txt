@@ -20,6 +20,7 @@ otm_test(test_shots io)
 otm_test(test_config config)
 otm_test(test_hosts config)
 otm_test(test_merge config)
+otm_test(test_curve_look config)
 
 # The config in OCIO 2.6 (PyPI wheel in build/venv, made by scripts/setup.sh --venv)
 add_test(NAME config.ocio26_parity

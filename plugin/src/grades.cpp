@@ -29,6 +29,24 @@ bool has_curve_grade(const LookDef& look)
                        [](const PackStep& s) { return s.kind == PackStep::Kind::DynamicCurve; });
 }
 
+temporal::Target look_target(const LookDef& look, const plugin::Adaptation& a)
+{
+    temporal::Target t;
+    t.exposure = a.measured ? a.exposure : temporal::kNaN;
+    if (a.measured && has_curve_grade(look))
+        t.values = look.op().adaptive_values(a.setup);
+    return t;
+}
+
+ToneSetup look_setup(const LookDef& look, const temporal::Target& planned)
+{
+    ToneSetup t = look.op().resolve(look.params, reference_stats(), reference_calibration());
+    look.op().set_adaptive_values(t, planned.values);
+    if (std::isfinite(planned.exposure))
+        t.scale = std::exp2(planned.exposure);
+    return t;
+}
+
 OCIO::GroupTransformRcPtr curve_grade_transform(const LookDef& look, const ToneSetup& t, int max_nodes,
                                                 const std::string& description, const LookGrade* m,
                                                 const std::string& source)

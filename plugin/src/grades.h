@@ -21,6 +21,7 @@
 #pragma once
 
 #include "core/image.h"
+#include "engine/temporal.h"
 #include "operators/operator.h"
 #include "plugin.h"
 
@@ -69,6 +70,15 @@ constexpr int kPluginCurveNodes = 4097;
 OCIO::GroupTransformRcPtr curve_grade_transform(const LookDef& look, const ToneSetup& t, int max_nodes,
                                                 const std::string& description, const LookGrade* measured = nullptr,
                                                 const std::string& source = "");
+
+// A look's measurement as the temporal model smooths it across a shot (the frame-stats files'
+// and the plan's `looks`): scale_stops (NaN where nothing was measured) and, for a look with a
+// curve, its operator's adaptive values (the curve's nodes)
+temporal::Target look_target(const LookDef& look, const plugin::Adaptation& a);
+// The look's setup at planned values: the neutral setup (reference_stats()) with the target's
+// adaptive values and scale set (temporal::apply_target's counterpart for a look), for the curve
+// grade a plan writes per frame
+ToneSetup look_setup(const LookDef& look, const temporal::Target& planned);
 
 // Measures `img` (any primaries; converted to the config's Linear Rec.709 first, as
 // `apply --engine ocio` does) for every adaptive ocio-tonemap look of `config`, in config order.

@@ -21,7 +21,7 @@ double frame_dt(const Shot& shot, size_t i, double fps)
 struct PlanFrames {
     nlohmann::json op;  // {"operator", "params"} it was planned for
     std::map<int, temporal::Target> planned;
-    std::map<int, std::map<std::string, double>> looks;
+    std::map<int, std::map<std::string, temporal::Target>> looks;
 };
 
 PlanFrames read_plan(const std::string& path)
@@ -48,10 +48,9 @@ PlanFrames read_plan(const std::string& path)
         auto& looks = p.looks[f];
         if (e.contains("looks") && e["looks"].is_object())
             for (const auto& [name, v] : e["looks"].items()) {
-                const std::string key = std::string("looks: ") + name + ": " + temporal::kScaleStopsKey;
                 if (!v.is_object() || !v.contains(temporal::kScaleStopsKey))
                     throw Error(what + ": looks: " + name + ": expected an object with " + temporal::kScaleStopsKey);
-                looks[name] = adaptive_number(v[temporal::kScaleStopsKey], key, what);
+                looks[name] = target_from_json(v, what + ": looks: " + name);
             }
     }
     return p;
@@ -117,11 +116,8 @@ void apply_shot_ocio(const Args& a, const Options& o, const Shot& shot, std::vec
     std::vector<temporal::Target> planned;
     std::optional<temporal::Adapter> causal;
     std::string how = "per frame";
-    auto frame_target = [&](const plugin::Adaptation& ad) {
-        temporal::Target t;
-        t.exposure = ad.measured ? ad.exposure : temporal::kNaN;  // nothing measured: no target
-        return t;
-    };
+    // nothing measured: no target; a look with a curve: its nodes too
+    auto frame_target = [&](const plugin::Adaptation& ad) { return look_target(look, ad); };
     // An error of one frame's measurement names the frame's file
     auto in_frame = [&](size_t i, const std::function<void()>& f) {
         try {
@@ -145,12 +141,13 @@ void apply_shot_ocio(const Args& a, const Options& o, const Shot& shot, std::vec
         std::map<int, temporal::Target> mine;
         std::set<std::string> names;
         for (const auto& [f, looks] : p.looks)
-            for (const auto& [name, stops] : looks) {
+            for (const auto& [name, target] : looks) {
                 names.insert(name);
                 if (name == look.name) {
-                    plugin::check_dynamic_stops(stops, "--plan: " + *plan_path + ": frame " + std::to_string(f) + ": looks: "
-                                                           + name + ": " + temporal::kScaleStopsKey);
-                    mine[f].exposure = stops;
+                    if (std::isfinite(target.exposure))
+                        plugin::check_dynamic_stops(target.exposure, "--plan: " + *plan_path + ": frame " + std::to_string(f)
+                                                                         + ": looks: " + name + ": " + temporal::kScaleStopsKey);
+                    mine[f] = target;
                 }
             }
         if (mine.empty()) {
@@ -188,11 +185,20 @@ void apply_shot_ocio(const Args& a, const Options& o, const Shot& shot, std::vec
         in_frame(i, [&] { ad = lp.adapt(img, o.params.nits_per_unit); });  // the frame's own, as a single apply
         if (lp.is_adaptive()) {
             double stops = lp.exposure();
+            std::optional<temporal::Target> adapted;
             if (causal) {
                 const double dt = frame_dt(shot, i, causal->options().fps);
-                stops = causal->update(frame_target(ad), dt, listed_cuts.count(i)).exposure;
+                adapted = causal->update(frame_target(ad), dt, listed_cuts.count(i));
             } else if (!planned.empty()) {
-                stops = planned[i].exposure;
+                adapted = planned[i];
+            }
+            if (adapted) {
+                stops = adapted->exposure;
+                // A look with a curve: the adapted curve on the frame's own setup
+                if (lp.has_curve() && !adapted->values.empty() && ad.measured) {
+                    look.op().set_adaptive_values(ad.setup, adapted->values);
+                    lp.set_curve(ad.setup);
+                }
             }
             if (!std::isfinite(stops))  // nothing measured yet: the grade alone
                 stops = lp.grade_exposure();

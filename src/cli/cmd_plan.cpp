@@ -23,7 +23,8 @@ int cmd_plan(int argc, char** argv)
     const temporal::Options t = parse_temporal(a, shot_fps(a, "", shot.recorded_fps));
     const ShotPlan plan = plan_shot(shot, t, cut_indices(a, frames));
     const nlohmann::ordered_json j = plan_json(shot, plan);
-    // --write-grades DIR: DIR/<frame>/<look>_grade.clf, for OTM_GRADES=DIR/<frame> in stock hosts
+    // --write-grades DIR: DIR/<frame>/<look>_grade.clf (and <look>_curve.clf), for
+    // OTM_GRADES=DIR/<frame> in stock hosts
     if (auto gdir = a.str("--write-grades")) {
         const LoadedConfig cfg = load_config(a);
         // Step 1: every look the statistics name, recognised in the config before any folder is made
@@ -55,6 +56,17 @@ int cmd_plan(int argc, char** argv)
                                          + " temporal adaptation by ocio-tonemap plan. Read through $" + kGradesVar + ".";
                 tx.add((fs::path(fdir) / grade_file(look)).string(), inputs, false, "--write-grades")
                     .write(grade_clf_text(grade_transform(look, e, desc)));
+                // A look with a curve: the frame's planned curve, node by node under the same model
+                if (has_curve_grade(look)) {
+                    if (p[i].value.values.empty())
+                        throw Error(dir + ": frame " + std::to_string(frames[i]) + ": the statistics of look '" + name
+                                    + "' carry no curve (made by an older version?); run analyze --stats-dir again");
+                    const std::string cdesc = "Curve of look '" + name + "' for frame " + std::to_string(frames[i])
+                                              + ", " + temporal::mode_name(t.mode)
+                                              + " temporal adaptation by ocio-tonemap plan. Read through $" + kGradesVar + ".";
+                    tx.add((fs::path(fdir) / curve_grade_file(look)).string(), inputs, false, "--write-grades")
+                        .write(grade_clf_text(curve_grade_transform(look, look_setup(look, p[i].value), kCurveGradeNodes, cdesc)));
+                }
             }
         }
     }

@@ -138,9 +138,12 @@ int analyze_shot(const Args& a, const FramePattern& pattern)
         const ToneResult m = measure_frame(img, o.params);
         nlohmann::ordered_json looks = nlohmann::ordered_json::object();
         if (config)
-            for (const LookGrade& g : measure_grades(config, img, o.params.nits_per_unit))
-                looks[g.look.name] = { { temporal::kScaleStopsKey, json_number(g.adaptation.exposure) },
-                                       { "viewer_exposure_stops", json_number(g.viewer_exposure()) } };
+            for (const LookGrade& g : measure_grades(config, img, o.params.nits_per_unit)) {
+                // scale_stops, and for a look with a curve its operator's adaptive values (the curve)
+                nlohmann::ordered_json e = target_json(look_target(g.look, g.adaptation));
+                e["viewer_exposure_stops"] = json_number(g.viewer_exposure());
+                looks[g.look.name] = e;
+            }
         const nlohmann::ordered_json j = frame_stats_json(f, file, file_fps(file), o.params, m, looks);
         if (dir) {
             const std::string path = frame_stats_file(*dir, f);

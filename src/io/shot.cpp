@@ -170,9 +170,12 @@ ShotPlan plan_shot(const StatsFolder& s, const temporal::Options& t, const std::
             for (auto it = s.stats[i]["looks"].begin(); it != s.stats[i]["looks"].end(); ++it) {
                 auto& v = looks[it.key()];
                 v.resize(s.stats.size());
-                if (it.value().is_object() && it.value().contains(temporal::kScaleStopsKey))
-                    v[i].exposure = adaptive_number(it.value()[temporal::kScaleStopsKey],
-                                                    "looks: " + it.key() + ": " + temporal::kScaleStopsKey, s.files[i]);
+                // scale_stops and a curve look's adaptive values (the viewer exposure is not planned)
+                if (it.value().is_object() && it.value().contains(temporal::kScaleStopsKey)) {
+                    nlohmann::json e = it.value();
+                    e.erase("viewer_exposure_stops");
+                    v[i] = target_from_json(e, s.files[i] + ": looks: " + it.key());
+                }
             }
     for (size_t i = 0; i < p.planned.size(); ++i)
         if (p.planned[i].cut)
@@ -201,7 +204,7 @@ nlohmann::ordered_json plan_json(const StatsFolder& s, const ShotPlan& p)
         e["target"] = target_json(s.targets[i]);
         nlohmann::ordered_json lj = nlohmann::ordered_json::object();
         for (const auto& [name, lp] : p.looks)
-            lj[name] = { { temporal::kScaleStopsKey, json_number(lp[i].value.exposure) } };
+            lj[name] = target_json(lp[i].value);
         e["looks"] = lj;
         fr.push_back(e);
     }

@@ -39,7 +39,8 @@ std::string frame_stats_file(const std::string& dir, int frame);
 // One frame's measurement as a stats folder records it (format "ocio-tonemap-frame-stats",
 // kShotFileVersion): frame, file, fps (null where the file has none), the operator and its
 // parameters, the operator's targets (temporal::target_of), each adaptive look's measurement
-// (`looks`: by look name, {"scale_stops", "viewer_exposure_stops"}, which the OCIO side measures)
+// (`looks`: by look name, {"scale_stops", "viewer_exposure_stops"} and a curve look's adaptive
+// values, which the OCIO side measures)
 // and the statistics.
 nlohmann::ordered_json frame_stats_json(int frame, const std::string& file, std::optional<double> fps,
                                         const Params& p, const ToneResult& m, const nlohmann::ordered_json& looks);
@@ -72,7 +73,7 @@ struct ShotPlan {
 // `cuts`: the frame indices of the user's cuts (--cuts), besides those the model finds
 ShotPlan plan_shot(const StatsFolder& s, const temporal::Options& t, const std::vector<size_t>& cuts);
 // The plan file: format "ocio-tonemap-plan", kShotFileVersion (docs/shots.md); each frame's
-// `looks` are {"scale_stops"} by look name
+// `looks` are targets by look name: {"scale_stops"}, and a curve look's adaptive values
 nlohmann::ordered_json plan_json(const StatsFolder& s, const ShotPlan& p);
 
 }  // namespace otm
