@@ -117,3 +117,36 @@ TEST(GpuLook, WhyOurLooksDoNotUseTheExposureProperty)
         EXPECT_NE(std::string(e.what()).find("already"), std::string::npos) << e.what();
     }
 }
+
+// A look with a per-image curve on the GPU: after the plugin sets an image's curve (a new
+// processor: OCIO has no dynamic LUT), the GPU shader of that processor matches its CPU, and its
+// exposure stays dynamic without a new shader
+TEST(GpuLook, PerImageCurveMatchesCpu)
+{
+    auto cfg = OCIO::Config::CreateFromFile(config_path().c_str());
+    size_t checked = 0;
+    for (const LookDef& l : all_looks()) {
+        plugin::LookProcessor lp(cfg, l.name, names::kSceneLinear, names::kSRGBDisplay);
+        if (!lp.has_curve())
+            continue;
+        for (const char* scene : { "sunlit_interior", "night_street" }) {
+            const Image img = make_scene(scene, 96, 64);
+            lp.adapt(img);  // the image's curve, in memory
+            plugin::GpuRenderer gpu(lp.processor(), img.width, img.height);
+            const unsigned prog = gpu.program();
+            for (double extra : { 0.0, 1.5 }) {
+                lp.set_exposure(lp.exposure() + extra);
+                gpu.set_look_exposure(lp.dynamic_value());
+                Image cpu = img, out;
+                lp.apply(cpu, 0, false);
+                gpu.render(img, out);
+                const double d = max_diff(cpu, out);
+                std::printf("[ gpu ] %-24s %-16s %+4.1f stops: max |gpu - cpu| %.2e\n", l.name.c_str(), scene, extra, d);
+                EXPECT_LE(d, kGpuTolerance) << l.name << " " << scene;
+                EXPECT_EQ(gpu.program(), prog);
+                ++checked;
+            }
+        }
+    }
+    EXPECT_GE(checked, 4u);
+}
