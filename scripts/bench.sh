@@ -20,6 +20,7 @@ $B engines $quick --out build/bench/engines.md --csv docs/benchmarks.csv
 $B peers $quick --shared "$shared" --work build/bench --out build/bench/peers.md
 $B bloom $quick --out docs/bloom.md
 $B curves $quick --out docs/curves-bench.md
+$B curve-grades --shared "$shared" --out docs/curve-grades.md
 build/plot-venv/bin/python scripts/plot_bench.py docs/benchmarks.csv docs/pareto.png
 {
   echo "# Speed and accuracy"

@@ -266,12 +266,16 @@ TEST(Shots, ChunkedFarmRunIsBitIdenticalToTheSingleRun)
         EXPECT_NEAR(attr(d + "/farm." + n + ".exr", "ocio-tonemap:scale_stops"),
                     e["planned"]["scale_stops"].get<double>(), kAttrTol);
     }
-    // One grade folder per frame: each grade is a look's planned exposure
+    // One grade folder per frame: each grade is a look's planned exposure (a curve look's curve
+    // beside its grade: tests/test_curve_look.cpp)
     for (int i : { 0, 8, 11 }) {
         const auto& looks = plan["frames"][size_t(i)]["looks"];
         ASSERT_FALSE(looks.empty());
         int n = 0;
         for (const auto& e : fs::directory_iterator(d + "/grades/" + std::to_string(1001 + i))) {
+            const std::string file = e.path().filename().string();
+            if (file.size() > 10 && file.substr(file.size() - 10) == "_curve.clf")
+                continue;
             const double x = read_grade_exposure(e.path().string());
             bool found = false;
             for (const auto& v : looks)

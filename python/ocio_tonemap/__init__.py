@@ -31,7 +31,7 @@ Error = _core.Error
 
 ExposureAdapter = _core.ExposureAdapter  # a live host's temporal adaptation: update(stops, dt, cut), update_target(target, dt, cut)
 
-__all__ = ["tonemap", "measure", "read_calibration", "tmqi", "set_exposure", "look_processor", "tagged_looks", "bundled_config", "ExposureAdapter", "Error",
+__all__ = ["tonemap", "measure", "read_calibration", "tmqi", "set_exposure", "look_processor", "write_grades", "tagged_looks", "bundled_config", "ExposureAdapter", "Error",
            "__version__"]
 
 
@@ -78,6 +78,26 @@ def measure(rgb, look: str, config: str | os.PathLike | None = None, nits_per_un
     if not os.path.isfile(path):
         raise Error(f"config: {path}: no such config file")
     return _core.measure(rgb, look, path, nits_per_unit, int(threads), source_colorspace or "")
+
+
+def write_grades(rgb, directory: str | os.PathLike, config: str | os.PathLike | None = None,
+                 nits_per_unit: float | None = None, threads: int = 0, source_colorspace: str | None = None,
+                 source: str = "array") -> list:
+    """Writes the image's grade files for every adaptive look of the config, as
+    ``ocio-tonemap analyze IN --write-grades DIR`` does: ``<look id>_grade.clf`` (the scale) and,
+    for a look whose curve is the image's own (Histogram adjustment), ``<look id>_curve.clf``.
+
+    Point OCIO's context variable OTM_GRADES at ``directory`` (:func:`look_processor`'s
+    ``grades``, the environment, or a host's context) and the config's looks show this image
+    as the plugin would. rgb, config, nits_per_unit, threads and source_colorspace as
+    :func:`measure`; ``source`` names the image in the files' metadata. The folder is created;
+    the files are written all or none. Returns their paths.
+    """
+    path = os.fspath(config) if config is not None else bundled_config()
+    if not os.path.isfile(path):
+        raise Error(f"config: {path}: no such config file")
+    return _core.write_grades(rgb, os.fspath(directory), path, nits_per_unit, int(threads),
+                              source_colorspace or "", str(source))
 
 
 def read_calibration(path: str | os.PathLike) -> dict:
@@ -192,11 +212,15 @@ def set_exposure(processor, stops: float) -> None:
 
 
 def look_processor(config, look: str, src: str = "Linear Rec.709", dst: str = "Display Linear",
-                   optimization=None):
+                   optimization=None, grades: str | os.PathLike | None = None):
     """A PyOpenColorIO CPUProcessor src -> look -> dst of its own (processor cache off).
 
     config: a PyOpenColorIO Config. It is copied with the processor cache off, so the processor
     (and its dynamic exposure) is never shared with another image's (see :func:`set_exposure`).
+    grades: a folder of :func:`write_grades` (or ``analyze --write-grades``), set as the
+    context variable OTM_GRADES of this processor only: the look's scale and, for Histogram
+    adjustment, its curve come from there. Default: the config's (the neutral grades unless
+    OTM_GRADES is set in the environment).
     """
     import copy
 
@@ -205,7 +229,12 @@ def look_processor(config, look: str, src: str = "Linear Rec.709", dst: str = "D
     own = copy.deepcopy(config)  # PyOpenColorIO's Config.__deepcopy__: createEditableCopy()
     own.setProcessorCacheFlags(OCIO.ProcessorCacheFlags.PROCESSOR_CACHE_OFF)
     lt = OCIO.LookTransform(src=src, dst=dst, looks=look)
-    proc = own.getProcessor(lt)
+    if grades is None:
+        proc = own.getProcessor(lt)
+    else:
+        ctx = copy.deepcopy(own.getCurrentContext())
+        ctx["OTM_GRADES"] = os.path.abspath(os.fspath(grades))
+        proc = own.getProcessor(ctx, lt, OCIO.TransformDirection.TRANSFORM_DIR_FORWARD)
     if optimization is None:
         return proc.getDefaultCPUProcessor()
     return proc.getOptimizedCPUProcessor(optimization)

@@ -150,6 +150,32 @@ py::dict measure(py::array rgb, const std::string& look, const std::string& conf
     return to_python(otm::look_measurement_json(def, ad, grade)).cast<py::dict>();
 }
 
+// analyze --write-grades for an array: every adaptive look's grade (and a curve look's curve)
+std::vector<std::string> write_grades_py(py::array rgb, const std::string& dir, const std::string& config_path,
+                                         std::optional<double> nits_per_unit, int threads,
+                                         const std::string& source_colorspace, const std::string& source)
+{
+    const ArrayView view = array_view(rgb, "rgb", false);
+    if (nits_per_unit && !(std::isfinite(*nits_per_unit) && *nits_per_unit > 0))
+        throw py::value_error("nits_per_unit: " + otm::fmt_num(*nits_per_unit) + " is out of range; expected > 0");
+    if (threads < 0)
+        throw py::value_error("threads: " + std::to_string(threads) + " is out of range; expected >= 0 (0: all cores)");
+    py::gil_scoped_release nogil;
+    const OCIO::ConstConfigRcPtr config = otm::load_config_file(config_path, "config");
+    otm::Image img = image_from_view(view);
+    // The looks work in Linear Rec.709: an image in another colour space of the config is converted
+    if (!source_colorspace.empty() && source_colorspace != otm::names::kSceneLinear) {
+        if (!config->getColorSpace(source_colorspace.c_str()))
+            throw otm::Error("source_colorspace: '" + source_colorspace + "' is not a colour space of the config");
+        OCIO::PackedImageDesc desc(img.rgba.data(), img.width, img.height, 4);
+        config->getProcessor(source_colorspace.c_str(), otm::names::kSceneLinear)->getDefaultCPUProcessor()->apply(desc);
+    }
+    const std::vector<otm::LookGrade> grades = otm::measure_grades(config, img, nits_per_unit, threads);
+    for (const otm::LookGrade& g : grades)
+        otm::plugin::check_applicable(g.adaptation, g.look.name);
+    return otm::write_grades(dir, grades, source);
+}
+
 py::dict tmqi_py(const py::array& hdr, const py::array& ldr, int threads)
 {
     if (threads < 0)
@@ -300,6 +326,9 @@ PYBIND11_MODULE(_core, m)
           py::arg("threads") = 0, py::arg("source_colorspace") = "",
           "Measures rgb (H x W x 3|4, float16|float32|float64) for the look of the config at path `config`; the GIL is "
           "released while it runs. Returns the dict of `ocio-tonemap analyze --json --look`'s \"look\" object.");
+    m.def("write_grades", &write_grades_py, py::arg("rgb"), py::arg("directory"), py::arg("config"),
+          py::arg("nits_per_unit") = py::none(), py::arg("threads") = 0, py::arg("source_colorspace") = "",
+          py::arg("source") = "array");
     m.def("read_calibration", [](const std::string& path) {
         otm::FileCalibration c;
         try {

@@ -29,5 +29,7 @@ int bench_local(const std::string& out_md, const std::string& work, bool quick);
 // Every global operator's statistics + curve + apply on a 4K frame in process, against reinhard
 // and memcpy, side by side in one run (docs/curves-bench.md).
 int bench_curves(const std::string& out_md, bool quick);
+// A per-image curve's grade file, its size against its error (docs/curve-grades.md)
+int bench_curve_grades(const std::string& shared, const std::string& out_md);
 
 }  // namespace otm

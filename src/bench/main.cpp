@@ -22,6 +22,7 @@ commands:
   peers [--shared DIR] [--work DIR] [--out F]  pfstmo_reinhard02, oiiotool --ociolook and ours on the same files
   local [--work DIR] [--out F] [--quick]       local adaptation's extra time at 4K, ours and pfstmo's (docs/local.md)
   curves [--out F] [--quick]                   every global operator at 4K in process, against reinhard and memcpy
+  curve-grades [--shared DIR] [--out F]        a per-image curve's grade file: its size against its error
 )";
 
 int run(int argc, char** argv)
@@ -40,6 +41,8 @@ int run(int argc, char** argv)
     }
     if (cmd == "local")
         return bench_local(a.str("--out").value_or(""), a.str("--work").value_or("build/bench"), a.flag("--quick"));
+    if (cmd == "curve-grades")
+        return bench_curve_grades(a.str("--shared").value_or(""), a.str("--out").value_or(""));
     if (cmd == "curves")
         return bench_curves(a.str("--out").value_or(""), a.flag("--quick"));
     if (cmd == "bloom")

@@ -103,7 +103,9 @@ int cmd_analyze(int argc, char** argv)
                                    { temporal::kScaleStopsKey, json_number(g.adaptation.exposure) },
                                    { "scale", json_number(g.adaptation.setup.scale) },
                                    { "neutral_scale_stops", json_number(g.default_exposure) },
-                                   { "grade_file", grade_file(g.look) } };
+                                   { "grade_file", grade_file(g.look) },
+                                   { "curve_file", has_curve_grade(g.look) ? nlohmann::ordered_json(curve_grade_file(g.look))
+                                                                           : nlohmann::ordered_json() } };
         j["looks"] = looks;
         nlohmann::ordered_json cj = nlohmann::ordered_json::object();
         for (const ToneSetup& t : curves)
@@ -155,8 +157,11 @@ int cmd_analyze(int argc, char** argv)
     std::printf("adaptive looks in OCIO hosts (viewer exposure with the neutral grades, or OTM_GRADES=DIR of "
                 "analyze --write-grades DIR):\n");
     for (const LookGrade& g : grades)
-        std::printf("  %-30s viewer exposure %+.4f stops  (scale %g, scale_stops %+.4f)\n", g.look.name.c_str(),
-                    g.viewer_exposure(), g.adaptation.setup.scale, g.adaptation.exposure);
+        std::printf("  %-30s viewer exposure %+.4f stops  (scale %g, scale_stops %+.4f)%s\n", g.look.name.c_str(),
+                    g.viewer_exposure(), g.adaptation.setup.scale, g.adaptation.exposure,
+                    has_curve_grade(g.look) ? "; its curve is the image's own: only through the grade files or the "
+                                              "plugin (an exposure alone keeps the neutral curve)"
+                                            : "");
     if (!curves.empty())
         std::printf("image-adaptive curves (apply --operator NAME, at its defaults):\n");
     for (const ToneSetup& t : curves)

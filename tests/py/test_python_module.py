@@ -12,6 +12,8 @@ usage (tests/py/python_module.sh): test_python_module.py SOURCE_DIR CLI WORKDIR
 - set_exposure() on a PyOpenColorIO 2.6 processor of ocio/config.ocio, then applyRGB (clipped
   to [0, 1] as a display does), equals `ocio-tonemap apply --engine ocio --display linear`
   (OCIO 2.1) within 1e-5, for every look.
+- write_grades() writes analyze --write-grades' files; look_processor(grades=) through them equals
+  `apply --engine ocio` for Histogram adjustment, whose curve is the image's own.
 - the processor cache: two look_processor()s keep their own values; set_exposure raises on a
   processor without the property (gamma look; OPTIMIZATION_DRAFT where it strips it).
 - errors: one line naming the look / the dtype / the shape; the GIL is released while measuring.
@@ -212,6 +214,34 @@ def main():
             # the CLI's --gamut clip (the default) is what every OCIO display does: clip to [0, 1]
             err = float(np.max(np.abs(np.clip(out, 0, 1) - read_image(cli_out))))
             check(err <= 1e-5, f"{name} / {look}: applyRGB (OCIO 2.6) vs CLI apply --engine ocio: {err:.3g} (1e-5)")
+
+    # write_grades + look_processor(grades=) in OCIO 2.6 against the CLI's plugin (OCIO 2.1), for
+    # the look whose curve is the image's own: the files as analyze --write-grades writes them
+    look = "Histogram adjustment"
+    for name in [n for n in imgs if n != "policy"]:
+        rgb, path = imgs[name], os.path.join(WORK, name + ".pfm")
+        gdir = os.path.join(WORK, name + "_grades")
+        written = ocio_tonemap.write_grades(rgb, gdir, config=CONFIG, source=name)
+        cli_dir = os.path.join(WORK, name + "_cli_grades")
+        subprocess.run([CLI, "analyze", path, "--write-grades", cli_dir, "--config", CONFIG], check=True,
+                       capture_output=True)
+        names = sorted(os.path.basename(f) for f in written)
+        check(names == sorted(os.listdir(cli_dir)) and "histogram_adjustment_curve.clf" in names,
+              f"{name}: write_grades writes analyze --write-grades' files ({len(names)})")
+        cpu = ocio_tonemap.look_processor(config, look, "Linear Rec.709", "Display Linear", grades=gdir)
+        out = np.ascontiguousarray(rgb).copy()
+        cpu.applyRGB(out)
+        cli_out = os.path.join(WORK, f"{name}_hist_cli.exr")
+        subprocess.run([CLI, "apply", path, "-o", cli_out, "--engine", "ocio", "--look", look, "--config", CONFIG,
+                        "--display", "linear", "--depth", "float"], check=True, capture_output=True)
+        err = float(np.max(np.abs(np.clip(out, 0, 1) - read_image(cli_out))))
+        neutral = ocio_tonemap.look_processor(config, look, "Linear Rec.709", "Display Linear")
+        plain = np.ascontiguousarray(rgb).copy()
+        neutral.applyRGB(plain)
+        moved = float(np.max(np.abs(np.clip(plain, 0, 1) - read_image(cli_out))))
+        # the file's 1112-entry curve against the plugin's 4097: 5e-5 (docs/histogram.md)
+        check(err <= 5e-5 and moved > 1e-2, f"{name} / {look}: look_processor(grades=) (OCIO 2.6) vs CLI apply "
+              f"--engine ocio: {err:.3g} (5e-5); the neutral grades differ by {moved:.3g}")
 
     # the processor cache: look_processor()s are independent; the cached getProcessor() is not
     look = "Photographic key 0.18"
