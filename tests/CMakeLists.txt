@@ -56,7 +56,9 @@ otm_test(test_plugin plugin)
 add_executable(test_host test_host.cpp)
 target_link_libraries(test_host PRIVATE ocio_tonemap::ocio_tonemap Imath::Imath OpenImageIO::OpenImageIO GTest::gtest
   GTest::gtest_main)
-target_compile_definitions(test_host PRIVATE OTM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" OTM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+target_compile_definitions(test_host PRIVATE OTM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" OTM_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  OTM_CLI="$<TARGET_FILE:ocio-tonemap>")
+add_dependencies(test_host ocio-tonemap)
 gtest_discover_tests(test_host PROPERTIES LABELS plugin DISCOVERY_TIMEOUT 60)
 add_executable(test_host_temporal test_host_temporal.cpp)
 target_link_libraries(test_host_temporal PRIVATE ocio_tonemap::ocio_tonemap GTest::gtest GTest::gtest_main)

@@ -444,3 +444,65 @@ TEST(Host, SourceColourSpaceIsConvertedWithTheConfig)
         EXPECT_STREQ(e.what(), "source_colorspace: 'Nope' is not a colour space of the config");
     }
 }
+
+// A look whose curve is the image's own, with no files: config_with_image_curve() gives a config
+// whose look reads the image's curve from memory; with look_exposure() set on its processor it
+// equals the exact engine (`apply --operator ward97`, double) within the config's 3e-5
+TEST(Host, ImageCurveWithoutFilesEqualsTheExactEngine)
+{
+    const auto cfg = config();
+    const std::string look = "Histogram adjustment";
+    EXPECT_TRUE(otm::look_has_curve(cfg, look));
+    EXPECT_FALSE(otm::look_has_curve(cfg, kPhoto));
+    long w = 0, h = 0;
+    const std::vector<float> rgb = scene(w, h);
+    const std::string dir = std::string(OTM_BINARY_DIR) + "/test-tmp/host_curve";
+    std::filesystem::create_directories(dir);
+    const std::string in = dir + "/in.exr", exact = dir + "/exact.exr";
+    {
+        auto out = OIIO::ImageOutput::create(in);
+        ASSERT_TRUE(out && out->open(in, OIIO::ImageSpec(int(w), int(h), 3, OIIO::TypeDesc::FLOAT)));
+        ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, rgb.data()));
+        out->close();
+    }
+    const std::string cmd = std::string("env -u OTM_GRADES -u OCIO ") + OTM_CLI + " apply '" + in + "' -o '" + exact
+                            + "' --operator ward97 --display linear --depth float 2>/dev/null";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    std::vector<float> want(rgb.size());
+    {
+        auto inp = OIIO::ImageInput::open(exact);
+        ASSERT_TRUE(inp);
+        ASSERT_TRUE(inp->read_image(0, 0, 0, 3, OIIO::TypeDesc::FLOAT, want.data()));
+    }
+    std::vector<float> px = rgb;
+    OCIO::PackedImageDesc image(px.data(), w, h, 3);
+    const double stops = otm::look_exposure(cfg, look, image);
+    auto own = otm::config_with_image_curve(cfg, look, image);
+    auto cpu = look_processor(own, look)->getDefaultCPUProcessor();
+    otm::set_look_exposure(cpu, stops);
+    cpu->apply(image);
+    // The same exposure with the config's own (neutral) curve: the paper's linear scale
+    std::vector<float> neutral = rgb;
+    OCIO::PackedImageDesc nimage(neutral.data(), w, h, 3);
+    auto plain = look_processor(cfg, look)->getDefaultCPUProcessor();
+    otm::set_look_exposure(plain, stops);
+    plain->apply(nimage);
+    double worst = 0, moved = 0;
+    for (size_t i = 0; i < px.size(); ++i) {
+        worst = std::max(worst, std::fabs(std::clamp(double(px[i]), 0.0, 1.0) - want[i]));
+        moved = std::max(moved, std::fabs(std::clamp(double(neutral[i]), 0.0, 1.0) - want[i]));
+    }
+    EXPECT_LE(worst, 3e-5);
+    EXPECT_GT(moved, 1e-2);
+    // The GPU shader of the same processor keeps the dynamic exposure
+    auto shader = OCIO::GpuShaderDesc::CreateShaderDesc();
+    look_processor(own, look)->getDefaultGPUProcessor()->extractGpuShaderInfo(shader);
+    EXPECT_NO_THROW(otm::set_look_exposure(shader, stops));
+    // Errors: one line naming the look
+    try {
+        otm::config_with_image_curve(cfg, "Nope", image);
+        ADD_FAILURE() << "no throw";
+    } catch (const std::runtime_error& e) {
+        EXPECT_EQ(std::string(e.what()).rfind("--look: unknown look 'Nope'; expected one of ", 0), 0u) << e.what();
+    }
+}

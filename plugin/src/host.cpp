@@ -140,6 +140,45 @@ LookMeasurement measure_look(const OCIO::ConstConfigRcPtr& config, const std::st
     }
 }
 
+bool look_has_curve(const OCIO::ConstConfigRcPtr& config, const std::string& look)
+{
+    try {
+        if (!config)
+            throw Error("config: null OCIO config");
+        return has_curve_grade(recognise_look(config, look));
+    } catch (...) {
+        rethrow_one_line("look '" + look + "': ");
+    }
+}
+
+OCIO::ConfigRcPtr config_with_image_curve(const OCIO::ConstConfigRcPtr& config, const std::string& look,
+                                          const OCIO::ImageDesc& image, const MeasureOptions& options)
+{
+    try {
+        if (!config)
+            throw Error("config: null OCIO config");
+        const LookDef def = recognise_look(config, look);
+        if (options.nits_per_unit && !(std::isfinite(*options.nits_per_unit) && *options.nits_per_unit > 0))
+            throw Error("nits_per_unit: " + fmt_num(*options.nits_per_unit) + " is out of range; expected > 0");
+        if (options.threads < 0)
+            throw Error("threads: " + std::to_string(options.threads) + " is out of range; expected >= 0 (0: all cores)");
+        OCIO::ConfigRcPtr own = config->createEditableCopy();
+        own->setDefaultViewTransformName(config->getDefaultViewTransformName());  // OCIO 2.1.2's copy drops it
+        own->setProcessorCacheFlags(OCIO::PROCESSOR_CACHE_OFF);
+        if (!has_curve_grade(def))
+            return own;
+        const plugin::Adaptation ad = plugin::measure_for_host(config, to_image(image), def, options.source_colorspace,
+                                                               options.nits_per_unit, options.threads);
+        if (ad.measured) {
+            plugin::check_applicable(ad, def.name);
+            plugin::replace_curve(own, def, ad.setup, kPluginCurveNodes);
+        }
+        return own;
+    } catch (...) {
+        rethrow_one_line("look '" + look + "': ");
+    }
+}
+
 double look_exposure(const OCIO::ConstConfigRcPtr& config, const std::string& look, const OCIO::ImageDesc& image,
                      const MeasureOptions& options)
 {

@@ -126,18 +126,16 @@ void LookProcessor::build(OCIO::OptimizationFlags flags)
     }
 }
 
-void LookProcessor::set_curve(const ToneSetup& t)
+double replace_curve(const OCIO::ConfigRcPtr& cfg, const LookDef& look_def, const ToneSetup& t, int nodes)
 {
-    if (!curve_)
-        throw Error("--look '" + look_.name + "': the look has no per-image curve");
-    // The look with its curve file replaced by the curve of t, in this processor's config copy
-    const OCIO::ConstLookRcPtr look = cfg_->getLook(look_.name.c_str());
+    // The look with its curve file replaced by the curve of t, in the config
+    const OCIO::ConstLookRcPtr look = cfg->getLook(look_def.name.c_str());
     auto group = look ? OCIO::DynamicPtrCast<const OCIO::GroupTransform>(look->getTransform()) : nullptr;
     if (!group)
-        throw Error("--look '" + look_.name + "': its transform is not a group with a curve file");
+        throw Error("--look '" + look_def.name + "': its transform is not a group with a curve file");
     auto edited = OCIO::GroupTransform::Create();
     bool replaced = false;
-    const std::string file = curve_grade_file(look_);
+    const std::string file = curve_grade_file(look_def);
     const std::string curve_id = transform_id(file.substr(0, file.size() - 4));
     for (int i = 0; i < group->getNumTransforms(); ++i) {
         OCIO::ConstTransformRcPtr child = group->getTransform(i);
@@ -148,21 +146,28 @@ void LookProcessor::set_curve(const ToneSetup& t)
         if ((f && src.size() >= file.size() && src.substr(src.size() - file.size()) == file)
             || (c && std::string(c->getFormatMetadata().getID()) == curve_id)) {
             edited->appendTransform(
-                curve_grade_transform(look_, t, kPluginCurveNodes, "The plugin's curve of look '" + look_.name + "'"));
+                curve_grade_transform(look_def, t, nodes, "The plugin's curve of look '" + look_def.name + "'"));
             replaced = true;
         } else {
             edited->appendTransform(child->createEditableCopy());
         }
     }
     if (!replaced)
-        throw Error("--look '" + look_.name + "': the look reads no " + file
+        throw Error("--look '" + look_def.name + "': the look reads no " + file
                     + " (is the config one ocio-tonemap generated?)");
-    // The curve's top: where +Inf pixels go (apply), when above the half maximum
-    const std::optional<Operator::CurveGrid> grid = look_.op().curve_grid(t);
-    white_L_ = std::max(65504.0, grid ? 2.0 * std::exp(grid->hi) : 0.0);
     auto l = look->createEditableCopy();
     l->setTransform(edited);
-    cfg_->addLook(l);
+    cfg->addLook(l);
+    // The curve's top: where +Inf pixels go, when above the half maximum
+    const std::optional<Operator::CurveGrid> grid = look_def.op().curve_grid(t);
+    return std::max(65504.0, grid ? 2.0 * std::exp(grid->hi) : 0.0);
+}
+
+void LookProcessor::set_curve(const ToneSetup& t)
+{
+    if (!curve_)
+        throw Error("--look '" + look_.name + "': the look has no per-image curve");
+    white_L_ = replace_curve(cfg_, look_, t, kPluginCurveNodes);
     const double value = dynamic_value();
     build(flags_);
     if (dynamic_) {

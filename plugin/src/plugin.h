@@ -81,6 +81,12 @@ Adaptation measure_for_host(const OCIO::ConstConfigRcPtr& config, Image img, con
 // was assumed. The same words from every caller (CLI, C++, Python).
 std::string calibration_line(const LookDef& look, const Calibration& c);
 
+// Replaces, in `cfg`, the curve file of a look with a per-image curve (grades.h
+// curve_grade_file) with the curve of `t` as an in-memory LUT of `nodes` entries (or replaces the
+// curve an earlier call put there). Returns the scaled L the curve maps to display white (at least
+// 65504). Throws otm::Error when the look reads no curve file.
+double replace_curve(const OCIO::ConfigRcPtr& cfg, const LookDef& look, const ToneSetup& t, int nodes);
+
 class LookProcessor {
 public:
     // Builds src -> (look) -> dst. Throws otm::Error if the config lacks the look or spaces, or

@@ -128,6 +128,18 @@ OTM_API bool look_is_adaptive(const OCIO::ConstConfigRcPtr& config, const std::s
 OTM_API void set_look_exposure(const OCIO::ConstCPUProcessorRcPtr& processor, double stops);
 OTM_API void set_look_exposure(const OCIO::GpuShaderDescRcPtr& shader, double stops);
 
+// A look whose curve is the image's own (Histogram adjustment) has, besides its exposure, a
+// curve: look_has_curve() says which looks have one. config_with_image_curve() measures the image
+// and returns a copy of the config (processor cache off) in which that look reads the image's
+// curve from memory, in place of its curve file $OTM_GRADES/<look id>_curve.clf: build the look's
+// processor (CPU or GPU) from the copy, and set look_exposure() on it as for any look. OCIO has
+// no dynamic LUT, so a new image needs a new copy and processor (on the GPU a new LUT texture;
+// the shader text is the same). For an image with nothing to measure, or a look without a curve,
+// the copy reads the look's files as the config does. Errors as look_exposure().
+OTM_API bool look_has_curve(const OCIO::ConstConfigRcPtr& config, const std::string& look);
+OTM_API OCIO::ConfigRcPtr config_with_image_curve(const OCIO::ConstConfigRcPtr& config, const std::string& look,
+                                                  const OCIO::ImageDesc& image, const MeasureOptions& options = {});
+
 // Playing a shot live: an exposure measured per frame flickers (the log-average moves with every
 // spark and every noisy frame). ExposureAdapter smooths the stops look_exposure() gives, frame by
 // frame, in real time: exponentially, with one time constant when the exposure rises (the scene
