@@ -52,10 +52,11 @@ int main(int argc, char** argv)
         const std::string look = argv[2];
         const double stops = otm::look_exposure(config, look, image);
 
-        // A processor of its own: with OCIO's processor cache on, a second getProcessor() for
-        // the same transforms returns the same object, with the dynamic value last set on it
-        OCIO::ConfigRcPtr own = config->createEditableCopy();
-        own->setProcessorCacheFlags(OCIO::PROCESSOR_CACHE_OFF);
+        // A processor of its own: config_with_image_curve() copies the config with OCIO's
+        // processor cache off (with it on, a second getProcessor() for the same transforms returns
+        // the same object, with the dynamic value last set on it), and there a look whose curve
+        // is the image's own (Histogram adjustment) reads that curve from memory
+        OCIO::ConfigRcPtr own = otm::config_with_image_curve(config, look, image);
         OCIO::LookTransformRcPtr transform = OCIO::LookTransform::Create();
         transform->setSrc("Linear Rec.709");
         transform->setDst("Display Linear");

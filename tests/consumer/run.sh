@@ -7,7 +7,7 @@
 #   4. README's "Use it from C++" blocks are this folder's CMakeLists.txt and example.cpp;
 #   5. the example's pixels equal the installed CLI's (apply --engine ocio --display linear, the
 #      config found by the CLI beside itself, no --config, no $OCIO) within 1e-5, for three
-#      looks (three operators) on a synthetic HDR image and a real photograph;
+#      looks (four operators, one with a per-image curve) on a synthetic HDR image and a real photograph;
 #   6. a look that is not ours fails with one line;
 #   7. configuring the consumer prints only CMake's own lines (no warning of a dependency);
 #   8. a consumer that also calls find_package(OpenImageIO) itself, before or after ours, and
@@ -85,7 +85,7 @@ cfg="$prefix/share/ocio-tonemap/ocio/config.ocio"
 sed -i -e 's/^    name: Normalize$/    name: Studio normalize/' -e 's/looks: Normalize}/looks: Studio normalize}/' "$cfg"
 grep -q "name: Studio normalize" "$cfg"
 for in in "${inputs[@]}"; do
-  for look in "Photographic key 0.18" "Ward 1994" "Studio normalize"; do
+  for look in "Photographic key 0.18" "Ward 1994" "Studio normalize" "Histogram adjustment"; do
     b=$(basename "$in" .pfm)_${look// /_}
     "$example" "$cfg" "$look" "$in" "$work/$b.example.pfm"
     "$work/example_pc" "$cfg" "$look" "$in" "$work/$b.pc.pfm" >/dev/null
