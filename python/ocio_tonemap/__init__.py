@@ -35,6 +35,15 @@ __all__ = ["tonemap", "measure", "read_calibration", "tmqi", "set_exposure", "lo
            "__version__"]
 
 
+def _native(a):
+    """A numpy array in the machine's byte order: a big-endian array on a little-endian machine
+    (e.g. read from a FITS or a raw file) is converted, not read as if it were native."""
+    dtype = getattr(a, "dtype", None)
+    if dtype is not None and not dtype.isnative:
+        return a.astype(dtype.newbyteorder("="))
+    return a
+
+
 def bundled_config() -> str:
     """Path of the ocio-tonemap config installed with this package (config.ocio + luts/)."""
     return os.path.join(os.path.dirname(os.path.abspath(__file__)), "ocio", "config.ocio")
@@ -77,7 +86,7 @@ def measure(rgb, look: str, config: str | os.PathLike | None = None, nits_per_un
     path = os.fspath(config) if config is not None else bundled_config()
     if not os.path.isfile(path):
         raise Error(f"config: {path}: no such config file")
-    return _core.measure(rgb, look, path, nits_per_unit, int(threads), source_colorspace or "")
+    return _core.measure(_native(rgb), look, path, nits_per_unit, int(threads), source_colorspace or "")
 
 
 def write_grades(rgb, directory: str | os.PathLike, config: str | os.PathLike | None = None,
@@ -96,7 +105,7 @@ def write_grades(rgb, directory: str | os.PathLike, config: str | os.PathLike | 
     path = os.fspath(config) if config is not None else bundled_config()
     if not os.path.isfile(path):
         raise Error(f"config: {path}: no such config file")
-    return _core.write_grades(rgb, os.fspath(directory), path, nits_per_unit, int(threads),
+    return _core.write_grades(_native(rgb), os.fspath(directory), path, nits_per_unit, int(threads),
                               source_colorspace or "", str(source))
 
 
@@ -143,7 +152,7 @@ def tonemap(rgb, operator: str = "reinhard", display: str = "linear", nits_per_u
         else:
             flags[flag] = value if isinstance(value, str) else repr(float(value)) if isinstance(value, float) else str(value)
     try:
-        return _core.tonemap(rgb, operator, flags, display, nits_per_unit, int(threads))
+        return _core.tonemap(_native(rgb), operator, flags, display, nits_per_unit, int(threads))
     except Error as e:
         # The option's Python name, not its command-line flag
         text = str(e)
@@ -173,7 +182,7 @@ def tmqi(hdr, ldr, threads: int = 0) -> dict:
     Raises ValueError for a shape or size mismatch or an image under 11 x 11, TypeError for
     another dtype.
     """
-    return _core.tmqi(hdr, ldr, int(threads))
+    return _core.tmqi(_native(hdr), _native(ldr), int(threads))
 
 
 def set_exposure(processor, stops: float) -> None:

@@ -75,6 +75,12 @@ ArrayView array_view(const py::array& a, const std::string& name, bool allow_int
                                                    a.shape(), a.shape() + a.ndim())))))
                               + " is not an image; expected (height, width, 3) or (height, width, 4)");
     const py::dtype dt = a.dtype();
+    // The module reads pixels in the machine's byte order (the Python wrapper converts others)
+    const char order = dt.byteorder();
+    const bool little = py::module_::import("sys").attr("byteorder").cast<std::string>() == "little";
+    if ((order == '>' && little) || (order == '<' && !little))
+        throw py::type_error(name + ": dtype " + std::string(py::str(dt)) + " is not in the machine's byte order; "
+                             "expected a native array (numpy: a.astype(a.dtype.newbyteorder('=')))");
     ArrayView v;
     v.kind = dt.kind();
     v.size = int(dt.itemsize());

@@ -215,6 +215,20 @@ def main():
             err = float(np.max(np.abs(np.clip(out, 0, 1) - read_image(cli_out))))
             check(err <= 1e-5, f"{name} / {look}: applyRGB (OCIO 2.6) vs CLI apply --engine ocio: {err:.3g} (1e-5)")
 
+    # a big-endian array gives the numbers of the native array it holds (not its bytes read as native)
+    rgb = imgs["synthetic"]
+    swapped = rgb.astype(rgb.dtype.newbyteorder(">" if sys.byteorder == "little" else "<"))
+    d = same(ocio_tonemap.measure(swapped, look="Photographic key 0.18", config=CONFIG),
+             ocio_tonemap.measure(rgb, look="Photographic key 0.18", config=CONFIG))
+    t1, _ = ocio_tonemap.tonemap(swapped, operator="reinhard")
+    t2, _ = ocio_tonemap.tonemap(rgb, operator="reinhard")
+    check(d is None and np.array_equal(t1, t2), f"non-native byte order: measure and tonemap read the values ({d or 'equal'})")
+    try:
+        ocio_tonemap._core.tonemap(swapped, "reinhard", {}, "linear", None, 0)
+        check(False, "the extension refuses a non-native array given to it directly")
+    except TypeError as e:
+        check("not in the machine's byte order" in str(e), f"the extension refuses a non-native array: {e}")
+
     # write_grades + look_processor(grades=) in OCIO 2.6 against the CLI's plugin (OCIO 2.1), for
     # the look whose curve is the image's own: the files as analyze --write-grades writes them
     look = "Histogram adjustment"
