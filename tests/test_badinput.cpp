@@ -390,6 +390,13 @@ TEST_F(BadInput, ShotFilesAreCheckedLikeImages)
     // A grade folder whose Normalize grade is a FIFO
     fs::create_directories(dir + "/fifo_grades");
     ASSERT_EQ(::mkfifo((dir + "/fifo_grades/normalize_grade.clf").c_str(), 0644), 0);
+    // A grade folder whose curve grade (Histogram adjustment's) is a FIFO, and one without it
+    for (const char* g : { "/fifo_curve", "/no_curve" }) {
+        fs::create_directories(dir + g);
+        fs::copy_file(source_dir() + "/ocio/grades/histogram_adjustment_grade.clf",
+                      dir + g + "/histogram_adjustment_grade.clf", fs::copy_options::overwrite_existing);
+    }
+    ASSERT_EQ(::mkfifo((dir + "/fifo_curve/histogram_adjustment_curve.clf").c_str(), 0644), 0);
     const std::string cfg = " --config " + quote(config_path());
     const std::vector<Case> cases = {
         { "FIFO as --cuts", "apply " + seq + " --cuts " + quote(fifo) + o,
@@ -443,6 +450,14 @@ TEST_F(BadInput, ShotFilesAreCheckedLikeImages)
           + cfg + " --look Normalize",
           "ocio-tonemap: OTM_GRADES: " + dir + "/fifo_grades/normalize_grade.clf: is a FIFO (named pipe)", good,
           "OTM_GRADES=" + quote(dir + "/fifo_grades") },
+        { "FIFO as a curve grade (ocio engine)", "apply " + quote(good) + " -o " + quote(out_dir + "/c.png")
+          + " --engine ocio" + cfg + " --look 'Histogram adjustment'",
+          "ocio-tonemap: OTM_GRADES: " + dir + "/fifo_curve/histogram_adjustment_curve.clf: is a FIFO (named pipe), not a "
+          "regular file; expected a curve grade file (.clf)", good, "OTM_GRADES=" + quote(dir + "/fifo_curve") },
+        { "no curve grade (ocio engine)", "apply " + quote(good) + " -o " + quote(out_dir + "/c.png")
+          + " --engine ocio" + cfg + " --look 'Histogram adjustment'",
+          "ocio-tonemap: OTM_GRADES: " + dir + "/no_curve/histogram_adjustment_curve.clf: no such file", good,
+          "OTM_GRADES=" + quote(dir + "/no_curve") },
     };
     for (const Case& c : cases)
         check(c, out_dir);

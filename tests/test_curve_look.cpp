@@ -248,6 +248,8 @@ TEST(CurveLook, OnAShotTheCurveAdaptsAndStaysSteady)
         ASSERT_EQ(r.code, 0) << r.output;
     }
     const bool oiio = have("oiiotool");
+    if (!oiio)
+        std::printf("[ skipped ] oiiotool (openimageio-tools) is not installed: the per-frame grades are not rendered\n");
     double flicker_per = 0, flicker_one = 0;
     Image prev_per, prev_one;
     for (int f = 1; f <= kFrames; ++f) {

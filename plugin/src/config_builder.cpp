@@ -162,9 +162,8 @@ static bool file_backed(const PackStep& s)
 // A look's per-image curve for reference_stats(): the neutral curve grade
 static OCIO::GroupTransformRcPtr neutral_curve(const LookDef& l)
 {
-    const ToneSetup t = l.op().resolve(l.params, reference_stats(), reference_calibration());
     return curve_grade_transform(
-        l, t, kCurveGradeNodes,
+        l, look_setup(l, {}), kCurveGradeNodes,
         "Neutral curve of look '" + l.name + "' over log2 of the scaled luminance: the look's curve for a scene of "
             "log-average 0.18 (maximum 1) that nobody measured. Read through $" + kGradesVar
             + " (default: this folder); `ocio-tonemap analyze IN --write-grades DIR` writes an image's curve.");

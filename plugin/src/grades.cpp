@@ -22,6 +22,13 @@ std::string grade_file(const LookDef& look) { return look_scale_file(look.id); }
 
 std::string curve_grade_file(const LookDef& look) { return look.id + "_curve.clf"; }
 
+std::string grade_transform_id(const std::string& file) { return transform_id(file.substr(0, file.rfind('.'))); }
+
+bool ends_with(const std::string& s, const std::string& tail)
+{
+    return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
 bool has_curve_grade(const LookDef& look)
 {
     const LookPackage p = look.package();
@@ -54,8 +61,7 @@ OCIO::GroupTransformRcPtr curve_grade_transform(const LookDef& look, const ToneS
     const CurveTable c = curve_table(t, max_nodes);
     auto g = OCIO::GroupTransform::Create();
     OCIO::FormatMetadata& md = g->getFormatMetadata();
-    const std::string base = curve_grade_file(look);
-    md.setID(transform_id(base.substr(0, base.size() - 4)).c_str());
+    md.setID(grade_transform_id(curve_grade_file(look)).c_str());
     md.addChildElement(OCIO::METADATA_DESCRIPTION, description.c_str());
     md.addChildElement(OCIO::METADATA_INFO, "");
     OCIO::FormatMetadata& info = md.getChildElement(md.getNumChildrenElements() - 1);
@@ -131,8 +137,7 @@ OCIO::GroupTransformRcPtr grade_transform(const LookDef& look, double exposure, 
 {
     auto g = OCIO::GroupTransform::Create();
     OCIO::FormatMetadata& md = g->getFormatMetadata();
-    const std::string base = grade_file(look);
-    md.setID(transform_id(base.substr(0, base.size() - 4)).c_str());
+    md.setID(grade_transform_id(grade_file(look)).c_str());
     md.addChildElement(OCIO::METADATA_DESCRIPTION, description.c_str());
     if (m) {
         // The measured statistics, one element each (CTF <Info> is free-form metadata)
@@ -285,14 +290,25 @@ GradeInEffect grade_in_effect(const OCIO::ConstConfigRcPtr& cfg, const std::stri
     auto group = l ? OCIO::DynamicPtrCast<const OCIO::GroupTransform>(l->getTransform()) : nullptr;
     for (int i = 0; group && i < group->getNumTransforms(); ++i)
         if (auto f = OCIO::DynamicPtrCast<const OCIO::FileTransform>(group->getTransform(i)))
-            if (const std::string src = f->getSrc(); src.find(std::string("$") + kGradesVar) != std::string::npos
-                                                     && src.size() >= 10 && src.substr(src.size() - 10) == "_grade.clf") {
+            if (const std::string src = f->getSrc(); src.find(std::string("$") + kGradesVar) != std::string::npos) {
+                std::string path;
                 try {
-                    g.path = cfg->getCurrentContext()->resolveFileLocation(f->getSrc());
+                    path = cfg->getCurrentContext()->resolveFileLocation(f->getSrc());
                 } catch (const OCIO::Exception& e) {
-                    throw Error("--look '" + look + "': " + e.what());
+                    // A grade folder without the look's file: one line naming the file
+                    const std::string expanded = cfg->getCurrentContext()->resolveStringVar(f->getSrc());
+                    if (!expanded.empty() && expanded[0] == '/')
+                        throw Error(std::string(kGradesVar) + ": " + expanded + ": no such file");
+                    throw Error("--look '" + look + "': " + one_line(e.what()));
                 }
-                g.exposure = read_grade_exposure(g.path);
+                // The scale grade is read; a curve grade (a curve look's) is checked before OCIO
+                // opens it (a FIFO would block, a device never end)
+                if (ends_with(src, look_scale_file(""))) {
+                    g.path = path;
+                    g.exposure = read_grade_exposure(g.path);
+                } else {
+                    check_input_file(path, kGradesVar, "a curve grade file (.clf)", kMaxGradeFileBytes);
+                }
             }
     return g;
 }

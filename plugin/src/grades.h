@@ -63,6 +63,9 @@ struct LookGrade {
 // statistics in its <Info>. A file holds at most kCurveGradeNodes entries (under 64 KB as CLF text); the plugin
 // puts its own LUT of kPluginCurveNodes in its place, in memory (LookProcessor::set_curve).
 std::string curve_grade_file(const LookDef& look);  // "<id>_curve.clf"
+// The CTF/CLF id of a grade file: transform_id of its name without the extension
+std::string grade_transform_id(const std::string& file);
+bool ends_with(const std::string& s, const std::string& tail);
 bool has_curve_grade(const LookDef& look);
 constexpr int kCurveGradeNodes = 1201;
 constexpr int kPluginCurveNodes = 4097;

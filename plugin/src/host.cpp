@@ -74,6 +74,14 @@ Image to_image(const OCIO::ImageDesc& d)
     return img;
 }
 
+void check_options(const MeasureOptions& options)
+{
+    if (options.nits_per_unit && !(std::isfinite(*options.nits_per_unit) && *options.nits_per_unit > 0))
+        throw Error("nits_per_unit: " + fmt_num(*options.nits_per_unit) + " is out of range; expected > 0");
+    if (options.threads < 0)
+        throw Error("threads: " + std::to_string(options.threads) + " is out of range; expected >= 0 (0: all cores)");
+}
+
 }  // namespace
 
 FileCalibration read_calibration(const std::string& path)
@@ -111,10 +119,7 @@ LookMeasurement measure_look(const OCIO::ConstConfigRcPtr& config, const std::st
         if (!config)
             throw Error("config: null OCIO config");
         const LookDef def = recognise_look(config, look);
-        if (options.nits_per_unit && !(std::isfinite(*options.nits_per_unit) && *options.nits_per_unit > 0))
-            throw Error("nits_per_unit: " + fmt_num(*options.nits_per_unit) + " is out of range; expected > 0");
-        if (options.threads < 0)
-            throw Error("threads: " + std::to_string(options.threads) + " is out of range; expected >= 0 (0: all cores)");
+        check_options(options);
         LookMeasurement m;
         m.uses_absolute_luminance = def.op().uses_absolute_luminance();
         m.adaptive = def.adaptive();
@@ -158,13 +163,8 @@ OCIO::ConfigRcPtr config_with_image_curve(const OCIO::ConstConfigRcPtr& config, 
         if (!config)
             throw Error("config: null OCIO config");
         const LookDef def = recognise_look(config, look);
-        if (options.nits_per_unit && !(std::isfinite(*options.nits_per_unit) && *options.nits_per_unit > 0))
-            throw Error("nits_per_unit: " + fmt_num(*options.nits_per_unit) + " is out of range; expected > 0");
-        if (options.threads < 0)
-            throw Error("threads: " + std::to_string(options.threads) + " is out of range; expected >= 0 (0: all cores)");
-        OCIO::ConfigRcPtr own = config->createEditableCopy();
-        own->setDefaultViewTransformName(config->getDefaultViewTransformName());  // OCIO 2.1.2's copy drops it
-        own->setProcessorCacheFlags(OCIO::PROCESSOR_CACHE_OFF);
+        check_options(options);
+        OCIO::ConfigRcPtr own = plugin::own_config(config);
         if (!has_curve_grade(def))
             return own;
         const plugin::Adaptation ad = plugin::measure_for_host(config, to_image(image), def, options.source_colorspace,

@@ -86,11 +86,7 @@ LookProcessor::LookProcessor(OCIO::ConstConfigRcPtr config, const std::string& l
     : src_(src), dst_(dst), flags_(flags), look_(recognise_look(config, look)), look_adaptive_(look_.adaptive())
 {
     // Own processor per instance: no cache, so dynamic values are never shared
-    auto cfg = cfg_ = config->createEditableCopy();
-    // OCIO 2.1.2's copy drops default_view_transform: without it a scene -> display conversion
-    // takes the first view transform (in the ACES configs a tone scale, so a second one)
-    cfg->setDefaultViewTransformName(config->getDefaultViewTransformName());
-    cfg->setProcessorCacheFlags(OCIO::PROCESSOR_CACHE_OFF);
+    auto cfg = cfg_ = own_config(config);
     // The grade in effect: the look's FileTransform that names the grades variable, resolved
     // through the config's current context, checked (a regular file: a FIFO would block OCIO)
     // and read before the processor below reads the same file
@@ -99,8 +95,20 @@ LookProcessor::LookProcessor(OCIO::ConstConfigRcPtr config, const std::string& l
         grade_path_ = g.path;
         grade_exposure_ = g.exposure;
         curve_ = has_curve_grade(look_);
+        if (curve_)
+            file_look_ = cfg->getLook(look.c_str())->createEditableCopy();  // reset_curve() puts it back
     }
     build(flags);
+}
+
+OCIO::ConfigRcPtr own_config(const OCIO::ConstConfigRcPtr& config)
+{
+    OCIO::ConfigRcPtr own = config->createEditableCopy();
+    // OCIO 2.1.2's copy drops default_view_transform: without it a scene -> display conversion
+    // takes the first view transform (in the ACES configs a tone scale, so a second one)
+    own->setDefaultViewTransformName(config->getDefaultViewTransformName());
+    own->setProcessorCacheFlags(OCIO::PROCESSOR_CACHE_OFF);
+    return own;
 }
 
 void LookProcessor::build(OCIO::OptimizationFlags flags)
@@ -136,14 +144,14 @@ double replace_curve(const OCIO::ConfigRcPtr& cfg, const LookDef& look_def, cons
     auto edited = OCIO::GroupTransform::Create();
     bool replaced = false;
     const std::string file = curve_grade_file(look_def);
-    const std::string curve_id = transform_id(file.substr(0, file.size() - 4));
+    const std::string curve_id = grade_transform_id(file);
     for (int i = 0; i < group->getNumTransforms(); ++i) {
         OCIO::ConstTransformRcPtr child = group->getTransform(i);
         // The curve file, or the curve an earlier call put in its place (a group of the file's id)
         const auto f = OCIO::DynamicPtrCast<const OCIO::FileTransform>(child);
         const auto c = OCIO::DynamicPtrCast<const OCIO::GroupTransform>(child);
         const std::string src = f ? f->getSrc() : "";
-        if ((f && src.size() >= file.size() && src.substr(src.size() - file.size()) == file)
+        if ((f && ends_with(src, file))
             || (c && std::string(c->getFormatMetadata().getID()) == curve_id)) {
             edited->appendTransform(
                 curve_grade_transform(look_def, t, nodes, "The plugin's curve of look '" + look_def.name + "'"));
@@ -167,7 +175,24 @@ void LookProcessor::set_curve(const ToneSetup& t)
 {
     if (!curve_)
         throw Error("--look '" + look_.name + "': the look has no per-image curve");
+    // A config of its own first: a copy of this LookProcessor keeps the curve it had
+    cfg_ = own_config(cfg_);
     white_L_ = replace_curve(cfg_, look_, t, kPluginCurveNodes);
+    rebuild();
+}
+
+void LookProcessor::reset_curve()
+{
+    if (!curve_)
+        return;
+    cfg_ = own_config(cfg_);
+    cfg_->addLook(file_look_);
+    white_L_ = 65504.0;
+    rebuild();
+}
+
+void LookProcessor::rebuild()
+{
     const double value = dynamic_value();
     build(flags_);
     if (dynamic_) {
@@ -215,6 +240,8 @@ Adaptation LookProcessor::adapt(const Image& img, std::optional<double> nits, in
     check_applicable(a, look_.name);
     if (curve_ && a.measured)
         set_curve(a.setup);
+    else if (curve_)
+        reset_curve();  // nothing measured: the grade's curve, as the grade's exposure
     set_exposure(a.measured ? a.exposure : grade_exposure_);  // nothing measured: the grade alone
     return a;
 }

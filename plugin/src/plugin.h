@@ -20,6 +20,9 @@
 // Thread and image safety: each LookProcessor owns its processor, built with the config's
 // processor cache off, so two images (or two threads with two LookProcessors) never share a
 // dynamic value (OCIO 2.1's processor cache hands equal processors one shared dynamic property).
+// adapt(), set_exposure() and set_curve() must not overlap apply() on the same LookProcessor. A
+// look with a per-image curve gets a new processor at each adapt() / set_curve(): processor()
+// and cpu() handles taken before (a host's GPU shader) show the previous curve.
 #pragma once
 
 #include "core/image.h"
@@ -86,6 +89,9 @@ std::string calibration_line(const LookDef& look, const Calibration& c);
 // curve an earlier call put there). Returns the scaled L the curve maps to display white (at least
 // 65504). Throws otm::Error when the look reads no curve file.
 double replace_curve(const OCIO::ConfigRcPtr& cfg, const LookDef& look, const ToneSetup& t, int nodes);
+// A copy of `config` for one processor: processor cache off (dynamic values are never shared),
+// the default view transform kept (OCIO 2.1.2's copy drops it)
+OCIO::ConfigRcPtr own_config(const OCIO::ConstConfigRcPtr& config);
 
 class LookProcessor {
 public:
@@ -121,6 +127,9 @@ public:
     // dynamic LUT, so a host takes processor() again (on the GPU, a new LUT texture; the shader
     // text is the same). The dynamic exposure is kept. Throws otm::Error for a look without a curve.
     void set_curve(const ToneSetup& t);
+    // Back to the curve file of the grade in effect (what adapt() does for an image with nothing
+    // to measure); a no-op for a look without a curve.
+    void reset_curve();
     // measure() + set_exposure() (+ set_curve() for a look with a curve); a no-op returning the
     // default for non-adaptive looks.
     Adaptation adapt(const Image& img, std::optional<double> nits_per_unit = std::nullopt, int nthreads = 0);
@@ -140,6 +149,8 @@ public:
 
 private:
     void build(OCIO::OptimizationFlags flags);
+    void rebuild();  // build() keeping the dynamic value
+    OCIO::LookRcPtr file_look_;  // a curve look as the config has it (its curve file)
     OCIO::ConfigRcPtr cfg_;  // the processor's own copy (a curve look's curve is edited into it)
     std::string src_, dst_;
     OCIO::OptimizationFlags flags_;

@@ -228,8 +228,9 @@ def look_processor(config, look: str, src: str = "Linear Rec.709", dst: str = "D
     (and its dynamic exposure) is never shared with another image's (see :func:`set_exposure`).
     grades: a folder of :func:`write_grades` (or ``analyze --write-grades``), set as the
     context variable OTM_GRADES of this processor only: the look's scale and, for Histogram
-    adjustment, its curve come from there. Default: the config's (the neutral grades unless
-    OTM_GRADES is set in the environment).
+    adjustment, its curve come from there (OCIO's file caches are cleared first, so a folder
+    written again for another image is read again). Default: the config's (the neutral grades
+    unless OTM_GRADES is set in the environment).
     """
     import copy
 
@@ -241,6 +242,9 @@ def look_processor(config, look: str, src: str = "Linear Rec.709", dst: str = "D
     if grades is None:
         proc = own.getProcessor(lt)
     else:
+        # OCIO caches a file's transform by its path: a folder rewritten by write_grades() for
+        # another image would otherwise give that image the first one's grades
+        OCIO.ClearAllCaches()
         ctx = copy.deepcopy(own.getCurrentContext())
         ctx["OTM_GRADES"] = os.path.abspath(os.fspath(grades))
         proc = own.getProcessor(ctx, lt, OCIO.TransformDirection.TRANSFORM_DIR_FORWARD)

@@ -169,12 +169,19 @@ std::vector<std::string> write_grades_py(py::array rgb, const std::string& dir, 
     py::gil_scoped_release nogil;
     const OCIO::ConstConfigRcPtr config = otm::load_config_file(config_path, "config");
     otm::Image img = image_from_view(view);
-    // The looks work in Linear Rec.709: an image in another colour space of the config is converted
-    if (!source_colorspace.empty() && source_colorspace != otm::names::kSceneLinear) {
+    // Our looks work in their process space (Linear Rec.709; a merged config's own Rec.709 space):
+    // an image in another colour space of the config is converted with the config
+    if (!source_colorspace.empty()) {
         if (!config->getColorSpace(source_colorspace.c_str()))
             throw otm::Error("source_colorspace: '" + source_colorspace + "' is not a colour space of the config");
-        OCIO::PackedImageDesc desc(img.rgba.data(), img.width, img.height, 4);
-        config->getProcessor(source_colorspace.c_str(), otm::names::kSceneLinear)->getDefaultCPUProcessor()->apply(desc);
+        const std::vector<std::string> ours = otm::tagged_looks(config);
+        const OCIO::ConstLookRcPtr first = ours.empty() ? nullptr : config->getLook(ours.front().c_str());
+        const std::string process =
+            first && first->getProcessSpace() && *first->getProcessSpace() ? first->getProcessSpace() : otm::names::kSceneLinear;
+        if (source_colorspace != process) {
+            OCIO::PackedImageDesc desc(img.rgba.data(), img.width, img.height, 4);
+            config->getProcessor(source_colorspace.c_str(), process.c_str())->getDefaultCPUProcessor()->apply(desc);
+        }
     }
     const std::vector<otm::LookGrade> grades = otm::measure_grades(config, img, nits_per_unit, threads);
     for (const otm::LookGrade& g : grades)

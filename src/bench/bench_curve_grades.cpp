@@ -84,7 +84,7 @@ int bench_curve_grades(const std::string& shared, const std::string& out_md)
     std::ostringstream md;
     md << "Look '" << look->name << "' (`" << look->op().name() << "` at its defaults). Each image's curve as a grade "
           "file of at most N LUT entries (11 per histogram bin at the file's " << kCurveGradeNodes << "; the plugin's "
-          "in-memory LUT has " << kPluginCurveNodes << "), through OCIO " << OCIO::GetVersion() << "'s CPU processor "
+          "in-memory LUT at most " << kPluginCurveNodes << "), through OCIO " << OCIO::GetVersion() << "'s CPU processor "
           "against the exact curve in double, over log2 L from 4 stops below the curve's range to 1 above it in "
           "steps of 0.002 stops. " << images.size() << " images: ";
     for (size_t i = 0; i < images.size(); ++i)

@@ -211,10 +211,15 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
                                     look.display_encoded ? names::kDisplayLinear : names::kSRGBDisplay, flag);
             if (p.is_adaptive())
                 p.set_exposure(ad.exposure);
+            if (p.has_curve())  // the image's curve, as the reference's setup (an in-memory LUT)
+                p.set_curve(ad.setup);
             Image out;
             const double t1 = best_time([&] { out = img; p.apply(out, 1, false); }, 3);
             const double tn = best_time([&] { out = img; p.apply(out, 0, false); }, 3);
-            add(name, out, t1, tn);
+            std::string label = name;
+            if (p.has_curve() && flag == OCIO::OPTIMIZATION_DEFAULT)
+                label = "OCIO image-curve LUT, float in";
+            add(label, out, t1, tn);
         }
         // OCIO half-domain LUT, half input
         {
@@ -235,7 +240,7 @@ int bench_engines(const std::string& out_md, const std::string& out_csv, bool qu
                 }, par(nt));
             };
             const double t1 = best_time([&] { run(1); }, 2), tn = best_time([&] { run(0); }, 2);
-            add("OCIO half-domain LUT, half in", out, t1, tn);
+            add(lp.has_curve() ? "OCIO image-curve LUT, half in" : "OCIO half-domain LUT, half in", out, t1, tn);
         }
         // Log-shaper LUT1D of N entries (per-channel and luminance curves only)
         if (shaper_applies(look))

@@ -194,10 +194,14 @@ void apply_shot_ocio(const Args& a, const Options& o, const Shot& shot, std::vec
             }
             if (adapted) {
                 stops = adapted->exposure;
-                // A look with a curve: the adapted curve on the frame's own setup
-                if (lp.has_curve() && !adapted->values.empty() && ad.measured) {
-                    look.op().set_adaptive_values(ad.setup, adapted->values);
+                // A look with a curve: the adapted curve, as plan --write-grades writes it
+                if (lp.has_curve() && !adapted->values.empty()) {
+                    ad.setup = look_setup(look, *adapted);
                     lp.set_curve(ad.setup);
+                } else if (lp.has_curve() && !planned.empty()) {
+                    throw Error("--plan: " + *a.str("--plan") + ": frame " + std::to_string(shot.frames[i])
+                                + ": look '" + look.name + "' has no planned curve (made by an older version?); "
+                                  "run analyze --stats-dir and plan again");
                 }
             }
             if (!std::isfinite(stops))  // nothing measured yet: the grade alone

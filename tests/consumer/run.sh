@@ -6,8 +6,8 @@
 #      named) builds against the moved prefix, and the same example.cpp builds with pkg-config;
 #   4. README's "Use it from C++" blocks are this folder's CMakeLists.txt and example.cpp;
 #   5. the example's pixels equal the installed CLI's (apply --engine ocio --display linear, the
-#      config found by the CLI beside itself, no --config, no $OCIO) within 1e-5, for three
-#      looks (four operators, one with a per-image curve) on a synthetic HDR image and a real photograph;
+#      config found by the CLI beside itself, no --config, no $OCIO) within 1e-5, for
+#      four looks (four operators, one with a per-image curve) on a synthetic HDR image and a real photograph;
 #   6. a look that is not ours fails with one line;
 #   7. configuring the consumer prints only CMake's own lines (no warning of a dependency);
 #   8. a consumer that also calls find_package(OpenImageIO) itself, before or after ours, and

@@ -12,7 +12,7 @@ import sys
 
 # OCIO 2.1 and 2.6 run the same ops in float; the CPU renderers may differ in the last bits
 # (fast pow/exp approximations differ by version). Tolerance in sRGB-encoded output values:
-K_TOLERANCE = 2e-5  # measured 6.9e-6; 0.005 of an 8-bit code
+K_TOLERANCE = 2e-5  # measured 7.9e-6 (Histogram adjustment); 0.005 of an 8-bit code
 
 
 def main():

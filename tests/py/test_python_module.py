@@ -253,9 +253,24 @@ def main():
         plain = np.ascontiguousarray(rgb).copy()
         neutral.applyRGB(plain)
         moved = float(np.max(np.abs(np.clip(plain, 0, 1) - read_image(cli_out))))
-        # the file's 1112-entry curve against the plugin's 4097: 5e-5 (docs/histogram.md)
+        # the file's 1112-entry curve against the plugin's 4041: 5e-5 (docs/histogram.md)
         check(err <= 5e-5 and moved > 1e-2, f"{name} / {look}: look_processor(grades=) (OCIO 2.6) vs CLI apply "
               f"--engine ocio: {err:.3g} (5e-5); the neutral grades differ by {moved:.3g}")
+
+    # a grades folder written again for another image is read again (OCIO's file cache cleared)
+    rgb = imgs["synthetic"]
+    other = (rgb * np.float32(16.0)).copy()
+    other[:, : rgb.shape[1] // 2] *= np.float32(0.01)
+    gdir, fresh = os.path.join(WORK, "rewritten_grades"), os.path.join(WORK, "fresh_grades")
+    ocio_tonemap.write_grades(rgb, gdir, config=CONFIG)
+    first = np.ascontiguousarray(rgb).copy()
+    ocio_tonemap.look_processor(config, look, grades=gdir).applyRGB(first)
+    ocio_tonemap.write_grades(other, gdir, config=CONFIG)
+    ocio_tonemap.write_grades(other, fresh, config=CONFIG)
+    again, want = other.copy(), other.copy()
+    ocio_tonemap.look_processor(config, look, grades=gdir).applyRGB(again)
+    ocio_tonemap.look_processor(config, look, grades=fresh).applyRGB(want)
+    check(np.array_equal(again, want), "look_processor(grades=) reads a folder written again for another image")
 
     # the processor cache: look_processor()s are independent; the cached getProcessor() is not
     look = "Photographic key 0.18"
