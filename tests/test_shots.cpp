@@ -190,6 +190,16 @@ TEST(Shots, AFrameWithoutFinitePixelsCarriesNoMeasurement)
     const nlohmann::json f2 = read_json(d + "/stats/frame_2.json");
     EXPECT_TRUE(f2["target"]["scale_stops"].is_null()) << f2["target"].dump();
     EXPECT_EQ(f2["stats"]["nan_count"].get<uint64_t>(), 16u * 9u);
+    // The photographic curve at its defaults needs no percentiles: null, not 0; Normalize's
+    // measurement has them (a grey frame: every percentile is its luminance)
+    const nlohmann::json f1 = read_json(d + "/stats/frame_1.json");
+    for (const char* k : { "p1", "p50", "p99", "p99_9", "robust_range_stops" })
+        EXPECT_TRUE(f1["stats"][k].is_null()) << k << " " << f1["stats"].dump();
+    ASSERT_EQ(run(cli() + " analyze " + quote(d + "/in.%d.exr") + " --frames 1 --operator normalize --stats-dir "
+                  + quote(d + "/nstats")).code, 0);
+    const nlohmann::json n1 = read_json(d + "/nstats/frame_1.json");
+    for (const char* k : { "p1", "p50", "p99", "p99_9" })
+        EXPECT_NEAR(n1["stats"][k].get<double>(), 0.18, 1e-6) << k;
     r = run(cli() + " plan " + quote(d + "/stats") + " -o " + quote(d + "/plan.json") + " --temporal causal");
     ASSERT_EQ(r.code, 0) << r.output;
     const nlohmann::json plan = read_json(d + "/plan.json");

@@ -356,7 +356,7 @@ nlohmann::ordered_json look_measurement_json(const LookDef& look, const plugin::
     j["uses_absolute_luminance"] = look.op().uses_absolute_luminance();
     j["nits_per_unit"] = json_number(ad.calibration.nits_per_unit);
     j["calibration"] = plugin::calibration_line(look, ad.calibration);
-    j["robust_max"] = json_number(ad.stats.robust_max);
+    j["robust_max"] = ad.stats.has_percentiles ? json_number(ad.stats.robust_max) : nlohmann::ordered_json();
     j["stats"] = stats_json(ad.stats);
     return j;
 }

@@ -357,6 +357,7 @@ ImageStats StatsAccumulator::finish()
         s.min = t.min;
         s.max = t.max;
     }
+    s.has_percentiles = S.o.percentiles;
     if (t.pos > 0 && S.o.percentiles) {
         s.p1 = percentile(all, 1.0);
         s.p50 = percentile(all, 50.0);

@@ -39,6 +39,9 @@ struct ImageStats {
     double log_average = 0;          // exp(mean(log(delta + max(Y,0)))), relative units
     double min = 0, max = 0;         // over finite Y > 0; 0 when there is none
     double p1 = 0, p50 = 0, p99 = 0, p999 = 0;  // percentiles of finite Y > 0 (linear interpolation)
+    // Whether p1..p99.9 and robust_max were computed (StatsOptions::percentiles): where not, they
+    // are 0 here and null in the statistics JSON
+    bool has_percentiles = true;
     double robust_max_percentile = 99.9;
     double robust_max = 0;           // percentile `robust_max_percentile` of finite Y > 0
     double mean = 0;                 // arithmetic mean of finite Y (Y<=0 as 0)

@@ -20,13 +20,15 @@ nlohmann::ordered_json stats_json(const ImageStats& s, const std::vector<Figure>
     j["min"] = json_number(s.min);
     j["max"] = json_number(s.max);
     j["mean"] = json_number(s.mean);
-    j["p1"] = json_number(s.p1);
-    j["p50"] = json_number(s.p50);
-    j["p99"] = json_number(s.p99);
-    j["p99_9"] = json_number(s.p999);
+    // Percentiles the measurement did not compute (an operator that needs none) are null, not 0
+    const auto pct = [&](double v) { return s.has_percentiles ? json_number(v) : nlohmann::ordered_json(); };
+    j["p1"] = pct(s.p1);
+    j["p50"] = pct(s.p50);
+    j["p99"] = pct(s.p99);
+    j["p99_9"] = pct(s.p999);
     j["dynamic_range_stops"] = json_number(s.dynamic_range_stops());
     j["dynamic_range_orders"] = json_number(s.dynamic_range_orders());
-    j["robust_range_stops"] = json_number(s.robust_range_stops());
+    j["robust_range_stops"] = pct(s.robust_range_stops());
     j["nan_count"] = s.nan_count;
     j["inf_count"] = s.inf_count;
     j["nonpositive_count"] = s.nonpositive_count;
