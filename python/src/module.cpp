@@ -130,14 +130,20 @@ otm::Image image_from_view(const ArrayView& v)
     return img;
 }
 
-py::dict measure(py::array rgb, const std::string& look, const std::string& config_path,
-                 std::optional<double> nits_per_unit, int threads, const std::string& source_colorspace)
+// measure()'s and write_grades()'s calibration and thread count, as the C++ host API checks them
+void check_measure_args(std::optional<double> nits_per_unit, int threads)
 {
-    const ArrayView view = array_view(rgb, "rgb", false);
     if (nits_per_unit && !(std::isfinite(*nits_per_unit) && *nits_per_unit > 0))
         throw py::value_error("nits_per_unit: " + otm::fmt_num(*nits_per_unit) + " is out of range; expected > 0");
     if (threads < 0)
         throw py::value_error("threads: " + std::to_string(threads) + " is out of range; expected >= 0 (0: all cores)");
+}
+
+py::dict measure(py::array rgb, const std::string& look, const std::string& config_path,
+                 std::optional<double> nits_per_unit, int threads, const std::string& source_colorspace)
+{
+    const ArrayView view = array_view(rgb, "rgb", false);
+    check_measure_args(nits_per_unit, threads);
     otm::LookDef def;
     otm::plugin::Adaptation ad;
     double grade = 0.0;  // the exposure of the look's grade in effect (grades.h)
@@ -162,10 +168,7 @@ std::vector<std::string> write_grades_py(py::array rgb, const std::string& dir, 
                                          const std::string& source_colorspace, const std::string& source)
 {
     const ArrayView view = array_view(rgb, "rgb", false);
-    if (nits_per_unit && !(std::isfinite(*nits_per_unit) && *nits_per_unit > 0))
-        throw py::value_error("nits_per_unit: " + otm::fmt_num(*nits_per_unit) + " is out of range; expected > 0");
-    if (threads < 0)
-        throw py::value_error("threads: " + std::to_string(threads) + " is out of range; expected >= 0 (0: all cores)");
+    check_measure_args(nits_per_unit, threads);
     py::gil_scoped_release nogil;
     const OCIO::ConstConfigRcPtr config = otm::load_config_file(config_path, "config");
     otm::Image img = image_from_view(view);

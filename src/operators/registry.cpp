@@ -364,7 +364,8 @@ CurveTable curve_table(const ToneSetup& t, int max_nodes)
 {
     const std::optional<Operator::CurveGrid> g = t.op ? t.op->curve_grid(t) : std::nullopt;
     if (!g || !(g->hi > g->lo) || !std::isfinite(g->lo) || !std::isfinite(g->hi) || g->intervals < 1)
-        throw Error("internal: curve_table: the setup has no curve grid");
+        throw Error("internal: curve_table: operator '" + (t.op ? t.op->name() : std::string("(none)"))
+                    + "' gives this setup no curve grid (Operator::curve_grid)");
     CurveTable c;
     const double ln2 = std::log(2.0);
     c.lo_stops = g->lo / ln2;
