@@ -252,6 +252,66 @@ TEST(Merge, BaseViewsAreBitIdentical)
     EXPECT_EQ(n, 39);  // the studio config's 9 displays: 39 display/view pairs
 }
 
+// The merged config's Blender twin (config_blender.ocio beside it): the studio's spaces that
+// Blender has names for, found by what they do, under those names (the studio's as aliases),
+// Non-Color as a data space, every view of every display bit-identical to the merged config's,
+// ociocheck 2.6 clean, and a Blender 3.4 script sets each name
+TEST(Merge, BlenderTwinHasBlendersNamesAndTheSamePixels)
+{
+    OTM_REQUIRE_VENV();
+    const std::string merged = merged_studio21();
+    const std::string twin = (fs::path(merged).parent_path() / blender_config_file()).string();
+    ASSERT_TRUE(fs::exists(twin));
+    auto m = load(merged), b = load(twin);
+    EXPECT_EQ(std::string(b->getName()), std::string(m->getName()) + "_blender");
+    // The studio config has no scene-referred CIE XYZ D65 space: no "XYZ"
+    const std::vector<std::pair<std::string, std::string>> want = {
+        { kBaseLinear709, "Linear" }, { "ACEScg", "Linear ACEScg" }, { "ACES2065-1", "Linear ACES" },
+        { "sRGB - Texture", "sRGB" } };
+    for (const auto& [studio, blender] : want) {
+        auto cs = b->getColorSpace(blender.c_str());
+        ASSERT_TRUE(cs) << blender;
+        EXPECT_EQ(std::string(cs->getName()), blender);
+        EXPECT_EQ(std::string(b->getColorSpace(studio.c_str())->getName()), blender) << studio << " is its alias";
+        EXPECT_FALSE(m->getColorSpace(blender.c_str())) << blender << " is not in the merged config";
+    }
+    EXPECT_FALSE(b->getColorSpace("XYZ"));
+    auto data = b->getColorSpace(kBlenderData);
+    ASSERT_TRUE(data);
+    EXPECT_TRUE(data->isData());
+    EXPECT_EQ(std::string(b->getColorSpace(OCIO::ROLE_DATA)->getName()), kBlenderData);
+    // Same pixels through every view, our looks' views included
+    const Image img = acescg_scene();
+    int n = 0;
+    for (int i = 0; i < m->getNumDisplaysAll(); ++i) {
+        const char* d = m->getDisplayAll(i);
+        for (auto type : { OCIO::VIEW_DISPLAY_DEFINED, OCIO::VIEW_SHARED })
+            for (const std::string& v : views(m, d, type)) {
+                const auto x = through(m, "ACEScg", d, v.c_str(), img);
+                const auto y = through(b, "Linear ACEScg", d, v.c_str(), img);
+                EXPECT_EQ(std::memcmp(x.data(), y.data(), x.size() * sizeof(float)), 0) << d << " / " << v;
+                ++n;
+            }
+    }
+    EXPECT_GT(n, 39);  // the base's 39 display/view pairs and ours
+    const RunResult r = run(quote(venv_bin("ociocheck")) + " --iconfig " + quote(twin));
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(r.output.find("ERROR"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("WARNING"), std::string::npos) << r.output;
+    if (run("command -v blender >/dev/null").code != 0) {
+        std::printf("[ skipped ] blender is not installed: the script half of the twin's test\n");
+        return;
+    }
+    const RunResult s = run("env -u OTM_GRADES OCIO=" + quote(twin) + " blender -b --factory-startup --python "
+                            + quote(source_dir() + "/tests/py/blender_names.py")
+                            + " -- script Non-Color Linear sRGB 'Linear ACES' 'Linear ACEScg'");
+    ASSERT_EQ(s.code, 0) << s.output;
+    for (const char* n2 : { "Non-Color -> Non-Color | is_data True", "Linear -> Linear | is_data False",
+                            "sRGB -> sRGB | is_data False", "Linear ACES -> Linear ACES", "Linear ACEScg -> Linear ACEScg" })
+        EXPECT_NE(s.output.find(std::string("OTM set ") + n2), std::string::npos) << n2 << "\n" << s.output;
+    EXPECT_EQ(s.output.find("OTM refused"), std::string::npos) << s.output;
+}
+
 // oiiotool (Debian, OCIO 2.1) on an ACEScg image through our view on the base's sRGB display
 // against our own config's view on the same image in Rec.709
 TEST(Merge, OiiotoolMatchesOurConfigWithin1Code)

@@ -497,20 +497,34 @@ std::map<std::string, std::string> config_files()
 
 OCIO::ConfigRcPtr blender_named(const OCIO::ConstConfigRcPtr& base)
 {
+    return blender_named(base, blender_names(), names::kRaw, blender_config_name());
+}
+
+OCIO::ConfigRcPtr blender_named(const OCIO::ConstConfigRcPtr& base,
+                                const std::vector<std::pair<std::string, std::string>>& renames,
+                                const std::string& data_space, const std::string& name)
+{
     auto config = base->createEditableCopy();
-    config->setName(blender_config_name().c_str());
-    config->setDescription((std::string("Blender's colour-space names (Linear, Linear ACEScg, Linear ACES, XYZ, sRGB, "
-                                        "Non-Color beside Raw), our own names as their aliases; otherwise ")
-                            + base->getName() + ": " + base->getDescription())
+    config->setDefaultViewTransformName(base->getDefaultViewTransformName());  // OCIO 2.1.2's copy drops it
+    config->setName(name.c_str());
+    std::string list;
+    for (const auto& [from, to] : renames)
+        list += (list.empty() ? "" : ", ") + to + " (" + from + ")";
+    config->setDescription(("Blender's colour-space names: " + list + ", and " + kBlenderData + " beside "
+                            + data_space + "; the former names are aliases. Otherwise " + base->getName() + ": "
+                            + base->getDescription())
                                .c_str());
-    auto renamed = [](const std::string& n) {
-        for (const auto& [ours, blender] : blender_names())
-            if (n == ours)
-                return blender;
+    auto renamed = [&](const std::string& n) {
+        for (const auto& [from, to] : renames)
+            if (n == from)
+                return to;
         return n;
     };
     // 1. Every colour space in order, renamed where Blender has a name for it (ours becomes an
-    //    alias); Non-Color, a data space of its own, after Raw
+    //    alias); Non-Color, a data space of its own, after the data space (unless the base has a
+    //    colour space of that name: an alias does not count)
+    const OCIO::ConstColorSpaceRcPtr nc = base->getColorSpace(kBlenderData);
+    const bool has_own_space = nc && std::string(nc->getName()) == kBlenderData;
     std::vector<OCIO::ColorSpaceRcPtr> spaces;
     for (int i = 0; i < base->getNumColorSpaces(OCIO::SEARCH_REFERENCE_SPACE_ALL, OCIO::COLORSPACE_ALL); ++i) {
         const char* n = base->getColorSpaceNameByIndex(OCIO::SEARCH_REFERENCE_SPACE_ALL, OCIO::COLORSPACE_ALL, i);
@@ -523,10 +537,10 @@ OCIO::ConfigRcPtr blender_named(const OCIO::ConstConfigRcPtr& base)
             cs->setDescription((std::string(cs->getDescription()) + " Here named as Blender names it; '" + n
                                 + "' is an alias.").c_str());
         }
-        if (std::string(n) == names::kRaw)
+        if (n == data_space)
             cs->removeAlias(kBlenderData);
         spaces.push_back(cs);
-        if (std::string(n) == names::kRaw) {
+        if (n == data_space && !has_own_space) {
             auto data = cs->createEditableCopy();
             data->setName(kBlenderData);
             data->clearAliases();
@@ -552,6 +566,9 @@ OCIO::ConfigRcPtr blender_named(const OCIO::ConstConfigRcPtr& base)
         const std::string disp = base->getDisplay(d);
         for (int v = 0; v < base->getNumViews(disp.c_str()); ++v) {
             const std::string view = base->getView(disp.c_str(), v);
+            const std::string space = base->getDisplayViewColorSpaceName(disp.c_str(), view.c_str());
+            if (renamed(space) == space)
+                continue;  // unchanged (and a shared view stays shared)
             config->addDisplayView(disp.c_str(), view.c_str(), base->getDisplayViewTransformName(disp.c_str(), view.c_str()),
                                    renamed(base->getDisplayViewColorSpaceName(disp.c_str(), view.c_str())).c_str(),
                                    base->getDisplayViewLooks(disp.c_str(), view.c_str()),

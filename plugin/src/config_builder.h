@@ -66,6 +66,12 @@ OCIO::ConfigRcPtr make_config();
 // `colorspace_settings.name = 'Non-Color'` needs a colour space of that name, not an alias.
 // The same transforms, looks, views and files; written beside the config as config_blender.ocio.
 OCIO::ConfigRcPtr blender_named(const OCIO::ConstConfigRcPtr& config);
+// The same for any config: each colour space `from` renamed `to` (`from` its alias), Non-Color a
+// copy of `data_space` after it, roles, looks' process spaces and views by the new names; `name`
+// the config's name
+OCIO::ConfigRcPtr blender_named(const OCIO::ConstConfigRcPtr& config,
+                                const std::vector<std::pair<std::string, std::string>>& renames,
+                                const std::string& data_space, const std::string& name);
 
 // The files the config reads, by path relative to its folder ("luts/curve_reinhard_Y.ctf",
 // "grades/normalize_grade.clf") with their content.

@@ -1,6 +1,7 @@
 #include "merge.h"
 
 #include "core/color.h"
+#include "core/encoding.h"
 #include "config_builder.h"
 #include "grades.h"
 #include "core/image.h"
@@ -175,7 +176,90 @@ std::string description_with(const std::string& desc, const std::string& note)
     return head + " " + note + "\n" + desc.substr(at);
 }
 
+// A scene-referred interchange space of `c` whose relation to linear Rec.709 we know (the
+// aces_interchange role, else cie_xyz_d65_interchange), and that relation; "" without one
+std::string find_anchor(const OCIO::ConstConfigRcPtr& c, Mat3& anchor_to_709)
+{
+    for (auto [role, m] : { std::pair<const char*, Mat3>{ "aces_interchange", rgb_to_rgb(ap0_chromaticities(), rec709_chromaticities()) },
+                            { "cie_xyz_d65_interchange", invert(rgb_to_xyz(rec709_chromaticities())) } }) {
+        auto cs = c->getColorSpace(role);
+        if (cs && cs->getReferenceSpaceType() == OCIO::REFERENCE_SPACE_SCENE) {
+            anchor_to_709 = m;
+            return cs->getName();
+        }
+    }
+    return "";
+}
+
+// Whether `from` -> `to` in `config` is linear Rec.709 (`m` from `from`) encoded with the sRGB
+// curve (IEC 61966-2-1), on colours in [0, 1]: a scene-referred sRGB texture space
+bool converts_as_srgb(const OCIO::ConstConfigRcPtr& config, const std::string& from, const std::string& to, const Mat3& m)
+{
+    OCIO::ConstCPUProcessorRcPtr cpu;
+    try {
+        cpu = config->getProcessor(from.c_str(), to.c_str())->getDefaultCPUProcessor();
+    } catch (const OCIO::Exception&) {
+        return false;
+    }
+    const Mat3 back = invert(m);
+    for (const Vec3& lin : { Vec3{ 0.18, 0.18, 0.18 }, Vec3{ 0.9, 0.2, 0.05 }, Vec3{ 0.01, 0.5, 0.7 }, Vec3{ 0.002, 0.002, 0.002 } }) {
+        const Vec3 v = apply(back, lin);  // `from` values whose Rec.709 is `lin`
+        float rgb[3] = { float(v[0]), float(v[1]), float(v[2]) };
+        cpu->applyRGB(rgb);
+        for (int c = 0; c < 3; ++c)
+            if (!(std::abs(rgb[c] - srgb_encode(lin[c])) <= 1e-4))
+                return false;
+    }
+    return true;
+}
+
 }  // namespace
+
+std::vector<std::pair<std::string, std::string>> blender_renames(const OCIO::ConstConfigRcPtr& config,
+                                                                 std::string& data_space)
+{
+    std::vector<std::pair<std::string, std::string>> out;
+    data_space.clear();
+    if (auto d = config->getColorSpace(OCIO::ROLE_DATA))
+        data_space = d->getName();
+    Mat3 to709{};
+    const std::string anchor = find_anchor(config, to709);
+    const auto own_name = [&](const std::string& n) {
+        auto cs = config->getColorSpace(n.c_str());
+        return cs && std::string(cs->getName()) == n;
+    };
+    const std::vector<std::string> scene = color_space_names(config, OCIO::SEARCH_REFERENCE_SPACE_SCENE);
+    if (data_space.empty())
+        for (const std::string& n : scene)
+            if (config->getColorSpace(n.c_str())->isData()) {
+                data_space = n;
+                break;
+            }
+    if (anchor.empty())
+        return out;
+    const Chromaticities rec709 = rec709_chromaticities();
+    const std::vector<std::pair<std::string, Mat3>> linear = {
+        { "Linear", to709 },
+        { "Linear ACEScg", multiply(rgb_to_rgb(rec709, acescg_chromaticities()), to709) },
+        { "Linear ACES", multiply(rgb_to_rgb(rec709, ap0_chromaticities()), to709) },
+        { "XYZ", multiply(rgb_to_xyz(rec709), to709) },
+    };
+    std::set<std::string> used;
+    auto take = [&](const std::string& blender, const std::function<bool(const std::string&)>& is) {
+        if (own_name(blender))
+            return;  // the base has it already
+        for (const std::string& n : scene)
+            if (!used.count(n) && !config->getColorSpace(n.c_str())->isData() && is(n)) {
+                out.emplace_back(n, blender);
+                used.insert(n);
+                return;
+            }
+    };
+    for (const auto& [blender, m] : linear)
+        take(blender, [&, m = m](const std::string& n) { return converts_as(config, anchor, n, m); });
+    take("sRGB", [&](const std::string& n) { return converts_as_srgb(config, anchor, n, to709); });
+    return out;
+}
 
 OCIO::ConstConfigRcPtr load_base_config(const std::string& spec)
 {
@@ -215,17 +299,8 @@ MergedConfig merge_into_base(const OCIO::ConstConfigRcPtr& base, const std::stri
     const OCIO::ConstConfigRcPtr ours = make_config();
 
     // The anchor: a scene-referred interchange space whose relation to linear Rec.709 we know
-    std::string anchor;
     Mat3 anchor_to_709{};
-    for (auto [role, m] : { std::pair<const char*, Mat3>{ "aces_interchange", rgb_to_rgb(ap0_chromaticities(), rec709_chromaticities()) },
-                            { "cie_xyz_d65_interchange", invert(rgb_to_xyz(rec709_chromaticities())) } }) {
-        auto cs = base->getColorSpace(role);
-        if (cs && cs->getReferenceSpaceType() == OCIO::REFERENCE_SPACE_SCENE) {
-            anchor = cs->getName();
-            anchor_to_709 = m;
-            break;
-        }
-    }
+    const std::string anchor = find_anchor(base, anchor_to_709);
     if (anchor.empty())
         throw Error("--base: " + base_name + " has no scene-referred aces_interchange or cie_xyz_d65_interchange role, "
                     "from which our looks' Rec.709 scene-linear space is placed; add the role to the base");
@@ -503,6 +578,23 @@ MergedConfig write_merged_config(const std::string& dir, const std::string& base
     std::ostringstream os;
     m.config->serialize(os);
     tx.add((fs::path(dir) / "config.ocio").string(), inputs).write(os.str());
+    // Its Blender twin: the same config under Blender's colour-space names, for scripts and add-ons
+    std::string data_space;
+    const auto renames = blender_renames(m.config, data_space);
+    if (!data_space.empty()) {
+        m.blender = blender_named(m.config, renames, data_space, std::string(m.config->getName()) + "_blender");
+        m.blender->setWorkingDir(dir.c_str());
+        try {
+            m.blender->validate();
+        } catch (const OCIO::Exception& e) {
+            throw Error("--base: " + base_spec + ": the merged config's Blender twin does not validate ("
+                        + one_line(e.what()) + ")");
+        }
+        m.blender_renames = renames;
+        std::ostringstream ob;
+        m.blender->serialize(ob);
+        tx.add((fs::path(dir) / blender_config_file()).string(), inputs).write(ob.str());
+    }
     tx.commit();
     return m;
 }

@@ -45,7 +45,20 @@ struct MergedConfig {
     std::vector<std::pair<std::string, std::string>> outside_paths;
     // Display -> the base view whose path our views take
     std::vector<std::pair<std::string, std::string>> displays;
+    // The Blender twin (config_blender.ocio, written by write_merged_config): the merged config
+    // under Blender's names, and the renames (base name -> Blender's); null without a data space
+    OCIO::ConfigRcPtr blender;
+    std::vector<std::pair<std::string, std::string>> blender_renames;
 };
+
+// Blender's names for a config's colour spaces (naming.h blender_names: "Linear", "Linear ACEScg",
+// "Linear ACES", "XYZ", "sRGB"): each found by what it does, from the config's aces_interchange
+// (or cie_xyz_d65_interchange) role: the scene-referred space that is linear Rec.709, ACES AP1,
+// AP0 or CIE XYZ D65 (a matrix from the role, tested on colours over 12 stops), or linear Rec.709
+// with the sRGB curve. A name the config already has is left; one it lacks a space for is not
+// given. `data_space`: the data role's space (else the first data space), for Non-Color.
+std::vector<std::pair<std::string, std::string>> blender_renames(const OCIO::ConstConfigRcPtr& config,
+                                                                 std::string& data_space);
 
 // Loads CONFIG for --base: a file, or on OCIO 2.2+ a built-in "ocio://" name. Throws otm::Error
 // (one line, "--base: ...").
