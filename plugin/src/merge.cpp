@@ -534,6 +534,13 @@ std::string merge_summary(const MergedConfig& m)
     for (const auto& [e, abs] : m.outside_paths)
         s += "\n  the base's search path '" + e + "' is outside its folder: the merged config names it as '" + abs
              + "' (not copied; move the files into the base's folder for a config that travels)";
+    if (m.blender) {
+        std::string names;
+        for (const auto& [from, to] : m.blender_renames)
+            names += (names.empty() ? "'" : ", '") + from + "' as '" + to + "'";
+        s += std::string("\n  Blender twin ") + blender_config_file() + ": " + (names.empty() ? "no space renamed" : names)
+             + ", and '" + kBlenderData + "'";
+    }
     return s;
 }
 

@@ -73,8 +73,9 @@ MergedConfig merge_into_base(const OCIO::ConstConfigRcPtr& base, const std::stri
 // What was added, in a few lines for the command's output.
 std::string merge_summary(const MergedConfig& merged);
 
-// Loads `base_spec`, merges, and writes DIR/config.ocio and its files through the guarded writer
-// (all or nothing; never over the base). Returns the merge for the caller's summary.
+// Loads `base_spec`, merges, and writes DIR/config.ocio, its files and its Blender twin
+// DIR/config_blender.ocio (blender_renames; where the base has a data space) through the guarded
+// writer (all or nothing; never over the base). Returns the merge for the caller's summary.
 MergedConfig write_merged_config(const std::string& dir, const std::string& base_spec, const MergeOptions& options);
 
 }  // namespace otm
