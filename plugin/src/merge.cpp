@@ -534,6 +534,8 @@ std::string merge_summary(const MergedConfig& m)
     for (const auto& [e, abs] : m.outside_paths)
         s += "\n  the base's search path '" + e + "' is outside its folder: the merged config names it as '" + abs
              + "' (not copied; move the files into the base's folder for a config that travels)";
+    if (!m.blender)
+        s += std::string("\n  no Blender twin (") + blender_config_file() + "): " + m.blender_note;
     if (m.blender) {
         std::string names;
         for (const auto& [from, to] : m.blender_renames)
@@ -586,18 +588,23 @@ MergedConfig write_merged_config(const std::string& dir, const std::string& base
     m.config->serialize(os);
     tx.add((fs::path(dir) / "config.ocio").string(), inputs).write(os.str());
     // Its Blender twin: the same config under Blender's colour-space names, for scripts and add-ons
+    // (a twin OCIO refuses, e.g. a Blender name that is another space's alias, is left out and
+    // said: the merged config stands without it)
     std::string data_space;
     const auto renames = blender_renames(m.config, data_space);
-    if (!data_space.empty()) {
-        m.blender = blender_named(m.config, renames, data_space, std::string(m.config->getName()) + "_blender");
-        m.blender->setWorkingDir(dir.c_str());
+    if (data_space.empty())
+        m.blender_note = "the base has no data space for Non-Color";
+    else
         try {
+            m.blender = blender_named(m.config, renames, data_space, std::string(m.config->getName()) + "_blender");
+            m.blender->setWorkingDir(dir.c_str());
             m.blender->validate();
+            m.blender_renames = renames;
         } catch (const OCIO::Exception& e) {
-            throw Error("--base: " + base_spec + ": the merged config's Blender twin does not validate ("
-                        + one_line(e.what()) + ")");
+            m.blender.reset();
+            m.blender_note = "OCIO refuses it (" + one_line(e.what()) + ")";
         }
-        m.blender_renames = renames;
+    if (m.blender) {
         std::ostringstream ob;
         m.blender->serialize(ob);
         tx.add((fs::path(dir) / blender_config_file()).string(), inputs).write(ob.str());

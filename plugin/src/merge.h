@@ -49,6 +49,7 @@ struct MergedConfig {
     // under Blender's names, and the renames (base name -> Blender's); null without a data space
     OCIO::ConfigRcPtr blender;
     std::vector<std::pair<std::string, std::string>> blender_renames;
+    std::string blender_note;  // why there is no twin, when there is none
 };
 
 // Blender's names for a config's colour spaces (naming.h blender_names: "Linear", "Linear ACEScg",
