@@ -310,6 +310,17 @@ TEST(Merge, BlenderTwinHasBlendersNamesAndTheSamePixels)
                             "sRGB -> sRGB | is_data False", "Linear ACES -> Linear ACES", "Linear ACEScg -> Linear ACEScg" })
         EXPECT_NE(s.output.find(std::string("OTM set ") + n2), std::string::npos) << n2 << "\n" << s.output;
     EXPECT_EQ(s.output.find("OTM refused"), std::string::npos) << s.output;
+    // A .blend saved with Blender's own config finds each name the twin has, as saved (XYZ, which
+    // the studio config lacks, falls back)
+    const std::string dir = temp_dir("merge_blender_twin"), blend = dir + "/own.blend";
+    const std::string script = quote(source_dir() + "/tests/py/blender_names.py");
+    RunResult r2 = run("env -u OCIO -u OTM_GRADES blender -b --factory-startup --python " + script + " -- save " + quote(blend));
+    ASSERT_EQ(r2.code, 0) << r2.output;
+    r2 = run("env -u OTM_GRADES OCIO=" + quote(twin) + " blender -b " + quote(blend) + " --python " + script + " -- load");
+    ASSERT_EQ(r2.code, 0) << r2.output;
+    for (const char* img : { "OTM image data -> Non-Color", "OTM image colour -> sRGB", "OTM image aces -> Linear ACES",
+                             "OTM image acescg -> Linear ACEScg" })
+        EXPECT_NE(r2.output.find(img), std::string::npos) << img << "\n" << r2.output;
 }
 
 // oiiotool (Debian, OCIO 2.1) on an ACEScg image through our view on the base's sRGB display

@@ -534,7 +534,7 @@ std::string merge_summary(const MergedConfig& m)
     for (const auto& [e, abs] : m.outside_paths)
         s += "\n  the base's search path '" + e + "' is outside its folder: the merged config names it as '" + abs
              + "' (not copied; move the files into the base's folder for a config that travels)";
-    if (!m.blender)
+    if (!m.blender && !m.blender_note.empty())
         s += std::string("\n  no Blender twin (") + blender_config_file() + "): " + m.blender_note;
     if (m.blender) {
         std::string names;
