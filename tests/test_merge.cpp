@@ -143,6 +143,25 @@ std::vector<float> through(const OCIO::ConstConfigRcPtr& c, const char* src, con
     return px;
 }
 
+// Every view of every display of `a` (display-defined and shared) gives the same pixels of the
+// ACEScg scene, bit for bit, in `b` (the scene given there as `b_src`); returns the pairs compared
+int same_views(const OCIO::ConstConfigRcPtr& a, const char* a_src, const OCIO::ConstConfigRcPtr& b, const char* b_src)
+{
+    const Image img = acescg_scene();
+    int n = 0;
+    for (int i = 0; i < a->getNumDisplaysAll(); ++i) {
+        const char* d = a->getDisplayAll(i);
+        for (auto type : { OCIO::VIEW_DISPLAY_DEFINED, OCIO::VIEW_SHARED })
+            for (const std::string& v : views(a, d, type)) {
+                const auto x = through(a, a_src, d, v.c_str(), img);
+                const auto y = through(b, b_src, d, v.c_str(), img);
+                EXPECT_EQ(std::memcmp(x.data(), y.data(), x.size() * sizeof(float)), 0) << d << " / " << v;
+                ++n;
+            }
+    }
+    return n;
+}
+
 }  // namespace
 
 // Only additions: every colour space, look, view transform, role and view of the base is there
@@ -237,19 +256,7 @@ TEST(Merge, BaseViewsAreBitIdentical)
     OTM_REQUIRE_VENV();
     auto base = load(studio21());
     auto m = load(merged_studio21());
-    const Image img = acescg_scene();
-    int n = 0;
-    for (int i = 0; i < base->getNumDisplaysAll(); ++i) {
-        const char* d = base->getDisplayAll(i);
-        for (auto type : { OCIO::VIEW_DISPLAY_DEFINED, OCIO::VIEW_SHARED })
-            for (const std::string& v : views(base, d, type)) {
-                const auto a = through(base, "ACEScg", d, v.c_str(), img);
-                const auto b = through(m, "ACEScg", d, v.c_str(), img);
-                EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)), 0) << d << " / " << v;
-                ++n;
-            }
-    }
-    EXPECT_EQ(n, 39);  // the studio config's 9 displays: 39 display/view pairs
+    EXPECT_EQ(same_views(base, "ACEScg", m, "ACEScg"), 39);  // the studio config's 9 displays: 39 display/view pairs
 }
 
 // The merged config's Blender twin (config_blender.ocio beside it): the studio's spaces that
@@ -281,19 +288,7 @@ TEST(Merge, BlenderTwinHasBlendersNamesAndTheSamePixels)
     EXPECT_TRUE(data->isData());
     EXPECT_EQ(std::string(b->getColorSpace(OCIO::ROLE_DATA)->getName()), kBlenderData);
     // Same pixels through every view, our looks' views included
-    const Image img = acescg_scene();
-    int n = 0;
-    for (int i = 0; i < m->getNumDisplaysAll(); ++i) {
-        const char* d = m->getDisplayAll(i);
-        for (auto type : { OCIO::VIEW_DISPLAY_DEFINED, OCIO::VIEW_SHARED })
-            for (const std::string& v : views(m, d, type)) {
-                const auto x = through(m, "ACEScg", d, v.c_str(), img);
-                const auto y = through(b, "Linear ACEScg", d, v.c_str(), img);
-                EXPECT_EQ(std::memcmp(x.data(), y.data(), x.size() * sizeof(float)), 0) << d << " / " << v;
-                ++n;
-            }
-    }
-    EXPECT_GT(n, 39);  // the base's 39 display/view pairs and ours
+    EXPECT_GT(same_views(m, "ACEScg", b, "Linear ACEScg"), 39);  // the base's 39 display/view pairs and ours
     const RunResult r = run(quote(venv_bin("ociocheck")) + " --iconfig " + quote(twin));
     EXPECT_EQ(r.code, 0) << r.output;
     EXPECT_EQ(r.output.find("ERROR"), std::string::npos) << r.output;

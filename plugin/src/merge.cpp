@@ -49,16 +49,24 @@ bool is_matrix_only(const OCIO::ConstProcessorRcPtr& p)
     return true;
 }
 
+// The CPU processor `from` -> `to` of `config`; null where OCIO cannot build it
+OCIO::ConstCPUProcessorRcPtr cpu_between(const OCIO::ConstConfigRcPtr& config, const std::string& from,
+                                         const std::string& to)
+{
+    try {
+        return config->getProcessor(from.c_str(), to.c_str())->getDefaultCPUProcessor();
+    } catch (const OCIO::Exception&) {
+        return nullptr;
+    }
+}
+
 // Whether converting `from` -> `to` in `config` is the matrix `m` (on a few colours, scaled over
 // 12 stops, so a curve that meets the matrix at one level does not pass)
 bool converts_as(const OCIO::ConstConfigRcPtr& config, const std::string& from, const std::string& to, const Mat3& m)
 {
-    OCIO::ConstCPUProcessorRcPtr cpu;
-    try {
-        cpu = config->getProcessor(from.c_str(), to.c_str())->getDefaultCPUProcessor();
-    } catch (const OCIO::Exception&) {
+    const OCIO::ConstCPUProcessorRcPtr cpu = cpu_between(config, from, to);
+    if (!cpu)
         return false;
-    }
     const Vec3 tests[] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 0.18, 0.18, 0.18 }, { 0.02, 0.5, 3 } };
     for (const Vec3& t : tests)
         for (double k : { 1.0 / 64, 1.0, 64.0 }) {
@@ -195,12 +203,9 @@ std::string find_anchor(const OCIO::ConstConfigRcPtr& c, Mat3& anchor_to_709)
 // curve (IEC 61966-2-1), on colours in [0, 1]: a scene-referred sRGB texture space
 bool converts_as_srgb(const OCIO::ConstConfigRcPtr& config, const std::string& from, const std::string& to, const Mat3& m)
 {
-    OCIO::ConstCPUProcessorRcPtr cpu;
-    try {
-        cpu = config->getProcessor(from.c_str(), to.c_str())->getDefaultCPUProcessor();
-    } catch (const OCIO::Exception&) {
+    const OCIO::ConstCPUProcessorRcPtr cpu = cpu_between(config, from, to);
+    if (!cpu)
         return false;
-    }
     const Mat3 back = invert(m);
     for (const Vec3& lin : { Vec3{ 0.18, 0.18, 0.18 }, Vec3{ 0.9, 0.2, 0.05 }, Vec3{ 0.01, 0.5, 0.7 }, Vec3{ 0.002, 0.002, 0.002 } }) {
         const Vec3 v = apply(back, lin);  // `from` values whose Rec.709 is `lin`
