@@ -11,7 +11,8 @@ packages=(build-essential cmake ninja-build pkg-config
           python3-dev pybind11-dev)
 if [[ " $* " == *" --test "* ]]; then
   packages+=(pfstools pfstmo python3-venv blender libosmesa6-dev xvfb x11-apps imagemagick libxtst6
-            octave octave-image octave-statistics)
+            octave octave-image octave-statistics
+            openjdk-17-jdk-headless maven postgresql)   # the OpenCue farm test (Cuebot, its database)
 fi
 
 missing=()

@@ -114,5 +114,15 @@ if(NOT OCIO_TONEMAP_SANITIZE AND NOT OCIO_TONEMAP_FUZZ)
   add_test(NAME python.module
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/py/python_module.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
             $<TARGET_FILE:ocio-tonemap> ${PROJECT_BINARY_DIR}/test-tmp/python)
-  set_tests_properties(python.module PROPERTIES LABELS python SKIP_RETURN_CODE 77 TIMEOUT 900)
+  set_tests_properties(python.module PROPERTIES LABELS python SKIP_RETURN_CODE 77 TIMEOUT 900
+                       RESOURCE_LOCK python_venv)
+
+  # A shot on a real OpenCue farm: Cuebot built from ../shared/opencue, PostgreSQL, RQD;
+  # python -m ocio_tonemap.farm opencue from pip install '.[opencue]' (tests/py/farm_opencue.py).
+  # It shares build/venv and its Python build folder with python.module, so never beside it.
+  add_test(NAME farm.opencue
+    COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/py/farm_opencue.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+            $<TARGET_FILE:ocio-tonemap> ${PROJECT_BINARY_DIR}/test-tmp/farm)
+  set_tests_properties(farm.opencue PROPERTIES LABELS farm SKIP_RETURN_CODE 77 TIMEOUT 1500
+                       RESOURCE_LOCK python_venv)
 endif()

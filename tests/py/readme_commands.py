@@ -43,6 +43,7 @@ EXCUSED = {
     "pip install": "python.module installs the package into a venv",
     "blender": "Hosts.Blender* render through Blender 3.4",
     "ociodisplay": "an interactive viewer: Hosts.Ociodisplay* drive it under Xvfb",
+    "python -m ocio_tonemap.farm": "farm.opencue submits it to a real OpenCue farm (tests/py/farm_opencue.py)",
     "export": None,  # sets the environment of the commands after it
 }
 
