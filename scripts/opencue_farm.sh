@@ -48,9 +48,8 @@ key() { cat "$src_dir/cuebot-src-min.tgz" "$src_dir/pom.xml" | sha256sum | cut -
 
 print_env() {
   local k; k=$(key)
-  echo "OPENCUE_JAR=$cache/cuebot-$k.jar"
-  echo "OPENCUE_SRC=$cache/src-$k"
-  echo "OPENCUE_VENV=$cache/venv-$opencue_py"
+  printf 'OPENCUE_JAR=%q\nOPENCUE_SRC=%q\nOPENCUE_VENV=%q\n' \
+    "$cache/cuebot-$k.jar" "$cache/src-$k" "$cache/venv-$opencue_py"
 }
 
 cmd_build() {
@@ -92,28 +91,39 @@ cmd_start() {
   local state=${1:?usage: opencue_farm.sh start STATE}
   need_tools
   eval "$(print_env)"
-  [[ -f $OPENCUE_JAR && -x $OPENCUE_VENV/bin/rqd ]] || die "not built: run scripts/opencue_farm.sh build"
+  [[ -f $OPENCUE_JAR && -x $OPENCUE_VENV/bin/rqd && -d $OPENCUE_SRC/src/cuebot ]] ||
+    die "not built: run scripts/opencue_farm.sh build"
   local p; for p in "$pg_port" 8443 8444 18080; do
     port_free "$p" || die "port $p is in use (another farm? scripts/opencue_farm.sh stop STATE)"
   done
   local bin; bin=$(pg_bin)
-  rm -rf "$state"; mkdir -p "$state"/{pg,logs,rqdlogs,tmp}
+  # STATE is ours alone: a folder this script made (its marker) or a new or empty one
+  if [[ -e $state ]]; then
+    [[ -f $state/.opencue-farm || -z $(ls -A "$state") ]] ||
+      die "STATE $state exists and is not a farm's folder (no .opencue-farm): give a new folder"
+    cmd_stop "$state" > /dev/null
+    rm -rf "$state"
+  fi
+  mkdir -p "$state"/{logs,rqdlogs,tmp}
+  touch "$state/.opencue-farm"
   state=$(cd "$state" && pwd)
   local t0=$SECONDS
-  # 1. PostgreSQL, as the `postgres` user when run as root; every folder above must be searchable
-  local asuser=()
+  # 1. PostgreSQL, in a folder of its own under /tmp (as root, PostgreSQL must run as the
+  #    `postgres` user, who may not reach STATE); its path is kept in STATE/pg.dir
+  local pg asuser=()
+  pg=$(mktemp -d "${TMPDIR:-/tmp}/otm-opencue-pg.XXXXXX")
+  echo "$pg" > "$state/pg.dir"
   if [[ $(id -u) -eq 0 ]]; then
     id postgres >/dev/null 2>&1 || die "PostgreSQL refuses root and there is no 'postgres' user"
-    chown postgres: "$state/pg"
-    local d=$state; while [[ $d != / ]]; do chmod o+x "$d" 2>/dev/null || true; d=$(dirname "$d"); done
+    chown postgres: "$pg"
     asuser=(su postgres -s /bin/bash -c)
   else
     asuser=(bash -c)
   fi
-  "${asuser[@]}" "'$bin/initdb' -D '$state/pg/data' -U postgres --auth=trust -E UTF8 > '$state/pg/initdb.log' 2>&1 &&
-    '$bin/pg_ctl' -D '$state/pg/data' -l '$state/pg/pg.log' -w start \
-      -o '-p $pg_port -k $state/pg -c listen_addresses=127.0.0.1 -c fsync=off' > /dev/null" ||
-    die "PostgreSQL did not start (logs: $state/pg/)"
+  "${asuser[@]}" "'$bin/initdb' -D '$pg/data' -U postgres --auth=trust -E UTF8 > '$pg/initdb.log' 2>&1 &&
+    '$bin/pg_ctl' -D '$pg/data' -l '$pg/pg.log' -w start \
+      -o '-p $pg_port -k $pg -c listen_addresses=127.0.0.1 -c fsync=off' > /dev/null" ||
+    die "PostgreSQL did not start (logs: $pg/)"
   export PGPASSWORD=cuebot_password
   psql -q -h 127.0.0.1 -p "$pg_port" -U postgres \
     -c "create user cuebot superuser password 'cuebot_password'" -c "create database cuebot owner cuebot"
@@ -125,8 +135,10 @@ cmd_start() {
       >> "$state/logs/schema.log" 2>&1 || die "migration $f failed (log: $state/logs/schema.log)"
   done
   psql -q -h 127.0.0.1 -p "$pg_port" -U cuebot -d cuebot -f "$m/seed_data.sql" > "$state/logs/seed.log" 2>&1 || true
-  # 3. Cuebot (logs/spcue.log under its cwd); C1-only JIT starts it in about 10 s instead of 20
-  (cd "$state" && CUE_FRAME_LOG_DIR=$state/rqdlogs exec java \
+  # 3. Cuebot (logs/spcue.log under its cwd); C1-only JIT starts it in about 10 s instead of 20.
+  #    Cuebot and RQD each lead a process group of their own (setsid), so that stop ends them
+  #    with what they started
+  (cd "$state" && CUE_FRAME_LOG_DIR=$state/rqdlogs exec setsid java \
      ${OTM_OPENCUE_JAVA_OPTS:--Xmx1g -XX:TieredStopAtLevel=1 -XX:+UseSerialGC} -jar "$OPENCUE_JAR" \
      --datasource.cue-data-source.jdbc-url=jdbc:postgresql://127.0.0.1:$pg_port/cuebot \
      --datasource.cue-data-source.username=cuebot --datasource.cue-data-source.password=cuebot_password \
@@ -160,10 +172,13 @@ c.RQD_MAX_PING_INTERVAL_SEC = c.RQD_MIN_PING_INTERVAL_SEC
 from rqd.__main__ import main
 sys.exit(main())
 PY
-  (cd "$state" && TMPDIR=$state/tmp CUEBOT_HOSTNAME=localhost exec "$OPENCUE_VENV/bin/python" \
+  (cd "$state" && TMPDIR=$state/tmp CUEBOT_HOSTNAME=localhost exec setsid "$OPENCUE_VENV/bin/python" \
      "$state/rqd_fast.py" -c "$state/rqd.conf" --nimbyoff > "$state/logs/rqd.out" 2>&1) &
   echo $! > "$state/rqd.pid"
-  until CUEBOT_HOSTS=localhost "$OPENCUE_VENV/bin/cueadmin" -lh 2>/dev/null | grep -q " UP "; do
+  local hosts=""
+  until [[ $hosts == *" UP "* ]]; do
+    hosts=$(CUEBOT_HOSTS=localhost "$OPENCUE_VENV/bin/cueadmin" -lh 2>/dev/null || true)
+    [[ $hosts == *" UP "* ]] && break
     kill -0 "$(cat "$state/rqd.pid")" 2>/dev/null ||
       { tail -20 "$state/logs/rqd.out"; die "RQD exited (log: $state/logs/rqd.out)"; }
     ((SECONDS - t0 < 360)) || die "RQD's host did not come up (log: $state/logs/rqd.out)"
@@ -172,24 +187,38 @@ PY
   echo "farm up in $((SECONDS - t0)) s: CUEBOT_HOSTS=localhost, state $state"
 }
 
+# The PID in STATE/NAME.pid, if that process is still the one started (its command line names WHAT)
+started_pid() {
+  local f=$1/$2.pid what=$3 pid
+  [[ -f $f ]] || return 1
+  pid=$(cat "$f")
+  [[ $pid =~ ^[0-9]+$ ]] && tr '\0' ' ' < "/proc/$pid/cmdline" 2>/dev/null | grep -q -- "$what" || return 1
+  echo "$pid"
+}
+
 cmd_stop() {
-  local state=${1:?usage: opencue_farm.sh stop STATE} f pid i
-  for f in rqd cuebot; do
-    [[ -f $state/$f.pid ]] || continue
-    pid=$(cat "$state/$f.pid")
-    kill "$pid" 2>/dev/null || true
-    for i in $(seq 1 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.2; done
-    kill -9 "$pid" 2>/dev/null || true
-    rm -f "$state/$f.pid"
+  local state=${1:?usage: opencue_farm.sh stop STATE} name what pid i
+  for name in rqd cuebot; do
+    what=$([[ $name == rqd ]] && echo rqd_fast.py || echo cuebot-)
+    if pid=$(started_pid "$state" "$name" "$what"); then
+      # the whole process group: RQD's running frames too
+      kill -TERM -- "-$pid" 2>/dev/null || kill "$pid" 2>/dev/null || true
+      for i in $(seq 1 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.2; done
+      kill -KILL -- "-$pid" 2>/dev/null || true
+    fi
+    rm -f "$state/$name.pid"
   done
-  if [[ -f $state/pg/data/postmaster.pid ]]; then
+  local pg; pg=$(cat "$state/pg.dir" 2>/dev/null || true)
+  if [[ -n $pg && -f $pg/data/postmaster.pid ]]; then
     local bin; bin=$(pg_bin)
     if [[ $(id -u) -eq 0 ]]; then
-      su postgres -s /bin/bash -c "'$bin/pg_ctl' -D '$state/pg/data' -m fast stop" > /dev/null || true
+      su postgres -s /bin/bash -c "'$bin/pg_ctl' -D '$pg/data' -m fast stop" > /dev/null || true
     else
-      "$bin/pg_ctl" -D "$state/pg/data" -m fast stop > /dev/null || true
+      "$bin/pg_ctl" -D "$pg/data" -m fast stop > /dev/null || true
     fi
   fi
+  [[ -n $pg && -d $pg ]] && rm -rf "$pg"
+  rm -f "$state/pg.dir"
   echo "farm stopped"
 }
 

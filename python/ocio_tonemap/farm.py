@@ -44,9 +44,13 @@ PROG = "python -m ocio_tonemap.farm"
 # apply's options that analyze does not take (output encoding, OCIO engine, bloom): NAME -> has a value
 _APPLY_ONLY = {"--display": True, "--engine": True, "--look": True, "--gamut": True, "--depth": True,
                "--compression": True, "--force": False, "--bloom-radius": True, "--bloom-method": True,
-               "--bloom-mix": True, "--bloom-threshold": True}
+               "--bloom-mix": True, "--bloom-threshold": True, "--report": True, "--auto-score": False}
 # plan's options (the temporal model), given to plan only
 _PLAN = ("--temporal", "--adapt-up", "--adapt-down", "--cut-threshold", "--cuts", "--fps")
+
+
+# stands for a chunk's frames in a step's words: Cuebot's #FRAMESPEC# on the farm, one frame in the check
+CHUNK = object()
 
 
 class FarmError(Exception):
@@ -55,12 +59,14 @@ class FarmError(Exception):
 
 # --- frame lists ---------------------------------------------------------------------------
 
-_ITEM = re.compile(r"^(-?\d+)(?:-(-?\d+)(?:x(\d+))?)?$")
+_ITEM = re.compile(r"^(\d+)(?:-(\d+)(?:x(\d+))?)?$")
 
 
 def parse_frames(spec: str) -> list[int]:
     """The frames of a list in the CLI's --frames syntax, which Cuebot's ranges share:
-    ``1001-1100``, ``1001-1100x2``, ``1001,1005,1010-1020``. Raises FarmError naming the item."""
+    ``1001-1100``, ``1001-1100x2``, ``1001,1005,1010-1020``, ascending and not negative (Cuebot
+    names a task after its first frame, and cuts an unordered range into chunks the CLI refuses).
+    Raises FarmError naming the item."""
     frames: list[int] = []
     for item in spec.split(","):
         m = _ITEM.match(item.strip())
@@ -71,9 +77,9 @@ def parse_frames(spec: str) -> list[int]:
         step = int(m.group(3)) if m.group(3) else 1
         if b < a or step < 1:
             raise FarmError(f"--frames: '{item}' must run upwards with a step >= 1")
+        if frames and a <= frames[-1]:
+            raise FarmError(f"--frames: '{item}' must come after frame {frames[-1]} (ascending, each frame once)")
         frames.extend(range(a, b + 1, step))
-    if len(set(frames)) != len(frames):
-        raise FarmError(f"--frames: '{spec}' names a frame twice")
     return frames
 
 
@@ -92,7 +98,7 @@ def _split_args(extra: list[str]) -> tuple[list[str], list[str], list[str]]:
             app.extend(extra[i:i + 1 + n])
             i += 1 + n
         elif not a.startswith("-"):
-            raise FarmError(f"unexpected argument '{a}' (one input pattern; options start with --)")
+            raise FarmError(f"unexpected argument '{a}' (one input pattern, IN; operator options go after it)")
         else:
             # an operator option and its value, if the next word is not an option
             n = 1 if (i + 1 < len(extra) and not extra[i + 1].startswith("--") and "=" not in a) else 0
@@ -101,9 +107,19 @@ def _split_args(extra: list[str]) -> tuple[list[str], list[str], list[str]]:
     return op, app, plan
 
 
-def commands(args, op_args: list[str], apply_args: list[str], cli: str) -> dict:
-    """The three steps' command lines (lists of words); CHUNK stands for the chunk's frames."""
-    work = args.work
+def _engine_ocio(apply_args: list[str]) -> bool:
+    return any(a == "--engine=ocio" or (a == "--engine" and apply_args[i + 1:i + 2] == ["ocio"])
+               for i, a in enumerate(apply_args))
+
+
+def commands(args, op_args: list[str], apply_args: list[str], cli: str,
+             work: str | None = None, output: str | None = None, grades_dir: str | None = None) -> dict:
+    """The three steps' command lines (lists of words; CHUNK stands for a chunk's frames).
+    work, output and grades_dir replace the job's (the submit-time check's temporary folder).
+    --config goes to analyze (its looks) and plan (its grades), and to apply with --engine ocio
+    (apply refuses it otherwise)."""
+    work = work or args.work
+    output = output or args.output
     stats, plan = os.path.join(work, "stats"), os.path.join(work, "plan.json")
     config = ["--config", args.config] if args.config else []
     plan_opts = []
@@ -111,38 +127,36 @@ def commands(args, op_args: list[str], apply_args: list[str], cli: str) -> dict:
         value = getattr(args, name[2:].replace("-", "_"))
         if value is not None:
             plan_opts += [name, str(value)]
-    grades = ["--write-grades", args.write_grades] if args.write_grades else []
+    grades = ["--write-grades", grades_dir or args.write_grades] if args.write_grades else []
     return {
-        "analyze": [cli, "analyze", args.input, "--frames", "CHUNK", "--stats-dir", stats, "-q"]
+        "analyze": [cli, "analyze", args.input, "--frames", CHUNK, "--stats-dir", stats, "-q"]
                    + config + op_args,
         "plan": [cli, "plan", stats, "-o", plan, "-q"] + plan_opts + grades + config,
-        "apply": [cli, "apply", args.input, "--frames", "CHUNK", "--plan", plan, "-o", args.output, "-q"]
-                 + config + op_args + apply_args,
+        "apply": [cli, "apply", args.input, "--frames", CHUNK, "--plan", plan, "-o", output, "-q"]
+                 + (config if _engine_ocio(apply_args) else []) + op_args + apply_args,
     }
 
 
-def _shell(words: list[str], chunk_token: str) -> str:
-    return " ".join(chunk_token if w == "CHUNK" else shlex.quote(w) for w in words)
+def _shell(words: list, chunk_token: str) -> str:
+    return " ".join(chunk_token if w is CHUNK else shlex.quote(w) for w in words)
 
 
-def _check(cmds: dict, work: str, frame: int, output: str) -> None:
-    """Runs the three steps on one frame into a temporary folder (for WORK, the grades and the
-    output); raises FarmError with the CLI's own message when one fails."""
+def _check(args, op_args: list[str], apply_args: list[str], cli: str) -> None:
+    """Runs the three steps on the first frame into a temporary folder (its stats, plan, grades
+    and output); raises FarmError with the CLI's own message when one fails."""
+    frame = str(args.frame_list[0])
     with tempfile.TemporaryDirectory(prefix="otm-farm-check-") as tmp:
         os.makedirs(os.path.join(tmp, "out"))
+        cmds = commands(args, op_args, apply_args, cli, work=tmp,
+                        output=os.path.join(tmp, "out", os.path.basename(args.output)),
+                        grades_dir=os.path.join(tmp, "grades"))
         for step in ("analyze", "plan", "apply"):
-            words = []
-            for i, w in enumerate(cmds[step]):
-                if w == "CHUNK":
-                    w = str(frame)
-                elif w.startswith(work + os.sep):
-                    w = tmp + w[len(work):]
-                elif w == output:
-                    w = os.path.join(tmp, "out", os.path.basename(output))
-                elif i > 0 and cmds[step][i - 1] == "--write-grades":
-                    w = os.path.join(tmp, "grades")
-                words.append(w)
-            r = subprocess.run(words, capture_output=True, text=True)
+            words = [frame if w is CHUNK else w for w in cmds[step]]
+            try:
+                r = subprocess.run(words, capture_output=True, text=True)
+            except OSError as e:
+                raise FarmError(f"--ocio-tonemap: cannot run '{cli}' here: {e.strerror} (--no-check skips the "
+                                "check, for an executable only the farm's nodes have)")
             if r.returncode != 0:
                 lines = [ln for ln in (r.stderr or r.stdout).splitlines() if ln.strip()]
                 raise FarmError(f"check on frame {frame}, {step}: {lines[-1] if lines else f'exit {r.returncode}'}"
@@ -171,13 +185,13 @@ def build_outline(args, cmds: dict):
         outline.util.get_uid = lambda: args.uid
     ol = outline.Outline(args.name, shot=args.shot, show=args.show, user=args.user)
     if os.environ.get("OCIO") and not args.config:
-        ol.set_env("OCIO", os.path.abspath(os.environ["OCIO"]), pre=True)
+        ol.set_env("OCIO", _abs(os.environ["OCIO"]), pre=True)
     common = {"service": args.service} if args.service else {}
     if args.cores:
         common["cores"] = args.cores
     if args.memory:
         common["memory"] = args.memory
-    frames = args.frames
+    frames = args.frames.replace(" ", "")
     analyze = Shell("analyze", command=_shell(cmds["analyze"], "#FRAMESPEC#"), range=frames,
                     chunk=args.chunk, **common)
     plan = Shell("plan", command=_shell(cmds["plan"], ""), range=str(args.frame_list[0]), chunk=1, **common)
@@ -188,6 +202,11 @@ def build_outline(args, cmds: dict):
     for layer in (analyze, plan, apply_):
         ol.add_layer(layer)
     return ol
+
+
+def _abs(path: str) -> str:
+    """An absolute path; an OCIO URI (ocio://default) as it is."""
+    return path if "://" in path else os.path.abspath(path)
 
 
 def _launcher(args, ol):
@@ -207,13 +226,21 @@ def _api():
     return opencue
 
 
+def _first_line(e: BaseException) -> str:
+    lines = [ln for ln in str(e).splitlines() if ln.strip()]
+    return lines[0] if lines else type(e).__name__
+
+
+def _cuebot_error(e: BaseException) -> FarmError:
+    return FarmError(f"Cuebot at CUEBOT_HOSTS={os.environ.get('CUEBOT_HOSTS', 'localhost')}: {_first_line(e)}")
+
+
 def _find_job(name: str):
     opencue = _api()
     try:
         jobs = opencue.api.getJobs(job=[name], include_finished=True)
     except Exception as e:  # grpc errors: no Cuebot
-        raise FarmError(f"cannot reach Cuebot at CUEBOT_HOSTS={os.environ.get('CUEBOT_HOSTS', 'localhost')}: "
-                        f"{str(e).splitlines()[0]}")
+        raise _cuebot_error(e)
     if not jobs:
         raise FarmError(f"JOB: no job named '{name}' on Cuebot")
     # the newest, where one name was used twice
@@ -235,15 +262,35 @@ def _frame_error(job, frame) -> str:
     return f"log: {path}"
 
 
+def _layer_frames(layer) -> list:
+    """Every frame of a layer: Cuebot answers 500 at a time."""
+    frames, page = [], 1
+    while True:
+        got = layer.getFrames(page=page, limit=500)
+        frames += got
+        if len(got) < 500:
+            return frames
+        page += 1
+
+
 def job_status(name: str) -> dict:
     """The job's state and each frame's, as plain data (times in seconds since the epoch)."""
+    try:
+        return _job_status(name)
+    except FarmError:
+        raise
+    except Exception as e:  # grpc errors
+        raise _cuebot_error(e)
+
+
+def _job_status(name: str) -> dict:
     opencue = _api()
     job = _find_job(name)
     state_name = opencue.api.job_pb2.FrameState.Name
     layers = []
     for layer in job.getLayers():
         frames = []
-        for f in layer.getFrames():
+        for f in _layer_frames(layer):
             d = f.data
             entry = {"name": d.name, "number": d.number, "state": state_name(d.state),
                      "retries": d.retry_count, "exit_status": d.exit_status,
@@ -256,7 +303,7 @@ def job_status(name: str) -> dict:
     order = {"analyze": 0, "plan": 1, "apply": 2}
     layers.sort(key=lambda l: order.get(l["name"], 9))
     # counted from the frames: the job's own totals lag behind a retry
-    counts = {k: 0 for k in ("total", "succeeded", "running", "waiting", "depend", "dead")}
+    counts = {k: 0 for k in ("total", "succeeded", "running", "waiting", "depend", "dead", "eaten")}
     for l in layers:
         for f in l["frames"]:
             counts["total"] += 1
@@ -295,6 +342,9 @@ def wait(name: str, timeout: float, quiet: bool = False) -> dict:
                             + f" (fix it, then: {PROG} retry {st['job']})")
         if n["total"] and n["succeeded"] == n["total"]:
             return st
+        if st["state"] == "FINISHED":   # killed, or frames eaten
+            raise FarmError(f"job {st['job']} finished with {n['total'] - n['succeeded']} of {n['total']} "
+                            f"tasks not succeeded ({n['eaten']} eaten; killed?)")
         if time.time() - t0 > timeout:
             raise FarmError(f"--timeout: job {st['job']} still running after {timeout:g} s")
         # poll often at first (a short job's end is seen within 0.25 s), then once a second
@@ -303,22 +353,33 @@ def wait(name: str, timeout: float, quiet: bool = False) -> dict:
 
 def retry(name: str) -> int:
     """Retries the job's dead frames; returns how many."""
+    try:
+        return _retry(name)
+    except FarmError:
+        raise
+    except Exception as e:  # grpc errors
+        raise _cuebot_error(e)
+
+
+def _retry(name: str) -> int:
     opencue = _api()
     job = _find_job(name)
-    dead = [f for f in job.getFrames(state=[opencue.api.job_pb2.FrameState.Value("DEAD")])]
+    dead_state = opencue.api.job_pb2.FrameState.Value("DEAD")
+    dead = {f["name"]: f for l in job_status(name)["layers"] for f in l["frames"] if f["state"] == "DEAD"}
     if not dead:
         raise FarmError(f"JOB: '{job.data.name}' has no dead frame to retry")
-    job.retryFrames(state=[opencue.api.job_pb2.FrameState.Value("DEAD")])
-    # Cuebot queues the retry: wait until none of those frames is still dead, so that a wait
-    # right after this does not read the old state
-    names = {f.data.name for f in dead}
+    job.retryFrames(state=[dead_state])
+    # Cuebot queues the retry: wait until each of those frames has left DEAD or has run again (a
+    # later start), so that a wait right after this reads the new state, not the old one
     t0 = time.time()
-    while any(f["state"] == "DEAD" and f["name"] in names
-              for l in job_status(name)["layers"] for f in l["frames"]):
+    while True:
+        now = {f["name"]: f for l in job_status(name)["layers"] for f in l["frames"]}
+        if all(now[n]["state"] != "DEAD" or now[n]["start_time"] > d["start_time"] or
+               now[n]["retries"] != d["retries"] for n, d in dead.items()):
+            return len(dead)
         if time.time() - t0 > 60:
             raise FarmError(f"JOB: Cuebot did not retry the dead frames of '{job.data.name}' in 60 s")
         time.sleep(0.1)
-    return len(dead)
 
 
 # --- the command line ------------------------------------------------------------------------
@@ -328,16 +389,29 @@ def _positive(name, kind=int, lo=1, hi=None):
         try:
             v = kind(s)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{name}: '{s}' is not a number")
+            raise argparse.ArgumentTypeError(f"'{s}' is not a number")
         if v < lo or (hi is not None and v > hi):
-            raise argparse.ArgumentTypeError(f"{name}: {s} is outside [{lo}, {hi if hi is not None else 'inf'}]")
+            raise argparse.ArgumentTypeError(f"{s} is outside [{lo}, {hi if hi is not None else 'inf'}]")
         return v
     return parse
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors ("PROG COMMAND: argument --chunk: 0 is outside [1, 100000]")
+    and no abbreviated options (an operator option is never taken for a prefix of ours)."""
+
+    def __init__(self, *a, **kw):
+        kw.setdefault("allow_abbrev", False)
+        super().__init__(*a, **kw)
+
+    def error(self, message):
+        print(f"{self.prog}: {message} (--help lists the options)", file=sys.stderr)
+        sys.exit(2)
+
+
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog=PROG, description="A shot's two-pass tone map as a render-farm job.")
-    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    p = _Parser(prog=PROG, description="A shot's two-pass tone map as a render-farm job.")
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=_Parser)
 
     s = sub.add_parser("opencue", help="submit analyze, plan and apply as one OpenCue job (pyoutline)",
                        description="Submits the shot's analyze (chunked), plan (one task) and apply (chunked) "
@@ -352,7 +426,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="frames per analyze and apply task, [1, 100000] [10]")
     s.add_argument("--work", metavar="DIR",
                    help="where the per-frame statistics (DIR/stats) and the plan (DIR/plan.json) go, on "
-                        "storage every node sees [OUT's folder/ocio-tonemap-farm]")
+                        "storage every node sees; a DIR/stats with files is refused [OUT's folder/"
+                        "ocio-tonemap-farm/NAME]")
     s.add_argument("--write-grades", metavar="DIR", help="plan also writes one grade folder per frame, DIR/FRAME")
     s.add_argument("--config", metavar="PATH", help="the OCIO config (analyze's looks, plan's grades, apply "
                    "--engine ocio) [$OCIO, passed to the job, else the bundled config]")
@@ -378,7 +453,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="tries of a failed task before it is dead, [0, 16] [2]")
     j.add_argument("--pause", action="store_true", help="submit the job paused")
     s.add_argument("--ocio-tonemap", dest="cli", metavar="PATH",
-                   help="the ocio-tonemap executable, as the farm's nodes find it [ocio-tonemap on PATH]")
+                   help="the ocio-tonemap executable, as the farm's nodes find it [the absolute path of "
+                        "ocio-tonemap on this machine's PATH]")
     s.add_argument("--no-check", action="store_true",
                    help="do not run the three steps on the first frame here before submitting")
     s.add_argument("--dry-run", action="store_true", help="print the job's spec (Cuebot XML) and submit nothing")
@@ -411,17 +487,27 @@ def _submit(args, extra: list[str]) -> int:
     args.output = os.path.abspath(args.output)
     if args.input == args.output:
         raise FarmError(f"-o: '{args.output}' is the input pattern; the input is never overwritten")
-    args.work = os.path.abspath(args.work or os.path.join(os.path.dirname(args.output), "ocio-tonemap-farm"))
-    for name in ("config", "write_grades", "cuts"):
+    if not re.fullmatch(r"[A-Za-z0-9_.-]+", args.name):
+        raise FarmError(f"--name: '{args.name}' may hold only letters, digits, '_', '.' and '-'")
+    args.work = os.path.abspath(args.work or os.path.join(os.path.dirname(args.output), "ocio-tonemap-farm",
+                                                          args.name))
+    # plan reads every file of WORK/stats: another job's would be planned with this one's
+    stats = os.path.join(args.work, "stats")
+    if os.path.isdir(stats) and os.listdir(stats):
+        raise FarmError(f"--work: {stats} holds statistics of an earlier job; remove it or give another --work "
+                        "or --name (retry a dead job with: retry JOB)")
+    for name in ("write_grades", "cuts"):
         v = getattr(args, name)
         if v:
             setattr(args, name, os.path.abspath(v))
+    if args.config:
+        args.config = _abs(args.config)
     if args.uid is None and not args.dry_run and os.getuid() == 0:
         raise FarmError("--uid: Cuebot refuses jobs submitted as root; give --user and --uid of the account "
                         "the job runs as")
-    cmds = commands(args, op_args, apply_args, cli)
     if not args.no_check:
-        _check(cmds, args.work, args.frame_list[0], args.output)
+        _check(args, op_args, apply_args, cli)
+    cmds = commands(args, op_args, apply_args, cli)
     if args.dry_run:
         # pyoutline sets up a session folder even to serialize: a temporary one, removed
         with tempfile.TemporaryDirectory(prefix="otm-farm-dry-") as tmp:
@@ -435,7 +521,7 @@ def _submit(args, extra: list[str]) -> int:
     try:
         jobs = launcher.launch(use_pycuerun=False)
     except Exception as e:
-        raise FarmError(f"Cuebot refused the job: {str(e).splitlines()[0] if str(e) else type(e).__name__}")
+        raise FarmError(f"Cuebot refused the job: {_first_line(e)}")
     name = jobs[0].name()
     print(name, flush=True)
     if args.wait:

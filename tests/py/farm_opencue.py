@@ -52,6 +52,8 @@ if not os.path.isfile(os.path.join(os.environ.get("OTM_OPENCUE_DIR", os.path.joi
     skip("no ../shared/opencue (the Cuebot sources; set OTM_OPENCUE_DIR)")
 if not os.access(venv_py, os.X_OK):
     skip(f"no venv at {build}/venv (scripts/setup.sh --venv makes it)")
+if not shutil.which("oiiotool"):
+    skip("no oiiotool (Debian: openimageio-tools), which compares the frames")
 
 # 1. Cuebot and the farm's venv (RQD, cueadmin), built once
 t0 = time.time()
@@ -71,18 +73,25 @@ if r.returncode != 0:
     sys.exit("pip install '.[opencue]' failed:\n" + r.stdout + r.stderr)
 print(f"pip install '.[opencue]' in {time.time() - t0:.0f} s", flush=True)
 
+state = os.path.join(work, "farm")
+if os.path.isdir(state):   # a farm a killed run left behind
+    subprocess.run(["bash", farm_sh, "stop", state])
 shutil.rmtree(work, ignore_errors=True)
 os.makedirs(work)
 os.chdir(work)   # not the source folder: the installed package is imported
-shot = os.path.join(work, "shot")
+# a folder with a space, a printf pattern: the commands Cuebot runs are quoted
+shot = os.path.join(work, "shot 1")
 r = run([venv_py, os.path.join(src, "scripts", "temporal_shot.py"), "make", shot])
 assert r.returncode == 0, r.stderr
-pattern = os.path.join(shot, "shot.####.pfm")
+pattern = os.path.join(shot, "shot.%04d.pfm")
 frames = f"{FIRST}-{LAST}"
 numbers = range(FIRST, LAST + 1)
 farm_cmd = [venv_py, "-m", "ocio_tonemap.farm"]
+# operator options (one in --opt=value form) for analyze and apply, an apply-only option, a plan option
+ops = ["--key=0.25", "--white", "max"]
 submit = farm_cmd + ["opencue", pattern, "--frames", frames, "--chunk", str(CHUNK), "--ocio-tonemap", cli,
-                     "--user", "opencue", "--uid", "65534", "--temporal", "centered"]
+                     "--user", "opencue", "--uid", "65534", "--show", "testing", "--shot", "sh010",
+                     "--temporal", "centered", "--depth", "half"] + ops
 env = dict(os.environ, CUEBOT_HOSTS="localhost")
 
 # 3. Without a farm: the job's spec, and bad input refused before anything is submitted
@@ -91,27 +100,37 @@ spec = r.stdout
 check(r.returncode == 0 and spec.count("<layer ") == 3, "--dry-run prints a spec of three layers")
 check(f"<range>{frames}</range><chunk>{CHUNK}</chunk>" in spec.replace("\n", "").replace(" ", "")
       and "--frames #FRAMESPEC#" in spec, "analyze and apply are chunked over --frames with #FRAMESPEC#")
+flat = spec.replace("\n", "").replace(" ", "")
+check("--key=0.25 --white max --depth half" in spec and spec.count("--key=0.25 --white max") == 2
+      and "--temporal centered" in spec, "operator options go to analyze and apply, --depth to apply, --temporal to plan")
 check("<deplayer>plan</deplayer><onjob>tonemap</onjob><onlayer>analyze</onlayer>" in spec.replace("\n", "").replace(" ", "")
       and "<deplayer>apply</deplayer><onjob>tonemap</onjob><onlayer>plan</onlayer>" in spec.replace("\n", "").replace(" ", ""),
       "plan depends on analyze and apply on plan, layer on layer")
 check(not os.path.exists(os.path.join(work, "dry")), "--dry-run writes nothing")
+# --config reaches analyze and plan (its looks and grades), and apply only with --engine ocio
+r = run(submit + ["-o", os.path.join(work, "dry", "v.####.exr"), "--dry-run", "--config",
+                  os.path.join(src, "ocio", "config.ocio"), "--write-grades", os.path.join(work, "dry_grades")], env=env)
+check(r.returncode == 0 and r.stdout.count("--config") == 2 and "--write-grades" in r.stdout,
+      "--config and --write-grades pass the check: --config to analyze and plan" + ("" if r.returncode == 0 else ": " + r.stderr))
 for args, expect in (
         (["--frames", "144-97"], "--frames: '144-97' must run upwards with a step >= 1"),
-        (["--key", "7"], "check on frame 97, analyze: ocio-tonemap: --key: 7 is out of range; expected 0 < key <= 1, or auto"),
-        (["--chunk", "0"], "--chunk: 0 is outside [1, 100000]")):
+        (["--frames", "120,97-100"], "--frames: '97-100' must come after frame 120"),
+        (["--saturation", "9"], "check on frame 97, analyze: ocio-tonemap: --saturation: 9 is out of range; expected 0 <= saturation <= 2"),
+        (["--chunk", "0"], "argument --chunk: 0 is outside [1, 100000]")):
     r = run(submit + ["-o", os.path.join(work, "bad", "v.####.exr"), "--dry-run"] + args, env=env)
     err = r.stderr.strip().splitlines()
-    check(r.returncode != 0 and len(err) >= 1 and expect in err[-1], f"refused {' '.join(args)}: {err[-1] if err else ''}")
+    check(r.returncode != 0 and len(err) == 1 and expect in err[0], f"refused {' '.join(args)} in one line: {err}")
 
 # 4. The single-process runs (the reference pixels and the overhead's baseline)
 ref = os.path.join(work, "ref")
 os.makedirs(ref)
 t0 = time.time()
-r = run([cli, "analyze", pattern, "--frames", frames, "--stats-dir", os.path.join(work, "ref_stats"), "-q"])
+r = run([cli, "analyze", pattern, "--frames", frames, "--stats-dir", os.path.join(work, "ref_stats"), "-q"] + ops)
 single_analyze = time.time() - t0
 assert r.returncode == 0, r.stderr
 t0 = time.time()
-r = run([cli, "apply", pattern, "--frames", frames, "--temporal", "centered", "-o", os.path.join(ref, "v.####.exr"), "-q"])
+r = run([cli, "apply", pattern, "--frames", frames, "--temporal", "centered", "--depth", "half", "-o",
+         os.path.join(ref, "v.####.exr"), "-q"] + ops)
 single_apply = time.time() - t0
 assert r.returncode == 0, r.stderr
 
@@ -139,9 +158,9 @@ tasks_log = os.path.join(work, "tasks.log")
 wrapper = os.path.join(work, "ocio-tonemap-timed")
 with open(wrapper, "w") as f:
     f.write(f"""#!/bin/sh
-echo "start $(date +%s.%N) $2 $*" >> {tasks_log}
+echo "start $(date +%s.%N) $*" >> {tasks_log}
 {cli} "$@"; rc=$?
-echo "stop $(date +%s.%N) $2 $*" >> {tasks_log}
+echo "stop $(date +%s.%N) $*" >> {tasks_log}
 exit $rc
 """)
 os.chmod(wrapper, 0o755)
@@ -155,21 +174,21 @@ def task_times():
         words = words.split()
         if os.path.join(work, "out") not in " ".join(words):
             continue
-        cmd = words[1]
+        cmd = words[0]
         key = (cmd, words[words.index("--frames") + 1] if "--frames" in words else "")
         times.setdefault(key, [None, None])[0 if what == "start" else 1] = float(t)
     return times
 
 
 # 5. The farm
-state = os.path.join(work, "farm")
-r = subprocess.run(["bash", farm_sh, "start", state])
-if r.returncode != 0:
-    subprocess.run(["bash", farm_sh, "stop", state])
-    sys.exit("the farm did not start")
-pids = {n: int(open(os.path.join(state, f"{n}.pid")).read()) for n in ("cuebot", "rqd")}
-pg_pid = int(open(os.path.join(state, "pg", "data", "postmaster.pid")).readline())
+pids = {}
 try:
+    r = subprocess.run(["bash", farm_sh, "start", state])
+    if r.returncode != 0:
+        sys.exit("the farm did not start")
+    pids = {n: int(open(os.path.join(state, f"{n}.pid")).read()) for n in ("cuebot", "rqd")}
+    pg_dir = open(os.path.join(state, "pg.dir")).read().strip()
+    pids["postgres"] = int(open(os.path.join(pg_dir, "data", "postmaster.pid")).readline())
     # 5a. The shot in chunks of 8
     out = os.path.join(work, "out")
     t0 = time.time()
@@ -179,7 +198,7 @@ try:
     submitted_at = t0
     check(r.returncode == 0, "the job succeeded" + ("" if r.returncode == 0 else ": " + r.stderr[-400:]))
     job = r.stdout.strip().splitlines()[-1] if r.stdout.strip() else ""
-    check(job == "testing-default-opencue_pass", f"the job's name in pyoutline's convention: {job}")
+    check(job == "testing-sh010-opencue_pass", f"the job's name in pyoutline's convention: {job}")
     same_pixels(out, "chunked on the farm")
     st = status(job)
     layers = {l["name"]: l["frames"] for l in st["layers"]}
@@ -214,13 +233,13 @@ try:
     r = run(submit + ["-o", os.path.join(out2, "v.####.exr"), "--name", "fail", "--max-retries", "1",
                       "--wait", "--timeout", "600"], env=env)
     err = r.stderr.strip().splitlines()[-1] if r.stderr.strip() else ""
-    check(r.returncode == 1 and "job testing-default-opencue_fail failed: 0105-analyze DEAD after 2 runs (exit 1): "
+    check(r.returncode == 1 and "job testing-sh010-opencue_fail failed: 0105-analyze DEAD after 2 runs (exit 1): "
           f"ocio-tonemap: {bad}: PFM file is truncated" in err, f"the failed job is reported with its frame's error: {err}")
-    st = status("testing-default-opencue_fail")
+    st = status("testing-sh010-opencue_fail")
     layers = {l["name"]: l["frames"] for l in st["layers"]}
     dead = [f for f in layers["analyze"] if f["state"] == "DEAD"]
     logs = sorted(os.listdir(st["log_dir"]))
-    runs = [n for n in logs if n.startswith("testing-default-opencue_fail.0105-analyze.rqlog")]
+    runs = [n for n in logs if n.startswith("testing-sh010-opencue_fail.0105-analyze.rqlog")]
     check([f["name"] for f in dead] == ["0105-analyze"] and len(runs) == 2,
           f"the farm ran the failing chunk twice (--max-retries 1): {runs}")
     written = sorted(n for n in os.listdir(out2) if n.startswith("v.")) if os.path.isdir(out2) else []
@@ -229,7 +248,7 @@ try:
     # 5c. Fixed, the dead chunk re-run completes the job
     with open(bad, "wb") as f:
         f.write(good)
-    r = run(farm_cmd + ["retry", "testing-default-opencue_fail", "--wait", "--timeout", "600"], env=env)
+    r = run(farm_cmd + ["retry", "testing-sh010-opencue_fail", "--wait", "--timeout", "600"], env=env)
     check(r.returncode == 0, "retrying the dead chunk completed the job" + ("" if r.returncode == 0 else ": " + r.stderr[-400:]))
     same_pixels(out2, "after the retry")
 finally:
@@ -246,17 +265,17 @@ def alive(pid):
 
 
 for _ in range(50):
-    left = [name for name, p in list(pids.items()) + [("postgres", pg_pid)] if alive(p)]
+    left = [name for name, p in pids.items() if alive(p)]
     if not left:
         break
     time.sleep(0.2)
-check(not left, f"Cuebot, RQD and PostgreSQL are stopped {left}")
+check(len(pids) == 3 and not left, f"Cuebot, RQD and PostgreSQL are stopped {left}")
 
 print(f"\nfarm overhead, {len(numbers)} frames of 256x144 in chunks of {CHUNK}, {os.cpu_count()} cores, "
       "one RQD (seconds; the farm's tasks timed by themselves):")
 print("| step | single process | on the farm | farm / single |")
 print("| --- | --- | --- | --- |")
-print(f"| analyze (layer wall, first start to last stop) | {single_analyze:.2f} | {analyze_wall:.2f} | "
+print(f"| analyze (layer wall, first task start to last stop) | {single_analyze:.2f} | {analyze_wall:.2f} | "
       f"{analyze_wall / single_analyze:.1f}x |")
 print(f"| whole shot (apply --temporal centered; farm: submit to done) | {single_apply:.2f} | {farm_job:.1f} | "
       f"{farm_job / single_apply:.1f}x |")
