@@ -90,6 +90,14 @@ std::string png_idat(const std::string& path)
 const std::set<std::string> kRewritten = { "Software", "oiio:ColorSpace", "oiio:subimages", "openexr:chunkCount",
                                            "whiteLuminance", "chromaticities" };
 
+// An attribute of the plate that another format should carry: not one the tool rewrites, not the
+// EXR's own encoding (compression, openexr:*, oiio:*)
+bool describes_image(const std::string& name)
+{
+    return !kRewritten.count(name) && name != "compression" && !OIIO::Strutil::istarts_with(name, "openexr:")
+           && !OIIO::Strutil::istarts_with(name, "oiio:");
+}
+
 // Every attribute of `in` is in `out`, of the same type and value, except kRewritten
 void expect_attributes_kept(const OIIO::ImageSpec& in, const OIIO::ImageSpec& out, const std::string& what)
 {
@@ -583,6 +591,74 @@ TEST(Plate, PngOutputSaysWhatItCannotHold)
               std::string::npos)
         << log;
     EXPECT_EQ(specs_of(out)[0].get_string_attribute("studio:shot"), "sh010");
+    // PNG holds text attributes only: every other attribute is there as its exact text (numbers
+    // as the shortest decimals that read back as the same float or double)
+    const OIIO::ImageSpec si = specs_of(in)[0], so = specs_of(out)[0];
+    for (const OIIO::ParamValue& p : si.extra_attribs) {
+        const std::string name = p.name().string();
+        if (!describes_image(name))
+            continue;
+        const OIIO::ParamValue* q = so.find_attribute(name);
+        ASSERT_TRUE(q) << name << " dropped";
+        ASSERT_EQ(q->type(), OIIO::TypeString) << name;
+        const std::string text = q->get_string(), want = p.get_string();
+        if (p.type().basetype == OIIO::TypeDesc::FLOAT || p.type().basetype == OIIO::TypeDesc::DOUBLE) {
+            const bool is_float = p.type().basetype == OIIO::TypeDesc::FLOAT;
+            const size_t n = size_t(p.nvalues()) * p.type().numelements() * size_t(p.type().aggregate);
+            const std::vector<std::string> items = OIIO::Strutil::splits(text, ", ");
+            ASSERT_EQ(items.size(), n) << name << ": " << text;
+            for (size_t i = 0; i < n; ++i) {
+                const double v = is_float ? double(static_cast<const float*>(p.data())[i])
+                                          : static_cast<const double*>(p.data())[i];
+                EXPECT_EQ(is_float ? double(std::strtof(items[i].c_str(), nullptr)) : std::strtod(items[i].c_str(), nullptr), v)
+                    << name << "[" << i << "]: " << text;
+            }
+        } else {
+            EXPECT_EQ(text, want) << name;  // integers, rationals, time codes: OIIO's own text
+        }
+    }
+    // This run's numbers: exactly the doubles an EXR of the same run holds
+    const std::string exr = dir + "/out.exr";
+    ok("apply " + quote(in) + " -o " + quote(exr));
+    const OIIO::ImageSpec se = specs_of(exr)[0];
+    for (const char* name : { "ocio-tonemap:scale", "ocio-tonemap:scale_stops", "ocio-tonemap:log_average", "ocio-tonemap:key" }) {
+        const OIIO::ParamValue* d = se.find_attribute(name, OIIO::TypeDesc::DOUBLE);
+        ASSERT_TRUE(d) << name;
+        EXPECT_EQ(std::strtod(so.get_string_attribute(name).c_str(), nullptr), d->get<double>()) << name;
+    }
+}
+
+// TIFF and JPEG keep only the attributes they know: the others are named in one warning, none
+// is lost silently (and the ones kept are not named)
+TEST(Plate, TiffAndJpegNameTheAttributesTheyCannotHold)
+{
+    const std::string dir = temp_dir("plate_tif_jpg");
+    const std::string in = dir + "/plate.exr";
+    P::write(in, { P::vfx_plate() });
+    const OIIO::ImageSpec si = specs_of(in)[0];
+    for (const char* ext : { "tif", "jpg" }) {
+        const std::string out = dir + "/out." + ext;
+        const std::string log = ok("apply " + quote(in) + " -o " + quote(out));
+        const std::string head = "ocio-tonemap: warning: " + out + ": " + (std::string(ext) == "tif" ? "tiff" : "jpeg")
+                                 + " holds no attribute ";
+        const size_t at = log.find(head);
+        ASSERT_NE(at, std::string::npos) << log;
+        const size_t end = log.find(": not written (write .exr, or .png as text, to keep them)", at);
+        ASSERT_NE(end, std::string::npos) << log;
+        const std::vector<std::string> named = OIIO::Strutil::splits(log.substr(at + head.size(), end - at - head.size()), ", ");
+        const std::set<std::string> lost(named.begin(), named.end());
+        const OIIO::ImageSpec so = specs_of(out)[0];
+        for (const std::string& n : named)
+            EXPECT_FALSE(so.find_attribute(n)) << ext << ": " << n << " is named but was written";
+        for (const OIIO::ParamValue& p : si.extra_attribs) {
+            const std::string name = p.name().string();
+            if (!describes_image(name))
+                continue;
+            EXPECT_TRUE(so.find_attribute(name) || lost.count(name)) << ext << ": " << name << " lost silently";
+        }
+        // Our own provenance, which these formats cannot hold either, is named too
+        EXPECT_TRUE(lost.count("ocio-tonemap:scale")) << log;
+    }
 }
 
 TEST(Cli, VersionHelpVerbosityAndExitCodes)

@@ -800,6 +800,55 @@ struct OutputPlan {
 
 OutputPlan plan_output(const std::string& path, const Image& img, const WriteOptions& opt);
 
+// Attributes that steer a writer rather than describe the image: never read back, never noted
+bool write_control(const std::string& name)
+{
+    static const char* prefixes[] = { "oiio:", "png:", "tiff:", "jpeg:", "openexr:" };
+    for (const char* p : prefixes)
+        if (OIIO::Strutil::istarts_with(name, p))
+            return true;
+    return OIIO::Strutil::iequals(name, "compression") || OIIO::Strutil::iequals(name, "planarconfig");
+}
+
+// The shortest decimal text that reads back as the same float or double (0.18, not 0.17999999999999999)
+std::string shortest_text(double v, bool is_float)
+{
+    char buf[40];
+    for (int digits = is_float ? 6 : 15; digits <= (is_float ? 9 : 17); ++digits) {
+        std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+        if (is_float ? std::strtof(buf, nullptr) == float(v) : std::strtod(buf, nullptr) == v)
+            break;
+    }
+    return buf;
+}
+
+// PNG keeps string attributes only (as text chunks): every other described one becomes its text,
+// exact (the shortest decimal that reads back as the same value): whiteLuminance 100 -> "100",
+// chromaticities -> "0.64, 0.33, ...", screenWindowCenter -> "0, 0", framesPerSecond -> "24/1"
+void textify_attributes(OIIO::ImageSpec& spec)
+{
+    static const char* native[] = { "XResolution", "YResolution", "ResolutionUnit", "ICCProfile" };
+    for (OIIO::ParamValue& p : spec.extra_attribs) {
+        const std::string name = p.name().string();
+        if (p.type() == OIIO::TypeString || write_control(name)
+            || std::any_of(std::begin(native), std::end(native), [&](const char* n) { return name == n; }))
+            continue;
+        const OIIO::TypeDesc t = p.type();
+        std::string text;
+        if (t.basetype == OIIO::TypeDesc::FLOAT || t.basetype == OIIO::TypeDesc::DOUBLE) {
+            const size_t n = size_t(p.nvalues()) * t.numelements() * size_t(t.aggregate);
+            for (size_t i = 0; i < n; ++i) {
+                const double v = t.basetype == OIIO::TypeDesc::FLOAT ? double(static_cast<const float*>(p.data())[i])
+                                                                      : static_cast<const double*>(p.data())[i];
+                text += (i ? ", " : "") + shortest_text(v, t.basetype == OIIO::TypeDesc::FLOAT);
+            }
+        } else {
+            text = p.get_string(1 << 20);  // integers, rationals ("24/1"), string arrays
+        }
+        p = OIIO::ParamValue(name, text);
+    }
+}
+
 // Opens `plan` on the guarded output's temporary file
 void open_output(OutputPlan& plan, const std::string& tmp)
 {
@@ -961,11 +1010,13 @@ OutputPlan plan_output(const std::string& path, const Image& img, const WriteOpt
     for (const auto& [name, value] : opt.attributes) {
         if (const std::string* s = std::get_if<std::string>(&value))
             spec.attribute(name, *s);
-        else if (exr)
+        else if (exr || format == "png")  // PNG: as its text, every digit
             spec.attribute(name, OIIO::TypeDesc::DOUBLE, &std::get<double>(value));
         else
             spec.attribute(name, float(std::get<double>(value)));
     }
+    if (format == "png")
+        textify_attributes(spec);
 
     // The file's other parts, where the format holds several
     std::vector<OIIO::ImageSpec> specs = { spec };
@@ -1006,6 +1057,29 @@ OutputPlan plan_output(const std::string& path, const Image& img, const WriteOpt
     return plan;
 }
 
+// After the write: the attributes the format did not keep (TIFF and JPEG keep only the ones they
+// know), read back from the file's header, go into the notes, so that none is lost silently
+void note_lost_attributes(OutputPlan& plan, const std::string& tmp, const std::string& path)
+{
+    const std::string format = plan.o->format_name();
+    if (format == "openexr")
+        return;
+    auto in = OIIO::ImageInput::create(format);
+    OIIO::ImageSpec back;
+    if (!in || !in->open(tmp, back))
+        return;
+    in->close();
+    std::vector<std::string> lost;
+    for (const OIIO::ParamValue& p : plan.specs[size_t(plan.self)].extra_attribs) {
+        const std::string name = p.name().string();
+        if (!write_control(name) && !back.find_attribute(name))
+            lost.push_back(name);
+    }
+    if (!lost.empty())
+        plan.notes.push_back(path + ": " + format + " holds no attribute " + OIIO::Strutil::join(lost, ", ")
+                             + ": not written (write .exr, or .png as text, to keep them)");
+}
+
 }  // namespace
 
 std::vector<std::string> write_image(OutputFile& file, const Image& img, const WriteOptions& opt)
@@ -1031,6 +1105,7 @@ std::vector<std::string> write_image(OutputFile& file, const Image& img, const W
     } catch (const std::exception& e) {
         fail_output(plan, file, e.what());
     }
+    note_lost_attributes(plan, tmp, file.target());
     return plan.notes;
 }
 
@@ -1146,6 +1221,7 @@ std::vector<std::string> BandWriter::close()
     s_->open = false;
     if (!s_->plan.o->close())
         fail_output(s_->plan, *s_->file, s_->plan.o->geterror());
+    note_lost_attributes(s_->plan, s_->file->temp_path(), s_->file->target());
     return s_->plan.notes;
 }
 
