@@ -182,9 +182,21 @@ void apply_shot_ocio(const Args& a, const Options& o, const Shot& shot, std::vec
     for (size_t i = 0; i < n; ++i) {
         Image img = load_frame(i);
         plugin::Adaptation ad;
-        in_frame(i, [&] { ad = lp.adapt(img, o.params.nits_per_unit); });  // the frame's own, as a single apply
+        // A curve look whose values adapt is measured only: its processor is built once, below,
+        // with the adapted curve (adapt() would build it first with the frame's own)
+        const bool measure_only = lp.is_adaptive() && lp.has_curve() && (causal || !planned.empty());
+        in_frame(i, [&] {
+            if (measure_only) {
+                ad = plugin::measure(img, look, o.params.nits_per_unit);
+                plugin::check_applicable(ad, look.name);
+            } else {
+                ad = lp.adapt(img, o.params.nits_per_unit);  // the frame's own, as a single apply
+            }
+        });
         if (lp.is_adaptive()) {
-            double stops = lp.exposure();
+            // The frame's own exposure (nothing measured: the grade alone), as adapt() sets it
+            double stops = measure_only ? (ad.measured ? ad.exposure : lp.grade_exposure()) : lp.exposure();
+            bool curve_set = !measure_only;
             std::optional<temporal::Target> adapted;
             if (causal) {
                 const double dt = frame_dt(shot, i, causal->options().fps);
@@ -198,11 +210,18 @@ void apply_shot_ocio(const Args& a, const Options& o, const Shot& shot, std::vec
                 if (lp.has_curve() && !adapted->values.empty()) {
                     ad.setup = look_setup(look, *adapted);
                     lp.set_curve(ad.setup);
+                    curve_set = true;
                 } else if (lp.has_curve() && !planned.empty()) {
                     throw Error("--plan: " + *a.str("--plan") + ": frame " + std::to_string(shot.frames[i])
                                 + ": look '" + look.name + "' has no planned curve (made by an older version?); "
                                   "run analyze --stats-dir and plan again");
                 }
+            }
+            if (!curve_set) {  // nothing adapted: the frame's own curve (nothing measured: the grade's)
+                if (ad.measured)
+                    lp.set_curve(ad.setup);
+                else
+                    lp.reset_curve();
             }
             if (!std::isfinite(stops))  // nothing measured yet: the grade alone
                 stops = lp.grade_exposure();

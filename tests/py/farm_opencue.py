@@ -112,6 +112,11 @@ r = run(submit + ["-o", os.path.join(work, "dry", "v.####.exr"), "--dry-run", "-
                   os.path.join(src, "ocio", "config.ocio"), "--write-grades", os.path.join(work, "dry_grades")], env=env)
 check(r.returncode == 0 and r.stdout.count("--config") == 2 and "--write-grades" in r.stdout,
       "--config and --write-grades pass the check: --config to analyze and plan" + ("" if r.returncode == 0 else ": " + r.stderr))
+# Through a look: --engine ocio --look take --config to apply too, and pass the check
+r = run(submit + ["-o", os.path.join(work, "dry", "v.####.exr"), "--dry-run", "--engine", "ocio", "--look",
+                  "Photographic key 0.18", "--config", os.path.join(src, "ocio", "config.ocio")], env=env)
+check(r.returncode == 0 and r.stdout.count("--config") == 3 and "--engine ocio --look 'Photographic key 0.18'" in r.stdout,
+      "--engine ocio --look: --config to all three steps, and the check passes" + ("" if r.returncode == 0 else ": " + r.stderr))
 for args, expect in (
         (["--frames", "144-97"], "--frames: '144-97' must run upwards with a step >= 1"),
         (["--frames", "120,97-100"], "--frames: '97-100' must come after frame 120"),
