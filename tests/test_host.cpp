@@ -503,6 +503,18 @@ TEST(Host, ImageCurveWithoutFilesEqualsTheExactEngine)
         otm::config_with_image_curve(cfg, "Nope", image);
         ADD_FAILURE() << "no throw";
     } catch (const std::runtime_error& e) {
-        EXPECT_EQ(std::string(e.what()).rfind("--look: unknown look 'Nope'; expected one of ", 0), 0u) << e.what();
+        // the API's words, without the CLI's flag name
+        EXPECT_EQ(std::string(e.what()).rfind("look: unknown look 'Nope'; expected one of ", 0), 0u) << e.what();
+    }
+    // The look in a config whose curve file was edited out: named, without the CLI's flag
+    OCIO::ConfigRcPtr edited = cfg->createEditableCopy();
+    auto l = edited->getLook(look.c_str())->createEditableCopy();
+    l->setTransform(OCIO::ExposureContrastTransform::Create());
+    edited->addLook(l);
+    try {
+        otm::config_with_image_curve(edited, look, image);
+        ADD_FAILURE() << "no throw";
+    } catch (const std::runtime_error& e) {
+        EXPECT_STREQ(e.what(), "look 'Histogram adjustment': its transform is not a group with a curve file");
     }
 }

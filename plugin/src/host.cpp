@@ -34,7 +34,7 @@ namespace {
                 c = ' ';
         throw std::runtime_error(context + m);
     } catch (const std::exception& e) {
-        throw std::runtime_error(e.what());
+        throw std::runtime_error(plugin::api_message(e.what()));
     }
 }
 

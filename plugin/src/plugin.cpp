@@ -171,6 +171,14 @@ double replace_curve(const OCIO::ConfigRcPtr& cfg, const LookDef& look_def, cons
     return std::max(65504.0, grid ? 2.0 * std::exp(grid->hi) : 0.0);
 }
 
+std::string api_message(const std::string& message)
+{
+    for (const char* flag : { "--look: ", "--look '" })
+        if (message.rfind(flag, 0) == 0)
+            return message.substr(2);
+    return message;
+}
+
 void LookProcessor::set_curve(const ToneSetup& t)
 {
     if (!curve_)

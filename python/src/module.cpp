@@ -147,7 +147,7 @@ py::dict measure(py::array rgb, const std::string& look, const std::string& conf
     otm::LookDef def;
     otm::plugin::Adaptation ad;
     double grade = 0.0;  // the exposure of the look's grade in effect (grades.h)
-    {
+    try {
         py::gil_scoped_release nogil;
         const OCIO::ConstConfigRcPtr config = otm::load_config_file(config_path, "config");
         def = otm::recognise_look(config, look);
@@ -157,6 +157,8 @@ py::dict measure(py::array rgb, const std::string& look, const std::string& conf
             otm::plugin::check_applicable(ad, def.name);  // as apply --engine ocio and otm::measure_look
             grade = otm::grade_in_effect(config, def.name).exposure;
         }
+    } catch (const otm::Error& e) {
+        throw otm::Error(otm::plugin::api_message(e.what()));  // Python's words: no CLI flag names
     }
     // analyze --json --look's "look" object, from the same function
     return to_python(otm::look_measurement_json(def, ad, grade)).cast<py::dict>();

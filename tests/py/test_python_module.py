@@ -312,7 +312,8 @@ def main():
     # errors: one line naming what is wrong
     rgb = imgs["synthetic"]
     for what, call, exc, needle in (
-            ("unknown look", lambda: ocio_tonemap.measure(rgb, look="Not ours", config=CONFIG), ValueError, "Not ours"),
+            ("unknown look", lambda: ocio_tonemap.measure(rgb, look="Not ours", config=CONFIG), ValueError,
+             "look: unknown look 'Not ours'"),
             ("int32", lambda: ocio_tonemap.measure(rgb.astype(np.int32), look=look, config=CONFIG), TypeError, "int32"),
             ("2 channels", lambda: ocio_tonemap.measure(rgb[..., :2], look=look, config=CONFIG), ValueError, "2"),
             ("missing config", lambda: ocio_tonemap.measure(rgb, look=look, config="/nonexistent.ocio"), ValueError, "nonexistent"),
@@ -321,7 +322,8 @@ def main():
             call()
             check(False, f"{what}: raises")
         except exc as e:
-            check(needle in str(e) and "\n" not in str(e), f"{what}: {type(e).__name__}: {e}")
+            check(needle in str(e) and "\n" not in str(e) and not str(e).startswith("--"),
+                  f"{what}: {type(e).__name__}: {e}")
     try:
         ocio_tonemap.measure(rgb, look="Not ours", config=CONFIG)
     except ocio_tonemap.Error:
