@@ -654,10 +654,14 @@ TEST(Plate, TiffAndJpegNameTheAttributesTheyCannotHold)
             const std::string name = p.name().string();
             if (!describes_image(name))
                 continue;
+            if (name == "PixelAspectRatio" && p.get<float>() == 1.0f)
+                continue;  // square pixels: what a file without the attribute means
             EXPECT_TRUE(so.find_attribute(name) || lost.count(name)) << ext << ": " << name << " lost silently";
         }
-        // Our own provenance, which these formats cannot hold either, is named too
+        // Our own provenance, which these formats cannot hold either, is named too; square pixels,
+        // which JPEG keeps as its density and reads back as nothing, are not
         EXPECT_TRUE(lost.count("ocio-tonemap:scale")) << log;
+        EXPECT_FALSE(lost.count("PixelAspectRatio")) << log;
     }
 }
 

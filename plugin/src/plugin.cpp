@@ -11,6 +11,7 @@
 #include <OpenImageIO/parallel.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 
 namespace otm::plugin {
@@ -173,10 +174,14 @@ double replace_curve(const OCIO::ConfigRcPtr& cfg, const LookDef& look_def, cons
 
 std::string api_message(const std::string& message)
 {
-    for (const char* flag : { "--look: ", "--look '" })
-        if (message.rfind(flag, 0) == 0)
-            return message.substr(2);
-    return message;
+    // A leading flag, "--name: " or "--name '": its name alone
+    if (message.rfind("--", 0) != 0)
+        return message;
+    size_t i = 2;
+    while (i < message.size() && (std::islower(static_cast<unsigned char>(message[i])) || message[i] == '-'))
+        ++i;
+    const bool flag = i > 2 && (message.compare(i, 2, ": ") == 0 || message.compare(i, 2, " '") == 0);
+    return flag ? message.substr(2) : message;
 }
 
 void LookProcessor::set_curve(const ToneSetup& t)

@@ -164,6 +164,10 @@ py::dict measure(py::array rgb, const std::string& look, const std::string& conf
     return to_python(otm::look_measurement_json(def, ad, grade)).cast<py::dict>();
 }
 
+std::vector<std::string> write_grades_nogil(const ArrayView& view, const std::string& dir, const std::string& config_path,
+                                            std::optional<double> nits_per_unit, int threads,
+                                            const std::string& source_colorspace, const std::string& source);
+
 // analyze --write-grades for an array: every adaptive look's grade (and a curve look's curve)
 std::vector<std::string> write_grades_py(py::array rgb, const std::string& dir, const std::string& config_path,
                                          std::optional<double> nits_per_unit, int threads,
@@ -171,7 +175,18 @@ std::vector<std::string> write_grades_py(py::array rgb, const std::string& dir, 
 {
     const ArrayView view = array_view(rgb, "rgb", false);
     check_measure_args(nits_per_unit, threads);
-    py::gil_scoped_release nogil;
+    try {
+        py::gil_scoped_release nogil;
+        return write_grades_nogil(view, dir, config_path, nits_per_unit, threads, source_colorspace, source);
+    } catch (const otm::Error& e) {
+        throw otm::Error(otm::plugin::api_message(e.what()));  // Python's words: no CLI flag names
+    }
+}
+
+std::vector<std::string> write_grades_nogil(const ArrayView& view, const std::string& dir, const std::string& config_path,
+                                            std::optional<double> nits_per_unit, int threads,
+                                            const std::string& source_colorspace, const std::string& source)
+{
     const OCIO::ConstConfigRcPtr config = otm::load_config_file(config_path, "config");
     otm::Image img = image_from_view(view);
     // Our looks work in their process space (Linear Rec.709; a merged config's own Rec.709 space):

@@ -209,7 +209,7 @@ void apply_shot_ocio(const Args& a, const Options& o, const Shot& shot, std::vec
                 // A look with a curve: the adapted curve, as plan --write-grades writes it
                 if (lp.has_curve() && !adapted->values.empty()) {
                     ad.setup = look_setup(look, *adapted);
-                    lp.set_curve(ad.setup);
+                    in_frame(i, [&] { lp.set_curve(ad.setup); });
                     curve_set = true;
                 } else if (lp.has_curve() && !planned.empty()) {
                     throw Error("--plan: " + *a.str("--plan") + ": frame " + std::to_string(shot.frames[i])
@@ -217,12 +217,13 @@ void apply_shot_ocio(const Args& a, const Options& o, const Shot& shot, std::vec
                                   "run analyze --stats-dir and plan again");
                 }
             }
-            if (!curve_set) {  // nothing adapted: the frame's own curve (nothing measured: the grade's)
-                if (ad.measured)
-                    lp.set_curve(ad.setup);
-                else
-                    lp.reset_curve();
-            }
+            if (!curve_set)  // nothing adapted: the frame's own curve (nothing measured: the grade's)
+                in_frame(i, [&] {
+                    if (ad.measured)
+                        lp.set_curve(ad.setup);
+                    else
+                        lp.reset_curve();
+                });
             if (!std::isfinite(stops))  // nothing measured yet: the grade alone
                 stops = lp.grade_exposure();
             lp.set_exposure(stops);

@@ -1069,15 +1069,38 @@ void note_lost_attributes(OutputPlan& plan, const std::string& tmp, const std::s
     if (!in || !in->open(tmp, back))
         return;
     in->close();
+    // Where a writer keeps an attribute under another name (PNG's Title and Description chunks),
+    // or a reader drops one equal to another (TIFF: IPTC:Caption = ImageDescription)
+    static const std::pair<const char*, const char*> kAliases[] = {
+        { "name", "DocumentName" }, { "description", "ImageDescription" }, { "Description", "ImageDescription" },
+        { "IPTC:Caption", "ImageDescription" }, { "IPTC:OriginatingProgram", "Software" } };
+    const OIIO::ImageSpec& wrote = plan.specs[size_t(plan.self)];
     std::vector<std::string> lost;
-    for (const OIIO::ParamValue& p : plan.specs[size_t(plan.self)].extra_attribs) {
+    for (const OIIO::ParamValue& p : wrote.extra_attribs) {
         const std::string name = p.name().string();
-        if (!write_control(name) && !back.find_attribute(name))
-            lost.push_back(name);
+        if (name == "oiio:ColorSpace") {  // the encoding's tag: kept only where it reads back the same
+            if (back.get_string_attribute(name) != wrote.get_string_attribute(name))
+                lost.push_back(name + " '" + std::string(wrote.get_string_attribute(name)) + "'");
+            continue;
+        }
+        if (write_control(name) || back.find_attribute(name))
+            continue;
+        const auto alias = std::find_if(std::begin(kAliases), std::end(kAliases),
+                                        [&](const auto& a) { return name == a.first; });
+        if (alias != std::end(kAliases) && back.find_attribute(alias->second))
+            continue;
+        // Defaults a reader leaves out: square pixels, JPEG's density of 1 (no resolution)
+        const float v = wrote.get_float_attribute(name, -1.0f);
+        if ((name == "PixelAspectRatio" && v == 1.0f)
+            || ((name == "XResolution" || name == "YResolution") && v >= 0.0f && v <= 1.0f)
+            || (name == "ResolutionUnit" && !back.find_attribute("XResolution")))
+            continue;
+        lost.push_back(name);
     }
     if (!lost.empty())
         plan.notes.push_back(path + ": " + format + " holds no attribute " + OIIO::Strutil::join(lost, ", ")
-                             + ": not written (write .exr, or .png as text, to keep them)");
+                             + ": not written (write .exr" + (format == "png" ? "" : ", or .png as text,")
+                             + " to keep them)");
 }
 
 }  // namespace

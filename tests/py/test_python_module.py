@@ -309,15 +309,18 @@ def main():
     m64 = ocio_tonemap.measure(imgs["synthetic"].astype(np.float64), look=look, config=CONFIG)
     check(same(m32, m64) is None, f"measure() of float64 is float32's: {same(m32, m64)}")
 
-    # errors: one line naming what is wrong
+    # errors: one line naming what is wrong, in Python's words (no CLI flag names)
     rgb = imgs["synthetic"]
+    open(os.path.join(WORK, "a_file"), "w").close()
     for what, call, exc, needle in (
             ("unknown look", lambda: ocio_tonemap.measure(rgb, look="Not ours", config=CONFIG), ValueError,
              "look: unknown look 'Not ours'"),
             ("int32", lambda: ocio_tonemap.measure(rgb.astype(np.int32), look=look, config=CONFIG), TypeError, "int32"),
             ("2 channels", lambda: ocio_tonemap.measure(rgb[..., :2], look=look, config=CONFIG), ValueError, "2"),
             ("missing config", lambda: ocio_tonemap.measure(rgb, look=look, config="/nonexistent.ocio"), ValueError, "nonexistent"),
-            ("nits_per_unit", lambda: ocio_tonemap.measure(rgb, look="Ward 1994", config=CONFIG, nits_per_unit=-1), ValueError, "nits_per_unit")):
+            ("nits_per_unit", lambda: ocio_tonemap.measure(rgb, look="Ward 1994", config=CONFIG, nits_per_unit=-1), ValueError, "nits_per_unit"),
+            ("write_grades into a file", lambda: ocio_tonemap.write_grades(rgb, os.path.join(WORK, "a_file"), config=CONFIG),
+             ValueError, "a_file")):
         try:
             call()
             check(False, f"{what}: raises")
