@@ -31,6 +31,7 @@ TEST(HostTemporal, UpdateGivesTheStopsToSet)
         otm::ExposureAdapter b(bad);
         FAIL();
     } catch (const std::runtime_error& e) {
-        EXPECT_EQ(std::string(e.what()), "--adapt-down: -1 is out of range; expected 0 <= seconds <= 3600");
+        // the API's name of the setting, not the CLI's flag
+        EXPECT_EQ(std::string(e.what()), "adapt_down: -1 is out of range; expected 0 <= seconds <= 3600");
     }
 }

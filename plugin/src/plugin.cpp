@@ -180,8 +180,12 @@ std::string api_message(const std::string& message)
     size_t i = 2;
     while (i < message.size() && (std::islower(static_cast<unsigned char>(message[i])) || message[i] == '-'))
         ++i;
-    const bool flag = i > 2 && (message.compare(i, 2, ": ") == 0 || message.compare(i, 2, " '") == 0);
-    return flag ? message.substr(2) : message;
+    if (i == 2 || (message.compare(i, 2, ": ") != 0 && message.compare(i, 2, " '") != 0))
+        return message;
+    // The API's name of the same setting: --adapt-down -> adapt_down, --write-grades -> write_grades
+    std::string name = message.substr(2, i - 2);
+    std::replace(name.begin(), name.end(), '-', '_');
+    return name + message.substr(i);
 }
 
 void LookProcessor::set_curve(const ToneSetup& t)

@@ -389,7 +389,11 @@ PYBIND11_MODULE(_core, m)
                  otm::temporal::Options o;
                  o.mode = otm::temporal::Mode::Causal;
                  o.adapt_up = adapt_up, o.adapt_down = adapt_down, o.cut_threshold = cut_threshold, o.fps = fps;
-                 otm::temporal::validate(o);
+                 try {
+                     otm::temporal::validate(o);
+                 } catch (const otm::Error& e) {
+                     throw otm::Error(otm::plugin::api_message(e.what()));  // the argument's name, not the flag
+                 }
                  return otm::temporal::Adapter(o);
              }),
              py::arg("adapt_up") = otm::temporal::kDefaultAdaptUp, py::arg("adapt_down") = otm::temporal::kDefaultAdaptDown,

@@ -384,7 +384,7 @@ def main():
         ocio_tonemap.ExposureAdapter(fps=0)
         check(False, "ExposureAdapter(fps=0) raises")
     except ocio_tonemap.Error as e:
-        check(str(e) == "--fps: 0 is out of range; expected 0 < fps <= 1000", f"ExposureAdapter(fps=0): {e}")
+        check(str(e) == "fps: 0 is out of range; expected 0 < fps <= 1000", f"ExposureAdapter(fps=0): {e}")
 
     # tmqi() is `ocio-tonemap score HDR LDR --json`: the same numbers for uint8, uint16 and float
     # LDR arrays and float16/32/64 HDR arrays holding the same values
