@@ -29,6 +29,7 @@ Options this tool does not know are the operator's: they go to analyze and apply
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import os
 import re
@@ -273,17 +274,22 @@ def _layer_frames(layer) -> list:
         page += 1
 
 
+def _cuebot_call(f):
+    """f with Cuebot's errors (grpc's, many lines) as one FarmError line."""
+    @functools.wraps(f)
+    def call(*a, **kw):
+        try:
+            return f(*a, **kw)
+        except FarmError:
+            raise
+        except Exception as e:
+            raise _cuebot_error(e)
+    return call
+
+
+@_cuebot_call
 def job_status(name: str) -> dict:
     """The job's state and each frame's, as plain data (times in seconds since the epoch)."""
-    try:
-        return _job_status(name)
-    except FarmError:
-        raise
-    except Exception as e:  # grpc errors
-        raise _cuebot_error(e)
-
-
-def _job_status(name: str) -> dict:
     opencue = _api()
     job = _find_job(name)
     state_name = opencue.api.job_pb2.FrameState.Name
@@ -351,17 +357,9 @@ def wait(name: str, timeout: float, quiet: bool = False) -> dict:
         time.sleep(0.25 if time.time() - t0 < 60 else 1.0)
 
 
+@_cuebot_call
 def retry(name: str) -> int:
     """Retries the job's dead frames; returns how many."""
-    try:
-        return _retry(name)
-    except FarmError:
-        raise
-    except Exception as e:  # grpc errors
-        raise _cuebot_error(e)
-
-
-def _retry(name: str) -> int:
     opencue = _api()
     job = _find_job(name)
     dead_state = opencue.api.job_pb2.FrameState.Value("DEAD")
