@@ -810,20 +810,9 @@ bool write_control(const std::string& name)
     return OIIO::Strutil::iequals(name, "compression") || OIIO::Strutil::iequals(name, "planarconfig");
 }
 
-// The shortest decimal text that reads back as the same float or double (0.18, not 0.17999999999999999)
-std::string shortest_text(double v, bool is_float)
-{
-    char buf[40];
-    for (int digits = is_float ? 6 : 15; digits <= (is_float ? 9 : 17); ++digits) {
-        std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-        if (is_float ? std::strtof(buf, nullptr) == float(v) : std::strtod(buf, nullptr) == v)
-            break;
-    }
-    return buf;
-}
-
 // PNG keeps string attributes only (as text chunks): every other described one becomes its text,
-// exact (the shortest decimal that reads back as the same value): whiteLuminance 100 -> "100",
+// exact (the shortest decimal that reads back as the same float or double, fmt's "{}": 0.18, not
+// 0.17999999999999999): whiteLuminance 100 -> "100",
 // chromaticities -> "0.64, 0.33, ...", screenWindowCenter -> "0, 0", framesPerSecond -> "24/1"
 void textify_attributes(OIIO::ImageSpec& spec)
 {
@@ -837,11 +826,11 @@ void textify_attributes(OIIO::ImageSpec& spec)
         std::string text;
         if (t.basetype == OIIO::TypeDesc::FLOAT || t.basetype == OIIO::TypeDesc::DOUBLE) {
             const size_t n = size_t(p.nvalues()) * t.numelements() * size_t(t.aggregate);
-            for (size_t i = 0; i < n; ++i) {
-                const double v = t.basetype == OIIO::TypeDesc::FLOAT ? double(static_cast<const float*>(p.data())[i])
-                                                                      : static_cast<const double*>(p.data())[i];
-                text += (i ? ", " : "") + shortest_text(v, t.basetype == OIIO::TypeDesc::FLOAT);
-            }
+            for (size_t i = 0; i < n; ++i)
+                text += (i ? ", " : "")
+                        + (t.basetype == OIIO::TypeDesc::FLOAT
+                               ? OIIO::Strutil::fmt::format("{}", static_cast<const float*>(p.data())[i])
+                               : OIIO::Strutil::fmt::format("{}", static_cast<const double*>(p.data())[i]));
         } else {
             text = p.get_string(1 << 20);  // integers, rationals ("24/1"), string arrays
         }
