@@ -182,10 +182,16 @@ std::string api_message(const std::string& message)
         ++i;
     if (i == 2 || (message.compare(i, 2, ": ") != 0 && message.compare(i, 2, " '") != 0))
         return message;
-    // The API's name of the same setting: --adapt-down -> adapt_down, --write-grades -> write_grades
-    std::string name = message.substr(2, i - 2);
+    // The API's name of the same setting: --adapt-down -> adapt_down, --write-grades -> write_grades,
+    // also where the range names it ("expected 0 < nits-per-unit <= 1e9" -> "nits_per_unit")
+    const std::string flag = message.substr(2, i - 2);
+    std::string name = flag;
     std::replace(name.begin(), name.end(), '-', '_');
-    return name + message.substr(i);
+    std::string rest = message.substr(i);
+    if (name != flag)
+        for (size_t at = rest.find(" " + flag + " "); at != std::string::npos; at = rest.find(" " + flag + " ", at))
+            rest.replace(at + 1, flag.size(), name);
+    return name + rest;
 }
 
 void LookProcessor::set_curve(const ToneSetup& t)

@@ -76,7 +76,8 @@ void check_applicable(const Adaptation& a, const std::string& look);
 
 // A message of the shared code as the C++ API and Python give it: without the CLI's flag name
 // ("--look: unknown look 'X'" -> "look: unknown look 'X'", "--look 'X': ..." -> "look 'X': ...",
-// "--adapt-down: ..." -> "adapt_down: ...", the setting's name in the API)
+// "--adapt-down: ..." -> "adapt_down: ...", the setting's name in the API, also where the rest of
+// the message names it between spaces)
 std::string api_message(const std::string& message);
 // measure() for a host (the C++ API, Python): `img` in the config's colour space `source`
 // converted to the look's process space first ("" or the process space itself: as is), and the

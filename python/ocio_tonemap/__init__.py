@@ -151,16 +151,8 @@ def tonemap(rgb, operator: str = "reinhard", display: str = "linear", nits_per_u
             continue
         else:
             flags[flag] = value if isinstance(value, str) else repr(float(value)) if isinstance(value, float) else str(value)
-    try:
-        return _core.tonemap(_native(rgb), operator, flags, display, nits_per_unit, int(threads))
-    except Error as e:
-        # The option's Python name, not its command-line flag
-        text = str(e)
-        for flag in list(flags) + ["--nits-per-unit"]:
-            if text.startswith(flag + ":"):
-                name = flag[2:].replace("-", "_")
-                text = (name + text[len(flag):]).replace(flag[2:], name)
-        raise Error(text) from None
+    # an error names the option's Python name, not its command-line flag (the extension's translator)
+    return _core.tonemap(_native(rgb), operator, flags, display, nits_per_unit, int(threads))
 
 
 def tmqi(hdr, ldr, threads: int = 0) -> dict:

@@ -147,7 +147,7 @@ py::dict measure(py::array rgb, const std::string& look, const std::string& conf
     otm::LookDef def;
     otm::plugin::Adaptation ad;
     double grade = 0.0;  // the exposure of the look's grade in effect (grades.h)
-    try {
+    {
         py::gil_scoped_release nogil;
         const OCIO::ConstConfigRcPtr config = otm::load_config_file(config_path, "config");
         def = otm::recognise_look(config, look);
@@ -157,16 +157,10 @@ py::dict measure(py::array rgb, const std::string& look, const std::string& conf
             otm::plugin::check_applicable(ad, def.name);  // as apply --engine ocio and otm::measure_look
             grade = otm::grade_in_effect(config, def.name).exposure;
         }
-    } catch (const otm::Error& e) {
-        throw otm::Error(otm::plugin::api_message(e.what()));  // Python's words: no CLI flag names
     }
     // analyze --json --look's "look" object, from the same function
     return to_python(otm::look_measurement_json(def, ad, grade)).cast<py::dict>();
 }
-
-std::vector<std::string> write_grades_nogil(const ArrayView& view, const std::string& dir, const std::string& config_path,
-                                            std::optional<double> nits_per_unit, int threads,
-                                            const std::string& source_colorspace, const std::string& source);
 
 // analyze --write-grades for an array: every adaptive look's grade (and a curve look's curve)
 std::vector<std::string> write_grades_py(py::array rgb, const std::string& dir, const std::string& config_path,
@@ -175,18 +169,7 @@ std::vector<std::string> write_grades_py(py::array rgb, const std::string& dir, 
 {
     const ArrayView view = array_view(rgb, "rgb", false);
     check_measure_args(nits_per_unit, threads);
-    try {
-        py::gil_scoped_release nogil;
-        return write_grades_nogil(view, dir, config_path, nits_per_unit, threads, source_colorspace, source);
-    } catch (const otm::Error& e) {
-        throw otm::Error(otm::plugin::api_message(e.what()));  // Python's words: no CLI flag names
-    }
-}
-
-std::vector<std::string> write_grades_nogil(const ArrayView& view, const std::string& dir, const std::string& config_path,
-                                            std::optional<double> nits_per_unit, int threads,
-                                            const std::string& source_colorspace, const std::string& source)
-{
+    py::gil_scoped_release nogil;
     const OCIO::ConstConfigRcPtr config = otm::load_config_file(config_path, "config");
     otm::Image img = image_from_view(view);
     // Our looks work in their process space (Linear Rec.709; a merged config's own Rec.709 space):
@@ -354,7 +337,17 @@ py::tuple tonemap_py(const py::array& rgb, const std::string& op, const std::map
 PYBIND11_MODULE(_core, m)
 {
     m.doc() = "ocio_tonemap's measurement (use the ocio_tonemap package, not this module)";
-    py::register_exception<otm::Error>(m, "Error", PyExc_ValueError);
+    // ocio_tonemap.Error (a ValueError), in Python's words: a message of the code shared with the
+    // CLI names the argument, not the CLI's flag ("--adapt-down: ..." -> "adapt_down: ...")
+    static py::exception<otm::Error> error(m, "Error", PyExc_ValueError);
+    py::register_exception_translator([](std::exception_ptr p) {
+        try {
+            if (p)
+                std::rethrow_exception(p);
+        } catch (const otm::Error& e) {
+            error(otm::plugin::api_message(e.what()).c_str());
+        }
+    });
     m.def("measure", &measure, py::arg("rgb"), py::arg("look"), py::arg("config"), py::arg("nits_per_unit") = py::none(),
           py::arg("threads") = 0, py::arg("source_colorspace") = "",
           "Measures rgb (H x W x 3|4, float16|float32|float64) for the look of the config at path `config`; the GIL is "
@@ -389,11 +382,7 @@ PYBIND11_MODULE(_core, m)
                  otm::temporal::Options o;
                  o.mode = otm::temporal::Mode::Causal;
                  o.adapt_up = adapt_up, o.adapt_down = adapt_down, o.cut_threshold = cut_threshold, o.fps = fps;
-                 try {
-                     otm::temporal::validate(o);
-                 } catch (const otm::Error& e) {
-                     throw otm::Error(otm::plugin::api_message(e.what()));  // the argument's name, not the flag
-                 }
+                 otm::temporal::validate(o);
                  return otm::temporal::Adapter(o);
              }),
              py::arg("adapt_up") = otm::temporal::kDefaultAdaptUp, py::arg("adapt_down") = otm::temporal::kDefaultAdaptDown,
