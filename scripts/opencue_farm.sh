@@ -71,10 +71,9 @@ cmd_build() {
   if [[ ! -f $jar ]]; then
     t0=$SECONDS
     echo "== Cuebot jar with Maven (about 5 min with an empty Maven repository) -> $jar"
-    rm -rf "$srcx" "$cache/mvnbuild"
-    mkdir -p "$srcx/src" "$cache/mvnbuild"
+    rm -rf "$srcx"
+    mkdir -p "$srcx/src" "$srcx/mvnbuild"
     tar -xzf "$src_dir/cuebot-src-min.tgz" -C "$srcx/src"
-    mkdir -p "$srcx/mvnbuild"
     cp "$src_dir/pom.xml" "$srcx/mvnbuild/pom.xml"
     (cd "$srcx/mvnbuild" && mvn -B -ntp -q -Dmaven.repo.local="$cache/m2" \
        -Dmaven.test.skip=true package) > "$cache/mvn.log" 2>&1 ||

@@ -86,10 +86,10 @@ def parse_frames(spec: str) -> list[int]:
 
 # --- the job ---------------------------------------------------------------------------------
 
-def _split_args(extra: list[str]) -> tuple[list[str], list[str], list[str]]:
+def _split_args(extra: list[str]) -> tuple[list[str], list[str]]:
     """Splits the options this tool does not know into (operator options for analyze and apply,
-    apply-only options, plan options)."""
-    op, app, plan = [], [], []
+    apply-only options); the plan's are this tool's own."""
+    op, app = [], []
     i = 0
     while i < len(extra):
         a = extra[i]
@@ -105,7 +105,7 @@ def _split_args(extra: list[str]) -> tuple[list[str], list[str], list[str]]:
             n = 1 if (i + 1 < len(extra) and not extra[i + 1].startswith("--") and "=" not in a) else 0
             op.extend(extra[i:i + 1 + n])
             i += 1 + n
-    return op, app, plan
+    return op, app
 
 
 def _engine_ocio(apply_args: list[str]) -> bool:
@@ -237,23 +237,27 @@ def _cuebot_error(e: BaseException) -> FarmError:
 
 
 def _find_job(name: str):
-    opencue = _api()
-    try:
-        jobs = opencue.api.getJobs(job=[name], include_finished=True)
-    except Exception as e:  # grpc errors: no Cuebot
-        raise _cuebot_error(e)
+    """The job named `name` (its callers turn Cuebot's errors into one line: _cuebot_call)."""
+    jobs = _api().api.getJobs(job=[name], include_finished=True)
     if not jobs:
         raise FarmError(f"JOB: no job named '{name}' on Cuebot")
     # the newest, where one name was used twice
     return max(jobs, key=lambda j: j.data.start_time)
 
 
+_LOG_TAIL = 64 * 1024  # bytes of a frame's RQD log read for its error: the CLI's error is its last line
+
+
 def _frame_error(job, frame) -> str:
-    """The last ocio-tonemap error line of a frame's RQD log, or where the log is."""
+    """The last ocio-tonemap error line of a frame's RQD log (a regular file; its last 64 KB), or
+    where the log is."""
     path = os.path.join(job.data.log_dir, f"{job.data.name}.{frame.data.name}.rqlog")
     try:
-        with open(path, errors="replace") as f:
-            lines = f.read().splitlines()
+        if not os.path.isfile(path):  # absent here, a folder or a FIFO
+            return f"log: {path}"
+        with open(path, "rb") as f:
+            f.seek(max(0, os.path.getsize(path) - _LOG_TAIL))
+            lines = f.read(_LOG_TAIL).decode(errors="replace").splitlines()
     except OSError:
         return f"log: {path}"
     for line in reversed(lines):
@@ -475,7 +479,7 @@ def _parser() -> argparse.ArgumentParser:
 
 def _submit(args, extra: list[str]) -> int:
     args.frame_list = parse_frames(args.frames)
-    op_args, apply_args, _ = _split_args(extra)
+    op_args, apply_args = _split_args(extra)
     cli = args.cli or shutil.which("ocio-tonemap")
     if not cli:
         raise FarmError("--ocio-tonemap: no ocio-tonemap on PATH; give the executable as the farm's nodes find it")
